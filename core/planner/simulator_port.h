@@ -1,0 +1,42 @@
+// The planner's view of a simulator: compile a task, expand states, step one action, render.
+// Implemented in-process by sim::Simulator and remotely by client::RemoteSimulator (gRPC, fanned
+// out over replicas). The planner never sees an action model, only this port.
+#ifndef SYMBOLIZER_CORE_PLANNER_SIMULATOR_PORT_H_
+#define SYMBOLIZER_CORE_PLANNER_SIMULATOR_PORT_H_
+
+#include <memory>
+#include <optional>
+
+#include "absl/status/statusor.h"
+#include "core/successor/successor_generator.h"
+#include "core/task/observation.h"
+#include "core/task/task.h"
+#include "core/util/deadline.h"
+
+namespace symbolizer {
+
+struct ResetResult {
+  TaskInfo info;                           // includes the initial state
+  std::optional<Observation> observation;  // when requested: the initial state's view
+};
+
+class SimulatorPort {
+ public:
+  virtual ~SimulatorPort() = default;
+  // Compiles `spec`; with `render`, also returns an observation of the initial state.
+  virtual absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render,
+                                            const Deadline& deadline) = 0;
+  // A successor generator for `spec` (which must have been Reset). It lives no longer than the
+  // port, and stops at `deadline`/`cancel` with DEADLINE_EXCEEDED/CANCELLED.
+  virtual absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Successors(
+      const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) = 0;
+  // nullopt when the action is not applicable.
+  virtual absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
+                                                    ActionId action, const Deadline& deadline) = 0;
+  virtual absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
+                                             const Deadline& deadline) = 0;
+};
+
+}  // namespace symbolizer
+
+#endif  // SYMBOLIZER_CORE_PLANNER_SIMULATOR_PORT_H_

@@ -1,0 +1,94 @@
+// The public face of the search engines: a budget, statistics, an outcome, and one entry point
+// that runs an engine chosen by name. Engines see the world only through a SuccessorGenerator.
+// "No plan" and "budget exhausted" are outcomes, not errors: a non-OK status means the search
+// itself could not run (bad engine name or options, successor transport failure).
+#ifndef SYMBOLIZER_CORE_SEARCH_SEARCH_H_
+#define SYMBOLIZER_CORE_SEARCH_SEARCH_H_
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "core/successor/successor_generator.h"
+#include "core/task/task.h"
+#include "core/util/deadline.h"
+
+namespace symbolizer {
+
+// Limits; a value <= 0 (or InfiniteDuration) means unlimited.
+struct Budget {
+  int64_t max_expansions = 0;
+  int64_t max_generated = 0;
+  int64_t max_successor_calls = 0;
+  absl::Duration max_time = absl::InfiniteDuration();
+};
+
+enum class SearchOutcome {
+  kSolved,
+  kUnsolvable,       // the reachable space (as the engine explores it) has no goal
+  kBudgetExhausted,  // an expansion / generation / successor-call limit was hit
+  kTimeLimit,        // wall-time budget or deadline
+  kCancelled,
+  kIncomplete,       // an incomplete engine (IW, SIW) exhausted its space without a plan
+};
+const char* SearchOutcomeName(SearchOutcome outcome);  // "SOLVED", "UNSOLVABLE", ...
+
+struct SearchStats {
+  int64_t expanded = 0;
+  int64_t generated = 0;
+  int64_t duplicates = 0;
+  int64_t pruned_by_novelty = 0;
+  int64_t successor_calls = 0;
+  int64_t stored_states = 0;
+  int64_t peak_memory_bytes = 0;  // of the search's own data structures
+  double search_seconds = 0;
+};
+
+struct SearchResult {
+  SearchOutcome outcome = SearchOutcome::kUnsolvable;
+  std::vector<ActionId> plan;  // action ids of the task's action space
+  SearchStats stats;
+};
+
+struct SearchProgress {
+  int64_t expanded = 0;
+  int64_t generated = 0;
+  int best_goal_count = 0;  // fewest unsatisfied goal literals seen so far
+  double elapsed_seconds = 0;
+};
+
+struct SearchControl {
+  Budget budget;
+  Deadline deadline = Deadline::Infinite();
+  const CancellationFlag* cancel = nullptr;
+  // Called from the searching thread about every `progress_interval`.
+  std::function<void(const SearchProgress&)> on_progress;
+  absl::Duration progress_interval = absl::Milliseconds(250);
+};
+
+// Engine options as name -> value text, e.g. {"width", "2"}.
+using EngineOptions = std::map<std::string, std::string>;
+
+struct EngineInfo {
+  std::string name;
+  std::string description;  // one line, shown by `symbolizer engines`
+};
+
+inline constexpr char kDefaultEngine[] = "symbolizer";
+
+// Every engine, sorted by name.
+std::vector<EngineInfo> ListEngines();
+
+// Runs engine `name` on `task` (its initial state and goal), drawing successors from
+// `successors`. INVALID_ARGUMENT for an unknown engine or bad options.
+absl::StatusOr<SearchResult> RunSearch(const std::string& name, const EngineOptions& options,
+                                       const TaskInfo& task, SuccessorGenerator& successors,
+                                       const SearchControl& control);
+
+}  // namespace symbolizer
+
+#endif  // SYMBOLIZER_CORE_SEARCH_SEARCH_H_

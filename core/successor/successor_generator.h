@@ -1,0 +1,69 @@
+// The one successor interface every search engine uses: a batch of states in, their legal
+// actions and successor states out. The planner knows the world only through it (no action
+// model). Implementations: in-process (sim/local_successor_generator.h, straight to a compiled
+// world task) and remote (client/, the simulator service's Expand RPC, fanned out to replicas).
+#ifndef SYMBOLIZER_CORE_SUCCESSOR_SUCCESSOR_GENERATOR_H_
+#define SYMBOLIZER_CORE_SUCCESSOR_SUCCESSOR_GENERATOR_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/types/span.h"
+#include "core/task/state.h"
+
+namespace symbolizer {
+
+// Successors of a batch of parents, stored flat so that a million successors cost a handful of
+// allocations. Successors of parent i are [begin[i], begin[i+1]), in ascending action id, and
+// every implementation must produce the same bytes for the same input (determinism).
+struct ExpandResult {
+  size_t words_per_state = 0;
+  std::vector<uint32_t> begin{0};   // size num_parents()+1
+  std::vector<ActionId> action;     // per successor
+  std::vector<uint64_t> bits;       // per successor, words_per_state words
+  std::vector<std::string> snapshots;  // per successor; empty vector when the world has none
+
+  void Clear(size_t words) {
+    words_per_state = words;
+    begin.assign(1, 0);
+    action.clear();
+    bits.clear();
+    snapshots.clear();
+  }
+  size_t num_parents() const { return begin.size() - 1; }
+  size_t num_successors() const { return action.size(); }
+  StateView successor(size_t j) const {
+    return StateView{absl::Span<const uint64_t>(bits.data() + j * words_per_state, words_per_state),
+                     snapshots.empty() ? absl::string_view() : absl::string_view(snapshots[j])};
+  }
+  // Appends one successor of the parent being filled; call EndParent() after each parent.
+  void Add(ActionId a, absl::Span<const uint64_t> state_bits, std::string snapshot = {}) {
+    action.push_back(a);
+    bits.insert(bits.end(), state_bits.begin(), state_bits.end());
+    if (!snapshot.empty() || !snapshots.empty()) {
+      snapshots.resize(action.size() - 1);
+      snapshots.push_back(std::move(snapshot));
+    }
+  }
+  void EndParent() {
+    if (!snapshots.empty()) snapshots.resize(action.size());
+    begin.push_back(static_cast<uint32_t>(action.size()));
+  }
+};
+
+class SuccessorGenerator {
+ public:
+  virtual ~SuccessorGenerator() = default;
+  // Fills `out` with the legal actions and successors of each state. Thread-compatible: one
+  // search calls it from one thread at a time. UNAVAILABLE / DEADLINE_EXCEEDED for transport
+  // failures of remote implementations; INVALID_ARGUMENT for a malformed state.
+  virtual absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) = 0;
+  // How many states a call should carry for best throughput (remote ones want big batches).
+  virtual size_t preferred_batch() const { return 1; }
+};
+
+}  // namespace symbolizer
+
+#endif  // SYMBOLIZER_CORE_SUCCESSOR_SUCCESSOR_GENERATOR_H_

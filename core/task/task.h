@@ -1,0 +1,74 @@
+// What a planner knows about one task, and how a task is named on the wire.
+//
+// TaskSpec names a task: a world plus a PDDL domain and problem (every world takes a PDDL problem
+// as its scene description). TaskInfo is what the simulator tells the planner when it compiles a
+// spec: the vocabulary, the objects, the atom space (state bit i <-> atoms[i]), the action space
+// (successor action id j <-> actions[j]), the goal and the initial state. It holds no action
+// model: legality and effects are known only to the simulator.
+#ifndef SYMBOLIZER_CORE_TASK_TASK_H_
+#define SYMBOLIZER_CORE_TASK_TASK_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/statusor.h"
+#include "core/task/atom.h"
+#include "core/task/state.h"
+#include "core/task/vocabulary.h"
+
+namespace symbolizer {
+
+struct TaskSpec {
+  std::string world;         // registered world name, e.g. "pddl", "sprite-blocks"
+  std::string domain_pddl;   // domain text; worlds with a built-in domain accept it empty
+  std::string problem_pddl;  // problem text: objects, init, goal
+  std::string options_json;  // world options ("{}" or empty for defaults)
+
+  // Stable content hash, the cache key of compiled tasks.
+  uint64_t Fingerprint() const;
+  friend bool operator==(const TaskSpec&, const TaskSpec&) = default;
+};
+
+// A goal literal over the atom space.
+struct GoalLiteral {
+  AtomId atom;
+  bool positive = true;
+  friend bool operator==(const GoalLiteral&, const GoalLiteral&) = default;
+};
+
+struct TaskInfo {
+  std::string problem_name;
+  Vocabulary vocabulary;
+  std::vector<Object> objects;         // problem objects and domain constants
+  std::vector<Atom> atoms;             // the atom space; all positive, no duplicates
+  std::vector<GroundAction> actions;   // the action space, no duplicates
+  std::vector<GoalLiteral> goal;
+  State initial;
+
+  size_t words_per_state() const { return WordsForAtoms(atoms.size()); }
+
+  // Name lookups; built by BuildIndex() (call it after filling atoms and actions).
+  void BuildIndex();
+  std::optional<AtomId> FindAtom(const Atom& positive_atom) const;
+  std::optional<ActionId> FindAction(const GroundAction& action) const;
+
+  // Atoms that hold in `state`, in atom-id order.
+  std::vector<Atom> AtomsOf(StateView state) const;
+  // A state from named atoms; INVALID_ARGUMENT for an atom outside the atom space.
+  absl::StatusOr<State> StateFromAtoms(const std::vector<Atom>& atoms) const;
+  // Goal literals by name.
+  std::vector<Atom> GoalAtoms() const;
+  // Number of goal literals `state` does not satisfy (the goal-count heuristic).
+  int UnsatisfiedGoals(StateView state) const;
+  bool IsGoal(StateView state) const { return UnsatisfiedGoals(state) == 0; }
+
+ private:
+  absl::flat_hash_map<Atom, AtomId> atom_index_;
+  absl::flat_hash_map<GroundAction, ActionId> action_index_;
+};
+
+}  // namespace symbolizer
+
+#endif  // SYMBOLIZER_CORE_TASK_TASK_H_

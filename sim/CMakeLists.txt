@@ -1,0 +1,18 @@
+# sim/: worlds. Depends on core only (plus Bullet and OpenCV); never on protobuf or gRPC.
+foreach(module world pddl sprite bullet kitchen viplan)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/worlds.cc)
+  # Every world this build has, and the in-process simulator over them.
+  add_library(sym_worlds worlds.cc simulator.cc)
+  target_link_libraries(sym_worlds PUBLIC sym_world)
+  foreach(lib sym_pddl_world sym_sprite_worlds sym_bullet_worlds sym_kitchen_world sym_viplan_worlds)
+    if(TARGET ${lib})
+      target_link_libraries(sym_worlds PUBLIC ${lib})
+      string(TOUPPER ${lib} flag)
+      target_compile_definitions(sym_worlds PRIVATE HAVE_${flag}=1)
+    endif()
+  endforeach()
+endif()

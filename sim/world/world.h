@@ -1,0 +1,78 @@
+// The World interface and its registry. A World compiles a TaskSpec (a PDDL problem as scene
+// description) into an immutable WorldTask. A WorldTask is pure and reentrant: a state travels
+// with every call, so any thread or any simulator replica can serve any request, and the same
+// input always gives the same bytes.
+#ifndef SYMBOLIZER_SIM_WORLD_WORLD_H_
+#define SYMBOLIZER_SIM_WORLD_WORLD_H_
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/statusor.h"
+#include "core/successor/successor_generator.h"
+#include "core/task/observation.h"
+#include "core/task/task.h"
+
+namespace symbolizer::sim {
+
+struct RenderOptions {
+  int width = 0;   // 0: the world's default size
+  int height = 0;
+  std::string format = "png";  // "png" or "jpeg"
+};
+
+// One compiled task. Every method is const and safe to call from many threads at once.
+class WorldTask {
+ public:
+  virtual ~WorldTask() = default;
+  virtual const TaskInfo& info() const = 0;
+  // Legal actions and successors of each state (see SuccessorGenerator::Expand).
+  virtual absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) const = 0;
+  // The successor, or nullopt when the action is not applicable (or physically fails).
+  // INVALID_ARGUMENT for an action id outside the action space or a malformed state.
+  virtual absl::StatusOr<std::optional<State>> Step(StateView state, ActionId action) const = 0;
+  // The atoms that hold, as the world measures them (for physics worlds: read from geometry).
+  virtual std::vector<Atom> GroundTruth(StateView state) const { return info().AtomsOf(state); }
+  // An observation of the state: an image for visual worlds, a text description otherwise.
+  // Carries the ground truth (for the oracle grounder). UNIMPLEMENTED for worlds without a view.
+  virtual absl::StatusOr<Observation> Render(StateView state, const RenderOptions& options) const = 0;
+};
+
+class World {
+ public:
+  virtual ~World() = default;
+  // INVALID_ARGUMENT (with file, line and column for PDDL errors) for specs the world cannot
+  // realise.
+  virtual absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec) const = 0;
+};
+
+struct WorldEntry {
+  std::string name;
+  std::string description;  // one line, shown by `symbolizer worlds`
+  std::function<std::unique_ptr<World>()> make;
+};
+
+// Name -> world factory. Filled by explicit registration calls, never by static initialisers.
+class WorldRegistry {
+ public:
+  void Register(WorldEntry entry);
+  // NOT_FOUND naming the known worlds.
+  absl::StatusOr<const World*> Find(absl::string_view name) const;
+  // Sorted by name.
+  std::vector<const WorldEntry*> List() const;
+
+ private:
+  std::vector<WorldEntry> entries_;
+  absl::flat_hash_map<std::string, std::unique_ptr<World>> worlds_;
+};
+
+// Registers every world this build has (sim/worlds.cc).
+void RegisterBuiltinWorlds(WorldRegistry& registry);
+
+}  // namespace symbolizer::sim
+
+#endif  // SYMBOLIZER_SIM_WORLD_WORLD_H_
