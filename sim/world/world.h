@@ -54,6 +54,9 @@ struct WorldEntry {
   std::string name;
   std::string description;  // one line, shown by `symbolizer worlds`
   std::function<std::unique_ptr<World>()> make;
+  // Small example tasks this world can compile (used by the conformance suite, bench_sim,
+  // `symbolizer worlds` and the evaluation). Domain and problem texts are filled in.
+  std::function<std::vector<TaskSpec>()> examples;
 };
 
 // Name -> world factory. Filled by explicit registration calls, never by static initialisers.

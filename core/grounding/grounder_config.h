@@ -1,0 +1,42 @@
+// How to build a Grounder: which backend, and its settings. Filled from server flags, CLI flags
+// or an evaluation config; MakeGrounder (grounder_factory.h) turns it into a Grounder.
+#ifndef SYMBOLIZER_CORE_GROUNDING_GROUNDER_CONFIG_H_
+#define SYMBOLIZER_CORE_GROUNDING_GROUNDER_CONFIG_H_
+
+#include <cstdint>
+#include <string>
+
+namespace symbolizer {
+
+struct NoiseConfig {
+  double drop_atom_rate = 0;      // probability that a true atom is dropped
+  double spurious_atom_rate = 0;  // expected spurious atoms per true atom (well-typed, false)
+  uint64_t seed = 0;
+};
+
+struct VlmConfig {
+  std::string provider = "openai";  // "openai" (and any OpenAI-compatible server) or "gemini"
+  std::string base_url;             // openai: root ending in /v1; gemini: API root
+  std::string model;
+  std::string api_key_env;          // env var holding the key; empty: provider default
+  std::string api_key_file;         // or a file holding it
+  double temperature = 0;
+  int64_t seed = 0;
+  double timeout_seconds = 60;
+  int max_tokens = 4096;
+  int max_retries = 4;
+  std::string examples_dir;         // ProDG-layout folder of in-context examples
+  int num_examples = 0;
+  std::string cache_dir;            // content-addressed reply cache; empty: off
+  std::string cache_mode = "off";   // "off", "record" (read+write), "replay" (read only; miss = error)
+};
+
+struct GrounderConfig {
+  std::string backend = "oracle";  // "oracle", "noisy", or "vlm"
+  NoiseConfig noise;               // for "noisy"
+  VlmConfig vlm;                   // for "vlm"
+};
+
+}  // namespace symbolizer
+
+#endif  // SYMBOLIZER_CORE_GROUNDING_GROUNDER_CONFIG_H_
