@@ -1,5 +1,5 @@
 # sim/: worlds. Depends on core only (plus Bullet and OpenCV); never on protobuf or gRPC.
-foreach(module world pddl sprite bullet kitchen viplan)
+foreach(module world render pddl sprite render3d bullet kitchen viplan generators)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,0 +1,44 @@
+// The in-process simulator: a WorldRegistry plus a cache of compiled tasks, behind the
+// planner's SimulatorPort. The simulator service serves its RPCs from one of these, and the
+// embedded CLI and the tests plan straight through it. Thread-safe.
+#ifndef SYMBOLIZER_SIM_SIMULATOR_H_
+#define SYMBOLIZER_SIM_SIMULATOR_H_
+
+#include <memory>
+
+#include "absl/status/statusor.h"
+#include "core/planner/simulator_port.h"
+#include "sim/world/world.h"
+
+namespace symbolizer::sim {
+
+class Simulator : public SimulatorPort {
+ public:
+  // Borrows `registry`. Keeps up to `cache_capacity` compiled tasks (least recently used out).
+  explicit Simulator(const WorldRegistry& registry, size_t cache_capacity = 64);
+  ~Simulator() override;
+
+  const WorldRegistry& registry() const { return registry_; }
+  // The compiled task for `spec`, from the cache or freshly compiled. NOT_FOUND for an unknown
+  // world, INVALID_ARGUMENT for a spec the world rejects.
+  absl::StatusOr<std::shared_ptr<const WorldTask>> Task(const TaskSpec& spec);
+
+  // SimulatorPort.
+  absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render,
+                                    const Deadline& deadline) override;
+  absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Successors(
+      const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) override;
+  absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
+                                            ActionId action, const Deadline& deadline) override;
+  absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
+                                     const Deadline& deadline) override;
+
+ private:
+  class Cache;
+  const WorldRegistry& registry_;
+  std::unique_ptr<Cache> cache_;
+};
+
+}  // namespace symbolizer::sim
+
+#endif  // SYMBOLIZER_SIM_SIMULATOR_H_
