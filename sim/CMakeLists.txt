@@ -4,7 +4,7 @@ foreach(module world render pddl sprite render3d bullet kitchen viplan generator
     add_subdirectory(${module})
   endif()
 endforeach()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/worlds.cc)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/simulator.cc)
   # Every world this build has, and the in-process simulator over them.
   add_library(sym_worlds worlds.cc simulator.cc)
   target_link_libraries(sym_worlds PUBLIC sym_world)
