@@ -10,7 +10,7 @@ void RegisterBulletWorlds(WorldRegistry& registry);
 void RegisterKitchenWorlds(WorldRegistry& registry);
 void RegisterViplanWorlds(WorldRegistry& registry);
 
-void RegisterBuiltinWorlds(WorldRegistry& registry) {
+void RegisterBuiltinWorlds([[maybe_unused]] WorldRegistry& registry) {
 #if HAVE_SYM_PDDL_WORLD
   RegisterPddlWorlds(registry);
 #endif

@@ -1,0 +1,164 @@
+#include "sim/simulator.h"
+
+#include <list>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/strings/str_cat.h"
+#include "core/util/status_macros.h"
+#include "sim/local_successor_generator.h"
+
+namespace symbolizer::sim {
+namespace {
+
+absl::Status CheckDeadline(const Deadline& deadline, absl::string_view what) {
+  if (deadline.Expired()) {
+    return absl::DeadlineExceededError(absl::StrCat("deadline passed before ", what));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+// LRU cache of compiled tasks. The fingerprint only narrows the search: a hit also compares the
+// full spec, so two specs that collide never share a task.
+class Simulator::Cache {
+ public:
+  explicit Cache(size_t capacity) : capacity_(capacity) {}
+
+  std::shared_ptr<const WorldTask> Find(const TaskSpec& spec, uint64_t key) {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = index_.find(key);
+    if (it == index_.end()) return nullptr;
+    for (EntryList::iterator e : it->second) {
+      if (e->spec == spec) {
+        lru_.splice(lru_.begin(), lru_, e);  // most recently used first
+        return e->task;
+      }
+    }
+    return nullptr;
+  }
+
+  // Inserts `task` unless another thread compiled the same spec meanwhile; returns the cached
+  // one, so all callers share a single compiled task.
+  std::shared_ptr<const WorldTask> Insert(const TaskSpec& spec, uint64_t key,
+                                          std::shared_ptr<const WorldTask> task) {
+    std::lock_guard<std::mutex> lock(mu_);
+    std::vector<EntryList::iterator>& bucket = index_[key];
+    for (EntryList::iterator e : bucket) {
+      if (e->spec == spec) {
+        lru_.splice(lru_.begin(), lru_, e);
+        return e->task;
+      }
+    }
+    if (capacity_ == 0) {
+      if (bucket.empty()) index_.erase(key);
+      return task;
+    }
+    lru_.push_front(Entry{spec, key, task});
+    bucket.push_back(lru_.begin());
+    while (lru_.size() > capacity_) EvictLast();
+    return task;
+  }
+
+ private:
+  struct Entry {
+    TaskSpec spec;
+    uint64_t key;
+    std::shared_ptr<const WorldTask> task;
+  };
+  using EntryList = std::list<Entry>;
+
+  void EvictLast() {
+    EntryList::iterator last = std::prev(lru_.end());
+    auto it = index_.find(last->key);
+    if (it != index_.end()) {
+      std::vector<EntryList::iterator>& bucket = it->second;
+      for (size_t i = 0; i < bucket.size(); ++i) {
+        if (bucket[i] == last) {
+          bucket.erase(bucket.begin() + static_cast<std::ptrdiff_t>(i));
+          break;
+        }
+      }
+      if (bucket.empty()) index_.erase(it);
+    }
+    lru_.erase(last);
+  }
+
+  const size_t capacity_;
+  std::mutex mu_;
+  EntryList lru_;
+  absl::flat_hash_map<uint64_t, std::vector<EntryList::iterator>> index_;
+};
+
+Simulator::Simulator(const WorldRegistry& registry, size_t cache_capacity)
+    : registry_(registry), cache_(std::make_unique<Cache>(cache_capacity)) {}
+
+Simulator::~Simulator() = default;
+
+absl::StatusOr<std::shared_ptr<const WorldTask>> Simulator::Task(const TaskSpec& spec) {
+  const uint64_t key = spec.Fingerprint();
+  if (std::shared_ptr<const WorldTask> hit = cache_->Find(spec, key)) return hit;
+  SYM_ASSIGN_OR_RETURN(const World* world, registry_.Find(spec.world));
+  // Compile outside the lock: compiling can take a while and must not block other tasks.
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, world->Compile(spec));
+  if (task == nullptr) {
+    return absl::InternalError(absl::StrCat("world '", spec.world, "' compiled a null task"));
+  }
+  return cache_->Insert(spec, key, std::move(task));
+}
+
+absl::StatusOr<ResetResult> Simulator::Reset(const TaskSpec& spec, bool render,
+                                             const Deadline& deadline) {
+  SYM_RETURN_IF_ERROR(CheckDeadline(deadline, "reset"));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec));
+  ResetResult result;
+  result.info = task->info();
+  if (render) {
+    SYM_RETURN_IF_ERROR(CheckDeadline(deadline, "rendering the initial state"));
+    SYM_ASSIGN_OR_RETURN(Observation observation,
+                         task->Render(result.info.initial.view(), RenderOptions{}));
+    result.observation = std::move(observation);
+  }
+  return result;
+}
+
+absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Simulator::Successors(
+    const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) {
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec));
+  return std::unique_ptr<SuccessorGenerator>(
+      std::make_unique<LocalSuccessorGenerator>(std::move(task), deadline, cancel));
+}
+
+absl::StatusOr<std::optional<State>> Simulator::Step(const TaskSpec& spec, const State& state,
+                                                     ActionId action, const Deadline& deadline) {
+  SYM_RETURN_IF_ERROR(CheckDeadline(deadline, "step"));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec));
+  const TaskInfo& info = task->info();
+  if (state.bits.size() != info.words_per_state()) {
+    return absl::InvalidArgumentError(absl::StrCat("state has ", state.bits.size(),
+                                                   " words; the task's states have ",
+                                                   info.words_per_state()));
+  }
+  if (action >= info.actions.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("action id ", action, " is outside the ",
+                                                   info.actions.size(), "-action space"));
+  }
+  return task->Step(state.view(), action);
+}
+
+absl::StatusOr<Observation> Simulator::Render(const TaskSpec& spec, const State& state,
+                                              const Deadline& deadline) {
+  SYM_RETURN_IF_ERROR(CheckDeadline(deadline, "render"));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec));
+  if (state.bits.size() != task->info().words_per_state()) {
+    return absl::InvalidArgumentError(absl::StrCat("state has ", state.bits.size(),
+                                                   " words; the task's states have ",
+                                                   task->info().words_per_state()));
+  }
+  return task->Render(state.view(), RenderOptions{});
+}
+
+}  // namespace symbolizer::sim
