@@ -1,0 +1,460 @@
+#include "proto/convert/convert.h"
+
+#include <bit>
+#include <cstring>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/time.h"
+#include "core/util/status_macros.h"
+
+namespace symbolizer::convert {
+namespace {
+
+std::string TypeOrRoot(const std::string& type) {
+  return type.empty() ? std::string(kRootType) : type;
+}
+
+void ToProto(const Parameter& in, v1::Parameter* out) {
+  out->set_name(in.name);
+  out->set_type(in.type);
+}
+
+std::vector<Parameter> ParamsFromProto(
+    const google::protobuf::RepeatedPtrField<v1::Parameter>& in) {
+  std::vector<Parameter> out;
+  out.reserve(in.size());
+  for (const v1::Parameter& p : in) out.push_back(Parameter{p.name(), TypeOrRoot(p.type())});
+  return out;
+}
+
+std::vector<std::string> Strings(const google::protobuf::RepeatedPtrField<std::string>& in) {
+  return std::vector<std::string>(in.begin(), in.end());
+}
+
+}  // namespace
+
+void ToProto(const Object& in, v1::Object* out) {
+  out->set_name(in.name);
+  out->set_type(in.type);
+}
+Object FromProto(const v1::Object& in) { return Object{in.name(), TypeOrRoot(in.type())}; }
+
+void ToProto(const Atom& in, v1::Atom* out) {
+  out->set_predicate(in.predicate);
+  out->mutable_args()->Assign(in.args.begin(), in.args.end());
+  out->set_negated(in.negated);
+}
+Atom FromProto(const v1::Atom& in) { return Atom{in.predicate(), Strings(in.args()), in.negated()}; }
+
+void ToProto(const GroundAction& in, v1::Action* out) {
+  out->set_name(in.name);
+  out->mutable_args()->Assign(in.args.begin(), in.args.end());
+}
+GroundAction FromProto(const v1::Action& in) { return GroundAction{in.name(), Strings(in.args())}; }
+
+void ToProto(const Vocabulary& in, v1::Vocabulary* out) {
+  out->set_domain_name(in.domain_name);
+  for (const TypeDef& t : in.types) {
+    v1::TypeDef* p = out->add_types();
+    p->set_name(t.name);
+    p->mutable_parents()->Assign(t.parents.begin(), t.parents.end());
+  }
+  for (const PredicateDef& d : in.predicates) {
+    v1::PredicateDef* p = out->add_predicates();
+    p->set_name(d.name);
+    for (const Parameter& param : d.params) ToProto(param, p->add_params());
+  }
+  for (const ActionDef& d : in.actions) {
+    v1::ActionDef* p = out->add_actions();
+    p->set_name(d.name);
+    for (const Parameter& param : d.params) ToProto(param, p->add_params());
+  }
+  ToProtoList(in.constants, out->mutable_constants());
+}
+
+Vocabulary FromProto(const v1::Vocabulary& in) {
+  Vocabulary out;
+  out.domain_name = in.domain_name();
+  for (const v1::TypeDef& t : in.types()) out.types.push_back(TypeDef{t.name(), Strings(t.parents())});
+  for (const v1::PredicateDef& d : in.predicates()) {
+    out.predicates.push_back(PredicateDef{d.name(), ParamsFromProto(d.params())});
+  }
+  for (const v1::ActionDef& d : in.actions()) {
+    out.actions.push_back(ActionDef{d.name(), ParamsFromProto(d.params())});
+  }
+  out.constants = ObjectsFromProto(in.constants());
+  return out;
+}
+
+std::vector<Object> ObjectsFromProto(const google::protobuf::RepeatedPtrField<v1::Object>& in) {
+  std::vector<Object> out;
+  out.reserve(in.size());
+  for (const v1::Object& o : in) out.push_back(FromProto(o));
+  return out;
+}
+std::vector<Atom> AtomsFromProto(const google::protobuf::RepeatedPtrField<v1::Atom>& in) {
+  std::vector<Atom> out;
+  out.reserve(in.size());
+  for (const v1::Atom& a : in) out.push_back(FromProto(a));
+  return out;
+}
+std::vector<GroundAction> ActionsFromProto(
+    const google::protobuf::RepeatedPtrField<v1::Action>& in) {
+  std::vector<GroundAction> out;
+  out.reserve(in.size());
+  for (const v1::Action& a : in) out.push_back(FromProto(a));
+  return out;
+}
+
+void AppendBits(absl::Span<const uint64_t> words, std::string* out) {
+  const size_t start = out->size();
+  out->resize(start + words.size() * 8);
+  char* dst = out->data() + start;
+  if constexpr (std::endian::native == std::endian::little) {
+    if (!words.empty()) std::memcpy(dst, words.data(), words.size() * 8);
+  } else {
+    for (size_t w = 0; w < words.size(); ++w) {
+      for (int b = 0; b < 8; ++b) dst[w * 8 + b] = static_cast<char>((words[w] >> (8 * b)) & 0xff);
+    }
+  }
+}
+
+absl::Status ReadBits(absl::string_view bytes, size_t num_words, absl::string_view what,
+                      std::vector<uint64_t>* out) {
+  if (bytes.size() != num_words * 8) {
+    return absl::InvalidArgumentError(absl::StrCat(what, " has ", bytes.size(),
+                                                   " bytes of bits, expected ", num_words * 8));
+  }
+  const size_t start = out->size();
+  out->resize(start + num_words);
+  if constexpr (std::endian::native == std::endian::little) {
+    if (num_words > 0) std::memcpy(out->data() + start, bytes.data(), num_words * 8);
+  } else {
+    for (size_t w = 0; w < num_words; ++w) {
+      uint64_t v = 0;
+      for (int b = 0; b < 8; ++b) {
+        v |= uint64_t{static_cast<unsigned char>(bytes[w * 8 + b])} << (8 * b);
+      }
+      (*out)[start + w] = v;
+    }
+  }
+  return absl::OkStatus();
+}
+
+void ToProto(StateView in, v1::State* out) {
+  out->clear_bits();
+  AppendBits(in.bits, out->mutable_bits());
+  out->set_snapshot(std::string(in.snapshot));
+}
+
+void ToProtoWithAtoms(const TaskInfo& info, StateView in, v1::State* out) {
+  ToProto(in, out);
+  out->clear_atoms();
+  ToProtoList(info.AtomsOf(in), out->mutable_atoms());
+}
+
+absl::StatusOr<State> FromProto(const v1::State& in, size_t words_per_state,
+                                const TaskInfo* info) {
+  if (in.bits().empty() && in.atoms_size() > 0) {
+    if (info == nullptr) return absl::InvalidArgumentError("state given by atoms needs its task");
+    SYM_ASSIGN_OR_RETURN(State state, info->StateFromAtoms(AtomsFromProto(in.atoms())));
+    state.snapshot = in.snapshot();
+    return state;
+  }
+  State state;
+  SYM_RETURN_IF_ERROR(ReadBits(in.bits(), words_per_state, "state", &state.bits));
+  state.snapshot = in.snapshot();
+  return state;
+}
+
+void ToProto(const Observation& in, v1::Observation* out) {
+  out->set_image(in.image);
+  out->set_mime_type(in.mime_type);
+  out->set_text(in.text);
+  if (in.truth) {
+    v1::GroundTruth* t = out->mutable_truth();
+    ToProtoList(in.truth->objects, t->mutable_objects());
+    ToProtoList(in.truth->atoms, t->mutable_atoms());
+    ToProtoList(in.truth->goal, t->mutable_goal());
+  }
+}
+
+Observation FromProto(const v1::Observation& in) {
+  Observation out;
+  out.image = in.image();
+  out.mime_type = in.mime_type();
+  out.text = in.text();
+  if (in.has_truth()) {
+    out.truth = GroundTruth{ObjectsFromProto(in.truth().objects()),
+                            AtomsFromProto(in.truth().atoms()), AtomsFromProto(in.truth().goal())};
+  }
+  return out;
+}
+
+void ToProto(const TaskSpec& in, v1::TaskSpec* out) {
+  out->set_world(in.world);
+  out->set_domain_pddl(in.domain_pddl);
+  out->set_problem_pddl(in.problem_pddl);
+  out->set_options_json(in.options_json);
+}
+TaskSpec FromProto(const v1::TaskSpec& in) {
+  return TaskSpec{in.world(), in.domain_pddl(), in.problem_pddl(), in.options_json()};
+}
+
+void ToProto(const TaskInfo& in, v1::TaskInfo* out) {
+  out->set_problem_name(in.problem_name);
+  ToProto(in.vocabulary, out->mutable_vocabulary());
+  ToProtoList(in.objects, out->mutable_objects());
+  ToProtoList(in.atoms, out->mutable_atoms());
+  ToProtoList(in.actions, out->mutable_actions());
+  for (const GoalLiteral& g : in.goal) {
+    v1::GoalLiteral* p = out->add_goal();
+    p->set_atom(g.atom);
+    p->set_positive(g.positive);
+  }
+  ToProto(in.initial.view(), out->mutable_initial());
+}
+
+absl::StatusOr<TaskInfo> FromProto(const v1::TaskInfo& in) {
+  TaskInfo out;
+  out.problem_name = in.problem_name();
+  out.vocabulary = FromProto(in.vocabulary());
+  out.objects = ObjectsFromProto(in.objects());
+  out.atoms = AtomsFromProto(in.atoms());
+  out.actions = ActionsFromProto(in.actions());
+  for (const v1::GoalLiteral& g : in.goal()) {
+    if (g.atom() >= out.atoms.size()) {
+      return absl::InvalidArgumentError(absl::StrCat("goal atom id ", g.atom(), " is outside the ",
+                                                     out.atoms.size(), " atoms of the task"));
+    }
+    out.goal.push_back(GoalLiteral{g.atom(), g.positive()});
+  }
+  SYM_ASSIGN_OR_RETURN(out.initial, FromProto(in.initial(), out.words_per_state()));
+  out.BuildIndex();
+  return out;
+}
+
+void ToProto(const ExpandResult& in, v1::ExpandResponse* out) {
+  out->set_words_per_state(static_cast<uint32_t>(in.words_per_state));
+  out->mutable_begin()->Assign(in.begin.begin(), in.begin.end());
+  out->mutable_action()->Assign(in.action.begin(), in.action.end());
+  out->clear_bits();
+  AppendBits(in.bits, out->mutable_bits());
+  out->mutable_snapshots()->Assign(in.snapshots.begin(), in.snapshots.end());
+}
+
+absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, size_t words_per_state,
+                       size_t num_actions, ExpandResult& out) {
+  out.Clear(words_per_state);
+  if (in.words_per_state() != words_per_state) {
+    return absl::InvalidArgumentError(absl::StrCat("expand reply has ", in.words_per_state(),
+                                                   " words per state, expected ", words_per_state));
+  }
+  if (static_cast<size_t>(in.begin_size()) != num_parents + 1 || in.begin(0) != 0) {
+    return absl::InvalidArgumentError(absl::StrCat("expand reply has ", in.begin_size(),
+                                                   " offsets for ", num_parents, " parents"));
+  }
+  const size_t n = static_cast<size_t>(in.action_size());
+  for (int i = 1; i < in.begin_size(); ++i) {
+    if (in.begin(i) < in.begin(i - 1) || in.begin(i) > n) {
+      return absl::InvalidArgumentError("expand reply has non-monotone successor offsets");
+    }
+  }
+  if (in.begin(in.begin_size() - 1) != n) {
+    return absl::InvalidArgumentError("expand reply's offsets do not cover its successors");
+  }
+  for (uint32_t a : in.action()) {
+    if (a >= num_actions) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("expand reply names action id ", a, " of ", num_actions));
+    }
+  }
+  if (in.snapshots_size() != 0 && static_cast<size_t>(in.snapshots_size()) != n) {
+    return absl::InvalidArgumentError(absl::StrCat("expand reply has ", in.snapshots_size(),
+                                                   " snapshots for ", n, " successors"));
+  }
+  SYM_RETURN_IF_ERROR(ReadBits(in.bits(), n * words_per_state, "expand reply", &out.bits));
+  out.begin.assign(in.begin().begin(), in.begin().end());
+  out.action.assign(in.action().begin(), in.action().end());
+  out.snapshots.assign(in.snapshots().begin(), in.snapshots().end());
+  return absl::OkStatus();
+}
+
+void ToProto(const Budget& in, v1::Budget* out) {
+  out->set_max_expansions(in.max_expansions);
+  out->set_max_generated(in.max_generated);
+  out->set_max_successor_calls(in.max_successor_calls);
+  out->set_max_seconds(in.max_time == absl::InfiniteDuration() ? 0
+                                                               : absl::ToDoubleSeconds(in.max_time));
+}
+
+Budget FromProto(const v1::Budget& in) {
+  Budget out;
+  out.max_expansions = in.max_expansions();
+  out.max_generated = in.max_generated();
+  out.max_successor_calls = in.max_successor_calls();
+  out.max_time = in.max_seconds() > 0 ? absl::Seconds(in.max_seconds()) : absl::InfiniteDuration();
+  return out;
+}
+
+void ToProto(const SearchStats& in, v1::SearchStats* out) {
+  out->set_expanded(in.expanded);
+  out->set_generated(in.generated);
+  out->set_duplicates(in.duplicates);
+  out->set_pruned_by_novelty(in.pruned_by_novelty);
+  out->set_successor_calls(in.successor_calls);
+  out->set_stored_states(in.stored_states);
+  out->set_peak_memory_bytes(in.peak_memory_bytes);
+  out->set_search_seconds(in.search_seconds);
+}
+
+SearchStats FromProto(const v1::SearchStats& in) {
+  SearchStats out;
+  out.expanded = in.expanded();
+  out.generated = in.generated();
+  out.duplicates = in.duplicates();
+  out.pruned_by_novelty = in.pruned_by_novelty();
+  out.successor_calls = in.successor_calls();
+  out.stored_states = in.stored_states();
+  out.peak_memory_bytes = in.peak_memory_bytes();
+  out.search_seconds = in.search_seconds();
+  return out;
+}
+
+v1::Outcome ToProto(SearchOutcome in) {
+  switch (in) {
+    case SearchOutcome::kSolved: return v1::OUTCOME_SOLVED;
+    case SearchOutcome::kUnsolvable: return v1::OUTCOME_UNSOLVABLE;
+    case SearchOutcome::kBudgetExhausted: return v1::OUTCOME_BUDGET_EXHAUSTED;
+    case SearchOutcome::kTimeLimit: return v1::OUTCOME_TIME_LIMIT;
+    case SearchOutcome::kCancelled: return v1::OUTCOME_CANCELLED;
+    case SearchOutcome::kIncomplete: return v1::OUTCOME_INCOMPLETE;
+  }
+  return v1::OUTCOME_UNSPECIFIED;
+}
+
+absl::StatusOr<SearchOutcome> FromProto(v1::Outcome in) {
+  switch (in) {
+    case v1::OUTCOME_SOLVED: return SearchOutcome::kSolved;
+    case v1::OUTCOME_UNSOLVABLE: return SearchOutcome::kUnsolvable;
+    case v1::OUTCOME_BUDGET_EXHAUSTED: return SearchOutcome::kBudgetExhausted;
+    case v1::OUTCOME_TIME_LIMIT: return SearchOutcome::kTimeLimit;
+    case v1::OUTCOME_CANCELLED: return SearchOutcome::kCancelled;
+    case v1::OUTCOME_INCOMPLETE: return SearchOutcome::kIncomplete;
+    default: break;
+  }
+  return absl::InvalidArgumentError(absl::StrCat("unknown outcome ", static_cast<int>(in)));
+}
+
+std::string OutcomeName(v1::Outcome in) {
+  std::string name = v1::Outcome_Name(in);
+  constexpr absl::string_view kPrefix = "OUTCOME_";
+  if (absl::string_view(name).substr(0, kPrefix.size()) == kPrefix) name.erase(0, kPrefix.size());
+  return name.empty() ? "UNSPECIFIED" : name;
+}
+
+void ToProto(const SearchProgress& in, v1::PlanProgress* out) {
+  out->set_expanded(in.expanded);
+  out->set_generated(in.generated);
+  out->set_best_goal_count(in.best_goal_count);
+  out->set_elapsed_seconds(in.elapsed_seconds);
+}
+SearchProgress FromProto(const v1::PlanProgress& in) {
+  return SearchProgress{in.expanded(), in.generated(), in.best_goal_count(), in.elapsed_seconds()};
+}
+
+void ToProto(const GroundingUsage& in, v1::GroundingUsage* out) {
+  out->set_vlm_calls(in.vlm_calls);
+  out->set_cache_hits(in.cache_hits);
+  out->set_prompt_tokens(in.prompt_tokens);
+  out->set_completion_tokens(in.completion_tokens);
+}
+GroundingUsage FromProto(const v1::GroundingUsage& in) {
+  return GroundingUsage{in.vlm_calls(), in.cache_hits(), in.prompt_tokens(),
+                        in.completion_tokens()};
+}
+
+void ToProto(const PlanRequest& in, const Budget& budget, v1::PlanRequest* out) {
+  out->set_world(in.world);
+  out->set_world_options_json(in.world_options_json);
+  out->set_domain_pddl(in.domain_pddl);
+  if (in.observation) {
+    ToProto(*in.observation, out->mutable_observation());
+  } else if (!in.objects.empty() || !in.init.empty()) {
+    ToProtoList(in.objects, out->mutable_symbolic()->mutable_objects());
+    ToProtoList(in.init, out->mutable_symbolic()->mutable_atoms());
+  } else {
+    out->set_problem_pddl(in.problem_pddl);
+  }
+  out->mutable_ground_observation()->set_value(in.ground_observation);
+  if (!in.goal.empty()) {
+    ToProtoList(in.goal, out->mutable_goal_atoms()->mutable_literals());
+  } else if (!in.goal_text.empty()) {
+    out->set_goal_text(in.goal_text);
+  }
+  out->set_engine(in.engine);
+  for (const auto& [key, value] : in.engine_options) (*out->mutable_engine_options())[key] = value;
+  ToProto(budget, out->mutable_budget());
+}
+
+absl::StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in) {
+  PlanRequest out;
+  out.world = in.world().empty() ? "pddl" : in.world();
+  out.world_options_json = in.world_options_json();
+  out.domain_pddl = in.domain_pddl();
+  switch (in.start_case()) {
+    case v1::PlanRequest::kProblemPddl:
+      out.problem_pddl = in.problem_pddl();
+      break;
+    case v1::PlanRequest::kObservation:
+      out.observation = FromProto(in.observation());
+      break;
+    case v1::PlanRequest::kSymbolic:
+      out.objects = ObjectsFromProto(in.symbolic().objects());
+      out.init = AtomsFromProto(in.symbolic().atoms());
+      break;
+    default:
+      return absl::InvalidArgumentError(
+          "plan request has no start: set problem_pddl, observation or symbolic");
+  }
+  out.ground_observation = in.has_ground_observation() ? in.ground_observation().value() : true;
+  if (in.goal_case() == v1::PlanRequest::kGoalAtoms) {
+    out.goal = AtomsFromProto(in.goal_atoms().literals());
+  } else if (in.goal_case() == v1::PlanRequest::kGoalText) {
+    out.goal_text = in.goal_text();
+  }
+  out.engine = in.engine().empty() ? std::string(kDefaultEngine) : in.engine();
+  out.engine_options = EngineOptions(in.engine_options().begin(), in.engine_options().end());
+  return out;
+}
+
+void ToProto(const PlanResult& in, v1::PlanResponse* out) {
+  out->set_outcome(ToProto(in.outcome));
+  ToProtoList(in.plan, out->mutable_plan()->mutable_actions());
+  ToProto(in.stats, out->mutable_stats());
+  v1::GroundedProblem* problem = out->mutable_problem();
+  ToProtoList(in.objects, problem->mutable_objects());
+  ToProtoList(in.init, problem->mutable_init());
+  ToProtoList(in.goal, problem->mutable_goal());
+  problem->set_problem_pddl(in.problem_pddl);
+  out->set_validated(in.validated);
+  ToProto(in.grounding, out->mutable_grounding());
+  out->set_total_seconds(in.total_seconds);
+}
+
+absl::StatusOr<PlanResult> FromProto(const v1::PlanResponse& in) {
+  PlanResult out;
+  SYM_ASSIGN_OR_RETURN(out.outcome, FromProto(in.outcome()));
+  out.plan = ActionsFromProto(in.plan().actions());
+  out.stats = FromProto(in.stats());
+  out.objects = ObjectsFromProto(in.problem().objects());
+  out.init = AtomsFromProto(in.problem().init());
+  out.goal = AtomsFromProto(in.problem().goal());
+  out.problem_pddl = in.problem().problem_pddl();
+  out.validated = in.validated();
+  out.grounding = FromProto(in.grounding());
+  out.total_seconds = in.total_seconds();
+  return out;
+}
+
+}  // namespace symbolizer::convert

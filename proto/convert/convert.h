@@ -1,0 +1,110 @@
+// Converters between core value types and symbolizer.v1 messages. The only place that knows both
+// shapes, so core stays transport-free and the service adapters stay thin. Links libprotobuf,
+// never grpc++. Conversions that can meet malformed input (states of the wrong size, ids out of
+// range) return a Status; the rest cannot fail.
+#ifndef SYMBOLIZER_PROTO_CONVERT_CONVERT_H_
+#define SYMBOLIZER_PROTO_CONVERT_CONVERT_H_
+
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "absl/types/span.h"
+#include "core/grounding/grounder.h"
+#include "core/planner/planner.h"
+#include "core/search/search.h"
+#include "core/successor/successor_generator.h"
+#include "core/task/atom.h"
+#include "core/task/observation.h"
+#include "core/task/state.h"
+#include "core/task/task.h"
+#include "core/task/vocabulary.h"
+#include "symbolizer/v1/common.pb.h"
+#include "symbolizer/v1/planner.pb.h"
+#include "symbolizer/v1/simulator.pb.h"
+
+namespace symbolizer::convert {
+
+// --- Names and vocabulary (cannot fail; empty type names read as "object"). ---
+void ToProto(const Object& in, v1::Object* out);
+Object FromProto(const v1::Object& in);
+void ToProto(const Atom& in, v1::Atom* out);
+Atom FromProto(const v1::Atom& in);
+void ToProto(const GroundAction& in, v1::Action* out);
+GroundAction FromProto(const v1::Action& in);
+void ToProto(const Vocabulary& in, v1::Vocabulary* out);
+Vocabulary FromProto(const v1::Vocabulary& in);
+
+// Repeated-field helpers.
+template <typename Core, typename Proto>
+void ToProtoList(const std::vector<Core>& in, google::protobuf::RepeatedPtrField<Proto>* out) {
+  out->Reserve(out->size() + static_cast<int>(in.size()));
+  for (const Core& c : in) ToProto(c, out->Add());
+}
+std::vector<Object> ObjectsFromProto(const google::protobuf::RepeatedPtrField<v1::Object>& in);
+std::vector<Atom> AtomsFromProto(const google::protobuf::RepeatedPtrField<v1::Atom>& in);
+std::vector<GroundAction> ActionsFromProto(const google::protobuf::RepeatedPtrField<v1::Action>& in);
+
+// --- Packed bits: little-endian 64-bit words, concatenated. ---
+// Appends the words to `out`.
+void AppendBits(absl::Span<const uint64_t> words, std::string* out);
+// Appends `num_words` words read from `bytes` (which must hold exactly that many) to `out`.
+// INVALID_ARGUMENT naming `what` when the size is wrong.
+absl::Status ReadBits(absl::string_view bytes, size_t num_words, absl::string_view what,
+                      std::vector<uint64_t>* out);
+
+// --- States. ---
+// Bits and snapshot only.
+void ToProto(StateView in, v1::State* out);
+// Also fills the readable atoms from `info`.
+void ToProtoWithAtoms(const TaskInfo& info, StateView in, v1::State* out);
+// A state of `words_per_state` words. When `bits` is empty but readable atoms are given, the
+// state is built from the atoms with `info` (nullptr: INVALID_ARGUMENT).
+absl::StatusOr<State> FromProto(const v1::State& in, size_t words_per_state,
+                                const TaskInfo* info = nullptr);
+
+// --- Observations. ---
+void ToProto(const Observation& in, v1::Observation* out);
+Observation FromProto(const v1::Observation& in);
+
+// --- Tasks. ---
+void ToProto(const TaskSpec& in, v1::TaskSpec* out);
+TaskSpec FromProto(const v1::TaskSpec& in);
+void ToProto(const TaskInfo& in, v1::TaskInfo* out);
+// Checks goal ids and the initial state's size, and builds the name index.
+absl::StatusOr<TaskInfo> FromProto(const v1::TaskInfo& in);
+
+// --- Successors. ---
+void ToProto(const ExpandResult& in, v1::ExpandResponse* out);
+// Checks that offsets, action ids (< num_actions), bits and snapshots are consistent with
+// `num_parents` parents of `words_per_state` words. Clears `out` first.
+absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, size_t words_per_state,
+                       size_t num_actions, ExpandResult& out);
+
+// --- Search. ---
+void ToProto(const Budget& in, v1::Budget* out);
+Budget FromProto(const v1::Budget& in);
+void ToProto(const SearchStats& in, v1::SearchStats* out);
+SearchStats FromProto(const v1::SearchStats& in);
+v1::Outcome ToProto(SearchOutcome in);
+// INVALID_ARGUMENT for OUTCOME_UNSPECIFIED and unknown values.
+absl::StatusOr<SearchOutcome> FromProto(v1::Outcome in);
+// "SOLVED", "UNSOLVABLE", ... (the enum value name without its OUTCOME_ prefix).
+std::string OutcomeName(v1::Outcome in);
+void ToProto(const SearchProgress& in, v1::PlanProgress* out);
+SearchProgress FromProto(const v1::PlanProgress& in);
+void ToProto(const GroundingUsage& in, v1::GroundingUsage* out);
+GroundingUsage FromProto(const v1::GroundingUsage& in);
+
+// --- Planning. ---
+// The request's budget is not part of core's PlanRequest (it goes into SearchControl).
+void ToProto(const PlanRequest& in, const Budget& budget, v1::PlanRequest* out);
+// INVALID_ARGUMENT for a request without a start.
+absl::StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in);
+void ToProto(const PlanResult& in, v1::PlanResponse* out);
+absl::StatusOr<PlanResult> FromProto(const v1::PlanResponse& in);
+
+}  // namespace symbolizer::convert
+
+#endif  // SYMBOLIZER_PROTO_CONVERT_CONVERT_H_
