@@ -1,0 +1,7 @@
+# Layering lint: forbidden includes per layer (see check_layering.py), plus a self-check that
+# proves each rule can fail.
+add_test(NAME lint_layering
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR})
+add_test(NAME lint_layering_self_check
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py --self-check)
+set_tests_properties(lint_layering lint_layering_self_check PROPERTIES LABELS "lint" TIMEOUT 60)
