@@ -14,6 +14,8 @@ absl::StatusOr<GroundedState> Grounder::GroundState(const Vocabulary& vocabulary
   state.usage.cache_hits += objects.usage.cache_hits;
   state.usage.prompt_tokens += objects.usage.prompt_tokens;
   state.usage.completion_tokens += objects.usage.completion_tokens;
+  state.diagnostics.insert(state.diagnostics.begin(), objects.diagnostics.begin(),
+                           objects.diagnostics.end());
   return state;
 }
 

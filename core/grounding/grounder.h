@@ -29,11 +29,14 @@ struct GroundedState {
   std::vector<Object> objects;
   std::vector<Atom> atoms;
   GroundingUsage usage;
+  // Items a backend dropped from its reply, and why (e.g. "dropped (on a a): ...").
+  std::vector<std::string> diagnostics;
 };
 
 struct GroundedGoal {
   std::vector<Atom> literals;  // negated ones are (not ...)
   GroundingUsage usage;
+  std::vector<std::string> diagnostics;  // as GroundedState::diagnostics
 };
 
 class Grounder {
