@@ -1,0 +1,249 @@
+#include "sim/pddl/pddl_world.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "core/util/status_macros.h"
+#include "nlohmann/json.hpp"
+
+namespace symbolizer::sim {
+
+absl::StatusOr<PddlWorldOptions> ParsePddlWorldOptions(absl::string_view options_json) {
+  PddlWorldOptions options;
+  if (options_json.empty()) return options;
+  nlohmann::json j = nlohmann::json::parse(options_json.begin(), options_json.end(), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    return absl::InvalidArgumentError("pddl world options: expected a JSON object");
+  }
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it.key() == "all_atoms") {
+      if (!it.value().is_boolean()) {
+        return absl::InvalidArgumentError("pddl world options: 'all_atoms' must be a boolean");
+      }
+      options.all_atoms = it.value().get<bool>();
+    } else {
+      return absl::InvalidArgumentError(
+          absl::StrCat("pddl world options: unknown key '", it.key(), "' (known: all_atoms)"));
+    }
+  }
+  return options;
+}
+
+absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(const TaskSpec& spec) {
+  return Compile(spec, "domain", "problem");
+}
+
+absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(
+    const TaskSpec& spec, absl::string_view domain_source, absl::string_view problem_source) {
+  if (spec.domain_pddl.empty()) {
+    return absl::InvalidArgumentError("the pddl world needs a domain (domain_pddl is empty)");
+  }
+  if (spec.problem_pddl.empty()) {
+    return absl::InvalidArgumentError("the pddl world needs a problem (problem_pddl is empty)");
+  }
+  SYM_ASSIGN_OR_RETURN(PddlWorldOptions options, ParsePddlWorldOptions(spec.options_json));
+  SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(spec.domain_pddl, domain_source));
+  SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
+                       pddl::ParseProblem(spec.problem_pddl, domain, problem_source));
+  return FromParsed(std::move(domain), std::move(problem), options);
+}
+
+absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::FromParsed(
+    pddl::Domain domain, pddl::Problem problem, const PddlWorldOptions& options) {
+  pddl::GroundOptions ground_options;
+  ground_options.all_type_consistent_atoms = options.all_atoms;
+  SYM_ASSIGN_OR_RETURN(pddl::GroundedTask grounded, pddl::Ground(domain, problem, ground_options));
+  absl::StatusOr<TaskInfo> info = pddl::MakeTaskInfo(domain, problem, grounded);
+  if (!info.ok()) return absl::InvalidArgumentError(info.status().message());
+  return std::make_shared<const PddlTask>(Key(), std::move(domain), std::move(problem),
+                                          std::move(grounded), *std::move(info));
+}
+
+absl::Status PddlTask::CheckState(StateView state) const {
+  if (state.bits.size() != grounded_.words()) {
+    return absl::InvalidArgumentError(absl::StrCat("malformed state: ", state.bits.size(),
+                                                   " words, the task's states have ",
+                                                   grounded_.words()));
+  }
+  return absl::OkStatus();
+}
+
+std::vector<ActionId> PddlTask::ApplicableActions(StateView state) const {
+  std::vector<ActionId> out;
+  grounded_.ApplicableActions(state.bits, out);
+  return out;
+}
+
+absl::Status PddlTask::Expand(absl::Span<const StateView> states, ExpandResult& out) const {
+  const size_t words = grounded_.words();
+  for (const StateView& s : states) SYM_RETURN_IF_ERROR(CheckState(s));
+  out.Clear(words);
+  std::vector<ActionId> applicable;
+  for (const StateView& s : states) {
+    applicable.clear();
+    grounded_.ApplicableActions(s.bits, applicable);
+    size_t offset = out.bits.size();
+    out.bits.resize(offset + applicable.size() * words);
+    for (ActionId a : applicable) {
+      out.action.push_back(a);
+      grounded_.Apply(s.bits, a, out.bits.data() + offset);
+      offset += words;
+    }
+    out.EndParent();
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::optional<State>> PddlTask::Step(StateView state, ActionId action) const {
+  SYM_RETURN_IF_ERROR(CheckState(state));
+  if (action >= grounded_.actions().size()) {
+    return absl::InvalidArgumentError(absl::StrCat("action id ", action, " is outside the ",
+                                                   grounded_.actions().size(),
+                                                   "-action space"));
+  }
+  if (!grounded_.Applicable(state.bits, action)) return std::optional<State>();
+  State next;
+  next.bits.resize(grounded_.words());
+  grounded_.Apply(state.bits, action, next.bits.data());
+  return std::optional<State>(std::move(next));
+}
+
+std::string PddlTask::Describe(StateView state) const {
+  // Objects grouped by type, types in order of first appearance.
+  std::vector<std::string> types;
+  for (const Object& o : info_.objects) {
+    if (std::find(types.begin(), types.end(), o.type) == types.end()) types.push_back(o.type);
+  }
+  std::vector<std::string> groups;
+  for (const std::string& t : types) {
+    std::vector<std::string> names;
+    for (const Object& o : info_.objects) {
+      if (o.type == t) names.push_back(o.name);
+    }
+    groups.push_back(absl::StrCat(absl::StrJoin(names, ", "), " (", t, ")"));
+  }
+  std::vector<std::string> facts;
+  for (const Atom& a : info_.AtomsOf(state)) facts.push_back(a.ToString());
+  std::vector<std::string> goal;
+  for (const Atom& a : info_.GoalAtoms()) goal.push_back(a.ToString());
+  return absl::StrCat("Objects: ", groups.empty() ? "none" : absl::StrJoin(groups, "; "), ".\n",
+                      "Facts: ", facts.empty() ? "none" : absl::StrJoin(facts, ", "), ".\n",
+                      "Goal: ", goal.empty() ? "none" : absl::StrJoin(goal, ", "), ".\n");
+}
+
+absl::StatusOr<Observation> PddlTask::Render(StateView state, const RenderOptions&) const {
+  SYM_RETURN_IF_ERROR(CheckState(state));
+  Observation obs;
+  obs.text = Describe(state);
+  symbolizer::GroundTruth truth;
+  truth.objects = info_.objects;
+  truth.atoms = info_.AtomsOf(state);
+  truth.goal = info_.GoalAtoms();
+  obs.truth = std::move(truth);
+  return obs;
+}
+
+absl::StatusOr<std::shared_ptr<const WorldTask>> PddlWorld::Compile(const TaskSpec& spec) const {
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> task, PddlTask::Compile(spec));
+  return std::shared_ptr<const WorldTask>(std::move(task));
+}
+
+namespace {
+
+constexpr char kBlocksDomain[] = R"((define (domain blocks)
+  (:requirements :strips :typing)
+  (:types block)
+  (:predicates (on ?x - block ?y - block) (ontable ?x - block) (clear ?x - block)
+               (handempty) (holding ?x - block))
+  (:action pick-up
+    :parameters (?x - block)
+    :precondition (and (clear ?x) (ontable ?x) (handempty))
+    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
+  (:action put-down
+    :parameters (?x - block)
+    :precondition (holding ?x)
+    :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
+  (:action stack
+    :parameters (?x - block ?y - block)
+    :precondition (and (holding ?x) (clear ?y))
+    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
+  (:action unstack
+    :parameters (?x - block ?y - block)
+    :precondition (and (on ?x ?y) (clear ?x) (handempty))
+    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y)))))
+)";
+
+constexpr char kBlocksProblem[] = R"((define (problem blocks-4)
+  (:domain blocks)
+  (:objects a b c d - block)
+  (:init (clear a) (on a b) (on b c) (ontable c) (clear d) (ontable d) (handempty))
+  (:goal (and (on d c) (on c b) (on b a))))
+)";
+
+constexpr char kHanoiDomain[] = R"((define (domain hanoi)
+  (:requirements :strips)
+  (:predicates (clear ?x) (on ?x ?y) (smaller ?x ?y))
+  (:action move
+    :parameters (?disc ?from ?to)
+    :precondition (and (smaller ?to ?disc) (on ?disc ?from) (clear ?disc) (clear ?to))
+    :effect (and (clear ?from) (on ?disc ?to) (not (on ?disc ?from)) (not (clear ?to)))))
+)";
+
+constexpr char kHanoiProblem[] = R"((define (problem hanoi-3)
+  (:domain hanoi)
+  (:objects peg1 peg2 peg3 d1 d2 d3)
+  (:init (smaller peg1 d1) (smaller peg1 d2) (smaller peg1 d3)
+         (smaller peg2 d1) (smaller peg2 d2) (smaller peg2 d3)
+         (smaller peg3 d1) (smaller peg3 d2) (smaller peg3 d3)
+         (smaller d2 d1) (smaller d3 d1) (smaller d3 d2)
+         (clear peg2) (clear peg3) (clear d1)
+         (on d3 peg1) (on d2 d3) (on d1 d2))
+  (:goal (and (on d3 peg3) (on d2 d3) (on d1 d2))))
+)";
+
+constexpr char kColumnsDomain[] = R"((define (domain columns)
+  (:requirements :strips :typing :negative-preconditions :conditional-effects :equality)
+  (:types block column)
+  (:predicates (on ?b1 - block ?b2 - block) (incolumn ?b - block ?c - column)
+               (clear ?b - block))
+  (:action moveblock
+    :parameters (?b1 - block ?c1 - column)
+    :precondition (and (clear ?b1) (not (incolumn ?b1 ?c1)))
+    :effect (and
+      (forall (?b2 - block)
+        (and (when (on ?b1 ?b2) (and (not (on ?b1 ?b2)) (clear ?b2)))
+             (when (and (incolumn ?b2 ?c1) (clear ?b2) (not (= ?b2 ?b1)))
+                   (and (on ?b1 ?b2) (not (clear ?b2))))))
+      (forall (?c2 - column) (when (incolumn ?b1 ?c2) (not (incolumn ?b1 ?c2))))
+      (incolumn ?b1 ?c1) (clear ?b1))))
+)";
+
+constexpr char kColumnsProblem[] = R"((define (problem columns-3)
+  (:domain columns)
+  (:objects r g b - block c1 c2 c3 - column)
+  (:init (incolumn r c1) (incolumn g c1) (on g r) (clear g) (incolumn b c2) (clear b))
+  (:goal (and (on r b) (on b g) (incolumn g c3))))
+)";
+
+}  // namespace
+
+std::vector<TaskSpec> PddlWorldExamples() {
+  return {
+      TaskSpec{"pddl", kBlocksDomain, kBlocksProblem, "{}"},
+      TaskSpec{"pddl", kHanoiDomain, kHanoiProblem, "{}"},
+      TaskSpec{"pddl", kColumnsDomain, kColumnsProblem, "{}"},
+  };
+}
+
+void RegisterPddlWorlds(WorldRegistry& registry) {
+  WorldEntry entry;
+  entry.name = "pddl";
+  entry.description = "any PDDL domain and problem (STRIPS, typing, ADL subset); text observations";
+  entry.make = [] { return std::make_unique<PddlWorld>(); };
+  entry.examples = [] { return PddlWorldExamples(); };
+  registry.Register(std::move(entry));
+}
+
+}  // namespace symbolizer::sim

@@ -1,0 +1,101 @@
+// The generic PDDL world: any PDDL domain plus problem becomes a simulator, as in PDDLGym. A
+// PddlTask is the grounded task behind the WorldTask interface (legal actions and successors
+// from the grounded model, a deterministic English text observation). The sprite, ViPlan and
+// physics worlds wrap it for their symbolic core.
+#ifndef SYMBOLIZER_SIM_PDDL_PDDL_WORLD_H_
+#define SYMBOLIZER_SIM_PDDL_PDDL_WORLD_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/pddl/grounded_task.h"
+#include "core/pddl/pddl.h"
+#include "sim/world/world.h"
+
+namespace symbolizer::sim {
+
+// Options of the "pddl" world, from TaskSpec::options_json.
+struct PddlWorldOptions {
+  // Atom space = every type-consistent atom of the fluent predicates, not only reachable ones.
+  bool all_atoms = false;
+};
+
+// Parses `options_json` ("" and "{}" give the defaults). INVALID_ARGUMENT for bad JSON or an
+// unknown key.
+absl::StatusOr<PddlWorldOptions> ParsePddlWorldOptions(absl::string_view options_json);
+
+class PddlTask final : public WorldTask {  // immutable, thread-safe
+ public:
+  // Parses and grounds spec.domain_pddl / spec.problem_pddl. Errors name the sources "domain"
+  // and "problem" (or the given ones, e.g. file paths) with line and column.
+  static absl::StatusOr<std::shared_ptr<const PddlTask>> Compile(const TaskSpec& spec);
+  static absl::StatusOr<std::shared_ptr<const PddlTask>> Compile(
+      const TaskSpec& spec, absl::string_view domain_source, absl::string_view problem_source);
+  // From an already parsed domain and problem (wrapping worlds that edit the problem first).
+  static absl::StatusOr<std::shared_ptr<const PddlTask>> FromParsed(
+      pddl::Domain domain, pddl::Problem problem, const PddlWorldOptions& options = {});
+
+  const pddl::Domain& domain() const { return domain_; }
+  const pddl::Problem& problem() const { return problem_; }
+  const pddl::GroundedTask& grounded() const { return grounded_; }
+
+  // TaskInfo: vocabulary, objects, atom space, action space, goal, initial state (bits only;
+  // snapshot empty), BuildIndex() called.
+  const TaskInfo& info() const override { return info_; }
+  absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) const override;
+  absl::StatusOr<std::optional<State>> Step(StateView state, ActionId action) const override;
+  // A deterministic English description ("Objects: ... Facts: ... Goal: ..."), mime_type empty,
+  // with `truth` = {objects, atoms that hold, goal literals}.
+  absl::StatusOr<Observation> Render(StateView state, const RenderOptions& options) const override;
+
+  // OK when `state` has the task's word count; INVALID_ARGUMENT otherwise.
+  absl::Status CheckState(StateView state) const;
+  // Precondition test (state assumed well-formed, action in range).
+  bool Applicable(StateView state, ActionId action) const {
+    return grounded_.Applicable(state.bits, action);
+  }
+  // Applicable actions, ascending (state assumed well-formed).
+  std::vector<ActionId> ApplicableActions(StateView state) const;
+  // The text part of Render.
+  std::string Describe(StateView state) const;
+
+  // Construction goes through Compile/FromParsed; the key keeps the constructor private.
+  class Key {
+   private:
+    Key() = default;
+    friend class PddlTask;
+  };
+  PddlTask(Key, pddl::Domain domain, pddl::Problem problem, pddl::GroundedTask grounded,
+           TaskInfo info)
+      : domain_(std::move(domain)),
+        problem_(std::move(problem)),
+        grounded_(std::move(grounded)),
+        info_(std::move(info)) {}
+
+ private:
+
+  pddl::Domain domain_;
+  pddl::Problem problem_;
+  pddl::GroundedTask grounded_;
+  TaskInfo info_;
+};
+
+// The "pddl" world: compiles any spec with a domain and a problem.
+class PddlWorld final : public World {
+ public:
+  absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec) const override;
+};
+
+// Small inline example tasks: a 4-block blocksworld, a 3-disk hanoi, a 3-block ViPlan-style
+// column world with conditional effects.
+std::vector<TaskSpec> PddlWorldExamples();
+
+// Registers world "pddl".
+void RegisterPddlWorlds(WorldRegistry& registry);
+
+}  // namespace symbolizer::sim
+
+#endif  // SYMBOLIZER_SIM_PDDL_PDDL_WORLD_H_
