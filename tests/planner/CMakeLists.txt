@@ -1,0 +1,6 @@
+# The planning pipeline and its in-process parts: simulator, oracle grounder, planner.
+if(TARGET sym_worlds)
+  symbolizer_test(NAME simulator_test SRCS simulator_test.cc DEPS sym_worlds LABELS unit)
+endif()
+symbolizer_test(NAME oracle_grounder_test SRCS oracle_grounder_test.cc
+  DEPS sym_grounding LABELS unit)
