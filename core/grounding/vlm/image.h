@@ -1,0 +1,32 @@
+// Image preparation for VLM prompts: decode (which also validates), shrink to a maximum side and
+// re-encode with OpenCV, labelled with the MIME type of the bytes actually sent (the reference
+// labelled JPEG frames as PNG; REFERENCE.md §1.4).
+#ifndef SYMBOLIZER_CORE_GROUNDING_VLM_IMAGE_H_
+#define SYMBOLIZER_CORE_GROUNDING_VLM_IMAGE_H_
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+
+namespace symbolizer::vlm {
+
+struct PreparedImage {
+  std::string bytes;
+  std::string mime_type;  // "image/jpeg" or "image/png"
+  int width = 0;
+  int height = 0;
+};
+
+// The MIME type the magic bytes say ("image/jpeg", "image/png", "image/webp", "image/gif",
+// "image/bmp"), or empty.
+std::string SniffImageMime(absl::string_view bytes);
+
+// Decodes `bytes`, downscales (area interpolation) so that neither side exceeds `max_side`
+// (0: keep the size), and re-encodes: JPEG stays JPEG (quality 90), everything else becomes PNG.
+// INVALID_ARGUMENT when the bytes are not a decodable image.
+absl::StatusOr<PreparedImage> PrepareImage(absl::string_view bytes, int max_side);
+
+}  // namespace symbolizer::vlm
+
+#endif  // SYMBOLIZER_CORE_GROUNDING_VLM_IMAGE_H_

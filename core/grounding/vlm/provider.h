@@ -1,0 +1,100 @@
+// Provider wire formats: turning a provider-neutral multi-turn prompt into an HTTP request for
+// OpenAI Chat Completions (and the OpenAI-compatible servers: vLLM, llama.cpp, Ollama, Mistral)
+// or Gemini generateContent, and turning the HTTP response back into reply text or a classified
+// error (canonical code, retryable or not, server-requested delay). See docs/grounding.md for the
+// error mapping and VLM_APIS.md for the formats.
+#ifndef SYMBOLIZER_CORE_GROUNDING_VLM_PROVIDER_H_
+#define SYMBOLIZER_CORE_GROUNDING_VLM_PROVIDER_H_
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "core/grounding/grounder_config.h"
+#include "core/grounding/vlm/http_transport.h"
+#include "core/grounding/vlm/schema.h"
+
+namespace symbolizer::vlm {
+
+// One piece of a message: text, or an encoded image with its MIME type.
+struct Part {
+  std::string text;
+  std::string image;
+  std::string mime_type;
+};
+
+struct Message {
+  bool assistant = false;  // false: user turn
+  std::vector<Part> parts;
+};
+
+// A provider-neutral request: system prompt, example turns and the query, and the schema the
+// answer must follow (in the provider's primary dialect, and its fallback where it has one).
+struct Prompt {
+  std::string system;
+  std::vector<Message> messages;
+  std::string schema_name;  // [A-Za-z0-9_-], at most 64 characters (OpenAI's rule)
+  json schema;
+  json fallback_schema;     // null unless the provider has a fallback dialect
+};
+
+// What one HTTP exchange amounted to.
+struct CallOutcome {
+  absl::Status status;  // OK: `text` holds the structured answer
+  std::string text;
+  int64_t prompt_tokens = 0;
+  int64_t completion_tokens = 0;
+  bool retryable = false;
+  std::optional<absl::Duration> retry_after;  // what the server asked for, if anything
+  bool schema_rejected = false;               // the primary schema field was not accepted
+};
+
+class Provider {
+ public:
+  virtual ~Provider() = default;
+  virtual absl::string_view name() const = 0;
+  virtual Dialect dialect() const = 0;
+  // The dialect to retry in when the server rejects the primary one (Gemini: responseSchema).
+  virtual std::optional<Dialect> fallback_dialect() const { return std::nullopt; }
+  // `use_fallback` selects Prompt::fallback_schema and the matching request field.
+  virtual HttpRequest BuildRequest(const Prompt& prompt, bool use_fallback) const = 0;
+  virtual CallOutcome Interpret(const HttpResponse& response) const = 0;
+};
+
+// Resolved settings of a provider; `api_key` may be empty for local servers.
+struct ProviderSettings {
+  std::string provider;  // openai | vllm | llamacpp | ollama | mistral | gemini | gemini-openapi
+  std::string base_url;
+  std::string model;
+  std::string api_key;
+  double temperature = 0;
+  int64_t seed = 0;
+  int max_tokens = 4096;
+};
+
+// The provider names MakeProvider accepts. "openai" against a base URL on api.mistral.ai is
+// treated as "mistral" (its seed field and image form differ).
+std::vector<std::string> ProviderNames();
+absl::StatusOr<std::unique_ptr<Provider>> MakeProvider(const ProviderSettings& settings);
+
+// The API key for `config`: api_key_file if set, else the env var api_key_env, else the
+// provider's default variable (OPENAI_API_KEY, GEMINI_API_KEY, MISTRAL_API_KEY). Hosted
+// providers (openai, gemini, mistral) require one: FAILED_PRECONDITION naming where it was looked
+// for (never the key itself). Local servers may have none.
+absl::StatusOr<std::string> ResolveApiKey(const VlmConfig& config);
+// `config.provider` after the Mistral base-URL rule above, validated.
+absl::StatusOr<std::string> ResolveProviderName(const VlmConfig& config);
+
+// Shared HTTP error classification: canonical code, retryability and Retry-After.
+CallOutcome ClassifyHttpError(absl::string_view provider, const HttpResponse& response);
+// Retry-After / retry-after-ms headers, or Gemini's RetryInfo.retryDelay in the body.
+std::optional<absl::Duration> ParseRetryAfter(const HttpResponse& response, absl::Time now);
+
+}  // namespace symbolizer::vlm
+
+#endif  // SYMBOLIZER_CORE_GROUNDING_VLM_PROVIDER_H_
