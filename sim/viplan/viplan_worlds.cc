@@ -1,0 +1,192 @@
+#include "sim/viplan/viplan_worlds.h"
+
+#include <string>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "absl/strings/str_cat.h"
+#include "core/util/status_macros.h"
+#include "sim/pddl/pddl_world.h"
+#include "sim/render/image.h"
+#include "sim/viplan/household.h"
+#include "sim/viplan/viplan_data.h"
+#include "sim/viplan/viplan_render.h"
+
+namespace symbolizer::sim {
+namespace {
+
+absl::Status CheckSize(const RenderOptions& options) {
+  if (options.width < 0 || options.height < 0 || options.width > 8192 || options.height > 8192) {
+    return absl::InvalidArgumentError("render size must be between 0 and 8192 pixels");
+  }
+  return absl::OkStatus();
+}
+
+cv::Size Resolve(const RenderOptions& options, cv::Size default_size) {
+  int w = options.width, h = options.height;
+  if (w <= 0 && h <= 0) return default_size;
+  if (w <= 0) w = std::max(1, h * default_size.width / default_size.height);
+  if (h <= 0) h = std::max(1, w * default_size.height / default_size.width);
+  return cv::Size(w, h);
+}
+
+// Wraps a PddlTask; subclasses add Render.
+class WrappedTask : public WorldTask {
+ public:
+  explicit WrappedTask(std::shared_ptr<const PddlTask> pddl) : pddl_(std::move(pddl)) {}
+  const TaskInfo& info() const override { return pddl_->info(); }
+  absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) const override {
+    return pddl_->Expand(states, out);
+  }
+  absl::StatusOr<std::optional<State>> Step(StateView state, ActionId action) const override {
+    return pddl_->Step(state, action);
+  }
+  std::vector<Atom> GroundTruth(StateView state) const override {
+    return pddl_->GroundTruth(state);
+  }
+
+ protected:
+  symbolizer::GroundTruth Truth(StateView state) const {
+    symbolizer::GroundTruth truth;
+    truth.objects = info().objects;
+    truth.atoms = pddl_->GroundTruth(state);
+    truth.goal = info().GoalAtoms();
+    return truth;
+  }
+  std::shared_ptr<const PddlTask> pddl_;
+};
+
+class ColumnsTask final : public WrappedTask {
+ public:
+  explicit ColumnsTask(std::shared_ptr<const PddlTask> pddl)
+      : WrappedTask(std::move(pddl)),
+        style_(viplan::MakeColumnsStyle(pddl_->info().vocabulary, pddl_->problem().objects,
+                                        pddl_->problem().init)) {}
+
+  absl::StatusOr<Observation> Render(StateView state, const RenderOptions& options) const override {
+    SYM_RETURN_IF_ERROR(pddl_->CheckState(state));
+    SYM_RETURN_IF_ERROR(CheckSize(options));
+    SYM_ASSIGN_OR_RETURN(const render::ImageFormat format, render::ParseImageFormat(options.format));
+    Observation obs;
+    obs.truth = Truth(state);
+    const cv::Mat image = viplan::RenderColumns(
+        style_, obs.truth->atoms,
+        Resolve(options, cv::Size(viplan::kBlocksWidth, viplan::kBlocksHeight)));
+    SYM_ASSIGN_OR_RETURN(obs.image, render::EncodeImage(image, format));
+    obs.mime_type = std::string(render::MimeType(format));
+    return obs;
+  }
+
+ private:
+  viplan::ColumnsStyle style_;
+};
+
+class HouseholdTask final : public WrappedTask {
+ public:
+  using WrappedTask::WrappedTask;
+
+  absl::StatusOr<Observation> Render(StateView state, const RenderOptions&) const override {
+    SYM_RETURN_IF_ERROR(pddl_->CheckState(state));
+    Observation obs;
+    obs.truth = Truth(state);
+    obs.text = viplan::DescribeHousehold(info().vocabulary, info().objects, obs.truth->atoms);
+    return obs;
+  }
+};
+
+absl::Status NeedPredicate(const Vocabulary& v, absl::string_view world, absl::string_view name,
+                           size_t arity) {
+  const PredicateDef* p = v.FindPredicate(name);
+  if (p == nullptr || p->params.size() != arity) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        world, " needs predicate (", name, ") with ", arity, " argument(s); domain '",
+        v.domain_name, "' has none; use the built-in ViPlan domain (empty domain) or world 'pddl'"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanBlocksWorld::Compile(
+    const TaskSpec& spec) const {
+  TaskSpec pddl_spec = spec;
+  if (pddl_spec.domain_pddl.empty()) pddl_spec.domain_pddl = std::string(viplan::ViplanBlocksDomain());
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl, PddlTask::Compile(pddl_spec));
+  const Vocabulary& v = pddl->info().vocabulary;
+  SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-blocks", "on", 2));
+  SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-blocks", "incolumn", 2));
+  if (!v.HasType("column") || !v.HasType("block")) {
+    return absl::InvalidArgumentError("viplan-blocks needs types block and column");
+  }
+  return std::make_shared<const ColumnsTask>(std::move(pddl));
+}
+
+absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanHouseholdWorld::Compile(
+    const TaskSpec& spec) const {
+  uint64_t seed = 0;
+  PddlWorldOptions options;
+  if (!spec.options_json.empty()) {
+    const nlohmann::json json = nlohmann::json::parse(spec.options_json, nullptr, false);
+    if (json.is_discarded() || !json.is_object()) {
+      return absl::InvalidArgumentError("viplan-household options must be a JSON object");
+    }
+    for (const auto& [key, value] : json.items()) {
+      if (key == "seed" && value.is_number_unsigned()) {
+        seed = value.get<uint64_t>();
+      } else if (key == "all_atoms" && value.is_boolean()) {
+        options.all_atoms = value.get<bool>();
+      } else {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "viplan-household: bad option '", key,
+            "' (known: seed, a non-negative integer; all_atoms, a boolean)"));
+      }
+    }
+  }
+  const std::string domain_text =
+      spec.domain_pddl.empty() ? std::string(viplan::ViplanHouseholdDomain()) : spec.domain_pddl;
+  SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
+  SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
+                       pddl::ParseProblem(spec.problem_pddl, domain, "problem"));
+  const Vocabulary v = domain.vocabulary();
+  for (const auto& [name, arity] : std::vector<std::pair<const char*, size_t>>{
+           {"reachable", 1}, {"holding", 1}, {"open", 1}, {"inside", 2}, {"ontop", 2}}) {
+    SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-household", name, arity));
+  }
+  viplan::CompleteHouseholdInit(domain, seed, problem);
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl,
+                       PddlTask::FromParsed(std::move(domain), std::move(problem), options));
+  return std::make_shared<const HouseholdTask>(std::move(pddl));
+}
+
+std::vector<TaskSpec> ViplanBlocksExamples() {
+  std::vector<TaskSpec> out;
+  for (viplan::NamedProblem& p : viplan::ViplanBlocksSimpleProblems()) {
+    out.push_back(TaskSpec{"viplan-blocks", std::string(viplan::ViplanBlocksDomain()),
+                           std::move(p.pddl), ""});
+  }
+  return out;
+}
+
+std::vector<TaskSpec> ViplanHouseholdExamples() {
+  std::vector<TaskSpec> out;
+  for (viplan::NamedProblem& p : viplan::ViplanHouseholdSimpleProblems()) {
+    out.push_back(TaskSpec{"viplan-household", std::string(viplan::ViplanHouseholdDomain()),
+                           std::move(p.pddl), ""});
+  }
+  return out;
+}
+
+void RegisterViplanWorlds(WorldRegistry& registry) {
+  registry.Register(WorldEntry{
+      "viplan-blocks",
+      "ViPlan Blocksworld: moveBlock between columns c1..c4, coloured blocks drawn in labelled "
+      "columns, 600x400",
+      [] { return std::make_unique<ViplanBlocksWorld>(); }, ViplanBlocksExamples});
+  registry.Register(WorldEntry{
+      "viplan-household",
+      "ViPlan Household (iGibson ADL domain) with a seeded scene completion; text observations",
+      [] { return std::make_unique<ViplanHouseholdWorld>(); }, ViplanHouseholdExamples});
+}
+
+}  // namespace symbolizer::sim
