@@ -3,10 +3,15 @@
 #include <algorithm>
 #include <filesystem>
 #include <numeric>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "core/pddl/pddl.h"
+#include "core/pddl/state_json.h"
+#include "core/pddl/validate.h"
+#include "core/pddl/writer.h"
 #include "gtest/gtest.h"
 #include "sim/pddl/pddl_world.h"
 #include "tests/pddl/test_util.h"
@@ -76,6 +81,119 @@ std::vector<Pair> PddlgymTrainPairs() {
   return out;
 }
 
+
+std::vector<GroundAction> Named(const sim::PddlTask& task, const std::vector<ActionId>& plan) {
+  std::vector<GroundAction> out;
+  for (ActionId a : plan) out.push_back(task.info().actions[a]);
+  return out;
+}
+
+// The lifted validator accepts the BFS plan; with its first step dropped it reports the step
+// at which the grounded model finds the corrupted plan inapplicable (or the missing goal, as
+// a BFS plan is shortest).
+void CheckValidator(const sim::PddlTask& task, const std::vector<ActionId>& plan) {
+  std::vector<GroundAction> steps = Named(task, plan);
+  absl::Status ok = ValidatePlan(task.domain(), task.problem(), steps);
+  EXPECT_TRUE(ok.ok()) << task.problem().name << ": " << ok;
+  std::vector<ActionId> corrupted(plan.begin() + 1, plan.end());
+  State s = task.info().initial;
+  size_t failing = 0;
+  for (size_t i = 0; i < corrupted.size() && failing == 0; ++i) {
+    auto next = task.Step(s.view(), corrupted[i]);
+    ASSERT_TRUE(next.ok());
+    if (!next->has_value()) {
+      failing = i + 1;
+    } else {
+      s = **next;
+    }
+  }
+  absl::Status bad = ValidatePlan(task.domain(), task.problem(), Named(task, corrupted));
+  ASSERT_FALSE(bad.ok()) << task.problem().name;
+  EXPECT_EQ(bad.code(), absl::StatusCode::kFailedPrecondition);
+  if (failing > 0) {
+    std::string prefix = absl::StrCat("step ", failing, " of ", corrupted.size(), " ",
+                                      task.info().actions[corrupted[failing - 1]].ToString(),
+                                      ": unmet precondition");
+    EXPECT_EQ(std::string(bad.message()).rfind(prefix, 0), 0u) << bad.message() << " vs " << prefix;
+  } else {
+    EXPECT_EQ(std::string(bad.message()).rfind("after ", 0), 0u) << bad.message();
+  }
+}
+
+// On a seeded random walk, the grounded model and the lifted interpreter agree on which
+// actions apply (over every type-correct binding of every schema) and on their successors.
+void CheckAgainstLifted(const sim::PddlTask& task, uint32_t seed, int steps) {
+  const Domain& d = task.domain();
+  const Problem& p = task.problem();
+  const TaskInfo& info = task.info();
+  std::vector<GroundAction> all;
+  for (const ActionSchema& a : d.actions) {
+    std::vector<std::vector<std::string>> choices;
+    for (const Parameter& param : a.params) {
+      std::vector<std::string> names;
+      for (const Object& o : p.objects) {
+        if (d.IsSubtype(o.type, param.type)) names.push_back(o.name);
+      }
+      choices.push_back(names);
+    }
+    std::vector<size_t> idx(choices.size(), 0);
+    bool empty = std::any_of(choices.begin(), choices.end(), [](auto& c) { return c.empty(); });
+    while (!empty) {
+      GroundAction g{a.name, {}};
+      for (size_t i = 0; i < idx.size(); ++i) g.args.push_back(choices[i][idx[i]]);
+      all.push_back(g);
+      size_t k = 0;
+      while (k < idx.size() && ++idx[k] == choices[k].size()) idx[k++] = 0;
+      if (k == idx.size()) break;
+    }
+  }
+  std::mt19937 rng(seed);
+  State s = info.initial;
+  for (int step = 0; step < steps; ++step) {
+    std::vector<Atom> atoms = info.AtomsOf(s.view());
+    std::vector<ActionId> applicable = task.ApplicableActions(s.view());
+    std::vector<GroundAction> grounded_names = Named(task, applicable);
+    std::vector<GroundAction> lifted;
+    for (const GroundAction& g : all) {
+      if (ApplicableLifted(d, p, atoms, g)) lifted.push_back(g);
+    }
+    std::sort(grounded_names.begin(), grounded_names.end());
+    std::sort(lifted.begin(), lifted.end());
+    ASSERT_EQ(grounded_names, lifted) << p.name << " step " << step;
+    if (applicable.empty()) return;
+    for (ActionId a : applicable) {
+      auto next = task.Step(s.view(), a);
+      ASSERT_TRUE(next.ok() && next->has_value());
+      std::vector<Atom> got = info.AtomsOf((*next)->view());
+      std::sort(got.begin(), got.end());
+      auto want = ApplyLifted(d, p, atoms, info.actions[a]);
+      ASSERT_TRUE(want.ok()) << want.status();
+      ASSERT_EQ(got, *want) << p.name << " " << info.actions[a].ToString();
+    }
+    ActionId pick = applicable[rng() % applicable.size()];
+    s = **task.Step(s.view(), pick);
+  }
+}
+
+void CheckRoundTrips(const sim::PddlTask& task) {
+  const Problem& p = task.problem();
+  auto goal = p.GoalLiterals();
+  ASSERT_TRUE(goal.has_value());
+  std::vector<Object> objects(p.objects.begin() + task.domain().constants.size(), p.objects.end());
+  std::string text = WriteProblem(task.domain().name, p.name, objects, p.init, *goal);
+  auto back = ParseProblem(text, task.domain(), "written");
+  ASSERT_TRUE(back.ok()) << back.status() << "\n" << text;
+  EXPECT_EQ(back->name, p.name);
+  EXPECT_EQ(back->objects, p.objects);
+  EXPECT_EQ(back->init, p.init);
+  EXPECT_EQ(back->GoalLiterals(), goal);
+  // JSON state round trip of the initial state.
+  NamedState named{task.info().objects, task.info().AtomsOf(task.info().initial.view())};
+  auto parsed = StateFromJsonText(StateToJsonText(named), task.info().vocabulary);
+  ASSERT_TRUE(parsed.ok()) << parsed.status();
+  EXPECT_EQ(*parsed, named);
+}
+
 TEST(PddlDataTest, ProdgAndPddlgymProblemsSolveByBfs) {
   std::vector<Pair> pairs = ProdgPairs();
   std::vector<Pair> gym = PddlgymTrainPairs();
@@ -87,6 +205,7 @@ TEST(PddlDataTest, ProdgAndPddlgymProblemsSolveByBfs) {
     auto plan = Bfs(*task);
     ASSERT_TRUE(plan.has_value()) << p.problem;
     EXPECT_GT(plan->size(), 0u) << p.problem;
+    CheckValidator(*task, *plan);
   }
 }
 
@@ -113,6 +232,7 @@ TEST(PddlDataTest, ViplanSimpleBfsLengths) {
     auto plan = Bfs(*task);
     ASSERT_TRUE(plan.has_value()) << p.problem;
     lengths.push_back(plan->size());
+    CheckValidator(*task, *plan);
   }
   EXPECT_EQ(*std::min_element(lengths.begin(), lengths.end()), 3u);
   EXPECT_EQ(*std::max_element(lengths.begin(), lengths.end()), 5u);
@@ -138,6 +258,43 @@ TEST(PddlDataTest, HouseholdTasksParseAndGround) {
     if (task == nullptr) continue;
     EXPECT_FALSE(task->info().actions.empty()) << p.problem;
     EXPECT_FALSE(task->info().goal.empty()) << p.problem;
+  }
+}
+
+}  // namespace
+}  // namespace symbolizer::pddl
+
+namespace symbolizer::pddl {
+namespace {
+
+std::vector<Pair> AllSmallPairs() {
+  std::vector<Pair> pairs = ProdgPairs();
+  std::vector<Pair> gym = PddlgymTrainPairs();
+  pairs.insert(pairs.end(), gym.begin(), gym.end());
+  std::string vb = SharedData("viplan/blocksworld");
+  for (const auto& v : {PairsOf(vb + "/domain.pddl", vb + "/problems", true),
+                        PairsOf(vb + "/domain.pddl", vb + "/extra", false),
+                        PairsOf(SharedData("viplan/household/domain.pddl"),
+                                SharedData("viplan/household/simple"), false)}) {
+    pairs.insert(pairs.end(), v.begin(), v.end());
+  }
+  return pairs;
+}
+
+TEST(PddlDataTest, GroundedModelAgreesWithLiftedSemantics) {
+  uint32_t seed = 1;
+  for (const Pair& p : AllSmallPairs()) {
+    auto task = CompileOrFail(p);
+    if (task == nullptr) continue;
+    CheckAgainstLifted(*task, seed++, 12);
+  }
+}
+
+TEST(PddlDataTest, WriterAndJsonRoundTrips) {
+  for (const Pair& p : AllSmallPairs()) {
+    auto task = CompileOrFail(p);
+    if (task == nullptr) continue;
+    CheckRoundTrips(*task);
   }
 }
 
