@@ -1,0 +1,501 @@
+// bullet-blocks: 5 cm cubes on a table, a table-slot grid for put-down, stacks centred on their
+// support (plus an optional "sloppy gripper" offset), physics settles every placement.
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "btBulletDynamicsCommon.h"
+#include "core/util/status_macros.h"
+#include "sim/bullet/bullet_worlds.h"
+
+namespace symbolizer::sim::bullet {
+
+const char kBlocksDomain[] = R"((define (domain blocks)
+  (:requirements :strips :typing)
+  (:types block)
+  (:predicates (on ?x - block ?y - block) (ontable ?x - block) (clear ?x - block)
+               (handempty) (handfull) (holding ?x - block))
+  (:action pick-up
+    :parameters (?x - block)
+    :precondition (and (clear ?x) (ontable ?x) (handempty))
+    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (handfull) (holding ?x)))
+  (:action put-down
+    :parameters (?x - block)
+    :precondition (and (holding ?x) (handfull))
+    :effect (and (not (holding ?x)) (clear ?x) (handempty) (not (handfull)) (ontable ?x)))
+  (:action stack
+    :parameters (?x - block ?y - block)
+    :precondition (and (holding ?x) (clear ?y) (handfull))
+    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (not (handfull))
+                 (on ?x ?y)))
+  (:action unstack
+    :parameters (?x - block ?y - block)
+    :precondition (and (on ?x ?y) (clear ?x) (handempty))
+    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (handfull)
+                 (not (on ?x ?y)))))
+)";
+
+const char kBlocksRobotDomain[] = R"((define (domain blocks)
+  (:requirements :strips :typing)
+  (:types block robot)
+  (:predicates (on ?x - block ?y - block) (ontable ?x - block) (clear ?x - block)
+               (handempty ?x - robot) (handfull ?x - robot) (holding ?x - block)
+               (pickup ?x - block) (putdown ?x - block) (stack ?x - block ?y - block)
+               (unstack ?x - block))
+  (:action pick-up
+    :parameters (?x - block ?robot - robot)
+    :precondition (and (pickup ?x) (clear ?x) (ontable ?x) (handempty ?robot))
+    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty ?robot)) (handfull ?robot)
+                 (holding ?x)))
+  (:action put-down
+    :parameters (?x - block ?robot - robot)
+    :precondition (and (putdown ?x) (holding ?x) (handfull ?robot))
+    :effect (and (not (holding ?x)) (clear ?x) (handempty ?robot) (not (handfull ?robot))
+                 (ontable ?x)))
+  (:action stack
+    :parameters (?x - block ?y - block ?robot - robot)
+    :precondition (and (stack ?x ?y) (holding ?x) (clear ?y) (handfull ?robot))
+    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty ?robot)
+                 (not (handfull ?robot)) (on ?x ?y)))
+  (:action unstack
+    :parameters (?x - block ?y - block ?robot - robot)
+    :precondition (and (unstack ?x) (on ?x ?y) (clear ?x) (handempty ?robot))
+    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty ?robot))
+                 (handfull ?robot) (not (on ?x ?y)))))
+)";
+
+namespace {
+
+constexpr float kHalf = 0.025f;      // 5 cm cubes
+constexpr float kSpacing = 0.08f;    // table slot pitch
+constexpr float kDropGap = 0.001f;   // placements start 1 mm above their support
+constexpr float kEps = 0.003f;       // read-back height tolerance
+constexpr float kTiltLimit = 10.0f;  // read-back tilt limit, degrees
+
+enum class Skill { kPickUp, kPutDown, kStack, kUnstack };
+
+struct SkillCall {
+  Skill skill;
+  int x = -1;
+  int y = -1;
+};
+
+// True when the problem's :objects declare something of type robot.
+bool DeclaresRobot(absl::string_view problem) {
+  absl::StatusOr<pddl::SExpr> e = pddl::ReadSExpr(problem, "problem");
+  if (!e.ok()) return false;
+  for (const pddl::SExpr& section : e->items) {
+    if (!section.HeadIs(":objects")) continue;
+    for (size_t i = 1; i + 1 < section.items.size(); ++i) {
+      if (section.items[i].IsWord("-") && section.items[i + 1].IsWord("robot")) return true;
+    }
+  }
+  return false;
+}
+
+class BlocksTask final : public PhysicsTask {
+ public:
+  static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec) {
+    nlohmann::json extra;
+    SYM_ASSIGN_OR_RETURN(ViewOptions view,
+                         ParseViewOptions(spec.options_json, {"place_offset", "max_settle_steps"},
+                                          &extra));
+    TaskSpec symbolic_spec = spec;
+    if (symbolic_spec.domain_pddl.empty()) {
+      symbolic_spec.domain_pddl =
+          DeclaresRobot(spec.problem_pddl) ? kBlocksRobotDomain : kBlocksDomain;
+    }
+    SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(symbolic_spec.domain_pddl, "domain"));
+    SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
+                         pddl::ParseProblem(symbolic_spec.problem_pddl, domain, "problem"));
+    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,
+                         PddlTask::FromParsed(std::move(domain), std::move(problem)));
+    auto task = std::shared_ptr<BlocksTask>(new BlocksTask());
+    if (extra.contains("place_offset")) {
+      const auto& v = extra["place_offset"];
+      if (!v.is_number() || std::fabs(v.get<float>()) > 0.05f) {
+        return absl::InvalidArgumentError("option place_offset: expected metres in [-0.05, 0.05]");
+      }
+      task->place_offset_ = v.get<float>();
+    }
+    if (extra.contains("max_settle_steps")) {
+      const auto& v = extra["max_settle_steps"];
+      if (!v.is_number_integer() || v.get<int>() < 10 || v.get<int>() > 10000) {
+        return absl::InvalidArgumentError("option max_settle_steps: expected an integer in 10..10000");
+      }
+      task->settle_.max_steps = v.get<int>();
+    }
+    SYM_RETURN_IF_ERROR(task->Setup(std::move(symbolic), view));
+    return std::shared_ptr<const PhysicsTask>(std::move(task));
+  }
+
+ protected:
+  size_t NumBodies() const override { return blocks_.size(); }
+  const BodySpec* SpecOf(int) const override { return &spec_; }
+
+  std::optional<Layout> Simulate(const Layout& parent, absl::Span<const uint64_t> parent_bits,
+                                 ActionId action, Scratch& scratch,
+                                 std::string* why) const override {
+    const SkillCall& call = skills_[action];
+    Layout next = parent;
+    std::vector<int> settle;
+    switch (call.skill) {
+      case Skill::kPickUp:
+      case Skill::kUnstack:
+        next.held = call.x;
+        next.poses[call.x] = BodyPose{};
+        if (call.skill == Skill::kUnstack) settle = Chain(call.y, parent_bits);
+        break;
+      case Skill::kPutDown: {
+        next.held = -1;
+        std::optional<int> slot = FreeSlot(parent);
+        if (!slot) {
+          *why = "no free table slot";
+          return std::nullopt;
+        }
+        next.poses[call.x] = BodyPose{};
+        next.poses[call.x].position = {SlotX(*slot), 0, kHalf + kDropGap};
+        settle = {call.x};
+        break;
+      }
+      case Skill::kStack: {
+        next.held = -1;
+        const BodyPose& below = parent.poses[call.y];
+        float yaw = below.Yaw();
+        BodyPose p;
+        p.position = {below.position[0] + place_offset_ * std::cos(yaw),
+                      below.position[1] + place_offset_ * std::sin(yaw),
+                      below.position[2] + 2 * kHalf + kDropGap};
+        auto q = render3d::YawQuaternion(yaw);
+        p.rotation = {q[0], q[1], q[2], q[3]};
+        next.poses[call.x] = p.Quantised();
+        settle = Chain(call.y, parent_bits);
+        settle.push_back(call.x);
+        break;
+      }
+    }
+    if (settle.empty()) return next;
+    std::optional<std::vector<BodyPose>> settled = SettleStable(scratch, Bodies(next, settle), why);
+    if (!settled) return std::nullopt;
+    Place(settle, *settled, next);
+    return next;
+  }
+
+  absl::Status ReadGeometry(const Layout& layout, std::vector<uint64_t>& bits) const override {
+    const int n = blocks_.size();
+    std::vector<int> support(n, -2);  // -1 table, -2 held
+    std::vector<int> above(n, -1);
+    for (int i = 0; i < n; ++i) {
+      if (i == layout.held) continue;
+      const BodyPose& p = layout.poses[i];
+      if (p.TiltDegrees() > kTiltLimit) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("block ", blocks_[i], " is tilted ", p.TiltDegrees(), " degrees"));
+      }
+      float bottom = p.position[2] - kHalf;
+      if (std::fabs(bottom) <= kEps) {
+        support[i] = -1;
+        continue;
+      }
+      int found = -1;
+      for (int j = 0; j < n; ++j) {
+        if (j == i || j == layout.held) continue;
+        const BodyPose& q = layout.poses[j];
+        if (std::fabs(bottom - (q.position[2] + kHalf)) > kEps) continue;
+        // The centre of i must lie over j's top face (in j's frame).
+        float yaw = q.Yaw(), dx = p.position[0] - q.position[0], dy = p.position[1] - q.position[1];
+        float lx = std::cos(yaw) * dx + std::sin(yaw) * dy;
+        float ly = -std::sin(yaw) * dx + std::cos(yaw) * dy;
+        if (std::fabs(lx) > kHalf || std::fabs(ly) > kHalf) continue;
+        if (found >= 0) {
+          return absl::InvalidArgumentError(absl::StrCat("block ", blocks_[i], " rests on both ",
+                                                         blocks_[found], " and ", blocks_[j]));
+        }
+        found = j;
+      }
+      if (found < 0) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("block ", blocks_[i], " is neither on the table nor on a block"));
+      }
+      if (above[found] >= 0) {
+        return absl::InvalidArgumentError(absl::StrCat("blocks ", blocks_[above[found]], " and ",
+                                                       blocks_[i], " both rest on ", blocks_[found]));
+      }
+      support[i] = found;
+      above[found] = i;
+    }
+    auto set = [&](int atom, absl::string_view what) -> absl::Status {
+      if (atom < 0) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("the geometry shows ", what, ", which is outside the atom space"));
+      }
+      SetBit(bits, atom);
+      return absl::OkStatus();
+    };
+    for (int i = 0; i < n; ++i) {
+      if (support[i] >= 0) {
+        SYM_RETURN_IF_ERROR(set(on_[i * n + support[i]],
+                                absl::StrCat("(on ", blocks_[i], " ", blocks_[support[i]], ")")));
+      } else if (support[i] == -1) {
+        SYM_RETURN_IF_ERROR(set(ontable_[i], absl::StrCat("(ontable ", blocks_[i], ")")));
+      }
+      if (i == layout.held) {
+        SYM_RETURN_IF_ERROR(set(holding_[i], absl::StrCat("(holding ", blocks_[i], ")")));
+      } else if (above[i] < 0 && clear_[i] >= 0) {
+        SetBit(bits, clear_[i]);
+      }
+    }
+    for (int a : (layout.held < 0 ? handempty_ : handfull_)) SetBit(bits, a);
+    return absl::OkStatus();
+  }
+
+  absl::StatusOr<Layout> CanonicalLayout(absl::Span<const uint64_t> bits) const override {
+    const int n = blocks_.size();
+    Layout layout;
+    layout.poses.resize(n);
+    std::vector<int> support(n, -1), above(n, -1);
+    for (int i = 0; i < n; ++i) {
+      std::vector<std::string> supports;
+      if (HasBit(bits, ontable_[i])) supports.push_back("the table");
+      if (HasBit(bits, holding_[i])) supports.push_back("the gripper");
+      for (int j = 0; j < n; ++j) {
+        if (!HasBit(bits, on_[i * n + j])) continue;
+        supports.push_back(blocks_[j]);
+        support[i] = j;
+      }
+      if (supports.size() > 1) {
+        return absl::InvalidArgumentError(absl::StrCat("block ", blocks_[i], " cannot be on ",
+                                                       absl::StrJoin(supports, " and "), " at once"));
+      }
+      if (supports.empty() && has_ontable_) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "block ", blocks_[i], " is neither on the table, on a block, nor held"));
+      }
+      if (HasBit(bits, holding_[i])) {
+        if (layout.held >= 0) {
+          return absl::InvalidArgumentError(absl::StrCat("the gripper cannot hold both ",
+                                                         blocks_[layout.held], " and ", blocks_[i]));
+        }
+        layout.held = i;
+      }
+      if (support[i] == i) {
+        return absl::InvalidArgumentError(absl::StrCat("block ", blocks_[i], " cannot be on itself"));
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      if (support[i] < 0) continue;
+      if (support[i] == layout.held) {
+        return absl::InvalidArgumentError(absl::StrCat("block ", blocks_[i], " cannot be on ",
+                                                       blocks_[support[i]], ", which is held"));
+      }
+      if (above[support[i]] >= 0) {
+        return absl::InvalidArgumentError(absl::StrCat("blocks ", blocks_[above[support[i]]],
+                                                       " and ", blocks_[i], " cannot both be on ",
+                                                       blocks_[support[i]]));
+      }
+      above[support[i]] = i;
+    }
+    for (int i = 0; i < n; ++i) {  // every chain must end on the table (no cycles)
+      int b = i, steps = 0;
+      while (support[b] >= 0 && steps <= n) b = support[b], ++steps;
+      if (steps > n) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("the on atoms form a cycle through block ", blocks_[i]));
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      bool clear = above[i] < 0 && i != layout.held;
+      if (clear_[i] >= 0 && HasBit(bits, clear_[i]) != clear) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "(clear ", blocks_[i], ") is ", clear ? "missing" : "stated", " but block ", blocks_[i],
+            clear ? " has nothing on it" : (i == layout.held ? " is held" : " has a block on it")));
+      }
+    }
+    for (int a : handempty_) {
+      if (HasBit(bits, a) != (layout.held < 0)) {
+        return absl::InvalidArgumentError(
+            layout.held < 0 ? "(handempty) is missing although nothing is held"
+                            : "(handempty) is stated although a block is held");
+      }
+    }
+    for (int a : handfull_) {
+      if (HasBit(bits, a) != (layout.held >= 0)) {
+        return absl::InvalidArgumentError(layout.held >= 0
+                                              ? "(handfull) is missing although a block is held"
+                                              : "(handfull) is stated although nothing is held");
+      }
+    }
+    // Towers in slots, in object order of their bottom block.
+    int slot = 0;
+    for (int i = 0; i < n; ++i) {
+      if (support[i] >= 0 || i == layout.held) continue;
+      int level = 0;
+      for (int b = i; b >= 0; b = above[b], ++level) {
+        layout.poses[b].position = {SlotX(slot), 0, kHalf + 2 * kHalf * level};
+      }
+      ++slot;
+    }
+    return layout;
+  }
+
+  void BuildScene(const Layout& layout, std::vector<render3d::Instance>& scene) const override {
+    scene.push_back({&table_mesh_, {{0, 0, -0.01f}, {0, 0, 0, 1}}, {176, 134, 90}});
+    float top = 0;
+    for (size_t i = 0; i < blocks_.size(); ++i) {
+      if (static_cast<int>(i) == layout.held) continue;
+      const BodyPose& p = layout.poses[i];
+      top = std::max(top, p.position[2] + kHalf);
+      scene.push_back({&block_mesh_,
+                       {{p.position[0], p.position[1], p.position[2]},
+                        {p.rotation[0], p.rotation[1], p.rotation[2], p.rotation[3]}},
+                       colours_[i]});
+    }
+    // The gripper hovers above the tallest tower, carrying the held block.
+    float gz = std::max(top, 2 * kHalf) + 0.12f;
+    scene.push_back({&gripper_mesh_, {{0, 0, gz + 0.015f}, {0, 0, 0, 1}}, {90, 90, 95}});
+    if (layout.held >= 0) {
+      scene.push_back({&block_mesh_, {{0, 0, gz - kHalf}, {0, 0, 0, 1}}, colours_[layout.held]});
+    }
+  }
+
+  render3d::Camera DefaultCamera() const override {
+    const float half_width = SlotX(blocks_.size() - 1) + kSpacing;
+    const float d = std::max(0.45f, 2.6f * half_width);
+    render3d::Camera c;
+    c.target = {0, 0, 0.08f};
+    c.eye = {0, -d * 0.85f, 0.08f + d * 0.5f};
+    c.fov_y_deg = 40;
+    return c;
+  }
+
+ private:
+  BlocksTask()
+      : box_(btVector3(kHalf, kHalf, kHalf)),
+        block_mesh_(render3d::MakeBox({kHalf, kHalf, kHalf})),
+        gripper_mesh_(render3d::MakeBox({0.04f, 0.03f, 0.015f})) {
+    spec_.shape = &box_;
+    spec_.mass = 0.1f;
+  }
+
+  absl::Status Setup(std::shared_ptr<const PddlTask> symbolic, const ViewOptions& view) {
+    const TaskInfo& info = symbolic->info();
+    const bool typed = symbolic->domain().FindPredicate("on") != nullptr &&
+                       std::any_of(symbolic->domain().types.begin(), symbolic->domain().types.end(),
+                                   [](const TypeDef& t) { return t.name == "block"; });
+    for (const Object& o : info.objects) {
+      bool is_block = typed ? symbolic->domain().IsSubtype(o.type, "block") : o.type != "robot";
+      if (is_block) blocks_.push_back(o.name);
+    }
+    if (blocks_.empty()) return absl::InvalidArgumentError("bullet-blocks: the problem has no blocks");
+    if (blocks_.size() > 64) {
+      return absl::InvalidArgumentError("bullet-blocks: at most 64 blocks fit on the table");
+    }
+    info_ = info;  // AtomIdOf needs the index before Init copies it again
+    const int n = blocks_.size();
+    on_.assign(n * n, -1);
+    ontable_.assign(n, -1);
+    clear_.assign(n, -1);
+    holding_.assign(n, -1);
+    for (int i = 0; i < n; ++i) {
+      ontable_[i] = AtomIdOf("ontable", {blocks_[i]});
+      clear_[i] = AtomIdOf("clear", {blocks_[i]});
+      holding_[i] = AtomIdOf("holding", {blocks_[i]});
+      for (int j = 0; j < n; ++j) on_[i * n + j] = AtomIdOf("on", {blocks_[i], blocks_[j]});
+    }
+    has_ontable_ = symbolic->domain().FindPredicate("ontable") != nullptr;
+    for (size_t a = 0; a < info.atoms.size(); ++a) {
+      if (info.atoms[a].predicate == "handempty") handempty_.push_back(a);
+      if (info.atoms[a].predicate == "handfull") handfull_.push_back(a);
+    }
+    geometric_atoms_.clear();
+    for (const auto* v : {&on_, &ontable_, &clear_, &holding_, &handempty_, &handfull_}) {
+      geometric_atoms_.insert(geometric_atoms_.end(), v->begin(), v->end());
+    }
+    auto index = [&](const std::string& name) {
+      return static_cast<int>(std::find(blocks_.begin(), blocks_.end(), name) - blocks_.begin());
+    };
+    for (const GroundAction& a : info.actions) {
+      SkillCall call;
+      if (a.name == "pick-up" || a.name == "pickup") {
+        call.skill = Skill::kPickUp;
+      } else if (a.name == "put-down" || a.name == "putdown") {
+        call.skill = Skill::kPutDown;
+      } else if (a.name == "stack") {
+        call.skill = Skill::kStack;
+      } else if (a.name == "unstack") {
+        call.skill = Skill::kUnstack;
+      } else {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "bullet-blocks has no skill for action '", a.name,
+            "' (known: pick-up, put-down, stack, unstack)"));
+      }
+      const size_t want = (call.skill == Skill::kStack || call.skill == Skill::kUnstack) ? 2 : 1;
+      std::vector<int> args;
+      for (const std::string& arg : a.args) {
+        if (index(arg) < n) args.push_back(index(arg));
+      }
+      if (args.size() != want) {
+        return absl::InvalidArgumentError(absl::StrCat("bullet-blocks: action ", a.ToString(),
+                                                       " does not name ", want, " block(s)"));
+      }
+      call.x = args[0];
+      if (want == 2) call.y = args[1];
+      skills_.push_back(call);
+    }
+    for (int i = 0; i < n; ++i) colours_.push_back(ObjectColour(blocks_[i], i));
+    table_mesh_ = render3d::MakeBox({SlotX(n - 1) + kSpacing, 0.12f, 0.01f});
+    return Init(std::move(symbolic), view, geometric_atoms_);
+  }
+
+  float SlotX(int slot) const { return (slot - (static_cast<int>(blocks_.size()) - 1) * 0.5f) * kSpacing; }
+
+  // `y` and every block under it, top down (from the PDDL state, which the layout matches).
+  std::vector<int> Chain(int y, absl::Span<const uint64_t> bits) const {
+    const int n = blocks_.size();
+    std::vector<int> chain;
+    for (int b = y; b >= 0 && static_cast<int>(chain.size()) <= n;) {
+      chain.push_back(b);
+      int below = -1;
+      for (int j = 0; j < n; ++j) {
+        if (HasBit(bits, on_[b * n + j])) below = j;
+      }
+      b = below;
+    }
+    std::reverse(chain.begin(), chain.end());  // bottom up: canonical load order
+    return chain;
+  }
+
+  std::optional<int> FreeSlot(const Layout& layout) const {
+    for (int s = 0; s < static_cast<int>(blocks_.size()); ++s) {
+      bool used = false;
+      for (int i = 0; i < static_cast<int>(blocks_.size()) && !used; ++i) {
+        if (i == layout.held) continue;
+        used = std::fabs(layout.poses[i].position[0] - SlotX(s)) < kSpacing * 0.5f &&
+               std::fabs(layout.poses[i].position[1]) < kSpacing * 0.5f;
+      }
+      if (!used) return s;
+    }
+    return std::nullopt;
+  }
+
+  btBoxShape box_;
+  BodySpec spec_;
+  float place_offset_ = 0;
+  std::vector<std::string> blocks_;
+  std::vector<int> on_, ontable_, clear_, holding_, handempty_, handfull_, geometric_atoms_;
+  bool has_ontable_ = true;
+  std::vector<SkillCall> skills_;
+  std::vector<render3d::Rgb> colours_;
+  render3d::Mesh block_mesh_, gripper_mesh_, table_mesh_;
+};
+
+}  // namespace
+
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec) {
+  return BlocksTask::Create(spec);
+}
+
+}  // namespace symbolizer::sim::bullet

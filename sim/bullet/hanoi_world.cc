@@ -1,0 +1,382 @@
+// bullet-hanoi: disks as tilt-locked cylinders (free cylinders rock and flip, SIM.md §4.4) on
+// visual-only pegs; a move drops the disk 1 mm above its target on the target peg's axis.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "btBulletDynamicsCommon.h"
+#include "core/util/status_macros.h"
+#include "sim/bullet/bullet_worlds.h"
+
+namespace symbolizer::sim::bullet {
+
+const char kHanoiDomain[] = R"((define (domain hanoi)
+  (:requirements :strips)
+  (:predicates (clear ?x) (on ?x ?y) (smaller ?x ?y))
+  (:action move
+    :parameters (?disc ?from ?to)
+    :precondition (and (smaller ?to ?disc) (on ?disc ?from) (clear ?disc) (clear ?to))
+    :effect (and (clear ?from) (on ?disc ?to) (not (on ?disc ?from)) (not (clear ?to)))))
+)";
+
+namespace {
+
+constexpr float kHalfThick = 0.01f;  // 2 cm disks
+constexpr float kMinRadius = 0.02f;
+constexpr float kRadiusStep = 0.008f;
+constexpr float kDropGap = 0.001f;
+constexpr float kEps = 0.003f;       // read-back height tolerance
+constexpr float kAxisTol = 0.005f;   // read-back: disk centre to peg axis
+constexpr float kTiltLimit = 10.0f;  // degrees
+
+class HanoiTask final : public PhysicsTask {
+ public:
+  static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec) {
+    nlohmann::json extra;
+    SYM_ASSIGN_OR_RETURN(ViewOptions view,
+                         ParseViewOptions(spec.options_json, {"max_settle_steps"}, &extra));
+    const std::string& domain_text = spec.domain_pddl.empty() ? kHanoiDomain : spec.domain_pddl;
+    SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
+    SYM_ASSIGN_OR_RETURN(pddl::Problem problem, pddl::ParseProblem(spec.problem_pddl, domain, "problem"));
+    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,
+                         PddlTask::FromParsed(std::move(domain), std::move(problem)));
+    auto task = std::shared_ptr<HanoiTask>(new HanoiTask());
+    if (extra.contains("max_settle_steps")) {
+      const auto& v = extra["max_settle_steps"];
+      if (!v.is_number_integer() || v.get<int>() < 10 || v.get<int>() > 10000) {
+        return absl::InvalidArgumentError("option max_settle_steps: expected an integer in 10..10000");
+      }
+      task->settle_.max_steps = v.get<int>();
+    }
+    SYM_RETURN_IF_ERROR(task->Setup(std::move(symbolic), view));
+    return std::shared_ptr<const PhysicsTask>(std::move(task));
+  }
+
+ protected:
+  size_t NumBodies() const override { return disks_.size(); }
+  const BodySpec* SpecOf(int body) const override { return &specs_[body]; }
+
+  std::optional<Layout> Simulate(const Layout& parent, absl::Span<const uint64_t> parent_bits,
+                                 ActionId action, Scratch& scratch,
+                                 std::string* why) const override {
+    const Move& m = moves_[action];
+    Layout next = parent;
+    BodyPose p;
+    std::vector<int> settle;
+    if (m.to_disk >= 0) {
+      const BodyPose& below = parent.poses[m.to_disk];
+      p.position = {below.position[0], below.position[1],
+                    below.position[2] + 2 * kHalfThick + kDropGap};
+      settle = Chain(m.to_disk, parent_bits);
+    } else {
+      p.position = {PegX(m.to_peg), 0, kHalfThick + kDropGap};
+    }
+    next.poses[m.disk] = p;
+    // The source stack loses its top disk; it is settled too (cheap: already at rest).
+    if (m.from_disk >= 0) {
+      for (int d : Chain(m.from_disk, parent_bits)) settle.push_back(d);
+    }
+    settle.push_back(m.disk);
+    std::optional<std::vector<BodyPose>> settled = SettleStable(scratch, Bodies(next, settle), why);
+    if (!settled) return std::nullopt;
+    Place(settle, *settled, next);
+    return next;
+  }
+
+  absl::Status ReadGeometry(const Layout& layout, std::vector<uint64_t>& bits) const override {
+    const int nd = disks_.size();
+    std::vector<bool> covered(objects_.size(), false);
+    std::vector<int> peg_of(nd, -1);
+    for (int d = 0; d < nd; ++d) {
+      const BodyPose& p = layout.poses[d];
+      if (p.TiltDegrees() > kTiltLimit) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("disk ", disks_[d], " is tilted ", p.TiltDegrees(), " degrees"));
+      }
+      for (int g = 0; g < static_cast<int>(pegs_.size()); ++g) {
+        if (std::hypot(p.position[0] - PegX(g), p.position[1]) <= kAxisTol) peg_of[d] = g;
+      }
+      if (peg_of[d] < 0) {
+        return absl::InvalidArgumentError(absl::StrCat("disk ", disks_[d], " is on no peg"));
+      }
+    }
+    for (int d = 0; d < nd; ++d) {
+      const BodyPose& p = layout.poses[d];
+      float bottom = p.position[2] - kHalfThick;
+      int support = -1;  // object index
+      if (std::fabs(bottom) <= kEps) {
+        support = peg_object_[peg_of[d]];
+      } else {
+        for (int e = 0; e < nd; ++e) {
+          if (e == d || peg_of[e] != peg_of[d]) continue;
+          if (std::fabs(bottom - (layout.poses[e].position[2] + kHalfThick)) > kEps) continue;
+          if (support >= 0) {
+            return absl::InvalidArgumentError(absl::StrCat("disk ", disks_[d], " rests on two disks"));
+          }
+          support = disk_object_[e];
+        }
+      }
+      if (support < 0) {
+        return absl::InvalidArgumentError(absl::StrCat("disk ", disks_[d], " is floating"));
+      }
+      if (covered[support]) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("two disks rest on ", objects_[support]));
+      }
+      covered[support] = true;
+      int atom = on_[d * objects_.size() + support];
+      if (atom < 0) {
+        return absl::InvalidArgumentError(absl::StrCat("the geometry shows (on ", disks_[d], " ",
+                                                       objects_[support],
+                                                       "), which is outside the atom space"));
+      }
+      SetBit(bits, atom);
+    }
+    for (size_t o = 0; o < objects_.size(); ++o) {
+      if (!covered[o]) SetBit(bits, clear_[o]);
+    }
+    return absl::OkStatus();
+  }
+
+  absl::StatusOr<Layout> CanonicalLayout(absl::Span<const uint64_t> bits) const override {
+    const int nd = disks_.size(), no = objects_.size();
+    std::vector<int> support(nd, -1), above(no, -1);
+    for (int d = 0; d < nd; ++d) {
+      std::vector<std::string> names;
+      for (int o = 0; o < no; ++o) {
+        if (!HasBit(bits, on_[d * no + o])) continue;
+        names.push_back(objects_[o]);
+        support[d] = o;
+      }
+      if (names.size() != 1) {
+        return absl::InvalidArgumentError(
+            names.empty() ? absl::StrCat("disk ", disks_[d], " is on nothing")
+                          : absl::StrCat("disk ", disks_[d], " cannot be on ",
+                                         absl::StrJoin(names, " and "), " at once"));
+      }
+      int o = support[d];
+      if (o == disk_object_[d]) {
+        return absl::InvalidArgumentError(absl::StrCat("disk ", disks_[d], " cannot be on itself"));
+      }
+      if (disk_of_object_[o] >= 0 && rank_[disk_of_object_[o]] < rank_[d]) {
+        return absl::InvalidArgumentError(absl::StrCat("disk ", disks_[d], " cannot rest on the smaller disk ",
+                                                       objects_[o]));
+      }
+      if (above[o] >= 0) {
+        return absl::InvalidArgumentError(absl::StrCat("disks ", disks_[above[o]], " and ", disks_[d],
+                                                       " cannot both be on ", objects_[o]));
+      }
+      above[o] = d;
+    }
+    for (int o = 0; o < no; ++o) {
+      bool clear = above[o] < 0;
+      if (clear_[o] >= 0 && HasBit(bits, clear_[o]) != clear) {
+        return absl::InvalidArgumentError(absl::StrCat("(clear ", objects_[o], ") is ",
+                                                       clear ? "missing" : "stated", " but ",
+                                                       objects_[o],
+                                                       clear ? " has nothing on it" : " has a disk on it"));
+      }
+    }
+    Layout layout;
+    layout.poses.resize(nd);
+    int placed = 0;
+    for (size_t g = 0; g < pegs_.size(); ++g) {
+      int level = 0;
+      for (int d = above[peg_object_[g]]; d >= 0; d = above[disk_object_[d]], ++level) {
+        if (level > nd) break;
+        layout.poses[d].position = {PegX(g), 0, kHalfThick + 2 * kHalfThick * level};
+        ++placed;
+      }
+    }
+    if (placed != nd) {
+      return absl::InvalidArgumentError("the on atoms form a cycle: some disks stand on no peg");
+    }
+    return layout;
+  }
+
+  void BuildScene(const Layout& layout, std::vector<render3d::Instance>& scene) const override {
+    scene.push_back({&base_mesh_, {{0, 0, -0.01f}, {0, 0, 0, 1}}, {150, 110, 70}});
+    for (size_t g = 0; g < pegs_.size(); ++g) {
+      scene.push_back({&peg_mesh_, {{PegX(g), 0, peg_half_height_}, {0, 0, 0, 1}}, {120, 85, 50}});
+    }
+    for (size_t d = 0; d < disks_.size(); ++d) {
+      const BodyPose& p = layout.poses[d];
+      scene.push_back({&disk_meshes_[d],
+                       {{p.position[0], p.position[1], p.position[2]},
+                        {p.rotation[0], p.rotation[1], p.rotation[2], p.rotation[3]}},
+                       colours_[d]});
+    }
+  }
+
+  render3d::Camera DefaultCamera() const override {
+    const float half_width = PegX(pegs_.size() - 1) + peg_spacing_ * 0.5f;
+    const float d = std::max(0.4f, 2.4f * half_width);
+    render3d::Camera c;
+    c.target = {0, 0, peg_half_height_ * 0.8f};
+    c.eye = {0, -d * 0.9f, peg_half_height_ + d * 0.45f};
+    c.fov_y_deg = 40;
+    return c;
+  }
+
+ private:
+  struct Move {
+    int disk = -1;
+    int from_disk = -1;  // disk index, or -1 when `from` is a peg
+    int to_disk = -1;
+    int to_peg = -1;
+  };
+
+  HanoiTask() = default;
+
+  absl::Status Setup(std::shared_ptr<const PddlTask> symbolic, const ViewOptions& view) {
+    const TaskInfo& info = symbolic->info();
+    info_ = info;
+    for (const Object& o : info.objects) objects_.push_back(o.name);
+    const int no = objects_.size();
+    auto index = [&](const std::string& name) {
+      return static_cast<int>(std::find(objects_.begin(), objects_.end(), name) - objects_.begin());
+    };
+    // (smaller x y): y is smaller than x. Disks are the objects that are smaller than something.
+    std::vector<std::vector<bool>> smaller(no, std::vector<bool>(no, false));
+    std::vector<bool> is_disk(no, false);
+    for (const Atom& a : symbolic->problem().init) {
+      if (a.predicate != "smaller" || a.args.size() != 2) continue;
+      int x = index(a.args[0]), y = index(a.args[1]);
+      if (x >= no || y >= no) continue;
+      smaller[x][y] = true;
+      is_disk[y] = true;
+    }
+    disk_of_object_.assign(no, -1);
+    for (int o = 0; o < no; ++o) {
+      if (is_disk[o]) {
+        disk_of_object_[o] = disks_.size();
+        disks_.push_back(objects_[o]);
+        disk_object_.push_back(o);
+      } else {
+        pegs_.push_back(objects_[o]);
+        peg_object_.push_back(o);
+      }
+    }
+    if (pegs_.empty() || disks_.empty()) {
+      return absl::InvalidArgumentError(
+          "bullet-hanoi needs pegs and disks: disks are the objects named as the smaller (second) "
+          "argument of a (smaller ?x ?y) atom, pegs the others");
+    }
+    if (disks_.size() > 12) return absl::InvalidArgumentError("bullet-hanoi: at most 12 disks");
+    const int nd = disks_.size();
+    // Sizes: the smaller relation must totally order the disks.
+    rank_.assign(nd, 0);
+    for (int a = 0; a < nd; ++a) {
+      for (int b = 0; b < nd; ++b) {
+        if (a == b) continue;
+        bool ab = smaller[disk_object_[a]][disk_object_[b]], ba = smaller[disk_object_[b]][disk_object_[a]];
+        if (ab == ba) {
+          return absl::InvalidArgumentError(absl::StrCat(
+              "the smaller atoms must order every pair of disks exactly one way; ", disks_[a], " and ",
+              disks_[b], ab ? " are each smaller than the other" : " are not ordered"));
+        }
+        if (ab) ++rank_[a];  // b is smaller than a
+      }
+    }
+    for (int a = 0; a < nd; ++a) {
+      for (int b = a + 1; b < nd; ++b) {
+        if (rank_[a] == rank_[b]) {
+          return absl::InvalidArgumentError(
+              absl::StrCat("the smaller atoms are not transitive around ", disks_[a]));
+        }
+      }
+    }
+    float max_radius = kMinRadius + kRadiusStep * (nd - 1);
+    peg_spacing_ = 2 * max_radius + 0.04f;
+    peg_half_height_ = (nd + 1) * kHalfThick + 0.02f;
+    shapes_.reserve(nd);
+    specs_.resize(nd);
+    for (int d = 0; d < nd; ++d) {
+      float r = kMinRadius + kRadiusStep * rank_[d];
+      shapes_.push_back(std::make_unique<btCylinderShapeZ>(btVector3(r, r, kHalfThick)));
+      specs_[d].shape = shapes_.back().get();
+      specs_[d].mass = 0.05f + 0.02f * rank_[d];
+      specs_[d].tilt_locked = true;
+      disk_meshes_.push_back(render3d::MakeCylinder(r, kHalfThick, 32));
+      colours_.push_back(ObjectColour(disks_[d], rank_[d]));
+    }
+    peg_mesh_ = render3d::MakeCylinder(0.006f, peg_half_height_, 12);
+    base_mesh_ = render3d::MakeBox({PegX(pegs_.size() - 1) + peg_spacing_ * 0.5f, max_radius + 0.03f, 0.01f});
+    on_.assign(nd * no, -1);
+    clear_.assign(no, -1);
+    std::vector<int> owned;
+    for (int o = 0; o < no; ++o) {
+      clear_[o] = AtomIdOf("clear", {objects_[o]});
+      owned.push_back(clear_[o]);
+    }
+    for (int d = 0; d < nd; ++d) {
+      for (int o = 0; o < no; ++o) {
+        on_[d * no + o] = AtomIdOf("on", {disks_[d], objects_[o]});
+        owned.push_back(on_[d * no + o]);
+      }
+    }
+    for (const GroundAction& a : info.actions) {
+      if (a.name != "move" || a.args.size() != 3) {
+        return absl::InvalidArgumentError(absl::StrCat("bullet-hanoi has no skill for action ",
+                                                       a.ToString(), " (known: move disc from to)"));
+      }
+      Move m;
+      int d = index(a.args[0]), from = index(a.args[1]), to = index(a.args[2]);
+      if (d >= no || disk_of_object_[d] < 0 || from >= no || to >= no) {
+        return absl::InvalidArgumentError(absl::StrCat("bullet-hanoi: action ", a.ToString(),
+                                                       " does not move a disk"));
+      }
+      m.disk = disk_of_object_[d];
+      m.from_disk = disk_of_object_[from];
+      m.to_disk = disk_of_object_[to];
+      if (m.to_disk < 0) {
+        m.to_peg = std::find(peg_object_.begin(), peg_object_.end(), to) - peg_object_.begin();
+      }
+      moves_.push_back(m);
+    }
+    return Init(std::move(symbolic), view, owned);
+  }
+
+  float PegX(size_t g) const {
+    return (static_cast<float>(g) - (static_cast<float>(pegs_.size()) - 1) * 0.5f) * peg_spacing_;
+  }
+
+  // `d` and the disks under it, bottom up.
+  std::vector<int> Chain(int d, absl::Span<const uint64_t> bits) const {
+    const int nd = disks_.size(), no = objects_.size();
+    std::vector<int> chain;
+    for (int b = d; b >= 0 && static_cast<int>(chain.size()) <= nd;) {
+      chain.push_back(b);
+      int below = -1;
+      for (int o = 0; o < no; ++o) {
+        if (HasBit(bits, on_[b * no + o])) below = disk_of_object_[o];
+      }
+      b = below;
+    }
+    std::reverse(chain.begin(), chain.end());
+    return chain;
+  }
+
+  std::vector<std::string> objects_, disks_, pegs_;
+  std::vector<int> disk_object_, peg_object_, disk_of_object_, rank_;
+  std::vector<int> on_, clear_;
+  std::vector<Move> moves_;
+  std::vector<std::unique_ptr<btCylinderShapeZ>> shapes_;
+  std::vector<BodySpec> specs_;
+  std::vector<render3d::Mesh> disk_meshes_;
+  std::vector<render3d::Rgb> colours_;
+  render3d::Mesh peg_mesh_, base_mesh_;
+  float peg_spacing_ = 0.2f;
+  float peg_half_height_ = 0.1f;
+};
+
+}  // namespace
+
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletHanoi(const TaskSpec& spec) {
+  return HanoiTask::Create(spec);
+}
+
+}  // namespace symbolizer::sim::bullet

@@ -1,0 +1,319 @@
+#include "sim/bullet/physics_task.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "core/util/status_macros.h"
+#include "sim/render/colors.h"
+
+namespace symbolizer::sim::bullet {
+namespace {
+
+absl::StatusOr<render3d::Vec3> ParseVec3(const nlohmann::json& j, absl::string_view key) {
+  if (!j.is_array() || j.size() != 3) {
+    return absl::InvalidArgumentError(absl::StrCat("option camera.", key, ": expected [x, y, z]"));
+  }
+  float v[3];
+  for (int i = 0; i < 3; ++i) {
+    if (!j[i].is_number()) {
+      return absl::InvalidArgumentError(absl::StrCat("option camera.", key, ": expected numbers"));
+    }
+    v[i] = j[i].get<float>();
+    if (!std::isfinite(v[i]) || std::fabs(v[i]) > 1000) {
+      return absl::InvalidArgumentError(absl::StrCat("option camera.", key, ": out of range"));
+    }
+  }
+  return render3d::Vec3{v[0], v[1], v[2]};
+}
+
+absl::StatusOr<int> ParseSize(const nlohmann::json& j, absl::string_view key) {
+  if (!j.is_number_integer() || j.get<int64_t>() < 16 || j.get<int64_t>() > 4096) {
+    return absl::InvalidArgumentError(absl::StrCat("option ", key, ": expected an integer in 16..4096"));
+  }
+  return static_cast<int>(j.get<int64_t>());
+}
+
+}  // namespace
+
+render3d::Camera ViewOptions::Apply(render3d::Camera camera) const {
+  if (eye) camera.eye = *eye;
+  if (target) camera.target = *target;
+  if (up) camera.up = *up;
+  if (fov) camera.fov_y_deg = *fov;
+  return camera;
+}
+
+absl::StatusOr<ViewOptions> ParseViewOptions(absl::string_view options_json,
+                                             const std::vector<std::string>& extra_keys,
+                                             nlohmann::json* parsed) {
+  ViewOptions view;
+  *parsed = nlohmann::json::object();
+  if (options_json.empty()) return view;
+  nlohmann::json j = nlohmann::json::parse(options_json.begin(), options_json.end(), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    return absl::InvalidArgumentError("world options: expected a JSON object");
+  }
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& key = it.key();
+    const nlohmann::json& v = it.value();
+    if (key == "width") {
+      SYM_ASSIGN_OR_RETURN(view.width, ParseSize(v, key));
+    } else if (key == "height") {
+      SYM_ASSIGN_OR_RETURN(view.height, ParseSize(v, key));
+    } else if (key == "supersample") {
+      if (!v.is_boolean()) return absl::InvalidArgumentError("option supersample: expected a boolean");
+      view.supersample = v.get<bool>();
+    } else if (key == "camera") {
+      if (!v.is_object()) return absl::InvalidArgumentError("option camera: expected an object");
+      for (auto c = v.begin(); c != v.end(); ++c) {
+        if (c.key() == "eye") {
+          SYM_ASSIGN_OR_RETURN(view.eye, ParseVec3(c.value(), c.key()));
+        } else if (c.key() == "target") {
+          SYM_ASSIGN_OR_RETURN(view.target, ParseVec3(c.value(), c.key()));
+        } else if (c.key() == "up") {
+          SYM_ASSIGN_OR_RETURN(view.up, ParseVec3(c.value(), c.key()));
+        } else if (c.key() == "fov") {
+          if (!c.value().is_number() || !(c.value().get<float>() > 1) ||
+              !(c.value().get<float>() < 170)) {
+            return absl::InvalidArgumentError("option camera.fov: expected degrees in (1, 170)");
+          }
+          view.fov = c.value().get<float>();
+        } else {
+          return absl::InvalidArgumentError(absl::StrCat(
+              "option camera: unknown key '", c.key(), "' (known: eye, target, up, fov)"));
+        }
+      }
+    } else if (std::find(extra_keys.begin(), extra_keys.end(), key) != extra_keys.end()) {
+      (*parsed)[key] = v;
+    } else {
+      std::vector<std::string> known = {"width", "height", "supersample", "camera"};
+      known.insert(known.end(), extra_keys.begin(), extra_keys.end());
+      return absl::InvalidArgumentError(absl::StrCat("world options: unknown key '", key,
+                                                     "' (known: ", absl::StrJoin(known, ", "), ")"));
+    }
+  }
+  return view;
+}
+
+render3d::Rgb ObjectColour(absl::string_view name, size_t index) {
+  cv::Scalar bgr = render::ColorInName(name).value_or(render::Tab10(index));
+  auto ch = [](double v) { return static_cast<uint8_t>(std::clamp(v, 0.0, 255.0)); };
+  return render3d::Rgb{ch(bgr[2]), ch(bgr[1]), ch(bgr[0])};
+}
+
+absl::Status PhysicsTask::Init(std::shared_ptr<const PddlTask> symbolic, ViewOptions view,
+                               const std::vector<int>& geometric_atoms) {
+  symbolic_ = std::move(symbolic);
+  view_ = view;
+  info_ = symbolic_->info();
+  geometric_mask_.assign(info_.words_per_state(), 0);
+  for (int atom : geometric_atoms) {
+    if (atom >= 0) geometric_mask_[atom >> 6] |= uint64_t{1} << (atom & 63);
+  }
+  SYM_ASSIGN_OR_RETURN(Layout initial, CanonicalLayout(info_.initial.bits));
+  // Settle the canonical layout once so the initial state is a physical rest pose.
+  {
+    std::vector<int> which;
+    for (int b = 0; b < static_cast<int>(initial.poses.size()); ++b) {
+      if (b != initial.held) which.push_back(b);
+    }
+    ScratchPool::Lease scratch = pool_.Get();
+    std::string why;
+    std::optional<std::vector<BodyPose>> settled =
+        SettleStable(*scratch, Bodies(initial, which), &why);
+    if (!settled) {
+      return absl::InvalidArgumentError(absl::StrCat("initial scene is unstable: ", why));
+    }
+    Place(which, *settled, initial);
+  }
+  info_.initial.snapshot = EncodeLayout(initial);
+  absl::StatusOr<std::vector<uint64_t>> back = ReadBack(initial, info_.initial.bits);
+  if (!back.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("initial scene cannot be realised: ", back.status().message()));
+  }
+  if (*back != info_.initial.bits) {
+    return absl::InvalidArgumentError(
+        "initial scene cannot be realised: the atoms measured on its layout differ from the "
+        "initial atoms");
+  }
+  return absl::OkStatus();
+}
+
+int PhysicsTask::AtomIdOf(absl::string_view predicate, std::vector<std::string> args) const {
+  std::optional<AtomId> id = info_.FindAtom(Atom{std::string(predicate), std::move(args), false});
+  return id ? static_cast<int>(*id) : -1;
+}
+
+absl::StatusOr<std::vector<uint64_t>> PhysicsTask::ReadBack(const Layout& layout,
+                                                            absl::Span<const uint64_t> base) const {
+  std::vector<uint64_t> bits(base.begin(), base.end());
+  for (size_t w = 0; w < bits.size(); ++w) bits[w] &= ~geometric_mask_[w];
+  SYM_RETURN_IF_ERROR(ReadGeometry(layout, bits));
+  return bits;
+}
+
+absl::StatusOr<Layout> PhysicsTask::LayoutOf(StateView state) const {
+  SYM_RETURN_IF_ERROR(symbolic_->CheckState(state));
+  if (state.snapshot.empty()) return CanonicalLayout(state.bits);
+  SYM_ASSIGN_OR_RETURN(Layout layout, DecodeLayout(state.snapshot, NumBodies()));
+  absl::StatusOr<std::vector<uint64_t>> back = ReadBack(layout, state.bits);
+  if (!back.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("state snapshot is not a valid scene: ", back.status().message()));
+  }
+  if (!std::equal(back->begin(), back->end(), state.bits.begin())) {
+    return absl::InvalidArgumentError("state snapshot disagrees with the state's atoms");
+  }
+  return layout;
+}
+
+std::vector<SimBody> PhysicsTask::Bodies(const Layout& layout, const std::vector<int>& which) const {
+  std::vector<SimBody> bodies = statics_;
+  for (int b : which) bodies.push_back(SimBody{SpecOf(b), layout.poses[b]});
+  return bodies;
+}
+
+void PhysicsTask::Place(const std::vector<int>& which, const std::vector<BodyPose>& settled,
+                        Layout& layout) const {
+  for (size_t k = 0; k < which.size(); ++k) layout.poses[which[k]] = settled[statics_.size() + k];
+}
+
+std::optional<std::vector<BodyPose>> PhysicsTask::SettleStable(Scratch& scratch,
+                                                               const std::vector<SimBody>& bodies,
+                                                               std::string* why) const {
+  if (bodies.empty()) return std::vector<BodyPose>();
+  SettleResult r = scratch.Settle(bodies, settle_);
+  if (!r.at_rest) {
+    *why = absl::StrCat("bodies still moving after ", r.steps, " settle steps");
+    return std::nullopt;
+  }
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    if (bodies[i].spec->mass <= 0) continue;
+    float d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      float d = r.poses[i].position[k] - bodies[i].pose.position[k];
+      d2 += d * d;
+    }
+    if (std::sqrt(d2) > limits_.max_displacement) {
+      *why = absl::StrCat("body moved ", std::sqrt(d2) * 1000, " mm while settling (limit ",
+                          limits_.max_displacement * 1000, " mm)");
+      return std::nullopt;
+    }
+    if (r.poses[i].TiltDegrees() > limits_.max_tilt_deg) {
+      *why = absl::StrCat("body tilted ", r.poses[i].TiltDegrees(), " degrees (limit ",
+                          limits_.max_tilt_deg, ")");
+      return std::nullopt;
+    }
+  }
+  return std::move(r.poses);
+}
+
+absl::StatusOr<Trial> PhysicsTask::Try(StateView state, ActionId action) const {
+  if (action >= info_.actions.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("action id ", action, " is outside the ", info_.actions.size(), "-action space"));
+  }
+  SYM_ASSIGN_OR_RETURN(Layout layout, LayoutOf(state));
+  Trial trial;
+  if (!symbolic_->Applicable(state, action)) {
+    trial.outcome = Outcome::kNotApplicable;
+    trial.detail = symbolic_->grounded().DescribeUnmet(state.bits, action);
+    return trial;
+  }
+  std::vector<uint64_t> predicted(info_.words_per_state());
+  symbolic_->grounded().Apply(state.bits, action, predicted.data());
+  std::optional<Layout> next;
+  {
+    ScratchPool::Lease scratch = pool_.Get();
+    next = Simulate(layout, state.bits, action, *scratch, &trial.detail);
+  }
+  if (!next) {
+    trial.outcome = Outcome::kUnstable;
+    return trial;
+  }
+  trial.layout = std::move(*next);
+  absl::StatusOr<std::vector<uint64_t>> back = ReadBack(trial.layout, predicted);
+  if (!back.ok()) {
+    trial.outcome = Outcome::kMismatch;
+    trial.detail = std::string(back.status().message());
+    return trial;
+  }
+  trial.bits = *std::move(back);
+  trial.outcome = trial.bits == predicted ? Outcome::kApplied : Outcome::kMismatch;
+  if (trial.outcome == Outcome::kMismatch) trial.detail = "measured atoms differ from PDDL's";
+  return trial;
+}
+
+absl::Status PhysicsTask::Expand(absl::Span<const StateView> states, ExpandResult& out) const {
+  const size_t words = info_.words_per_state();
+  out.Clear(words);
+  std::vector<Layout> layouts;
+  layouts.reserve(states.size());
+  for (const StateView& s : states) {
+    SYM_ASSIGN_OR_RETURN(Layout l, LayoutOf(s));
+    layouts.push_back(std::move(l));
+  }
+  ScratchPool::Lease scratch = pool_.Get();
+  std::vector<uint64_t> predicted(words);
+  std::string why;
+  for (size_t i = 0; i < states.size(); ++i) {
+    for (ActionId a : symbolic_->ApplicableActions(states[i])) {
+      symbolic_->grounded().Apply(states[i].bits, a, predicted.data());
+      std::optional<Layout> next = Simulate(layouts[i], states[i].bits, a, *scratch, &why);
+      if (!next) continue;
+      absl::StatusOr<std::vector<uint64_t>> back = ReadBack(*next, predicted);
+      if (!back.ok() || *back != predicted) continue;  // physically failed: not applicable
+      out.Add(a, predicted, EncodeLayout(*next));
+    }
+    out.EndParent();
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::optional<State>> PhysicsTask::Step(StateView state, ActionId action) const {
+  SYM_ASSIGN_OR_RETURN(Trial trial, Try(state, action));
+  if (trial.outcome != Outcome::kApplied) return std::optional<State>();
+  return std::optional<State>(State(std::move(trial.bits), EncodeLayout(trial.layout)));
+}
+
+std::vector<Atom> PhysicsTask::GroundTruth(StateView state) const {
+  absl::StatusOr<Layout> layout = LayoutOf(state);
+  if (layout.ok()) {
+    absl::StatusOr<std::vector<uint64_t>> bits = ReadBack(*layout, state.bits);
+    if (bits.ok()) return info_.AtomsOf(StateView{*bits, {}});
+  }
+  return info_.AtomsOf(state);
+}
+
+absl::StatusOr<render3d::Image> PhysicsTask::RenderImage(StateView state, int width,
+                                                         int height) const {
+  SYM_ASSIGN_OR_RETURN(Layout layout, LayoutOf(state));
+  std::vector<render3d::Instance> scene;
+  BuildScene(layout, scene);
+  render3d::RenderSettings settings;
+  settings.width = width > 0 ? width : view_.width;
+  settings.height = height > 0 ? height : view_.height;
+  settings.supersample = view_.supersample;
+  return render3d::Render(scene, view_.Apply(DefaultCamera()), settings);
+}
+
+absl::StatusOr<Observation> PhysicsTask::Render(StateView state,
+                                                const RenderOptions& options) const {
+  SYM_ASSIGN_OR_RETURN(render3d::Image image, RenderImage(state, options.width, options.height));
+  SYM_ASSIGN_OR_RETURN(render3d::EncodedImage encoded, render3d::Encode(image, options.format));
+  Observation obs;
+  obs.image = std::move(encoded.bytes);
+  obs.mime_type = std::move(encoded.mime_type);
+  symbolizer::GroundTruth truth;
+  truth.objects = info_.objects;
+  truth.atoms = GroundTruth(state);
+  truth.goal = info_.GoalAtoms();
+  obs.truth = std::move(truth);
+  return obs;
+}
+
+}  // namespace symbolizer::sim::bullet

@@ -1,0 +1,8 @@
+# Physics worlds, the 3D renderer and the kitchen.
+if(TARGET sym_render3d)
+  symbolizer_test(NAME render3d_test SRCS render3d_test.cc DEPS sym_render3d opencv_imgcodecs opencv_core LABELS unit physics)
+endif()
+if(TARGET sym_bullet_core)
+  symbolizer_test(NAME bullet_physics_test SRCS physics_test.cc DEPS sym_bullet_core PkgConfig::BULLET
+                  LABELS unit physics)
+endif()
