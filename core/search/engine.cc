@@ -1,0 +1,202 @@
+#include "core/search/engine.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+
+namespace symbolizer::search {
+
+Engine::Engine(const EngineEnv& env) : env_(env), words_(env.task.words_per_state()) {
+  // Goal literals grouped by state word, so the goal count is a few popcounts.
+  std::map<uint32_t, std::pair<uint64_t, uint64_t>> by_word;
+  for (const GoalLiteral& g : env.task.goal) {
+    if (g.atom >= env.task.atoms.size()) continue;  // checked by RunSearch
+    auto& masks = by_word[g.atom >> 6];
+    (g.positive ? masks.first : masks.second) |= uint64_t{1} << (g.atom & 63);
+  }
+  for (const auto& [word, masks] : by_word) {
+    goal_words_.push_back(word);
+    goal_pos_.push_back(masks.first);
+    goal_neg_.push_back(masks.second);
+    num_goals_ += __builtin_popcountll(masks.first) + __builtin_popcountll(masks.second);
+  }
+  best_goal_count_ = num_goals_;
+  result_.Clear(words_);
+}
+
+size_t Engine::MaxBatch() const {
+  size_t batch = std::max<size_t>(1, env_.successors.preferred_batch());
+  const int64_t max_exp = env_.control.budget.max_expansions;
+  if (max_exp > 0) {
+    const int64_t left = std::max<int64_t>(1, max_exp - stats_.expanded);
+    batch = std::min<size_t>(batch, static_cast<size_t>(left));
+  }
+  return batch;
+}
+
+absl::Status Engine::ExpandBatch(absl::Span<const StateView> states) {
+  ++stats_.successor_calls;
+  stats_.expanded += static_cast<int64_t>(states.size());
+  result_.Clear(words_);
+  absl::Status status = env_.successors.Expand(states, result_);
+  if (!status.ok()) return status;
+  const size_t n = result_.num_successors();
+  if (result_.num_parents() != states.size() || result_.words_per_state != words_ ||
+      result_.bits.size() != n * words_ || result_.begin.back() != n ||
+      (!result_.snapshots.empty() && result_.snapshots.size() != n)) {
+    return absl::InternalError(absl::StrCat(
+        "successor generator returned a malformed batch: ", result_.num_parents(), " parents for ",
+        states.size(), " states, ", result_.words_per_state, " words per state (want ", words_,
+        ")"));
+  }
+  const size_t num_actions = env_.task.actions.size();
+  for (size_t i = 0; i < n; ++i) {
+    if (result_.action[i] >= num_actions) {
+      return absl::InternalError(absl::StrCat("successor generator returned action id ",
+                                              result_.action[i], " outside the action space (",
+                                              num_actions, " actions)"));
+    }
+  }
+  stats_.generated += static_cast<int64_t>(n);
+  return absl::OkStatus();
+}
+
+std::vector<ActionId> Engine::ExtractPlan(const std::vector<Node>& nodes, StateId id) {
+  std::vector<ActionId> plan;
+  while (id != kNoState && nodes[id].parent != kNoState) {
+    plan.push_back(nodes[id].action);
+    id = nodes[id].parent;
+  }
+  std::reverse(plan.begin(), plan.end());
+  return plan;
+}
+
+absl::StatusOr<SearchResult> RunEngine(Engine& engine, const EngineEnv& env) {
+  using Clock = std::chrono::steady_clock;
+  const SearchControl& control = env.control;
+  const Clock::time_point start = Clock::now();
+  const absl::Duration max_time = control.budget.max_time;
+  const Deadline deadline = max_time <= absl::ZeroDuration()
+                                ? control.deadline
+                                : control.deadline.Min(Deadline::In(max_time));
+  const Clock::time_point deadline_at = deadline.time_point();
+  const bool has_deadline = !deadline.infinite();
+  const auto progress_every = absl::ToChronoNanoseconds(control.progress_interval);
+  Clock::time_point next_progress = start + progress_every;
+  // Expansions between clock reads: cheap for in-process search, every step when each call is
+  // a large (remote) batch anyway.
+  const int64_t clock_every = env.successors.preferred_batch() > 1 ? 1 : 256;
+  int64_t next_clock_at = 0;
+  int64_t peak_memory = 0;
+  const Budget& budget = control.budget;
+  SearchStats& stats = engine.stats();
+
+  auto sample_memory = [&] {
+    peak_memory = std::max<int64_t>(peak_memory, static_cast<int64_t>(engine.MemoryBytes()));
+  };
+  auto finish = [&](SearchOutcome outcome) -> absl::StatusOr<SearchResult> {
+    sample_memory();
+    SearchResult result;
+    result.outcome = outcome;
+    if (outcome == SearchOutcome::kSolved) result.plan = std::move(engine.plan());
+    result.stats = stats;
+    result.stats.stored_states = std::max(stats.stored_states, engine.StoredStates());
+    result.stats.peak_memory_bytes = peak_memory;
+    result.stats.search_seconds =
+        std::chrono::duration<double>(Clock::now() - start).count();
+    if (control.on_progress) {
+      control.on_progress(SearchProgress{stats.expanded, stats.generated,
+                                         engine.best_goal_count(),
+                                         result.stats.search_seconds});
+    }
+    return result;
+  };
+  // A generator told to stop reports it as a status; that is our outcome, not an error.
+  auto stop_status = [&](const absl::Status& status) -> absl::StatusOr<SearchResult> {
+    if (absl::IsCancelled(status) && control.cancel != nullptr && control.cancel->cancelled()) {
+      return finish(SearchOutcome::kCancelled);
+    }
+    if (absl::IsDeadlineExceeded(status) && has_deadline && Clock::now() >= deadline_at) {
+      return finish(SearchOutcome::kTimeLimit);
+    }
+    return status;
+  };
+
+  if (control.cancel != nullptr && control.cancel->cancelled()) {
+    return finish(SearchOutcome::kCancelled);
+  }
+  if (absl::Status s = engine.Initialize(); !s.ok()) return stop_status(s);
+  while (!engine.done()) {
+    if (control.cancel != nullptr && control.cancel->cancelled()) {
+      return finish(SearchOutcome::kCancelled);
+    }
+    if ((budget.max_expansions > 0 && stats.expanded >= budget.max_expansions) ||
+        (budget.max_generated > 0 && stats.generated >= budget.max_generated) ||
+        (budget.max_successor_calls > 0 && stats.successor_calls >= budget.max_successor_calls)) {
+      return finish(SearchOutcome::kBudgetExhausted);
+    }
+    if (stats.expanded >= next_clock_at) {
+      next_clock_at = stats.expanded + clock_every;
+      const Clock::time_point now = Clock::now();
+      if (has_deadline && now >= deadline_at) return finish(SearchOutcome::kTimeLimit);
+      sample_memory();
+      if (control.on_progress && now >= next_progress) {
+        next_progress = now + progress_every;
+        control.on_progress(
+            SearchProgress{stats.expanded, stats.generated, engine.best_goal_count(),
+                           std::chrono::duration<double>(now - start).count()});
+      }
+    }
+    if (absl::Status s = engine.Step(); !s.ok()) return stop_status(s);
+  }
+  return finish(engine.outcome());
+}
+
+OptionReader::OptionReader(const EngineOptions& options, absl::string_view engine)
+    : options_(options), engine_(engine) {}
+
+absl::StatusOr<int64_t> OptionReader::Int(const std::string& key, int64_t default_value,
+                                          int64_t min, int64_t max) {
+  used_.push_back(key);
+  auto it = options_.find(key);
+  if (it == options_.end()) return default_value;
+  int64_t value = 0;
+  if (!absl::SimpleAtoi(it->second, &value) || value < min || value > max) {
+    return absl::InvalidArgumentError(absl::StrCat("engine ", engine_, ": option ", key, "=",
+                                                   it->second, " must be an integer in [", min,
+                                                   ", ", max, "]"));
+  }
+  return value;
+}
+
+absl::StatusOr<std::string> OptionReader::Choice(const std::string& key,
+                                                 const std::string& default_value,
+                                                 const std::vector<std::string>& allowed) {
+  used_.push_back(key);
+  auto it = options_.find(key);
+  if (it == options_.end()) return default_value;
+  if (std::find(allowed.begin(), allowed.end(), it->second) == allowed.end()) {
+    return absl::InvalidArgumentError(absl::StrCat("engine ", engine_, ": option ", key, "=",
+                                                   it->second, " must be one of ",
+                                                   absl::StrJoin(allowed, ", ")));
+  }
+  return it->second;
+}
+
+absl::Status OptionReader::CheckAllUsed() const {
+  for (const auto& [key, value] : options_) {
+    if (std::find(used_.begin(), used_.end(), key) == used_.end()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("engine ", engine_, " has no option '", key, "'",
+                       used_.empty() ? std::string(" (it takes none)")
+                                     : absl::StrCat(" (options: ", absl::StrJoin(used_, ", "), ")")));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace symbolizer::search

@@ -1,0 +1,143 @@
+// The shape every search engine shares: Initialize() once, then Step() (one batch of
+// expansions) until done. The driver (RunEngine) owns the loop, so budgets, the deadline,
+// cancellation and progress are handled in one place and checked between steps; the clock is
+// read only every `clock_check_interval` expansions (or every step when batches are large),
+// because a clock read costs about 1.7 us on the machines we run on.
+#ifndef SYMBOLIZER_CORE_SEARCH_ENGINE_H_
+#define SYMBOLIZER_CORE_SEARCH_ENGINE_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "core/search/search.h"
+#include "core/search/state_registry.h"
+
+namespace symbolizer::search {
+
+// Per-node information kept beside the registry (16 bytes).
+struct Node {
+  StateId parent = kNoState;
+  ActionId action = 0;
+  uint32_t g = 0;
+  uint32_t h : 24 = 0;
+  uint32_t closed : 1 = 0;
+  uint32_t rank : 7 = 0;  // novelty rank, where the engine computes one
+};
+static_assert(sizeof(Node) == 16);
+
+// What an engine needs to run.
+struct EngineEnv {
+  const TaskInfo& task;
+  SuccessorGenerator& successors;
+  const SearchControl& control;
+};
+
+class Engine {
+ public:
+  explicit Engine(const EngineEnv& env);
+  virtual ~Engine() = default;
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  // Called once before the first Step.
+  virtual absl::Status Initialize() = 0;
+  // One unit of work; sets Finish(...) when the search is over.
+  virtual absl::Status Step() = 0;
+  // Bytes held by the engine's data structures now.
+  virtual size_t MemoryBytes() const = 0;
+  // States stored by the engine now.
+  virtual int64_t StoredStates() const = 0;
+
+  bool done() const { return done_; }
+  SearchOutcome outcome() const { return outcome_; }
+  std::vector<ActionId>& plan() { return plan_; }
+  SearchStats& stats() { return stats_; }
+  int best_goal_count() const { return best_goal_count_; }
+
+  // Upper bound on states per Expand call: the generator's preferred batch, capped by what is
+  // left of the expansion budget.
+  size_t MaxBatch() const;
+
+ protected:
+  void Finish(SearchOutcome outcome) {
+    done_ = true;
+    outcome_ = outcome;
+  }
+  // Unsatisfied goal literals of a packed state (popcounts over goal masks).
+  int GoalCount(const uint64_t* bits) const {
+    int n = 0;
+    for (size_t i = 0; i < goal_words_.size(); ++i) {
+      const size_t w = goal_words_[i];
+      n += __builtin_popcountll(goal_pos_[i] & ~bits[w]) + __builtin_popcountll(goal_neg_[i] & bits[w]);
+    }
+    return n;
+  }
+  void NoteGoalCount(int h) {
+    if (h < best_goal_count_) best_goal_count_ = h;
+  }
+  int num_goals() const { return num_goals_; }
+  size_t words() const { return words_; }
+  const TaskInfo& task() const { return env_.task; }
+
+  // Expands `states` (expanded += size, successor_calls += 1, generated += successors) into
+  // result(), checking the generator's answer is well formed.
+  absl::Status ExpandBatch(absl::Span<const StateView> states);
+  const ExpandResult& result() const { return result_; }
+
+  // Plan from the root to `id` through the parent pointers in `nodes`.
+  static std::vector<ActionId> ExtractPlan(const std::vector<Node>& nodes, StateId id);
+
+  EngineEnv env_;
+  SearchStats stats_;
+
+ private:
+  size_t words_;
+  int num_goals_ = 0;
+  std::vector<uint32_t> goal_words_;  // words of the state holding goal atoms
+  std::vector<uint64_t> goal_pos_;    // per goal word: atoms that must be true
+  std::vector<uint64_t> goal_neg_;    // per goal word: atoms that must be false
+  int best_goal_count_ = 0;
+  ExpandResult result_;
+  bool done_ = false;
+  SearchOutcome outcome_ = SearchOutcome::kUnsolvable;
+  std::vector<ActionId> plan_;
+};
+
+// Runs `engine` to completion under env.control (budget, deadline, cancellation, progress).
+absl::StatusOr<SearchResult> RunEngine(Engine& engine, const EngineEnv& env);
+
+// Option parsing shared by the engines. Unknown keys are INVALID_ARGUMENT.
+class OptionReader {
+ public:
+  OptionReader(const EngineOptions& options, absl::string_view engine);
+  absl::StatusOr<int64_t> Int(const std::string& key, int64_t default_value, int64_t min,
+                              int64_t max);
+  absl::StatusOr<std::string> Choice(const std::string& key, const std::string& default_value,
+                                     const std::vector<std::string>& allowed);
+  // INVALID_ARGUMENT naming any key no Int/Choice call asked for.
+  absl::Status CheckAllUsed() const;
+
+ private:
+  const EngineOptions& options_;
+  std::string engine_;
+  std::vector<std::string> used_;
+};
+
+// Engine factories (engines_best_first.cc, engines_width.cc).
+absl::StatusOr<std::unique_ptr<Engine>> MakeBestFirstEngine(const std::string& name,
+                                                            const EngineOptions& options,
+                                                            const EngineEnv& env);
+absl::StatusOr<std::unique_ptr<Engine>> MakeWidthEngine(const std::string& name,
+                                                       const EngineOptions& options,
+                                                       const EngineEnv& env);
+
+// Default cap on the novelty tables' memory, overridable with option novelty_memory_mb.
+inline constexpr int64_t kDefaultNoveltyMemoryMb = 512;
+
+}  // namespace symbolizer::search
+
+#endif  // SYMBOLIZER_CORE_SEARCH_ENGINE_H_

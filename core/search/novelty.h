@@ -1,0 +1,97 @@
+// Novelty tables of width 1 and 2 over atom ids, the core of the width-based engines (IW, SIW,
+// BFWS) and of the symbolizer engine's tie-breaking. The novelty rank of a state is the size of
+// its smallest atom tuple that no recorded state contained: 1 (a new atom), 2 (a new pair of
+// true atoms), or max_width + 1 when every tuple up to max_width was seen.
+//
+// Two tricks keep this cheap on PDDLGym domains, whose states carry hundreds of static
+// "action literal" atoms:
+//  - Delta evaluation: a successor's tuples that hold no atom it added w.r.t. its parent were all
+//    in the parent; when the parent was recorded in the same table, only tuples with an added
+//    atom ("fresh") can be new. Callers pass the fresh bits; nullptr means "all atoms fresh".
+//  - Atoms true in every recorded state so far ("always" atoms, e.g. static facts) are kept out
+//    of the pair table: a pair (a, b) with b always true was seen exactly when a was. When b
+//    first goes false, its implied pairs are written out once.
+// Pairs are a dense triangular bitset while it fits in the memory cap, otherwise a hash set of
+// pair keys with an entry cap; once that cap is hit further pairs are no longer recorded (states
+// may then look novel at width 2 that are not: IW prunes less, it never prunes wrongly) and
+// saturated() reports it.
+#ifndef SYMBOLIZER_CORE_SEARCH_NOVELTY_H_
+#define SYMBOLIZER_CORE_SEARCH_NOVELTY_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "absl/container/flat_hash_set.h"
+
+namespace symbolizer::search {
+
+class NoveltyTable {
+ public:
+  // `max_width` is 1 or 2. `max_pair_bytes` caps the memory of the pair table.
+  NoveltyTable(size_t num_atoms, int max_width, size_t max_pair_bytes);
+
+  int max_width() const { return max_width_; }
+  // The novelty rank of `state` (1..max_width+1) against the recorded states, looking only at
+  // tuples with an atom in `fresh` (nullptr: every atom). Both are packed bit arrays.
+  int Evaluate(const uint64_t* state, const uint64_t* fresh) const;
+  // Records every tuple of `state`; tuples without a fresh atom must already be recorded.
+  void Record(const uint64_t* state, const uint64_t* fresh);
+  // Evaluate, then Record when the state is novel (a non-novel state adds no tuple).
+  int EvaluateAndRecord(const uint64_t* state, const uint64_t* fresh) {
+    const int rank = Evaluate(state, fresh);
+    if (rank <= max_width_) Record(state, fresh);
+    return rank;
+  }
+
+  bool dense() const { return dense_; }
+  bool saturated() const { return saturated_; }
+  size_t MemoryBytes() const;
+
+ private:
+  bool SeenAtom(uint32_t a) const { return (seen1_[a >> 6] >> (a & 63)) & 1; }
+  bool InAlways(uint32_t a) const { return (always_[a >> 6] >> (a & 63)) & 1; }
+  static uint64_t PairIndex(uint32_t a, uint32_t b) {
+    const uint64_t hi = a > b ? a : b, lo = a > b ? b : a;
+    return hi * (hi - 1) / 2 + lo;
+  }
+  bool SeenPair(uint32_t a, uint32_t b) const;
+  void SetPair(uint32_t a, uint32_t b);
+
+  size_t num_atoms_;
+  size_t words_;
+  int max_width_;
+  bool dense_ = true;
+  bool saturated_ = false;
+  size_t max_hashed_pairs_ = 0;
+  int64_t recorded_ = 0;
+  std::vector<uint64_t> seen1_;
+  std::vector<uint32_t> seen_list_;  // atoms with seen1_ set, in the order they were seen
+  std::vector<uint64_t> always_;     // atoms true in every recorded state
+  std::vector<uint64_t> pairs_;      // dense triangular bitset
+  absl::flat_hash_set<uint64_t> hashed_pairs_;
+};
+
+// One table per partition key (BFWS: the goal count), created on first use; they share one
+// memory cap.
+class PartitionedNovelty {
+ public:
+  PartitionedNovelty(size_t num_atoms, int max_width, size_t num_partitions, size_t max_bytes);
+  NoveltyTable& table(size_t partition);
+  size_t MemoryBytes() const;
+
+ private:
+  size_t num_atoms_;
+  int max_width_;
+  size_t per_table_bytes_;
+  std::vector<std::unique_ptr<NoveltyTable>> tables_;
+};
+
+// fresh = child & ~parent, word by word.
+inline void FreshBits(const uint64_t* child, const uint64_t* parent, size_t words, uint64_t* out) {
+  for (size_t i = 0; i < words; ++i) out[i] = child[i] & ~parent[i];
+}
+
+}  // namespace symbolizer::search
+
+#endif  // SYMBOLIZER_CORE_SEARCH_NOVELTY_H_

@@ -1,0 +1,70 @@
+// The best-first engines' open list: FIFO buckets keyed by a packed lexicographic priority.
+// Goal-count priorities take few distinct values, so an ordered map of buckets is cheap
+// (log of the number of distinct keys) and ties are broken first-in first-out, like Fast
+// Downward's bucket open lists, which keeps runs deterministic.
+#ifndef SYMBOLIZER_CORE_SEARCH_OPEN_LIST_H_
+#define SYMBOLIZER_CORE_SEARCH_OPEN_LIST_H_
+
+#include <algorithm>
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "core/search/state_registry.h"
+
+namespace symbolizer::search {
+
+// Packs up to three small non-negative components into one key ordered lexicographically
+// (each clamped to 21 bits).
+inline uint64_t PackKey(uint64_t a, uint64_t b = 0, uint64_t c = 0) {
+  constexpr uint64_t kMax = (uint64_t{1} << 21) - 1;
+  return (std::min(a, kMax) << 42) | (std::min(b, kMax) << 21) | std::min(c, kMax);
+}
+
+class BucketOpenList {
+ public:
+  struct Entry {
+    StateId id;
+    uint32_t g;  // g when pushed, to recognise stale entries after a reopening
+  };
+
+  void Push(uint64_t key, Entry e) {
+    buckets_[key].items.push_back(e);
+    ++size_;
+  }
+  // The first entry of the lowest key; false when empty.
+  bool Pop(Entry& e) {
+    if (buckets_.empty()) return false;
+    auto it = buckets_.begin();
+    Bucket& b = it->second;
+    e = b.items[b.head++];
+    --size_;
+    if (b.head == b.items.size()) {
+      buckets_.erase(it);
+    } else if (b.head >= 4096 && b.head * 2 >= b.items.size()) {
+      // Drop the popped prefix so a long-lived bucket holds only live entries.
+      b.items.erase(b.items.begin(), b.items.begin() + static_cast<ptrdiff_t>(b.head));
+      b.head = 0;
+    }
+    return true;
+  }
+  bool empty() const { return size_ == 0; }
+  size_t size() const { return size_; }
+  size_t MemoryBytes() const {
+    size_t bytes = 0;
+    for (const auto& [key, b] : buckets_) bytes += b.items.capacity() * sizeof(Entry) + 64;
+    return bytes;
+  }
+
+ private:
+  struct Bucket {
+    std::vector<Entry> items;
+    size_t head = 0;
+  };
+  std::map<uint64_t, Bucket> buckets_;
+  size_t size_ = 0;
+};
+
+}  // namespace symbolizer::search
+
+#endif  // SYMBOLIZER_CORE_SEARCH_OPEN_LIST_H_

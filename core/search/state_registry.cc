@@ -1,0 +1,56 @@
+#include "core/search/state_registry.h"
+
+namespace symbolizer::search {
+
+StateRegistry::StateRegistry(size_t words_per_state) : words_(words_per_state) {
+  table_.assign(1024, 0);
+  mask_ = table_.size() - 1;
+}
+
+StateId StateRegistry::Find(const uint64_t* bits, uint64_t hash) const {
+  const uint64_t tag = hash & 0xffffffff00000000ull;
+  for (size_t i = hash & mask_;; i = (i + 1) & mask_) {
+    const uint64_t slot = table_[i];
+    if (slot == 0) return kNoState;
+    if ((slot & 0xffffffff00000000ull) == tag) {
+      const StateId id = static_cast<StateId>((slot & 0xffffffffull) - 1);
+      if (std::memcmp(this->bits(id), bits, words_ * sizeof(uint64_t)) == 0) return id;
+    }
+  }
+}
+
+StateId StateRegistry::Insert(const uint64_t* bits, uint64_t hash) {
+  // Keep the load factor at or below 1/2: probe chains stay short.
+  if ((size_ + 1) * 2 > table_.size()) Grow();
+  const StateId id = static_cast<StateId>(size_);
+  arena_.insert(arena_.end(), bits, bits + words_);
+  ++size_;
+  size_t i = hash & mask_;
+  while (table_[i] != 0) i = (i + 1) & mask_;
+  table_[i] = MakeSlot(id, hash);
+  return id;
+}
+
+StateId StateRegistry::FindOrInsert(const uint64_t* bits, uint64_t hash, bool& inserted) {
+  StateId id = Find(bits, hash);
+  inserted = id == kNoState;
+  if (inserted) id = Insert(bits, hash);
+  return id;
+}
+
+void StateRegistry::Grow() {
+  std::vector<uint64_t> old;
+  old.swap(table_);
+  table_.assign(old.size() * 2, 0);
+  mask_ = table_.size() - 1;
+  for (uint64_t slot : old) {
+    if (slot == 0) continue;
+    const StateId id = static_cast<StateId>((slot & 0xffffffffull) - 1);
+    const uint64_t hash = HashBits(bits(id), words_);
+    size_t i = hash & mask_;
+    while (table_[i] != 0) i = (i + 1) & mask_;
+    table_[i] = MakeSlot(id, hash);
+  }
+}
+
+}  // namespace symbolizer::search

@@ -1,0 +1,237 @@
+// The search data structures against brute force: novelty tables of width 1 and 2 (dense,
+// hashed and saturated, with delta and full evaluation, with static atoms dropping out), the
+// state registry, and the bucket open list's order.
+#include <random>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "core/search/novelty.h"
+#include "core/search/open_list.h"
+#include "core/search/state_registry.h"
+#include "gtest/gtest.h"
+
+namespace symbolizer::search {
+namespace {
+
+using Bits = std::vector<uint64_t>;
+
+std::vector<uint32_t> TrueAtoms(const Bits& b) {
+  std::vector<uint32_t> out;
+  for (size_t w = 0; w < b.size(); ++w)
+    for (uint64_t x = b[w]; x; x &= x - 1) out.push_back(static_cast<uint32_t>(w * 64 + __builtin_ctzll(x)));
+  return out;
+}
+
+// The definition, with sets.
+class BruteNovelty {
+ public:
+  explicit BruteNovelty(int width) : width_(width) {}
+  int Rank(const Bits& s) const {
+    std::vector<uint32_t> t = TrueAtoms(s);
+    if (records_ == 0) return 1;
+    for (uint32_t a : t) if (!atoms_.count(a)) return 1;
+    if (width_ < 2) return 2;
+    for (size_t i = 0; i < t.size(); ++i)
+      for (size_t j = i + 1; j < t.size(); ++j)
+        if (!pairs_.count({t[i], t[j]})) return 2;
+    return 3;
+  }
+  void Record(const Bits& s) {
+    std::vector<uint32_t> t = TrueAtoms(s);
+    ++records_;
+    for (uint32_t a : t) atoms_.insert(a);
+    for (size_t i = 0; i < t.size(); ++i)
+      for (size_t j = i + 1; j < t.size(); ++j) pairs_.insert({t[i], t[j]});
+  }
+
+ private:
+  int width_;
+  int records_ = 0;
+  std::set<uint32_t> atoms_;
+  std::set<std::pair<uint32_t, uint32_t>> pairs_;
+};
+
+struct Scenario {
+  size_t atoms;
+  int width;
+  size_t cap_bytes;
+  int steps;
+  size_t num_static;  // atoms true in the root and (for the first half) in every state
+};
+
+// A random search-like walk: children of recorded states with a few flipped atoms; a block of
+// "static" atoms is true everywhere except that, late on, some of them start to flip too.
+void RunAgainstBruteForce(const Scenario& sc, uint32_t seed, bool expect_exact) {
+  std::mt19937 rng(seed);
+  const size_t words = (sc.atoms + 63) / 64;
+  NoveltyTable table(sc.atoms, sc.width, sc.cap_bytes);
+  BruteNovelty brute(sc.width);
+  const size_t num_static = sc.num_static;
+  std::uniform_int_distribution<size_t> any_atom(0, sc.atoms - 1);
+  std::uniform_int_distribution<size_t> dynamic_atom(num_static, sc.atoms - 1);
+  Bits root(words, 0);
+  for (size_t a = 0; a < num_static; ++a) root[a >> 6] |= uint64_t{1} << (a & 63);
+  for (int k = 0; k < 6; ++k) {
+    const size_t a = dynamic_atom(rng);
+    root[a >> 6] |= uint64_t{1} << (a & 63);
+  }
+  std::vector<Bits> recorded = {root};
+  table.Record(root.data(), nullptr);
+  brute.Record(root);
+  Bits fresh(words);
+  int mismatches = 0, novel = 0;
+  for (int step = 0; step < sc.steps; ++step) {
+    const Bits& parent = recorded[std::uniform_int_distribution<size_t>(0, recorded.size() - 1)(rng)];
+    Bits child = parent;
+    const int flips = 1 + static_cast<int>(rng() % 3);
+    for (int f = 0; f < flips; ++f) {
+      const size_t a = step > sc.steps / 2 && rng() % 4 == 0 ? any_atom(rng) : dynamic_atom(rng);
+      child[a >> 6] ^= uint64_t{1} << (a & 63);
+    }
+    FreshBits(child.data(), parent.data(), words, fresh.data());
+    const int want = brute.Rank(child);
+    const int delta = table.Evaluate(child.data(), fresh.data());
+    const int full = table.Evaluate(child.data(), nullptr);
+    if (expect_exact) {
+      ASSERT_EQ(delta, want) << "step " << step;
+      ASSERT_EQ(full, want) << "step " << step;
+    } else {
+      // A saturated table stops recording pairs, so it can only report more novelty than the
+      // truth (a lower rank), never less: IW never prunes a novel state.
+      ASSERT_LE(delta, want) << "step " << step;
+      ASSERT_LE(full, want) << "step " << step;
+    }
+    mismatches += delta != want;
+    // Record like IW (only novel states) most of the time, like BFWS (always) otherwise.
+    if (want <= sc.width || rng() % 5 == 0) {
+      novel += want <= sc.width;
+      if (rng() % 2 == 0) {
+        table.Record(child.data(), fresh.data());
+      } else {
+        table.Record(child.data(), nullptr);
+      }
+      brute.Record(child);
+      recorded.push_back(child);
+    }
+  }
+  EXPECT_GT(novel, 10);
+  if (!expect_exact) {
+    EXPECT_GT(mismatches, 0) << "the saturated case should differ somewhere";
+  }
+}
+
+TEST(Novelty, WidthOneMatchesBruteForce) {
+  RunAgainstBruteForce({150, 1, 1 << 20, 3000, 50}, 1, true);
+  RunAgainstBruteForce({70, 1, 1 << 20, 3000, 20}, 2, true);
+}
+
+TEST(Novelty, WidthTwoDenseMatchesBruteForce) {
+  for (uint32_t seed : {3u, 4u, 5u}) RunAgainstBruteForce({150, 2, 1 << 20, 3000, 50}, seed, true);
+  RunAgainstBruteForce({64, 2, 1 << 20, 2000, 0}, 6, true);
+}
+
+TEST(Novelty, WidthTwoHashedFallbackMatchesBruteForce) {
+  // 3000 atoms need ~560 KB dense; a 512 KB cap forces the hash set, with room for ~26k pairs
+  // (the exact check needs an unsaturated table).
+  NoveltyTable probe(3000, 2, 512 << 10);
+  EXPECT_FALSE(probe.dense());
+  RunAgainstBruteForce({3000, 2, 512 << 10, 400, 60}, 7, true);
+}
+
+TEST(Novelty, SaturatedTableOnlyOverstatesNovelty) {
+  RunAgainstBruteForce({600, 2, 2 << 10, 1500, 100}, 8, false);
+  NoveltyTable t(600, 2, 2 << 10);
+  std::mt19937 rng(9);
+  Bits s(10, 0);
+  t.Record(s.data(), nullptr);
+  for (int i = 0; i < 300; ++i) {
+    for (auto& w : s) w = rng() & rng();
+    s[9] &= (uint64_t{1} << (600 - 576)) - 1;
+    t.Record(s.data(), nullptr);
+  }
+  EXPECT_TRUE(t.saturated());
+}
+
+TEST(Novelty, RanksOnSmallHandExamples) {
+  NoveltyTable t(8, 2, 1 << 10);
+  Bits a{0b0011}, b{0b0101}, c{0b0110}, d{0b0111}, e{0b1000};
+  EXPECT_EQ(t.Evaluate(a.data(), nullptr), 1);  // empty table
+  t.Record(a.data(), nullptr);                  // atoms 0,1; pair (0,1)
+  EXPECT_EQ(t.Evaluate(a.data(), nullptr), 3);
+  EXPECT_EQ(t.Evaluate(b.data(), nullptr), 1);  // atom 2 new
+  t.Record(b.data(), nullptr);                  // pairs (0,2)
+  EXPECT_EQ(t.Evaluate(c.data(), nullptr), 2);  // pair (1,2) new
+  t.Record(c.data(), nullptr);
+  EXPECT_EQ(t.Evaluate(d.data(), nullptr), 3);  // (0,1),(0,2),(1,2) all seen
+  EXPECT_EQ(t.Evaluate(e.data(), nullptr), 1);
+  NoveltyTable w1(8, 1, 0);
+  w1.Record(a.data(), nullptr);
+  EXPECT_EQ(w1.Evaluate(c.data(), nullptr), 1);
+  EXPECT_EQ(w1.Evaluate(a.data(), nullptr), 2);  // width 1: 2 means "not novel"
+}
+
+TEST(Novelty, PartitionsAreIndependent) {
+  PartitionedNovelty p(16, 2, 4, 1 << 20);
+  Bits a{0b1};
+  p.table(2).Record(a.data(), nullptr);
+  EXPECT_EQ(p.table(2).Evaluate(a.data(), nullptr), 3);
+  EXPECT_EQ(p.table(1).Evaluate(a.data(), nullptr), 1);
+  EXPECT_EQ(p.table(7).Evaluate(a.data(), nullptr), 1);  // grows past the initial count
+  EXPECT_GT(p.MemoryBytes(), 0u);
+}
+
+TEST(StateRegistry, InsertFindAcrossGrowth) {
+  std::mt19937_64 rng(11);
+  const size_t words = 3;
+  StateRegistry reg(words);
+  std::vector<Bits> states;
+  std::set<Bits> unique;
+  for (int i = 0; i < 20000; ++i) {
+    Bits s{rng() & 0xff, rng() & 0x3, rng() & 0x1f};  // many collisions in value space
+    bool inserted = false;
+    const StateId id = reg.FindOrInsert(s.data(), HashBits(s.data(), words), inserted);
+    EXPECT_EQ(inserted, unique.insert(s).second);
+    if (inserted) {
+      EXPECT_EQ(id, states.size());
+      states.push_back(s);
+    } else {
+      EXPECT_EQ(states[id], s);
+    }
+  }
+  EXPECT_EQ(reg.size(), states.size());
+  EXPECT_GT(reg.size(), 10000u);
+  for (size_t id = 0; id < states.size(); ++id) {
+    ASSERT_EQ(reg.Find(states[id].data(), HashBits(states[id].data(), words)), id);
+    ASSERT_TRUE(std::equal(states[id].begin(), states[id].end(), reg.bits(static_cast<StateId>(id))));
+  }
+  Bits absent{0x100, 0, 0};
+  EXPECT_EQ(reg.Find(absent.data(), HashBits(absent.data(), words)), kNoState);
+  // Bytes per state: the arena's words plus the table's slots, amortised.
+  EXPECT_LT(static_cast<double>(reg.MemoryBytes()) / reg.size(), words * 8 * 2 + 8 * 4 + 1);
+}
+
+TEST(OpenList, LowestKeyFirstFifoWithinKey) {
+  BucketOpenList open;
+  open.Push(PackKey(2, 0), {1, 0});
+  open.Push(PackKey(1, 5), {2, 0});
+  open.Push(PackKey(1, 5), {3, 0});
+  open.Push(PackKey(1, 4), {4, 0});
+  open.Push(PackKey(0, 9, 9), {5, 0});
+  std::vector<StateId> order;
+  BucketOpenList::Entry e;
+  while (open.Pop(e)) order.push_back(e.id);
+  EXPECT_EQ(order, (std::vector<StateId>{5, 4, 2, 3, 1}));
+  EXPECT_TRUE(open.empty());
+  // Long-lived buckets compact without losing order.
+  for (StateId i = 0; i < 10000; ++i) open.Push(PackKey(1), {i, 0});
+  for (StateId i = 0; i < 10000; ++i) {
+    ASSERT_TRUE(open.Pop(e));
+    ASSERT_EQ(e.id, i);
+    if (i % 3 == 0) open.Push(PackKey(1), {100000 + i, 0});
+  }
+  EXPECT_EQ(open.size(), 3334u);
+}
+
+}  // namespace
+}  // namespace symbolizer::search
