@@ -2,8 +2,11 @@
 // (4 operators, and ViPlan's single conditional-effect operator over columns), and the time to
 // compile (parse + ground) each task. States come from a seeded random walk from init.
 //
+// Times are this thread's CPU time, so the figures are per core even on a busy machine.
+//
 //   bench_pddl [--seconds=S] [--seed=N]
-#include <chrono>
+#include <time.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -15,6 +18,13 @@
 
 namespace symbolizer::sim {
 namespace {
+
+// This thread's CPU time in seconds: "per core" figures stay meaningful on a loaded machine.
+double CpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
 
 constexpr char kBlocksDomain[] = R"((define (domain blocks)
   (:requirements :strips :typing)
@@ -117,14 +127,14 @@ Row Measure(const std::string& name, const std::string& domain, const std::strin
             double seconds, std::mt19937& rng) {
   Row row;
   row.name = name;
-  auto t0 = std::chrono::steady_clock::now();
+  double t0 = CpuSeconds();
   auto task = PddlTask::Compile(TaskSpec{"pddl", domain, problem, ""});
-  auto t1 = std::chrono::steady_clock::now();
+  double t1 = CpuSeconds();
   if (!task.ok()) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), std::string(task.status().message()).c_str());
     std::exit(1);
   }
-  row.compile_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  row.compile_ms = (t1 - t0) * 1e3;
   const TaskInfo& info = (*task)->info();
   row.atoms = info.atoms.size();
   row.actions = info.actions.size();
@@ -144,7 +154,7 @@ Row Measure(const std::string& name, const std::string& domain, const std::strin
   ExpandResult out;
   constexpr size_t kBatch = 64;
   size_t successors = 0, parents = 0;
-  auto start = std::chrono::steady_clock::now();
+  double start = CpuSeconds();
   double elapsed = 0;
   for (size_t round = 0; elapsed < seconds; ++round) {
     size_t first = (round * kBatch) % views.size();
@@ -154,10 +164,10 @@ Row Measure(const std::string& name, const std::string& domain, const std::strin
     successors += out.num_successors();
     parents += count;
     if (round % 64 == 0) {
-      elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      elapsed = CpuSeconds() - start;
     }
   }
-  elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  elapsed = CpuSeconds() - start;
   row.successors_per_s = successors / elapsed;
   row.branching = static_cast<double>(successors) / parents;
   return row;

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <utility>
 
+#include "absl/container/inlined_vector.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/util/status_macros.h"
@@ -660,7 +661,9 @@ bool GroundedTask::Applicable(absl::Span<const uint64_t> bits, ActionId a) const
 void GroundedTask::Apply(absl::Span<const uint64_t> parent, ActionId a, uint64_t* out) const {
   const Op& op = ops_[a];
   std::memcpy(out, parent.data(), words_ * sizeof(uint64_t));
-  // Conditions read the pre-state (`parent`); all deletes go before all adds.
+  // Conditions read the pre-state (`parent`, which `out` does not alias), each once; all
+  // deletes go before all adds.
+  absl::InlinedVector<uint32_t, 32> fired;
   for (uint32_t i = op.del_begin; i < op.del_end; ++i) {
     AtomId atom = effect_atoms_[i];
     out[atom >> 6] &= ~(uint64_t{1} << (atom & 63));
@@ -668,6 +671,7 @@ void GroundedTask::Apply(absl::Span<const uint64_t> parent, ActionId a, uint64_t
   for (uint32_t c = op.ce_begin; c < op.ce_end; ++c) {
     const CondEffect& ce = cond_effects_[c];
     if (!EffectFires(parent, ce)) continue;
+    fired.push_back(c);
     for (uint32_t i = ce.del_begin; i < ce.del_end; ++i) {
       AtomId atom = effect_atoms_[i];
       out[atom >> 6] &= ~(uint64_t{1} << (atom & 63));
@@ -677,9 +681,8 @@ void GroundedTask::Apply(absl::Span<const uint64_t> parent, ActionId a, uint64_t
     AtomId atom = effect_atoms_[i];
     out[atom >> 6] |= uint64_t{1} << (atom & 63);
   }
-  for (uint32_t c = op.ce_begin; c < op.ce_end; ++c) {
+  for (uint32_t c : fired) {
     const CondEffect& ce = cond_effects_[c];
-    if (!EffectFires(parent, ce)) continue;
     for (uint32_t i = ce.add_begin; i < ce.add_end; ++i) {
       AtomId atom = effect_atoms_[i];
       out[atom >> 6] |= uint64_t{1} << (atom & 63);
