@@ -209,10 +209,26 @@ json ObjectsSchema(const Vocabulary& vocabulary, Dialect dialect) {
   return ObjectNode(dialect, {{"objects", ArrayOf(dialect, std::move(item))}});
 }
 
+bool IsActionLiteral(const Vocabulary& vocabulary, absl::string_view predicate) {
+  auto squash = [](absl::string_view s) {
+    std::string out;
+    for (char c : s) {
+      if (c != '-' && c != '_') out.push_back(c);
+    }
+    return out;
+  };
+  std::string p = squash(predicate);
+  for (const ActionDef& a : vocabulary.actions) {
+    if (squash(a.name) == p) return true;
+  }
+  return false;
+}
+
 std::vector<std::string> GroundablePredicates(const Vocabulary& vocabulary,
                                               const std::vector<Object>& objects) {
   std::vector<std::string> names;
   for (const PredicateDef& p : vocabulary.predicates) {
+    if (IsActionLiteral(vocabulary, p.name)) continue;
     bool groundable = true;
     for (const Parameter& param : p.params) {
       if (Candidates(vocabulary, objects, param.type).empty()) groundable = false;

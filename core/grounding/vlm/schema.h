@@ -76,7 +76,12 @@ struct AtomsSchemaOptions {
 json AtomsSchema(const Vocabulary& vocabulary, const std::vector<Object>& objects,
                  Dialect dialect, const AtomsSchemaOptions& options);
 
-// The predicates AtomsSchema would include: those whose every parameter has a candidate.
+// PDDLGym "action literals": predicates named like an action ('-' and '_' ignored), such as
+// (pickup ?x) for action pick-up. They describe choices, not the scene, so are never asked for.
+bool IsActionLiteral(const Vocabulary& vocabulary, absl::string_view predicate);
+
+// The predicates AtomsSchema would include: those whose every parameter has a candidate, less
+// action literals.
 std::vector<std::string> GroundablePredicates(const Vocabulary& vocabulary,
                                               const std::vector<Object>& objects);
 

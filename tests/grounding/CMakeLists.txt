@@ -1,0 +1,29 @@
+# VLM grounding and grounding-evaluation tests. The wire tests run a real HTTP server on loopback.
+if(NOT TARGET sym_vlm)
+  return()
+endif()
+add_library(sym_fake_vlm_server STATIC fake_vlm_server.cc)
+target_link_libraries(sym_fake_vlm_server PUBLIC absl::strings absl::time Threads::Threads)
+
+symbolizer_test(NAME vlm_schema_test
+  SRCS schema_test.cc reply_parser_test.cc image_test.cc
+  DEPS sym_vlm sym_pddl opencv_core opencv_imgcodecs
+  LABELS unit grounding)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/wire_test.cc AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/grounder_e2e_test.cc)
+  symbolizer_test(NAME vlm_wire_test
+    SRCS wire_test.cc grounder_e2e_test.cc
+    DEPS sym_vlm sym_pddl sym_fake_vlm_server opencv_core opencv_imgcodecs
+    LABELS unit grounding)
+endif()
+if(TARGET sym_eval AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_metrics_test.cc)
+  symbolizer_test(NAME grounding_eval_test
+    SRCS eval_metrics_test.cc
+    DEPS sym_eval
+    LABELS unit grounding)
+endif()
+if(EXISTS ${PROJECT_SOURCE_DIR}/client/cli/ground_command.cc AND TARGET sym_ground_command)
+  symbolizer_test(NAME ground_command_test
+    SRCS ground_command_test.cc
+    DEPS sym_ground_command sym_fake_vlm_server
+    LABELS unit grounding)
+endif()
