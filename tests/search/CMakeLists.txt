@@ -2,3 +2,9 @@
 # (once that world is in the build).
 symbolizer_test(NAME search_engines_test SRCS engines_test.cc DEPS sym_search LABELS search)
 symbolizer_test(NAME search_structures_test SRCS structures_test.cc DEPS sym_search LABELS search)
+if(TARGET sym_pddl_world AND TARGET sym_generators)
+  symbolizer_test(NAME search_pddl_test SRCS pddl_search_test.cc DEPS sym_search sym_pddl_world
+    LABELS search)
+  symbolizer_test(NAME search_generators_test SRCS generators_test.cc
+    DEPS sym_search sym_generators sym_pddl_world LABELS search)
+endif()
