@@ -5,3 +5,10 @@ if(TARGET sym_sprite_worlds AND TARGET sym_viplan_worlds)
   symbolizer_test(NAME sim_worlds_test SRCS worlds_test.cc
     DEPS sym_sprite_worlds sym_viplan_worlds nlohmann_json::nlohmann_json LABELS unit)
 endif()
+if(TARGET sym_worlds)
+  # The render subcommand's logic, compiled without the CLI's flag glue.
+  symbolizer_test(NAME render_command_test
+    SRCS render_command_test.cc ${PROJECT_SOURCE_DIR}/client/cli/render_command.cc
+    DEPS sym_worlds sym_render sym_sprite_worlds LABELS unit)
+  target_compile_definitions(render_command_test PRIVATE SYMBOLIZER_RENDER_COMMAND_LOGIC_ONLY=1)
+endif()
