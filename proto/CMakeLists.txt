@@ -5,7 +5,8 @@ if(NOT SYMBOLIZER_WITH_GRPC)
   return()
 endif()
 
-set(SYM_PROTO_NAMES common simulator grounding planner)
+set(SYM_PROTO_NAMES symbolizer/v1/common symbolizer/v1/simulator symbolizer/v1/grounding
+  symbolizer/v1/planner grpc_health/v1/health)
 set(SYM_PROTO_SRC_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(SYM_PROTO_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 # The proto sources, for other folders (client/python generates Python stubs from them).
@@ -17,8 +18,8 @@ set(msg_srcs "")
 set(grpc_srcs "")
 set(proto_files "")
 foreach(name ${SYM_PROTO_NAMES})
-  set(src ${SYM_PROTO_SRC_DIR}/symbolizer/v1/${name}.proto)
-  set(out ${SYM_PROTO_OUT_DIR}/symbolizer/v1/${name})
+  set(src ${SYM_PROTO_SRC_DIR}/${name}.proto)
+  set(out ${SYM_PROTO_OUT_DIR}/${name})
   list(APPEND proto_files ${src})
   add_custom_command(
     OUTPUT ${out}.pb.cc ${out}.pb.h ${out}.grpc.pb.cc ${out}.grpc.pb.h ${out}_mock.grpc.pb.h
@@ -30,10 +31,14 @@ foreach(name ${SYM_PROTO_NAMES})
       --plugin=protoc-gen-grpc=${SYM_GRPC_CPP_PLUGIN}
       ${src}
     DEPENDS ${src} protobuf::protoc
-    COMMENT "protoc symbolizer/v1/${name}.proto"
+    COMMENT "protoc ${name}.proto"
     VERBATIM)
-  list(APPEND msg_srcs ${out}.pb.cc)
-  list(APPEND grpc_srcs ${out}.grpc.pb.cc)
+  if(name MATCHES "^grpc_health")
+    set(health_srcs ${out}.pb.cc ${out}.grpc.pb.cc)
+  else()
+    list(APPEND msg_srcs ${out}.pb.cc)
+    list(APPEND grpc_srcs ${out}.grpc.pb.cc)
+  endif()
 endforeach()
 set(SYM_PROTO_FILES ${proto_files} CACHE INTERNAL "symbolizer.v1 .proto files")
 
@@ -48,6 +53,12 @@ target_compile_options(sym_proto_msgs PRIVATE -Wno-unused-parameter)
 add_library(sym_proto ${grpc_srcs})
 target_link_libraries(sym_proto PUBLIC sym_proto_msgs gRPC::grpc++)
 target_compile_options(sym_proto PRIVATE -Wno-unused-parameter)
+
+# Client stubs of the standard health service (servers use gRPC's built-in implementation).
+add_library(sym_health_proto ${health_srcs})
+target_include_directories(sym_health_proto PUBLIC ${SYM_PROTO_OUT_DIR})
+target_link_libraries(sym_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+target_compile_options(sym_health_proto PRIVATE -Wno-unused-parameter)
 
 # core <-> proto value converters. Never links grpc++.
 add_library(sym_proto_convert convert/convert.cc)

@@ -1,0 +1,17 @@
+# Typed gRPC clients, the remote SimulatorPort/Grounder, the `symbolizer` CLI and the Python
+# example client's stubs.
+if(NOT SYMBOLIZER_WITH_GRPC)
+  return()
+endif()
+
+add_library(sym_client
+  channel.cc simulator_client.cc grounding_client.cc planner_client.cc remote_simulator.cc)
+target_link_libraries(sym_client PUBLIC sym_proto sym_proto_convert sym_grounding sym_task
+  absl::synchronization absl::flat_hash_map)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
+endif()

@@ -1,0 +1,163 @@
+#include "client/cli/flags.h"
+
+#include <cctype>
+#include <fstream>
+#include <sstream>
+
+#include <algorithm>
+#include <optional>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/reflection.h"
+#include "absl/strings/str_cat.h"
+#include "absl/time/time.h"
+#include "server/common/server_runner.h"
+
+ABSL_FLAG(std::string, domain, "", "PDDL domain file");
+ABSL_FLAG(std::string, problem, "", "PDDL problem file");
+ABSL_FLAG(std::string, world, "pddl", "world name (see `symbolizer worlds`)");
+ABSL_FLAG(std::string, world_options, "", "world options as a JSON object");
+ABSL_FLAG(std::string, format, "text", "output format: text or json");
+ABSL_FLAG(std::string, planner, "",
+          "planner service HOST:PORT; empty: run all three services in-process");
+ABSL_FLAG(std::string, engine, "symbolizer", "search engine (see `symbolizer engines`)");
+ABSL_FLAG(std::vector<std::string>, engine_options, {},
+          "engine options as key=value, comma separated (e.g. width=2)");
+ABSL_FLAG(std::vector<std::string>, sim, {},
+          "simulator service HOST:PORT; repeat for replicas");
+ABSL_FLAG(std::string, grounder, "", "grounding service HOST:PORT");
+ABSL_FLAG(std::string, goal, "", "goal as text, grounded by the grounder (default: the problem's)");
+ABSL_FLAG(bool, ground_observation, true,
+          "ground the rendered initial state instead of reading the problem's init");
+ABSL_FLAG(int64_t, max_expansions, 0, "expansion budget; 0: unlimited");
+ABSL_FLAG(int64_t, max_generated, 0, "generated-states budget; 0: unlimited");
+ABSL_FLAG(int64_t, max_successor_calls, 0, "successor-call budget; 0: unlimited");
+ABSL_FLAG(double, time_limit, 0, "search time limit in seconds; 0: unlimited");
+ABSL_FLAG(double, deadline, 0, "deadline of the whole call in seconds; 0: none");
+ABSL_FLAG(bool, progress, false, "print search progress to stderr while planning");
+
+namespace symbolizer::cli {
+
+absl::StatusOr<std::string> ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return absl::InvalidArgumentError(absl::StrCat("cannot read ", path));
+  return text.str();
+}
+
+Budget BudgetFromFlags() {
+  Budget budget;
+  budget.max_expansions = absl::GetFlag(FLAGS_max_expansions);
+  budget.max_generated = absl::GetFlag(FLAGS_max_generated);
+  budget.max_successor_calls = absl::GetFlag(FLAGS_max_successor_calls);
+  const double limit = absl::GetFlag(FLAGS_time_limit);
+  budget.max_time = limit > 0 ? absl::Seconds(limit) : absl::InfiniteDuration();
+  return budget;
+}
+
+Deadline DeadlineFromFlags() {
+  const double seconds = absl::GetFlag(FLAGS_deadline);
+  return seconds > 0 ? Deadline::In(absl::Seconds(seconds)) : Deadline::Infinite();
+}
+
+absl::StatusOr<EngineOptions> EngineOptionsFromFlags() {
+  EngineOptions options;
+  for (const std::string& entry : absl::GetFlag(FLAGS_engine_options)) {
+    if (entry.empty()) continue;
+    const size_t eq = entry.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("engine option '", entry, "' is not key=value"));
+    }
+    options[entry.substr(0, eq)] = entry.substr(eq + 1);
+  }
+  return options;
+}
+
+namespace {
+
+// Replaces "<label>:<digits>:<digits>:" where the label starts the message or follows a space.
+std::string ReplaceLabel(std::string message, const std::string& label, const std::string& path) {
+  if (path.empty()) return message;
+  const std::string needle = label + ":";
+  size_t at = 0;
+  while ((at = message.find(needle, at)) != std::string::npos) {
+    const bool starts_word = at == 0 || message[at - 1] == ' ';
+    size_t p = at + needle.size();
+    size_t digits = 0;
+    while (p < message.size() && std::isdigit(static_cast<unsigned char>(message[p]))) ++p, ++digits;
+    if (starts_word && digits > 0 && p < message.size() && message[p] == ':') {
+      message.replace(at, label.size(), path);
+      at += path.size();
+    } else {
+      at += needle.size();
+    }
+  }
+  return message;
+}
+
+}  // namespace
+
+std::string WithFilePaths(std::string message, const std::string& domain_path,
+                          const std::string& problem_path) {
+  message = ReplaceLabel(std::move(message), "domain", domain_path);
+  return ReplaceLabel(std::move(message), "problem", problem_path);
+}
+
+absl::StatusOr<std::vector<std::string>> ParseCommandFlags(int argc, char** argv, bool* help) {
+  std::vector<std::string> args =
+      server::MergeRepeatedFlag(std::vector<std::string>(argv + std::min(argc, 1), argv + argc),
+                                "sim");
+  std::vector<std::string> positional;
+  *help = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "--") {
+      positional.insert(positional.end(), args.begin() + static_cast<long>(i) + 1, args.end());
+      break;
+    }
+    if (arg.size() < 2 || arg[0] != '-') {
+      positional.push_back(arg);
+      continue;
+    }
+    std::string body = arg.substr(arg[1] == '-' ? 2 : 1);
+    if (body == "help" || body == "h" || body == "helpfull") {
+      *help = true;
+      return positional;
+    }
+    std::string name = body;
+    std::optional<std::string> value;
+    if (size_t eq = body.find('='); eq != std::string::npos) {
+      name = body.substr(0, eq);
+      value = body.substr(eq + 1);
+    }
+    absl::CommandLineFlag* flag = absl::FindCommandLineFlag(name);
+    if (flag == nullptr && !value && name.rfind("no", 0) == 0) {
+      absl::CommandLineFlag* negated = absl::FindCommandLineFlag(name.substr(2));
+      if (negated != nullptr && negated->IsOfType<bool>()) {
+        flag = negated;
+        value = "false";
+      }
+    }
+    if (flag == nullptr) return absl::InvalidArgumentError(absl::StrCat("unknown flag --", name));
+    if (!value) {
+      if (flag->IsOfType<bool>()) {
+        value = "true";
+      } else if (i + 1 < args.size()) {
+        value = args[++i];
+      } else {
+        return absl::InvalidArgumentError(absl::StrCat("flag --", name, " needs a value"));
+      }
+    }
+    std::string error;
+    if (!flag->ParseFrom(*value, &error)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("bad value '", *value, "' for --", name, ": ", error));
+    }
+  }
+  return positional;
+}
+
+}  // namespace symbolizer::cli

@@ -1,0 +1,63 @@
+// `symbolizer`: the command-line client. Subcommands are dispatched from one table; each lives
+// in client/cli/<name>_command.{h,cc} as `int Run<Name>Command(int argc, char** argv)` (argv[0]
+// is the subcommand name) and shares its flags through client/cli/flags.h. Commands written in
+// other folders' issues join the table when their file exists (HAVE_<NAME>_COMMAND).
+#include <cstring>
+#include <iostream>
+
+#include "client/cli/list_commands.h"
+#include "client/cli/plan_command.h"
+#if HAVE_RENDER_COMMAND
+#include "client/cli/render_command.h"
+#endif
+#if HAVE_GROUND_COMMAND
+#include "client/cli/ground_command.h"
+#endif
+#if HAVE_EVAL_COMMAND
+#include "client/cli/eval_command.h"
+#endif
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* description;
+  int (*run)(int argc, char** argv);
+};
+
+constexpr Command kCommands[] = {
+    {"plan", "plan a PDDL task through the planner service (embedded by default)",
+     symbolizer::cli::RunPlanCommand},
+    {"engines", "list the search engines", symbolizer::cli::RunEnginesCommand},
+    {"worlds", "list the simulated worlds", symbolizer::cli::RunWorldsCommand},
+#if HAVE_RENDER_COMMAND
+    {"render", "render states or a plan as images", symbolizer::cli::RunRenderCommand},
+#endif
+#if HAVE_GROUND_COMMAND
+    {"ground", "ground an observation into objects and atoms", symbolizer::cli::RunGroundCommand},
+#endif
+#if HAVE_EVAL_COMMAND
+    {"eval", "run an evaluation suite", symbolizer::cli::RunEvalCommand},
+#endif
+};
+
+int Usage(std::ostream& out, int code) {
+  out << "usage: symbolizer <command> [flags]   (symbolizer <command> --help for its flags)\n\n";
+  for (const Command& c : kCommands) out << "  " << c.name << "\t" << c.description << "\n";
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return Usage(std::cerr, 2);
+  if (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0 ||
+      std::strcmp(argv[1], "-h") == 0) {
+    return Usage(std::cout, 0);
+  }
+  for (const Command& c : kCommands) {
+    if (std::strcmp(argv[1], c.name) == 0) return c.run(argc - 1, argv + 1);
+  }
+  std::cerr << "symbolizer: unknown command '" << argv[1] << "'\n";
+  return Usage(std::cerr, 2);
+}

@@ -1,0 +1,185 @@
+#include "client/cli/plan_command.h"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "absl/flags/flag.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "client/channel.h"
+#include "client/cli/flags.h"
+#include "client/planner_client.h"
+#include "core/util/status_macros.h"
+#include "nlohmann/json.hpp"
+#include "proto/convert/convert.h"
+#include "server/embedded/embedded_services.h"
+#include "server/grounding/grounder_flags.h"
+
+namespace symbolizer::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: symbolizer plan --domain FILE --problem FILE [--engine NAME] [--planner ADDR]\n"
+    "                       [--format text|json] [--world NAME] [--goal TEXT]\n"
+    "                       [--max_expansions N] [--max_generated N] [--time_limit S]\n"
+    "                       [--engine_options k=v,...] [--progress] [--backend oracle|noisy|vlm]\n";
+
+struct Reply {
+  v1::PlanResponse response;
+  std::string planner;  // address, or "embedded"
+};
+
+absl::StatusOr<v1::PlanRequest> BuildRequest() {
+  const std::string domain_path = absl::GetFlag(FLAGS_domain);
+  const std::string problem_path = absl::GetFlag(FLAGS_problem);
+  if (problem_path.empty()) return absl::InvalidArgumentError("--problem FILE is required");
+  v1::PlanRequest request;
+  request.set_world(absl::GetFlag(FLAGS_world));
+  request.set_world_options_json(absl::GetFlag(FLAGS_world_options));
+  if (!domain_path.empty()) {
+    SYM_ASSIGN_OR_RETURN(*request.mutable_domain_pddl(), ReadFile(domain_path));
+  } else if (request.world() == "pddl") {
+    return absl::InvalidArgumentError("--domain FILE is required for the pddl world");
+  }
+  SYM_ASSIGN_OR_RETURN(*request.mutable_problem_pddl(), ReadFile(problem_path));
+  request.mutable_ground_observation()->set_value(absl::GetFlag(FLAGS_ground_observation));
+  if (const std::string goal = absl::GetFlag(FLAGS_goal); !goal.empty()) request.set_goal_text(goal);
+  request.set_engine(absl::GetFlag(FLAGS_engine));
+  SYM_ASSIGN_OR_RETURN(EngineOptions options, EngineOptionsFromFlags());
+  for (const auto& [key, value] : options) (*request.mutable_engine_options())[key] = value;
+  convert::ToProto(BudgetFromFlags(), request.mutable_budget());
+  return request;
+}
+
+absl::StatusOr<v1::PlanResponse> Call(PlannerClient& client, const v1::PlanRequest& request) {
+  const Deadline deadline = DeadlineFromFlags();
+  if (!absl::GetFlag(FLAGS_progress)) return client.Plan(request, deadline);
+  return client.PlanStream(request, deadline, [](const SearchProgress& p) {
+    std::fprintf(stderr, "progress: expanded %lld generated %lld best goal count %d elapsed %.2fs\n",
+                 static_cast<long long>(p.expanded), static_cast<long long>(p.generated),
+                 p.best_goal_count, p.elapsed_seconds);
+  });
+}
+
+absl::StatusOr<Reply> Plan(const v1::PlanRequest& request) {
+  Reply reply;
+  const std::string address = absl::GetFlag(FLAGS_planner);
+  if (!address.empty()) {
+    client::PlannerClient planner(client::MakeChannel(address));
+    SYM_ASSIGN_OR_RETURN(reply.response, Call(planner, request));
+    reply.planner = address;
+    return reply;
+  }
+  server::EmbeddedOptions options;
+  options.grounder = server::GrounderConfigFromFlags();
+  SYM_ASSIGN_OR_RETURN(std::unique_ptr<server::EmbeddedServices> services,
+                       server::EmbeddedServices::Start(options));
+  client::PlannerClient planner(client::MakeChannel(services->planner_address()));
+  SYM_ASSIGN_OR_RETURN(reply.response, Call(planner, request));
+  reply.planner = "embedded";
+  return reply;
+}
+
+std::string ActionText(const v1::Action& action) {
+  return convert::FromProto(action).ToString();
+}
+
+void PrintJson(const Reply& reply) {
+  const v1::PlanResponse& r = reply.response;
+  nlohmann::json plan = nlohmann::json::array();
+  for (const v1::Action& a : r.plan().actions()) plan.push_back(ActionText(a));
+  nlohmann::json goal = nlohmann::json::array();
+  for (const v1::Atom& a : r.problem().goal()) goal.push_back(convert::FromProto(a).ToString());
+  const v1::SearchStats& s = r.stats();
+  nlohmann::json out = {
+      {"outcome", convert::OutcomeName(r.outcome())},
+      {"plan", plan},
+      {"plan_length", r.plan().actions_size()},
+      {"validated", r.validated()},
+      {"stats",
+       {{"expanded", s.expanded()},
+        {"generated", s.generated()},
+        {"duplicates", s.duplicates()},
+        {"pruned_by_novelty", s.pruned_by_novelty()},
+        {"successor_calls", s.successor_calls()},
+        {"stored_states", s.stored_states()},
+        {"peak_memory_bytes", s.peak_memory_bytes()},
+        {"search_seconds", s.search_seconds()},
+        {"total_seconds", r.total_seconds()}}},
+      {"grounding",
+       {{"vlm_calls", r.grounding().vlm_calls()},
+        {"cache_hits", r.grounding().cache_hits()},
+        {"prompt_tokens", r.grounding().prompt_tokens()},
+        {"completion_tokens", r.grounding().completion_tokens()}}},
+      {"goal", goal},
+      {"engine", absl::GetFlag(FLAGS_engine)},
+      {"world", absl::GetFlag(FLAGS_world)},
+      {"planner", reply.planner},
+  };
+  std::cout << out.dump(2) << "\n";
+}
+
+void PrintText(const Reply& reply) {
+  const v1::PlanResponse& r = reply.response;
+  std::cout << "outcome: " << convert::OutcomeName(r.outcome()) << "\n";
+  if (r.outcome() == v1::OUTCOME_SOLVED) {
+    std::cout << "plan (" << r.plan().actions_size() << " steps):\n";
+    int step = 1;
+    for (const v1::Action& a : r.plan().actions()) {
+      std::cout << absl::StrFormat("%4d. %s\n", step++, ActionText(a));
+    }
+    std::cout << "validated: " << (r.validated() ? "yes" : "NO") << "\n";
+  }
+  const v1::SearchStats& s = r.stats();
+  std::cout << absl::StrFormat(
+      "stats: expanded %d, generated %d, duplicates %d, successor calls %d, "
+      "search %.3fs, total %.3fs\n",
+      s.expanded(), s.generated(), s.duplicates(), s.successor_calls(), s.search_seconds(),
+      r.total_seconds());
+  std::cout << "engine: " << absl::GetFlag(FLAGS_engine) << ", planner: " << reply.planner << "\n";
+}
+
+}  // namespace
+
+int RunPlanCommand(int argc, char** argv) {
+  bool help = false;
+  absl::StatusOr<std::vector<std::string>> positional = ParseCommandFlags(argc, argv, &help);
+  if (help) {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (!positional.ok()) {
+    std::cerr << "symbolizer plan: " << positional.status().message() << "\n" << kUsage;
+    return 2;
+  }
+  if (!positional->empty()) {
+    std::cerr << "symbolizer plan: unexpected argument '" << positional->front() << "'\n" << kUsage;
+    return 2;
+  }
+  const std::string format = absl::GetFlag(FLAGS_format);
+  if (format != "text" && format != "json") {
+    std::cerr << "symbolizer plan: --format must be text or json, not '" << format << "'\n";
+    return 2;
+  }
+  absl::StatusOr<Reply> reply;
+  absl::StatusOr<v1::PlanRequest> request = BuildRequest();
+  if (request.ok()) reply = Plan(*request);
+  const absl::Status status = request.ok() ? reply.status() : request.status();
+  if (!status.ok()) {
+    std::cerr << "symbolizer plan: "
+              << WithFilePaths(std::string(status.message()), absl::GetFlag(FLAGS_domain),
+                               absl::GetFlag(FLAGS_problem))
+              << " [" << absl::StatusCodeToString(status.code()) << "]\n";
+    return 2;
+  }
+  if (format == "json") {
+    PrintJson(*reply);
+  } else {
+    PrintText(*reply);
+  }
+  return reply->response.outcome() == v1::OUTCOME_SOLVED ? 0 : 1;
+}
+
+}  // namespace symbolizer::cli

@@ -1,0 +1,324 @@
+#include "client/eval/eval_command.h"
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "client/cli/flags.h"
+#include "client/eval/eval_io.h"
+#include "client/eval/prodg_score.h"
+#include "client/eval/report.h"
+#include "client/eval/runner.h"
+#include "client/eval/suites.h"
+#include "core/grounding/grounder_factory.h"
+#include "server/grounding/grounder_flags.h"
+#include "sim/simulator.h"
+
+#ifndef SYMBOLIZER_DEFAULT_DATA_DIR
+#define SYMBOLIZER_DEFAULT_DATA_DIR "/work/shared/data"
+#endif
+
+// The harness's own flags carry an eval_ prefix so they cannot clash with other commands'; the
+// user-facing spellings (--suite, --pairs, --seed, --out, --noise-rates, ...) are aliases.
+ABSL_FLAG(std::string, eval_pairs, "", "eval prodg: file of generated<TAB>truth problem paths");
+ABSL_FLAG(std::string, eval_suite, "dev", "eval planning: suite name(s), comma separated, or dev");
+ABSL_FLAG(std::vector<std::string>, eval_noise_rates, {},
+          "eval planning: noise sweep rates (noisy grounder, drop = spurious = rate)");
+ABSL_FLAG(uint64_t, eval_seed, 0, "eval planning: seed of the noisy grounder");
+ABSL_FLAG(std::string, eval_out, "", "eval planning: report folder (report.md, results.json, PNGs)");
+ABSL_FLAG(int, eval_instances, 0, "eval planning: at most this many instances per suite; 0: all");
+ABSL_FLAG(std::string, eval_data, SYMBOLIZER_DEFAULT_DATA_DIR, "eval: the shared data folder");
+ABSL_FLAG(double, eval_instance_deadline, 300,
+          "eval planning: seconds for one instance's whole pipeline; 0: none");
+
+namespace symbolizer::cli {
+namespace {
+
+constexpr char kUsage[] =
+    "usage: symbolizer eval prodg --domain FILE --pairs FILE [--format text|json] [--engine E]\n"
+    "       symbolizer eval planning [--suite NAME[,NAME...]|dev] [--engine E]\n"
+    "                  [--grounding oracle|noisy|vlm] [--noise-rates 0,0.05,0.1] [--seed S]\n"
+    "                  [--out DIR] [--instances N] [--data DIR] [--format text|json]\n"
+    "                  [--max_expansions N] [--time_limit S] [--engine_options k=v,...]\n"
+    "suites: dev (all), prodg, sprite-blocks, sprite-hanoi, sprite-hanoi-color, bullet-blocks,\n"
+    "        bullet-hanoi, kitchen, viplan-blocks, viplan-household\n";
+
+// User spelling -> registered flag name.
+std::string FlagAlias(std::string name) {
+  for (char& c : name) {
+    if (c == '-') c = '_';
+  }
+  static constexpr std::pair<const char*, const char*> kAliases[] = {
+      {"pairs", "eval_pairs"}, {"suite", "eval_suite"},   {"noise_rates", "eval_noise_rates"},
+      {"seed", "eval_seed"},   {"out", "eval_out"},       {"instances", "eval_instances"},
+      {"data", "eval_data"},   {"grounding", "backend"},  {"instance_deadline", "eval_instance_deadline"}};
+  for (const auto& [from, to] : kAliases) {
+    if (name == from) return to;
+  }
+  return name;
+}
+
+// Rewrites "--name[=value]" flag names through FlagAlias; other arguments stay.
+std::vector<std::string> RewriteFlags(int argc, char** argv, std::vector<std::string>* given) {
+  std::vector<std::string> out;
+  for (int i = 0; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (i > 0 && arg.size() > 2 && arg[0] == '-' && arg != "--") {
+      const size_t dashes = arg[1] == '-' ? 2 : 1;
+      const size_t eq = arg.find('=');
+      std::string name = arg.substr(dashes, eq == std::string::npos ? std::string::npos : eq - dashes);
+      std::string rest = eq == std::string::npos ? "" : arg.substr(eq);
+      name = FlagAlias(name);
+      given->push_back(name);
+      arg = absl::StrCat("--", name, rest);
+    }
+    out.push_back(std::move(arg));
+  }
+  return out;
+}
+
+bool Given(const std::vector<std::string>& given, const std::string& name) {
+  return std::find(given.begin(), given.end(), name) != given.end();
+}
+
+// The shared budget flags, with the harness's defaults where they are unset (an evaluation
+// must terminate).
+Budget EvalBudget(int64_t default_expansions, double default_seconds) {
+  Budget budget = BudgetFromFlags();
+  if (budget.max_expansions <= 0) budget.max_expansions = default_expansions;
+  if (budget.max_time == absl::InfiniteDuration()) budget.max_time = absl::Seconds(default_seconds);
+  return budget;
+}
+
+nlohmann::json BudgetJson(const Budget& b) {
+  return {{"max_expansions", b.max_expansions},
+          {"max_generated", b.max_generated},
+          {"max_successor_calls", b.max_successor_calls},
+          {"max_seconds", absl::ToDoubleSeconds(b.max_time)}};
+}
+
+int Fail(const std::string& sub, const absl::Status& status) {
+  std::cerr << "symbolizer eval " << sub << ": " << status.message() << " ["
+            << absl::StatusCodeToString(status.code()) << "]\n";
+  return 2;
+}
+
+int RunProdg(const std::vector<std::string>& given) {
+  const std::string domain_path = absl::GetFlag(FLAGS_domain);
+  const std::string pairs_path = absl::GetFlag(FLAGS_eval_pairs);
+  if (domain_path.empty() || pairs_path.empty()) {
+    std::cerr << "symbolizer eval prodg: --domain FILE and --pairs FILE are required\n" << kUsage;
+    return 2;
+  }
+  absl::StatusOr<std::string> domain = eval::ReadTextFile(domain_path);
+  if (!domain.ok()) return Fail("prodg", domain.status());
+  absl::StatusOr<std::string> pairs_text = eval::ReadTextFile(pairs_path);
+  if (!pairs_text.ok()) return Fail("prodg", pairs_text.status());
+  absl::StatusOr<std::vector<eval::ProdgPair>> pairs = eval::ParsePairs(
+      *pairs_text, std::filesystem::path(pairs_path).parent_path().string());
+  if (!pairs.ok()) return Fail("prodg", pairs.status());
+  eval::ProdgOptions options;
+  if (Given(given, "engine")) options.engine = absl::GetFlag(FLAGS_engine);
+  absl::StatusOr<EngineOptions> engine_options = EngineOptionsFromFlags();
+  if (!engine_options.ok()) return Fail("prodg", engine_options.status());
+  options.engine_options = *engine_options;
+  options.budget = EvalBudget(1000000, 60);
+  sim::WorldRegistry registry;
+  sim::RegisterBuiltinWorlds(registry);
+  sim::Simulator simulator(registry);
+  absl::StatusOr<eval::ProdgScore> score = eval::ScoreProdg(*domain, *pairs, options, simulator);
+  if (!score.ok()) {
+    return Fail("prodg", absl::Status(score.status().code(),
+                                      WithFilePaths(std::string(score.status().message()),
+                                                    domain_path, "")));
+  }
+  if (absl::GetFlag(FLAGS_format) == "json") {
+    std::cout << eval::ProdgScoreJson(*score).dump(2) << "\n";
+  } else {
+    std::cout << eval::ProdgScoreText(*score);
+  }
+  return 0;
+}
+
+absl::StatusOr<std::vector<double>> NoiseRates() {
+  std::vector<double> rates;
+  for (const std::string& text : absl::GetFlag(FLAGS_eval_noise_rates)) {
+    if (text.empty()) continue;
+    double rate = 0;
+    if (!absl::SimpleAtod(text, &rate) || !(rate >= 0 && rate <= 1)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--noise-rates: '", text, "' is not a rate in [0, 1]"));
+    }
+    rates.push_back(rate);
+  }
+  return rates;
+}
+
+int RunPlanning(const std::vector<std::string>& given, const std::string& command_line) {
+  const auto started = std::chrono::steady_clock::now();
+  absl::StatusOr<std::vector<double>> rates = NoiseRates();
+  if (!rates.ok()) return Fail("planning", rates.status());
+  const bool sweep = !rates->empty();
+  GrounderConfig base = server::GrounderConfigFromFlags();
+  if (sweep && base.backend == "oracle") base.backend = "noisy";
+  if (sweep && base.backend != "noisy") {
+    return Fail("planning", absl::InvalidArgumentError(
+                                "--noise-rates sweeps the noisy grounder; --grounding must be noisy"));
+  }
+  if (Given(given, "eval_seed")) base.noise.seed = absl::GetFlag(FLAGS_eval_seed);
+
+  std::vector<std::string> suite_names;
+  for (absl::string_view name : absl::StrSplit(absl::GetFlag(FLAGS_eval_suite), ',')) {
+    if (name == "dev") {
+      for (const std::string& s : eval::SuiteNames()) suite_names.push_back(s);
+    } else if (!name.empty()) {
+      suite_names.emplace_back(name);
+    }
+  }
+  sim::WorldRegistry registry;
+  sim::RegisterBuiltinWorlds(registry);
+  sim::Simulator simulator(registry);
+  eval::SuiteOptions suite_options;
+  suite_options.data_dir = absl::GetFlag(FLAGS_eval_data);
+  suite_options.max_instances = absl::GetFlag(FLAGS_eval_instances);
+  std::vector<eval::Instance> instances;
+  std::vector<std::string> empty_suites;
+  for (const std::string& name : suite_names) {
+    absl::StatusOr<std::vector<eval::Instance>> suite =
+        eval::BuildSuite(name, suite_options, registry);
+    if (!suite.ok()) return Fail("planning", suite.status());
+    if (suite->empty()) empty_suites.push_back(name);
+    for (eval::Instance& i : *suite) instances.push_back(std::move(i));
+  }
+  for (const std::string& name : empty_suites) {
+    std::cerr << "symbolizer eval planning: suite " << name
+              << " has no instances in this build (its world is not registered)\n";
+  }
+
+  eval::RunConfig config;
+  config.engine = absl::GetFlag(FLAGS_engine);
+  absl::StatusOr<EngineOptions> engine_options = EngineOptionsFromFlags();
+  if (!engine_options.ok()) return Fail("planning", engine_options.status());
+  config.engine_options = *engine_options;
+  config.budget = EvalBudget(500000, 120);
+  config.instance_deadline_seconds = absl::GetFlag(FLAGS_eval_instance_deadline);
+
+  std::vector<double> run_rates = sweep ? *rates : std::vector<double>{base.noise.drop_atom_rate};
+  std::vector<eval::InstanceResult> results;
+  for (double rate : run_rates) {
+    GrounderConfig grounder_config = base;
+    if (sweep) {
+      grounder_config.noise.drop_atom_rate = rate;
+      grounder_config.noise.spurious_atom_rate = rate;
+    }
+    absl::StatusOr<std::unique_ptr<Grounder>> grounder = MakeGrounder(grounder_config);
+    if (!grounder.ok()) return Fail("planning", grounder.status());
+    config.grounder = grounder_config;
+    config.noise_rate = grounder_config.backend == "noisy" ? rate : 0;
+    for (const eval::Instance& instance : instances) {
+      eval::InstanceResult r = eval::RunInstance(instance, **grounder, simulator, config);
+      std::cerr << absl::StrFormat("%-18s %-40s noise %.3f  %s  len %3d  exp %7d  %.3fs%s\n", r.suite,
+                                   r.name, r.noise_rate, r.success ? "SUCCESS" : "FAILED ",
+                                   r.plan_length, r.stats.expanded, r.total_seconds,
+                                   r.success ? "" : absl::StrCat("  (", r.error.empty() ? r.failure : r.error, ")"));
+      results.push_back(std::move(r));
+    }
+  }
+
+  eval::RunInfo info;
+  info.command = command_line;
+  info.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  info.configuration = {
+      {"suites", suite_names},
+      {"engine", config.engine},
+      {"engine_options", config.engine_options},
+      {"budget_per_instance", BudgetJson(config.budget)},
+      {"instance_deadline_seconds", config.instance_deadline_seconds},
+      {"grounding", base.backend},
+      {"noise_seed", base.noise.seed},
+      {"noise_rates", run_rates},
+      {"data", suite_options.data_dir},
+      {"max_instances_per_suite", suite_options.max_instances},
+      {"prodg_engine", "astar"}};
+  if (base.backend == "vlm") {
+    info.configuration["vlm"] = {{"provider", base.vlm.provider},
+                                 {"model", base.vlm.model},
+                                 {"base_url", base.vlm.base_url},
+                                 {"num_examples", base.vlm.num_examples},
+                                 {"temperature", base.vlm.temperature}};
+  }
+  const std::string out_dir = absl::GetFlag(FLAGS_eval_out);
+  if (!out_dir.empty()) {
+    absl::Status written = eval::WriteReport(out_dir, results, info, sweep);
+    if (!written.ok()) return Fail("planning", written);
+  }
+  if (absl::GetFlag(FLAGS_format) == "json") {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const eval::InstanceResult& r : results) rows.push_back(eval::ResultJson(r));
+    std::cout << nlohmann::json{{"command", info.command},
+                                {"configuration", info.configuration},
+                                {"wall_seconds", info.wall_seconds},
+                                {"results", rows}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << (sweep ? eval::SweepMarkdown(results, info) : eval::PlanningMarkdown(results, info));
+  }
+  if (sweep) return 0;
+  for (const eval::InstanceResult& r : results) {
+    if (!r.success) return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int RunEvalCommand(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help") {
+    (argc < 2 ? std::cerr : std::cout) << kUsage;
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string sub = argv[1];
+  std::vector<std::string> given;
+  std::vector<std::string> args = RewriteFlags(argc - 1, argv + 1, &given);
+  std::vector<char*> raw;
+  for (std::string& a : args) raw.push_back(a.data());
+  bool help = false;
+  absl::StatusOr<std::vector<std::string>> positional =
+      ParseCommandFlags(static_cast<int>(raw.size()), raw.data(), &help);
+  if (help) {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (!positional.ok()) {
+    std::cerr << "symbolizer eval " << sub << ": " << positional.status().message() << "\n" << kUsage;
+    return 2;
+  }
+  if (!positional->empty()) {
+    std::cerr << "symbolizer eval " << sub << ": unexpected argument '" << positional->front()
+              << "'\n" << kUsage;
+    return 2;
+  }
+  const std::string format = absl::GetFlag(FLAGS_format);
+  if (format != "text" && format != "json") {
+    std::cerr << "symbolizer eval: --format must be text or json, not '" << format << "'\n";
+    return 2;
+  }
+  std::string command_line = "symbolizer eval";
+  for (int i = 1; i < argc; ++i) absl::StrAppend(&command_line, " ", argv[i]);
+  if (sub == "prodg") return RunProdg(given);
+  if (sub == "planning") return RunPlanning(given, command_line);
+  std::cerr << "symbolizer eval: unknown subcommand '" << sub << "'\n" << kUsage;
+  return 2;
+}
+
+}  // namespace symbolizer::cli

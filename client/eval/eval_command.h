@@ -1,0 +1,18 @@
+// `symbolizer eval`: the evaluation harness's command-line entry point, in-process (no services
+// needed). Subcommands:
+//   eval prodg     --domain FILE --pairs FILE [--format text|json]
+//   eval planning  --suite NAME [--engine E] [--grounding oracle|noisy|vlm]
+//                  [--noise-rates 0,0.05,...] [--seed S] [--out DIR]
+//   eval grounding (grounding F1, when core/eval's metrics are in the build)
+// See docs/eval.md. Exit code: 0 done, 1 a planning suite below 100 % success, 2 bad input.
+#ifndef SYMBOLIZER_CLIENT_EVAL_EVAL_COMMAND_H_
+#define SYMBOLIZER_CLIENT_EVAL_EVAL_COMMAND_H_
+
+namespace symbolizer::cli {
+
+// argv[0] is "eval", argv[1] the subcommand.
+int RunEvalCommand(int argc, char** argv);
+
+}  // namespace symbolizer::cli
+
+#endif  // SYMBOLIZER_CLIENT_EVAL_EVAL_COMMAND_H_

@@ -1,0 +1,211 @@
+#include "client/eval/suites.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <system_error>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/strip.h"
+#include "client/eval/eval_io.h"
+#include "core/pddl/pddl.h"
+#include "core/util/status_macros.h"
+
+namespace symbolizer::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The *.pddl files of `dir`, sorted by name (natural order: problem2 before problem10).
+absl::StatusOr<std::vector<fs::path>> PddlFiles(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    return absl::NotFoundError(absl::StrCat("data folder ", dir.string(), " does not exist"));
+  }
+  std::vector<fs::path> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_regular_file() && e.path().extension() == ".pddl") files.push_back(e.path());
+  }
+  auto key = [](const fs::path& p) {
+    const std::string stem = p.stem().string();
+    size_t digits = stem.size();
+    while (digits > 0 && std::isdigit(static_cast<unsigned char>(stem[digits - 1]))) --digits;
+    const long number = digits < stem.size() ? std::stol(stem.substr(digits)) : -1;
+    return std::make_pair(stem.substr(0, digits), number);
+  };
+  std::sort(files.begin(), files.end(),
+            [&](const fs::path& a, const fs::path& b) { return key(a) < key(b); });
+  return files;
+}
+
+void Truncate(std::vector<Instance>& v, int max) {
+  if (max > 0 && static_cast<int>(v.size()) > max) v.resize(static_cast<size_t>(max));
+}
+
+// Every problem file of a PDDLGym train folder, in `world` with the folder's domain file.
+absl::StatusOr<std::vector<Instance>> FolderInstances(const std::string& suite,
+                                                      const std::string& group,
+                                                      const std::string& world,
+                                                      const fs::path& domain_file,
+                                                      const fs::path& dir, bool builtin_domain) {
+  std::string domain;
+  if (!builtin_domain) {
+    SYM_ASSIGN_OR_RETURN(domain, ReadTextFile(domain_file.string()));
+  }
+  SYM_ASSIGN_OR_RETURN(std::vector<fs::path> files, PddlFiles(dir));
+  std::vector<Instance> out;
+  for (const fs::path& f : files) {
+    Instance instance;
+    instance.suite = suite;
+    instance.group = group;
+    instance.name = absl::StrCat(dir.filename().string(), "/", f.stem().string());
+    SYM_ASSIGN_OR_RETURN(std::string problem, ReadTextFile(f.string()));
+    instance.spec = TaskSpec{world, domain, std::move(problem), ""};
+    out.push_back(std::move(instance));
+  }
+  return out;
+}
+
+// The registered examples of `world`; empty when the build lacks the world.
+std::vector<Instance> ExampleInstances(const std::string& suite, const std::string& group,
+                                       const std::string& world,
+                                       const sim::WorldRegistry& registry) {
+  std::vector<Instance> out;
+  for (const sim::WorldEntry* entry : registry.List()) {
+    if (entry->name != world || !entry->examples) continue;
+    int index = 0;
+    for (TaskSpec& spec : entry->examples()) {
+      Instance instance;
+      instance.suite = suite;
+      instance.group = group;
+      // Name examples by their (:problem ...) name when the text has one.
+      std::string name = absl::StrCat("example", index++);
+      if (size_t at = spec.problem_pddl.find("(problem "); at != std::string::npos) {
+        size_t begin = at + 9, end = spec.problem_pddl.find(')', begin);
+        if (end != std::string::npos) name = spec.problem_pddl.substr(begin, end - begin);
+      }
+      instance.name = absl::StrCat("example/", name);
+      instance.spec = std::move(spec);
+      out.push_back(std::move(instance));
+    }
+  }
+  return out;
+}
+
+bool HasWorld(const sim::WorldRegistry& registry, const std::string& world) {
+  return registry.Find(world).ok();
+}
+
+void Append(std::vector<Instance>& to, std::vector<Instance> more) {
+  for (Instance& i : more) to.push_back(std::move(i));
+}
+
+}  // namespace
+
+std::vector<std::string> SuiteNames() {
+  return {"prodg",        "sprite-blocks",  "sprite-hanoi",  "sprite-hanoi-color",
+          "bullet-blocks", "bullet-hanoi",  "kitchen",       "viplan-blocks",
+          "viplan-household"};
+}
+
+absl::StatusOr<std::vector<Instance>> ProdgInstances(const std::string& prodg_dir,
+                                                     int max_per_domain) {
+  std::vector<Instance> out;
+  const std::pair<const char*, const char*> domains[] = {
+      {"blocksworld", "ProDG Blocks"}, {"cooking", "ProDG Cooking"}, {"hanoi", "ProDG Hanoi"}};
+  for (const auto& [folder, group] : domains) {
+    const fs::path root = fs::path(prodg_dir) / folder;
+    SYM_ASSIGN_OR_RETURN(std::string domain_text, ReadTextFile((root / "domain.pddl").string()));
+    SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
+    SYM_ASSIGN_OR_RETURN(std::vector<fs::path> files, PddlFiles(root / "problems"));
+    int count = 0;
+    for (const fs::path& f : files) {
+      if (max_per_domain > 0 && count++ >= max_per_domain) break;
+      const std::string stem = f.stem().string();
+      SYM_ASSIGN_OR_RETURN(std::string problem_text, ReadTextFile(f.string()));
+      absl::StatusOr<pddl::Problem> problem = pddl::ParseProblem(problem_text, domain, f.string());
+      if (!problem.ok()) return problem.status();
+      std::optional<std::vector<Atom>> goal = problem->GoalLiterals();
+      if (!goal) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(f.string(), ": the goal is not a conjunction of literals"));
+      }
+      Instance instance;
+      instance.suite = "prodg";
+      instance.group = group;
+      instance.name = absl::StrCat(folder, "/", stem);
+      instance.spec = TaskSpec{"pddl", domain_text, problem_text, ""};
+      instance.engine = "astar";
+      Observation observation;
+      SYM_ASSIGN_OR_RETURN(observation.image,
+                           ReadTextFile((root / "observations" / (stem + ".jpg")).string()));
+      observation.mime_type = "image/jpeg";
+      GroundTruth truth;
+      truth.objects = problem->objects;
+      truth.atoms = problem->init;
+      truth.goal = *goal;
+      observation.truth = std::move(truth);
+      instance.observation = std::move(observation);
+      SYM_ASSIGN_OR_RETURN(std::string instruction,
+                           ReadTextFile((root / "instructions" / (stem + ".txt")).string()));
+      instance.goal_text = std::string(absl::StripAsciiWhitespace(instruction));
+      out.push_back(std::move(instance));
+    }
+  }
+  return out;
+}
+
+absl::StatusOr<std::vector<Instance>> BuildSuite(const std::string& name,
+                                                 const SuiteOptions& options,
+                                                 const sim::WorldRegistry& registry) {
+  const fs::path data(options.data_dir);
+  const fs::path pddlgym = data / "pddlgym";
+  std::vector<Instance> out;
+  if (name == "prodg") {
+    SYM_ASSIGN_OR_RETURN(out, ProdgInstances((data / "prodg").string(), options.max_instances));
+    return out;
+  }
+  const std::vector<std::string> known = SuiteNames();
+  if (std::find(known.begin(), known.end(), name) == known.end()) {
+    return absl::InvalidArgumentError(absl::StrCat("unknown suite '", name, "'; known: dev, ",
+                                                   absl::StrJoin(known, ", ")));
+  }
+  if (!HasWorld(registry, name)) return out;  // the world is not in this build
+  if (name == "sprite-blocks") {
+    SYM_ASSIGN_OR_RETURN(out, FolderInstances(name, "PDDLGym Blocks", name,
+                                              pddlgym / "blocks.pddl", pddlgym / "blocks", false));
+  } else if (name == "sprite-hanoi") {
+    SYM_ASSIGN_OR_RETURN(out, FolderInstances(name, "PDDLGym Hanoi", name, pddlgym / "hanoi.pddl",
+                                              pddlgym / "hanoi", false));
+  } else if (name == "sprite-hanoi-color") {
+    out = ExampleInstances(name, "PDDLGym Hanoi Color", name, registry);
+    SYM_ASSIGN_OR_RETURN(std::vector<Instance> more,
+                         FolderInstances(name, "PDDLGym Hanoi Color", name,
+                                         pddlgym / "hanoi.pddl", pddlgym / "hanoi", false));
+    Append(out, std::move(more));
+  } else if (name == "bullet-blocks") {
+    out = ExampleInstances(name, "PyBullet Blocks", name, registry);
+    SYM_ASSIGN_OR_RETURN(std::vector<Instance> more,
+                         FolderInstances(name, "PyBullet Blocks", name, {},
+                                         pddlgym / "blocks_operator_actions", true));
+    Append(out, std::move(more));
+  } else if (name == "bullet-hanoi") {
+    out = ExampleInstances(name, "PyBullet Hanoi", name, registry);
+    SYM_ASSIGN_OR_RETURN(std::vector<Instance> more,
+                         FolderInstances(name, "PyBullet Hanoi", name, {},
+                                         pddlgym / "hanoi_operator_actions", true));
+    Append(out, std::move(more));
+  } else if (name == "kitchen") {
+    out = ExampleInstances(name, "Kitchen", name, registry);
+  } else if (name == "viplan-blocks") {
+    out = ExampleInstances(name, "ViPlan Blocksworld (simple)", name, registry);
+  } else if (name == "viplan-household") {
+    out = ExampleInstances(name, "ViPlan Household (simple)", name, registry);
+  }
+  Truncate(out, options.max_instances);
+  return out;
+}
+
+}  // namespace symbolizer::eval

@@ -1,0 +1,52 @@
+// The planning suites of the evaluation: named lists of instances over the registered worlds and
+// the development data (/work/shared/data layout: pddlgym/, viplan/, prodg/). A suite is built
+// fresh from files and world examples each run, so it always reflects the data on disk.
+#ifndef SYMBOLIZER_CLIENT_EVAL_SUITES_H_
+#define SYMBOLIZER_CLIENT_EVAL_SUITES_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/task/observation.h"
+#include "core/task/task.h"
+#include "sim/world/world.h"
+
+namespace symbolizer::eval {
+
+struct Instance {
+  std::string suite;  // e.g. "sprite-blocks"
+  std::string name;   // e.g. "problem3"
+  std::string group;  // row of the paper-shaped tables, e.g. "ProDG Blocks", "PDDLGym Hanoi"
+  TaskSpec spec;      // the TRUE task: success is judged by replaying in it
+  // ProDG only: the image plus the ground truth read from the problem file (the image itself
+  // carries no truth), and the natural-language instruction to ground the goal from.
+  std::optional<Observation> observation;
+  std::string goal_text;
+  std::string engine;  // when the protocol fixes the engine (ProDG: astar); empty: the run's
+};
+
+struct SuiteOptions {
+  std::string data_dir;  // the shared data folder
+  int max_instances = 0;  // per suite; 0: all
+};
+
+// The suite names, in report order ("dev" runs all of them).
+std::vector<std::string> SuiteNames();
+
+// INVALID_ARGUMENT for an unknown suite name (listing the known ones); NOT_FOUND when a data
+// folder the suite reads is missing. A suite over a world this build lacks is empty (the report
+// says so) rather than an error, so `dev` still runs the rest.
+absl::StatusOr<std::vector<Instance>> BuildSuite(const std::string& name,
+                                                 const SuiteOptions& options,
+                                                 const sim::WorldRegistry& registry);
+
+// ProDG: problems/problemN.pddl with observations/problemN.jpg and instructions/problemN.txt of
+// each domain folder under `prodg_dir` (blocksworld, cooking, hanoi), world "pddl".
+absl::StatusOr<std::vector<Instance>> ProdgInstances(const std::string& prodg_dir,
+                                                     int max_per_domain);
+
+}  // namespace symbolizer::eval
+
+#endif  // SYMBOLIZER_CLIENT_EVAL_SUITES_H_

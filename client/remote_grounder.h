@@ -1,0 +1,57 @@
+// RemoteGrounder: core's Grounder interface over the GroundingService, so the planner pipeline
+// grounds through a grounding server exactly as it would in-process.
+#ifndef SYMBOLIZER_CLIENT_REMOTE_GROUNDER_H_
+#define SYMBOLIZER_CLIENT_REMOTE_GROUNDER_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "client/grounding_client.h"
+#include "core/grounding/grounder.h"
+
+namespace symbolizer::client {
+
+class RemoteGrounder : public Grounder {
+ public:
+  explicit RemoteGrounder(std::shared_ptr<grpc::Channel> channel) : client_(std::move(channel)) {}
+
+  absl::StatusOr<GroundedState> GroundObjects(const Vocabulary& vocabulary,
+                                              const Observation& observation,
+                                              const Deadline& deadline) override {
+    return client_.GroundObjects(vocabulary, observation, deadline);
+  }
+  absl::StatusOr<GroundedState> GroundAtoms(const Vocabulary& vocabulary,
+                                            const Observation& observation,
+                                            const std::vector<Object>& objects,
+                                            const Deadline& deadline) override {
+    return client_.GroundPredicates(vocabulary, observation, objects, deadline);
+  }
+  // One round trip for both stages.
+  absl::StatusOr<GroundedState> GroundState(const Vocabulary& vocabulary,
+                                            const Observation& observation,
+                                            const Deadline& deadline) override {
+    return client_.GroundState(vocabulary, observation, deadline);
+  }
+  absl::StatusOr<GroundedGoal> GroundGoal(const Vocabulary& vocabulary,
+                                          const std::vector<Object>& objects,
+                                          const std::string& goal_text,
+                                          const Observation& observation,
+                                          const Deadline& deadline) override {
+    return client_.GroundGoal(vocabulary, objects, goal_text, observation, deadline);
+  }
+  absl::StatusOr<GroundedState> PredictSuccessor(const Vocabulary& vocabulary,
+                                                 const std::vector<Object>& objects,
+                                                 const std::vector<Atom>& atoms,
+                                                 const GroundAction& action,
+                                                 const Deadline& deadline) override {
+    return client_.PredictSuccessor(vocabulary, objects, atoms, action, deadline);
+  }
+
+ private:
+  GroundingClient client_;
+};
+
+}  // namespace symbolizer::client
+
+#endif  // SYMBOLIZER_CLIENT_REMOTE_GROUNDER_H_

@@ -1,0 +1,114 @@
+#include "client/simulator_client.h"
+
+#include "client/channel.h"
+#include "core/util/status_macros.h"
+#include "proto/convert/convert.h"
+
+namespace symbolizer::client {
+
+SimulatorClient::SimulatorClient(std::shared_ptr<grpc::Channel> channel)
+    : stub_(v1::SimulatorService::NewStub(std::move(channel))) {}
+
+SimulatorClient::SimulatorClient(std::unique_ptr<v1::SimulatorService::StubInterface> stub)
+    : stub_(std::move(stub)) {}
+
+absl::StatusOr<std::vector<WorldDescription>> SimulatorClient::ListWorlds(
+    const Deadline& deadline) {
+  grpc::ClientContext context;
+  SetDeadline(context, deadline);
+  v1::ListWorldsResponse response;
+  SYM_RETURN_IF_ERROR(
+      FromGrpcStatus(stub_->ListWorlds(&context, v1::ListWorldsRequest(), &response), "ListWorlds"));
+  std::vector<WorldDescription> out;
+  for (const v1::WorldInfo& w : response.worlds()) out.push_back({w.name(), w.description()});
+  return out;
+}
+
+absl::StatusOr<ResetResult> SimulatorClient::Reset(const TaskSpec& spec, bool render,
+                                                   const Deadline& deadline) {
+  grpc::ClientContext context;
+  SetDeadline(context, deadline);
+  v1::ResetRequest request;
+  convert::ToProto(spec, request.mutable_spec());
+  request.set_render(render);
+  v1::ResetResponse response;
+  SYM_RETURN_IF_ERROR(FromGrpcStatus(stub_->Reset(&context, request, &response), "Reset"));
+  ResetResult result;
+  SYM_ASSIGN_OR_RETURN(result.info, convert::FromProto(response.info()));
+  if (response.has_observation()) result.observation = convert::FromProto(response.observation());
+  return result;
+}
+
+absl::StatusOr<std::optional<State>> SimulatorClient::Step(const TaskSpec& spec,
+                                                           const State& state, ActionId action,
+                                                           const Deadline& deadline) {
+  grpc::ClientContext context;
+  SetDeadline(context, deadline);
+  v1::StepRequest request;
+  convert::ToProto(spec, request.mutable_spec());
+  convert::ToProto(state.view(), request.mutable_state());
+  request.set_action_id(action);
+  v1::StepResponse response;
+  SYM_RETURN_IF_ERROR(FromGrpcStatus(stub_->Step(&context, request, &response), "Step"));
+  if (!response.applicable()) return std::optional<State>();
+  SYM_ASSIGN_OR_RETURN(State next, convert::FromProto(response.next(), state.bits.size()));
+  return std::optional<State>(std::move(next));
+}
+
+absl::Status SimulatorClient::Expand(const TaskSpec& spec, absl::Span<const StateView> states,
+                                     size_t words_per_state, size_t num_actions,
+                                     const Deadline& deadline, ExpandResult& out) {
+  grpc::ClientContext context;
+  SetDeadline(context, deadline);
+  v1::ExpandRequest request;
+  convert::ToProto(spec, request.mutable_spec());
+  request.set_num_states(static_cast<uint32_t>(states.size()));
+  std::string* bits = request.mutable_bits();
+  bits->reserve(states.size() * words_per_state * 8);
+  bool any_snapshot = false;
+  for (const StateView& s : states) {
+    if (s.bits.size() != words_per_state) {
+      return absl::InvalidArgumentError("expand: a state has the wrong number of words");
+    }
+    convert::AppendBits(s.bits, bits);
+    any_snapshot = any_snapshot || !s.snapshot.empty();
+  }
+  if (any_snapshot) {
+    for (const StateView& s : states) request.add_snapshots(std::string(s.snapshot));
+  }
+  v1::ExpandResponse response;
+  SYM_RETURN_IF_ERROR(FromGrpcStatus(stub_->Expand(&context, request, &response), "Expand"));
+  return convert::FromProto(response, states.size(), words_per_state, num_actions, out);
+}
+
+absl::StatusOr<Observation> SimulatorClient::Render(const TaskSpec& spec, const State& state,
+                                                    const RenderSettings& settings,
+                                                    const Deadline& deadline) {
+  grpc::ClientContext context;
+  SetDeadline(context, deadline);
+  v1::RenderRequest request;
+  convert::ToProto(spec, request.mutable_spec());
+  convert::ToProto(state.view(), request.mutable_state());
+  request.mutable_options()->set_width(settings.width);
+  request.mutable_options()->set_height(settings.height);
+  request.mutable_options()->set_format(settings.format);
+  v1::RenderResponse response;
+  SYM_RETURN_IF_ERROR(FromGrpcStatus(stub_->Render(&context, request, &response), "Render"));
+  return convert::FromProto(response.observation());
+}
+
+absl::StatusOr<std::vector<Atom>> SimulatorClient::GroundTruth(const TaskSpec& spec,
+                                                               const State& state,
+                                                               const Deadline& deadline) {
+  grpc::ClientContext context;
+  SetDeadline(context, deadline);
+  v1::GroundTruthRequest request;
+  convert::ToProto(spec, request.mutable_spec());
+  convert::ToProto(state.view(), request.mutable_state());
+  v1::GroundTruthResponse response;
+  SYM_RETURN_IF_ERROR(
+      FromGrpcStatus(stub_->GroundTruth(&context, request, &response), "GroundTruth"));
+  return convert::AtomsFromProto(response.atoms());
+}
+
+}  // namespace symbolizer::client

@@ -1,0 +1,56 @@
+// SimulatorClient: the SimulatorService RPCs as typed calls over core value types, returning
+// StatusOr. Thread-safe (a stub may be shared by many threads).
+#ifndef SYMBOLIZER_CLIENT_SIMULATOR_CLIENT_H_
+#define SYMBOLIZER_CLIENT_SIMULATOR_CLIENT_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "core/planner/simulator_port.h"
+#include "symbolizer/v1/simulator.grpc.pb.h"
+
+namespace symbolizer::client {
+
+struct WorldDescription {
+  std::string name;
+  std::string description;
+};
+
+struct RenderSettings {
+  int width = 0;
+  int height = 0;
+  std::string format = "png";
+};
+
+class SimulatorClient {
+ public:
+  explicit SimulatorClient(std::shared_ptr<grpc::Channel> channel);
+  // For tests: any stub (e.g. a MockSimulatorServiceStub).
+  explicit SimulatorClient(std::unique_ptr<v1::SimulatorService::StubInterface> stub);
+
+  absl::StatusOr<std::vector<WorldDescription>> ListWorlds(const Deadline& deadline);
+  absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render, const Deadline& deadline);
+  // nullopt when the action is not applicable.
+  absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
+                                            ActionId action, const Deadline& deadline);
+  // One Expand RPC for all `states` (of `words_per_state` words each); `num_actions` bounds the
+  // action ids the reply may name. Fills `out`.
+  absl::Status Expand(const TaskSpec& spec, absl::Span<const StateView> states,
+                      size_t words_per_state, size_t num_actions, const Deadline& deadline,
+                      ExpandResult& out);
+  absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
+                                     const RenderSettings& settings, const Deadline& deadline);
+  absl::StatusOr<std::vector<Atom>> GroundTruth(const TaskSpec& spec, const State& state,
+                                                const Deadline& deadline);
+
+ private:
+  std::unique_ptr<v1::SimulatorService::StubInterface> stub_;
+};
+
+}  // namespace symbolizer::client
+
+#endif  // SYMBOLIZER_CLIENT_SIMULATOR_CLIENT_H_

@@ -1,0 +1,23 @@
+// The bridge from a call's gRPC deadline (system clock) to core's Deadline (steady clock), so
+// child calls and searches see the time the client left them.
+#ifndef SYMBOLIZER_SERVER_COMMON_DEADLINE_H_
+#define SYMBOLIZER_SERVER_COMMON_DEADLINE_H_
+
+#include <chrono>
+
+#include "core/util/deadline.h"
+#include "grpcpp/server_context.h"
+
+namespace symbolizer::server {
+
+inline Deadline DeadlineFromContext(const grpc::ServerContextBase& context) {
+  const auto at = context.deadline();
+  if (at == std::chrono::system_clock::time_point::max()) return Deadline::Infinite();
+  const auto left = at - std::chrono::system_clock::now();
+  return Deadline::At(Deadline::Clock::now() +
+                      std::chrono::duration_cast<Deadline::Clock::duration>(left));
+}
+
+}  // namespace symbolizer::server
+
+#endif  // SYMBOLIZER_SERVER_COMMON_DEADLINE_H_

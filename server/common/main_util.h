@@ -1,0 +1,22 @@
+// The few lines every service main shares: flags for listening and message size, and running a
+// ServerRunner until SIGTERM/SIGINT.
+#ifndef SYMBOLIZER_SERVER_COMMON_MAIN_UTIL_H_
+#define SYMBOLIZER_SERVER_COMMON_MAIN_UTIL_H_
+
+#include <string>
+
+#include "server/common/server_runner.h"
+
+namespace symbolizer::server {
+
+// ServerOptions from --listen (default `default_listen`), --max_message_bytes and
+// --shutdown_grace_seconds.
+ServerOptions ServerOptionsFromFlags(const std::string& default_listen);
+
+// Starts `runner`, prints "<name> listening on HOST:PORT" to stderr, waits for SIGTERM/SIGINT,
+// shuts down gracefully. Returns the process exit code (0 after a signal, 2 if it cannot start).
+int ServeUntilSignal(ServerRunner& runner, const std::string& name);
+
+}  // namespace symbolizer::server
+
+#endif  // SYMBOLIZER_SERVER_COMMON_MAIN_UTIL_H_

@@ -1,0 +1,134 @@
+#include "server/common/server_runner.h"
+
+#include <signal.h>
+
+#include <chrono>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "grpcpp/ext/proto_server_reflection_plugin.h"
+#include "grpcpp/health_check_service_interface.h"
+
+namespace symbolizer::server {
+
+ServerRunner::ServerRunner(ServerOptions options) : options_(std::move(options)) {}
+
+ServerRunner::~ServerRunner() {
+  Shutdown();
+  Wait();
+}
+
+void ServerRunner::AddService(grpc::Service* service, std::string health_name) {
+  services_.emplace_back(service, std::move(health_name));
+}
+
+absl::Status ServerRunner::Start() {
+  if (server_ != nullptr) return absl::FailedPreconditionError("server already started");
+  // Both are process-wide switches that take effect for servers built afterwards.
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options_.listen, grpc::InsecureServerCredentials(), &port_);
+  builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
+  builder.SetMaxSendMessageSize(options_.max_message_bytes);
+  for (auto& [service, name] : services_) builder.RegisterService(service);
+  server_ = builder.BuildAndStart();
+  if (server_ == nullptr || port_ == 0) {
+    server_.reset();
+    return absl::UnavailableError(absl::StrCat("cannot listen on ", options_.listen));
+  }
+  SetServing(true);
+  return absl::OkStatus();
+}
+
+std::string ServerRunner::address() const {
+  absl::string_view host = options_.listen;
+  if (size_t colon = host.rfind(':'); colon != absl::string_view::npos) host = host.substr(0, colon);
+  if (host.empty() || host == "0.0.0.0" || host == "[::]" || host == "::" || host == "localhost") {
+    host = "127.0.0.1";
+  }
+  return absl::StrCat(host, ":", port_);
+}
+
+void ServerRunner::SetServing(bool serving) {
+  if (server_ == nullptr) return;
+  grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService();
+  if (health == nullptr) return;
+  health->SetServingStatus(serving);  // every registered name
+  health->SetServingStatus("", serving);
+  for (auto& [service, name] : services_) health->SetServingStatus(name, serving);
+}
+
+void ServerRunner::Shutdown() {
+  if (server_ == nullptr || shut_down_) return;
+  shut_down_ = true;
+  SetServing(false);
+  auto grace = std::chrono::system_clock::now() + absl::ToChronoNanoseconds(options_.shutdown_grace);
+  server_->Shutdown(grace);
+}
+
+void ServerRunner::Wait() {
+  if (server_ != nullptr) server_->Wait();
+}
+
+void ServerRunner::BlockShutdownSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+int ServerRunner::WaitForShutdownSignalAndShutdown() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  int signal_number = 0;
+  while (sigwait(&set, &signal_number) != 0) {
+  }
+  Shutdown();
+  Wait();
+  return signal_number;
+}
+
+std::vector<std::string> MergeRepeatedFlag(std::vector<std::string> args, absl::string_view name) {
+  const std::string bare = absl::StrCat("--", name);
+  const std::string with_eq = absl::StrCat(bare, "=");
+  std::vector<std::string> values;
+  std::vector<std::string> out;
+  size_t first = std::string::npos;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--") {  // everything after is positional
+      out.insert(out.end(), args.begin() + static_cast<long>(i), args.end());
+      break;
+    }
+    std::string value;
+    if (a == bare && i + 1 < args.size()) {
+      value = args[++i];
+    } else if (a.rfind(with_eq, 0) == 0) {
+      value = a.substr(with_eq.size());
+    } else {
+      out.push_back(a);
+      continue;
+    }
+    if (first == std::string::npos) {
+      first = out.size();
+      out.emplace_back();
+    }
+    if (!value.empty()) values.push_back(std::move(value));
+  }
+  if (first != std::string::npos) out[first] = absl::StrCat(with_eq, absl::StrJoin(values, ","));
+  return out;
+}
+
+std::vector<char*> ArgvOf(std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  return argv;
+}
+
+}  // namespace symbolizer::server

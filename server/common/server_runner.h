@@ -1,0 +1,80 @@
+// Shared scaffolding of the three service binaries (and of the embedded CLI, which runs the same
+// servers in-process): listen, register services, the standard grpc.health.v1 service with a
+// status per service, server reflection, message size limits, and graceful shutdown on
+// SIGTERM/SIGINT.
+#ifndef SYMBOLIZER_SERVER_COMMON_SERVER_RUNNER_H_
+#define SYMBOLIZER_SERVER_COMMON_SERVER_RUNNER_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/string_view.h"
+#include "absl/time/time.h"
+#include "grpcpp/grpcpp.h"
+
+namespace symbolizer::server {
+
+struct ServerOptions {
+  // HOST:PORT to listen on; port 0 picks a free port (see ServerRunner::port()).
+  std::string listen = "127.0.0.1:0";
+  // Limit on received and sent messages.
+  int max_message_bytes = 256 << 20;
+  // How long in-flight calls get to finish on shutdown before they are cancelled.
+  absl::Duration shutdown_grace = absl::Seconds(5);
+};
+
+class ServerRunner {
+ public:
+  explicit ServerRunner(ServerOptions options);
+  ~ServerRunner();
+  ServerRunner(const ServerRunner&) = delete;
+  ServerRunner& operator=(const ServerRunner&) = delete;
+
+  // Borrows `service`; `health_name` (e.g. "symbolizer.v1.SimulatorService") is the name its
+  // health status is reported under. Call before Start().
+  void AddService(grpc::Service* service, std::string health_name);
+
+  // Builds and starts the server; every added service and "" report SERVING. UNAVAILABLE when the
+  // address cannot be bound.
+  absl::Status Start();
+  // The bound port, after Start().
+  int port() const { return port_; }
+  // "127.0.0.1:<port>" for a wildcard or loopback listen address, else host:port as given.
+  std::string address() const;
+
+  // Marks every service (and "") NOT_SERVING or SERVING again.
+  void SetServing(bool serving);
+  // Stops accepting calls, lets in-flight calls finish until the grace period ends, then
+  // cancels them. Idempotent.
+  void Shutdown();
+  // Blocks until the server has shut down.
+  void Wait();
+
+  // For mains: call first thing, before any thread exists, so SIGTERM and SIGINT stay pending
+  // for WaitForShutdownSignal() instead of killing the process.
+  static void BlockShutdownSignals();
+  // Waits for SIGTERM or SIGINT (blocked with BlockShutdownSignals), then Shutdown(). Returns the
+  // signal number.
+  int WaitForShutdownSignalAndShutdown();
+
+ private:
+  ServerOptions options_;
+  std::vector<std::pair<grpc::Service*, std::string>> services_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  bool shut_down_ = false;
+};
+
+// Parses "--listen HOST:PORT"-style flags into options (flags live in each main).
+// `args` with every occurrence of `--name VALUE` / `--name=VALUE` merged into one
+// `--name=V1,V2,...` (first position kept), so a repeatable flag can be an absl list flag.
+std::vector<std::string> MergeRepeatedFlag(std::vector<std::string> args, absl::string_view name);
+
+// argv-style pointers into `args` (which must outlive them).
+std::vector<char*> ArgvOf(std::vector<std::string>& args);
+
+}  // namespace symbolizer::server
+
+#endif  // SYMBOLIZER_SERVER_COMMON_SERVER_RUNNER_H_

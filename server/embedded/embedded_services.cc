@@ -1,0 +1,52 @@
+#include "server/embedded/embedded_services.h"
+
+#include "absl/strings/str_cat.h"
+#include "client/channel.h"
+#include "core/grounding/grounder_factory.h"
+#include "core/util/status_macros.h"
+
+namespace symbolizer::server {
+
+absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
+    const EmbeddedOptions& options) {
+  auto s = std::make_unique<EmbeddedServices>();
+  ServerOptions server_options;
+  server_options.listen = absl::StrCat(options.host, ":0");
+
+  sim::RegisterBuiltinWorlds(s->registry_);
+  s->simulator_ = std::make_unique<sim::Simulator>(s->registry_);
+  s->sim_service_ = std::make_unique<SimulatorServiceImpl>(*s->simulator_);
+  s->sim_runner_ = std::make_unique<ServerRunner>(server_options);
+  s->sim_runner_->AddService(s->sim_service_.get(), kSimulatorServiceName);
+  SYM_RETURN_IF_ERROR(s->sim_runner_->Start());
+
+  SYM_ASSIGN_OR_RETURN(s->grounder_, MakeGrounder(options.grounder));
+  s->grounder_service_ = std::make_unique<GroundingServiceImpl>(*s->grounder_);
+  s->grounder_runner_ = std::make_unique<ServerRunner>(server_options);
+  s->grounder_runner_->AddService(s->grounder_service_.get(), kGroundingServiceName);
+  SYM_RETURN_IF_ERROR(s->grounder_runner_->Start());
+
+  client::RemoteSimulatorOptions remote;
+  remote.batch_size = options.expand_batch;
+  SYM_ASSIGN_OR_RETURN(s->remote_simulator_,
+                       client::RemoteSimulator::Connect({s->sim_runner_->address()}, remote));
+  s->remote_grounder_ = std::make_unique<client::RemoteGrounder>(
+      client::MakeChannel(s->grounder_runner_->address()));
+  s->planner_service_ = std::make_unique<PlannerServiceImpl>(
+      *s->remote_simulator_, *s->remote_grounder_, options.planner);
+  s->planner_runner_ = std::make_unique<ServerRunner>(server_options);
+  s->planner_runner_->AddService(s->planner_service_.get(), kPlannerServiceName);
+  SYM_RETURN_IF_ERROR(s->planner_runner_->Start());
+  return s;
+}
+
+EmbeddedServices::~EmbeddedServices() {
+  if (planner_runner_) planner_runner_->Shutdown();
+  planner_runner_.reset();
+  if (grounder_runner_) grounder_runner_->Shutdown();
+  grounder_runner_.reset();
+  if (sim_runner_) sim_runner_->Shutdown();
+  sim_runner_.reset();
+}
+
+}  // namespace symbolizer::server

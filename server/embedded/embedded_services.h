@@ -1,0 +1,63 @@
+// All three services in one process, each a real gRPC server on a loopback ephemeral port, wired
+// planner -> grounder and planner -> simulator over gRPC exactly as in a deployment. This is the
+// `symbolizer` CLI's embedded default (no --planner) and the integration tests' fixture.
+#ifndef SYMBOLIZER_SERVER_EMBEDDED_EMBEDDED_SERVICES_H_
+#define SYMBOLIZER_SERVER_EMBEDDED_EMBEDDED_SERVICES_H_
+
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "client/remote_grounder.h"
+#include "client/remote_simulator.h"
+#include "core/grounding/grounder_config.h"
+#include "server/common/server_runner.h"
+#include "server/grounding/grounding_service.h"
+#include "server/planner/planner_service.h"
+#include "server/simulator/simulator_service.h"
+#include "sim/simulator.h"
+#include "sim/world/world.h"
+
+namespace symbolizer::server {
+
+struct EmbeddedOptions {
+  GrounderConfig grounder;           // default: oracle
+  PlannerServiceOptions planner;
+  size_t expand_batch = 64;          // states per Expand RPC
+  std::string host = "127.0.0.1";    // every server listens on host:0
+};
+
+class EmbeddedServices {
+ public:
+  // Builds the worlds and the grounder and starts the three servers. INVALID_ARGUMENT for a bad
+  // grounder config, UNAVAILABLE when a port cannot be bound.
+  static absl::StatusOr<std::unique_ptr<EmbeddedServices>> Start(const EmbeddedOptions& options);
+  // Shuts the servers down, planner first.
+  ~EmbeddedServices();
+
+  std::string planner_address() const { return planner_runner_->address(); }
+  std::string simulator_address() const { return sim_runner_->address(); }
+  std::string grounder_address() const { return grounder_runner_->address(); }
+
+  EmbeddedServices() = default;
+
+ private:
+  // Members are destroyed in reverse order: each server stops before the service it serves.
+  sim::WorldRegistry registry_;
+  std::unique_ptr<sim::Simulator> simulator_;
+  std::unique_ptr<SimulatorServiceImpl> sim_service_;
+  std::unique_ptr<ServerRunner> sim_runner_;
+
+  std::unique_ptr<Grounder> grounder_;
+  std::unique_ptr<GroundingServiceImpl> grounder_service_;
+  std::unique_ptr<ServerRunner> grounder_runner_;
+
+  std::unique_ptr<client::RemoteSimulator> remote_simulator_;
+  std::unique_ptr<client::RemoteGrounder> remote_grounder_;
+  std::unique_ptr<PlannerServiceImpl> planner_service_;
+  std::unique_ptr<ServerRunner> planner_runner_;
+};
+
+}  // namespace symbolizer::server
+
+#endif  // SYMBOLIZER_SERVER_EMBEDDED_EMBEDDED_SERVICES_H_

@@ -1,0 +1,30 @@
+// symbolizer-grounder: the GroundingService over one backend (--backend oracle|noisy|vlm).
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "core/grounding/grounder_factory.h"
+#include "server/common/main_util.h"
+#include "server/grounding/grounder_flags.h"
+#include "server/grounding/grounding_service.h"
+
+int main(int argc, char** argv) {
+  using namespace symbolizer;
+  server::ServerRunner::BlockShutdownSignals();
+  absl::SetProgramUsageMessage(
+      "symbolizer-grounder --listen HOST:PORT [--backend oracle|noisy|vlm]: the grounding service");
+  absl::ParseCommandLine(argc, argv);
+  absl::StatusOr<std::unique_ptr<Grounder>> grounder =
+      MakeGrounder(server::GrounderConfigFromFlags());
+  if (!grounder.ok()) {
+    std::fprintf(stderr, "symbolizer-grounder: %s\n",
+                 std::string(grounder.status().message()).c_str());
+    return 2;
+  }
+  server::GroundingServiceImpl service(**grounder);
+  server::ServerRunner runner(server::ServerOptionsFromFlags("0.0.0.0:50053"));
+  runner.AddService(&service, server::kGroundingServiceName);
+  return server::ServeUntilSignal(runner, "symbolizer-grounder");
+}

@@ -1,0 +1,51 @@
+// symbolizer-planner: the PlannerService, talking to a grounding service (--grounder ADDR) and
+// one or more simulator replicas (--sim ADDR, repeatable; Expand batches go round robin).
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "client/channel.h"
+#include "client/remote_grounder.h"
+#include "client/remote_simulator.h"
+#include "server/common/main_util.h"
+#include "server/planner/planner_service.h"
+
+ABSL_FLAG(std::string, grounder, "127.0.0.1:50053", "grounding service address");
+ABSL_FLAG(std::vector<std::string>, sim, {"127.0.0.1:50052"},
+          "simulator service address; repeat the flag (or give a comma list) for replicas");
+ABSL_FLAG(int, max_concurrent_plans, 4, "plans that run at once");
+ABSL_FLAG(int, max_queued_plans, 16, "plans that may wait; more get RESOURCE_EXHAUSTED");
+ABSL_FLAG(int, expand_batch, 64, "states per Expand RPC");
+
+int main(int argc, char** argv) {
+  using namespace symbolizer;
+  server::ServerRunner::BlockShutdownSignals();
+  absl::SetProgramUsageMessage(
+      "symbolizer-planner --listen HOST:PORT --grounder ADDR --sim ADDR [--sim ADDR ...]");
+  std::vector<std::string> args(argv, argv + argc);
+  args = server::MergeRepeatedFlag(std::move(args), "sim");
+  std::vector<char*> merged = server::ArgvOf(args);
+  absl::ParseCommandLine(static_cast<int>(args.size()), merged.data());
+
+  client::RemoteSimulatorOptions remote;
+  remote.batch_size = static_cast<size_t>(std::max(1, absl::GetFlag(FLAGS_expand_batch)));
+  absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> simulator =
+      client::RemoteSimulator::Connect(absl::GetFlag(FLAGS_sim), remote);
+  if (!simulator.ok()) {
+    std::fprintf(stderr, "symbolizer-planner: %s\n",
+                 std::string(simulator.status().message()).c_str());
+    return 2;
+  }
+  client::RemoteGrounder grounder(client::MakeChannel(absl::GetFlag(FLAGS_grounder)));
+  server::PlannerServiceOptions options;
+  options.max_concurrent_plans = absl::GetFlag(FLAGS_max_concurrent_plans);
+  options.max_queued_plans = absl::GetFlag(FLAGS_max_queued_plans);
+  server::PlannerServiceImpl service(**simulator, grounder, options);
+  server::ServerRunner runner(server::ServerOptionsFromFlags("0.0.0.0:50051"));
+  runner.AddService(&service, server::kPlannerServiceName);
+  return server::ServeUntilSignal(runner, "symbolizer-planner");
+}

@@ -1,0 +1,219 @@
+#include "server/planner/planner_service.h"
+
+#include <optional>
+#include <utility>
+
+#include "core/planner/planner.h"
+#include "core/search/search.h"
+#include "core/util/deadline.h"
+#include "core/util/status_macros.h"
+#include "proto/convert/convert.h"
+#include "server/common/deadline.h"
+#include "server/common/status.h"
+
+namespace symbolizer::server {
+namespace {
+
+// The whole pipeline for one request. Runs on a worker thread.
+absl::StatusOr<PlanResult> RunPlan(SimulatorPort& simulator, Grounder& grounder,
+                                   const v1::PlanRequest& wire, const Deadline& deadline,
+                                   const CancellationFlag* cancel,
+                                   std::function<void(const SearchProgress&)> on_progress) {
+  SYM_ASSIGN_OR_RETURN(PlanRequest request, convert::FromProto(wire));
+  SearchControl control;
+  control.budget = convert::FromProto(wire.budget());
+  control.deadline = deadline;
+  control.cancel = cancel;
+  control.on_progress = std::move(on_progress);
+  Planner planner(simulator, grounder);
+  absl::StatusOr<PlanResult> result = planner.Plan(request, control);
+  // A world (or engine) the request names but nobody has is a bad argument of Plan, whatever
+  // the simulator calls it.
+  if (result.status().code() == absl::StatusCode::kNotFound) {
+    return absl::InvalidArgumentError(result.status().message());
+  }
+  return result;
+}
+
+absl::Status Overloaded() {
+  return absl::ResourceExhaustedError("planner is at its limit of concurrent plans; retry later");
+}
+
+class PlanReactor final : public grpc::ServerUnaryReactor, public PlannerServiceImpl::Call {
+ public:
+  explicit PlanReactor(PlannerServiceImpl& service) : service_(service) {}
+  CancellationFlag& cancel() { return cancel_; }
+  void OnCancel() override { cancel_.Cancel(); }
+  void OnDone() override { service_.Release(this); }
+
+ private:
+  PlannerServiceImpl& service_;
+  CancellationFlag cancel_;
+};
+
+// Progress events and the final result share one write slot: gRPC allows one write in flight,
+// so the newest progress replaces an unsent older one.
+class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanStreamResponse>,
+                                public PlannerServiceImpl::Call {
+ public:
+  explicit PlanStreamReactor(PlannerServiceImpl& service) : service_(service) {}
+  CancellationFlag& cancel() { return cancel_; }
+
+  // From the search thread.
+  void Progress(const SearchProgress& progress) {
+    {
+      absl::MutexLock lock(&mu_);
+      if (result_ready_) return;
+      pending_progress_ = progress;
+    }
+    Pump();
+  }
+  // From the worker, once.
+  void Complete(absl::StatusOr<PlanResult> result) {
+    {
+      absl::MutexLock lock(&mu_);
+      result_ready_ = true;
+      pending_progress_.reset();
+      if (result.ok()) {
+        convert::ToProto(*result, final_.mutable_result());
+      } else {
+        final_status_ = ToGrpcStatus(result.status());
+      }
+    }
+    Pump();
+  }
+
+  void OnWriteDone(bool ok) override {
+    {
+      absl::MutexLock lock(&mu_);
+      writing_ = false;
+      if (!ok) broken_ = true;
+    }
+    Pump();
+  }
+  void OnCancel() override { cancel_.Cancel(); }
+  void OnDone() override { service_.Release(this); }
+
+ private:
+  // Starts the next write or finishes; never calls into gRPC with mu_ held.
+  void Pump() {
+    enum { kNothing, kWrite, kWriteAndFinish, kFinish } action = kNothing;
+    grpc::Status status;
+    {
+      absl::MutexLock lock(&mu_);
+      if (writing_ || finished_) return;
+      if (broken_) {
+        if (!result_ready_) return;  // the worker still uses the flag; finish when it is done
+        finished_ = true;
+        action = kFinish;
+        status = grpc::Status(grpc::StatusCode::CANCELLED, "stream broken");
+      } else if (pending_progress_) {
+        buffer_.Clear();
+        convert::ToProto(*pending_progress_, buffer_.mutable_progress());
+        pending_progress_.reset();
+        writing_ = true;
+        action = kWrite;
+      } else if (result_ready_) {
+        finished_ = true;
+        if (final_status_.ok()) {
+          buffer_ = std::move(final_);
+          action = kWriteAndFinish;
+        } else {
+          action = kFinish;
+          status = final_status_;
+        }
+      }
+    }
+    switch (action) {
+      case kWrite: StartWrite(&buffer_); break;
+      case kWriteAndFinish: StartWriteAndFinish(&buffer_, grpc::WriteOptions(), grpc::Status::OK); break;
+      case kFinish: Finish(status); break;
+      case kNothing: break;
+    }
+  }
+
+  PlannerServiceImpl& service_;
+  CancellationFlag cancel_;
+  absl::Mutex mu_;
+  std::optional<SearchProgress> pending_progress_ ABSL_GUARDED_BY(mu_);
+  bool result_ready_ ABSL_GUARDED_BY(mu_) = false;
+  bool writing_ ABSL_GUARDED_BY(mu_) = false;
+  bool broken_ ABSL_GUARDED_BY(mu_) = false;
+  bool finished_ ABSL_GUARDED_BY(mu_) = false;
+  v1::PlanStreamResponse final_ ABSL_GUARDED_BY(mu_);
+  grpc::Status final_status_ ABSL_GUARDED_BY(mu_);
+  // Only touched by the one write in flight.
+  v1::PlanStreamResponse buffer_;
+};
+
+}  // namespace
+
+PlannerServiceImpl::PlannerServiceImpl(SimulatorPort& simulator, Grounder& grounder,
+                                       PlannerServiceOptions options)
+    : simulator_(simulator),
+      grounder_(grounder),
+      pool_(options.max_concurrent_plans, options.max_queued_plans) {}
+
+PlannerServiceImpl::~PlannerServiceImpl() = default;
+
+template <typename T>
+T* PlannerServiceImpl::Track(std::unique_ptr<T> call) {
+  T* raw = call.get();
+  absl::MutexLock lock(&mu_);
+  calls_.emplace(raw, std::move(call));
+  return raw;
+}
+
+void PlannerServiceImpl::Release(Call* call) {
+  std::unique_ptr<Call> owned;
+  {
+    absl::MutexLock lock(&mu_);
+    auto it = calls_.find(call);
+    if (it == calls_.end()) return;
+    owned = std::move(it->second);
+    calls_.erase(it);
+  }
+  // `owned` is destroyed here, outside the lock.
+}
+
+grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* context,
+                                                   const v1::PlanRequest* request,
+                                                   v1::PlanResponse* response) {
+  PlanReactor* reactor = Track(std::make_unique<PlanReactor>(*this));
+  const Deadline deadline = DeadlineFromContext(*context);
+  const bool queued = pool_.TrySubmit([this, reactor, request, response, deadline] {
+    absl::StatusOr<PlanResult> result =
+        RunPlan(simulator_, grounder_, *request, deadline, &reactor->cancel(), nullptr);
+    if (result.ok()) convert::ToProto(*result, response);
+    reactor->Finish(ToGrpcStatus(result.status()));
+  });
+  if (!queued) reactor->Finish(ToGrpcStatus(Overloaded()));
+  return reactor;
+}
+
+grpc::ServerWriteReactor<v1::PlanStreamResponse>* PlannerServiceImpl::PlanStream(
+    grpc::CallbackServerContext* context, const v1::PlanRequest* request) {
+  PlanStreamReactor* reactor = Track(std::make_unique<PlanStreamReactor>(*this));
+  const Deadline deadline = DeadlineFromContext(*context);
+  const bool queued = pool_.TrySubmit([this, reactor, request, deadline] {
+    reactor->Complete(RunPlan(simulator_, grounder_, *request, deadline, &reactor->cancel(),
+                              [reactor](const SearchProgress& p) { reactor->Progress(p); }));
+  });
+  if (!queued) reactor->Complete(Overloaded());
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* PlannerServiceImpl::ListEngines(grpc::CallbackServerContext* context,
+                                                          const v1::ListEnginesRequest*,
+                                                          v1::ListEnginesResponse* response) {
+  for (const EngineInfo& engine : symbolizer::ListEngines()) {
+    v1::EngineInfo* e = response->add_engines();
+    e->set_name(engine.name);
+    e->set_description(engine.description);
+  }
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  reactor->Finish(grpc::Status::OK);
+  return reactor;
+}
+
+}  // namespace symbolizer::server

@@ -1,0 +1,69 @@
+// PlannerServiceImpl: the PlannerService RPCs over core's Planner, wired to a simulator port
+// (normally a RemoteSimulator) and a grounder (normally a RemoteGrounder). Uses the callback API:
+// each Plan runs on a bounded worker pool, off the gRPC threads; the call's deadline becomes the
+// search's Deadline and cancelling the call (or the server shutting down) sets its
+// CancellationFlag. When every worker is busy and the queue is full, Plan returns
+// RESOURCE_EXHAUSTED.
+#ifndef SYMBOLIZER_SERVER_PLANNER_PLANNER_SERVICE_H_
+#define SYMBOLIZER_SERVER_PLANNER_PLANNER_SERVICE_H_
+
+#include <memory>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/synchronization/mutex.h"
+#include "core/grounding/grounder.h"
+#include "core/planner/simulator_port.h"
+#include "server/common/worker_pool.h"
+#include "symbolizer/v1/planner.grpc.pb.h"
+
+namespace symbolizer::server {
+
+inline constexpr char kPlannerServiceName[] = "symbolizer.v1.PlannerService";
+
+struct PlannerServiceOptions {
+  // Plans that run at once.
+  int max_concurrent_plans = 4;
+  // Plans that may wait for a worker; more get RESOURCE_EXHAUSTED.
+  int max_queued_plans = 16;
+};
+
+class PlannerServiceImpl final : public v1::PlannerService::CallbackService {
+ public:
+  // Borrows both; they must outlive the service and be thread-safe.
+  PlannerServiceImpl(SimulatorPort& simulator, Grounder& grounder,
+                     PlannerServiceOptions options = {});
+  // Destroy only after the server has shut down (every call finished).
+  ~PlannerServiceImpl() override;
+
+  grpc::ServerUnaryReactor* Plan(grpc::CallbackServerContext* context,
+                                 const v1::PlanRequest* request,
+                                 v1::PlanResponse* response) override;
+  grpc::ServerWriteReactor<v1::PlanStreamResponse>* PlanStream(
+      grpc::CallbackServerContext* context, const v1::PlanRequest* request) override;
+  grpc::ServerUnaryReactor* ListEngines(grpc::CallbackServerContext* context,
+                                        const v1::ListEnginesRequest* request,
+                                        v1::ListEnginesResponse* response) override;
+
+  // A reactor the service owns until gRPC reports it done.
+  class Call {
+   public:
+    virtual ~Call() = default;
+  };
+  // Called by a reactor's OnDone: destroys it.
+  void Release(Call* call);
+
+ private:
+  template <typename T>
+  T* Track(std::unique_ptr<T> call);
+
+  SimulatorPort& simulator_;
+  Grounder& grounder_;
+  absl::Mutex mu_;
+  absl::flat_hash_map<Call*, std::unique_ptr<Call>> calls_ ABSL_GUARDED_BY(mu_);
+  // Declared last: destroyed (joined) first, while everything it uses is alive.
+  WorkerPool pool_;
+};
+
+}  // namespace symbolizer::server
+
+#endif  // SYMBOLIZER_SERVER_PLANNER_PLANNER_SERVICE_H_

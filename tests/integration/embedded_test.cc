@@ -1,0 +1,169 @@
+// The three services in one process (EmbeddedServices, the CLI's default), over real loopback
+// gRPC: remote Expand is byte-identical to in-process Expand, symbolic starts and goal atoms
+// plan, budgets end as outcomes, and engines are listed.
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "client/channel.h"
+#include "client/planner_client.h"
+#include "client/remote_simulator.h"
+#include "client/simulator_client.h"
+#include "gtest/gtest.h"
+#include "proto/convert/convert.h"
+#include "server/embedded/embedded_services.h"
+#include "sim/simulator.h"
+
+namespace symbolizer {
+namespace {
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
+
+TaskSpec BlocksSpec(const std::string& problem) {
+  return TaskSpec{"pddl", Slurp(kData + "blocks.pddl"), Slurp(kData + "blocks/" + problem), ""};
+}
+
+class EmbeddedTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
+        server::EmbeddedServices::Start(server::EmbeddedOptions());
+    ASSERT_TRUE(services.ok()) << services.status();
+    services_ = std::move(*services);
+  }
+  std::unique_ptr<server::EmbeddedServices> services_;
+};
+
+TEST_F(EmbeddedTest, RemoteExpandMatchesInProcessExpand) {
+  sim::WorldRegistry registry;
+  sim::RegisterBuiltinWorlds(registry);
+  sim::Simulator local(registry);
+  const TaskSpec spec = BlocksSpec("problem5.pddl");
+  absl::StatusOr<ResetResult> reset = local.Reset(spec, false, Deadline::Infinite());
+  ASSERT_TRUE(reset.ok()) << reset.status();
+  const TaskInfo& info = reset->info;
+
+  // Two layers of states: the initial state, then all its successors, expanded in one batch.
+  absl::StatusOr<std::unique_ptr<SuccessorGenerator>> in_process =
+      local.Successors(spec, Deadline::Infinite(), nullptr);
+  ASSERT_TRUE(in_process.ok());
+  std::vector<StateView> first{info.initial.view()};
+  ExpandResult layer1;
+  ASSERT_TRUE((*in_process)->Expand(first, layer1).ok());
+  ASSERT_GT(layer1.num_successors(), 0u);
+  std::vector<StateView> batch;
+  for (size_t j = 0; j < layer1.num_successors(); ++j) batch.push_back(layer1.successor(j));
+  ExpandResult expected;
+  ASSERT_TRUE((*in_process)->Expand(batch, expected).ok());
+
+  absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> remote =
+      client::RemoteSimulator::Connect({services_->simulator_address()});
+  ASSERT_TRUE(remote.ok());
+  absl::StatusOr<std::unique_ptr<SuccessorGenerator>> over_rpc =
+      (*remote)->Successors(spec, Deadline::In(absl::Seconds(30)), nullptr);
+  ASSERT_TRUE(over_rpc.ok()) << over_rpc.status();
+  EXPECT_GE((*over_rpc)->preferred_batch(), 16u);
+  ExpandResult got;
+  ASSERT_TRUE((*over_rpc)->Expand(batch, got).ok());
+  EXPECT_EQ(got.words_per_state, expected.words_per_state);
+  EXPECT_EQ(got.begin, expected.begin);
+  EXPECT_EQ(got.action, expected.action);
+  EXPECT_EQ(got.bits, expected.bits);
+  EXPECT_EQ(got.snapshots, expected.snapshots);
+}
+
+TEST_F(EmbeddedTest, CancelledSearchStopsWithCancelled) {
+  absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> remote =
+      client::RemoteSimulator::Connect({services_->simulator_address()});
+  ASSERT_TRUE(remote.ok());
+  const TaskSpec spec = BlocksSpec("problem1.pddl");
+  ASSERT_TRUE((*remote)->Reset(spec, false, Deadline::In(absl::Seconds(30))).ok());
+  CancellationFlag cancel;
+  absl::StatusOr<std::unique_ptr<SuccessorGenerator>> successors =
+      (*remote)->Successors(spec, Deadline::In(absl::Seconds(30)), &cancel);
+  ASSERT_TRUE(successors.ok());
+  cancel.Cancel();
+  absl::StatusOr<ResetResult> reset = (*remote)->Reset(spec, false, Deadline::Infinite());
+  ASSERT_TRUE(reset.ok());
+  std::vector<StateView> states{reset->info.initial.view()};
+  ExpandResult out;
+  EXPECT_EQ((*successors)->Expand(states, out).code(), absl::StatusCode::kCancelled);
+}
+
+TEST_F(EmbeddedTest, PlansFromASymbolicStartWithGoalAtoms) {
+  sim::WorldRegistry registry;
+  sim::RegisterBuiltinWorlds(registry);
+  sim::Simulator local(registry);
+  const TaskSpec spec = BlocksSpec("problem3.pddl");
+  absl::StatusOr<ResetResult> reset = local.Reset(spec, false, Deadline::Infinite());
+  ASSERT_TRUE(reset.ok()) << reset.status();
+
+  PlanRequest request;
+  request.world = "pddl";
+  request.domain_pddl = spec.domain_pddl;
+  request.objects = reset->info.objects;
+  request.init = reset->info.AtomsOf(reset->info.initial.view());
+  request.goal = reset->info.GoalAtoms();
+  client::PlannerClient planner(client::MakeChannel(services_->planner_address()));
+  absl::StatusOr<PlanResult> result =
+      planner.Plan(request, Budget(), Deadline::In(absl::Seconds(120)));
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->outcome, SearchOutcome::kSolved);
+  EXPECT_TRUE(result->validated);
+  EXPECT_FALSE(result->plan.empty());
+  EXPECT_EQ(result->goal.size(), request.goal.size());
+}
+
+TEST_F(EmbeddedTest, ExpansionBudgetIsAnOutcomeNotAnError) {
+  const TaskSpec spec = BlocksSpec("problem5.pddl");
+  PlanRequest request;
+  request.domain_pddl = spec.domain_pddl;
+  request.problem_pddl = spec.problem_pddl;
+  Budget budget;
+  budget.max_expansions = 1;
+  client::PlannerClient planner(client::MakeChannel(services_->planner_address()));
+  absl::StatusOr<PlanResult> result =
+      planner.Plan(request, budget, Deadline::In(absl::Seconds(120)));
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->outcome, SearchOutcome::kBudgetExhausted);
+  EXPECT_TRUE(result->plan.empty());
+  EXPECT_LE(result->stats.expanded, 1);
+}
+
+TEST_F(EmbeddedTest, ListsEnginesAndWorlds) {
+  client::PlannerClient planner(client::MakeChannel(services_->planner_address()));
+  absl::StatusOr<std::vector<EngineInfo>> engines = planner.ListEngines(Deadline::Infinite());
+  ASSERT_TRUE(engines.ok()) << engines.status();
+  bool has_default = false;
+  for (const EngineInfo& e : *engines) has_default |= e.name == kDefaultEngine;
+  EXPECT_TRUE(has_default);
+
+  client::SimulatorClient sim(client::MakeChannel(services_->simulator_address()));
+  absl::StatusOr<std::vector<client::WorldDescription>> worlds = sim.ListWorlds(Deadline::Infinite());
+  ASSERT_TRUE(worlds.ok()) << worlds.status();
+  bool has_pddl = false;
+  for (const auto& w : *worlds) has_pddl |= w.name == "pddl";
+  EXPECT_TRUE(has_pddl);
+}
+
+TEST_F(EmbeddedTest, ExpiredDeadlineIsDeadlineExceeded) {
+  const TaskSpec spec = BlocksSpec("problem1.pddl");
+  PlanRequest request;
+  request.domain_pddl = spec.domain_pddl;
+  request.problem_pddl = spec.problem_pddl;
+  client::PlannerClient planner(client::MakeChannel(services_->planner_address()));
+  absl::StatusOr<PlanResult> result =
+      planner.Plan(request, Budget(), Deadline::In(absl::Microseconds(1)));
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.status().code(), absl::StatusCode::kDeadlineExceeded) << result.status();
+}
+
+}  // namespace
+}  // namespace symbolizer

@@ -1,0 +1,307 @@
+// Round trips core <-> symbolizer.v1 for every converted type, and rejection of malformed wire
+// input (wrong state sizes, out-of-range ids, inconsistent successor offsets).
+#include "proto/convert/convert.h"
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace symbolizer::convert {
+namespace {
+
+using ::testing::HasSubstr;
+
+Vocabulary BlocksVocabulary() {
+  Vocabulary v;
+  v.domain_name = "blocks";
+  v.types = {TypeDef{"block", {}}, TypeDef{"robot", {}}, TypeDef{"big", {"block"}}};
+  v.predicates = {PredicateDef{"on", {Parameter{"?x", "block"}, Parameter{"?y", "block"}}},
+                  PredicateDef{"handempty", {Parameter{"?r", "robot"}}}};
+  v.actions = {ActionDef{"stack", {Parameter{"?x", "block"}, Parameter{"?y", "block"}}}};
+  v.constants = {Object{"table", "object"}};
+  return v;
+}
+
+TaskInfo BigTask() {
+  TaskInfo info;
+  info.problem_name = "p";
+  info.vocabulary = BlocksVocabulary();
+  info.objects = {Object{"a", "block"}, Object{"b", "block"}};
+  for (int i = 0; i < 130; ++i) info.atoms.push_back(Atom{"p" + std::to_string(i), {"a"}, false});
+  info.actions = {GroundAction{"stack", {"a", "b"}}, GroundAction{"stack", {"b", "a"}}};
+  info.goal = {GoalLiteral{3, true}, GoalLiteral{129, false}};
+  info.initial = State(info.atoms.size());
+  info.initial.Set(0);
+  info.initial.Set(64);
+  info.initial.Set(129);
+  info.initial.snapshot = std::string("\x00\x01snap", 6);
+  info.BuildIndex();
+  return info;
+}
+
+TEST(ConvertTest, AtomAndActionRoundTrip) {
+  Atom atom{"on", {"a", "b"}, true};
+  v1::Atom wire;
+  ToProto(atom, &wire);
+  EXPECT_EQ(wire.predicate(), "on");
+  EXPECT_TRUE(wire.negated());
+  EXPECT_EQ(FromProto(wire), atom);
+
+  GroundAction action{"unstack", {"a", "b"}};
+  v1::Action wire_action;
+  ToProto(action, &wire_action);
+  EXPECT_EQ(FromProto(wire_action), action);
+}
+
+TEST(ConvertTest, EmptyTypeReadsAsObject) {
+  v1::Object o;
+  o.set_name("x");
+  EXPECT_EQ(FromProto(o).type, "object");
+}
+
+TEST(ConvertTest, VocabularyRoundTrip) {
+  Vocabulary v = BlocksVocabulary();
+  v1::Vocabulary wire;
+  ToProto(v, &wire);
+  EXPECT_EQ(wire.types_size(), 3);
+  EXPECT_EQ(wire.predicates(0).params(1).type(), "block");
+  EXPECT_EQ(FromProto(wire), v);
+}
+
+TEST(ConvertTest, BitsAreLittleEndianWords) {
+  std::string bytes;
+  AppendBits(std::vector<uint64_t>{0x0102030405060708ull, 1}, &bytes);
+  ASSERT_EQ(bytes.size(), 16u);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[0]), 0x08);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[7]), 0x01);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[8]), 0x01);
+  std::vector<uint64_t> back;
+  ASSERT_TRUE(ReadBits(bytes, 2, "x", &back).ok());
+  EXPECT_EQ(back, (std::vector<uint64_t>{0x0102030405060708ull, 1}));
+  EXPECT_EQ(ReadBits(bytes, 3, "x", &back).code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(ConvertTest, StateRoundTripAndSizeCheck) {
+  TaskInfo info = BigTask();
+  v1::State wire;
+  ToProtoWithAtoms(info, info.initial.view(), &wire);
+  EXPECT_EQ(wire.bits().size(), 3u * 8);
+  EXPECT_EQ(wire.atoms_size(), 3);
+  absl::StatusOr<State> back = FromProto(wire, info.words_per_state());
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(*back, info.initial);
+  absl::StatusOr<State> wrong = FromProto(wire, 2);
+  EXPECT_EQ(wrong.status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(ConvertTest, StateFromReadableAtoms) {
+  TaskInfo info = BigTask();
+  v1::State wire;
+  ToProto(Atom{"p64", {"a"}, false}, wire.add_atoms());
+  absl::StatusOr<State> state = FromProto(wire, info.words_per_state(), &info);
+  ASSERT_TRUE(state.ok()) << state.status();
+  EXPECT_TRUE(state->Has(64));
+  EXPECT_EQ(state->TrueAtoms().size(), 1u);
+  EXPECT_FALSE(FromProto(wire, info.words_per_state()).ok());  // needs the task
+  ToProto(Atom{"nope", {}, false}, wire.add_atoms());
+  EXPECT_EQ(FromProto(wire, info.words_per_state(), &info).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST(ConvertTest, TaskInfoRoundTrip) {
+  TaskInfo info = BigTask();
+  v1::TaskInfo wire;
+  ToProto(info, &wire);
+  absl::StatusOr<TaskInfo> back = FromProto(wire);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->problem_name, "p");
+  EXPECT_EQ(back->vocabulary, info.vocabulary);
+  EXPECT_EQ(back->objects, info.objects);
+  EXPECT_EQ(back->atoms, info.atoms);
+  EXPECT_EQ(back->actions, info.actions);
+  EXPECT_EQ(back->goal, info.goal);
+  EXPECT_EQ(back->initial, info.initial);
+  // The name index is rebuilt.
+  EXPECT_EQ(back->FindAction(GroundAction{"stack", {"b", "a"}}), std::optional<ActionId>(1));
+  EXPECT_EQ(back->FindAtom(Atom{"p129", {"a"}, false}), std::optional<AtomId>(129));
+}
+
+TEST(ConvertTest, TaskInfoRejectsBadGoalAndState) {
+  TaskInfo info = BigTask();
+  v1::TaskInfo wire;
+  ToProto(info, &wire);
+  v1::TaskInfo bad_goal = wire;
+  bad_goal.mutable_goal(0)->set_atom(130);
+  EXPECT_THAT(std::string(FromProto(bad_goal).status().message()), HasSubstr("goal atom id 130"));
+  v1::TaskInfo bad_state = wire;
+  bad_state.mutable_initial()->mutable_bits()->resize(8);
+  EXPECT_EQ(FromProto(bad_state).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+ExpandResult TwoParents() {
+  ExpandResult r;
+  r.Clear(2);
+  r.Add(0, std::vector<uint64_t>{1, 2}, "s0");
+  r.Add(1, std::vector<uint64_t>{3, 4}, "s1");
+  r.EndParent();
+  r.EndParent();  // the second parent has no successors
+  return r;
+}
+
+TEST(ConvertTest, ExpandRoundTrip) {
+  ExpandResult r = TwoParents();
+  v1::ExpandResponse wire;
+  ToProto(r, &wire);
+  EXPECT_EQ(wire.bits().size(), 2u * 2 * 8);
+  ExpandResult back;
+  ASSERT_TRUE(FromProto(wire, 2, 2, 2, back).ok());
+  EXPECT_EQ(back.begin, r.begin);
+  EXPECT_EQ(back.action, r.action);
+  EXPECT_EQ(back.bits, r.bits);
+  EXPECT_EQ(back.snapshots, r.snapshots);
+  EXPECT_EQ(back.successor(1).snapshot, "s1");
+}
+
+TEST(ConvertTest, ExpandRejectsInconsistentReplies) {
+  v1::ExpandResponse wire;
+  ToProto(TwoParents(), &wire);
+  ExpandResult out;
+  EXPECT_FALSE(FromProto(wire, 3, 2, 2, out).ok());  // parent count
+  EXPECT_FALSE(FromProto(wire, 2, 3, 2, out).ok());  // words per state
+  EXPECT_FALSE(FromProto(wire, 2, 2, 1, out).ok());  // action id 1 out of range
+  v1::ExpandResponse bad = wire;
+  bad.set_begin(1, 5);
+  EXPECT_FALSE(FromProto(bad, 2, 2, 2, out).ok());
+  bad = wire;
+  bad.mutable_bits()->pop_back();
+  EXPECT_FALSE(FromProto(bad, 2, 2, 2, out).ok());
+  bad = wire;
+  bad.add_snapshots("extra");
+  EXPECT_FALSE(FromProto(bad, 2, 2, 2, out).ok());
+}
+
+TEST(ConvertTest, OutcomesMirrorSearchOutcome) {
+  for (SearchOutcome o : {SearchOutcome::kSolved, SearchOutcome::kUnsolvable,
+                          SearchOutcome::kBudgetExhausted, SearchOutcome::kTimeLimit,
+                          SearchOutcome::kCancelled, SearchOutcome::kIncomplete}) {
+    v1::Outcome wire = ToProto(o);
+    EXPECT_NE(wire, v1::OUTCOME_UNSPECIFIED);
+    absl::StatusOr<SearchOutcome> back = FromProto(wire);
+    ASSERT_TRUE(back.ok());
+    EXPECT_EQ(*back, o);
+  }
+  EXPECT_EQ(OutcomeName(v1::OUTCOME_BUDGET_EXHAUSTED), "BUDGET_EXHAUSTED");
+  EXPECT_EQ(OutcomeName(v1::OUTCOME_SOLVED), "SOLVED");
+  EXPECT_FALSE(FromProto(v1::OUTCOME_UNSPECIFIED).ok());
+}
+
+TEST(ConvertTest, BudgetAndStatsRoundTrip) {
+  Budget b;
+  b.max_expansions = 10;
+  b.max_generated = 20;
+  b.max_successor_calls = 30;
+  b.max_time = absl::Milliseconds(1500);
+  v1::Budget wire;
+  ToProto(b, &wire);
+  EXPECT_DOUBLE_EQ(wire.max_seconds(), 1.5);
+  Budget back = FromProto(wire);
+  EXPECT_EQ(back.max_expansions, 10);
+  EXPECT_EQ(back.max_time, absl::Milliseconds(1500));
+  EXPECT_EQ(FromProto(v1::Budget()).max_time, absl::InfiniteDuration());
+
+  SearchStats s;
+  s.expanded = 1;
+  s.generated = 2;
+  s.duplicates = 3;
+  s.pruned_by_novelty = 4;
+  s.successor_calls = 5;
+  s.stored_states = 6;
+  s.peak_memory_bytes = 7;
+  s.search_seconds = 0.5;
+  v1::SearchStats wire_stats;
+  ToProto(s, &wire_stats);
+  SearchStats s2 = FromProto(wire_stats);
+  EXPECT_EQ(s2.pruned_by_novelty, 4);
+  EXPECT_EQ(s2.peak_memory_bytes, 7);
+  EXPECT_DOUBLE_EQ(s2.search_seconds, 0.5);
+}
+
+TEST(ConvertTest, ObservationKeepsGroundTruth) {
+  Observation o;
+  o.image = std::string("\x89PNG\0\1", 6);
+  o.mime_type = "image/png";
+  o.truth = GroundTruth{{Object{"a", "block"}}, {Atom{"clear", {"a"}, false}},
+                        {Atom{"on", {"a", "b"}, true}}};
+  v1::Observation wire;
+  ToProto(o, &wire);
+  Observation back = FromProto(wire);
+  EXPECT_EQ(back.image, o.image);
+  EXPECT_EQ(back.mime_type, "image/png");
+  ASSERT_TRUE(back.truth.has_value());
+  EXPECT_EQ(back.truth->objects, o.truth->objects);
+  EXPECT_EQ(back.truth->goal, o.truth->goal);
+  EXPECT_FALSE(FromProto(v1::Observation()).truth.has_value());
+}
+
+TEST(ConvertTest, PlanRequestRoundTrip) {
+  PlanRequest r;
+  r.world = "sprite-blocks";
+  r.domain_pddl = "(define (domain d))";
+  r.objects = {Object{"a", "block"}};
+  r.init = {Atom{"clear", {"a"}, false}};
+  r.goal_text = "a on b";
+  r.engine = "bfs";
+  r.engine_options = {{"width", "2"}};
+  r.ground_observation = false;
+  Budget budget;
+  budget.max_expansions = 7;
+  v1::PlanRequest wire;
+  ToProto(r, budget, &wire);
+  EXPECT_EQ(wire.start_case(), v1::PlanRequest::kSymbolic);
+  EXPECT_EQ(wire.budget().max_expansions(), 7);
+  absl::StatusOr<PlanRequest> back = FromProto(wire);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->world, r.world);
+  EXPECT_EQ(back->objects, r.objects);
+  EXPECT_EQ(back->init, r.init);
+  EXPECT_EQ(back->goal_text, "a on b");
+  EXPECT_EQ(back->engine_options, r.engine_options);
+  EXPECT_FALSE(back->ground_observation);
+}
+
+TEST(ConvertTest, PlanRequestDefaultsAndMissingStart) {
+  v1::PlanRequest wire;
+  EXPECT_EQ(FromProto(wire).status().code(), absl::StatusCode::kInvalidArgument);
+  wire.set_problem_pddl("(define (problem p))");
+  absl::StatusOr<PlanRequest> r = FromProto(wire);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->world, "pddl");
+  EXPECT_EQ(r->engine, kDefaultEngine);
+  EXPECT_TRUE(r->ground_observation);  // absent means true
+}
+
+TEST(ConvertTest, PlanResultRoundTrip) {
+  PlanResult r;
+  r.outcome = SearchOutcome::kSolved;
+  r.plan = {GroundAction{"pickup", {"a"}}, GroundAction{"stack", {"a", "b"}}};
+  r.stats.expanded = 12;
+  r.objects = {Object{"a", "block"}};
+  r.init = {Atom{"clear", {"a"}, false}};
+  r.goal = {Atom{"on", {"a", "b"}, false}};
+  r.problem_pddl = "(define ...)";
+  r.validated = true;
+  r.grounding.vlm_calls = 2;
+  r.total_seconds = 0.25;
+  v1::PlanResponse wire;
+  ToProto(r, &wire);
+  absl::StatusOr<PlanResult> back = FromProto(wire);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->plan, r.plan);
+  EXPECT_EQ(back->stats.expanded, 12);
+  EXPECT_EQ(back->goal, r.goal);
+  EXPECT_TRUE(back->validated);
+  EXPECT_EQ(back->grounding.vlm_calls, 2);
+  EXPECT_DOUBLE_EQ(back->total_seconds, 0.25);
+}
+
+}  // namespace
+}  // namespace symbolizer::convert
