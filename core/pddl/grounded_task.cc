@@ -95,6 +95,15 @@ class Grounder {
     bool reachable = false;
   };
 
+  // Counts one unit of grounding work (a binding); fails once the budget is spent, so that a
+  // combinatorial domain is an error instead of a hang.
+  absl::Status Spend() {
+    if (++work_ <= options_.max_bindings) return absl::OkStatus();
+    return absl::InvalidArgumentError(absl::StrCat(
+        "task too large to ground: more than ", options_.max_bindings,
+        " bindings of action parameters and quantified variables"));
+  }
+
   uint32_t Intern(uint32_t pred, const std::vector<uint32_t>& args) {
     std::vector<uint32_t> key;
     key.reserve(args.size() + 1);
@@ -150,7 +159,10 @@ class Grounder {
   // Calls fn() for every binding of `vars` (appended to `b`), in object order.
   template <typename Fn>
   absl::Status ForEachBinding(const std::vector<Parameter>& vars, size_t k, Binding& b, Fn&& fn) {
-    if (k == vars.size()) return fn();
+    if (k == vars.size()) {
+      SYM_RETURN_IF_ERROR(Spend());
+      return fn();
+    }
     const std::vector<uint32_t> objs = ObjectsOfType(vars[k].type);
     for (uint32_t o : objs) {
       b.emplace_back(&vars[k].name, o);
@@ -299,6 +311,7 @@ class Grounder {
       if (g.kind == Kind::kFalse) return absl::OkStatus();
     }
     if (k == a.params.size()) {
+      SYM_RETURN_IF_ERROR(Spend());
       Candidate c;
       c.schema = schema;
       c.args = args;
@@ -392,6 +405,7 @@ class Grounder {
   std::vector<int64_t> final_id_;
   std::vector<Candidate> candidates_;
   std::vector<uint32_t>* collect_atoms_ = nullptr;
+  uint64_t work_ = 0;
 };
 
 absl::StatusOr<GroundedTask> Grounder::Run() {

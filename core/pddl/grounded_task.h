@@ -37,6 +37,9 @@ struct GroundOptions {
   // Keep every ground atom of the fluent predicates that is type-consistent, not only the
   // reachable ones (so externally produced states fit). Actions stay the reachable ones.
   bool all_type_consistent_atoms = false;
+  // Grounding fails (INVALID_ARGUMENT) after this many bindings of action parameters and
+  // quantified variables, instead of exhausting time and memory.
+  uint64_t max_bindings = 2'000'000;
 };
 
 class GroundedTask {
