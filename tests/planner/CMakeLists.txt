@@ -4,3 +4,7 @@ if(TARGET sym_worlds)
 endif()
 symbolizer_test(NAME oracle_grounder_test SRCS oracle_grounder_test.cc
   DEPS sym_grounding LABELS unit)
+if(TARGET sym_planner AND TARGET sym_worlds)
+  symbolizer_test(NAME planner_test SRCS planner_test.cc
+    DEPS sym_planner sym_worlds LABELS integration)
+endif()
