@@ -50,6 +50,7 @@ FakeVlmServer::~FakeVlmServer() {
   }
   stop_cv_.notify_all();
   thread_.join();
+  for (std::thread& t : connections_) t.join();
   ::close(listen_fd_);
 }
 
@@ -76,8 +77,11 @@ void FakeVlmServer::Serve() {
     if (::poll(&p, 1, 50) <= 0) continue;
     int fd = ::accept(listen_fd_, nullptr, nullptr);
     if (fd < 0) continue;
-    HandleConnection(fd);
-    ::close(fd);
+    // One thread per connection, so a slow reply does not hold up the next request.
+    connections_.emplace_back([this, fd] {
+      HandleConnection(fd);
+      ::close(fd);
+    });
   }
 }
 

@@ -61,6 +61,7 @@ class FakeVlmServer {
   Handler handler_;
   std::vector<ReceivedRequest> requests_;
   std::thread thread_;
+  std::vector<std::thread> connections_;  // touched by the accept thread only, then joined
 };
 
 }  // namespace symbolizer::testing
