@@ -244,11 +244,17 @@ class BlocksTask final : public PhysicsTask {
       }
       if (i == layout.held) {
         SYM_RETURN_IF_ERROR(set(holding_[i], absl::StrCat("(holding ", blocks_[i], ")")));
-      } else if (above[i] < 0 && clear_[i] >= 0) {
-        SetBit(bits, clear_[i]);
+      } else if (above[i] < 0 && has_clear_) {
+        SYM_RETURN_IF_ERROR(set(clear_[i], absl::StrCat("(clear ", blocks_[i], ")")));
       }
     }
-    for (int a : (layout.held < 0 ? handempty_ : handfull_)) SetBit(bits, a);
+    const std::vector<int>& hand = layout.held < 0 ? handempty_ : handfull_;
+    if (hand.empty() && (layout.held < 0 ? has_handempty_ : has_handfull_)) {
+      return absl::InvalidArgumentError(absl::StrCat("the geometry shows (",
+                                                     layout.held < 0 ? "handempty" : "handfull",
+                                                     "), which is outside the atom space"));
+    }
+    for (int a : hand) SetBit(bits, a);
     return absl::OkStatus();
   }
 
@@ -308,11 +314,17 @@ class BlocksTask final : public PhysicsTask {
     }
     for (int i = 0; i < n; ++i) {
       bool clear = above[i] < 0 && i != layout.held;
-      if (clear_[i] >= 0 && HasBit(bits, clear_[i]) != clear) {
+      if (has_clear_ && HasBit(bits, clear_[i]) != clear) {
         return absl::InvalidArgumentError(absl::StrCat(
             "(clear ", blocks_[i], ") is ", clear ? "missing" : "stated", " but block ", blocks_[i],
             clear ? " has nothing on it" : (i == layout.held ? " is held" : " has a block on it")));
       }
+    }
+    if (handempty_.empty() && has_handempty_ && layout.held < 0) {
+      return absl::InvalidArgumentError("(handempty) is missing although nothing is held");
+    }
+    if (handfull_.empty() && has_handfull_ && layout.held >= 0) {
+      return absl::InvalidArgumentError("(handfull) is missing although a block is held");
     }
     for (int a : handempty_) {
       if (HasBit(bits, a) != (layout.held < 0)) {
@@ -406,6 +418,9 @@ class BlocksTask final : public PhysicsTask {
       for (int j = 0; j < n; ++j) on_[i * n + j] = AtomIdOf("on", {blocks_[i], blocks_[j]});
     }
     has_ontable_ = symbolic->domain().FindPredicate("ontable") != nullptr;
+    has_clear_ = symbolic->domain().FindPredicate("clear") != nullptr;
+    has_handempty_ = symbolic->domain().FindPredicate("handempty") != nullptr;
+    has_handfull_ = symbolic->domain().FindPredicate("handfull") != nullptr;
     for (size_t a = 0; a < info.atoms.size(); ++a) {
       if (info.atoms[a].predicate == "handempty") handempty_.push_back(a);
       if (info.atoms[a].predicate == "handfull") handfull_.push_back(a);
@@ -487,6 +502,9 @@ class BlocksTask final : public PhysicsTask {
   std::vector<std::string> blocks_;
   std::vector<int> on_, ontable_, clear_, holding_, handempty_, handfull_, geometric_atoms_;
   bool has_ontable_ = true;
+  bool has_clear_ = true;
+  bool has_handempty_ = true;
+  bool has_handfull_ = true;
   std::vector<SkillCall> skills_;
   std::vector<render3d::Rgb> colours_;
   render3d::Mesh block_mesh_, gripper_mesh_, table_mesh_;

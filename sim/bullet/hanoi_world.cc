@@ -136,7 +136,12 @@ class HanoiTask final : public PhysicsTask {
       SetBit(bits, atom);
     }
     for (size_t o = 0; o < objects_.size(); ++o) {
-      if (!covered[o]) SetBit(bits, clear_[o]);
+      if (covered[o]) continue;
+      if (clear_[o] < 0 && has_clear_) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "the geometry shows (clear ", objects_[o], "), which is outside the atom space"));
+      }
+      SetBit(bits, clear_[o]);
     }
     return absl::OkStatus();
   }
@@ -173,7 +178,7 @@ class HanoiTask final : public PhysicsTask {
     }
     for (int o = 0; o < no; ++o) {
       bool clear = above[o] < 0;
-      if (clear_[o] >= 0 && HasBit(bits, clear_[o]) != clear) {
+      if (has_clear_ && HasBit(bits, clear_[o]) != clear) {
         return absl::InvalidArgumentError(absl::StrCat("(clear ", objects_[o], ") is ",
                                                        clear ? "missing" : "stated", " but ",
                                                        objects_[o],
@@ -213,7 +218,7 @@ class HanoiTask final : public PhysicsTask {
 
   render3d::Camera DefaultCamera() const override {
     const float half_width = PegX(pegs_.size() - 1) + peg_spacing_ * 0.5f;
-    const float d = std::max(0.4f, 2.4f * half_width);
+    const float d = std::max(0.4f, 3.0f * half_width);
     render3d::Camera c;
     c.target = {0, 0, peg_half_height_ * 0.8f};
     c.eye = {0, -d * 0.9f, peg_half_height_ + d * 0.45f};
@@ -305,6 +310,7 @@ class HanoiTask final : public PhysicsTask {
     }
     peg_mesh_ = render3d::MakeCylinder(0.006f, peg_half_height_, 12);
     base_mesh_ = render3d::MakeBox({PegX(pegs_.size() - 1) + peg_spacing_ * 0.5f, max_radius + 0.03f, 0.01f});
+    has_clear_ = symbolic->domain().FindPredicate("clear") != nullptr;
     on_.assign(nd * no, -1);
     clear_.assign(no, -1);
     std::vector<int> owned;
@@ -369,6 +375,7 @@ class HanoiTask final : public PhysicsTask {
   std::vector<render3d::Mesh> disk_meshes_;
   std::vector<render3d::Rgb> colours_;
   render3d::Mesh peg_mesh_, base_mesh_;
+  bool has_clear_ = true;
   float peg_spacing_ = 0.2f;
   float peg_half_height_ = 0.1f;
 };

@@ -200,6 +200,10 @@ SettleResult Scratch::Settle(absl::Span<const SimBody> bodies, const SettleParam
     btQuaternion q = t.getRotation();
     p.rotation = {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()),
                   static_cast<float>(q.w())};
+    if (p.TiltDegrees() < params.snap_upright_deg) {
+      float half_yaw = 0.5f * p.Yaw();
+      p.rotation = {0, 0, std::sin(half_yaw), std::cos(half_yaw)};
+    }
     result.poses.push_back(p.Quantised());
   }
   // Empty the world again (reverse order) so the next load starts from nothing.

@@ -77,6 +77,9 @@ struct SettleParams {
   int rest_steps = 8;         // consecutive quiet steps that count as "at rest"
   float rest_speed = 0.002f;  // m/s, linear and angular (scaled by `rest_radius`)
   float rest_radius = 0.03f;  // m, converts angular speed into a surface speed
+  // Settled bodies tilted less than this are stored exactly upright (yaw only): micro-tilts from
+  // contact noise would otherwise make the next settle rock on an edge.
+  float snap_upright_deg = 1.0f;
 };
 
 struct SettleResult {

@@ -6,3 +6,7 @@ if(TARGET sym_bullet_core)
   symbolizer_test(NAME bullet_physics_test SRCS physics_test.cc DEPS sym_bullet_core PkgConfig::BULLET
                   LABELS unit physics)
 endif()
+if(TARGET sym_bullet_worlds)
+  symbolizer_test(NAME bullet_worlds_test SRCS bullet_worlds_test.cc
+                  DEPS sym_bullet_worlds opencv_imgcodecs opencv_core LABELS unit physics)
+endif()
