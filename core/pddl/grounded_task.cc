@@ -245,10 +245,15 @@ class Grounder {
                               [&]() { return GroundEffect(e.children[0], b, group, out); });
       case EffectKind::kWhen: {
         SYM_ASSIGN_OR_RETURN(GroundCondition c, GroundFormula(e.condition, b, false, true));
-        std::vector<GroundCondition> both;
-        both.push_back(out[group].cond);
-        both.push_back(std::move(c));
-        GroundCondition cond = Junction(Kind::kAnd, std::move(both));
+        GroundCondition cond;
+        if (out[group].cond.kind == Kind::kTrue) {
+          cond = std::move(c);
+        } else {
+          std::vector<GroundCondition> both;
+          both.push_back(out[group].cond);
+          both.push_back(std::move(c));
+          cond = Junction(Kind::kAnd, std::move(both));
+        }
         if (cond.kind == Kind::kFalse) return absl::OkStatus();
         out.push_back(TempEffect{std::move(cond), {}, {}, false});
         return GroundEffect(e.children[0], b, out.size() - 1, out);
@@ -381,14 +386,41 @@ class Grounder {
     return true;
   }
 
-  std::vector<AtomId> FinalAtoms(const std::vector<uint32_t>& temp) const {
-    std::vector<AtomId> out;
+  void FinalAtomsInto(const std::vector<uint32_t>& temp, std::vector<AtomId>& out) const {
+    out.clear();
     for (uint32_t t : temp) {
       if (final_id_[t] >= 0) out.push_back(static_cast<AtomId>(final_id_[t]));
     }
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
+  }
+
+  // Split(Finalize(c)) without building trees for the usual literal conjunctions.
+  bool SplitTemp(const GroundCondition& c, std::vector<GroundedTask::Literal>& lits,
+                 std::optional<GroundCondition>& residual) const {
+    auto simple = [](const GroundCondition& g) { return g.kind == Kind::kLiteral; };
+    bool flat = c.kind == Kind::kTrue || c.kind == Kind::kLiteral ||
+                (c.kind == Kind::kAnd &&
+                 std::all_of(c.children.begin(), c.children.end(), simple));
+    if (!flat) return Split(Finalize(c), lits, residual);
+    auto take = [&](const GroundCondition& g) {
+      int64_t id = final_id_[g.atom];
+      if (id < 0) return g.negated;  // the atom never holds
+      lits.push_back(static_cast<uint32_t>(id) << 1 | (g.negated ? 1u : 0u));
+      return true;
+    };
+    if (c.kind == Kind::kLiteral && !take(c)) return false;
+    if (c.kind == Kind::kAnd) {
+      for (const GroundCondition& g : c.children) {
+        if (!take(g)) return false;
+      }
+    }
+    std::sort(lits.begin(), lits.end());
+    lits.erase(std::unique(lits.begin(), lits.end()), lits.end());
+    for (size_t i = 1; i < lits.size(); ++i) {
+      if ((lits[i] >> 1) == (lits[i - 1] >> 1)) return false;  // a and not a
+    }
+    return true;
   }
 
   const Domain& domain_;
@@ -551,12 +583,15 @@ absl::StatusOr<GroundedTask> Grounder::Run() {
   }
 
   // Actions.
+  std::vector<GroundedTask::Literal> lits;
+  std::vector<uint32_t> add, del;
+  std::vector<AtomId> fadd, fdel;
   for (const Candidate& c : candidates_) {
     if (!c.reachable) continue;
     GroundedTask::Op op;
-    std::vector<GroundedTask::Literal> lits;
+    lits.clear();
     std::optional<GroundCondition> residual;
-    if (!Split(Finalize(c.pre), lits, residual)) continue;
+    if (!SplitTemp(c.pre, lits, residual)) continue;
     op.pre_begin = static_cast<uint32_t>(t.lits_.size());
     t.lits_.insert(t.lits_.end(), lits.begin(), lits.end());
     op.pre_end = static_cast<uint32_t>(t.lits_.size());
@@ -564,52 +599,46 @@ absl::StatusOr<GroundedTask> Grounder::Run() {
       op.residual = static_cast<int32_t>(t.residuals_.size());
       t.residuals_.push_back(std::move(*residual));
     }
-    std::vector<uint32_t> add = c.effects[0].add, del = c.effects[0].del;
-    struct Pending {
-      std::vector<GroundedTask::Literal> lits;
-      std::optional<GroundCondition> residual;
-      std::vector<AtomId> add, del;
-    };
-    std::vector<Pending> conditional;
+    add.assign(c.effects[0].add.begin(), c.effects[0].add.end());
+    del.assign(c.effects[0].del.begin(), c.effects[0].del.end());
+    // Conditional effects go straight into the flat arrays; the op's range stays contiguous.
+    op.ce_begin = static_cast<uint32_t>(t.cond_effects_.size());
     for (size_t i = 1; i < c.effects.size(); ++i) {
       const TempEffect& e = c.effects[i];
       if (!e.fired) continue;  // its condition never holds in a reachable state
-      GroundCondition cond = Finalize(e.cond);
-      if (cond.kind == Kind::kTrue) {
+      lits.clear();
+      std::optional<GroundCondition> cond_residual;
+      if (!SplitTemp(e.cond, lits, cond_residual)) continue;
+      if (lits.empty() && !cond_residual.has_value()) {  // always true: unconditional
         add.insert(add.end(), e.add.begin(), e.add.end());
         del.insert(del.end(), e.del.begin(), e.del.end());
         continue;
       }
-      Pending p;
-      if (!Split(cond, p.lits, p.residual)) continue;
-      p.add = FinalAtoms(e.add);
-      p.del = FinalAtoms(e.del);
-      if (p.add.empty() && p.del.empty()) continue;
-      conditional.push_back(std::move(p));
+      FinalAtomsInto(e.add, fadd);
+      FinalAtomsInto(e.del, fdel);
+      if (fadd.empty() && fdel.empty()) continue;
+      GroundedTask::CondEffect ce;
+      ce.cond_begin = static_cast<uint32_t>(t.lits_.size());
+      t.lits_.insert(t.lits_.end(), lits.begin(), lits.end());
+      ce.cond_end = static_cast<uint32_t>(t.lits_.size());
+      if (cond_residual.has_value()) {
+        ce.residual = static_cast<int32_t>(t.residuals_.size());
+        t.residuals_.push_back(std::move(*cond_residual));
+      }
+      ce.add_begin = static_cast<uint32_t>(t.effect_atoms_.size());
+      t.effect_atoms_.insert(t.effect_atoms_.end(), fadd.begin(), fadd.end());
+      ce.add_end = ce.del_begin = static_cast<uint32_t>(t.effect_atoms_.size());
+      t.effect_atoms_.insert(t.effect_atoms_.end(), fdel.begin(), fdel.end());
+      ce.del_end = static_cast<uint32_t>(t.effect_atoms_.size());
+      t.cond_effects_.push_back(ce);
     }
-    std::vector<AtomId> fadd = FinalAtoms(add), fdel = FinalAtoms(del);
+    FinalAtomsInto(add, fadd);
+    FinalAtomsInto(del, fdel);
     op.add_begin = static_cast<uint32_t>(t.effect_atoms_.size());
     t.effect_atoms_.insert(t.effect_atoms_.end(), fadd.begin(), fadd.end());
     op.add_end = op.del_begin = static_cast<uint32_t>(t.effect_atoms_.size());
     t.effect_atoms_.insert(t.effect_atoms_.end(), fdel.begin(), fdel.end());
     op.del_end = static_cast<uint32_t>(t.effect_atoms_.size());
-    op.ce_begin = static_cast<uint32_t>(t.cond_effects_.size());
-    for (Pending& p : conditional) {
-      GroundedTask::CondEffect ce;
-      ce.cond_begin = static_cast<uint32_t>(t.lits_.size());
-      t.lits_.insert(t.lits_.end(), p.lits.begin(), p.lits.end());
-      ce.cond_end = static_cast<uint32_t>(t.lits_.size());
-      if (p.residual.has_value()) {
-        ce.residual = static_cast<int32_t>(t.residuals_.size());
-        t.residuals_.push_back(std::move(*p.residual));
-      }
-      ce.add_begin = static_cast<uint32_t>(t.effect_atoms_.size());
-      t.effect_atoms_.insert(t.effect_atoms_.end(), p.add.begin(), p.add.end());
-      ce.add_end = ce.del_begin = static_cast<uint32_t>(t.effect_atoms_.size());
-      t.effect_atoms_.insert(t.effect_atoms_.end(), p.del.begin(), p.del.end());
-      ce.del_end = static_cast<uint32_t>(t.effect_atoms_.size());
-      t.cond_effects_.push_back(ce);
-    }
     op.ce_end = static_cast<uint32_t>(t.cond_effects_.size());
     t.ops_.push_back(op);
     GroundAction ga{domain_.actions[c.schema].name, {}};
