@@ -1,6 +1,7 @@
 // PddlTask semantics on small hand-written domains: PDDL effect semantics, equality and static
 // folding, residual preconditions, Expand/Step contracts, Render, registry and examples.
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -248,6 +249,45 @@ TEST(PddlWorldTest, ForallPreconditionsAndExistsGround) {
   auto unlocked = keyed->Step(keyed->info().initial.view(), unlock);
   ASSERT_TRUE(unlocked.ok() && unlocked->has_value());
   EXPECT_TRUE(keyed->Applicable((*unlocked)->view(), take));
+}
+
+TEST(PddlWorldTest, DeterministicAndThreadSafe) {
+  std::vector<TaskSpec> examples = PddlWorldExamples();
+  for (const TaskSpec& spec : examples) {
+    auto a = PddlTask::Compile(spec);
+    auto b = PddlTask::Compile(spec);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ((*a)->info().atoms, (*b)->info().atoms);
+    EXPECT_EQ((*a)->info().actions, (*b)->info().actions);
+    EXPECT_EQ((*a)->info().initial, (*b)->info().initial);
+    // A breadth-first layer of states, expanded by 4 threads at once, gives identical bytes.
+    const PddlTask& task = **a;
+    std::vector<State> states{task.info().initial};
+    for (size_t i = 0; i < states.size() && states.size() < 200; ++i) {
+      for (ActionId act : task.ApplicableActions(states[i].view())) {
+        states.push_back(**task.Step(states[i].view(), act));
+      }
+    }
+    std::vector<StateView> views;
+    for (const State& st : states) views.push_back(st.view());
+    ExpandResult reference;
+    ASSERT_TRUE(task.Expand(views, reference).ok());
+    std::vector<ExpandResult> results(4);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t) {
+      threads.emplace_back([&, t] {
+        for (int rep = 0; rep < 20; ++rep) {
+          if (!task.Expand(views, results[t]).ok()) return;
+        }
+      });
+    }
+    for (std::thread& th : threads) th.join();
+    for (const ExpandResult& r : results) {
+      EXPECT_EQ(r.begin, reference.begin);
+      EXPECT_EQ(r.action, reference.action);
+      EXPECT_EQ(r.bits, reference.bits);
+    }
+  }
 }
 
 TEST(PddlWorldTest, RegistryExamplesCompileAndSolve) {
