@@ -12,3 +12,7 @@ if(TARGET sym_worlds)
     DEPS sym_worlds sym_render sym_sprite_worlds LABELS unit)
   target_compile_definitions(render_command_test PRIVATE SYMBOLIZER_RENDER_COMMAND_LOGIC_ONLY=1)
 endif()
+if(TARGET sym_worlds)
+  symbolizer_test(NAME world_conformance_test SRCS world_conformance_test.cc
+    DEPS sym_worlds sym_render LABELS conformance)
+endif()

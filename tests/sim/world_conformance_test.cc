@@ -1,0 +1,304 @@
+// The world conformance suite: every world registered by RegisterBuiltinWorlds, on each of its
+// example tasks, must be deterministic (same input, same bytes, also for Render), pure (Step and
+// Expand leave their input alone; Expand agrees with Step for every action), safe to call from
+// 4 threads at once with identical results, render in a valid format at the requested size, and
+// agree with its PDDL model: along a seeded random walk the world's ground truth after each
+// legal action equals the PDDL successor of the PDDL state with the same atoms.
+#include <algorithm>
+#include <cstring>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_replace.h"
+#include "gtest/gtest.h"
+#include "sim/render/image.h"
+#include "sim/world/world.h"
+
+namespace symbolizer::sim {
+namespace {
+
+constexpr int kWalkLength = 16;
+constexpr int kThreads = 4;
+
+struct Case {
+  std::string world;
+  size_t index = 0;
+  TaskSpec spec;
+};
+
+std::vector<Case> AllCases() {
+  WorldRegistry registry;
+  RegisterBuiltinWorlds(registry);
+  std::vector<Case> cases;
+  for (const WorldEntry* entry : registry.List()) {
+    if (!entry->examples) continue;
+    std::vector<TaskSpec> examples = entry->examples();
+    for (size_t i = 0; i < examples.size(); ++i) {
+      cases.push_back(Case{entry->name, i, std::move(examples[i])});
+    }
+  }
+  return cases;
+}
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.world << " example " << c.index; }
+
+uint64_t SplitMix(uint64_t& s) {
+  uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+bool SameResult(const ExpandResult& a, const ExpandResult& b) {
+  return a.words_per_state == b.words_per_state && a.begin == b.begin && a.action == b.action &&
+         a.bits == b.bits && a.snapshots == b.snapshots;
+}
+
+State SuccessorState(const ExpandResult& r, size_t j) { return State(r.successor(j)); }
+
+class WorldConformanceTest : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override {
+    RegisterBuiltinWorlds(registry_);
+    auto world = registry_.Find(GetParam().world);
+    ASSERT_TRUE(world.ok()) << world.status();
+    world_ = *world;
+    auto task = world_->Compile(GetParam().spec);
+    ASSERT_TRUE(task.ok()) << GetParam().world << " example " << GetParam().index << ": "
+                           << task.status();
+    task_ = *task;
+    walk_ = RandomWalk(GetParam().index + 1);
+  }
+
+  // States of a seeded random walk from the initial state (the initial state first).
+  std::vector<State> RandomWalk(uint64_t seed) const {
+    std::vector<State> states{task_->info().initial};
+    ExpandResult out;
+    for (int i = 0; i < kWalkLength; ++i) {
+      const StateView v = states.back().view();
+      if (!task_->Expand(absl::MakeConstSpan(&v, 1), out).ok() || out.num_successors() == 0) break;
+      states.push_back(SuccessorState(out, SplitMix(seed) % out.num_successors()));
+    }
+    return states;
+  }
+
+  ExpandResult ExpandOne(const State& s) const {
+    ExpandResult out;
+    const StateView v = s.view();
+    const absl::Status status = task_->Expand(absl::MakeConstSpan(&v, 1), out);
+    EXPECT_TRUE(status.ok()) << status;
+    return out;
+  }
+
+  WorldRegistry registry_;
+  const World* world_ = nullptr;
+  std::shared_ptr<const WorldTask> task_;
+  std::vector<State> walk_;
+};
+
+TEST_P(WorldConformanceTest, CompileIsDeterministic) {
+  auto again = world_->Compile(GetParam().spec);
+  ASSERT_TRUE(again.ok());
+  const TaskInfo& a = task_->info();
+  const TaskInfo& b = (*again)->info();
+  EXPECT_EQ(a.objects, b.objects);
+  EXPECT_EQ(a.atoms, b.atoms);
+  EXPECT_EQ(a.actions, b.actions);
+  EXPECT_EQ(a.goal, b.goal);
+  EXPECT_EQ(a.initial, b.initial);
+  EXPECT_EQ(a.initial.bits.size(), a.words_per_state());
+  EXPECT_FALSE(a.actions.empty());
+}
+
+TEST_P(WorldConformanceTest, ExpandAgreesWithStepAndIsPure) {
+  const TaskInfo& info = task_->info();
+  for (const State& s : walk_) {
+    const State copy = s;
+    const ExpandResult r = ExpandOne(s);
+    ASSERT_EQ(r.num_parents(), 1u);
+    EXPECT_EQ(r.words_per_state, info.words_per_state());
+    EXPECT_TRUE(std::is_sorted(r.action.begin(), r.action.end()));
+    EXPECT_TRUE(SameResult(r, ExpandOne(s)));  // deterministic
+    size_t j = 0;
+    for (ActionId a = 0; a < info.actions.size(); ++a) {
+      auto next = task_->Step(s.view(), a);
+      ASSERT_TRUE(next.ok()) << next.status();
+      const bool listed = j < r.num_successors() && r.action[j] == a;
+      ASSERT_EQ(next->has_value(), listed) << info.actions[a].ToString();
+      if (listed) {
+        EXPECT_EQ(**next, SuccessorState(r, j)) << info.actions[a].ToString();
+        ++j;
+      }
+    }
+    EXPECT_EQ(j, r.num_successors());
+    EXPECT_EQ(s, copy);  // neither call touched its input
+  }
+  // A batch gives the concatenation of single expansions.
+  std::vector<StateView> views;
+  for (const State& s : walk_) views.push_back(s.view());
+  ExpandResult batch;
+  ASSERT_TRUE(task_->Expand(views, batch).ok());
+  ASSERT_EQ(batch.num_parents(), walk_.size());
+  for (size_t i = 0; i < walk_.size(); ++i) {
+    const ExpandResult one = ExpandOne(walk_[i]);
+    ASSERT_EQ(batch.begin[i + 1] - batch.begin[i], one.num_successors());
+    for (size_t k = 0; k < one.num_successors(); ++k) {
+      EXPECT_EQ(batch.action[batch.begin[i] + k], one.action[k]);
+      EXPECT_EQ(SuccessorState(batch, batch.begin[i] + k), SuccessorState(one, k));
+    }
+  }
+}
+
+TEST_P(WorldConformanceTest, RejectsMalformedInput) {
+  const TaskInfo& info = task_->info();
+  const State& s = info.initial;
+  EXPECT_EQ(task_->Step(s.view(), static_cast<ActionId>(info.actions.size())).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  State bad = s;
+  bad.bits.push_back(0);
+  EXPECT_EQ(task_->Step(bad.view(), 0).status().code(), absl::StatusCode::kInvalidArgument);
+  ExpandResult out;
+  const StateView v = bad.view();
+  EXPECT_EQ(task_->Expand(absl::MakeConstSpan(&v, 1), out).code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST_P(WorldConformanceTest, ConcurrentCallsGiveIdenticalResults) {
+  std::vector<ExpandResult> reference;
+  for (const State& s : walk_) reference.push_back(ExpandOne(s));
+  auto first_render = task_->Render(walk_.back().view(), RenderOptions{});
+  std::vector<int> mismatches(kThreads, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      for (int round = 0; round < 2; ++round) {
+        for (size_t i = 0; i < walk_.size(); ++i) {
+          const size_t k = (i + t) % walk_.size();  // threads visit states in different orders
+          ExpandResult out;
+          const StateView v = walk_[k].view();
+          if (!task_->Expand(absl::MakeConstSpan(&v, 1), out).ok() ||
+              !SameResult(out, reference[k])) {
+            ++mismatches[t];
+          }
+          if (reference[k].num_successors() > 0) {
+            auto next = task_->Step(v, reference[k].action[0]);
+            if (!next.ok() || !next->has_value() || **next != SuccessorState(reference[k], 0)) {
+              ++mismatches[t];
+            }
+          }
+        }
+        auto obs = task_->Render(walk_.back().view(), RenderOptions{});
+        if (obs.ok() != first_render.ok() ||
+            (obs.ok() && (obs->image != first_render->image || obs->text != first_render->text))) {
+          ++mismatches[t];
+        }
+      }
+    });
+  }
+  for (std::thread& th : threads) th.join();
+  for (int t = 0; t < kThreads; ++t) EXPECT_EQ(mismatches[t], 0) << "thread " << t;
+}
+
+TEST_P(WorldConformanceTest, RenderIsDeterministicAndWellFormed) {
+  for (size_t i = 0; i < walk_.size(); i += std::max<size_t>(1, walk_.size() / 3)) {
+    const State& s = walk_[i];
+    auto obs = task_->Render(s.view(), RenderOptions{});
+    if (obs.status().code() == absl::StatusCode::kUnimplemented) GTEST_SKIP() << "no view";
+    ASSERT_TRUE(obs.ok()) << obs.status();
+    auto again = task_->Render(s.view(), RenderOptions{});
+    ASSERT_TRUE(again.ok());
+    EXPECT_EQ(obs->image, again->image);
+    EXPECT_EQ(obs->text, again->text);
+    ASSERT_TRUE(obs->truth.has_value());
+    std::vector<Atom> truth = obs->truth->atoms, measured = task_->GroundTruth(s.view());
+    std::sort(truth.begin(), truth.end());
+    std::sort(measured.begin(), measured.end());
+    EXPECT_EQ(truth, measured);
+    if (!obs->has_image()) {
+      EXPECT_FALSE(obs->text.empty());
+      EXPECT_TRUE(obs->mime_type.empty());
+      continue;
+    }
+    EXPECT_EQ(obs->mime_type, "image/png");
+    EXPECT_EQ(obs->image.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    auto image = render::DecodeImage(obs->image);
+    ASSERT_TRUE(image.ok());
+    EXPECT_GE(image->cols, 64);
+    EXPECT_GE(image->rows, 64);
+    // Requested sizes are honoured.
+    auto sized = task_->Render(s.view(), RenderOptions{320, 240, "jpeg"});
+    ASSERT_TRUE(sized.ok()) << sized.status();
+    EXPECT_EQ(sized->mime_type, "image/jpeg");
+    EXPECT_EQ(sized->image.substr(0, 3), std::string("\xff\xd8\xff", 3));
+    EXPECT_EQ(render::DecodeImage(sized->image)->size(), cv::Size(320, 240));
+    auto wide = task_->Render(s.view(), RenderOptions{2 * image->cols, 0, "png"});
+    ASSERT_TRUE(wide.ok());
+    auto wide_image = render::DecodeImage(wide->image);
+    EXPECT_EQ(wide_image->cols, 2 * image->cols);
+    EXPECT_EQ(task_->Render(s.view(), RenderOptions{0, 0, "gif"}).status().code(),
+              absl::StatusCode::kInvalidArgument);
+  }
+}
+
+// The PDDL model of the example: world "pddl" on the same domain and problem, with every
+// type-consistent atom so any state the world reports can be mapped into it.
+TEST_P(WorldConformanceTest, GroundTruthAgreesWithPddlModelOnRandomWalks) {
+  if (GetParam().world == "pddl") GTEST_SKIP() << "the PDDL world is its own model";
+  auto pddl_world = registry_.Find("pddl");
+  if (!pddl_world.ok()) GTEST_SKIP() << "no pddl world in this build";
+  if (GetParam().spec.domain_pddl.empty()) GTEST_SKIP() << "example without domain text";
+  auto model = (*pddl_world)->Compile(TaskSpec{"pddl", GetParam().spec.domain_pddl,
+                                               GetParam().spec.problem_pddl, "{\"all_atoms\": true}"});
+  ASSERT_TRUE(model.ok()) << model.status();
+  const TaskInfo& info = task_->info();
+  const TaskInfo& model_info = (*model)->info();
+  for (const State& s : walk_) {
+    auto model_state = model_info.StateFromAtoms(task_->GroundTruth(s.view()));
+    ASSERT_TRUE(model_state.ok()) << model_state.status();
+    const ExpandResult r = ExpandOne(s);
+    std::set<std::string> world_legal;
+    for (size_t j = 0; j < r.num_successors(); ++j) {
+      const GroundAction& action = info.actions[r.action[j]];
+      world_legal.insert(action.ToString());
+      auto id = model_info.FindAction(action);
+      ASSERT_TRUE(id.has_value()) << action.ToString() << " is not in the PDDL model";
+      auto next = (*model)->Step(model_state->view(), *id);
+      ASSERT_TRUE(next.ok());
+      ASSERT_TRUE(next->has_value()) << action.ToString() << " is illegal in the PDDL model";
+      std::vector<Atom> world_atoms = task_->GroundTruth(r.successor(j));
+      std::vector<Atom> model_atoms = model_info.AtomsOf((*next)->view());
+      std::sort(world_atoms.begin(), world_atoms.end());
+      std::sort(model_atoms.begin(), model_atoms.end());
+      EXPECT_EQ(world_atoms, model_atoms) << "after " << action.ToString();
+    }
+    // Symbolic worlds (no snapshots) must allow exactly the PDDL model's actions; physics
+    // worlds may reject more (an unstable result is not applicable).
+    if (r.snapshots.empty() && s.snapshot.empty()) {
+      const ExpandResult m = [&] {
+        ExpandResult out;
+        const StateView v = model_state->view();
+        EXPECT_TRUE((*model)->Expand(absl::MakeConstSpan(&v, 1), out).ok());
+        return out;
+      }();
+      std::set<std::string> model_legal;
+      for (ActionId a : m.action) model_legal.insert(model_info.actions[a].ToString());
+      EXPECT_EQ(world_legal, model_legal);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllWorlds, WorldConformanceTest, ::testing::ValuesIn(AllCases()),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           std::string name = absl::StrCat(info.param.world, "_", info.param.index);
+                           for (char& c : name) {
+                             if (!absl::ascii_isalnum(c)) c = '_';
+                           }
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace symbolizer::sim
