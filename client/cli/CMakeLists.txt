@@ -19,6 +19,9 @@ set_target_properties(symbolizer_cli PROPERTIES OUTPUT_NAME symbolizer
 target_compile_definitions(symbolizer_cli PRIVATE ${cli_defs})
 target_link_libraries(symbolizer_cli PRIVATE sym_cli_flags sym_embedded sym_grounder_flags
   sym_client nlohmann_json::nlohmann_json absl::str_format)
+if(TARGET sym_render)
+  target_link_libraries(symbolizer_cli PRIVATE sym_render)
+endif()
 # Extra libraries the optional commands need (they append to this list in their own .cmake).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/commands.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/commands.cmake)

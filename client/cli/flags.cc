@@ -35,6 +35,7 @@ ABSL_FLAG(int64_t, max_successor_calls, 0, "successor-call budget; 0: unlimited"
 ABSL_FLAG(double, time_limit, 0, "search time limit in seconds; 0: unlimited");
 ABSL_FLAG(double, deadline, 0, "deadline of the whole call in seconds; 0: none");
 ABSL_FLAG(bool, progress, false, "print search progress to stderr while planning");
+ABSL_FLAG(std::string, out, "", "output file (render: FILE.png; other commands: see their help)");
 
 namespace symbolizer::cli {
 

@@ -1,5 +1,6 @@
 #include "client/cli/list_commands.h"
 
+#include <algorithm>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -46,7 +47,8 @@ int Parse(int argc, char** argv, const char* usage) {
     return 0;
   }
   if (!positional.ok() || !positional->empty()) {
-    std::cerr << (positional.ok() ? "unexpected argument" : positional.status().message())
+    std::cerr << (positional.ok() ? absl::string_view("unexpected argument")
+                              : positional.status().message())
               << "\n" << usage;
     return 2;
   }

@@ -4,7 +4,10 @@
 // other folders' issues join the table when their file exists (HAVE_<NAME>_COMMAND).
 #include <cstring>
 #include <iostream>
+#include <string>
+#include <vector>
 
+#include "client/cli/flags.h"
 #include "client/cli/list_commands.h"
 #include "client/cli/plan_command.h"
 #if HAVE_RENDER_COMMAND
@@ -56,7 +59,17 @@ int main(int argc, char** argv) {
     return Usage(std::cout, 0);
   }
   for (const Command& c : kCommands) {
-    if (std::strcmp(argv[1], c.name) == 0) return c.run(argc - 1, argv + 1);
+    if (std::strcmp(argv[1], c.name) != 0) continue;
+    // Flags are parsed here once for every command (a command may parse again: it is
+    // idempotent); unknown flags and bad values are usage errors (exit 2), never absl's exit(1).
+    bool help = false;
+    absl::StatusOr<std::vector<std::string>> positional =
+        symbolizer::cli::ParseCommandFlags(argc - 1, argv + 1, &help);
+    if (!help && !positional.ok()) {
+      std::cerr << "symbolizer " << c.name << ": " << positional.status().message() << "\n";
+      return 2;
+    }
+    return c.run(argc - 1, argv + 1);
   }
   std::cerr << "symbolizer: unknown command '" << argv[1] << "'\n";
   return Usage(std::cerr, 2);

@@ -40,7 +40,7 @@ def main():
         sys.path.insert(0, args.stubs)
     try:
         import grpc
-        from symbolizer.v1 import planner_pb2, planner_pb2_grpc
+        from symbolizer.v1 import common_pb2, planner_pb2, planner_pb2_grpc
         from grpc_health.v1 import health_pb2, health_pb2_grpc
     except ImportError as e:
         print("plan_client: cannot import the stubs (%s); pass --stubs <build>/client/python/gen"
@@ -92,7 +92,7 @@ def main():
         print("plan_client: %s: %s" % (e.code().name, e.details()), file=sys.stderr)
         return 2
 
-    outcome = planner_pb2.Outcome.Name(response.outcome)
+    outcome = common_pb2.Outcome.Name(response.outcome)
     if outcome.startswith("OUTCOME_"):
         outcome = outcome[len("OUTCOME_"):]
     plan = ["(%s)" % " ".join([a.name] + list(a.args)) for a in response.plan.actions]

@@ -1,5 +1,6 @@
 // symbolizer-planner: the PlannerService, talking to a grounding service (--grounder ADDR) and
 // one or more simulator replicas (--sim ADDR, repeatable; Expand batches go round robin).
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>

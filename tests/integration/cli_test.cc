@@ -2,6 +2,8 @@
 // planner address), text output, exit codes 0 / 1 / 2, and PDDL errors naming the real file.
 #include <sys/wait.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>

@@ -113,7 +113,7 @@ TEST_F(ServicesTest, EveryServerReportsServing) {
       {planner_.get(), "symbolizer.v1.PlannerService"}};
   for (const auto& [process, service] : servers) {
     auto stub = grpc::health::v1::Health::NewStub(client::MakeChannel(process->address()));
-    for (const std::string name : {std::string(), std::string(service)}) {
+    for (const std::string& name : {std::string(), std::string(service)}) {
       grpc::ClientContext context;
       context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
       grpc::health::v1::HealthCheckRequest request;

@@ -2,6 +2,7 @@
 // input (wrong state sizes, out-of-range ids, inconsistent successor offsets).
 #include "proto/convert/convert.h"
 
+#include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -26,7 +27,7 @@ TaskInfo BigTask() {
   info.problem_name = "p";
   info.vocabulary = BlocksVocabulary();
   info.objects = {Object{"a", "block"}, Object{"b", "block"}};
-  for (int i = 0; i < 130; ++i) info.atoms.push_back(Atom{"p" + std::to_string(i), {"a"}, false});
+  for (int i = 0; i < 130; ++i) info.atoms.push_back(Atom{absl::StrCat("p", i), {"a"}, false});
   info.actions = {GroundAction{"stack", {"a", "b"}}, GroundAction{"stack", {"b", "a"}}};
   info.goal = {GoalLiteral{3, true}, GoalLiteral{129, false}};
   info.initial = State(info.atoms.size());
