@@ -21,9 +21,22 @@ if(TARGET sym_eval AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_metrics_test.cc)
     DEPS sym_eval
     LABELS unit grounding)
 endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/client/cli/ground_command.cc AND TARGET sym_ground_command)
+set(ground_command_src ${PROJECT_SOURCE_DIR}/client/cli/ground_command.cc)
+if(EXISTS ${ground_command_src} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ground_command_test.cc)
+  # The command's logic, compiled without the CLI's flag machinery (no gRPC needed).
   symbolizer_test(NAME ground_command_test
-    SRCS ground_command_test.cc
-    DEPS sym_ground_command sym_fake_vlm_server
+    SRCS ground_command_test.cc ${ground_command_src}
+    DEPS sym_vlm sym_pddl sym_fake_vlm_server
     LABELS unit grounding)
+  target_compile_definitions(ground_command_test PRIVATE SYMBOLIZER_GROUND_COMMAND_LOGIC_ONLY=1)
+  # The real binary as a subprocess, when this build has it.
+  if(TARGET symbolizer_cli)
+    symbolizer_test(NAME ground_cli_test
+      SRCS ground_command_test.cc
+      DEPS sym_vlm sym_pddl sym_fake_vlm_server
+      LABELS unit grounding)
+    target_compile_definitions(ground_cli_test PRIVATE
+      SYMBOLIZER_CLI_PATH="$<TARGET_FILE:symbolizer_cli>")
+    add_dependencies(ground_cli_test symbolizer_cli)
+  endif()
 endif()
