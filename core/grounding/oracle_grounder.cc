@@ -225,7 +225,11 @@ absl::StatusOr<GroundedState> OracleGrounder::GroundAtoms(const Vocabulary& voca
   std::vector<Atom> truth;
   absl::flat_hash_set<Atom> seen;
   for (const Atom& a : observation.truth->atoms) {
-    if (a.negated || !vocabulary.CheckAtom(a, objects).ok()) continue;
+    if (a.negated) continue;
+    if (absl::Status ok = vocabulary.CheckAtom(a, objects); !ok.ok()) {
+      state.diagnostics.push_back(absl::StrCat("dropped ", a.ToString(), ": ", ok.message()));
+      continue;
+    }
     if (seen.insert(a).second) truth.push_back(a);
   }
   std::vector<Atom> atoms = truth;

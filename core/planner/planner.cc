@@ -52,7 +52,12 @@ absl::StatusOr<std::vector<Object>> CleanObjects(const Vocabulary& vocabulary,
                                                  const std::vector<Object>& objects) {
   std::vector<Object> out;
   for (const Object& o : objects) {
-    if (o.name.empty()) return absl::InvalidArgumentError("an object has an empty name");
+    if (!pddl::IsPddlName(o.name)) {
+      // The grounded problem is written as PDDL text; a name it cannot carry would change it.
+      return absl::InvalidArgumentError(
+          absl::StrCat("object name '", o.name, "' is not a PDDL name (lower case letter, then "
+                       "letters, digits, '-' or '_')"));
+    }
     if (!vocabulary.HasType(o.type)) {
       return absl::InvalidArgumentError(
           absl::StrCat("object '", o.name, "' has unknown type '", o.type, "'"));

@@ -75,6 +75,8 @@ TEST(OracleGrounderTest, LeavesOutAtomsOverObjectsNotGiven) {
   auto atoms = oracle.GroundAtoms(v, o, some, Deadline::Infinite());
   ASSERT_TRUE(atoms.ok());
   EXPECT_EQ(atoms->atoms, (std::vector<Atom>{Atom{"ontable", {"b0"}}, Atom{"on", {"b1", "b0"}}}));
+  // (on b2 b1) and (clear b2) name b2, the robot atom names r: each left-out atom is reported.
+  EXPECT_EQ(atoms->diagnostics.size(), 3u);
 }
 
 TEST(OracleGrounderTest, ErrorsWithoutTruthOrGoal) {

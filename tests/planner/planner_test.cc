@@ -334,6 +334,15 @@ TEST_F(PlannerTest, ErrorCodes) {
   }
   {
     PlanRequest request = Request(c);
+    request.problem_pddl.clear();
+    request.objects = {Object{"Block A", "block"}};  // not a PDDL name
+    request.init = {};
+    request.goal = {Atom{"ontable", {"Block A"}}};
+    EXPECT_EQ(planner_.Plan(request, Control()).status().code(),
+              absl::StatusCode::kInvalidArgument);
+  }
+  {
+    PlanRequest request = Request(c);
     request.objects = {Object{"a", "block"}};  // two starts
     EXPECT_EQ(planner_.Plan(request, Control()).status().code(),
               absl::StatusCode::kInvalidArgument);
