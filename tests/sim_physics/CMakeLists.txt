@@ -10,3 +10,7 @@ if(TARGET sym_bullet_worlds)
   symbolizer_test(NAME bullet_worlds_test SRCS bullet_worlds_test.cc
                   DEPS sym_bullet_worlds opencv_imgcodecs opencv_core LABELS unit physics)
 endif()
+if(TARGET sym_kitchen_world)
+  symbolizer_test(NAME kitchen_world_test SRCS kitchen_world_test.cc
+                  DEPS sym_kitchen_world opencv_imgcodecs opencv_core LABELS unit physics)
+endif()

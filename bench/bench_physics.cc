@@ -1,0 +1,140 @@
+// bench_physics: successors per second per core of the physics worlds (bullet-blocks with
+// 3/10/20 blocks, bullet-hanoi with 5/7 disks, kitchen), and render / encode time per image.
+// Method: a seeded random walk collects up to 40 distinct states; each is expanded repeatedly on
+// one thread for about `seconds` seconds in total; successors/s = successors / wall time.
+// Usage: bench_physics [seconds_per_case=2]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "sim/bullet/bullet_worlds.h"
+#include "sim/render3d/render3d.h"
+#if HAVE_SYM_KITCHEN_WORLD
+#include "sim/kitchen/kitchen_world.h"
+#endif
+
+namespace {
+
+using symbolizer::ExpandResult;
+using symbolizer::State;
+using symbolizer::StateView;
+using symbolizer::TaskSpec;
+using symbolizer::sim::bullet::PhysicsTask;
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+std::vector<State> WalkStates(const PhysicsTask& task, int count, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<State> states = {task.info().initial};
+  ExpandResult out;
+  State s = task.info().initial;
+  for (int k = 0; k < 4 * count && static_cast<int>(states.size()) < count; ++k) {
+    StateView v = s.view();
+    if (!task.Expand({&v, 1}, out).ok() || out.num_successors() == 0) break;
+    s = State(out.successor(rng() % out.num_successors()));
+    states.push_back(s);
+  }
+  return states;
+}
+
+struct Row {
+  std::string name;
+  double successors_per_s = 0;
+  double us_per_successor = 0;
+  double render_ms = 0, png_ms = 0, jpeg_ms = 0;
+  size_t png_bytes = 0;
+};
+
+Row Measure(const std::string& name, const PhysicsTask& task, double seconds) {
+  Row row;
+  row.name = name;
+  std::vector<State> states = WalkStates(task, 40, 17);
+  ExpandResult out;
+  size_t successors = 0;
+  auto start = Clock::now();
+  double elapsed = 0;
+  while (elapsed < seconds) {
+    for (const State& s : states) {
+      StateView v = s.view();
+      if (!task.Expand({&v, 1}, out).ok()) {
+        std::fprintf(stderr, "%s: Expand failed\n", name.c_str());
+        std::exit(1);
+      }
+      successors += out.num_successors();
+    }
+    elapsed = Seconds(Clock::now() - start);
+  }
+  row.successors_per_s = successors / elapsed;
+  row.us_per_successor = 1e6 * elapsed / successors;
+  // Render and encode at the default 480x480, averaged over the walk's states.
+  const int reps = 10;
+  double render = 0, png = 0, jpeg = 0;
+  int n = 0;
+  for (int r = 0; r < reps; ++r) {
+    for (size_t i = 0; i < states.size(); i += 8, ++n) {
+      auto t0 = Clock::now();
+      auto img = task.RenderImage(states[i].view(), 0, 0);
+      auto t1 = Clock::now();
+      auto p = symbolizer::sim::render3d::Encode(*img, "png");
+      auto t2 = Clock::now();
+      auto j = symbolizer::sim::render3d::Encode(*img, "jpeg");
+      auto t3 = Clock::now();
+      render += Seconds(t1 - t0);
+      png += Seconds(t2 - t1);
+      jpeg += Seconds(t3 - t2);
+      row.png_bytes = p->bytes.size();
+      (void)j;
+    }
+  }
+  row.render_ms = 1e3 * render / n;
+  row.png_ms = 1e3 * png / n;
+  row.jpeg_ms = 1e3 * jpeg / n;
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double seconds = argc > 1 ? std::atof(argv[1]) : 2.0;
+  namespace bullet = symbolizer::sim::bullet;
+  std::vector<Row> rows;
+  auto run = [&](const std::string& name, absl::StatusOr<std::shared_ptr<const PhysicsTask>> task) {
+    if (!task.ok()) {
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), std::string(task.status().message()).c_str());
+      std::exit(1);
+    }
+    rows.push_back(Measure(name, **task, seconds));
+    const Row& r = rows.back();
+    std::printf("%-22s %10.0f succ/s  %8.1f us/succ  render %5.2f ms  +png %5.2f ms (%zu B)  +jpeg %5.2f ms\n",
+                r.name.c_str(), r.successors_per_s, r.us_per_successor, r.render_ms, r.png_ms,
+                r.png_bytes, r.jpeg_ms);
+    std::fflush(stdout);
+  };
+  for (auto [n, towers] : {std::pair{3, 2}, std::pair{10, 4}, std::pair{20, 6}}) {
+    run("bullet-blocks/" + std::to_string(n),
+        bullet::CompileBulletBlocks(TaskSpec{"bullet-blocks", "", bullet::BlocksProblem(n, towers), "{}"}));
+  }
+  for (int d : {5, 7}) {
+    run("bullet-hanoi/" + std::to_string(d),
+        bullet::CompileBulletHanoi(TaskSpec{"bullet-hanoi", "", bullet::HanoiProblem(d), "{}"}));
+  }
+#if HAVE_SYM_KITCHEN_WORLD
+  for (const TaskSpec& spec : symbolizer::sim::kitchen::KitchenExamples()) {
+    run("kitchen/" + std::to_string(rows.size()), symbolizer::sim::kitchen::CompileKitchen(spec));
+    break;
+  }
+#endif
+  std::printf("\n{\"bench\": \"bench_physics\", \"rows\": [");
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    std::printf("%s{\"case\": \"%s\", \"successors_per_s\": %.0f, \"render_ms\": %.3f, \"png_ms\": %.3f, "
+                "\"jpeg_ms\": %.3f}",
+                i ? ", " : "", r.name.c_str(), r.successors_per_s, r.render_ms, r.png_ms, r.jpeg_ms);
+  }
+  std::printf("]}\n");
+  return 0;
+}
