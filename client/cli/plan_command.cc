@@ -53,7 +53,7 @@ absl::StatusOr<v1::PlanRequest> BuildRequest() {
   return request;
 }
 
-absl::StatusOr<v1::PlanResponse> Call(PlannerClient& client, const v1::PlanRequest& request) {
+absl::StatusOr<v1::PlanResponse> Call(client::PlannerClient& client, const v1::PlanRequest& request) {
   const Deadline deadline = DeadlineFromFlags();
   if (!absl::GetFlag(FLAGS_progress)) return client.Plan(request, deadline);
   return client.PlanStream(request, deadline, [](const SearchProgress& p) {
