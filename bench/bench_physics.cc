@@ -1,8 +1,12 @@
 // bench_physics: successors per second per core of the physics worlds (bullet-blocks with
 // 3/10/20 blocks, bullet-hanoi with 5/7 disks, kitchen), and render / encode time per image.
 // Method: a seeded random walk collects up to 40 distinct states; each is expanded repeatedly on
-// one thread for about `seconds` seconds in total; successors/s = successors / wall time.
+// one thread for about `seconds` seconds in total; successors/s = successors / CPU time of that
+// thread (per core, robust to a busy machine), wall-clock rate printed beside it. Render and
+// encode times are CPU times too, 480x480, averaged over the walk's states.
 // Usage: bench_physics [seconds_per_case=2]
+#include <time.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -27,6 +31,13 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
+// CPU time of the calling thread: "per core" figures that a busy machine does not distort.
+double ThreadCpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 std::vector<State> WalkStates(const PhysicsTask& task, int count, uint32_t seed) {
   std::mt19937 rng(seed);
   std::vector<State> states = {task.info().initial};
@@ -43,7 +54,8 @@ std::vector<State> WalkStates(const PhysicsTask& task, int count, uint32_t seed)
 
 struct Row {
   std::string name;
-  double successors_per_s = 0;
+  double successors_per_s = 0;      // per CPU second of the benchmark thread
+  double wall_successors_per_s = 0;
   double us_per_successor = 0;
   double render_ms = 0, png_ms = 0, jpeg_ms = 0;
   size_t png_bytes = 0;
@@ -56,6 +68,7 @@ Row Measure(const std::string& name, const PhysicsTask& task, double seconds) {
   ExpandResult out;
   size_t successors = 0;
   auto start = Clock::now();
+  double cpu0 = ThreadCpuSeconds();
   double elapsed = 0;
   while (elapsed < seconds) {
     for (const State& s : states) {
@@ -68,24 +81,26 @@ Row Measure(const std::string& name, const PhysicsTask& task, double seconds) {
     }
     elapsed = Seconds(Clock::now() - start);
   }
-  row.successors_per_s = successors / elapsed;
-  row.us_per_successor = 1e6 * elapsed / successors;
+  double cpu = ThreadCpuSeconds() - cpu0;
+  row.successors_per_s = successors / cpu;
+  row.wall_successors_per_s = successors / elapsed;
+  row.us_per_successor = 1e6 * cpu / successors;
   // Render and encode at the default 480x480, averaged over the walk's states.
   const int reps = 10;
   double render = 0, png = 0, jpeg = 0;
   int n = 0;
   for (int r = 0; r < reps; ++r) {
     for (size_t i = 0; i < states.size(); i += 8, ++n) {
-      auto t0 = Clock::now();
+      double t0 = ThreadCpuSeconds();
       auto img = task.RenderImage(states[i].view(), 0, 0);
-      auto t1 = Clock::now();
+      double t1 = ThreadCpuSeconds();
       auto p = symbolizer::sim::render3d::Encode(*img, "png");
-      auto t2 = Clock::now();
+      double t2 = ThreadCpuSeconds();
       auto j = symbolizer::sim::render3d::Encode(*img, "jpeg");
-      auto t3 = Clock::now();
-      render += Seconds(t1 - t0);
-      png += Seconds(t2 - t1);
-      jpeg += Seconds(t3 - t2);
+      double t3 = ThreadCpuSeconds();
+      render += t1 - t0;
+      png += t2 - t1;
+      jpeg += t3 - t2;
       row.png_bytes = p->bytes.size();
       (void)j;
     }
@@ -109,9 +124,9 @@ int main(int argc, char** argv) {
     }
     rows.push_back(Measure(name, **task, seconds));
     const Row& r = rows.back();
-    std::printf("%-22s %10.0f succ/s  %8.1f us/succ  render %5.2f ms  +png %5.2f ms (%zu B)  +jpeg %5.2f ms\n",
-                r.name.c_str(), r.successors_per_s, r.us_per_successor, r.render_ms, r.png_ms,
-                r.png_bytes, r.jpeg_ms);
+    std::printf("%-18s %8.0f succ/cpu-s %8.0f succ/wall-s %7.1f us/succ | render %5.2f ms  png %5.2f ms (%zu B)  jpeg %5.2f ms\n",
+                r.name.c_str(), r.successors_per_s, r.wall_successors_per_s, r.us_per_successor,
+                r.render_ms, r.png_ms, r.png_bytes, r.jpeg_ms);
     std::fflush(stdout);
   };
   for (auto [n, towers] : {std::pair{3, 2}, std::pair{10, 4}, std::pair{20, 6}}) {
@@ -131,9 +146,10 @@ int main(int argc, char** argv) {
   std::printf("\n{\"bench\": \"bench_physics\", \"rows\": [");
   for (size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
-    std::printf("%s{\"case\": \"%s\", \"successors_per_s\": %.0f, \"render_ms\": %.3f, \"png_ms\": %.3f, "
-                "\"jpeg_ms\": %.3f}",
-                i ? ", " : "", r.name.c_str(), r.successors_per_s, r.render_ms, r.png_ms, r.jpeg_ms);
+    std::printf("%s{\"case\": \"%s\", \"successors_per_cpu_s\": %.0f, \"successors_per_wall_s\": %.0f, "
+                "\"render_ms\": %.3f, \"png_ms\": %.3f, \"jpeg_ms\": %.3f}",
+                i ? ", " : "", r.name.c_str(), r.successors_per_s, r.wall_successors_per_s,
+                r.render_ms, r.png_ms, r.jpeg_ms);
   }
   std::printf("]}\n");
   return 0;

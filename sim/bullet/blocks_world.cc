@@ -147,7 +147,8 @@ class BlocksTask final : public PhysicsTask {
       case Skill::kUnstack:
         next.held = call.x;
         next.poses[call.x] = BodyPose{};
-        if (call.skill == Skill::kUnstack) settle = Chain(call.y, parent_bits);
+        // Lifting the top block cannot destabilise the blocks under it (they were at rest under
+        // a larger load): nothing to simulate.
         break;
       case Skill::kPutDown: {
         next.held = -1;

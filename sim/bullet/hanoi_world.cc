@@ -75,10 +75,8 @@ class HanoiTask final : public PhysicsTask {
       p.position = {PegX(m.to_peg), 0, kHalfThick + kDropGap};
     }
     next.poses[m.disk] = p;
-    // The source stack loses its top disk; it is settled too (cheap: already at rest).
-    if (m.from_disk >= 0) {
-      for (int d : Chain(m.from_disk, parent_bits)) settle.push_back(d);
-    }
+    // The source stack only loses its top disk: bodies at rest under a load stay at rest when
+    // it is lifted, so only the target stack is simulated (small scratch worlds, SIM.md §4.7).
     settle.push_back(m.disk);
     std::optional<std::vector<BodyPose>> settled = SettleStable(scratch, Bodies(next, settle), why);
     if (!settled) return std::nullopt;

@@ -321,7 +321,8 @@ absl::StatusOr<EncodedImage> Encode(const Image& image, absl::string_view format
   if (fmt.empty() || fmt == "png") {
     ext = ".png";
     out.mime_type = "image/png";
-    params = {cv::IMWRITE_PNG_COMPRESSION, 1};
+    // No explicit level: OpenCV then picks its fastest settings (SUB filter, zlib level 1, RLE).
+    params = {};
   } else if (fmt == "jpeg" || fmt == "jpg") {
     ext = ".jpg";
     out.mime_type = "image/jpeg";
@@ -330,10 +331,15 @@ absl::StatusOr<EncodedImage> Encode(const Image& image, absl::string_view format
     return absl::InvalidArgumentError(
         absl::StrCat("unknown image format '", format, "'; use \"png\" or \"jpeg\""));
   }
-  // OpenCV wants BGR; the wrapper does not copy.
-  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  // OpenCV wants BGR. Swapped by hand: cvtColor may fan out to OpenCV's thread pool.
+  cv::Mat bgr(image.height, image.width, CV_8UC3);
+  const uint8_t* src = image.rgb.data();
+  uint8_t* dst = bgr.ptr<uint8_t>(0);
+  for (size_t i = 0, n = image.rgb.size(); i < n; i += 3) {
+    dst[i] = src[i + 2];
+    dst[i + 1] = src[i + 1];
+    dst[i + 2] = src[i];
+  }
   std::vector<uint8_t> buf;
   if (!cv::imencode(ext, bgr, buf, params)) {
     return absl::InternalError(absl::StrCat("OpenCV failed to encode ", ext));
