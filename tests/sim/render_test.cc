@@ -54,6 +54,23 @@ TEST(ImageTest, EncodeDecodeRoundTripAndSignatures) {
   EXPECT_EQ(jpeg->substr(0, 3), std::string("\xff\xd8\xff", 3));
   EXPECT_EQ(*render::EncodeImage(m, render::ImageFormat::kPng), *png);  // deterministic
   EXPECT_FALSE(render::EncodeImage(cv::Mat(), render::ImageFormat::kPng).ok());
+  // Our PNG writer, checked by OpenCV's decoder: odd sizes, grey, noise, every zlib level.
+  cv::Mat noise(37, 53, CV_8UC3);
+  cv::randu(noise, 0, 256);
+  for (int level : {0, 1, 9}) {
+    auto bytes = render::EncodeImage(noise, render::ImageFormat::kPng, {level, 90});
+    ASSERT_TRUE(bytes.ok());
+    EXPECT_EQ(cv::norm(*render::DecodeImage(*bytes), noise, cv::NORM_INF), 0) << level;
+  }
+  cv::Mat grey(31, 17, CV_8UC1);
+  cv::randu(grey, 0, 256);
+  auto grey_png = render::EncodeImage(grey, render::ImageFormat::kPng);
+  ASSERT_TRUE(grey_png.ok());
+  cv::Mat grey_back = cv::imdecode(std::vector<uchar>(grey_png->begin(), grey_png->end()),
+                                   cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(grey_back.type(), CV_8UC1);
+  EXPECT_EQ(cv::norm(grey_back, grey, cv::NORM_INF), 0);
+  EXPECT_FALSE(render::EncodeImage(cv::Mat(4, 4, CV_32FC3), render::ImageFormat::kPng).ok());
   EXPECT_FALSE(render::DecodeImage("not an image").ok());
   EXPECT_FALSE(render::DecodeImage("").ok());
 }
