@@ -65,7 +65,7 @@ absl::Status Engine::ExpandBatch(absl::Span<const StateView> states) {
   return absl::OkStatus();
 }
 
-std::vector<ActionId> Engine::ExtractPlan(const std::vector<Node>& nodes, StateId id) {
+std::vector<ActionId> Engine::ExtractPlan(const ChunkedVector<Node>& nodes, StateId id) {
   std::vector<ActionId> plan;
   while (id != kNoState && nodes[id].parent != kNoState) {
     plan.push_back(nodes[id].action);

@@ -89,7 +89,7 @@ class Engine {
   const ExpandResult& result() const { return result_; }
 
   // Plan from the root to `id` through the parent pointers in `nodes`.
-  static std::vector<ActionId> ExtractPlan(const std::vector<Node>& nodes, StateId id);
+  static std::vector<ActionId> ExtractPlan(const ChunkedVector<Node>& nodes, StateId id);
 
   EngineEnv env_;
   SearchStats stats_;

@@ -81,25 +81,19 @@ class BestFirst : public Engine {
       Finish(SearchOutcome::kUnsolvable);
       return absl::OkStatus();
     }
-    // Copy the parents out of the arena (it may move while successors are inserted).
-    const size_t w = words();
-    parent_bits_.resize(batch_.size() * w);
+    // Stored bits never move, so the views point straight into the registry.
     views_.clear();
-    for (size_t i = 0; i < batch_.size(); ++i) {
-      const StateId id = batch_[i];
-      std::copy_n(registry_.bits(id), w, parent_bits_.data() + i * w);
+    for (const StateId id : batch_) {
       if (p_.mode == Mode::kSymbolizer) RecordExpanded(id);
-    }
-    for (size_t i = 0; i < batch_.size(); ++i) {
       views_.push_back(StateView{
-          absl::Span<const uint64_t>(parent_bits_.data() + i * w, w),
-          snapshots_.empty() ? absl::string_view() : absl::string_view(snapshots_[batch_[i]])});
+          registry_.span(id),
+          snapshots_.empty() ? absl::string_view() : absl::string_view(snapshots_[id])});
     }
     SYM_RETURN_IF_ERROR(ExpandBatch(views_));
     const ExpandResult& r = result();
     for (size_t i = 0; i < batch_.size(); ++i) {
       const StateId parent = batch_[i];
-      const uint64_t* pbits = parent_bits_.data() + i * w;
+      const uint64_t* pbits = registry_.bits(parent);
       for (uint32_t j = r.begin[i]; j < r.begin[i + 1]; ++j) {
         if (Generate(parent, pbits, r, j)) return absl::OkStatus();
       }
@@ -108,9 +102,8 @@ class BestFirst : public Engine {
   }
 
   size_t MemoryBytes() const override {
-    size_t bytes = registry_.MemoryBytes() + nodes_.capacity() * sizeof(Node) +
-                   open_.MemoryBytes() + novelty_.MemoryBytes() + partitioned_.MemoryBytes() +
-                   parent_bits_.capacity() * sizeof(uint64_t);
+    size_t bytes = registry_.MemoryBytes() + nodes_.MemoryBytes() + open_.MemoryBytes() +
+                   novelty_.MemoryBytes() + partitioned_.MemoryBytes();
     for (const std::string& s : snapshots_) bytes += s.capacity() + sizeof(std::string);
     const ExpandResult& r = result();
     bytes += r.bits.capacity() * sizeof(uint64_t) + r.action.capacity() * sizeof(ActionId) +
@@ -223,11 +216,10 @@ class BestFirst : public Engine {
   bool reopen_ = false;
   bool goal_at_generation_ = false;
   StateRegistry registry_;
-  std::vector<Node> nodes_;
+  ChunkedVector<Node> nodes_;
   std::vector<std::string> snapshots_;  // per state; empty when the world has none
   BucketOpenList open_;
   std::vector<StateId> batch_;
-  std::vector<uint64_t> parent_bits_;
   std::vector<StateView> views_;
   std::vector<uint64_t> fresh_;
   NoveltyTable novelty_;             // symbolizer, gbfs-novelty

@@ -44,15 +44,11 @@ class BreadthFirst : public Engine {
       return absl::OkStatus();
     }
     const size_t batch = std::min(available, MaxBatch());
-    parent_bits_.resize(batch * w);
+    // Stored bits never move, so the views point straight into the registry.
     views_.clear();
     for (size_t i = 0; i < batch; ++i) {
-      std::copy_n(registry_->bits(static_cast<StateId>(next_ + i)), w,
-                  parent_bits_.data() + i * w);
-    }
-    for (size_t i = 0; i < batch; ++i) {
       views_.push_back(StateView{
-          absl::Span<const uint64_t>(parent_bits_.data() + i * w, w),
+          registry_->span(static_cast<StateId>(next_ + i)),
           snapshots_.empty() ? absl::string_view() : absl::string_view(snapshots_[next_ + i])});
     }
     const StateId first = static_cast<StateId>(next_);
@@ -61,7 +57,7 @@ class BreadthFirst : public Engine {
     const ExpandResult& r = result();
     for (size_t i = 0; i < batch; ++i) {
       const StateId parent = first + static_cast<StateId>(i);
-      const uint64_t* pbits = parent_bits_.data() + i * w;
+      const uint64_t* pbits = registry_->bits(parent);
       for (uint32_t j = r.begin[i]; j < r.begin[i + 1]; ++j) {
         const uint64_t* child = r.bits.data() + size_t{j} * w;
         const uint64_t hash = HashBits(child, w);
@@ -95,9 +91,7 @@ class BreadthFirst : public Engine {
   }
 
   size_t MemoryBytes() const override {
-    size_t bytes = (registry_ != nullptr ? registry_->MemoryBytes() : 0) +
-                   nodes_.capacity() * sizeof(Node) +
-                   parent_bits_.capacity() * sizeof(uint64_t) +
+    size_t bytes = (registry_ != nullptr ? registry_->MemoryBytes() : 0) + nodes_.MemoryBytes() +
                    (table_ != nullptr ? table_->MemoryBytes() : 0);
     for (const std::string& s : snapshots_) bytes += s.capacity() + sizeof(std::string);
     const ExpandResult& r = result();
@@ -178,13 +172,12 @@ class BreadthFirst : public Engine {
   std::vector<uint64_t> root_bits_;
   std::string root_snapshot_;
   std::unique_ptr<StateRegistry> registry_;
-  std::vector<Node> nodes_;
+  ChunkedVector<Node> nodes_;
   std::vector<std::string> snapshots_;
   std::unique_ptr<NoveltyTable> table_;
   size_t next_ = 0;
   int64_t peak_stored_ = 0;
   std::vector<ActionId> prefix_;  // SIW: the plan of the subproblems solved so far
-  std::vector<uint64_t> parent_bits_;
   std::vector<StateView> views_;
   std::vector<uint64_t> fresh_;
 };

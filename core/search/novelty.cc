@@ -22,23 +22,43 @@ bool ForEachBit(const uint64_t* a, const uint64_t* b, const uint64_t* not_c, siz
 
 }  // namespace
 
-NoveltyTable::NoveltyTable(size_t num_atoms, int max_width, size_t max_pair_bytes)
+NoveltyTable::NoveltyTable(size_t num_atoms, int max_width, size_t max_pair_bytes,
+                           size_t max_hashed_pairs)
     : num_atoms_(num_atoms),
       words_((num_atoms + 63) / 64),
       max_width_(std::clamp(max_width, 1, 2)),
+      max_pair_bytes_(max_pair_bytes),
+      max_hashed_pairs_(max_hashed_pairs != 0 ? max_hashed_pairs : max_pair_bytes / 20),
       seen1_(words_, 0),
       always_(words_, 0) {
-  if (max_width_ >= 2) {
-    const uint64_t n = num_atoms_;
-    const uint64_t pair_words = (n * (n > 0 ? n - 1 : 0) / 2 + 63) / 64;
-    if (pair_words * sizeof(uint64_t) <= max_pair_bytes) {
-      pairs_.assign(pair_words, 0);
+  if (max_width_ >= 2) compact_.assign(num_atoms_, kNoId);
+}
+
+uint32_t NoveltyTable::AssignCompact(uint32_t atom) {
+  uint32_t& id = compact_[atom];
+  if (id != kNoId) return id;
+  id = num_compact_++;
+  if (dense_) {
+    const uint64_t m = num_compact_;
+    const size_t need = static_cast<size_t>((m * (m - 1) / 2 + 63) / 64);
+    if (need * sizeof(uint64_t) <= max_pair_bytes_) {
+      if (need > pairs_.size()) pairs_.resize(std::max(need, pairs_.size() * 3 / 2));
     } else {
+      // Over the cap: move the pairs seen so far into a hash set and continue there.
       dense_ = false;
-      // A flat_hash_set entry costs about 8 bytes plus control bytes and slack.
-      max_hashed_pairs_ = max_pair_bytes / 20;
+      for (size_t w = 0; w < pairs_.size(); ++w) {
+        for (uint64_t x = pairs_[w]; x != 0; x &= x - 1) {
+          if (hashed_pairs_.size() >= max_hashed_pairs_) {
+            saturated_ = true;
+            break;
+          }
+          hashed_pairs_.insert(w * 64 + static_cast<uint64_t>(__builtin_ctzll(x)));
+        }
+      }
+      std::vector<uint64_t>().swap(pairs_);
     }
   }
+  return id;
 }
 
 bool NoveltyTable::SeenPair(uint32_t a, uint32_t b) const {
@@ -60,6 +80,15 @@ void NoveltyTable::SetPair(uint32_t a, uint32_t b) {
   hashed_pairs_.insert(i);
 }
 
+void NoveltyTable::LooseIds(const uint64_t* state, const uint64_t* mask,
+                            std::vector<uint32_t>& out) const {
+  out.clear();
+  ForEachBit(state, mask, always_.data(), words_, [&](uint32_t a) {
+    out.push_back(compact_[a]);
+    return true;
+  });
+}
+
 int NoveltyTable::Evaluate(const uint64_t* state, const uint64_t* fresh) const {
   if (recorded_ == 0) return 1;
   const uint64_t* f = fresh != nullptr ? fresh : state;
@@ -67,60 +96,76 @@ int NoveltyTable::Evaluate(const uint64_t* state, const uint64_t* fresh) const {
                                     [&](uint32_t a) { return SeenAtom(a); });
   if (new_atom) return 1;
   if (max_width_ < 2) return 2;
-  // Every atom of the state is seen, so pairs with an "always" atom are seen too.
-  const bool new_pair = !ForEachBit(state, f, always_.data(), words_, [&](uint32_t a) {
-    return ForEachBit(state, nullptr, always_.data(), words_,
-                      [&](uint32_t b) { return a == b || SeenPair(a, b); });
-  });
-  return new_pair ? 2 : 3;
+  // Every atom of the state is seen, so pairs with an "always" atom are seen too, and every
+  // other atom has a compact id.
+  LooseIds(state, f, scratch_fresh_);
+  if (scratch_fresh_.empty()) return 3;
+  LooseIds(state, nullptr, scratch_all_);
+  for (uint32_t a : scratch_fresh_) {
+    for (uint32_t b : scratch_all_) {
+      if (a != b && !SeenPair(a, b)) return 2;
+    }
+  }
+  return 3;
 }
 
 void NoveltyTable::Record(const uint64_t* state, const uint64_t* fresh) {
   if (recorded_ == 0) {
-    for (size_t w = 0; w < words_; ++w) always_[w] = state[w];
-    ForEachBit(state, nullptr, nullptr, words_, [&](uint32_t a) {
-      seen1_[a >> 6] |= uint64_t{1} << (a & 63);
-      seen_list_.push_back(a);
-      return true;
-    });
+    for (size_t w = 0; w < words_; ++w) {
+      always_[w] = state[w];
+      seen1_[w] = state[w];
+    }
     recorded_ = 1;
     return;
   }
   const uint64_t* f = fresh != nullptr ? fresh : state;
   if (max_width_ >= 2) {
-    // Atoms that stop being "always" true: write out their implied pairs once.
+    // Atoms that stop being "always" true: they co-occurred with every atom seen so far, so
+    // write those pairs out once (pairs with atoms still "always" stay implied).
+    std::vector<uint32_t>& dropped = scratch_fresh_;
+    dropped.clear();
     for (size_t w = 0; w < words_; ++w) {
-      for (uint64_t dropped = always_[w] & ~state[w]; dropped != 0; dropped &= dropped - 1) {
-        const uint32_t b = static_cast<uint32_t>(w * 64 + __builtin_ctzll(dropped));
-        for (uint32_t a : seen_list_) {
-          if (a != b) SetPair(a, b);
+      for (uint64_t x = always_[w] & ~state[w]; x != 0; x &= x - 1) {
+        dropped.push_back(static_cast<uint32_t>(w * 64 + __builtin_ctzll(x)));
+      }
+    }
+    if (!dropped.empty()) {
+      for (size_t w = 0; w < words_; ++w) always_[w] &= state[w];
+      for (uint32_t b : dropped) AssignCompact(b);
+      for (uint32_t b : dropped) {
+        const uint32_t cb = compact_[b];
+        for (uint32_t c = 0; c < num_compact_; ++c) {
+          if (c != cb) SetPair(c, cb);
         }
       }
     }
+  } else {
+    for (size_t w = 0; w < words_; ++w) always_[w] &= state[w];
   }
-  for (size_t w = 0; w < words_; ++w) always_[w] &= state[w];
   ForEachBit(state, f, nullptr, words_, [&](uint32_t a) {
     if (!SeenAtom(a)) {
       seen1_[a >> 6] |= uint64_t{1} << (a & 63);
-      seen_list_.push_back(a);
+      if (max_width_ >= 2) AssignCompact(a);
     }
     return true;
   });
   if (max_width_ >= 2) {
-    ForEachBit(state, f, always_.data(), words_, [&](uint32_t a) {
-      ForEachBit(state, nullptr, always_.data(), words_, [&](uint32_t b) {
-        if (a != b) SetPair(a, b);
-        return true;
-      });
-      return true;
-    });
+    LooseIds(state, f, scratch_fresh_);
+    if (!scratch_fresh_.empty()) {
+      LooseIds(state, nullptr, scratch_all_);
+      for (uint32_t a : scratch_fresh_) {
+        for (uint32_t b : scratch_all_) {
+          if (a != b) SetPair(a, b);
+        }
+      }
+    }
   }
   ++recorded_;
 }
 
 size_t NoveltyTable::MemoryBytes() const {
   return (seen1_.capacity() + always_.capacity() + pairs_.capacity()) * sizeof(uint64_t) +
-         seen_list_.capacity() * sizeof(uint32_t) + hashed_pairs_.capacity() * 9;
+         compact_.capacity() * sizeof(uint32_t) + hashed_pairs_.capacity() * 9;
 }
 
 PartitionedNovelty::PartitionedNovelty(size_t num_atoms, int max_width, size_t num_partitions,

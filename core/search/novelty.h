@@ -3,7 +3,7 @@
 // its smallest atom tuple that no recorded state contained: 1 (a new atom), 2 (a new pair of
 // true atoms), or max_width + 1 when every tuple up to max_width was seen.
 //
-// Two tricks keep this cheap on PDDLGym domains, whose states carry hundreds of static
+// Three tricks keep this cheap on PDDLGym domains, whose states carry hundreds of static
 // "action literal" atoms:
 //  - Delta evaluation: a successor's tuples that hold no atom it added w.r.t. its parent were all
 //    in the parent; when the parent was recorded in the same table, only tuples with an added
@@ -11,8 +11,11 @@
 //  - Atoms true in every recorded state so far ("always" atoms, e.g. static facts) are kept out
 //    of the pair table: a pair (a, b) with b always true was seen exactly when a was. When b
 //    first goes false, its implied pairs are written out once.
-// Pairs are a dense triangular bitset while it fits in the memory cap, otherwise a hash set of
-// pair keys with an entry cap; once that cap is hit further pairs are no longer recorded (states
+//  - The pair table is indexed by compact ids given to atoms when they first appear outside the
+//    "always" set, so its size follows the atoms that actually vary (a few hundred KB for
+//    40-block PDDLGym states instead of megabytes), which keeps it in cache.
+// Pairs are a dense triangular bitset while it fits in the memory cap, then a hash set of pair
+// keys with an entry cap; once that cap is hit further pairs are no longer recorded (states
 // may then look novel at width 2 that are not: IW prunes less, it never prunes wrongly) and
 // saturated() reports it.
 #ifndef SYMBOLIZER_CORE_SEARCH_NOVELTY_H_
@@ -28,8 +31,10 @@ namespace symbolizer::search {
 
 class NoveltyTable {
  public:
-  // `max_width` is 1 or 2. `max_pair_bytes` caps the memory of the pair table.
-  NoveltyTable(size_t num_atoms, int max_width, size_t max_pair_bytes);
+  // `max_width` is 1 or 2. `max_pair_bytes` caps the memory of the pair table; the hashed form
+  // holds up to `max_hashed_pairs` pairs (0: as many as fit in max_pair_bytes).
+  NoveltyTable(size_t num_atoms, int max_width, size_t max_pair_bytes,
+               size_t max_hashed_pairs = 0);
 
   int max_width() const { return max_width_; }
   // The novelty rank of `state` (1..max_width+1) against the recorded states, looking only at
@@ -49,27 +54,33 @@ class NoveltyTable {
   size_t MemoryBytes() const;
 
  private:
+  static constexpr uint32_t kNoId = 0xffffffffu;
   bool SeenAtom(uint32_t a) const { return (seen1_[a >> 6] >> (a & 63)) & 1; }
-  bool InAlways(uint32_t a) const { return (always_[a >> 6] >> (a & 63)) & 1; }
   static uint64_t PairIndex(uint32_t a, uint32_t b) {
     const uint64_t hi = a > b ? a : b, lo = a > b ? b : a;
     return hi * (hi - 1) / 2 + lo;
   }
-  bool SeenPair(uint32_t a, uint32_t b) const;
-  void SetPair(uint32_t a, uint32_t b);
+  bool SeenPair(uint32_t a, uint32_t b) const;  // compact ids
+  void SetPair(uint32_t a, uint32_t b);         // compact ids
+  uint32_t AssignCompact(uint32_t atom);
+  // Compact ids of the atoms of (state & mask & ~always), into `out`.
+  void LooseIds(const uint64_t* state, const uint64_t* mask, std::vector<uint32_t>& out) const;
 
   size_t num_atoms_;
   size_t words_;
   int max_width_;
+  size_t max_pair_bytes_;
   bool dense_ = true;
   bool saturated_ = false;
-  size_t max_hashed_pairs_ = 0;
+  size_t max_hashed_pairs_;
   int64_t recorded_ = 0;
   std::vector<uint64_t> seen1_;
-  std::vector<uint32_t> seen_list_;  // atoms with seen1_ set, in the order they were seen
-  std::vector<uint64_t> always_;     // atoms true in every recorded state
-  std::vector<uint64_t> pairs_;      // dense triangular bitset
+  std::vector<uint64_t> always_;   // atoms true in every recorded state
+  std::vector<uint32_t> compact_;  // atom -> compact id (kNoId until seen outside "always")
+  uint32_t num_compact_ = 0;
+  std::vector<uint64_t> pairs_;    // dense triangular bitset over compact ids
   absl::flat_hash_set<uint64_t> hashed_pairs_;
+  mutable std::vector<uint32_t> scratch_all_, scratch_fresh_;
 };
 
 // One table per partition key (BFWS: the goal count), created on first use; they share one

@@ -9,7 +9,7 @@ StateRegistry::StateRegistry(size_t words_per_state) : words_(words_per_state) {
 
 StateId StateRegistry::Find(const uint64_t* bits, uint64_t hash) const {
   const uint64_t tag = hash & 0xffffffff00000000ull;
-  for (size_t i = hash & mask_;; i = (i + 1) & mask_) {
+  for (size_t i = Index(tag);; i = (i + 1) & mask_) {
     const uint64_t slot = table_[i];
     if (slot == 0) return kNoState;
     if ((slot & 0xffffffff00000000ull) == tag) {
@@ -23,9 +23,13 @@ StateId StateRegistry::Insert(const uint64_t* bits, uint64_t hash) {
   // Keep the load factor at or below 1/2: probe chains stay short.
   if ((size_ + 1) * 2 > table_.size()) Grow();
   const StateId id = static_cast<StateId>(size_);
-  arena_.insert(arena_.end(), bits, bits + words_);
+  if ((size_ & (kChunkStates - 1)) == 0) {
+    chunks_.push_back(std::make_unique_for_overwrite<uint64_t[]>(kChunkStates * words_));
+  }
+  std::memcpy(chunks_.back().get() + (size_ & (kChunkStates - 1)) * words_, bits,
+              words_ * sizeof(uint64_t));
   ++size_;
-  size_t i = hash & mask_;
+  size_t i = Index(hash);
   while (table_[i] != 0) i = (i + 1) & mask_;
   table_[i] = MakeSlot(id, hash);
   return id;
@@ -45,11 +49,9 @@ void StateRegistry::Grow() {
   mask_ = table_.size() - 1;
   for (uint64_t slot : old) {
     if (slot == 0) continue;
-    const StateId id = static_cast<StateId>((slot & 0xffffffffull) - 1);
-    const uint64_t hash = HashBits(bits(id), words_);
-    size_t i = hash & mask_;
+    size_t i = Index(slot);
     while (table_[i] != 0) i = (i + 1) & mask_;
-    table_[i] = MakeSlot(id, hash);
+    table_[i] = slot;
   }
 }
 

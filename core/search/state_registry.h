@@ -1,13 +1,16 @@
-// StateRegistry: the set of states a search has stored, as packed bits in one contiguous arena,
-// with an open-addressing hash table of state ids. A stored state costs words_per_state * 8
-// bytes of arena plus about 8 / load-factor bytes of table; the engines keep their per-node
-// information (parent, action, g, ...) in parallel vectors indexed by the same dense ids, which
-// are handed out in insertion order, so iteration order never depends on hash values.
+// StateRegistry: the set of states a search has stored, as packed bits in a chunked arena (large
+// contiguous blocks that never move, so growing never copies states and pointers to stored bits
+// stay valid), with an open-addressing hash table of state ids. A stored state costs
+// words_per_state * 8 bytes of arena plus 8 bytes per table slot (load factor at most 1/2);
+// the engines keep their per-node information (parent, action, g, ...) in ChunkedVectors
+// indexed by the same dense ids, handed out in insertion order, so iteration order never
+// depends on hash values.
 #ifndef SYMBOLIZER_CORE_SEARCH_STATE_REGISTRY_H_
 #define SYMBOLIZER_CORE_SEARCH_STATE_REGISTRY_H_
 
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include "absl/types/span.h"
@@ -30,6 +33,31 @@ inline uint64_t HashBits(const uint64_t* bits, size_t words) {
   return h;
 }
 
+// A vector whose elements never move: fixed-size chunks, allocated as needed.
+template <typename T, size_t kChunkBits = 16>
+class ChunkedVector {
+ public:
+  static constexpr size_t kChunk = size_t{1} << kChunkBits;
+  size_t size() const { return size_; }
+  T& operator[](size_t i) { return chunks_[i >> kChunkBits][i & (kChunk - 1)]; }
+  const T& operator[](size_t i) const { return chunks_[i >> kChunkBits][i & (kChunk - 1)]; }
+  void push_back(const T& v) {
+    if ((size_ & (kChunk - 1)) == 0 && (size_ >> kChunkBits) == chunks_.size()) {
+      chunks_.push_back(std::make_unique<T[]>(kChunk));
+    }
+    (*this)[size_++] = v;
+  }
+  void clear() {
+    chunks_.clear();
+    size_ = 0;
+  }
+  size_t MemoryBytes() const { return chunks_.size() * kChunk * sizeof(T); }
+
+ private:
+  std::vector<std::unique_ptr<T[]>> chunks_;
+  size_t size_ = 0;
+};
+
 class StateRegistry {
  public:
   explicit StateRegistry(size_t words_per_state);
@@ -44,25 +72,32 @@ class StateRegistry {
   // Find, then Insert when absent; `inserted` tells which happened.
   StateId FindOrInsert(const uint64_t* bits, uint64_t hash, bool& inserted);
 
-  // The packed bits of state `id`. Invalidated by the next Insert (the arena may move).
-  const uint64_t* bits(StateId id) const { return arena_.data() + size_t{id} * words_; }
+  // The packed bits of state `id`; stable for the registry's lifetime.
+  const uint64_t* bits(StateId id) const {
+    return chunks_[id >> kChunkBits].get() + size_t{id & (kChunkStates - 1)} * words_;
+  }
   absl::Span<const uint64_t> span(StateId id) const { return {bits(id), words_}; }
 
-  // Bytes held by the arena and the table (capacity, not just use).
+  // Bytes held by the arena and the table (allocated, not just used).
   size_t MemoryBytes() const {
-    return arena_.capacity() * sizeof(uint64_t) + table_.capacity() * sizeof(uint64_t);
+    return chunks_.size() * kChunkStates * words_ * sizeof(uint64_t) +
+           table_.capacity() * sizeof(uint64_t);
   }
 
  private:
+  static constexpr size_t kChunkBits = 14;
+  static constexpr size_t kChunkStates = size_t{1} << kChunkBits;
   // A slot holds (id + 1) in the low 32 bits and the hash's high 32 bits above; 0 is empty.
+  // The table index comes from those same high bits, so growing never rereads the states.
   static uint64_t MakeSlot(StateId id, uint64_t hash) {
     return (hash & 0xffffffff00000000ull) | (uint64_t{id} + 1);
   }
+  size_t Index(uint64_t hash_high) const { return (hash_high >> 32) & mask_; }
   void Grow();
 
   size_t words_;
   size_t size_ = 0;
-  std::vector<uint64_t> arena_;
+  std::vector<std::unique_ptr<uint64_t[]>> chunks_;
   std::vector<uint64_t> table_;
   size_t mask_ = 0;
 };

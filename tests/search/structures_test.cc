@@ -58,6 +58,7 @@ struct Scenario {
   size_t cap_bytes;
   int steps;
   size_t num_static;  // atoms true in the root and (for the first half) in every state
+  size_t max_hashed_pairs = 0;  // 0: derived from cap_bytes
 };
 
 // A random search-like walk: children of recorded states with a few flipped atoms; a block of
@@ -65,7 +66,7 @@ struct Scenario {
 void RunAgainstBruteForce(const Scenario& sc, uint32_t seed, bool expect_exact) {
   std::mt19937 rng(seed);
   const size_t words = (sc.atoms + 63) / 64;
-  NoveltyTable table(sc.atoms, sc.width, sc.cap_bytes);
+  NoveltyTable table(sc.atoms, sc.width, sc.cap_bytes, sc.max_hashed_pairs);
   BruteNovelty brute(sc.width);
   const size_t num_static = sc.num_static;
   std::uniform_int_distribution<size_t> any_atom(0, sc.atoms - 1);
@@ -116,6 +117,9 @@ void RunAgainstBruteForce(const Scenario& sc, uint32_t seed, bool expect_exact) 
     }
   }
   EXPECT_GT(novel, 10);
+  if (sc.width == 2) {
+    EXPECT_EQ(table.dense(), sc.cap_bytes >= (1 << 20));
+  }
   if (!expect_exact) {
     EXPECT_GT(mismatches, 0) << "the saturated case should differ somewhere";
   }
@@ -132,11 +136,10 @@ TEST(Novelty, WidthTwoDenseMatchesBruteForce) {
 }
 
 TEST(Novelty, WidthTwoHashedFallbackMatchesBruteForce) {
-  // 3000 atoms need ~560 KB dense; a 512 KB cap forces the hash set, with room for ~26k pairs
-  // (the exact check needs an unsaturated table).
-  NoveltyTable probe(3000, 2, 512 << 10);
-  EXPECT_FALSE(probe.dense());
-  RunAgainstBruteForce({3000, 2, 512 << 10, 400, 60}, 7, true);
+  // A 1 KB cap forces the hash set early; give it room for all pairs (the exact check needs an
+  // unsaturated table).
+  RunAgainstBruteForce({3000, 2, 1 << 10, 400, 60, 1 << 20}, 7, true);
+  RunAgainstBruteForce({300, 2, 1 << 10, 2000, 100, 1 << 20}, 8, true);
 }
 
 TEST(Novelty, SaturatedTableOnlyOverstatesNovelty) {

@@ -1,0 +1,289 @@
+// bench_search: solved, plan length, expanded, expansions/s, time, memory and bytes per stored
+// state for each engine x instance. Instances: the PDDLGym problems in the shared data, plus
+// generated Blocksworld (PDDLGym's 4-operator blocks.pddl with action literals; 10, 15, 20, 30,
+// 40 blocks, two seeds each) and Hanoi (hanoi.pddl; 6..12 disks, peg1 -> peg3). Every plan is
+// validated by replaying it with WorldTask::Step.
+//
+// The successor generator is injected (SuccessorSource), so the same driver measures the
+// in-process generator here and a remote one later.
+//
+//   bench_search [--engines=gbfs,astar,...] [--instances=SUBSTR,...] [--time-limit=SECONDS]
+//                [--batch=N] [--json=FILE] [--list]
+// --instances keeps instances whose name contains any of the substrings ("gen-blocks-40",
+// "hanoi-1", "pddlgym/blocks/"); the default is every instance. The JSON array goes to FILE,
+// or to stdout after the table when --json is not given.
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "core/search/search.h"
+#include "nlohmann/json.hpp"
+#include "sim/generators/instance_generators.h"
+#include "sim/pddl/pddl_world.h"
+
+namespace symbolizer::bench {
+namespace {
+
+struct Instance {
+  std::string name;
+  std::string domain;
+  std::string problem;
+};
+
+// Where successors come from: given a compiled task, a generator for one search.
+using SuccessorSource = std::function<absl::StatusOr<std::unique_ptr<SuccessorGenerator>>(
+    const std::shared_ptr<const sim::WorldTask>&)>;
+
+// The in-process generator: straight to the compiled world.
+class InProcessSuccessors : public SuccessorGenerator {
+ public:
+  InProcessSuccessors(std::shared_ptr<const sim::WorldTask> task, size_t batch)
+      : task_(std::move(task)), batch_(batch) {}
+  absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) override {
+    return task_->Expand(states, out);
+  }
+  size_t preferred_batch() const override { return batch_; }
+
+ private:
+  std::shared_ptr<const sim::WorldTask> task_;
+  size_t batch_;
+};
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<Instance> AllInstances() {
+  const std::string data = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
+  std::vector<Instance> out;
+  const std::vector<std::pair<std::string, std::string>> folders = {
+      {"blocks", "blocks.pddl"},
+      {"blocks_operator_actions", "blocks_operator_actions.pddl"},
+      {"blocks_subgoal_problems_train", "blocks_operator_actions.pddl"},
+      {"blocks_medium", "blocks_medium.pddl"},
+      {"hanoi", "hanoi.pddl"},
+      {"hanoi_operator_actions", "hanoi_operator_actions.pddl"}};
+  for (const auto& [folder, domain_file] : folders) {
+    std::error_code ec;
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(data + folder, ec)) {
+      files.push_back(e.path().filename().string());
+    }
+    // problem2 before problem10.
+    std::sort(files.begin(), files.end(), [](const std::string& a, const std::string& b) {
+      return a.size() != b.size() ? a.size() < b.size() : a < b;
+    });
+    const std::string domain = ReadFile(data + domain_file);
+    for (const std::string& f : files) {
+      out.push_back({absl::StrCat("pddlgym/", folder, "/", f), domain,
+                     ReadFile(data + folder + "/" + f)});
+    }
+  }
+  const std::string blocks_domain = ReadFile(data + "blocks.pddl");
+  for (int n : {10, 15, 20, 30, 40}) {
+    for (uint64_t seed : {1, 2}) {
+      out.push_back({absl::StrCat("gen-blocks-", n, "-s", seed), blocks_domain,
+                     *sim::GenerateBlocksProblem(n, seed, sim::BlocksStyle::kPddlGym)});
+    }
+  }
+  const std::string hanoi_domain = ReadFile(data + "hanoi.pddl");
+  for (int n = 6; n <= 12; ++n) {
+    out.push_back({absl::StrCat("gen-hanoi-", n), hanoi_domain, *sim::GenerateHanoiProblem(n)});
+  }
+  return out;
+}
+
+// This thread's CPU time: on a shared, loaded machine wall time overstates the search's cost,
+// so expansions/s are reported per CPU second as well.
+double CpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+bool Replays(const sim::WorldTask& task, const std::vector<ActionId>& plan) {
+  State s = task.info().initial;
+  for (ActionId a : plan) {
+    absl::StatusOr<std::optional<State>> next = task.Step(s.view(), a);
+    if (!next.ok() || !next->has_value()) return false;
+    s = std::move(**next);
+  }
+  return task.info().IsGoal(s.view());
+}
+
+struct Flags {
+  std::vector<std::string> engines;
+  std::vector<std::string> instances;
+  double time_limit = 60;
+  size_t batch = 1;
+  std::string json_path;
+  bool list = false;
+};
+
+bool ParseFlags(int argc, char** argv, Flags& f) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](const char* name) -> const char* {
+      const std::string prefix = absl::StrCat("--", name, "=");
+      return arg.rfind(prefix, 0) == 0 ? argv[i] + prefix.size() : nullptr;
+    };
+    if (const char* v = value("engines")) {
+      f.engines = absl::StrSplit(v, ',', absl::SkipEmpty());
+    } else if (const char* v = value("instances")) {
+      f.instances = absl::StrSplit(v, ',', absl::SkipEmpty());
+    } else if (const char* v = value("time-limit")) {
+      if (!absl::SimpleAtod(v, &f.time_limit) || f.time_limit <= 0) return false;
+    } else if (const char* v = value("batch")) {
+      if (!absl::SimpleAtoi(v, &f.batch) || f.batch == 0) return false;
+    } else if (const char* v = value("json")) {
+      f.json_path = v;
+    } else if (arg == "--list") {
+      f.list = true;
+    } else {
+      return false;
+    }
+  }
+  return true;
+}
+
+int Main(int argc, char** argv) {
+  Flags flags;
+  if (!ParseFlags(argc, argv, flags)) {
+    std::fprintf(stderr,
+                 "usage: bench_search [--engines=a,b] [--instances=substr,...] "
+                 "[--time-limit=S] [--batch=N] [--json=FILE] [--list]\n");
+    return 2;
+  }
+  if (flags.engines.empty()) {
+    for (const EngineInfo& e : ListEngines()) flags.engines.push_back(e.name);
+  }
+  std::vector<Instance> instances;
+  for (Instance& inst : AllInstances()) {
+    bool keep = flags.instances.empty();
+    for (const std::string& s : flags.instances) keep = keep || inst.name.find(s) != std::string::npos;
+    if (keep) instances.push_back(std::move(inst));
+  }
+  if (flags.list) {
+    for (const Instance& i : instances) std::printf("%s\n", i.name.c_str());
+    for (const EngineInfo& e : ListEngines()) std::printf("engine %s: %s\n", e.name.c_str(), e.description.c_str());
+    return 0;
+  }
+  const size_t batch = flags.batch;
+  SuccessorSource source = [batch](const std::shared_ptr<const sim::WorldTask>& task)
+      -> absl::StatusOr<std::unique_ptr<SuccessorGenerator>> {
+    return std::unique_ptr<SuccessorGenerator>(std::make_unique<InProcessSuccessors>(task, batch));
+  };
+
+  std::printf("%-34s %-12s %-16s %6s %10s %9s %9s %8s %8s %8s %7s %5s\n", "instance", "engine",
+              "outcome", "plan", "expanded", "exp/s", "exp/cpu-s", "time_s", "cpu_s", "mem_MB",
+              "B/state", "valid");
+  nlohmann::json rows = nlohmann::json::array();
+  for (const Instance& inst : instances) {
+    TaskSpec spec;
+    spec.world = "pddl";
+    spec.domain_pddl = inst.domain;
+    spec.problem_pddl = inst.problem;
+    auto task = sim::PddlTask::Compile(spec);
+    if (!task.ok()) {
+      std::fprintf(stderr, "%s: %s\n", inst.name.c_str(), std::string(task.status().message()).c_str());
+      continue;
+    }
+    for (const std::string& engine : flags.engines) {
+      auto successors = source(*task);
+      if (!successors.ok()) {
+        std::fprintf(stderr, "%s: %s\n", inst.name.c_str(), std::string(successors.status().message()).c_str());
+        continue;
+      }
+      SearchControl control;
+      control.budget.max_time = absl::Seconds(flags.time_limit);
+      EngineOptions options;
+      std::string label = engine;
+      // "astar-blind" selects A* with heuristic=blind.
+      std::string name = engine;
+      if (engine == "astar-blind") {
+        name = "astar";
+        options["heuristic"] = "blind";
+      }
+      const double cpu_start = CpuSeconds();
+      auto r = RunSearch(name, options, (*task)->info(), **successors, control);
+      const double cpu = CpuSeconds() - cpu_start;
+      if (!r.ok()) {
+        std::fprintf(stderr, "%s %s: %s\n", inst.name.c_str(), engine.c_str(),
+                     std::string(r.status().message()).c_str());
+        continue;
+      }
+      const bool solved = r->outcome == SearchOutcome::kSolved;
+      const bool valid = solved && Replays(**task, r->plan);
+      const SearchStats& s = r->stats;
+      const double rate = s.search_seconds > 0 ? s.expanded / s.search_seconds : 0;
+      const double cpu_rate = cpu > 0 ? s.expanded / cpu : 0;
+      const double bytes_per_state =
+          s.stored_states > 0 ? static_cast<double>(s.peak_memory_bytes) / s.stored_states : 0;
+      std::printf("%-34s %-12s %-16s %6s %10lld %9.0f %9.0f %8.3f %8.3f %8.1f %7.1f %5s\n",
+                  inst.name.c_str(), label.c_str(), SearchOutcomeName(r->outcome),
+                  solved ? absl::StrCat(r->plan.size()).c_str() : "-",
+                  static_cast<long long>(s.expanded), rate, cpu_rate, s.search_seconds, cpu,
+                  s.peak_memory_bytes / 1048576.0, bytes_per_state,
+                  solved ? (valid ? "yes" : "NO") : "-");
+      std::fflush(stdout);
+      rows.push_back({{"instance", inst.name},
+                      {"engine", label},
+                      {"outcome", SearchOutcomeName(r->outcome)},
+                      {"solved", solved},
+                      {"valid", valid},
+                      {"plan_length", solved ? static_cast<int64_t>(r->plan.size()) : -1},
+                      {"expanded", s.expanded},
+                      {"generated", s.generated},
+                      {"duplicates", s.duplicates},
+                      {"pruned_by_novelty", s.pruned_by_novelty},
+                      {"successor_calls", s.successor_calls},
+                      {"stored_states", s.stored_states},
+                      {"expansions_per_second", rate},
+                      {"search_seconds", s.search_seconds},
+                      {"cpu_seconds", cpu},
+                      {"expansions_per_cpu_second", cpu_rate},
+                      {"peak_memory_bytes", s.peak_memory_bytes},
+                      {"bytes_per_state", bytes_per_state},
+                      {"atoms", (*task)->info().atoms.size()},
+                      {"words_per_state", (*task)->info().words_per_state()}});
+    }
+  }
+  // Coverage per engine.
+  std::printf("\ncoverage (solved and validated / instances):\n");
+  for (const std::string& engine : flags.engines) {
+    int solved = 0, total = 0;
+    for (const auto& row : rows) {
+      if (row["engine"] != engine) continue;
+      ++total;
+      solved += row["valid"].get<bool>();
+    }
+    std::printf("  %-13s %d / %d\n", engine.c_str(), solved, total);
+  }
+  const std::string json = rows.dump(1);
+  if (!flags.json_path.empty()) {
+    std::ofstream out(flags.json_path);
+    out << json << "\n";
+  } else {
+    std::printf("\n%s\n", json.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace symbolizer::bench
+
+int main(int argc, char** argv) { return symbolizer::bench::Main(argc, argv); }
