@@ -295,8 +295,13 @@ absl::StatusOr<render3d::Image> PhysicsTask::RenderImage(StateView state, int wi
   std::vector<render3d::Instance> scene;
   BuildScene(layout, scene);
   render3d::RenderSettings settings;
-  settings.width = width > 0 ? width : view_.width;
-  settings.height = height > 0 ? height : view_.height;
+  // One dimension given: the other follows the configured aspect ratio.
+  settings.width = width > 0 ? width
+                   : height > 0 ? std::max(1, height * view_.width / view_.height)
+                                : view_.width;
+  settings.height = height > 0 ? height
+                    : width > 0 ? std::max(1, width * view_.height / view_.width)
+                                : view_.height;
   settings.supersample = view_.supersample;
   return render3d::Render(scene, view_.Apply(DefaultCamera()), settings);
 }
