@@ -26,21 +26,26 @@ struct Command {
   const char* name;
   const char* description;
   int (*run)(int argc, char** argv);
+  // True for commands that read flags without parsing argv themselves: main's parse errors are
+  // then fatal (exit 2). Other commands parse (and report) again, possibly after rewriting
+  // their own aliases, so main's attempt only pre-fills values.
+  bool main_parses = false;
 };
 
 constexpr Command kCommands[] = {
     {"plan", "plan a PDDL task through the planner service (embedded by default)",
-     symbolizer::cli::RunPlanCommand},
-    {"engines", "list the search engines", symbolizer::cli::RunEnginesCommand},
-    {"worlds", "list the simulated worlds", symbolizer::cli::RunWorldsCommand},
+     symbolizer::cli::RunPlanCommand, false},
+    {"engines", "list the search engines", symbolizer::cli::RunEnginesCommand, false},
+    {"worlds", "list the simulated worlds", symbolizer::cli::RunWorldsCommand, false},
 #if HAVE_RENDER_COMMAND
-    {"render", "render states or a plan as images", symbolizer::cli::RunRenderCommand},
+    {"render", "render states or a plan as images", symbolizer::cli::RunRenderCommand, true},
 #endif
 #if HAVE_GROUND_COMMAND
-    {"ground", "ground an observation into objects and atoms", symbolizer::cli::RunGroundCommand},
+    {"ground", "ground an observation into objects and atoms", symbolizer::cli::RunGroundCommand,
+     false},
 #endif
 #if HAVE_EVAL_COMMAND
-    {"eval", "run an evaluation suite", symbolizer::cli::RunEvalCommand},
+    {"eval", "run an evaluation suite", symbolizer::cli::RunEvalCommand, false},
 #endif
 };
 
@@ -60,12 +65,12 @@ int main(int argc, char** argv) {
   }
   for (const Command& c : kCommands) {
     if (std::strcmp(argv[1], c.name) != 0) continue;
-    // Flags are parsed here once for every command (a command may parse again: it is
-    // idempotent); unknown flags and bad values are usage errors (exit 2), never absl's exit(1).
+    // Flags are parsed here for every command (parsing again is idempotent); unknown flags and
+    // bad values are usage errors (exit 2), never absl's exit(1).
     bool help = false;
     absl::StatusOr<std::vector<std::string>> positional =
         symbolizer::cli::ParseCommandFlags(argc - 1, argv + 1, &help);
-    if (!help && !positional.ok()) {
+    if (c.main_parses && !help && !positional.ok()) {
       std::cerr << "symbolizer " << c.name << ": " << positional.status().message() << "\n";
       return 2;
     }

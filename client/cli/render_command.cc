@@ -156,8 +156,9 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
     written.push_back(path);
   }
   if (image) {
-    SYM_ASSIGN_OR_RETURN(const std::string strip,
-                         render::EncodeImage(render::HorizontalStrip(frames, 8, cv::Scalar(200, 200, 200)), format));
+    // A grey gap tells the frames apart on white backgrounds.
+    const cv::Mat strip_image = render::HorizontalStrip(frames, 8, cv::Scalar(200, 200, 200));
+    SYM_ASSIGN_OR_RETURN(const std::string strip, render::EncodeImage(strip_image, format));
     SYM_RETURN_IF_ERROR(WriteBytes(request.out_path, strip));
   } else {
     SYM_RETURN_IF_ERROR(WriteBytes(request.out_path, all_text));
@@ -168,26 +169,39 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
 
 #ifndef SYMBOLIZER_RENDER_COMMAND_LOGIC_ONLY
 int RunRenderCommand(int argc, char** argv) {
-  (void)argc;
-  (void)argv;
+  constexpr const char* kUsage =
+      "usage: symbolizer render --world NAME [--domain FILE] --problem FILE --out FILE.png\n"
+      "                         [--plan FILE] [--width N] [--height N] [--world_options JSON]\n"
+      "Writes the initial state's observation to --out; with --plan (one action per line,\n"
+      "\"(unstack a b)\"), also FILE_stepNNN.png for the initial state and after every action,\n"
+      "and --out becomes the horizontal strip of all steps. Text worlds write text.\n";
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+  }
   RenderRequest request;
   request.world = absl::GetFlag(FLAGS_world);
   request.domain_path = absl::GetFlag(FLAGS_domain);
   request.problem_path = absl::GetFlag(FLAGS_problem);
   request.out_path = absl::GetFlag(FLAGS_out);
   request.plan_path = absl::GetFlag(FLAGS_plan);
+  request.options_json = absl::GetFlag(FLAGS_world_options);
   request.width = absl::GetFlag(FLAGS_width);
   request.height = absl::GetFlag(FLAGS_height);
   if (request.world.empty() || request.problem_path.empty() || request.out_path.empty()) {
-    std::cerr << "usage: symbolizer render --world NAME [--domain FILE] --problem FILE "
-                 "--out FILE.png [--plan FILE] [--width N] [--height N]\n";
+    std::cerr << kUsage;
     return 2;
   }
   sim::WorldRegistry registry;
   sim::RegisterBuiltinWorlds(registry);
   auto written = RunRender(registry, request);
   if (!written.ok()) {
-    std::cerr << "symbolizer render: " << written.status().message() << "\n";
+    std::cerr << "symbolizer render: "
+              << WithFilePaths(std::string(written.status().message()), request.domain_path,
+                               request.problem_path)
+              << "\n";
     return 1;
   }
   for (const std::string& path : *written) std::cout << "wrote " << path << "\n";

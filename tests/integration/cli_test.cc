@@ -22,7 +22,7 @@ using ::testing::HasSubstr;
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
 const std::string kCli = std::string(SYMBOLIZER_BINARY_DIR) + "/client/symbolizer";
 
-struct Run {
+struct CliRun {
   int exit_code = -1;
   std::string out;
   std::string err;
@@ -39,10 +39,10 @@ std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "/cli_test_" + std::to_string(getpid()) + "_" + name;
 }
 
-Run Symbolizer(const std::string& args) {
+CliRun Symbolizer(const std::string& args) {
   const std::string err_path = TempPath("stderr.txt");
   const std::string command = kCli + " " + args + " 2>" + err_path;
-  Run run;
+  CliRun run;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return run;
   char buffer[4096];
@@ -58,7 +58,7 @@ std::string Blocks(const std::string& problem) {
   return "--domain " + kData + "blocks.pddl --problem " + kData + "blocks/" + problem;
 }
 
-void ExpectSolvedJson(const Run& run) {
+void ExpectSolvedJson(const CliRun& run) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
   ASSERT_FALSE(j.is_discarded()) << run.out;
@@ -83,7 +83,7 @@ TEST(CliTest, PlanJsonThroughAPlannerAddress) {
   absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
       server::EmbeddedServices::Start(server::EmbeddedOptions());
   ASSERT_TRUE(services.ok()) << services.status();
-  Run run = Symbolizer("plan " + Blocks("problem3.pddl") + " --format=json --planner " +
+  CliRun run = Symbolizer("plan " + Blocks("problem3.pddl") + " --format=json --planner " +
                        (*services)->planner_address() + " --progress");
   ExpectSolvedJson(run);
   nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
@@ -91,7 +91,7 @@ TEST(CliTest, PlanJsonThroughAPlannerAddress) {
 }
 
 TEST(CliTest, PlanTextShowsOutcomePlanAndValidation) {
-  Run run = Symbolizer("plan " + Blocks("problem1.pddl"));
+  CliRun run = Symbolizer("plan " + Blocks("problem1.pddl"));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("outcome: SOLVED"));
   EXPECT_THAT(run.out, HasSubstr("   1. ("));
@@ -100,7 +100,7 @@ TEST(CliTest, PlanTextShowsOutcomePlanAndValidation) {
 }
 
 TEST(CliTest, BudgetExhaustedExitsOne) {
-  Run run = Symbolizer("plan " + Blocks("problem5.pddl") + " --format json --max_expansions 1");
+  CliRun run = Symbolizer("plan " + Blocks("problem5.pddl") + " --format json --max_expansions 1");
   EXPECT_EQ(run.exit_code, 1) << run.err;
   nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
   ASSERT_FALSE(j.is_discarded()) << run.out;
@@ -114,7 +114,7 @@ TEST(CliTest, MalformedPddlExitsTwoNamingTheFile) {
     std::ofstream out(domain);
     out << "(define (domain blocks)\n  (:requirements :strips)\n  (:predicates (on ?x ?y)\n";
   }
-  Run run = Symbolizer("plan --domain " + domain + " --problem " + kData +
+  CliRun run = Symbolizer("plan --domain " + domain + " --problem " + kData +
                        "blocks/problem1.pddl --format json");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_THAT(run.err, HasSubstr(domain + ":"));
@@ -126,7 +126,7 @@ TEST(CliTest, BadInvocationsExitTwo) {
   EXPECT_EQ(Symbolizer("plan " + Blocks("problem1.pddl") + " --no_such_flag 3").exit_code, 2);
   EXPECT_EQ(Symbolizer("plan " + Blocks("problem1.pddl") + " --format yaml").exit_code, 2);
   EXPECT_EQ(Symbolizer("plan --domain /no/such/file.pddl --problem /no/such/p.pddl").exit_code, 2);
-  Run world = Symbolizer("plan " + Blocks("problem1.pddl") + " --world no-such-world");
+  CliRun world = Symbolizer("plan " + Blocks("problem1.pddl") + " --world no-such-world");
   EXPECT_EQ(world.exit_code, 2);
   EXPECT_THAT(world.err, HasSubstr("no-such-world"));
   EXPECT_EQ(Symbolizer("frobnicate").exit_code, 2);
@@ -134,10 +134,10 @@ TEST(CliTest, BadInvocationsExitTwo) {
 }
 
 TEST(CliTest, ListsEnginesAndWorlds) {
-  Run engines = Symbolizer("engines");
+  CliRun engines = Symbolizer("engines");
   ASSERT_EQ(engines.exit_code, 0) << engines.err;
   EXPECT_THAT(engines.out, HasSubstr("symbolizer"));
-  Run worlds = Symbolizer("worlds --format json");
+  CliRun worlds = Symbolizer("worlds --format json");
   ASSERT_EQ(worlds.exit_code, 0) << worlds.err;
   nlohmann::json j = nlohmann::json::parse(worlds.out, nullptr, false);
   ASSERT_TRUE(j.is_array()) << worlds.out;
