@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """ctest driver: starts symbolizer-sim, symbolizer-grounder and symbolizer-planner on loopback
-ports, runs client/python/plan_client.py against the planner (unary with a health check, then
-streaming), checks the JSON it prints, and stops the servers with SIGTERM (expecting exit 0)."""
+ports, lists each server's services through gRPC server reflection, runs
+client/python/plan_client.py against the planner (unary with a health check, then streaming),
+checks the JSON it prints, and stops the servers with SIGTERM (expecting exit 0)."""
 
 import argparse
 import json
@@ -29,6 +30,19 @@ def start(binary, args):
     raise SystemExit("%s did not start" % binary)
 
 
+def reflected_services(address, stubs):
+    """The service names a server lists through reflection."""
+    sys.path.insert(0, stubs)
+    import grpc
+    from grpc_reflection.v1alpha import reflection_pb2, reflection_pb2_grpc
+    with grpc.insecure_channel(address) as channel:
+        stub = reflection_pb2_grpc.ServerReflectionStub(channel)
+        request = reflection_pb2.ServerReflectionRequest(list_services="")
+        for response in stub.ServerReflectionInfo(iter([request]), timeout=30):
+            return sorted(s.name for s in response.list_services_response.service)
+    return []
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin-dir", required=True)
@@ -47,6 +61,12 @@ def main():
         planner, planner_addr = start(args.bin_dir + "/symbolizer-planner",
                                       ["--grounder", grounder_addr, "--sim", sim_addr])
         procs.append(planner)
+        for address, service in ((sim_addr, "symbolizer.v1.SimulatorService"),
+                                 (grounder_addr, "symbolizer.v1.GroundingService"),
+                                 (planner_addr, "symbolizer.v1.PlannerService")):
+            names = reflected_services(address, args.stubs)
+            if service not in names or "grpc.health.v1.Health" not in names:
+                failures.append("reflection on %s lists %s" % (address, names))
         base = ["/usr/bin/python3", args.client, "--planner", planner_addr, "--stubs", args.stubs,
                 "--domain", args.data + "/blocks.pddl"]
         for extra, problem in (["--health"], "problem1.pddl"), (["--stream"], "problem3.pddl"):
