@@ -61,18 +61,7 @@ uint32_t NoveltyTable::AssignCompact(uint32_t atom) {
   return id;
 }
 
-bool NoveltyTable::SeenPair(uint32_t a, uint32_t b) const {
-  const uint64_t i = PairIndex(a, b);
-  if (dense_) return (pairs_[i >> 6] >> (i & 63)) & 1;
-  return hashed_pairs_.contains(i);
-}
-
-void NoveltyTable::SetPair(uint32_t a, uint32_t b) {
-  const uint64_t i = PairIndex(a, b);
-  if (dense_) {
-    pairs_[i >> 6] |= uint64_t{1} << (i & 63);
-    return;
-  }
+void NoveltyTable::SetHashedPair(uint64_t i) {
   if (hashed_pairs_.size() >= max_hashed_pairs_) {
     if (!hashed_pairs_.contains(i)) saturated_ = true;
     return;
@@ -98,11 +87,20 @@ int NoveltyTable::Evaluate(const uint64_t* state, const uint64_t* fresh) const {
   if (max_width_ < 2) return 2;
   // Every atom of the state is seen, so pairs with an "always" atom are seen too, and every
   // other atom has a compact id.
-  LooseIds(state, f, scratch_fresh_);
-  if (scratch_fresh_.empty()) return 3;
   LooseIds(state, nullptr, scratch_all_);
+  const std::vector<uint32_t>& all = scratch_all_;
+  if (fresh == nullptr) {
+    // Every pair once.
+    for (size_t i = 0; i < all.size(); ++i) {
+      for (size_t j = i + 1; j < all.size(); ++j) {
+        if (!SeenPair(all[i], all[j])) return 2;
+      }
+    }
+    return 3;
+  }
+  LooseIds(state, f, scratch_fresh_);
   for (uint32_t a : scratch_fresh_) {
-    for (uint32_t b : scratch_all_) {
+    for (uint32_t b : all) {
       if (a != b && !SeenPair(a, b)) return 2;
     }
   }
@@ -150,11 +148,16 @@ void NoveltyTable::Record(const uint64_t* state, const uint64_t* fresh) {
     return true;
   });
   if (max_width_ >= 2) {
-    LooseIds(state, f, scratch_fresh_);
-    if (!scratch_fresh_.empty()) {
-      LooseIds(state, nullptr, scratch_all_);
+    LooseIds(state, nullptr, scratch_all_);
+    const std::vector<uint32_t>& all = scratch_all_;
+    if (fresh == nullptr) {
+      for (size_t i = 0; i < all.size(); ++i) {
+        for (size_t j = i + 1; j < all.size(); ++j) SetPair(all[i], all[j]);
+      }
+    } else {
+      LooseIds(state, f, scratch_fresh_);
       for (uint32_t a : scratch_fresh_) {
-        for (uint32_t b : scratch_all_) {
+        for (uint32_t b : all) {
           if (a != b) SetPair(a, b);
         }
       }

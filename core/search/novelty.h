@@ -60,8 +60,21 @@ class NoveltyTable {
     const uint64_t hi = a > b ? a : b, lo = a > b ? b : a;
     return hi * (hi - 1) / 2 + lo;
   }
-  bool SeenPair(uint32_t a, uint32_t b) const;  // compact ids
-  void SetPair(uint32_t a, uint32_t b);         // compact ids
+  // Compact ids; the dense case inline, the hashed one out of line.
+  bool SeenPair(uint32_t a, uint32_t b) const {
+    const uint64_t i = PairIndex(a, b);
+    if (dense_) return (pairs_[i >> 6] >> (i & 63)) & 1;
+    return hashed_pairs_.contains(i);
+  }
+  void SetPair(uint32_t a, uint32_t b) {
+    const uint64_t i = PairIndex(a, b);
+    if (dense_) {
+      pairs_[i >> 6] |= uint64_t{1} << (i & 63);
+      return;
+    }
+    SetHashedPair(i);
+  }
+  void SetHashedPair(uint64_t i);
   uint32_t AssignCompact(uint32_t atom);
   // Compact ids of the atoms of (state & mask & ~always), into `out`.
   void LooseIds(const uint64_t* state, const uint64_t* mask, std::vector<uint32_t>& out) const;

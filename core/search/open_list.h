@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <deque>
 #include <map>
-#include <vector>
 
 #include "core/search/state_registry.h"
 
@@ -29,39 +29,29 @@ class BucketOpenList {
   };
 
   void Push(uint64_t key, Entry e) {
-    buckets_[key].items.push_back(e);
+    buckets_[key].push_back(e);
     ++size_;
   }
   // The first entry of the lowest key; false when empty.
   bool Pop(Entry& e) {
     if (buckets_.empty()) return false;
     auto it = buckets_.begin();
-    Bucket& b = it->second;
-    e = b.items[b.head++];
+    e = it->second.front();
+    it->second.pop_front();
     --size_;
-    if (b.head == b.items.size()) {
-      buckets_.erase(it);
-    } else if (b.head >= 4096 && b.head * 2 >= b.items.size()) {
-      // Drop the popped prefix so a long-lived bucket holds only live entries.
-      b.items.erase(b.items.begin(), b.items.begin() + static_cast<ptrdiff_t>(b.head));
-      b.head = 0;
-    }
+    if (it->second.empty()) buckets_.erase(it);
     return true;
   }
   bool empty() const { return size_ == 0; }
   size_t size() const { return size_; }
   size_t MemoryBytes() const {
-    size_t bytes = 0;
-    for (const auto& [key, b] : buckets_) bytes += b.items.capacity() * sizeof(Entry) + 64;
-    return bytes;
+    // A deque holds its entries in 512-byte blocks, plus a block map.
+    return size_ * sizeof(Entry) + buckets_.size() * (512 + 128);
   }
 
  private:
-  struct Bucket {
-    std::vector<Entry> items;
-    size_t head = 0;
-  };
-  std::map<uint64_t, Bucket> buckets_;
+  // Deques grow in blocks without moving entries, and free them as they are popped.
+  std::map<uint64_t, std::deque<Entry>> buckets_;
   size_t size_ = 0;
 };
 
