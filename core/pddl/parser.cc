@@ -58,28 +58,27 @@ bool Domain::IsSubtype(absl::string_view type, absl::string_view ancestor) const
 
 std::optional<std::vector<Atom>> Problem::GoalLiterals() const {
   std::vector<Atom> out;
-  auto literal = [&out](const Formula& f) {
-    if (f.kind == FormulaKind::kAtom) {
-      out.push_back(Atom{f.predicate, f.args, false});
-      return true;
+  // Literals, possibly under nested conjunctions; anything else is not a literal goal.
+  std::vector<const Formula*> stack{&goal};
+  while (!stack.empty()) {
+    const Formula* f = stack.back();
+    stack.pop_back();
+    switch (f->kind) {
+      case FormulaKind::kTrue: break;
+      case FormulaKind::kAnd:
+        for (auto it = f->children.rbegin(); it != f->children.rend(); ++it) stack.push_back(&*it);
+        break;
+      case FormulaKind::kAtom: out.push_back(Atom{f->predicate, f->args, false}); break;
+      case FormulaKind::kNot:
+        if (f->children.size() == 1 && f->children[0].kind == FormulaKind::kAtom) {
+          out.push_back(Atom{f->children[0].predicate, f->children[0].args, true});
+          break;
+        }
+        return std::nullopt;
+      default: return std::nullopt;
     }
-    if (f.kind == FormulaKind::kNot && f.children.size() == 1 &&
-        f.children[0].kind == FormulaKind::kAtom) {
-      out.push_back(Atom{f.children[0].predicate, f.children[0].args, true});
-      return true;
-    }
-    return false;
-  };
-  if (goal.kind == FormulaKind::kTrue) return out;
-  if (goal.kind == FormulaKind::kAnd) {
-    for (const Formula& c : goal.children) {
-      if (c.kind == FormulaKind::kTrue) continue;
-      if (!literal(c)) return std::nullopt;
-    }
-    return out;
   }
-  if (literal(goal)) return out;
-  return std::nullopt;
+  return out;
 }
 
 const Object* Problem::FindObject(absl::string_view n) const {

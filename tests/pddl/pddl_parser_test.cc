@@ -77,6 +77,17 @@ TEST(PddlParserTest, ProblemGoalLiteralsAndClosedWorldInit) {
       *d);
   ASSERT_TRUE(q.ok()) << q.status();
   EXPECT_FALSE(q->GoalLiterals().has_value());
+  absl::StatusOr<Problem> nested = ParseProblem(
+      "(define (problem n) (:domain shop) (:objects c - crate t - truck)"
+      " (:goal (and (and (loaded c t)) () (not (empty t)))))",
+      *d);
+  ASSERT_TRUE(nested.ok()) << nested.status();
+  EXPECT_EQ(nested->GoalLiterals(), (std::vector<Atom>{{"loaded", {"c", "t"}, false},
+                                                       {"empty", {"t"}, true}}));
+  absl::StatusOr<Problem> single = ParseProblem(
+      "(define (problem s) (:domain shop) (:objects t - truck) (:goal (not (empty t))))", *d);
+  ASSERT_TRUE(single.ok()) << single.status();
+  EXPECT_EQ(single->GoalLiterals(), (std::vector<Atom>{{"empty", {"t"}, true}}));
 }
 
 struct BadCase {
