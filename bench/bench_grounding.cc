@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/escaping.h"
 #include "core/grounding/vlm/examples.h"
 #include "core/grounding/vlm/image.h"
 #include "core/grounding/vlm/provider.h"
@@ -92,9 +93,10 @@ int main(int argc, char** argv) {
         auto parts = vlm::PlanAtomsSchemas(vocabulary, objects, dialect, false);
         if (!parts.ok() || parts->empty()) std::abort();
       });
+      // Once per observation (shared by its stages): decode/validate, resize if needed, base64.
       double image_us = MedianMicros(iterations, [&] {
         auto prepared = vlm::PrepareImage(raw_image, 768);
-        if (!prepared.ok()) std::abort();
+        if (!prepared.ok() || absl::Base64Escape(prepared->bytes).empty()) std::abort();
       });
       auto parts = vlm::PlanAtomsSchemas(vocabulary, objects, dialect, false);
       auto prepared = vlm::PrepareImage(raw_image, 768);
@@ -104,16 +106,17 @@ int main(int argc, char** argv) {
       prompt.schema = (*parts)[0].schema;
       for (const vlm::Example* ex : chosen) {
         vlm::Message user;
-        user.parts = {vlm::Part{"task text", "", ""}, vlm::Part{"", ex->image, ex->mime_type}};
+        user.parts = {vlm::TextPart("task text"), vlm::ImagePart(ex->image, ex->mime_type, ex->image_base64)};
         vlm::Message answer;
         answer.assistant = true;
-        answer.parts = {vlm::Part{
-            vlm::AtomsAnswer(vocabulary, (*parts)[0].predicates, ex->atoms, false).dump(), "", ""}};
+        answer.parts = {vlm::TextPart(
+            vlm::AtomsAnswer(vocabulary, (*parts)[0].predicates, ex->atoms, false).dump())};
         prompt.messages.push_back(user);
         prompt.messages.push_back(answer);
       }
       vlm::Message q;
-      q.parts = {vlm::Part{"task text", "", ""}, vlm::Part{"", prepared->bytes, prepared->mime_type}};
+      q.parts = {vlm::TextPart("task text"), vlm::ImagePart(prepared->bytes, prepared->mime_type,
+                                                          absl::Base64Escape(prepared->bytes))};
       prompt.messages.push_back(q);
       size_t request_bytes = 0;
       double request_us = MedianMicros(iterations, [&] {

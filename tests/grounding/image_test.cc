@@ -29,6 +29,12 @@ TEST(ImageTest, ProdgJpegStaysJpegAtItsSize) {
   EXPECT_EQ(SniffImageMime(prepared->bytes), "image/jpeg");
   EXPECT_EQ(prepared->width, 512);
   EXPECT_EQ(prepared->height, 512);
+  EXPECT_EQ(prepared->bytes, raw);  // no resize needed: passed through, no second generation
+  auto smaller = PrepareImage(raw, 256);
+  ASSERT_TRUE(smaller.ok());
+  EXPECT_EQ(smaller->mime_type, "image/jpeg");
+  EXPECT_EQ(smaller->width, 256);
+  EXPECT_NE(smaller->bytes, raw);
 }
 
 TEST(ImageTest, ResizesKeepingAspectAndPngStaysPng) {

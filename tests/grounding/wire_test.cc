@@ -69,12 +69,12 @@ Prompt TestPrompt(Dialect dialect, std::optional<Dialect> fallback, const std::s
   p.schema = ObjectsSchema(Blocks(), dialect);
   if (fallback) p.fallback_schema = ObjectsSchema(Blocks(), *fallback);
   Message example;
-  example.parts = {Part{"list objects", "", ""}, Part{"", image + "example", "image/png"}};
+  example.parts = {TextPart("list objects"), ImagePart(image + "example", "image/png")};
   Message answer;
   answer.assistant = true;
-  answer.parts = {Part{kAnswer, "", ""}};
+  answer.parts = {TextPart(kAnswer)};
   Message query;
-  query.parts = {Part{"list objects", "", ""}, Part{"", image, "image/jpeg"}};
+  query.parts = {TextPart("list objects"), ImagePart(image, "image/jpeg")};
   p.messages = {example, answer, query};
   return p;
 }

@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 
+#include "absl/strings/escaping.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
@@ -76,6 +77,7 @@ absl::StatusOr<ExampleSet> LoadExamples(const std::string& dir, int max_image_si
       }
       ex.image = std::move(prepared->bytes);
       ex.mime_type = prepared->mime_type;
+      ex.image_base64 = absl::Base64Escape(ex.image);
       ex.image_sha256 = Sha256Hex(bytes);
       have_observation = true;
       break;

@@ -20,6 +20,7 @@ struct Example {
   std::string problem_name;  // file stem, e.g. "problem3"
   std::string image;         // prepared (decoded, resized, re-encoded) bytes; empty for text
   std::string mime_type;
+  std::string image_base64;  // of `image`, computed once
   std::string image_sha256;  // of the original file, to recognise the query's own image
   std::string text;          // text observation, when there is no image
   std::string instruction;   // goal sentence, may be empty

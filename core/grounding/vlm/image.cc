@@ -40,7 +40,8 @@ absl::StatusOr<PreparedImage> Prepare(absl::string_view bytes, int max_side) {
         absl::StrCat("observation image (", mime, ", ", bytes.size(), " bytes) does not decode"));
   }
   int longest = std::max(image.cols, image.rows);
-  if (max_side > 0 && longest > max_side) {
+  bool resized = max_side > 0 && longest > max_side;
+  if (resized) {
     double scale = static_cast<double>(max_side) / longest;
     cv::Mat resized;
     cv::resize(image, resized,
@@ -50,6 +51,15 @@ absl::StatusOr<PreparedImage> Prepare(absl::string_view bytes, int max_side) {
     image = resized;
   }
   PreparedImage out;
+  // Already a JPEG or PNG of an acceptable size: the decode above validated it, and sending the
+  // original bytes avoids a second lossy generation (and the encode time).
+  if (!resized && (mime == "image/jpeg" || mime == "image/png")) {
+    out.bytes = std::string(bytes);
+    out.mime_type = mime;
+    out.width = image.cols;
+    out.height = image.rows;
+    return out;
+  }
   std::vector<uchar> buffer;
   bool jpeg = mime == "image/jpeg";
   std::vector<int> params = jpeg ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, 90}

@@ -1,5 +1,5 @@
 // Image preparation for VLM prompts: decode (which also validates), shrink to a maximum side and
-// re-encode with OpenCV, labelled with the MIME type of the bytes actually sent (the reference
+// re-encode with OpenCV when needed, labelled with the MIME type of the bytes actually sent (the reference
 // labelled JPEG frames as PNG; REFERENCE.md §1.4).
 #ifndef SYMBOLIZER_CORE_GROUNDING_VLM_IMAGE_H_
 #define SYMBOLIZER_CORE_GROUNDING_VLM_IMAGE_H_
@@ -22,9 +22,10 @@ struct PreparedImage {
 // "image/bmp"), or empty.
 std::string SniffImageMime(absl::string_view bytes);
 
-// Decodes `bytes`, downscales (area interpolation) so that neither side exceeds `max_side`
-// (0: keep the size), and re-encodes: JPEG stays JPEG (quality 90), everything else becomes PNG.
-// INVALID_ARGUMENT when the bytes are not a decodable image.
+// Decodes `bytes` (which validates them), downscales (area interpolation) so that neither side
+// exceeds `max_side` (0: keep the size), and re-encodes: JPEG stays JPEG (quality 90), everything
+// else becomes PNG. A JPEG or PNG that needs no resizing is passed through unchanged (no second
+// lossy generation). INVALID_ARGUMENT when the bytes are not a decodable image.
 absl::StatusOr<PreparedImage> PrepareImage(absl::string_view bytes, int max_side);
 
 }  // namespace symbolizer::vlm

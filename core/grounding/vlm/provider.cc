@@ -42,6 +42,10 @@ std::string JoinUrl(absl::string_view base, absl::string_view path) {
   return absl::StrCat(base, path);
 }
 
+std::string Base64Of(const Part& p) {
+  return p.image_base64.empty() ? absl::Base64Escape(p.image) : p.image_base64;
+}
+
 CallOutcome Fail(absl::Status status) {
   CallOutcome out;
   out.status = std::move(status);
@@ -101,7 +105,7 @@ class OpenAiProvider : public Provider {
       for (const Part& p : m.parts) {
         if (!p.image.empty()) {
           std::string url =
-              absl::StrCat("data:", p.mime_type, ";base64,", absl::Base64Escape(p.image));
+              absl::StrCat("data:", p.mime_type, ";base64,", Base64Of(p));
           // Mistral documents the bare-string form; everyone else the object form.
           json image_url = dialect_ == Dialect::kMistral ? json(url) : json{{"url", url}};
           content.push_back({{"type", "image_url"}, {"image_url", image_url}});
@@ -201,7 +205,7 @@ class GeminiProvider : public Provider {
       for (const Part& p : m.parts) {
         if (!p.image.empty()) {
           parts.push_back({{"inline_data",
-                            {{"mime_type", p.mime_type}, {"data", absl::Base64Escape(p.image)}}}});
+                            {{"mime_type", p.mime_type}, {"data", Base64Of(p)}}}});
         } else {
           parts.push_back({{"text", p.text}});
         }

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -26,7 +27,21 @@ struct Part {
   std::string text;
   std::string image;
   std::string mime_type;
+  std::string image_base64;  // optional precomputed base64 of `image` (examples: once at load)
 };
+
+inline Part TextPart(std::string text) {
+  Part p;
+  p.text = std::move(text);
+  return p;
+}
+inline Part ImagePart(std::string bytes, std::string mime_type, std::string base64 = "") {
+  Part p;
+  p.image = std::move(bytes);
+  p.mime_type = std::move(mime_type);
+  p.image_base64 = std::move(base64);
+  return p;
+}
 
 struct Message {
   bool assistant = false;  // false: user turn

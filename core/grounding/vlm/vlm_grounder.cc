@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/grounding/vlm/examples.h"
@@ -20,6 +21,8 @@ namespace {
 
 using vlm::Dialect;
 using vlm::Example;
+using vlm::ImagePart;
+using vlm::TextPart;
 using vlm::json;
 using vlm::Message;
 using vlm::Part;
@@ -100,14 +103,14 @@ void AddUsage(GroundingUsage* total, const GroundingUsage& u) {
 
 Message UserText(std::string text) {
   Message m;
-  m.parts.push_back(Part{std::move(text), "", ""});
+  m.parts.push_back(TextPart(std::move(text)));
   return m;
 }
 
 Message Assistant(const json& answer) {
   Message m;
   m.assistant = true;
-  m.parts.push_back(Part{answer.dump(), "", ""});
+  m.parts.push_back(TextPart(answer.dump()));
   return m;
 }
 
@@ -294,13 +297,13 @@ class VlmGrounder : public Grounder {
   }
 
   static std::vector<Part> ExampleParts(const Example& ex) {
-    if (!ex.image.empty()) return {Part{"", ex.image, ex.mime_type}};
-    return {Part{absl::StrCat("Observation:\n", ex.text), "", ""}};
+    if (!ex.image.empty()) return {ImagePart(ex.image, ex.mime_type, ex.image_base64)};
+    return {TextPart(absl::StrCat("Observation:\n", ex.text))};
   }
 
   static Message WithObservation(const std::string& text, std::vector<Part> observation) {
     Message m;
-    m.parts.push_back(Part{text, "", ""});
+    m.parts.push_back(TextPart(text));
     for (Part& p : observation) m.parts.push_back(std::move(p));
     return m;
   }
@@ -312,7 +315,7 @@ class VlmGrounder : public Grounder {
       if (observation.text.empty()) {
         return absl::InvalidArgumentError("observation has neither an image nor a text");
       }
-      return std::vector<Part>{Part{absl::StrCat("Observation:\n", observation.text), "", ""}};
+      return std::vector<Part>{TextPart(absl::StrCat("Observation:\n", observation.text))};
     }
     std::string sha = vlm::Sha256Hex(observation.image);
     std::lock_guard<std::mutex> lock(image_mu_);
@@ -321,9 +324,11 @@ class VlmGrounder : public Grounder {
           vlm::PrepareImage(observation.image, options_.max_image_side);
       if (!prepared.ok()) return prepared.status();
       last_image_ = *std::move(prepared);
+      last_image_base64_ = absl::Base64Escape(last_image_.bytes);
       last_image_sha_ = sha;
     }
-    return std::vector<Part>{Part{"", last_image_.bytes, last_image_.mime_type}};
+    return std::vector<Part>{
+        ImagePart(last_image_.bytes, last_image_.mime_type, last_image_base64_)};
   }
 
   VlmConfig config_;
@@ -333,6 +338,7 @@ class VlmGrounder : public Grounder {
   std::mutex image_mu_;
   std::string last_image_sha_;
   vlm::PreparedImage last_image_;
+  std::string last_image_base64_;
 };
 
 }  // namespace
