@@ -20,5 +20,6 @@ candidates="$(for lib in $libs; do
     esac
   done
 done | sort -u)"
+# dpkg -S exits 1 when any spelling is unknown, which is expected here.
 # shellcheck disable=SC2086
-dpkg -S $candidates 2>/dev/null | sed 's/: \/.*$//' | tr ',' '\n' | sed 's/^ *//; s/:.*$//' | sort -u
+{ dpkg -S $candidates 2>/dev/null || true; } | sed 's/: \/.*$//' | tr ',' '\n' | sed 's/^ *//; s/:.*$//' | sort -u

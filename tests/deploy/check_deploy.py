@@ -1,0 +1,513 @@
+#!/usr/bin/python3
+"""Deployment check, run as a ctest (no Docker engine or cluster needed).
+
+Parses deploy/compose/docker-compose.yml, deploy/k8s/*.yaml and the Dockerfile, and checks them
+against the real binaries:
+  - every command names one of the service binaries, and every --flag in it is a flag that
+    binary really has (from `BINARY --helpfull`), with a value where the flag takes one;
+  - listen ports, published/exposed/container ports, Service ports, health checks and probes
+    agree; the planner's --grounder / --sim addresses name a service and its port;
+  - the health service names the probes ask for are the ones the live binaries report SERVING
+    (each binary is started on a loopback port and probed with deploy/health/symbolizer-health,
+    then stopped with SIGTERM, which must exit 0);
+  - Kubernetes: Deployments with resource requests, gRPC readiness and liveness probes, non-root
+    security contexts; Services whose selectors and target ports resolve; a headless Service
+    for the simulator replicas; a CPU autoscaler on an existing Deployment;
+  - the Dockerfile is multi-stage Debian 12, installs through scripts/install-deps.sh, ships
+    the binaries and the health tool, and runs as a non-root user.
+
+  check_deploy.py --root SRC --bin-dir DIR [--cli PATH] [--self-check]
+
+--self-check mutates the parsed files (a bogus flag, a wrong probe port, a missing headless
+Service, ...) and fails unless every mutation is caught.
+"""
+
+import argparse
+import copy
+import glob
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import yaml
+
+BINARIES = ("symbolizer-planner", "symbolizer-grounder", "symbolizer-sim")
+HEALTH_TOOL = "symbolizer-health"
+FLAG_LINE = re.compile(r"^\s+--([A-Za-z0-9_]+) \((.*?)\); default: (.*?);?$", re.MULTILINE)
+
+
+# ---------------------------------------------------------------------------------------------
+# Facts about the binaries.
+
+def binary_flags(path):
+    """{flag name: is_bool} from `path --helpfull` (absl prints every flag with its default)."""
+    out = subprocess.run([path, "--helpfull"], capture_output=True, text=True, timeout=60)
+    text = out.stdout + out.stderr
+    # absl wraps long help lines; join continuation lines so each flag sits on one line.
+    joined = re.sub(r"\n\s{6,}(?!--)", " ", text)
+    flags = {}
+    for name, _, default in FLAG_LINE.findall(joined):
+        flags[name] = default.strip() in ("true", "false")
+    for name in re.findall(r"^\s+--([A-Za-z0-9_]+) \(", text, re.MULTILINE):
+        flags.setdefault(name, False)
+    if "listen" not in flags:
+        raise RuntimeError(f"{path} --helpfull lists no --listen flag:\n{text[:2000]}")
+    return flags
+
+
+def parse_command(argv, flags, where, errors):
+    """{flag: [values]} of argv[1:], checked against `flags`; errors appended."""
+    values = {}
+    i = 1
+    while i < len(argv):
+        tok = str(argv[i])
+        if not tok.startswith("--"):
+            errors.append(f"{where}: stray argument {tok!r}")
+            i += 1
+            continue
+        name, eq, value = tok[2:].partition("=")
+        if name not in flags:
+            errors.append(f"{where}: {argv[0]} has no flag --{name}")
+            i += 1
+            continue
+        if not eq:
+            if flags[name]:
+                value = "true"
+            elif i + 1 < len(argv) and not str(argv[i + 1]).startswith("--"):
+                i += 1
+                value = str(argv[i])
+            else:
+                errors.append(f"{where}: --{name} needs a value")
+        values.setdefault(name, []).append(value)
+        i += 1
+    return values
+
+
+def port_of(address):
+    """The port of HOST:PORT or dns:///HOST:PORT, or None."""
+    m = re.match(r"^(?:dns:///)?([^:/]+):(\d+)$", address or "")
+    return (m.group(1), int(m.group(2))) if m else (None, None)
+
+
+# ---------------------------------------------------------------------------------------------
+# Compose.
+
+def check_compose(compose, flags, health_names, errors):
+    services = compose.get("services") or {}
+    listen = {}   # service -> (binary, port)
+    for name, svc in services.items():
+        where = f"compose service {name}"
+        cmd = svc.get("command")
+        if not isinstance(cmd, list) or not cmd:
+            errors.append(f"{where}: command must be a list")
+            continue
+        binary = cmd[0]
+        if binary not in flags:
+            errors.append(f"{where}: command runs {binary!r}, not one of {BINARIES}")
+            continue
+        values = parse_command(cmd, flags[binary], where, errors)
+        host, port = port_of((values.get("listen") or [""])[0])
+        if port is None:
+            errors.append(f"{where}: no --listen HOST:PORT")
+            continue
+        if host not in ("0.0.0.0", "[::]"):
+            errors.append(f"{where}: listens on {host}, unreachable from other containers")
+        listen[name] = (binary, port, values)
+        if not svc.get("image") and not svc.get("build"):
+            errors.append(f"{where}: no image or build")
+        user = str(svc.get("user", ""))
+        if user.split(":")[0] in ("", "0", "root"):
+            errors.append(f"{where}: must run as a non-root user")
+        exposed = {int(str(p).split(":")[-1].split("/")[0]) for p in svc.get("expose", [])}
+        published = {int(str(p).split(":")[-1].split("/")[0]) for p in svc.get("ports", [])}
+        if port not in exposed | published:
+            errors.append(f"{where}: listen port {port} is neither exposed nor published")
+        hc = (svc.get("healthcheck") or {}).get("test")
+        if not isinstance(hc, list) or hc[:2] != ["CMD", HEALTH_TOOL]:
+            errors.append(f"{where}: healthcheck must run [CMD, {HEALTH_TOOL}, ...]")
+        else:
+            args = parse_command(hc[1:], {"addr": False, "service": False, "timeout": False},
+                                 f"{where} healthcheck", errors)
+            _, hport = port_of((args.get("addr") or [""])[0])
+            if hport != port:
+                errors.append(f"{where}: healthcheck probes port {hport}, service listens on {port}")
+            service = (args.get("service") or [""])[0]
+            if service not in ("", health_names[binary]):
+                errors.append(f"{where}: healthcheck asks for {service!r}; {binary} serves "
+                              f"{health_names[binary]!r}")
+
+    by_binary = {}
+    for name, (binary, _, _) in listen.items():
+        by_binary.setdefault(binary, []).append(name)
+    if len(by_binary.get("symbolizer-sim", [])) < 2:
+        errors.append("compose: needs two or more simulator replicas")
+    for b in ("symbolizer-planner", "symbolizer-grounder"):
+        if len(by_binary.get(b, [])) != 1:
+            errors.append(f"compose: needs exactly one {b} service")
+    for name, (binary, port, values) in listen.items():
+        if binary != "symbolizer-planner":
+            continue
+        where = f"compose service {name}"
+        targets = [("grounder", v) for v in values.get("grounder", [])]
+        targets += [("sim", v) for v in values.get("sim", [])]
+        sims = set()
+        for flag, addr in targets:
+            host, tport = port_of(addr)
+            want = "symbolizer-grounder" if flag == "grounder" else "symbolizer-sim"
+            if host not in listen or listen[host][0] != want:
+                errors.append(f"{where}: --{flag} {addr} names no {want} service")
+                continue
+            if listen[host][1] != tport:
+                errors.append(f"{where}: --{flag} {addr}: {host} listens on {listen[host][1]}")
+            if flag == "sim":
+                sims.add(host)
+            cond = ((services[name].get("depends_on") or {}).get(host) or {}).get("condition")
+            if cond != "service_healthy":
+                errors.append(f"{where}: must depend on {host} being service_healthy")
+        if not values.get("grounder"):
+            errors.append(f"{where}: no --grounder")
+        if len(sims) < 2:
+            errors.append(f"{where}: --sim must name at least two simulator replicas")
+        published = [str(p) for p in services[name].get("ports", [])]
+        if not any(p.split(":")[-1] == str(port) for p in published):
+            errors.append(f"{where}: the planner's port {port} is not published")
+    return listen
+
+
+# ---------------------------------------------------------------------------------------------
+# Kubernetes.
+
+def check_k8s(docs, flags, health_names, errors):
+    deployments = {d["metadata"]["name"]: d for d in docs if d.get("kind") == "Deployment"}
+    services = {d["metadata"]["name"]: d for d in docs if d.get("kind") == "Service"}
+    hpas = [d for d in docs if d.get("kind") == "HorizontalPodAutoscaler"]
+    info = {}  # deployment -> (binary, port, values, pod labels)
+    for name, dep in deployments.items():
+        where = f"k8s Deployment {name}"
+        spec = dep.get("spec") or {}
+        tmpl = spec.get("template") or {}
+        labels = (tmpl.get("metadata") or {}).get("labels") or {}
+        selector = (spec.get("selector") or {}).get("matchLabels") or {}
+        if not selector or any(labels.get(k) != v for k, v in selector.items()):
+            errors.append(f"{where}: selector does not match the pod labels")
+        pod = tmpl.get("spec") or {}
+        psc = pod.get("securityContext") or {}
+        if not psc.get("runAsNonRoot") or psc.get("runAsUser", 0) == 0:
+            errors.append(f"{where}: pod must run as non-root (runAsNonRoot, runAsUser != 0)")
+        containers = pod.get("containers") or []
+        if len(containers) != 1:
+            errors.append(f"{where}: expected one container")
+            continue
+        c = containers[0]
+        argv = list(c.get("command") or []) + list(c.get("args") or [])
+        if not argv or argv[0] not in flags:
+            errors.append(f"{where}: runs {argv[:1]}, not one of {BINARIES}")
+            continue
+        binary = argv[0]
+        values = parse_command(argv, flags[binary], where, errors)
+        _, port = port_of((values.get("listen") or [""])[0])
+        ports = {p.get("name"): p.get("containerPort") for p in c.get("ports") or []}
+        if port is None or ports.get("grpc") != port:
+            errors.append(f"{where}: --listen port {port} is not the containerPort named grpc "
+                          f"({ports.get('grpc')})")
+        for probe_name in ("readinessProbe", "livenessProbe"):
+            probe = (c.get(probe_name) or {}).get("grpc")
+            if not probe:
+                errors.append(f"{where}: {probe_name} must be a gRPC probe")
+                continue
+            if probe.get("port") != port:
+                errors.append(f"{where}: {probe_name} probes port {probe.get('port')}, "
+                              f"the server listens on {port}")
+            service = probe.get("service", "")
+            if service not in ("", health_names[binary]):
+                errors.append(f"{where}: {probe_name} asks for {service!r}; {binary} serves "
+                              f"{health_names[binary]!r}")
+        requests = (c.get("resources") or {}).get("requests") or {}
+        if "cpu" not in requests or "memory" not in requests:
+            errors.append(f"{where}: needs cpu and memory resource requests")
+        info[name] = (binary, port, values, labels)
+
+    def selected(svc):
+        sel = (svc.get("spec") or {}).get("selector") or {}
+        return [d for d, (_, _, _, labels) in info.items()
+                if sel and all(labels.get(k) == v for k, v in sel.items())]
+
+    svc_port = {}  # service name -> (binary, port, headless)
+    for name, svc in services.items():
+        where = f"k8s Service {name}"
+        targets = selected(svc)
+        if len(targets) != 1:
+            errors.append(f"{where}: selects {len(targets)} Deployments, expected 1")
+            continue
+        binary, port, _, _ = info[targets[0]]
+        for p in (svc.get("spec") or {}).get("ports") or []:
+            tp = p.get("targetPort", p.get("port"))
+            if tp not in ("grpc", port):
+                errors.append(f"{where}: targetPort {tp} is not the server's gRPC port {port}")
+            svc_port[name] = (binary, p.get("port"),
+                              (svc.get("spec") or {}).get("clusterIP") == "None")
+    if not any(b == "symbolizer-sim" and headless for b, _, headless in svc_port.values()):
+        errors.append("k8s: needs a headless Service (clusterIP: None) for the simulator replicas")
+
+    for name, (binary, _, values, _) in info.items():
+        if binary != "symbolizer-planner":
+            continue
+        where = f"k8s Deployment {name}"
+        for flag, want in (("grounder", "symbolizer-grounder"), ("sim", "symbolizer-sim")):
+            addrs = values.get(flag) or []
+            if not addrs:
+                errors.append(f"{where}: no --{flag}")
+            for addr in addrs:
+                host, port = port_of(addr)
+                host = (host or "").split(".")[0]
+                if host not in svc_port or svc_port[host][0] != want:
+                    errors.append(f"{where}: --{flag} {addr} names no Service of {want}")
+                elif svc_port[host][1] != port:
+                    errors.append(f"{where}: --{flag} {addr}: Service {host} has port "
+                                  f"{svc_port[host][1]}")
+                elif flag == "sim" and not svc_port[host][2]:
+                    errors.append(f"{where}: --sim {addr} should use the headless Service")
+
+    if not hpas:
+        errors.append("k8s: needs a HorizontalPodAutoscaler")
+    for hpa in hpas:
+        where = f"k8s HPA {hpa['metadata']['name']}"
+        ref = (hpa.get("spec") or {}).get("scaleTargetRef") or {}
+        if ref.get("kind") != "Deployment" or ref.get("name") not in info:
+            errors.append(f"{where}: scales {ref}, not a Deployment here")
+        metrics = (hpa.get("spec") or {}).get("metrics") or []
+        if not any((m.get("resource") or {}).get("name") == "cpu" for m in metrics):
+            errors.append(f"{where}: needs a CPU resource metric")
+        if (hpa.get("spec") or {}).get("minReplicas", 1) < 2:
+            errors.append(f"{where}: keep at least two replicas")
+
+
+def check_kustomization(k8s_dir, kustomization, errors):
+    listed = set((kustomization or {}).get("resources") or [])
+    files = {os.path.basename(p) for p in glob.glob(os.path.join(k8s_dir, "*.yaml"))}
+    files.discard("kustomization.yaml")
+    if listed != files:
+        errors.append(f"k8s kustomization lists {sorted(listed)}, the folder has {sorted(files)}")
+
+
+# ---------------------------------------------------------------------------------------------
+# Dockerfile.
+
+def check_dockerfile(text, errors):
+    stages = re.findall(r"^FROM\s+(\S+)(?:\s+AS\s+(\S+))?", text, re.MULTILINE | re.IGNORECASE)
+    if len(stages) < 2:
+        errors.append("Dockerfile: must be multi-stage")
+    for image, _ in stages:
+        if not image.startswith("debian:bookworm"):
+            errors.append(f"Dockerfile: stage from {image}, not Debian 12 (bookworm)")
+    if "scripts/install-deps.sh" not in text or "scripts/debian-packages.txt" not in text:
+        errors.append("Dockerfile: must install through scripts/install-deps.sh and the package list")
+    for b in BINARIES + ("client/symbolizer", HEALTH_TOOL):
+        if b not in text:
+            errors.append(f"Dockerfile: does not ship {b}")
+    users = re.findall(r"^USER\s+(\S+)", text, re.MULTILINE)
+    if not users or users[-1].split(":")[0] in ("0", "root"):
+        errors.append("Dockerfile: the runtime stage must end with a non-root USER")
+    if "--no-install-recommends" not in text:
+        errors.append("Dockerfile: apt-get install without --no-install-recommends")
+
+
+# ---------------------------------------------------------------------------------------------
+# Live: start each binary, probe its health with the names the configs use, stop it.
+
+def start(argv):
+    proc = subprocess.Popen(argv, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    deadline = time.time() + 30
+    line = ""
+    while time.time() < deadline:
+        line = proc.stderr.readline()
+        m = re.search(r"listening on (\S+):(\d+)", line)
+        if m:
+            return proc, int(m.group(2))
+        if not line and proc.poll() is not None:
+            break
+    proc.kill()
+    raise RuntimeError(f"{argv[0]} did not start: {line}")
+
+
+def stop(proc, name, errors):
+    proc.send_signal(signal.SIGTERM)
+    try:
+        rc = proc.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        rc = "timeout"
+    if rc != 0:
+        errors.append(f"{name}: exit status {rc} after SIGTERM, expected 0")
+
+
+def health(tool, port, service):
+    argv = [tool, "--addr", f"127.0.0.1:{port}", "--timeout", "10"]
+    if service is not None:
+        argv += ["--service", service]
+    return subprocess.run(argv, capture_output=True, text=True, timeout=60).returncode
+
+
+def check_live(bin_dir, tool, health_names, errors):
+    procs = []
+    try:
+        sim, sim_port = start([os.path.join(bin_dir, "symbolizer-sim"), "--listen", "127.0.0.1:0"])
+        procs.append(("symbolizer-sim", sim))
+        grd, grd_port = start([os.path.join(bin_dir, "symbolizer-grounder"),
+                               "--listen", "127.0.0.1:0", "--backend", "oracle"])
+        procs.append(("symbolizer-grounder", grd))
+        pln, pln_port = start([os.path.join(bin_dir, "symbolizer-planner"), "--listen",
+                               "127.0.0.1:0", "--grounder", f"127.0.0.1:{grd_port}",
+                               "--sim", f"127.0.0.1:{sim_port}", "--sim", f"127.0.0.1:{sim_port}"])
+        procs.append(("symbolizer-planner", pln))
+        for name, port in (("symbolizer-sim", sim_port), ("symbolizer-grounder", grd_port),
+                           ("symbolizer-planner", pln_port)):
+            for service in (None, health_names[name]):
+                if health(tool, port, service) != 0:
+                    errors.append(f"{name}: health service does not report {service or 'the server'} SERVING")
+            # The probe must be able to fail: an unknown service name is not SERVING.
+            if health(tool, port, "symbolizer.v1.NoSuchService") == 0:
+                errors.append(f"{name}: {HEALTH_TOOL} reports an unknown service as SERVING")
+    finally:
+        for name, proc in reversed(procs):
+            stop(proc, name, errors)
+    if health(tool, 1, None) == 0:
+        errors.append(f"{HEALTH_TOOL}: reports SERVING for a closed port")
+
+
+def check_runtime_packages(root, bin_dir, errors):
+    script = os.path.join(root, "deploy", "docker", "runtime-packages.sh")
+    out = subprocess.run([script, os.path.join(bin_dir, "symbolizer-sim")], capture_output=True,
+                         text=True, timeout=300)
+    pkgs = out.stdout.split()
+    if out.returncode != 0 or "libc6" not in pkgs or not any(p.startswith("libgrpc++") for p in pkgs):
+        errors.append(f"runtime-packages.sh: unexpected output {pkgs[:10]} ({out.stderr[:300]})")
+
+
+# ---------------------------------------------------------------------------------------------
+
+def health_service_names(root):
+    """Binary -> the name its service reports health under (from server/*/*_service.h)."""
+    names = {}
+    for binary, header, const in (
+            ("symbolizer-planner", "server/planner/planner_service.h", "kPlannerServiceName"),
+            ("symbolizer-grounder", "server/grounding/grounding_service.h", "kGroundingServiceName"),
+            ("symbolizer-sim", "server/simulator/simulator_service.h", "kSimulatorServiceName")):
+        with open(os.path.join(root, header), encoding="utf-8") as f:
+            m = re.search(const + r'\[\]\s*=\s*"([^"]+)"', f.read())
+        if not m:
+            raise RuntimeError(f"{header}: no {const}")
+        names[binary] = m.group(1)
+    return names
+
+
+def load(root):
+    with open(os.path.join(root, "deploy/compose/docker-compose.yml"), encoding="utf-8") as f:
+        compose = yaml.safe_load(f)
+    k8s_dir = os.path.join(root, "deploy/k8s")
+    docs, kustomization = [], None
+    for path in sorted(glob.glob(os.path.join(k8s_dir, "*.yaml"))):
+        with open(path, encoding="utf-8") as f:
+            loaded = [d for d in yaml.safe_load_all(f) if d]
+        if os.path.basename(path) == "kustomization.yaml":
+            kustomization = loaded[0]
+        else:
+            docs.extend(loaded)
+    with open(os.path.join(root, "Dockerfile"), encoding="utf-8") as f:
+        dockerfile = f.read()
+    return compose, docs, kustomization, k8s_dir, dockerfile
+
+
+def run_static(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
+    errors = []
+    check_compose(compose, flags, names, errors)
+    check_k8s(docs, flags, names, errors)
+    check_kustomization(k8s_dir, kustomization, errors)
+    check_dockerfile(dockerfile, errors)
+    return errors
+
+
+def self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
+    """Every mutation of the real files must be reported."""
+    def sim_services(c):
+        return [s for s in c["services"].values() if s["command"][0] == "symbolizer-sim"]
+
+    def deployment(d, binary):
+        for doc in d:
+            if doc.get("kind") == "Deployment":
+                c = doc["spec"]["template"]["spec"]["containers"][0]
+                if (c.get("command") or c.get("args"))[0] == binary:
+                    return c
+        raise RuntimeError(binary)
+
+    mutations = []
+
+    def m_compose(label, fn):
+        mutations.append((label, "compose", fn))
+
+    def m_k8s(label, fn):
+        mutations.append((label, "k8s", fn))
+
+    m_compose("bogus flag", lambda c: sim_services(c)[0]["command"].append("--no_such_flag=1"))
+    m_compose("flag without value", lambda c: sim_services(c)[0]["command"].append("--cache_capacity"))
+    m_compose("healthcheck port", lambda c: c["services"]["grounder"]["healthcheck"]["test"].__setitem__(3, "127.0.0.1:1"))
+    m_compose("one replica", lambda c: c["services"].pop(
+        next(n for n, s in c["services"].items() if s["command"][0] == "symbolizer-sim")))
+    m_compose("wrong health service", lambda c: sim_services(c)[0]["healthcheck"]["test"].__setitem__(5, "symbolizer.v1.PlannerService"))
+    m_compose("root user", lambda c: c["services"]["planner"].__setitem__("user", "0"))
+    m_k8s("probe port", lambda d: deployment(d, "symbolizer-sim")["readinessProbe"]["grpc"].__setitem__("port", 1))
+    m_k8s("no headless", lambda d: [doc["spec"].pop("clusterIP", None) for doc in d if doc.get("kind") == "Service"])
+    m_k8s("no requests", lambda d: deployment(d, "symbolizer-grounder")["resources"].pop("requests"))
+    m_k8s("bogus k8s flag", lambda d: deployment(d, "symbolizer-planner")["args"].extend(["--colour", "blue"]))
+    m_k8s("no hpa", lambda d: [doc.__setitem__("kind", "Ignored") for doc in d if doc.get("kind") == "HorizontalPodAutoscaler"])
+    m_k8s("exec probe", lambda d: deployment(d, "symbolizer-planner").__setitem__("livenessProbe", {"exec": {"command": ["true"]}}))
+
+    baseline = run_static(compose, docs, kustomization, k8s_dir, dockerfile, flags, names)
+    if baseline:
+        print("self-check: the real files must pass first:", *baseline, sep="\n  ")
+        return 1
+    missed = []
+    for label, target, fn in mutations:
+        c, d = copy.deepcopy(compose), copy.deepcopy(docs)
+        fn(c if target == "compose" else d)
+        if not run_static(c, d, kustomization, k8s_dir, dockerfile, flags, names):
+            missed.append(label)
+    bad_docker = dockerfile.replace("USER 10001:10001", "USER root")
+    if not run_static(compose, docs, kustomization, k8s_dir, bad_docker, flags, names):
+        missed.append("Dockerfile root user")
+    if missed:
+        print("self-check FAILED; mutations not caught:", ", ".join(missed))
+        return 1
+    print(f"self-check ok: {len(mutations) + 1} mutations caught")
+    return 0
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--root", required=True)
+    parser.add_argument("--bin-dir", required=True, help="folder with the three service binaries")
+    parser.add_argument("--self-check", action="store_true")
+    args = parser.parse_args()
+    tool = os.path.join(args.root, "deploy", "health", HEALTH_TOOL)
+    flags = {b: binary_flags(os.path.join(args.bin_dir, b)) for b in BINARIES}
+    names = health_service_names(args.root)
+    compose, docs, kustomization, k8s_dir, dockerfile = load(args.root)
+    if args.self_check:
+        return self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names)
+    errors = run_static(compose, docs, kustomization, k8s_dir, dockerfile, flags, names)
+    check_live(args.bin_dir, tool, names, errors)
+    check_runtime_packages(args.root, args.bin_dir, errors)
+    for e in errors:
+        print(e)
+    if errors:
+        print(f"{len(errors)} deployment problem(s)")
+        return 1
+    print("deployment files match the binaries")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
