@@ -8,7 +8,10 @@
 // in-process generator here and a remote one later.
 //
 //   bench_search [--engines=gbfs,astar,...] [--instances=SUBSTR,...] [--time-limit=SECONDS]
-//                [--batch=N] [--json=FILE] [--list]
+//                [--cpu-time-limit=SECONDS] [--batch=N] [--json=FILE] [--list]
+// --cpu-time-limit stops a search after that much CPU time of its thread (outcome CPU_LIMIT),
+// for shared machines where other processes eat the wall-clock budget. An engine may carry options: "symbolizer:weight=5:g_ties=high"; "astar-blind" is astar with
+// heuristic=blind.
 // --instances keeps instances whose name contains any of the substrings ("gen-blocks-40",
 // "hanoi-1", "pddlgym/blocks/"); the default is every instance. The JSON array goes to FILE,
 // or to stdout after the table when --json is not given.
@@ -129,6 +132,7 @@ struct Flags {
   std::vector<std::string> engines;
   std::vector<std::string> instances;
   double time_limit = 60;
+  double cpu_time_limit = 0;  // > 0: also stop after this many CPU seconds of the search thread
   size_t batch = 1;
   std::string json_path;
   bool list = false;
@@ -147,6 +151,8 @@ bool ParseFlags(int argc, char** argv, Flags& f) {
       f.instances = absl::StrSplit(v, ',', absl::SkipEmpty());
     } else if (const char* v = value("time-limit")) {
       if (!absl::SimpleAtod(v, &f.time_limit) || f.time_limit <= 0) return false;
+    } else if (const char* v = value("cpu-time-limit")) {
+      if (!absl::SimpleAtod(v, &f.cpu_time_limit) || f.cpu_time_limit <= 0) return false;
     } else if (const char* v = value("batch")) {
       if (!absl::SimpleAtoi(v, &f.batch) || f.batch == 0) return false;
     } else if (const char* v = value("json")) {
@@ -165,7 +171,7 @@ int Main(int argc, char** argv) {
   if (!ParseFlags(argc, argv, flags)) {
     std::fprintf(stderr,
                  "usage: bench_search [--engines=a,b] [--instances=substr,...] "
-                 "[--time-limit=S] [--batch=N] [--json=FILE] [--list]\n");
+                 "[--time-limit=S] [--cpu-time-limit=S] [--batch=N] [--json=FILE] [--list]\n");
     return 2;
   }
   if (flags.engines.empty()) {
@@ -188,7 +194,7 @@ int Main(int argc, char** argv) {
     return std::unique_ptr<SuccessorGenerator>(std::make_unique<InProcessSuccessors>(task, batch));
   };
 
-  std::printf("%-34s %-12s %-16s %6s %10s %9s %9s %8s %8s %8s %7s %5s\n", "instance", "engine",
+  std::printf("%-34s %-14s %-16s %6s %10s %9s %9s %8s %8s %8s %7s %5s\n", "instance", "engine",
               "outcome", "plan", "expanded", "exp/s", "exp/cpu-s", "time_s", "cpu_s", "mem_MB",
               "B/state", "valid");
   nlohmann::json rows = nlohmann::json::array();
@@ -210,11 +216,28 @@ int Main(int argc, char** argv) {
       }
       SearchControl control;
       control.budget.max_time = absl::Seconds(flags.time_limit);
+      // A CPU-time limit, for loaded machines where wall time says little: the progress callback
+      // runs on the searching thread, reads its CPU clock and cancels past the limit.
+      CancellationFlag cpu_stop;
+      const double cpu_begin = CpuSeconds();
+      if (flags.cpu_time_limit > 0) {
+        control.cancel = &cpu_stop;
+        control.progress_interval = absl::Milliseconds(100);
+        const double limit = flags.cpu_time_limit;
+        control.on_progress = [&cpu_stop, cpu_begin, limit](const SearchProgress&) {
+          if (CpuSeconds() - cpu_begin >= limit) cpu_stop.Cancel();
+        };
+      }
       EngineOptions options;
       std::string label = engine;
-      // "astar-blind" selects A* with heuristic=blind.
-      std::string name = engine;
-      if (engine == "astar-blind") {
+      // "astar-blind" selects A* with heuristic=blind; "name:key=value:key=value" sets options.
+      std::vector<std::string> parts = absl::StrSplit(engine, ':');
+      std::string name = parts[0];
+      for (size_t k = 1; k < parts.size(); ++k) {
+        std::vector<std::string> kv = absl::StrSplit(parts[k], absl::MaxSplits('=', 1));
+        options[kv[0]] = kv.size() > 1 ? kv[1] : "";
+      }
+      if (name == "astar-blind") {
         name = "astar";
         options["heuristic"] = "blind";
       }
@@ -227,14 +250,17 @@ int Main(int argc, char** argv) {
         continue;
       }
       const bool solved = r->outcome == SearchOutcome::kSolved;
+      const std::string outcome = r->outcome == SearchOutcome::kCancelled && cpu_stop.cancelled()
+                                      ? "CPU_LIMIT"
+                                      : SearchOutcomeName(r->outcome);
       const bool valid = solved && Replays(**task, r->plan);
       const SearchStats& s = r->stats;
       const double rate = s.search_seconds > 0 ? s.expanded / s.search_seconds : 0;
       const double cpu_rate = cpu > 0 ? s.expanded / cpu : 0;
       const double bytes_per_state =
           s.stored_states > 0 ? static_cast<double>(s.peak_memory_bytes) / s.stored_states : 0;
-      std::printf("%-34s %-12s %-16s %6s %10lld %9.0f %9.0f %8.3f %8.3f %8.1f %7.1f %5s\n",
-                  inst.name.c_str(), label.c_str(), SearchOutcomeName(r->outcome),
+      std::printf("%-34s %-14s %-16s %6s %10lld %9.0f %9.0f %8.3f %8.3f %8.1f %7.1f %5s\n",
+                  inst.name.c_str(), label.c_str(), outcome.c_str(),
                   solved ? absl::StrCat(r->plan.size()).c_str() : "-",
                   static_cast<long long>(s.expanded), rate, cpu_rate, s.search_seconds, cpu,
                   s.peak_memory_bytes / 1048576.0, bytes_per_state,
@@ -242,7 +268,7 @@ int Main(int argc, char** argv) {
       std::fflush(stdout);
       rows.push_back({{"instance", inst.name},
                       {"engine", label},
-                      {"outcome", SearchOutcomeName(r->outcome)},
+                      {"outcome", outcome},
                       {"solved", solved},
                       {"valid", valid},
                       {"plan_length", solved ? static_cast<int64_t>(r->plan.size()) : -1},
