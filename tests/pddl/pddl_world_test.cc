@@ -251,6 +251,33 @@ TEST(PddlWorldTest, ForallPreconditionsAndExistsGround) {
   EXPECT_TRUE(keyed->Applicable((*unlocked)->view(), take));
 }
 
+TEST(PddlWorldTest, ValidatorMessages) {
+  auto task = PddlTask::Compile(PddlWorldExamples()[0]);  // 4 blocks: a on b on c, d
+  ASSERT_TRUE(task.ok()) << task.status();
+  const pddl::Domain& d = (*task)->domain();
+  const pddl::Problem& p = (*task)->problem();
+  auto check = [&](std::vector<GroundAction> plan, absl::StatusCode code, const std::string& msg) {
+    absl::Status s = pddl::ValidatePlan(d, p, plan);
+    EXPECT_EQ(s.code(), code) << s;
+    EXPECT_EQ(std::string(s.message()), msg);
+  };
+  check({{"stack", {"a", "b"}}}, absl::StatusCode::kFailedPrecondition,
+        "step 1 of 1 (stack a b): unmet precondition (holding a), (clear b)");
+  check({{"unstack", {"a", "b"}}, {"stack", {"a", "d"}}, {"unstack", {"b", "a"}}},
+        absl::StatusCode::kFailedPrecondition,
+        "step 3 of 3 (unstack b a): unmet precondition (on b a)");
+  check({{"pick-up", {"z"}}}, absl::StatusCode::kInvalidArgument,
+        "step 1 of 1 (pick-up z): unknown object 'z'");
+  check({{"fly", {"a"}}}, absl::StatusCode::kInvalidArgument,
+        "step 1 of 1 (fly a): unknown action 'fly'");
+  check({{"stack", {"a"}}}, absl::StatusCode::kInvalidArgument,
+        "step 1 of 1 (stack a): action 'stack' takes 2 arguments, got 1");
+  check({}, absl::StatusCode::kFailedPrecondition,
+        "after 0 steps the goal does not hold: unmet (on d c), (on c b), (on b a)");
+  check({{"unstack", {"a", "b"}}, {"put-down", {"a"}}}, absl::StatusCode::kFailedPrecondition,
+        "after 2 steps the goal does not hold: unmet (on d c), (on c b), (on b a)");
+}
+
 TEST(PddlWorldTest, DeterministicAndThreadSafe) {
   std::vector<TaskSpec> examples = PddlWorldExamples();
   for (const TaskSpec& spec : examples) {
