@@ -465,8 +465,9 @@ absl::StatusOr<GroundedTask> Grounder::Run() {
 
   Binding empty;
   std::vector<uint32_t> init_atoms;
+  const Vocabulary vocabulary = domain_.vocabulary();
   for (const Atom& a : problem_.init) {
-    if (absl::Status s = domain_.vocabulary().CheckAtom(a, problem_.objects); !s.ok()) {
+    if (absl::Status s = vocabulary.CheckAtom(a, problem_.objects); !s.ok()) {
       return absl::InvalidArgumentError(absl::StrCat("init: ", s.message()));
     }
     SYM_ASSIGN_OR_RETURN(uint32_t id, AtomOf(a.predicate, a.args, empty));
