@@ -512,6 +512,22 @@ TEST(ProviderTest, ApiKeysComeFromFileOrEnvironmentAndAreRequiredForHostedProvid
   EXPECT_EQ(ResolveProviderName(config).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
+TEST(ProviderTest, NegativeTemperatureIsNotSent) {
+  for (const char* name : {"openai", "gemini"}) {
+    ProviderSettings settings{name, "http://h/v1", "m", "k", -1, 3, 100};
+    auto provider = MakeProvider(settings);
+    ASSERT_TRUE(provider.ok());
+    json body = json::parse((*provider)->BuildRequest(TestPrompt(Dialect::kOpenAiStrict,
+                                                                 std::nullopt, kImage),
+                                                      false)
+                                .body,
+                            nullptr, false);
+    json config = std::string(name) == "gemini" ? body["generationConfig"] : body;
+    EXPECT_FALSE(config.contains("temperature")) << name;
+    EXPECT_EQ(config["seed"], 3) << name;
+  }
+}
+
 TEST(ProviderTest, RetryAfterForms) {
   HttpResponse r;
   r.headers = {{"retry-after-ms", "250"}};

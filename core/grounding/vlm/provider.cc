@@ -119,7 +119,8 @@ class OpenAiProvider : public Provider {
     body["response_format"] = {
         {"type", "json_schema"},
         {"json_schema", {{"name", prompt.schema_name}, {"strict", true}, {"schema", prompt.schema}}}};
-    body["temperature"] = settings_.temperature;
+    // Negative: leave it to the provider (reasoning models reject anything but their default).
+    if (settings_.temperature >= 0) body["temperature"] = settings_.temperature;
     // Mistral names the seed random_seed; api.openai.com deprecates max_tokens.
     body[dialect_ == Dialect::kMistral ? "random_seed" : "seed"] = settings_.seed;
     body[dialect_ == Dialect::kOpenAiStrict ? "max_completion_tokens" : "max_tokens"] =
@@ -213,9 +214,9 @@ class GeminiProvider : public Provider {
       contents.push_back({{"role", m.assistant ? "model" : "user"}, {"parts", parts}});
     }
     json config = {{"responseMimeType", "application/json"},
-                   {"temperature", settings_.temperature},
                    {"seed", settings_.seed},
                    {"maxOutputTokens", settings_.max_tokens}};
+    if (settings_.temperature >= 0) config["temperature"] = settings_.temperature;
     // responseJsonSchema and responseSchema are mutually exclusive (VLM_APIS.md §1.2).
     bool openapi = openapi_only_ || use_fallback;
     config[openapi ? "responseSchema" : "responseJsonSchema"] =

@@ -87,7 +87,7 @@ struct ProviderSettings {
   std::string base_url;
   std::string model;
   std::string api_key;
-  double temperature = 0;
+  double temperature = 0;  // negative: not sent (the provider's default)
   int64_t seed = 0;
   int max_tokens = 4096;
 };
