@@ -131,7 +131,9 @@ struct Scratch::Impl {
   btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
   std::deque<btRigidBody> bodies;  // deque: btRigidBody is neither movable nor cheap to copy
 
-  Impl() { world.setGravity(btVector3(0, 0, -9.81f)); }
+  Impl() {
+    world.setGravity(btVector3(0, 0, -9.81f));
+  }
 };
 
 Scratch::Scratch() : impl_(std::make_unique<Impl>()) {}
@@ -143,6 +145,13 @@ SettleResult Scratch::Settle(absl::Span<const SimBody> bodies, const SettleParam
   // input order, ground first.
   s.broadphase.resetPool(&s.dispatcher);
   s.solver.reset();
+  // Tall stacks need more solver iterations to stand (10 let a 6-block tower jitter for 370
+  // steps and an 8-block tower fall; 4 per body, up to the cap, kept 16-block towers standing).
+  int dynamic = 0;
+  for (const SimBody& b : bodies) dynamic += b.spec->mass > 0;
+  s.world.getSolverInfo().m_numIterations =
+      std::clamp(params.min_solver_iterations + params.solver_iterations_per_body * dynamic,
+                 params.min_solver_iterations, params.max_solver_iterations);
   {
     btRigidBody::btRigidBodyConstructionInfo ground(0, nullptr, &s.ground_shape);
     ground.m_friction = 0.6f;

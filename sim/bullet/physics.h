@@ -73,13 +73,17 @@ struct SimBody {
 
 struct SettleParams {
   float dt = 1.0f / 240.0f;   // fixed step; stepSimulation(dt, 0) keeps no time accumulator
-  int max_steps = 240;        // give up (unstable) after one simulated second
+  int max_steps = 480;        // give up (unstable) after two simulated seconds
   int rest_steps = 8;         // consecutive quiet steps that count as "at rest"
   float rest_speed = 0.002f;  // m/s, linear and angular (scaled by `rest_radius`)
   float rest_radius = 0.03f;  // m, converts angular speed into a surface speed
   // Settled bodies tilted less than this are stored exactly upright (yaw only): micro-tilts from
   // contact noise would otherwise make the next settle rock on an edge.
   float snap_upright_deg = 1.0f;
+  // Sequential-impulse iterations: min + per_body * dynamic bodies, capped.
+  int min_solver_iterations = 10;
+  int solver_iterations_per_body = 4;
+  int max_solver_iterations = 60;
 };
 
 struct SettleResult {

@@ -3,6 +3,7 @@
 #include "sim/bullet/bullet_worlds.h"
 
 #include <deque>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -56,6 +57,14 @@ void RandomWalkAgrees(const PhysicsTask& t, int steps, uint32_t seed) {
     ASSERT_TRUE(t.Expand({&v, 1}, phys).ok());
     StateView bits_only{s.bits, {}};
     ASSERT_TRUE(pddl.Expand({&bits_only, 1}, sym).ok());
+    if (phys.action != sym.action) {
+      for (ActionId a : sym.action) {
+        if (std::find(phys.action.begin(), phys.action.end(), a) == phys.action.end()) {
+          ADD_FAILURE() << "physics rejects " << t.info().actions[a].ToString() << ": "
+                        << t.Try(v, a)->detail;
+        }
+      }
+    }
     ASSERT_EQ(phys.action, sym.action) << "step " << k;
     ASSERT_EQ(phys.bits, sym.bits) << "step " << k;
     ASSERT_EQ(phys.snapshots.size(), phys.num_successors());
@@ -328,6 +337,31 @@ TEST(BulletBlocksTest, RendersPngAndJpegWithGroundTruth) {
   auto top = Blocks(BlocksProblem(5, 3), R"({"camera": {"eye": [0, -0.01, 1.2], "fov": 50}})");
   EXPECT_NE(top->Render(top->info().initial.view(), RenderOptions{})->image, png->image);
   EXPECT_FALSE(t->Render(s.view(), RenderOptions{0, 0, "bmp"}).ok());
+}
+
+// Every PDDLGym train problem loads with its folder's domain file and walks in agreement with PDDL.
+TEST(BulletWorldsTest, EveryPddlgymTrainProblemLoads) {
+  const std::string root = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
+  int loaded = 0;
+  for (const char* folder : {"blocks", "blocks_operator_actions", "blocks_medium", "hanoi",
+                             "hanoi_operator_actions"}) {
+    const std::string domain = ReadFile(root + folder + ".pddl");
+    ASSERT_FALSE(domain.empty()) << folder;
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(root + folder)) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const std::string& file : files) {
+      const bool hanoi = std::string(folder).rfind("hanoi", 0) == 0;
+      TaskSpec spec{hanoi ? "bullet-hanoi" : "bullet-blocks", domain, ReadFile(file), "{}"};
+      absl::StatusOr<std::shared_ptr<const PhysicsTask>> t =
+          hanoi ? CompileBulletHanoi(spec) : CompileBulletBlocks(spec);
+      ASSERT_TRUE(t.ok()) << file << ": " << t.status();
+      SCOPED_TRACE(file);
+      RandomWalkAgrees(**t, 8, 2);
+      ++loaded;
+    }
+  }
+  EXPECT_GE(loaded, 20);
 }
 
 TEST(BulletHanoiTest, RandomWalkReadBackEqualsPddl) {

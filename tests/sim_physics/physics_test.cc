@@ -67,6 +67,23 @@ TEST_F(PhysicsTest, CentredTowerSettlesInPlace) {
   EXPECT_LT(r.steps, 120);
 }
 
+TEST_F(PhysicsTest, TallNoisyTowerStands) {
+  // Ten blocks with sub-millimetre offsets and small yaws, as settled states leave them: stands
+  // only with enough solver iterations (10 iterations let it collapse).
+  std::vector<SimBody> tower;
+  for (int i = 0; i < 10; ++i) {
+    SimBody b{&spec_, {}};
+    b.pose.position = {0.0003f * (i % 3), 0, 0.025f + 0.05f * i + (i == 9 ? 0.001f : 0)};
+    b.pose.rotation = {0, 0, 0.001f * (i % 2), 1};
+    b.pose = b.pose.Quantised();
+    tower.push_back(b);
+  }
+  Scratch scratch;
+  SettleResult r = scratch.Settle(tower, SettleParams{});
+  ASSERT_TRUE(r.at_rest);
+  EXPECT_NEAR(r.poses.back().position[2], 0.025f + 0.05f * 9, 0.002f);
+}
+
 TEST_F(PhysicsTest, LeaningTowerFalls) {
   Scratch scratch;
   std::vector<SimBody> tower = Tower(3, 0.02f, 0.001f);  // top two blocks' centre of mass overhangs
