@@ -19,6 +19,7 @@ x-symbolizer: &symbolizer
   stop_signal: SIGTERM
   stop_grace_period: 15s
   read_only: true
+  tmpfs: ["/tmp"]
   user: "10001:10001"
 
 services:
