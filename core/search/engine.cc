@@ -144,6 +144,9 @@ absl::StatusOr<SearchResult> RunEngine(Engine& engine, const EngineEnv& env) {
       const Clock::time_point now = Clock::now();
       if (has_deadline && now >= deadline_at) return finish(SearchOutcome::kTimeLimit);
       sample_memory();
+      if (budget.max_memory_bytes > 0 && peak_memory > budget.max_memory_bytes) {
+        return finish(SearchOutcome::kBudgetExhausted);
+      }
       if (control.on_progress && now >= next_progress) {
         next_progress = now + progress_every;
         control.on_progress(

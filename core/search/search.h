@@ -25,6 +25,9 @@ struct Budget {
   int64_t max_generated = 0;
   int64_t max_successor_calls = 0;
   absl::Duration max_time = absl::InfiniteDuration();
+  // Memory of the search's own data structures (SearchStats::peak_memory_bytes), checked with
+  // the clock; exceeding it ends the search with kBudgetExhausted.
+  int64_t max_memory_bytes = 0;
 };
 
 enum class SearchOutcome {

@@ -247,6 +247,21 @@ TEST(Budgets, ExpansionGenerationAndCallLimits) {
   }
 }
 
+TEST(Budgets, MemoryLimit) {
+  Switches sw;
+  sw.n = 20;
+  for (int i = 0; i < 20; ++i) sw.want_on.push_back(i);
+  sw.want_off = {};
+  TaskInfo task = sw.Task();
+  SearchControl c;
+  c.budget.max_memory_bytes = 4 << 20;
+  FnSuccessors succ(sw.Fn());
+  SearchResult r = Search("bfs", task, succ, c);
+  EXPECT_EQ(r.outcome, SearchOutcome::kBudgetExhausted);
+  EXPECT_GT(r.stats.peak_memory_bytes, 4 << 20);
+  EXPECT_LT(r.stats.peak_memory_bytes, 64 << 20);
+}
+
 TEST(Budgets, WallTimeDeadlineAndCancellation) {
   Switches sw;
   sw.n = 20;  // 2^20 states: far more than these limits allow
