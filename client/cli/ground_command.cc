@@ -201,8 +201,7 @@ int RunGroundCommand(int argc, char** argv) {
   if (!result.ok()) {
     std::cerr << "symbolizer ground: "
               << absl::StatusCodeToString(result.status().code()) << ": "
-              << WithFilePaths(std::string(result.status().message()), request.domain_path, "")
-              << "\n";
+              << result.status().message() << "\n";
     return 2;
   }
   std::cout << FormatGroundResult(*result, format);

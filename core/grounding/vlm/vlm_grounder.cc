@@ -351,6 +351,10 @@ absl::StatusOr<std::unique_ptr<Grounder>> MakeVlmGrounder(const VlmConfig& confi
                                                           VlmGrounderOptions options) {
   SYM_ASSIGN_OR_RETURN(std::string provider_name, vlm::ResolveProviderName(config));
   SYM_ASSIGN_OR_RETURN(vlm::CacheMode cache_mode, vlm::ParseCacheMode(config.cache_mode));
+  if (config.base_url.empty()) {
+    return absl::InvalidArgumentError("VLM base URL is empty (openai: the root ending in /v1)");
+  }
+  if (config.model.empty()) return absl::InvalidArgumentError("VLM model name is empty");
   if (config.timeout_seconds <= 0) {
     return absl::InvalidArgumentError("VLM timeout must be positive");
   }
