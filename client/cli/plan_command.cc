@@ -24,7 +24,8 @@ constexpr char kUsage[] =
     "usage: symbolizer plan --domain FILE --problem FILE [--engine NAME] [--planner ADDR]\n"
     "                       [--format text|json] [--world NAME] [--goal TEXT]\n"
     "                       [--max_expansions N] [--max_generated N] [--time_limit S]\n"
-    "                       [--engine_options k=v,...] [--progress] [--backend oracle|noisy|vlm]\n";
+    "                       [--engine_options k=v,...] [--progress] [--backend oracle|noisy|vlm]\n"
+    "                       [--sim ADDR ... --grounder ADDR]  (without --planner)\n";
 
 struct Reply {
   v1::PlanResponse response;
@@ -74,6 +75,9 @@ absl::StatusOr<Reply> Plan(const v1::PlanRequest& request) {
   }
   server::EmbeddedOptions options;
   options.grounder = server::GrounderConfigFromFlags();
+  // Running simulator replicas / grounder, if given, replace the local ones.
+  options.sim_addresses = absl::GetFlag(FLAGS_sim);
+  options.grounder_address = absl::GetFlag(FLAGS_grounder);
   SYM_ASSIGN_OR_RETURN(std::unique_ptr<server::EmbeddedServices> services,
                        server::EmbeddedServices::Start(options));
   client::PlannerClient planner(client::MakeChannel(services->planner_address()));

@@ -13,25 +13,33 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
   ServerOptions server_options;
   server_options.listen = absl::StrCat(options.host, ":0");
 
-  sim::RegisterBuiltinWorlds(s->registry_);
-  s->simulator_ = std::make_unique<sim::Simulator>(s->registry_);
-  s->sim_service_ = std::make_unique<SimulatorServiceImpl>(*s->simulator_);
-  s->sim_runner_ = std::make_unique<ServerRunner>(server_options);
-  s->sim_runner_->AddService(s->sim_service_.get(), kSimulatorServiceName);
-  SYM_RETURN_IF_ERROR(s->sim_runner_->Start());
+  s->sim_addresses_ = options.sim_addresses;
+  if (s->sim_addresses_.empty()) {
+    sim::RegisterBuiltinWorlds(s->registry_);
+    s->simulator_ = std::make_unique<sim::Simulator>(s->registry_);
+    s->sim_service_ = std::make_unique<SimulatorServiceImpl>(*s->simulator_);
+    s->sim_runner_ = std::make_unique<ServerRunner>(server_options);
+    s->sim_runner_->AddService(s->sim_service_.get(), kSimulatorServiceName);
+    SYM_RETURN_IF_ERROR(s->sim_runner_->Start());
+    s->sim_addresses_.push_back(s->sim_runner_->address());
+  }
 
-  SYM_ASSIGN_OR_RETURN(s->grounder_, MakeGrounder(options.grounder));
-  s->grounder_service_ = std::make_unique<GroundingServiceImpl>(*s->grounder_);
-  s->grounder_runner_ = std::make_unique<ServerRunner>(server_options);
-  s->grounder_runner_->AddService(s->grounder_service_.get(), kGroundingServiceName);
-  SYM_RETURN_IF_ERROR(s->grounder_runner_->Start());
+  s->grounder_address_ = options.grounder_address;
+  if (s->grounder_address_.empty()) {
+    SYM_ASSIGN_OR_RETURN(s->grounder_, MakeGrounder(options.grounder));
+    s->grounder_service_ = std::make_unique<GroundingServiceImpl>(*s->grounder_);
+    s->grounder_runner_ = std::make_unique<ServerRunner>(server_options);
+    s->grounder_runner_->AddService(s->grounder_service_.get(), kGroundingServiceName);
+    SYM_RETURN_IF_ERROR(s->grounder_runner_->Start());
+    s->grounder_address_ = s->grounder_runner_->address();
+  }
 
   client::RemoteSimulatorOptions remote;
   remote.batch_size = options.expand_batch;
   SYM_ASSIGN_OR_RETURN(s->remote_simulator_,
-                       client::RemoteSimulator::Connect({s->sim_runner_->address()}, remote));
-  s->remote_grounder_ = std::make_unique<client::RemoteGrounder>(
-      client::MakeChannel(s->grounder_runner_->address()));
+                       client::RemoteSimulator::Connect(s->sim_addresses_, remote));
+  s->remote_grounder_ =
+      std::make_unique<client::RemoteGrounder>(client::MakeChannel(s->grounder_address_));
   s->planner_service_ = std::make_unique<PlannerServiceImpl>(
       *s->remote_simulator_, *s->remote_grounder_, options.planner);
   s->planner_runner_ = std::make_unique<ServerRunner>(server_options);

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "client/remote_grounder.h"
@@ -25,6 +26,9 @@ struct EmbeddedOptions {
   PlannerServiceOptions planner;
   size_t expand_batch = 64;          // states per Expand RPC
   std::string host = "127.0.0.1";    // every server listens on host:0
+  // Running services to use instead of starting local ones (the planner always runs here).
+  std::vector<std::string> sim_addresses;
+  std::string grounder_address;
 };
 
 class EmbeddedServices {
@@ -36,12 +40,15 @@ class EmbeddedServices {
   ~EmbeddedServices();
 
   std::string planner_address() const { return planner_runner_->address(); }
-  std::string simulator_address() const { return sim_runner_->address(); }
-  std::string grounder_address() const { return grounder_runner_->address(); }
+  // The first simulator the planner uses (local or given).
+  std::string simulator_address() const { return sim_addresses_.front(); }
+  std::string grounder_address() const { return grounder_address_; }
 
   EmbeddedServices() = default;
 
  private:
+  std::vector<std::string> sim_addresses_;
+  std::string grounder_address_;
   // Members are destroyed in reverse order: each server stops before the service it serves.
   sim::WorldRegistry registry_;
   std::unique_ptr<sim::Simulator> simulator_;

@@ -90,6 +90,21 @@ TEST(CliTest, PlanJsonThroughAPlannerAddress) {
   EXPECT_EQ(j.value("planner", ""), (*services)->planner_address());
 }
 
+TEST(CliTest, PlanWithLocalPlannerAndRemoteSimulatorAndGrounder) {
+  absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
+      server::EmbeddedServices::Start(server::EmbeddedOptions());
+  ASSERT_TRUE(services.ok()) << services.status();
+  const std::string sim = (*services)->simulator_address();
+  ExpectSolvedJson(Symbolizer("plan " + Blocks("problem1.pddl") + " --format json --sim " + sim +
+                              " --sim " + sim + " --grounder " + (*services)->grounder_address()));
+  // A simulator nobody listens on is an error (exit 2), not a hang.
+  CliRun dead = Symbolizer("plan " + Blocks("problem1.pddl") +
+                           " --sim 127.0.0.1:1 --deadline 20 --grounder " +
+                           (*services)->grounder_address());
+  EXPECT_EQ(dead.exit_code, 2);
+  EXPECT_THAT(dead.err, HasSubstr("UNAVAILABLE"));
+}
+
 TEST(CliTest, PlanTextShowsOutcomePlanAndValidation) {
   CliRun run = Symbolizer("plan " + Blocks("problem1.pddl"));
   ASSERT_EQ(run.exit_code, 0) << run.err;
