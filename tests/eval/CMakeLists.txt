@@ -1,0 +1,13 @@
+# Evaluation harness tests. client/CMakeLists.txt does not add client/eval (yet), so it is added
+# from here when nobody else did.
+if(NOT TARGET sym_eval_harness AND EXISTS ${PROJECT_SOURCE_DIR}/client/eval/CMakeLists.txt)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/client/eval ${PROJECT_BINARY_DIR}/client/eval)
+endif()
+if(NOT TARGET sym_eval_harness)
+  return()
+endif()
+
+symbolizer_test(NAME eval_prodg_test SRCS prodg_score_test.cc
+  DEPS sym_eval_harness LABELS unit eval)
+symbolizer_test(NAME eval_runner_test SRCS runner_test.cc
+  DEPS sym_eval_harness LABELS unit eval)
