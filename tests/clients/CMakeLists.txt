@@ -1,0 +1,15 @@
+# Example clients in other languages, run against the three real service binaries on loopback.
+if(NOT SYMBOLIZER_WITH_GRPC)
+  return()
+endif()
+
+# Node.js client (client/node): the test runs `npm ci` into the build folder, then plans.
+add_test(NAME clients_node_client_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_node_client.py
+    --bin-dir ${PROJECT_BINARY_DIR}/server
+    --client-dir ${PROJECT_SOURCE_DIR}/client/node
+    --proto-dir ${PROJECT_SOURCE_DIR}/proto
+    --work-dir ${CMAKE_CURRENT_BINARY_DIR}/node
+    --data ${SYMBOLIZER_SHARED_DIR}/data/pddlgym)
+set_tests_properties(clients_node_client_test PROPERTIES
+  LABELS integration TIMEOUT 900 SKIP_RETURN_CODE 77)
