@@ -284,6 +284,7 @@ void ToProto(const Budget& in, v1::Budget* out) {
   out->set_max_expansions(in.max_expansions);
   out->set_max_generated(in.max_generated);
   out->set_max_successor_calls(in.max_successor_calls);
+  out->set_max_memory_bytes(in.max_memory_bytes);
   out->set_max_seconds(in.max_time == absl::InfiniteDuration() ? 0
                                                                : absl::ToDoubleSeconds(in.max_time));
 }
@@ -293,6 +294,7 @@ Budget FromProto(const v1::Budget& in) {
   out.max_expansions = in.max_expansions();
   out.max_generated = in.max_generated();
   out.max_successor_calls = in.max_successor_calls();
+  out.max_memory_bytes = in.max_memory_bytes();
   out.max_time = in.max_seconds() > 0 ? absl::Seconds(in.max_seconds()) : absl::InfiniteDuration();
   return out;
 }

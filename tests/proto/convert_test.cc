@@ -200,12 +200,14 @@ TEST(ConvertTest, BudgetAndStatsRoundTrip) {
   b.max_expansions = 10;
   b.max_generated = 20;
   b.max_successor_calls = 30;
+  b.max_memory_bytes = 40;
   b.max_time = absl::Milliseconds(1500);
   v1::Budget wire;
   ToProto(b, &wire);
   EXPECT_DOUBLE_EQ(wire.max_seconds(), 1.5);
   Budget back = FromProto(wire);
   EXPECT_EQ(back.max_expansions, 10);
+  EXPECT_EQ(back.max_memory_bytes, 40);
   EXPECT_EQ(back.max_time, absl::Milliseconds(1500));
   EXPECT_EQ(FromProto(v1::Budget()).max_time, absl::InfiniteDuration());
 
