@@ -18,6 +18,7 @@ const cv::Scalar kPalette[] = {{178, 114, 0},  {0, 159, 230},  {115, 158, 0}, {6
                                {128, 128, 128}};
 
 std::string TickText(double v) {
+  if (std::fabs(v) < 1e-9) return "0";  // not "-0" from accumulated steps
   if (std::fabs(v) >= 1000 || (std::fabs(v) < 0.01 && v != 0)) return absl::StrFormat("%.0e", v);
   if (std::fabs(v - std::round(v)) < 1e-9) return absl::StrFormat("%.0f", v);
   return absl::StrFormat("%.2g", v);

@@ -127,12 +127,13 @@ std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const R
 
   absl::StrAppend(&out,
                   "\n## Table 5 shape: planning without an action model (success)\n\n"
-                  "The simulator is the only transition model. Baselines are run by `eval "
-                  "baselines` with a configured VLM; they are not part of an oracle run.\n\n"
-                  "| domain | Symbolizer |\n|---|---|\n");
+                  "The simulator is the only transition model. The VLM baselines (direct VLM "
+                  "planning, VLM heuristic) are not implemented in this harness yet "
+                  "(docs/eval.md).\n\n"
+                  "| domain | Symbolizer | direct VLM planning | VLM heuristic |\n|---|---|---|---|\n");
   for (const char* g : {"PDDLGym Blocks", "PDDLGym Hanoi", "PDDLGym Hanoi Color",
                         "PyBullet Blocks", "PyBullet Hanoi", "Kitchen"}) {
-    absl::StrAppend(&out, "| ", g, " | ", SuccessCell(groups, g), " |\n");
+    absl::StrAppend(&out, "| ", g, " | ", SuccessCell(groups, g), " | not run | not run |\n");
   }
 
   absl::StrAppend(&out,

@@ -21,6 +21,27 @@ std::vector<Object> WithoutConstants(const Vocabulary& vocabulary, std::vector<O
   return out;
 }
 
+// When the pipeline rejected the grounded problem (e.g. a physics world cannot realise a
+// spurious atom) the planner reports no grounding; ground the same observation again (the
+// backends are deterministic for one observation) so the F1 of what failed is still measured.
+void MeasureGrounding(const Instance& instance, const TaskInfo& info, Grounder& grounder,
+                      SimulatorPort& simulator, const Deadline& deadline, InstanceResult& r) {
+  std::optional<Observation> observation = instance.observation;
+  if (!observation) {
+    absl::StatusOr<ResetResult> rendered = simulator.Reset(instance.spec, true, deadline);
+    if (!rendered.ok() || !rendered->observation) return;
+    observation = std::move(rendered->observation);
+  }
+  absl::StatusOr<GroundedState> grounded = grounder.GroundState(info.vocabulary, *observation, deadline);
+  if (!grounded.ok()) return;
+  std::vector<Atom> true_atoms = observation->truth ? observation->truth->atoms
+                                                    : info.AtomsOf(info.initial.view());
+  std::vector<Object> true_objects = observation->truth ? observation->truth->objects : info.objects;
+  r.objects = MatchObjects(WithoutConstants(info.vocabulary, grounded->objects),
+                           WithoutConstants(info.vocabulary, true_objects));
+  r.atoms = MatchAtoms(grounded->atoms, true_atoms);
+}
+
 }  // namespace
 
 InstanceResult RunInstance(const Instance& instance, Grounder& grounder, SimulatorPort& simulator,
@@ -71,6 +92,7 @@ InstanceResult RunInstance(const Instance& instance, Grounder& grounder, Simulat
   absl::StatusOr<PlanResult> planned = planner.Plan(request, control);
   if (!planned.ok()) {
     r.error = std::string(planned.status().message());
+    MeasureGrounding(instance, info, grounder, simulator, deadline, r);
     return finish();
   }
   r.outcome = planned->outcome;
