@@ -11,10 +11,9 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
@@ -85,16 +84,16 @@ std::vector<Case> Cases(const WorldRegistry& registry) {
     const bool hanoi = absl::StrContains(name, "hanoi");
     if (blocks || name == "pddl") {
       for (int n : {5, 10, 20}) {
-        cases.push_back({name, absl::StrCat("blocks ", n),
-                         TaskSpec{name, std::string(sprite::PddlgymBlocksDomain()),
-                                  BlocksProblemText(n), ""}});
+        cases.push_back(
+            {name, absl::StrCat("blocks ", n),
+             TaskSpec{name, std::string(sprite::PddlgymBlocksDomain()), BlocksProblemText(n), ""}});
       }
     }
     if (hanoi || name == "pddl") {
       for (int n : {5, 7, 9}) {
-        cases.push_back({name, absl::StrCat("hanoi ", n),
-                         TaskSpec{name, std::string(sprite::PddlgymHanoiDomain()),
-                                  HanoiProblemText(n), ""}});
+        cases.push_back(
+            {name, absl::StrCat("hanoi ", n),
+             TaskSpec{name, std::string(sprite::PddlgymHanoiDomain()), HanoiProblemText(n), ""}});
       }
     }
     if (!blocks && !hanoi && name != "pddl" && entry->examples) {
@@ -134,7 +133,8 @@ int main(int argc, char** argv) {
   std::printf("%-20s %-11s %7s %7s %14s %12s %10s\n", "world", "size", "atoms", "actions",
               "succ/s/core", "us/expand", "render ms");
   for (const Case& c : Cases(registry)) {
-    if (!filter.empty() && !absl::StrContains(absl::StrCat(c.world, " ", c.label), filter)) continue;
+    if (!filter.empty() && !absl::StrContains(absl::StrCat(c.world, " ", c.label), filter))
+      continue;
     auto world = registry.Find(c.world);
     if (!world.ok()) continue;
     auto compiled = (*world)->Compile(c.spec);
@@ -176,19 +176,23 @@ int main(int argc, char** argv) {
     auto obs = task.Render(states.back().view(), RenderOptions{});
     if (obs.ok()) {
       render_ms = 1e3 * TimePerCall(std::min(min_time, 0.3), [&] {
-        (void)task.Render(states.back().view(), RenderOptions{});
-      });
+                    (void)task.Render(states.back().view(), RenderOptions{});
+                  });
     }
-    std::printf("%-20s %-11s %7zu %7zu %14.0f %12.2f %10s\n", c.world.c_str(), c.label.c_str(),
-                task.info().atoms.size(), task.info().actions.size(), succ_per_s, us_per_expand,
-                render_ms < 0 ? "-" : absl::StrCat(static_cast<int>(render_ms * 100) / 100.0).c_str());
+    std::printf(
+        "%-20s %-11s %7zu %7zu %14.0f %12.2f %10s\n", c.world.c_str(), c.label.c_str(),
+        task.info().atoms.size(), task.info().actions.size(), succ_per_s, us_per_expand,
+        render_ms < 0 ? "-" : absl::StrCat(static_cast<int>(render_ms * 100) / 100.0).c_str());
     std::fflush(stdout);
-    report.push_back({{"world", c.world}, {"size", c.label}, {"atoms", task.info().atoms.size()},
-                      {"actions", task.info().actions.size()},
-                      {"successors_per_cpu_second", succ_per_s},
-                      {"us_per_expand", us_per_expand},
-                      {"render_ms", render_ms},
-                      {"observation", obs.ok() ? (obs->has_image() ? obs->mime_type : "text") : "none"}});
+    report.push_back(
+        {{"world", c.world},
+         {"size", c.label},
+         {"atoms", task.info().atoms.size()},
+         {"actions", task.info().actions.size()},
+         {"successors_per_cpu_second", succ_per_s},
+         {"us_per_expand", us_per_expand},
+         {"render_ms", render_ms},
+         {"observation", obs.ok() ? (obs->has_image() ? obs->mime_type : "text") : "none"}});
   }
 
   // The 480x480 sprite image, split into drawing and encoding.
@@ -199,11 +203,11 @@ int main(int argc, char** argv) {
     if (task.ok()) {
       const std::vector<Atom> atoms = (*task)->GroundTruth((*task)->info().initial.view());
       const auto& info = (*task)->info();
-      const sprite::BlocksStyle style = sprite::MakeBlocksStyle(info.vocabulary, info.objects, atoms);
+      const sprite::BlocksStyle style =
+          sprite::MakeBlocksStyle(info.vocabulary, info.objects, atoms);
       cv::Mat image;
-      const double draw = TimePerCall(0.3, [&] {
-        image = sprite::RenderBlocks(style, atoms, cv::Size(480, 480));
-      });
+      const double draw =
+          TimePerCall(0.3, [&] { image = sprite::RenderBlocks(style, atoms, cv::Size(480, 480)); });
       size_t png1_bytes = 0, png3_bytes = 0, jpeg_bytes = 0;
       const double png1 = TimePerCall(0.3, [&] {
         png1_bytes = render::EncodeImage(image, render::ImageFormat::kPng, {1, 92})->size();
@@ -214,13 +218,18 @@ int main(int argc, char** argv) {
       const double jpeg = TimePerCall(0.3, [&] {
         jpeg_bytes = render::EncodeImage(image, render::ImageFormat::kJpeg, {1, 92})->size();
       });
-      std::printf("\nsprite-blocks 480x480 (10 blocks): draw %.3f ms, PNG level 1 %.3f ms (%zu B), "
-                  "PNG level 3 %.3f ms (%zu B), JPEG q92 %.3f ms (%zu B); draw + PNG-1 %.3f ms\n",
-                  1e3 * draw, 1e3 * png1, png1_bytes, 1e3 * png3, png3_bytes, 1e3 * jpeg,
-                  jpeg_bytes, 1e3 * (draw + png1));
-      report.push_back({{"image", "sprite-blocks 480x480"}, {"draw_ms", 1e3 * draw},
-                        {"png1_ms", 1e3 * png1}, {"png3_ms", 1e3 * png3}, {"jpeg_ms", 1e3 * jpeg},
-                        {"png1_bytes", png1_bytes}, {"png3_bytes", png3_bytes},
+      std::printf(
+          "\nsprite-blocks 480x480 (10 blocks): draw %.3f ms, PNG level 1 %.3f ms (%zu B), "
+          "PNG level 3 %.3f ms (%zu B), JPEG q92 %.3f ms (%zu B); draw + PNG-1 %.3f ms\n",
+          1e3 * draw, 1e3 * png1, png1_bytes, 1e3 * png3, png3_bytes, 1e3 * jpeg, jpeg_bytes,
+          1e3 * (draw + png1));
+      report.push_back({{"image", "sprite-blocks 480x480"},
+                        {"draw_ms", 1e3 * draw},
+                        {"png1_ms", 1e3 * png1},
+                        {"png3_ms", 1e3 * png3},
+                        {"jpeg_ms", 1e3 * jpeg},
+                        {"png1_bytes", png1_bytes},
+                        {"png3_bytes", png3_bytes},
                         {"jpeg_bytes", jpeg_bytes}});
     }
   }

@@ -30,7 +30,8 @@ namespace render = ::symbolizer::sim::render;
 
 absl::StatusOr<std::string> ReadText(const std::string& path, absl::string_view what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::InvalidArgumentError(absl::StrCat("cannot read ", what, " file '", path, "'"));
+  if (!in)
+    return absl::InvalidArgumentError(absl::StrCat("cannot read ", what, " file '", path, "'"));
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -47,8 +48,9 @@ absl::Status WriteBytes(const std::string& path, absl::string_view bytes) {
 // "dir/name.png" -> "dir/name_step003.png".
 std::string StepPath(const std::string& out_path, size_t step) {
   const std::filesystem::path p(out_path);
-  std::filesystem::path result = p.parent_path() / absl::StrFormat(
-      "%s_step%03d%s", p.stem().string(), step, p.extension().string());
+  std::filesystem::path result =
+      p.parent_path() /
+      absl::StrFormat("%s_step%03d%s", p.stem().string(), step, p.extension().string());
   return result.string();
 }
 
@@ -101,8 +103,8 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
       }
       SYM_ASSIGN_OR_RETURN(std::optional<State> next, task->Step(states.back().view(), *id));
       if (!next) {
-        return absl::InvalidArgumentError(absl::StrCat("plan step ", i + 1, ": ",
-                                                       plan[i].ToString(), " is not applicable"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("plan step ", i + 1, ": ", plan[i].ToString(), " is not applicable"));
       }
       states.push_back(*std::move(next));
     }
@@ -150,7 +152,8 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
       frames.push_back(std::move(frame));
     } else {
       SYM_RETURN_IF_ERROR(WriteBytes(path, observations[i].text));
-      absl::StrAppend(&all_text, i == 0 ? "Initial state:\n" : absl::StrCat("After step ", i, ":\n"),
+      absl::StrAppend(&all_text,
+                      i == 0 ? "Initial state:\n" : absl::StrCat("After step ", i, ":\n"),
                       observations[i].text, "\n");
     }
     written.push_back(path);

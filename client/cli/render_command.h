@@ -16,8 +16,8 @@
 namespace symbolizer::cli {
 
 struct RenderRequest {
-  std::string world;         // registered world name
-  std::string domain_path;   // empty: the world's built-in domain
+  std::string world;        // registered world name
+  std::string domain_path;  // empty: the world's built-in domain
   std::string problem_path;
   std::string out_path;      // FILE.png / FILE.jpg (text worlds: any name; text is written)
   std::string plan_path;     // optional: one action per line, "(unstack a b)" form

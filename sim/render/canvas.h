@@ -32,8 +32,8 @@ class UnitCanvas {
   void FillRect(double x, double y, double w, double h, const cv::Scalar& fill,
                 const cv::Scalar& edge, double edge_px);
   // A convex polygon in units (pseudo-3D faces).
-  void FillPolygon(const cv::Point2d* points, int n, const cv::Scalar& fill,
-                   const cv::Scalar& edge, double edge_px);
+  void FillPolygon(const cv::Point2d* points, int n, const cv::Scalar& fill, const cv::Scalar& edge,
+                   double edge_px);
   // A dashed line from (x0, y0) to (x1, y1); dash and gap lengths in pixels.
   void DashedLine(double x0, double y0, double x1, double y1, const cv::Scalar& color,
                   double thickness_px, double dash_px, double gap_px);

@@ -5,10 +5,9 @@
 #ifndef SYMBOLIZER_SIM_RENDER_COLORS_H_
 #define SYMBOLIZER_SIM_RENDER_COLORS_H_
 
+#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "absl/strings/string_view.h"
 

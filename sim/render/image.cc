@@ -1,12 +1,12 @@
 #include "sim/render/image.h"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <zlib.h>
+#include <vector>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
@@ -27,7 +27,8 @@ void PutChunk(std::string& out, const char type[4], absl::string_view data) {
   const size_t type_at = out.size();
   out.append(type, 4);
   out.append(data.data(), data.size());
-  const uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(out.data() + type_at), 4 + data.size());
+  const uLong crc =
+      crc32(0L, reinterpret_cast<const Bytef*>(out.data() + type_at), 4 + data.size());
   PutU32(out, static_cast<uint32_t>(crc));
 }
 
@@ -85,7 +86,7 @@ absl::StatusOr<std::string> EncodePng(const cv::Mat& image, int level) {
   PutU32(header, static_cast<uint32_t>(image.rows));
   header.push_back(8);                      // bit depth
   header.push_back(channels == 3 ? 2 : 0);  // colour type: RGB or grey
-  header.append(std::string(3, '\0'));     // deflate, adaptive filtering, no interlace
+  header.append(std::string(3, '\0'));      // deflate, adaptive filtering, no interlace
   PutChunk(out, "IHDR", header);
   PutChunk(out, "IDAT", compressed);
   PutChunk(out, "IEND", "");
@@ -165,8 +166,8 @@ cv::Mat HorizontalStrip(absl::Span<const cv::Mat> images, int gap, const cv::Sca
       bgr = m;
     }
     if (bgr.rows != height) {
-      const int w = std::max(1, static_cast<int>(std::lround(
-                                    static_cast<double>(bgr.cols) * height / bgr.rows)));
+      const int w = std::max(
+          1, static_cast<int>(std::lround(static_cast<double>(bgr.cols) * height / bgr.rows)));
       cv::Mat resized;
       cv::resize(bgr, resized, cv::Size(w, height), 0, 0, cv::INTER_AREA);
       bgr = resized;

@@ -4,9 +4,8 @@
 #ifndef SYMBOLIZER_SIM_RENDER_IMAGE_H_
 #define SYMBOLIZER_SIM_RENDER_IMAGE_H_
 
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"

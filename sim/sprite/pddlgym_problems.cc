@@ -46,7 +46,8 @@ std::string BlocksProblem(const std::vector<std::string>& blocks, uint64_t seed,
   uint64_t rng = seed;
   const auto init_towers = RandomTowers(blocks, rng);
   auto goal_towers = RandomTowers(blocks, rng);
-  std::string out = absl::StrCat("(define (problem ", problem_name, ")\n  (:domain blocks)\n  (:objects");
+  std::string out =
+      absl::StrCat("(define (problem ", problem_name, ")\n  (:domain blocks)\n  (:objects");
   for (const std::string& b : blocks) absl::StrAppend(&out, " ", b, " - block");
   absl::StrAppend(&out, " robot - robot)\n  (:init\n    (handempty robot)\n");
   for (const auto& t : init_towers) {
@@ -82,7 +83,8 @@ std::string HanoiProblem(const std::vector<std::string>& pegs,
   }
   absl::StrAppend(&out, "\n   ");
   for (size_t i = 0; i < discs.size(); ++i) {
-    for (size_t j = 0; j < i; ++j) absl::StrAppend(&out, " (smaller ", discs[i], " ", discs[j], ")");
+    for (size_t j = 0; j < i; ++j)
+      absl::StrAppend(&out, " (smaller ", discs[i], " ", discs[j], ")");
   }
   absl::StrAppend(&out, "\n   ");
   for (size_t k = 1; k < pegs.size(); ++k) absl::StrAppend(&out, " (clear ", pegs[k], ")");

@@ -81,7 +81,8 @@ cv::Mat RenderBlocks(const BlocksStyle& style, const std::vector<Atom>& atoms, c
   // PDDLGym's sizes, with a floor so that 8+ blocks do not shrink to nothing (identical up to 7).
   const double slot = kW / static_cast<double>(n);
   const double block_w = std::max(slot - 0.16, 0.5 * slot);
-  const double block_h = std::max(2.4 / static_cast<double>(n) - 0.16, 1.2 / static_cast<double>(n));
+  const double block_h =
+      std::max(2.4 / static_cast<double>(n) - 0.16, 1.2 / static_cast<double>(n));
   const double table_h = 0.15 * kH;
 
   std::map<std::string, size_t> index;
@@ -108,8 +109,8 @@ cv::Mat RenderBlocks(const BlocksStyle& style, const std::vector<Atom>& atoms, c
     for (int j = 0; drawn.insert(current).second; ++j) {  // stops on a (malformed) cycle
       auto it = index.find(current);
       if (it != index.end()) {
-        canvas.FillRect(x, table_h + j * block_h, block_w, block_h, style.colors[it->second],
-                        kEdge, edge);
+        canvas.FillRect(x, table_h + j * block_h, block_w, block_h, style.colors[it->second], kEdge,
+                        edge);
       }
       auto up = above.find(current);
       if (up == above.end()) break;
@@ -148,10 +149,9 @@ HanoiStyle MakeHanoiStyle(const std::vector<Object>& objects, const std::vector<
   }
   style.pegs.assign(pegs.begin(), pegs.end());
   style.discs.assign(discs.begin(), discs.end());
-  std::stable_sort(style.discs.begin(), style.discs.end(),
-                   [&](const std::string& a, const std::string& b) {
-                     return larger_than[a] > larger_than[b];
-                   });
+  std::stable_sort(
+      style.discs.begin(), style.discs.end(),
+      [&](const std::string& a, const std::string& b) { return larger_than[a] > larger_than[b]; });
   const size_t n = style.discs.size();
   for (size_t i = 0; i < n; ++i) {
     if (!by_color) {
@@ -199,8 +199,7 @@ cv::Mat RenderHanoi(const HanoiStyle& style, const std::vector<Atom>& atoms, cv:
       if (it == disc_index.end()) break;
       const double rank = static_cast<double>(it->second);  // 0 = largest
       const double w = style.discs.size() > 1 ? max_w - rank * (max_w - min_w) / (n - 1) : max_w;
-      canvas.FillRect(cx - w / 2, level * disc_h, w, disc_h, style.colors[it->second], kEdge,
-                      edge);
+      canvas.FillRect(cx - w / 2, level * disc_h, w, disc_h, style.colors[it->second], kEdge, edge);
     }
   }
   return canvas.image();

@@ -6,10 +6,9 @@
 #ifndef SYMBOLIZER_SIM_SPRITE_SPRITE_RENDERERS_H_
 #define SYMBOLIZER_SIM_SPRITE_SPRITE_RENDERERS_H_
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "core/task/atom.h"
 #include "core/task/vocabulary.h"
@@ -40,9 +39,9 @@ BlocksStyle MakeBlocksStyle(const Vocabulary& vocabulary, const std::vector<Obje
 cv::Mat RenderBlocks(const BlocksStyle& style, const std::vector<Atom>& atoms, cv::Size size);
 
 struct HanoiStyle {
-  std::vector<std::string> pegs;    // left to right: sorted by name
-  std::vector<std::string> discs;   // largest first
-  std::vector<cv::Scalar> colors;   // per disc (BGR)
+  std::vector<std::string> pegs;   // left to right: sorted by name
+  std::vector<std::string> discs;  // largest first
+  std::vector<cv::Scalar> colors;  // per disc (BGR)
 };
 
 // Discs are the objects that occur as the second argument of `smaller` (in (smaller ?x ?y), y is

@@ -15,9 +15,12 @@ namespace {
 
 const char* WorldName(SpriteKind kind) {
   switch (kind) {
-    case SpriteKind::kBlocks: return "sprite-blocks";
-    case SpriteKind::kHanoi: return "sprite-hanoi";
-    case SpriteKind::kHanoiColor: return "sprite-hanoi-color";
+    case SpriteKind::kBlocks:
+      return "sprite-blocks";
+    case SpriteKind::kHanoi:
+      return "sprite-hanoi";
+    case SpriteKind::kHanoiColor:
+      return "sprite-hanoi-color";
   }
   return "sprite";
 }
@@ -33,10 +36,11 @@ absl::Status CheckRenderable(SpriteKind kind, const Vocabulary& vocabulary) {
   for (const auto& [name, arity] : needed) {
     const PredicateDef* p = vocabulary.FindPredicate(name);
     if (p == nullptr || p->params.size() != arity) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          WorldName(kind), " draws (", name, ") with ", arity,
-          " argument(s), but domain '", vocabulary.domain_name,
-          "' has no such predicate; use the built-in PDDLGym domain (empty domain) or world 'pddl'"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(WorldName(kind), " draws (", name, ") with ", arity,
+                       " argument(s), but domain '", vocabulary.domain_name,
+                       "' has no such predicate; use the built-in PDDLGym domain (empty domain) or "
+                       "world 'pddl'"));
     }
   }
   return absl::OkStatus();
@@ -50,8 +54,8 @@ class SpriteTask final : public WorldTask {
     if (kind_ == SpriteKind::kBlocks) {
       blocks_ = sprite::MakeBlocksStyle(pddl_->info().vocabulary, problem.objects, problem.init);
     } else {
-      hanoi_ = sprite::MakeHanoiStyle(problem.objects, problem.init,
-                                      kind_ == SpriteKind::kHanoiColor);
+      hanoi_ =
+          sprite::MakeHanoiStyle(problem.objects, problem.init, kind_ == SpriteKind::kHanoiColor);
     }
   }
 
@@ -68,7 +72,8 @@ class SpriteTask final : public WorldTask {
 
   absl::StatusOr<Observation> Render(StateView state, const RenderOptions& options) const override {
     SYM_RETURN_IF_ERROR(pddl_->CheckState(state));
-    SYM_ASSIGN_OR_RETURN(const render::ImageFormat format, render::ParseImageFormat(options.format));
+    SYM_ASSIGN_OR_RETURN(const render::ImageFormat format,
+                         render::ParseImageFormat(options.format));
     if (options.width < 0 || options.height < 0 || options.width > 8192 || options.height > 8192) {
       return absl::InvalidArgumentError("render size must be between 0 and 8192 pixels");
     }
@@ -116,8 +121,9 @@ TaskSpec Spec(SpriteKind kind, std::string problem) {
 absl::StatusOr<std::shared_ptr<const WorldTask>> SpriteWorld::Compile(const TaskSpec& spec) const {
   TaskSpec pddl_spec = spec;
   if (pddl_spec.domain_pddl.empty()) {
-    pddl_spec.domain_pddl = std::string(kind_ == SpriteKind::kBlocks ? sprite::PddlgymBlocksDomain()
-                                                                     : sprite::PddlgymHanoiDomain());
+    pddl_spec.domain_pddl =
+        std::string(kind_ == SpriteKind::kBlocks ? sprite::PddlgymBlocksDomain()
+                                                 : sprite::PddlgymHanoiDomain());
   }
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl, PddlTask::Compile(pddl_spec));
   SYM_RETURN_IF_ERROR(CheckRenderable(kind_, pddl->info().vocabulary));
@@ -131,7 +137,8 @@ std::vector<TaskSpec> SpriteWorldExamples(SpriteKind kind) {
       // Colour-named blocks as in SYMBOLIZER's grounding sets, then PDDLGym-style letters.
       out.push_back(Spec(kind, sprite::BlocksProblem({"blue", "green", "red", "yellow"}, 1,
                                                      "sprite_blocks_colors_4")));
-      out.push_back(Spec(kind, sprite::BlocksProblem(sprite::LetterNames(6), 7, "sprite_blocks_6")));
+      out.push_back(
+          Spec(kind, sprite::BlocksProblem(sprite::LetterNames(6), 7, "sprite_blocks_6")));
       break;
     case SpriteKind::kHanoi:
       out.push_back(Spec(kind, sprite::HanoiProblem({"peg1", "peg2", "peg3"}, {"d1", "d2", "d3"},
@@ -142,9 +149,9 @@ std::vector<TaskSpec> SpriteWorldExamples(SpriteKind kind) {
     case SpriteKind::kHanoiColor:
       out.push_back(Spec(kind, sprite::HanoiProblem({"left", "middle", "right"},
                                                     {"blue", "green", "red"}, "hanoi_color_3")));
-      out.push_back(Spec(kind, sprite::HanoiProblem({"left", "middle", "right"},
-                                                    {"yellow", "blue", "green", "red"},
-                                                    "hanoi_color_4")));
+      out.push_back(
+          Spec(kind, sprite::HanoiProblem({"left", "middle", "right"},
+                                          {"yellow", "blue", "green", "red"}, "hanoi_color_4")));
       break;
   }
   return out;
@@ -160,9 +167,9 @@ void RegisterSpriteWorlds(WorldRegistry& registry) {
        "Towers of Hanoi (hanoi.pddl) as sprites, 630x225, discs coloured by their names"},
   };
   for (const auto& [kind, description] : worlds) {
-    registry.Register(WorldEntry{
-        WorldName(kind), description, [kind = kind] { return std::make_unique<SpriteWorld>(kind); },
-        [kind = kind] { return SpriteWorldExamples(kind); }});
+    registry.Register(WorldEntry{WorldName(kind), description,
+                                 [kind = kind] { return std::make_unique<SpriteWorld>(kind); },
+                                 [kind = kind] { return SpriteWorldExamples(kind); }});
   }
 }
 

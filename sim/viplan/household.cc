@@ -40,8 +40,10 @@ void CompleteHouseholdInit(const pddl::Domain& domain, uint64_t seed, pddl::Prob
   // 1. Placement of loose movables.
   std::vector<std::string> furniture, containers;
   for (const Object& o : problem.objects) {
-    if (is_container(o)) containers.push_back(o.name);
-    else if (!is_movable(o)) furniture.push_back(o.name);
+    if (is_container(o))
+      containers.push_back(o.name);
+    else if (!is_movable(o))
+      furniture.push_back(o.name);
   }
   const std::vector<std::string>& supports = furniture.empty() ? containers : furniture;
   for (const Object& o : problem.objects) {
@@ -102,7 +104,8 @@ std::string DescribeHousehold(const Vocabulary& vocabulary, const std::vector<Ob
   lines.push_back(absl::StrCat("Objects: ", absl::StrJoin(names, ", "), "."));
   for (const Object& o : objects) {
     if (vocabulary.IsSubtype(o.type, "container")) {
-      lines.push_back(absl::StrCat(o.name, Has(holds, "open", {o.name}) ? " is open." : " is closed."));
+      lines.push_back(
+          absl::StrCat(o.name, Has(holds, "open", {o.name}) ? " is open." : " is closed."));
     }
   }
   for (const Atom& a : atoms) {

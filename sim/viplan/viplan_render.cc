@@ -62,13 +62,20 @@ std::vector<std::string> OrderColumns(std::vector<std::string> columns,
 std::optional<cv::Scalar> ViplanBlockColor(absl::string_view name) {
   if (name.size() != 1) return std::nullopt;
   switch (absl::ascii_tolower(name[0])) {
-    case 'r': return Rgb(255, 0, 0);
-    case 'g': return Rgb(0, 204, 0);
-    case 'b': return Rgb(0, 0, 204);
-    case 'y': return Rgb(255, 255, 0);
-    case 'o': return Rgb(255, 128, 0);
-    case 'p': return Rgb(51, 0, 128);
-    default: return std::nullopt;
+    case 'r':
+      return Rgb(255, 0, 0);
+    case 'g':
+      return Rgb(0, 204, 0);
+    case 'b':
+      return Rgb(0, 0, 204);
+    case 'y':
+      return Rgb(255, 255, 0);
+    case 'o':
+      return Rgb(255, 128, 0);
+    case 'p':
+      return Rgb(51, 0, 128);
+    default:
+      return std::nullopt;
   }
 }
 
@@ -98,7 +105,8 @@ ColumnsStyle MakeColumnsStyle(const Vocabulary& vocabulary, const std::vector<Ob
     }
   }
   // Room for every block in one column below the top margin.
-  style.cube = std::min(0.8, (kH - kTableTop - 0.35) / std::max<double>(1, style.blocks.size()) / 1.05);
+  style.cube =
+      std::min(0.8, (kH - kTableTop - 0.35) / std::max<double>(1, style.blocks.size()) / 1.05);
   return style;
 }
 
@@ -111,8 +119,10 @@ cv::Mat RenderColumns(const ColumnsStyle& style, const std::vector<Atom>& atoms,
   const double d = 0.3 * s;  // oblique depth offset
 
   // Table top (a slanted slab) and its front edge.
-  const cv::Point2d slab[4] = {{0.1, kTableTop - 0.45}, {kW - 0.1, kTableTop - 0.45},
-                               {kW - 0.4, kTableTop + 0.35}, {0.4, kTableTop + 0.35}};
+  const cv::Point2d slab[4] = {{0.1, kTableTop - 0.45},
+                               {kW - 0.1, kTableTop - 0.45},
+                               {kW - 0.4, kTableTop + 0.35},
+                               {0.4, kTableTop + 0.35}};
   canvas.FillPolygon(slab, 4, Rgb(196, 164, 120), Rgb(120, 90, 60), 1.5 * px);
   canvas.FillRect(0.1, kTableTop - 0.6, kW - 0.2, 0.15, Rgb(150, 115, 80), Rgb(120, 90, 60),
                   1.5 * px);
@@ -157,10 +167,10 @@ cv::Mat RenderColumns(const ColumnsStyle& style, const std::vector<Atom>& atoms,
     const double x0 = spacing * (static_cast<double>(k) + 0.5) - s / 2 - d / 2;
     const double y0 = kTableTop - 0.1 + level * s;
     const cv::Scalar& c = style.colors[i];
-    const cv::Point2d top[4] = {{x0, y0 + s}, {x0 + d, y0 + s + d}, {x0 + s + d, y0 + s + d},
-                                {x0 + s, y0 + s}};
-    const cv::Point2d side[4] = {{x0 + s, y0}, {x0 + s + d, y0 + d}, {x0 + s + d, y0 + s + d},
-                                 {x0 + s, y0 + s}};
+    const cv::Point2d top[4] = {
+        {x0, y0 + s}, {x0 + d, y0 + s + d}, {x0 + s + d, y0 + s + d}, {x0 + s, y0 + s}};
+    const cv::Point2d side[4] = {
+        {x0 + s, y0}, {x0 + s + d, y0 + d}, {x0 + s + d, y0 + s + d}, {x0 + s, y0 + s}};
     canvas.FillPolygon(top, 4, Mix(c, cv::Scalar(255, 255, 255), 0.35), kEdge, 1.2 * px);
     canvas.FillPolygon(side, 4, Mix(c, cv::Scalar(0, 0, 0), 0.35), kEdge, 1.2 * px);
     canvas.FillRect(x0, y0, s, s, c, kEdge, 1.2 * px);

@@ -5,11 +5,10 @@
 #ifndef SYMBOLIZER_SIM_VIPLAN_VIPLAN_RENDER_H_
 #define SYMBOLIZER_SIM_VIPLAN_VIPLAN_RENDER_H_
 
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "absl/strings/string_view.h"
 #include "core/task/atom.h"

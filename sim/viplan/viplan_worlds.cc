@@ -1,9 +1,8 @@
 #include "sim/viplan/viplan_worlds.h"
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
-
-#include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
 #include "core/util/status_macros.h"
@@ -67,7 +66,8 @@ class ColumnsTask final : public WrappedTask {
   absl::StatusOr<Observation> Render(StateView state, const RenderOptions& options) const override {
     SYM_RETURN_IF_ERROR(pddl_->CheckState(state));
     SYM_RETURN_IF_ERROR(CheckSize(options));
-    SYM_ASSIGN_OR_RETURN(const render::ImageFormat format, render::ParseImageFormat(options.format));
+    SYM_ASSIGN_OR_RETURN(const render::ImageFormat format,
+                         render::ParseImageFormat(options.format));
     Observation obs;
     obs.truth = Truth(state);
     const cv::Mat image = viplan::RenderColumns(
@@ -99,9 +99,10 @@ absl::Status NeedPredicate(const Vocabulary& v, absl::string_view world, absl::s
                            size_t arity) {
   const PredicateDef* p = v.FindPredicate(name);
   if (p == nullptr || p->params.size() != arity) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        world, " needs predicate (", name, ") with ", arity, " argument(s); domain '",
-        v.domain_name, "' has none; use the built-in ViPlan domain (empty domain) or world 'pddl'"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(world, " needs predicate (", name, ") with ", arity, " argument(s); domain '",
+                     v.domain_name,
+                     "' has none; use the built-in ViPlan domain (empty domain) or world 'pddl'"));
   }
   return absl::OkStatus();
 }
@@ -111,7 +112,8 @@ absl::Status NeedPredicate(const Vocabulary& v, absl::string_view world, absl::s
 absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanBlocksWorld::Compile(
     const TaskSpec& spec) const {
   TaskSpec pddl_spec = spec;
-  if (pddl_spec.domain_pddl.empty()) pddl_spec.domain_pddl = std::string(viplan::ViplanBlocksDomain());
+  if (pddl_spec.domain_pddl.empty())
+    pddl_spec.domain_pddl = std::string(viplan::ViplanBlocksDomain());
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl, PddlTask::Compile(pddl_spec));
   const Vocabulary& v = pddl->info().vocabulary;
   SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-blocks", "on", 2));
@@ -137,9 +139,9 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanHouseholdWorld::Compile(
       } else if (key == "all_atoms" && value.is_boolean()) {
         options.all_atoms = value.get<bool>();
       } else {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "viplan-household: bad option '", key,
-            "' (known: seed, a non-negative integer; all_atoms, a boolean)"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("viplan-household: bad option '", key,
+                         "' (known: seed, a non-negative integer; all_atoms, a boolean)"));
       }
     }
   }

@@ -1,11 +1,12 @@
 // `symbolizer render` logic on real files: initial image, a plan's per-step images and strip,
 // JPEG output, text worlds, and the errors a user sees for bad plans.
+#include "client/cli/render_command.h"
+
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "client/cli/render_command.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "sim/render/image.h"
@@ -60,7 +61,8 @@ TEST_F(RenderCommandTest, PlanGivesOneImagePerStepAndAStrip) {
   r.world = "viplan-blocks";
   r.problem_path = SharedPath("data/viplan/blocksworld/problems/simple/simple_problem_3.pddl");
   // The reference plan from metadata.json, in the CLI's accepted spellings.
-  r.plan_path = Write("plan.txt", "; reference plan\n(moveblock o c2)\nmoveblock(r, c4)\n\nmoveblock y c1\n");
+  r.plan_path =
+      Write("plan.txt", "; reference plan\n(moveblock o c2)\nmoveblock(r, c4)\n\nmoveblock y c1\n");
   r.out_path = Path("run.png");
   auto written = RunRender(registry_, r);
   ASSERT_TRUE(written.ok()) << written.status();
@@ -103,7 +105,8 @@ TEST_F(RenderCommandTest, BadPlansNameTheStep) {
 TEST_F(RenderCommandTest, HanoiAndBlocksPlans) {
   RenderRequest r;
   r.world = "sprite-hanoi-color";
-  r.problem_path = Write("colors.pddl", sim::SpriteWorldExamples(sim::SpriteKind::kHanoiColor)[0].problem_pddl);
+  r.problem_path =
+      Write("colors.pddl", sim::SpriteWorldExamples(sim::SpriteKind::kHanoiColor)[0].problem_pddl);
   r.plan_path = Write("hanoi.txt", "(move blue green right)\n(move green red middle)\n");
   r.out_path = Path("hanoi.png");
   auto written = RunRender(registry_, r);

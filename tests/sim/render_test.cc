@@ -1,8 +1,7 @@
 // Image utilities and the PDDLGym-style renderers, checked on real pixels and real encodings.
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "absl/strings/str_cat.h"
 #include "core/task/atom.h"
@@ -66,8 +65,8 @@ TEST(ImageTest, EncodeDecodeRoundTripAndSignatures) {
   cv::randu(grey, 0, 256);
   auto grey_png = render::EncodeImage(grey, render::ImageFormat::kPng);
   ASSERT_TRUE(grey_png.ok());
-  cv::Mat grey_back = cv::imdecode(std::vector<uchar>(grey_png->begin(), grey_png->end()),
-                                   cv::IMREAD_UNCHANGED);
+  cv::Mat grey_back =
+      cv::imdecode(std::vector<uchar>(grey_png->begin(), grey_png->end()), cv::IMREAD_UNCHANGED);
   ASSERT_EQ(grey_back.type(), CV_8UC1);
   EXPECT_EQ(cv::norm(grey_back, grey, cv::NORM_INF), 0);
   EXPECT_FALSE(render::EncodeImage(cv::Mat(4, 4, CV_32FC3), render::ImageFormat::kPng).ok());
@@ -98,7 +97,8 @@ TEST(ColorsTest, NamesAndPalettes) {
   EXPECT_EQ(palette[0], Rgb(230, 26, 26));
   EXPECT_EQ(palette[11], Rgb(16, 155, 122));
   for (size_t i = 0; i < palette.size(); ++i) {
-    for (size_t j = i + 1; j < palette.size(); ++j) EXPECT_NE(palette[i], palette[j]) << i << " " << j;
+    for (size_t j = i + 1; j < palette.size(); ++j)
+      EXPECT_NE(palette[i], palette[j]) << i << " " << j;
   }
 }
 
@@ -112,8 +112,8 @@ TEST(CanvasTest, MapsUnitsWithEqualAspectCentred) {
 TEST(SpriteRendererTest, BlocksFollowPddlgymLayout) {
   Vocabulary vocabulary;
   vocabulary.types = {TypeDef{"block", {}}, TypeDef{"robot", {}}};
-  std::vector<Object> objects{{"d", "block"}, {"b", "block"}, {"a", "block"}, {"c", "block"},
-                              {"robot", "robot"}};
+  std::vector<Object> objects{
+      {"d", "block"}, {"b", "block"}, {"a", "block"}, {"c", "block"}, {"robot", "robot"}};
   auto init = Atoms({"(on a b)", "(on b c)", "(ontable c)", "(holding d)", "(clear a)"});
   sprite::BlocksStyle style = sprite::MakeBlocksStyle(vocabulary, objects, init);
   ASSERT_THAT(style.blocks, testing::ElementsAre("a", "b", "c", "d"));
@@ -123,15 +123,17 @@ TEST(SpriteRendererTest, BlocksFollowPddlgymLayout) {
   ASSERT_EQ(image.size(), cv::Size(480, 480));
   // Scale 480/3.3 px per unit; pixel of unit point (x, y) = ((x+.05)s, 480-(y+.05)s).
   const double s = 480 / 3.3;
-  auto px = [&](double x, double y) { return At(image, int((x + 0.05) * s), int(480 - (y + 0.05) * s)); };
-  EXPECT_EQ(px(1.6, 0.2), Bgr(Rgb(128, 51, 0)));          // table
+  auto px = [&](double x, double y) {
+    return At(image, int((x + 0.05) * s), int(480 - (y + 0.05) * s));
+  };
+  EXPECT_EQ(px(1.6, 0.2), Bgr(Rgb(128, 51, 0)));  // table
   // The pile c, b, a stands in c's slot (index 2): x from 0.08 + 2 * 0.8, blocks 0.44 tall.
   EXPECT_EQ(px(2.0, 0.48 + 0.22), Bgr(style.colors[2]));  // c at the bottom
   EXPECT_EQ(px(2.0, 0.48 + 0.44 + 0.22), Bgr(style.colors[1]));
   EXPECT_EQ(px(2.0, 0.48 + 0.88 + 0.22), Bgr(style.colors[0]));
-  EXPECT_EQ(px(0.4, 0.7), cv::Vec3b(255, 255, 255));      // a's slot is empty
-  EXPECT_EQ(px(1.2, 3.05), Bgr(Rgb(102, 102, 102)));      // robot bar beside the held block
-  EXPECT_EQ(px(1.6, 2.9), Bgr(style.colors[3]));          // d held, overlapping the bar
+  EXPECT_EQ(px(0.4, 0.7), cv::Vec3b(255, 255, 255));  // a's slot is empty
+  EXPECT_EQ(px(1.2, 3.05), Bgr(Rgb(102, 102, 102)));  // robot bar beside the held block
+  EXPECT_EQ(px(1.6, 2.9), Bgr(style.colors[3]));      // d held, overlapping the bar
   EXPECT_EQ(px(1.6, 2.6), cv::Vec3b(255, 255, 255));
 
   cv::Mat big = sprite::RenderBlocks(style, init, cv::Size(960, 960));
@@ -165,11 +167,11 @@ TEST(SpriteRendererTest, BlocksNamedByColourUseThatColour) {
 
 TEST(SpriteRendererTest, HanoiDiscWidthsBySize) {
   std::vector<Object> objects{{"peg1"}, {"peg2"}, {"peg3"}, {"d1"}, {"d2"}, {"d3"}};
-  auto init = Atoms({"(smaller peg1 d1)", "(smaller peg1 d2)", "(smaller peg1 d3)",
-                     "(smaller peg2 d1)", "(smaller peg2 d2)", "(smaller peg2 d3)",
-                     "(smaller peg3 d1)", "(smaller peg3 d2)", "(smaller peg3 d3)",
-                     "(smaller d2 d1)", "(smaller d3 d1)", "(smaller d3 d2)",
-                     "(on d3 peg1)", "(on d2 d3)", "(on d1 peg3)"});
+  auto init =
+      Atoms({"(smaller peg1 d1)", "(smaller peg1 d2)", "(smaller peg1 d3)", "(smaller peg2 d1)",
+             "(smaller peg2 d2)", "(smaller peg2 d3)", "(smaller peg3 d1)", "(smaller peg3 d2)",
+             "(smaller peg3 d3)", "(smaller d2 d1)", "(smaller d3 d1)", "(smaller d3 d2)",
+             "(on d3 peg1)", "(on d2 d3)", "(on d1 peg3)"});
   sprite::HanoiStyle style = sprite::MakeHanoiStyle(objects, init, false);
   ASSERT_THAT(style.pegs, testing::ElementsAre("peg1", "peg2", "peg3"));
   ASSERT_THAT(style.discs, testing::ElementsAre("d3", "d2", "d1"));

@@ -251,8 +251,9 @@ TEST_P(WorldConformanceTest, GroundTruthAgreesWithPddlModelOnRandomWalks) {
   auto pddl_world = registry_.Find("pddl");
   if (!pddl_world.ok()) GTEST_SKIP() << "no pddl world in this build";
   if (GetParam().spec.domain_pddl.empty()) GTEST_SKIP() << "example without domain text";
-  auto model = (*pddl_world)->Compile(TaskSpec{"pddl", GetParam().spec.domain_pddl,
-                                               GetParam().spec.problem_pddl, "{\"all_atoms\": true}"});
+  auto model = (*pddl_world)
+                   ->Compile(TaskSpec{"pddl", GetParam().spec.domain_pddl,
+                                      GetParam().spec.problem_pddl, "{\"all_atoms\": true}"});
   ASSERT_TRUE(model.ok()) << model.status();
   const TaskInfo& info = task_->info();
   const TaskInfo& model_info = (*model)->info();

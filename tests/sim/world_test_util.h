@@ -47,7 +47,8 @@ inline std::optional<std::vector<ActionId>> BfsPlan(const WorldTask& task,
     if (!task.Expand(absl::MakeConstSpan(&view, 1), out).ok()) return std::nullopt;
     for (size_t j = 0; j < out.num_successors(); ++j) {
       State s(out.successor(j));
-      if (seen.emplace(s.bits, nodes.size()).second) nodes.push_back({std::move(s), i, out.action[j]});
+      if (seen.emplace(s.bits, nodes.size()).second)
+        nodes.push_back({std::move(s), i, out.action[j]});
     }
   }
   return std::nullopt;

@@ -2,10 +2,9 @@
 // splits compile, are solvable through the worlds' successor function, render recognisable
 // images (pixels checked where the layout puts each object) and reject specs they cannot draw.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
@@ -103,7 +102,8 @@ TEST(SpriteWorldsTest, ExamplesAreSolvableAndRender) {
       ASSERT_NE(task, nullptr);
       auto plan = BfsPlan(*task);
       ASSERT_TRUE(plan.has_value()) << spec.problem_pddl;
-      const cv::Size expected = kind == SpriteKind::kBlocks ? cv::Size(480, 480) : cv::Size(630, 225);
+      const cv::Size expected =
+          kind == SpriteKind::kBlocks ? cv::Size(480, 480) : cv::Size(630, 225);
       EXPECT_EQ(Image(*task, task->info().initial).size(), expected);
     }
   }
@@ -181,8 +181,9 @@ TEST(SpriteWorldsTest, RenderOptionsAndRejections) {
 
   // A hanoi domain cannot be drawn as blocks; a malformed problem is INVALID_ARGUMENT.
   SpriteWorld blocks(SpriteKind::kBlocks);
-  auto wrong = blocks.Compile(TaskSpec{"sprite-blocks", std::string(sprite::PddlgymHanoiDomain()),
-                                       SpriteWorldExamples(SpriteKind::kHanoi)[0].problem_pddl, ""});
+  auto wrong =
+      blocks.Compile(TaskSpec{"sprite-blocks", std::string(sprite::PddlgymHanoiDomain()),
+                              SpriteWorldExamples(SpriteKind::kHanoi)[0].problem_pddl, ""});
   EXPECT_EQ(wrong.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(wrong.status().message(), testing::HasSubstr("ontable"));
   EXPECT_EQ(blocks.Compile(TaskSpec{"sprite-blocks", "", "(define (problem", ""}).status().code(),
@@ -192,7 +193,8 @@ TEST(SpriteWorldsTest, RenderOptionsAndRejections) {
 TEST(ViplanWorldsTest, SimpleSplitSolvableWithOptimalLengthsAndReferencePlansValid) {
   ViplanBlocksWorld world;
   const nlohmann::json metadata = nlohmann::json::parse(
-      ReadFile(SharedPath("data/viplan/blocksworld/problems/simple/metadata.json")), nullptr, false);
+      ReadFile(SharedPath("data/viplan/blocksworld/problems/simple/metadata.json")), nullptr,
+      false);
   ASSERT_FALSE(metadata.is_discarded());
   int files = 0;
   for (const std::string& file : PddlFiles("data/viplan/blocksworld/problems/simple")) {
@@ -206,7 +208,8 @@ TEST(ViplanWorldsTest, SimpleSplitSolvableWithOptimalLengthsAndReferencePlansVal
     const std::string name = std::filesystem::path(file).stem().string();
     ASSERT_TRUE(metadata.contains(name));
     std::vector<std::string> reference;
-    for (const auto& a : metadata[name]["reference_plan"]) reference.push_back(a.get<std::string>());
+    for (const auto& a : metadata[name]["reference_plan"])
+      reference.push_back(a.get<std::string>());
     EXPECT_TRUE(task->info().IsGoal(RunPlan(*task, reference).view())) << name;
     EXPECT_GE(reference.size(), plan->size());
   }
@@ -216,8 +219,12 @@ TEST(ViplanWorldsTest, SimpleSplitSolvableWithOptimalLengthsAndReferencePlansVal
 
 TEST(ViplanWorldsTest, ColumnsImageShowsBlocksInTheirColumns) {
   ViplanBlocksWorld world;
-  auto task = MustCompile(world, TaskSpec{"viplan-blocks", "",
-      ReadFile(SharedPath("data/viplan/blocksworld/problems/simple/simple_problem_3.pddl")), ""});
+  auto task = MustCompile(
+      world,
+      TaskSpec{
+          "viplan-blocks", "",
+          ReadFile(SharedPath("data/viplan/blocksworld/problems/simple/simple_problem_3.pddl")),
+          ""});
   ASSERT_NE(task, nullptr);
   cv::Mat image = Image(*task, task->info().initial);
   ASSERT_EQ(image.size(), cv::Size(600, 400));
@@ -225,7 +232,8 @@ TEST(ViplanWorldsTest, ColumnsImageShowsBlocksInTheirColumns) {
   auto count = [&](int column, cv::Vec3b color) {
     int n = 0;
     for (int y = 0; y < image.rows; ++y) {
-      for (int x = column * 150; x < (column + 1) * 150; ++x) n += image.at<cv::Vec3b>(y, x) == color;
+      for (int x = column * 150; x < (column + 1) * 150; ++x)
+        n += image.at<cv::Vec3b>(y, x) == color;
     }
     return n;
   };
@@ -270,16 +278,17 @@ TEST(ViplanWorldsTest, HouseholdSimpleTasksSolvableWithTextObservations) {
   EXPECT_THAT(obs->text, testing::HasSubstr("Your hand is empty."));
   EXPECT_THAT(obs->text, testing::Not(testing::HasSubstr("Within reach: bowl_1")));
   EXPECT_EQ(world.Compile(TaskSpec{"viplan-household", "", drawers.problem_pddl, "{\"colour\": 1}"})
-                .status().code(),
+                .status()
+                .code(),
             absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(world.Compile(TaskSpec{"viplan-household", "", drawers.problem_pddl, "{"})
-                .status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(
+      world.Compile(TaskSpec{"viplan-household", "", drawers.problem_pddl, "{"}).status().code(),
+      absl::StatusCode::kInvalidArgument);
 }
 
 TEST(ViplanWorldsTest, SceneGeneratorFollowsItsRules) {
-  auto domain = pddl::ParseDomain(
-      ReadFile(SharedPath("data/viplan/household/domain.pddl")), "domain");
+  auto domain =
+      pddl::ParseDomain(ReadFile(SharedPath("data/viplan/household/domain.pddl")), "domain");
   ASSERT_TRUE(domain.ok()) << domain.status();
   const std::string text = R"((define (problem p) (:domain igibson)
       (:objects apple_1 knife_1 - movable table_1 counter_1 - object fridge_1 - container)
