@@ -12,6 +12,8 @@ target_link_libraries(sym_client PUBLIC sym_proto sym_proto_convert sym_groundin
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()
+# The evaluation harness; its `eval` command joins the CLI (client/cli/CMakeLists.txt).
+add_subdirectory(eval)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
   add_subdirectory(python)
 endif()

@@ -6,7 +6,7 @@ target_link_libraries(sym_cli_flags PUBLIC sym_server_common sym_search absl::fl
 set(cli_srcs main.cc plan_command.cc list_commands.cc)
 set(cli_defs "")
 # Commands other issues add: client/cli/<name>_command.cc with int Run<Name>Command(argc, argv).
-foreach(cmd render ground eval)
+foreach(cmd render ground)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${cmd}_command.cc)
     list(APPEND cli_srcs ${cmd}_command.cc)
     string(TOUPPER ${cmd} upper)

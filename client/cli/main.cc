@@ -17,7 +17,7 @@
 #include "client/cli/ground_command.h"
 #endif
 #if HAVE_EVAL_COMMAND
-#include "client/cli/eval_command.h"
+#include "client/eval/eval_command.h"
 #endif
 
 namespace {

@@ -183,7 +183,13 @@ int RunPlanCommand(int argc, char** argv) {
   } else {
     PrintText(*reply);
   }
-  return reply->response.outcome() == v1::OUTCOME_SOLVED ? 0 : 1;
+  // A plan the simulator's replay rejects is not a plan a robot should run.
+  const bool solved = reply->response.outcome() == v1::OUTCOME_SOLVED;
+  if (solved && !reply->response.validated()) {
+    std::cerr << "symbolizer plan: the plan did not validate when replayed in the simulator\n";
+    return 1;
+  }
+  return solved ? 0 : 1;
 }
 
 }  // namespace symbolizer::cli

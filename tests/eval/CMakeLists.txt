@@ -1,8 +1,4 @@
-# Evaluation harness tests. client/CMakeLists.txt does not add client/eval (yet), so it is added
-# from here when nobody else did.
-if(NOT TARGET sym_eval_harness AND EXISTS ${PROJECT_SOURCE_DIR}/client/eval/CMakeLists.txt)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/client/eval ${PROJECT_BINARY_DIR}/client/eval)
-endif()
+# Evaluation harness tests (client/eval; not built without gRPC or without the worlds).
 if(NOT TARGET sym_eval_harness)
   return()
 endif()
