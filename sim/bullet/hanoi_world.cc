@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "btBulletDynamicsCommon.h"
+#include "core/pddl/sexpr.h"
 #include "core/util/status_macros.h"
 #include "sim/bullet/bullet_worlds.h"
 
@@ -24,6 +25,30 @@ const char kHanoiDomain[] = R"((define (domain hanoi)
 
 namespace {
 
+// PDDLGym's hanoi.pddl: the same dynamics, plus "action literals" (move ?disc ?to) listed in
+// :init that gate every move. Chosen when the problem's :init has such literals.
+const char kHanoiMoveLiteralsDomain[] = R"((define (domain hanoi)
+  (:requirements :strips)
+  (:predicates (clear ?x) (on ?x ?y) (smaller ?x ?y) (move ?disc ?to))
+  (:action move
+    :parameters (?disc ?from ?to)
+    :precondition (and (move ?disc ?to) (smaller ?to ?disc) (on ?disc ?from) (clear ?disc)
+                       (clear ?to))
+    :effect (and (clear ?from) (on ?disc ?to) (not (on ?disc ?from)) (not (clear ?to)))))
+)";
+
+bool HasMoveLiterals(absl::string_view problem) {
+  absl::StatusOr<pddl::SExpr> e = pddl::ReadSExpr(problem, "problem");
+  if (!e.ok()) return false;
+  for (const pddl::SExpr& section : e->items) {
+    if (!section.HeadIs(":init")) continue;
+    for (const pddl::SExpr& atom : section.items) {
+      if (atom.HeadIs("move")) return true;
+    }
+  }
+  return false;
+}
+
 constexpr float kHalfThick = 0.01f;  // 2 cm disks
 constexpr float kMinRadius = 0.02f;
 constexpr float kRadiusStep = 0.008f;
@@ -38,7 +63,10 @@ class HanoiTask final : public PhysicsTask {
     nlohmann::json extra;
     SYM_ASSIGN_OR_RETURN(ViewOptions view,
                          ParseViewOptions(spec.options_json, {"max_settle_steps"}, &extra));
-    const std::string& domain_text = spec.domain_pddl.empty() ? kHanoiDomain : spec.domain_pddl;
+    const std::string domain_text =
+        !spec.domain_pddl.empty()               ? spec.domain_pddl
+        : HasMoveLiterals(spec.problem_pddl) ? kHanoiMoveLiteralsDomain
+                                             : kHanoiDomain;
     SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
     SYM_ASSIGN_OR_RETURN(pddl::Problem problem, pddl::ParseProblem(spec.problem_pddl, domain, "problem"));
     SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,

@@ -382,6 +382,17 @@ TEST(BulletHanoiTest, PddlgymProblemsCompileAndWalk) {
   }
 }
 
+TEST(BulletHanoiTest, PddlgymProblemWithMoveLiteralsNeedsNoDomain) {
+  std::string problem =
+      ReadFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/hanoi/problem1.pddl");
+  ASSERT_FALSE(problem.empty());
+  absl::StatusOr<std::shared_ptr<const PhysicsTask>> t =
+      CompileBulletHanoi(TaskSpec{"bullet-hanoi", "", problem, "{}"});
+  ASSERT_TRUE(t.ok()) << t.status();
+  EXPECT_NE((*t)->symbolic().domain().FindPredicate("move"), nullptr);
+  RandomWalkAgrees(**t, 30, 2);
+}
+
 TEST(BulletHanoiTest, RejectsScenesItCannotBuild) {
   auto make = [](const std::string& init) {
     return "(define (problem h) (:domain hanoi) (:objects p1 p2 p3 d1 d2) (:init (smaller p1 d1) "
