@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 
 namespace symbolizer::client {
@@ -10,6 +11,8 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target, int max_me
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(max_message_bytes);
   args.SetMaxSendMessageSize(max_message_bytes);
+  // A DNS name may stand for many replicas (a headless Service): spread calls over all of them.
+  if (absl::StartsWith(target, "dns:///")) args.SetLoadBalancingPolicyName("round_robin");
   return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
 }
 
