@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/pddl/pddl.h"
+#include "core/task/type_hierarchy.h"
 #include "core/util/status_macros.h"
 
 namespace symbolizer::pddl {
@@ -37,23 +38,7 @@ const PredicateDef* Domain::FindPredicate(absl::string_view n) const {
 }
 
 bool Domain::IsSubtype(absl::string_view type, absl::string_view ancestor) const {
-  if (ancestor == kRootType || type == ancestor) return true;
-  // Types are acyclic (checked by the parser), so the walk ends.
-  std::vector<std::string> frontier{std::string(type)};
-  for (size_t depth = 0; depth <= types.size() && !frontier.empty(); ++depth) {
-    std::vector<std::string> next;
-    for (const std::string& t : frontier) {
-      for (const TypeDef& def : types) {
-        if (def.name != t) continue;
-        for (const std::string& p : def.parents) {
-          if (p == ancestor) return true;
-          next.push_back(p);
-        }
-      }
-    }
-    frontier = std::move(next);
-  }
-  return false;
+  return IsSubtypeIn(types, type, ancestor);
 }
 
 std::optional<std::vector<Atom>> Problem::GoalLiterals() const {

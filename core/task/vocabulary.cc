@@ -3,10 +3,12 @@
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
+#include "core/task/type_hierarchy.h"
 
 namespace symbolizer {
 
-bool Vocabulary::IsSubtype(absl::string_view type, absl::string_view ancestor) const {
+bool IsSubtypeIn(const std::vector<TypeDef>& types, absl::string_view type,
+                 absl::string_view ancestor) {
   if (ancestor == kRootType || type == ancestor) return true;
   // Walk up the hierarchy; the depth bound guards against cyclic declarations.
   std::vector<absl::string_view> frontier{type};
@@ -24,6 +26,10 @@ bool Vocabulary::IsSubtype(absl::string_view type, absl::string_view ancestor) c
     frontier = std::move(next);
   }
   return false;
+}
+
+bool Vocabulary::IsSubtype(absl::string_view type, absl::string_view ancestor) const {
+  return IsSubtypeIn(types, type, ancestor);
 }
 
 const PredicateDef* Vocabulary::FindPredicate(absl::string_view name) const {
