@@ -1,5 +1,6 @@
-# 2D drawing helpers on OpenCV images and image encoding (PNG / JPEG), shared by every renderer.
-add_library(sym_render image.cc canvas.cc colors.cc)
+# 2D drawing helpers on OpenCV images, image encoding (PNG / JPEG, animated GIF) and frame
+# strips, shared by every renderer and the CLI's plan pictures.
+add_library(sym_render image.cc canvas.cc colors.cc gif.cc strip.cc)
 find_package(ZLIB REQUIRED)
 target_link_libraries(sym_render PUBLIC sym_util absl::span absl::strings ${OpenCV_LIBS} PRIVATE ZLIB::ZLIB)
 target_include_directories(sym_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

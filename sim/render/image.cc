@@ -11,6 +11,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "sim/render/strip.h"
 
 namespace symbolizer::sim::render {
 namespace {
@@ -149,39 +150,10 @@ absl::StatusOr<cv::Mat> DecodeImage(absl::string_view bytes) {
 }
 
 cv::Mat HorizontalStrip(absl::Span<const cv::Mat> images, int gap, const cv::Scalar& background) {
-  gap = std::max(gap, 0);
-  int height = 0;
-  for (const cv::Mat& m : images) height = std::max(height, m.rows);
-  if (images.empty() || height == 0) return cv::Mat();
-  std::vector<cv::Mat> scaled;
-  int width = gap;
-  for (const cv::Mat& m : images) {
-    if (m.empty()) continue;
-    cv::Mat bgr;
-    if (m.channels() == 1) {
-      cv::cvtColor(m, bgr, cv::COLOR_GRAY2BGR);
-    } else if (m.channels() == 4) {
-      cv::cvtColor(m, bgr, cv::COLOR_BGRA2BGR);
-    } else {
-      bgr = m;
-    }
-    if (bgr.rows != height) {
-      const int w = std::max(
-          1, static_cast<int>(std::lround(static_cast<double>(bgr.cols) * height / bgr.rows)));
-      cv::Mat resized;
-      cv::resize(bgr, resized, cv::Size(w, height), 0, 0, cv::INTER_AREA);
-      bgr = resized;
-    }
-    width += bgr.cols + gap;
-    scaled.push_back(bgr);
-  }
-  cv::Mat strip(height + 2 * gap, width, CV_8UC3, background);
-  int x = gap;
-  for (const cv::Mat& m : scaled) {
-    m.copyTo(strip(cv::Rect(x, gap, m.cols, m.rows)));
-    x += m.cols + gap;
-  }
-  return strip;
+  StripOptions options;
+  options.gap = gap;
+  options.background = background;
+  return FrameStrip(images, options);
 }
 
 }  // namespace symbolizer::sim::render

@@ -39,6 +39,7 @@ absl::StatusOr<cv::Mat> DecodeImage(absl::string_view bytes);
 
 // The images side by side, each scaled to the tallest height (aspect kept), separated by
 // `gap` pixels of `background` and framed by the same margin. Empty input gives an empty Mat.
+// The one-row case of FrameStrip (strip.h), which also wraps into rows.
 cv::Mat HorizontalStrip(absl::Span<const cv::Mat> images, int gap = 8,
                         const cv::Scalar& background = cv::Scalar(255, 255, 255));
 

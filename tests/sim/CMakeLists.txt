@@ -16,3 +16,8 @@ if(TARGET sym_worlds)
   symbolizer_test(NAME world_conformance_test SRCS world_conformance_test.cc
     DEPS sym_worlds sym_render LABELS conformance)
 endif()
+# The GIF encoder, decoded by an independent decoder (giflib), and plan strips.
+find_package(GIF)
+if(GIF_FOUND)
+  symbolizer_test(NAME gif_test SRCS gif_test.cc DEPS sym_render GIF::GIF LABELS unit)
+endif()
