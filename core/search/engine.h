@@ -127,13 +127,17 @@ class OptionReader {
   std::vector<std::string> used_;
 };
 
-// Engine factories (engines_best_first.cc, engines_width.cc).
+// Engine factories (engines_best_first.cc, engines_width.cc, engine_custom_heuristic.cc).
 absl::StatusOr<std::unique_ptr<Engine>> MakeBestFirstEngine(const std::string& name,
                                                             const EngineOptions& options,
                                                             const EngineEnv& env);
 absl::StatusOr<std::unique_ptr<Engine>> MakeWidthEngine(const std::string& name,
                                                        const EngineOptions& options,
                                                        const EngineEnv& env);
+// gbfs-custom (engine_custom_heuristic.cc): needs env.control.evaluator.
+absl::StatusOr<std::unique_ptr<Engine>> MakeCustomHeuristicEngine(const std::string& name,
+                                                                  const EngineOptions& options,
+                                                                  const EngineEnv& env);
 
 // Default cap on the novelty tables' memory, overridable with option novelty_memory_mb.
 inline constexpr int64_t kDefaultNoveltyMemoryMb = 512;

@@ -37,6 +37,10 @@ std::vector<EngineEntry> BuiltinEngines() {
         "count second (BFWS(f5)-style; options width, novelty_memory_mb)"},
        MakeBestFirstEngine},
       {{"gbfs", "greedy best-first on goal count, FIFO ties, no reopening"}, MakeBestFirstEngine},
+      {{"gbfs-custom",
+        "greedy best-first on a caller-supplied state evaluator (e.g. a VLM's estimate; the "
+        "eval's vlm-heuristic baseline), ties by goal count; without one, goal count"},
+       search::MakeCustomHeuristicEngine},
       {{"gbfs-novelty",
         "greedy best-first on goal count, ties by novelty rank (width 1, then 2)"},
        MakeBestFirstEngine},

@@ -13,6 +13,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "absl/types/span.h"
 #include "core/successor/successor_generator.h"
 #include "core/task/task.h"
 #include "core/util/deadline.h"
@@ -64,6 +65,18 @@ struct SearchProgress {
   double elapsed_seconds = 0;
 };
 
+// A caller-supplied heuristic, for engines that take one (`gbfs-custom`): one estimate per
+// state of `task` (lower is closer to the goal), e.g. a model's guess of the steps left. It may
+// fail (a remote model is unreachable, say); the search then fails with that status, except
+// CANCELLED / DEADLINE_EXCEEDED caused by the search's own flag or deadline, which are outcomes.
+class StateEvaluator {
+ public:
+  virtual ~StateEvaluator() = default;
+  // Fills `values` with one estimate >= 0 per state, in order.
+  virtual absl::Status Evaluate(const TaskInfo& task, absl::Span<const StateView> states,
+                                std::vector<int64_t>& values) = 0;
+};
+
 struct SearchControl {
   Budget budget;
   Deadline deadline = Deadline::Infinite();
@@ -71,6 +84,8 @@ struct SearchControl {
   // Called from the searching thread about every `progress_interval`.
   std::function<void(const SearchProgress&)> on_progress;
   absl::Duration progress_interval = absl::Milliseconds(250);
+  // Borrowed; used only by engines that take a caller's heuristic (gbfs-custom).
+  StateEvaluator* evaluator = nullptr;
 };
 
 // Engine options as name -> value text, e.g. {"width", "2"}.

@@ -2,6 +2,8 @@
 # (once that world is in the build).
 symbolizer_test(NAME search_engines_test SRCS engines_test.cc DEPS sym_search LABELS search)
 symbolizer_test(NAME search_structures_test SRCS structures_test.cc DEPS sym_search LABELS search)
+symbolizer_test(NAME search_custom_heuristic_test SRCS custom_heuristic_test.cc DEPS sym_search
+  LABELS search)
 if(TARGET sym_pddl_world AND TARGET sym_generators)
   symbolizer_test(NAME search_pddl_test SRCS pddl_search_test.cc DEPS sym_search sym_pddl_world
     LABELS search)

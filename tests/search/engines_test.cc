@@ -18,8 +18,8 @@ using testing_search::Grid;
 using testing_search::Maze;
 using testing_search::Switches;
 
-const std::vector<std::string> kAllEngines = {"astar", "bfs", "bfws", "gbfs", "gbfs-novelty",
-                                              "iw1", "iw2", "siw", "symbolizer"};
+const std::vector<std::string> kAllEngines = {"astar", "bfs", "bfws", "gbfs", "gbfs-custom",
+                                              "gbfs-novelty", "iw1", "iw2", "siw", "symbolizer"};
 
 SearchResult Search(const std::string& engine, const TaskInfo& task, FnSuccessors& succ,
                  const SearchControl& control = {}, const EngineOptions& options = {}) {
