@@ -38,27 +38,48 @@ uint32_t NoveltyTable::AssignCompact(uint32_t atom) {
   uint32_t& id = compact_[atom];
   if (id != kNoId) return id;
   id = num_compact_++;
-  if (dense_) {
-    const uint64_t m = num_compact_;
-    const size_t need = static_cast<size_t>((m * (m - 1) / 2 + 63) / 64);
-    if (need * sizeof(uint64_t) <= max_pair_bytes_) {
-      if (need > pairs_.size()) pairs_.resize(std::max(need, pairs_.size() * 3 / 2));
-    } else {
-      // Over the cap: move the pairs seen so far into a hash set and continue there.
-      dense_ = false;
-      for (size_t w = 0; w < pairs_.size(); ++w) {
-        for (uint64_t x = pairs_[w]; x != 0; x &= x - 1) {
-          if (hashed_pairs_.size() >= max_hashed_pairs_) {
-            saturated_ = true;
-            break;
-          }
-          hashed_pairs_.insert(w * 64 + static_cast<uint64_t>(__builtin_ctzll(x)));
+  if (!dense_) return id;
+  // Rows are widened by doubling (rarely), and each new row starts with its own bit set, so a
+  // row check S & ~row(a) never reports the atom itself.
+  size_t stride = std::max<size_t>(stride_, 1);
+  while (stride * 64 < num_compact_) stride *= 2;
+  const size_t need = size_t{num_compact_} * stride;
+  if (need * sizeof(uint64_t) > max_pair_bytes_) {
+    MoveToHashed();
+    return id;
+  }
+  if (stride != stride_) {
+    std::vector<uint64_t> wider(need, 0);
+    for (uint32_t c = 0; c + 1 < num_compact_; ++c) {
+      std::copy(Row(c), Row(c) + stride_, wider.data() + size_t{c} * stride);
+    }
+    pairs_.swap(wider);
+    stride_ = stride;
+  }
+  if (need > pairs_.size()) pairs_.resize(std::max(need, pairs_.size() * 3 / 2), 0);
+  Row(id)[id >> 6] |= uint64_t{1} << (id & 63);
+  return id;
+}
+
+void NoveltyTable::MoveToHashed() {
+  // Over the cap: move the pairs seen so far into a hash set and continue there.
+  dense_ = false;
+  for (uint32_t c = 0; c + 1 < num_compact_ && stride_ > 0; ++c) {
+    const uint64_t* row = Row(c);
+    for (size_t w = 0; w < stride_ && w * 64 < c; ++w) {
+      uint64_t x = row[w];
+      if ((w + 1) * 64 > c) x &= (uint64_t{1} << (c - w * 64)) - 1;  // the pairs (c, d < c)
+      for (; x != 0; x &= x - 1) {
+        if (hashed_pairs_.size() >= max_hashed_pairs_) {
+          saturated_ = true;
+          break;
         }
+        hashed_pairs_.insert(PairIndex(c, static_cast<uint32_t>(w * 64 + __builtin_ctzll(x))));
       }
-      std::vector<uint64_t>().swap(pairs_);
     }
   }
-  return id;
+  std::vector<uint64_t>().swap(pairs_);
+  stride_ = 0;
 }
 
 void NoveltyTable::SetHashedPair(uint64_t i) {
@@ -78,30 +99,39 @@ void NoveltyTable::LooseIds(const uint64_t* state, const uint64_t* mask,
   });
 }
 
+void NoveltyTable::IdBits(const std::vector<uint32_t>& ids, std::vector<uint64_t>& out) const {
+  out.assign(stride_, 0);
+  for (uint32_t c : ids) out[c >> 6] |= uint64_t{1} << (c & 63);
+}
+
 int NoveltyTable::Evaluate(const uint64_t* state, const uint64_t* fresh) const {
   if (recorded_ == 0) return 1;
   const uint64_t* f = fresh != nullptr ? fresh : state;
-  const bool new_atom = !ForEachBit(state, f, nullptr, words_,
-                                    [&](uint32_t a) { return SeenAtom(a); });
-  if (new_atom) return 1;
+  // A new atom: word-wise, so the hundreds of static atoms of a full evaluation cost nothing.
+  for (size_t w = 0; w < words_; ++w) {
+    if ((state[w] & f[w] & ~seen1_[w]) != 0) return 1;
+  }
   if (max_width_ < 2) return 2;
   // Every atom of the state is seen, so pairs with an "always" atom are seen too, and every
   // other atom has a compact id.
   LooseIds(state, nullptr, scratch_all_);
   const std::vector<uint32_t>& all = scratch_all_;
-  if (fresh == nullptr) {
-    // Every pair once.
-    for (size_t i = 0; i < all.size(); ++i) {
-      for (size_t j = i + 1; j < all.size(); ++j) {
-        if (!SeenPair(all[i], all[j])) return 2;
+  if (fresh != nullptr) LooseIds(state, f, scratch_fresh_);
+  const std::vector<uint32_t>& check = fresh != nullptr ? scratch_fresh_ : all;
+  if (dense_) {
+    IdBits(all, scratch_bits_);
+    const uint64_t* s = scratch_bits_.data();
+    for (uint32_t a : check) {
+      const uint64_t* row = Row(a);
+      for (size_t w = 0; w < stride_; ++w) {
+        if ((s[w] & ~row[w]) != 0) return 2;
       }
     }
     return 3;
   }
-  LooseIds(state, f, scratch_fresh_);
-  for (uint32_t a : scratch_fresh_) {
+  for (uint32_t a : check) {
     for (uint32_t b : all) {
-      if (a != b && !SeenPair(a, b)) return 2;
+      if (a != b && !hashed_pairs_.contains(PairIndex(a, b))) return 2;
     }
   }
   return 3;
@@ -129,36 +159,60 @@ void NoveltyTable::Record(const uint64_t* state, const uint64_t* fresh) {
     }
     if (!dropped.empty()) {
       for (size_t w = 0; w < words_; ++w) always_[w] &= state[w];
-      for (uint32_t b : dropped) AssignCompact(b);
-      for (uint32_t b : dropped) {
-        const uint32_t cb = compact_[b];
+      for (uint32_t& b : dropped) b = AssignCompact(b);
+      if (dense_) {
+        // Rows of dropped atoms: every compact id; every row: the dropped atoms.
+        IdBits(dropped, scratch_bits_);
+        const size_t full_words = num_compact_ / 64, tail = num_compact_ % 64;
+        for (uint32_t cb : dropped) {
+          uint64_t* row = Row(cb);
+          for (size_t w = 0; w < full_words; ++w) row[w] = ~uint64_t{0};
+          if (tail != 0) row[full_words] |= (uint64_t{1} << tail) - 1;
+        }
         for (uint32_t c = 0; c < num_compact_; ++c) {
-          if (c != cb) SetPair(c, cb);
+          uint64_t* row = Row(c);
+          for (size_t w = 0; w < stride_; ++w) row[w] |= scratch_bits_[w];
+        }
+      } else {
+        for (uint32_t cb : dropped) {
+          for (uint32_t c = 0; c < num_compact_; ++c) {
+            if (c != cb) SetHashedPair(PairIndex(c, cb));
+          }
         }
       }
     }
   } else {
     for (size_t w = 0; w < words_; ++w) always_[w] &= state[w];
   }
-  ForEachBit(state, f, nullptr, words_, [&](uint32_t a) {
-    if (!SeenAtom(a)) {
-      seen1_[a >> 6] |= uint64_t{1} << (a & 63);
+  for (size_t w = 0; w < words_; ++w) {
+    for (uint64_t x = state[w] & f[w] & ~seen1_[w]; x != 0; x &= x - 1) {
+      const uint32_t a = static_cast<uint32_t>(w * 64 + __builtin_ctzll(x));
+      seen1_[w] |= uint64_t{1} << (a & 63);
       if (max_width_ >= 2) AssignCompact(a);
     }
-    return true;
-  });
+  }
   if (max_width_ >= 2) {
     LooseIds(state, nullptr, scratch_all_);
     const std::vector<uint32_t>& all = scratch_all_;
-    if (fresh == nullptr) {
-      for (size_t i = 0; i < all.size(); ++i) {
-        for (size_t j = i + 1; j < all.size(); ++j) SetPair(all[i], all[j]);
+    if (fresh != nullptr) LooseIds(state, f, scratch_fresh_);
+    const std::vector<uint32_t>& add = fresh != nullptr ? scratch_fresh_ : all;
+    if (dense_) {
+      IdBits(all, scratch_bits_);
+      for (uint32_t a : add) {
+        uint64_t* row = Row(a);
+        for (size_t w = 0; w < stride_; ++w) row[w] |= scratch_bits_[w];
+      }
+      if (fresh != nullptr) {
+        // The other direction: every atom of the state has seen the fresh ones.
+        for (uint32_t b : all) {
+          uint64_t* row = Row(b);
+          for (uint32_t a : add) row[a >> 6] |= uint64_t{1} << (a & 63);
+        }
       }
     } else {
-      LooseIds(state, f, scratch_fresh_);
-      for (uint32_t a : scratch_fresh_) {
+      for (uint32_t a : add) {
         for (uint32_t b : all) {
-          if (a != b) SetPair(a, b);
+          if (a != b) SetHashedPair(PairIndex(a, b));
         }
       }
     }
@@ -167,7 +221,8 @@ void NoveltyTable::Record(const uint64_t* state, const uint64_t* fresh) {
 }
 
 size_t NoveltyTable::MemoryBytes() const {
-  return (seen1_.capacity() + always_.capacity() + pairs_.capacity()) * sizeof(uint64_t) +
+  return (seen1_.capacity() + always_.capacity() + pairs_.capacity() + scratch_bits_.capacity()) *
+             sizeof(uint64_t) +
          compact_.capacity() * sizeof(uint32_t) + hashed_pairs_.capacity() * 9;
 }
 

@@ -14,10 +14,12 @@
 //  - The pair table is indexed by compact ids given to atoms when they first appear outside the
 //    "always" set, so its size follows the atoms that actually vary (a few hundred KB for
 //    40-block PDDLGym states instead of megabytes), which keeps it in cache.
-// Pairs are a dense triangular bitset while it fits in the memory cap, then a hash set of pair
-// keys with an entry cap; once that cap is hit further pairs are no longer recorded (states
-// may then look novel at width 2 that are not: IW prunes less, it never prunes wrongly) and
-// saturated() reports it.
+// Pairs are dense rows while they fit in the memory cap: row a is the bitset of compact ids seen
+// together with a, so "does atom a form a new pair in state S" is a word-wise S & ~row(a)
+// instead of one bit lookup per atom of S. Above the cap they move to a hash set of pair keys
+// with an entry cap; once that cap is hit further pairs are no longer recorded (states may then
+// look novel at width 2 that are not: IW prunes less, it never prunes wrongly) and saturated()
+// reports it.
 #ifndef SYMBOLIZER_CORE_SEARCH_NOVELTY_H_
 #define SYMBOLIZER_CORE_SEARCH_NOVELTY_H_
 
@@ -55,29 +57,28 @@ class NoveltyTable {
 
  private:
   static constexpr uint32_t kNoId = 0xffffffffu;
-  bool SeenAtom(uint32_t a) const { return (seen1_[a >> 6] >> (a & 63)) & 1; }
   static uint64_t PairIndex(uint32_t a, uint32_t b) {
     const uint64_t hi = a > b ? a : b, lo = a > b ? b : a;
     return hi * (hi - 1) / 2 + lo;
   }
-  // Compact ids; the dense case inline, the hashed one out of line.
-  bool SeenPair(uint32_t a, uint32_t b) const {
-    const uint64_t i = PairIndex(a, b);
-    if (dense_) return (pairs_[i >> 6] >> (i & 63)) & 1;
-    return hashed_pairs_.contains(i);
-  }
+  uint64_t* Row(uint32_t c) { return pairs_.data() + size_t{c} * stride_; }
+  const uint64_t* Row(uint32_t c) const { return pairs_.data() + size_t{c} * stride_; }
+  // Both directions of a pair of compact ids.
   void SetPair(uint32_t a, uint32_t b) {
-    const uint64_t i = PairIndex(a, b);
     if (dense_) {
-      pairs_[i >> 6] |= uint64_t{1} << (i & 63);
+      Row(a)[b >> 6] |= uint64_t{1} << (b & 63);
+      Row(b)[a >> 6] |= uint64_t{1} << (a & 63);
       return;
     }
-    SetHashedPair(i);
+    SetHashedPair(PairIndex(a, b));
   }
   void SetHashedPair(uint64_t i);
   uint32_t AssignCompact(uint32_t atom);
+  void MoveToHashed();
   // Compact ids of the atoms of (state & mask & ~always), into `out`.
   void LooseIds(const uint64_t* state, const uint64_t* mask, std::vector<uint32_t>& out) const;
+  // `ids` as a bitset over compact ids (stride_ words), into `out`.
+  void IdBits(const std::vector<uint32_t>& ids, std::vector<uint64_t>& out) const;
 
   size_t num_atoms_;
   size_t words_;
@@ -91,9 +92,11 @@ class NoveltyTable {
   std::vector<uint64_t> always_;   // atoms true in every recorded state
   std::vector<uint32_t> compact_;  // atom -> compact id (kNoId until seen outside "always")
   uint32_t num_compact_ = 0;
-  std::vector<uint64_t> pairs_;    // dense triangular bitset over compact ids
+  std::vector<uint64_t> pairs_;    // dense rows, stride_ words each, one per compact id
+  size_t stride_ = 0;              // words per row: room for 64 * stride_ compact ids
   absl::flat_hash_set<uint64_t> hashed_pairs_;
   mutable std::vector<uint32_t> scratch_all_, scratch_fresh_;
+  mutable std::vector<uint64_t> scratch_bits_;
 };
 
 // One table per partition key (BFWS: the goal count), created on first use; they share one

@@ -1,6 +1,27 @@
 #include "core/search/state_registry.h"
 
+#include <sys/mman.h>
+
+#include <cstdlib>
+
 namespace symbolizer::search {
+
+void* AllocateArenaBlock(size_t bytes) {
+  constexpr size_t kHugePage = size_t{2} << 20;
+  void* p = nullptr;
+  if (bytes >= kHugePage) {
+    const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    p = std::aligned_alloc(kHugePage, rounded);
+    if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);  // a hint; failure is harmless
+  } else {
+    p = std::malloc(bytes);
+  }
+  // Out of memory: end the program as a failed plain allocation would (we do not use exceptions).
+  if (p == nullptr) std::abort();
+  return p;
+}
+
+void ArenaBlockFree::operator()(void* p) const { std::free(p); }
 
 StateRegistry::StateRegistry(size_t words_per_state) : words_(words_per_state) {
   table_.assign(1024, 0);
@@ -24,7 +45,7 @@ StateId StateRegistry::Insert(const uint64_t* bits, uint64_t hash) {
   if ((size_ + 1) * 2 > table_.size()) Grow();
   const StateId id = static_cast<StateId>(size_);
   if ((size_ & (kChunkStates - 1)) == 0) {
-    chunks_.push_back(std::make_unique_for_overwrite<uint64_t[]>(kChunkStates * words_));
+    chunks_.push_back(MakeArenaBlock<uint64_t>(kChunkStates * words_));
   }
   std::memcpy(chunks_.back().get() + (size_ & (kChunkStates - 1)) * words_, bits,
               words_ * sizeof(uint64_t));

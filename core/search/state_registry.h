@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "absl/types/span.h"
@@ -33,6 +34,20 @@ inline uint64_t HashBits(const uint64_t* bits, size_t words) {
   return h;
 }
 
+// Large arena blocks: 2 MB aligned and marked for transparent huge pages when they are at least
+// that big, so first touching them costs one page fault per 2 MB instead of one per 4 KB (page
+// faults were a fifth of a 40-block search's time). Freed with std::free.
+void* AllocateArenaBlock(size_t bytes);
+struct ArenaBlockFree {
+  void operator()(void* p) const;
+};
+template <typename T>
+using ArenaBlock = std::unique_ptr<T[], ArenaBlockFree>;
+template <typename T>
+ArenaBlock<T> MakeArenaBlock(size_t n) {
+  return ArenaBlock<T>(static_cast<T*>(AllocateArenaBlock(n * sizeof(T))));
+}
+
 // A vector whose elements never move: fixed-size chunks, allocated as needed.
 template <typename T, size_t kChunkBits = 16>
 class ChunkedVector {
@@ -43,7 +58,8 @@ class ChunkedVector {
   const T& operator[](size_t i) const { return chunks_[i >> kChunkBits][i & (kChunk - 1)]; }
   void push_back(const T& v) {
     if ((size_ & (kChunk - 1)) == 0 && (size_ >> kChunkBits) == chunks_.size()) {
-      chunks_.push_back(std::make_unique<T[]>(kChunk));
+      chunks_.push_back(MakeArenaBlock<T>(kChunk));
+      std::uninitialized_value_construct_n(chunks_.back().get(), kChunk);
     }
     (*this)[size_++] = v;
   }
@@ -54,7 +70,8 @@ class ChunkedVector {
   size_t MemoryBytes() const { return chunks_.size() * kChunk * sizeof(T); }
 
  private:
-  std::vector<std::unique_ptr<T[]>> chunks_;
+  static_assert(std::is_trivially_destructible_v<T>);
+  std::vector<ArenaBlock<T>> chunks_;
   size_t size_ = 0;
 };
 
@@ -97,7 +114,7 @@ class StateRegistry {
 
   size_t words_;
   size_t size_ = 0;
-  std::vector<std::unique_ptr<uint64_t[]>> chunks_;
+  std::vector<ArenaBlock<uint64_t>> chunks_;
   std::vector<uint64_t> table_;
   size_t mask_ = 0;
 };
