@@ -25,16 +25,6 @@ absl::string_view StripFence(absl::string_view text) {
   return absl::StripAsciiWhitespace(text);
 }
 
-absl::StatusOr<json> ParseRoot(absl::string_view text) {
-  json root = json::parse(StripFence(text), nullptr, false);
-  if (root.is_discarded()) {
-    std::string head(text.substr(0, 80));
-    return absl::InternalError(absl::StrCat("VLM reply is not valid JSON: '", head, "'"));
-  }
-  if (!root.is_object()) return absl::InternalError("VLM reply is not a JSON object");
-  return root;
-}
-
 // An argument value: a string, or an object {"name": ...} (the reference's shape).
 std::string ArgValue(const json& v) {
   if (v.is_string()) return NormalizeName(v.get<std::string>());
@@ -51,6 +41,16 @@ bool HasRepeat(const std::vector<std::string>& args) {
 
 }  // namespace
 
+absl::StatusOr<json> ParseReplyJson(absl::string_view text) {
+  json root = json::parse(StripFence(text), nullptr, false);
+  if (root.is_discarded()) {
+    std::string head(text.substr(0, 80));
+    return absl::InternalError(absl::StrCat("VLM reply is not valid JSON: '", head, "'"));
+  }
+  if (!root.is_object()) return absl::InternalError("VLM reply is not a JSON object");
+  return root;
+}
+
 std::string NormalizeName(absl::string_view name) {
   std::string out = absl::AsciiStrToLower(absl::StripAsciiWhitespace(name));
   for (char& c : out) {
@@ -65,7 +65,7 @@ std::string NormalizeName(absl::string_view name) {
 
 absl::StatusOr<ParsedObjects> ParseObjectsReply(absl::string_view text,
                                                 const Vocabulary& vocabulary) {
-  absl::StatusOr<json> root = ParseRoot(text);
+  absl::StatusOr<json> root = ParseReplyJson(text);
   if (!root.ok()) return root.status();
   auto it = root->find("objects");
   if (it == root->end() || !it->is_array()) {
@@ -111,7 +111,7 @@ absl::StatusOr<ParsedObjects> ParseObjectsReply(absl::string_view text,
 
 absl::StatusOr<ParsedAtoms> ParseAtomsReply(absl::string_view text, const Vocabulary& vocabulary,
                                             const std::vector<Object>& objects, bool literals) {
-  absl::StatusOr<json> root = ParseRoot(text);
+  absl::StatusOr<json> root = ParseReplyJson(text);
   if (!root.ok()) return root.status();
   ParsedAtoms out;
   std::set<Atom> seen;

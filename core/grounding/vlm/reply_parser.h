@@ -44,6 +44,10 @@ nlohmann::json ObjectsAnswer(const std::vector<Object>& objects);
 nlohmann::json AtomsAnswer(const Vocabulary& vocabulary, const std::vector<std::string>& predicates,
                            const std::vector<Atom>& atoms, bool literals);
 
+// The reply as a JSON object (a Markdown fence around it is tolerated); INTERNAL when it is not
+// JSON or not an object.
+absl::StatusOr<nlohmann::json> ParseReplyJson(absl::string_view text);
+
 // Lower-cased, trimmed, inner spaces as '_'; empty when the result is not a PDDL name.
 std::string NormalizeName(absl::string_view name);
 

@@ -330,4 +330,53 @@ absl::StatusOr<std::vector<AtomsSchemaPart>> PlanAtomsSchemas(const Vocabulary& 
   return parts;
 }
 
+absl::string_view PlanFormName(PlanForm form) {
+  switch (form) {
+    case PlanForm::kGroundActions: return "ground-actions";
+    case PlanForm::kLiftedActions: return "lifted-actions";
+    case PlanForm::kFreeText: return "free-text";
+  }
+  return "unknown";
+}
+
+json PlanSchema(const Vocabulary& vocabulary, const std::vector<Object>& objects,
+                const std::vector<GroundAction>& actions, Dialect dialect, PlanForm form) {
+  json item;
+  if (form == PlanForm::kGroundActions) {
+    std::vector<std::string> names;
+    for (const GroundAction& a : actions) names.push_back(a.ToString());
+    item = StringEnum(dialect, names);
+  } else if (form == PlanForm::kLiftedActions) {
+    std::vector<std::string> action_names, object_names;
+    for (const ActionDef& a : vocabulary.actions) action_names.push_back(a.name);
+    for (const Object& o : objects) object_names.push_back(o.name);
+    for (const Object& o : vocabulary.constants) {
+      if (std::find(object_names.begin(), object_names.end(), o.name) == object_names.end()) {
+        object_names.push_back(o.name);
+      }
+    }
+    json args = object_names.empty() ? Leaf(dialect, "string") : StringEnum(dialect, object_names);
+    item = ObjectNode(dialect, {{"name", StringEnum(dialect, action_names)},
+                                {"args", ArrayOf(dialect, std::move(args))}});
+  } else {
+    item = Leaf(dialect, "string");
+  }
+  return ObjectNode(dialect, {{"plan", ArrayOf(dialect, std::move(item))}});
+}
+
+PlanForm ChoosePlanForm(const Vocabulary& vocabulary, const std::vector<Object>& objects,
+                        const std::vector<GroundAction>& actions, Dialect dialect) {
+  const SchemaLimits limits = LimitsFor(dialect);
+  for (PlanForm form : {PlanForm::kGroundActions, PlanForm::kLiftedActions}) {
+    if (form == PlanForm::kGroundActions && actions.empty()) continue;
+    json schema = PlanSchema(vocabulary, objects, actions, dialect, form);
+    if (ExceededLimits(MeasureSchema(schema), limits).empty()) return form;
+  }
+  return PlanForm::kFreeText;
+}
+
+json StateScoreSchema(Dialect dialect) {
+  return ObjectNode(dialect, {{"steps_to_goal", Leaf(dialect, "integer")}});
+}
+
 }  // namespace symbolizer::vlm

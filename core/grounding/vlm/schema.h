@@ -99,6 +99,22 @@ absl::StatusOr<std::vector<AtomsSchemaPart>> PlanAtomsSchemas(const Vocabulary& 
                                                               const std::vector<Object>& objects,
                                                               Dialect dialect, bool literals);
 
+// Direct planning (the VLM-planning baseline): {"plan": [action, ...]} in one of three forms,
+// from the most to the least constrained:
+//   kGroundActions: each item an enum of the task's ground actions, e.g. "(unstack a b)";
+//   kLiftedActions: each item {"name": enum(action names), "args": [enum(object names)]};
+//   kFreeText:      each item a string "(name arg ...)", checked after parsing.
+enum class PlanForm { kGroundActions, kLiftedActions, kFreeText };
+absl::string_view PlanFormName(PlanForm form);
+json PlanSchema(const Vocabulary& vocabulary, const std::vector<Object>& objects,
+                const std::vector<GroundAction>& actions, Dialect dialect, PlanForm form);
+// The most constrained form whose schema fits `dialect`'s limits (kFreeText always does).
+PlanForm ChoosePlanForm(const Vocabulary& vocabulary, const std::vector<Object>& objects,
+                        const std::vector<GroundAction>& actions, Dialect dialect);
+
+// State scoring (the VLM-heuristic baseline): {"steps_to_goal": integer}.
+json StateScoreSchema(Dialect dialect);
+
 }  // namespace symbolizer::vlm
 
 #endif  // SYMBOLIZER_CORE_GROUNDING_VLM_SCHEMA_H_

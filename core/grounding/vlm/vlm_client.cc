@@ -122,4 +122,44 @@ absl::StatusOr<Completion> VlmClient::Complete(const Prompt& prompt, const Deadl
   }
 }
 
+absl::StatusOr<std::unique_ptr<VlmClient>> MakeVlmClient(const VlmConfig& config,
+                                                         VlmClientOptions options) {
+  SYM_ASSIGN_OR_RETURN(std::string provider_name, ResolveProviderName(config));
+  SYM_ASSIGN_OR_RETURN(CacheMode cache_mode, ParseCacheMode(config.cache_mode));
+  if (config.base_url.empty()) {
+    return absl::InvalidArgumentError("VLM base URL is empty (openai: the root ending in /v1)");
+  }
+  if (config.model.empty()) return absl::InvalidArgumentError("VLM model name is empty");
+  if (config.timeout_seconds <= 0) {
+    return absl::InvalidArgumentError("VLM timeout must be positive");
+  }
+  if (config.max_tokens <= 0) return absl::InvalidArgumentError("VLM max tokens must be positive");
+  if (config.max_retries < 0) return absl::InvalidArgumentError("VLM max retries is negative");
+  std::unique_ptr<ReplyCache> cache;
+  if (cache_mode != CacheMode::kOff) {
+    if (config.cache_dir.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("cache mode ", config.cache_mode, " needs a cache directory"));
+    }
+    SYM_ASSIGN_OR_RETURN(cache, ReplyCache::Open(config.cache_dir, cache_mode));
+  }
+  // Replaying needs no key: the request never leaves the process.
+  std::string key;
+  if (cache_mode != CacheMode::kReplay) {
+    SYM_ASSIGN_OR_RETURN(key, ResolveApiKey(config));
+  }
+  ProviderSettings settings{provider_name,      config.base_url, config.model, key,
+                            config.temperature, config.seed,     config.max_tokens};
+  SYM_ASSIGN_OR_RETURN(std::unique_ptr<Provider> provider, MakeProvider(settings));
+  std::unique_ptr<HttpTransport> transport = std::move(options.transport);
+  if (transport == nullptr) transport = MakeCurlTransport();
+  RetryPolicy retry;
+  retry.max_retries = config.max_retries;
+  retry.base_delay = options.retry_base_delay;
+  retry.max_delay = options.retry_max_delay;
+  return std::make_unique<VlmClient>(std::move(provider), std::move(transport), std::move(cache),
+                                     retry, absl::Seconds(config.timeout_seconds),
+                                     static_cast<uint64_t>(config.seed));
+}
+
 }  // namespace symbolizer::vlm

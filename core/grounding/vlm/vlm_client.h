@@ -16,6 +16,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "core/grounding/grounder.h"
+#include "core/grounding/grounder_config.h"
 #include "core/grounding/vlm/http_transport.h"
 #include "core/grounding/vlm/provider.h"
 #include "core/grounding/vlm/reply_cache.h"
@@ -61,6 +62,20 @@ class VlmClient {
   std::mutex rng_mu_;
   std::mt19937_64 rng_;
 };
+
+// Settings of a client that have no place in VlmConfig (which is filled from flags and configs).
+struct VlmClientOptions {
+  std::unique_ptr<HttpTransport> transport;  // null: libcurl
+  absl::Duration retry_base_delay = absl::Milliseconds(500);
+  absl::Duration retry_max_delay = absl::Seconds(30);
+};
+
+// A client for `config`'s provider, model, cache, retries and timeout: INVALID_ARGUMENT for bad
+// settings (provider, URL, model, timeout, token or retry limits, cache mode without a folder),
+// FAILED_PRECONDITION for a missing API key (none is needed to replay), NOT_FOUND for a replay
+// cache folder that does not exist. Used by the grounder and the planning baselines alike.
+absl::StatusOr<std::unique_ptr<VlmClient>> MakeVlmClient(const VlmConfig& config,
+                                                         VlmClientOptions options = {});
 
 }  // namespace symbolizer::vlm
 
