@@ -1,20 +1,136 @@
 #include "client/channel.h"
 
 #include <chrono>
+#include <utility>
+#include <vector>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
+#include "core/util/read_file.h"
+#include "grpcpp/support/client_interceptor.h"
 
 namespace symbolizer::client {
+namespace {
+
+thread_local std::string current_request_id;
+
+absl::Mutex default_mu(absl::kConstInit);
+ChannelSecurity* default_security ABSL_GUARDED_BY(default_mu) = nullptr;
+
+// Adds the thread's request id to every outgoing call.
+class RequestIdInterceptor final : public grpc::experimental::Interceptor {
+ public:
+  // Taken when the call starts, on the calling thread.
+  RequestIdInterceptor() : id_(current_request_id) {}
+  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    if (!id_.empty() && methods->QueryInterceptionHookPoint(
+                            grpc::experimental::InterceptionHookPoints::PRE_SEND_INITIAL_METADATA)) {
+      methods->GetSendInitialMetadata()->emplace("x-request-id", id_);
+    }
+    methods->Proceed();
+  }
+
+ private:
+  const std::string id_;
+};
+
+class RequestIdInterceptorFactory final
+    : public grpc::experimental::ClientInterceptorFactoryInterface {
+ public:
+  grpc::experimental::Interceptor* CreateClientInterceptor(
+      grpc::experimental::ClientRpcInfo*) override {
+    return new RequestIdInterceptor();
+  }
+};
+
+std::shared_ptr<grpc::ChannelCredentials> CredentialsOf(const ChannelSecurity& security) {
+  if (!security.tls) return grpc::InsecureChannelCredentials();
+  grpc::SslCredentialsOptions options;
+  options.pem_root_certs = security.root_certs;
+  options.pem_cert_chain = security.cert_chain;
+  options.pem_private_key = security.private_key;
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::SslCredentials(options);
+  if (security.bearer_token.empty()) return credentials;
+  return grpc::CompositeChannelCredentials(credentials,
+                                           grpc::AccessTokenCredentials(security.bearer_token));
+}
+
+}  // namespace
+
+absl::StatusOr<ChannelSecurity> LoadChannelSecurity(const ChannelSecurityFiles& files) {
+  ChannelSecurity security;
+  security.tls = files.tls || !files.ca_file.empty() || !files.cert_file.empty() ||
+                 !files.key_file.empty() || !files.server_name.empty();
+  if (files.cert_file.empty() != files.key_file.empty()) {
+    return absl::InvalidArgumentError(
+        "a client certificate needs both its certificate and its key file");
+  }
+  if (!files.ca_file.empty()) {
+    absl::StatusOr<std::string> ca = ReadNonEmptyFile(files.ca_file, "TLS CA");
+    if (!ca.ok()) return ca.status();
+    security.root_certs = *std::move(ca);
+  }
+  if (!files.cert_file.empty()) {
+    absl::StatusOr<std::string> cert = ReadNonEmptyFile(files.cert_file, "TLS certificate");
+    if (!cert.ok()) return cert.status();
+    absl::StatusOr<std::string> key = ReadNonEmptyFile(files.key_file, "TLS key");
+    if (!key.ok()) return key.status();
+    security.cert_chain = *std::move(cert);
+    security.private_key = *std::move(key);
+  }
+  security.server_name = files.server_name;
+  if (!files.token_file.empty()) {
+    if (!security.tls) {
+      return absl::InvalidArgumentError(
+          "a bearer token needs TLS (give the server's CA): it must not be sent in plaintext");
+    }
+    absl::StatusOr<std::string> token = ReadNonEmptyFile(files.token_file, "auth token");
+    if (!token.ok()) return token.status();
+    security.bearer_token = std::string(absl::StripAsciiWhitespace(*token));
+  }
+  return security;
+}
+
+void SetDefaultChannelSecurity(ChannelSecurity security) {
+  absl::MutexLock lock(&default_mu);
+  delete default_security;
+  default_security = new ChannelSecurity(std::move(security));
+}
+
+ChannelSecurity DefaultChannelSecurity() {
+  absl::MutexLock lock(&default_mu);
+  return default_security == nullptr ? ChannelSecurity() : *default_security;
+}
 
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target, int max_message_bytes) {
+  return MakeChannel(target, DefaultChannelSecurity(), max_message_bytes);
+}
+
+std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
+                                           const ChannelSecurity& security,
+                                           int max_message_bytes) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(max_message_bytes);
   args.SetMaxSendMessageSize(max_message_bytes);
   // A DNS name may stand for many replicas (a headless Service): spread calls over all of them.
   if (absl::StartsWith(target, "dns:///")) args.SetLoadBalancingPolicyName("round_robin");
-  return grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+  if (security.tls && !security.server_name.empty()) {
+    args.SetSslTargetNameOverride(security.server_name);
+  }
+  std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> hooks;
+  hooks.push_back(std::make_unique<RequestIdInterceptorFactory>());
+  return grpc::experimental::CreateCustomChannelWithInterceptors(target, CredentialsOf(security),
+                                                                 args, std::move(hooks));
 }
+
+RequestIdScope::RequestIdScope(std::string request_id)
+    : previous_(std::exchange(current_request_id, std::move(request_id))) {}
+
+RequestIdScope::~RequestIdScope() { current_request_id = std::move(previous_); }
+
+const std::string& CurrentRequestId() { return current_request_id; }
 
 void SetDeadline(grpc::ClientContext& context, const Deadline& deadline) {
   if (deadline.infinite()) return;

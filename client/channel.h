@@ -1,5 +1,7 @@
-// Client-side plumbing shared by the typed clients: channels with our message-size limits, the
-// core Deadline as a call deadline, and grpc::Status back to absl::Status.
+// Client-side plumbing shared by the typed clients: channels with our message-size limits and
+// the transport security the deployment uses (TLS, mTLS, a bearer token), the request id of the
+// call being served carried into child calls, the core Deadline as a call deadline, and
+// grpc::Status back to absl::Status.
 #ifndef SYMBOLIZER_CLIENT_CHANNEL_H_
 #define SYMBOLIZER_CLIENT_CHANNEL_H_
 
@@ -7,6 +9,8 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "core/util/deadline.h"
 #include "grpcpp/grpcpp.h"
 
@@ -14,9 +18,56 @@ namespace symbolizer::client {
 
 inline constexpr int kDefaultMaxMessageBytes = 256 << 20;
 
-// An insecure channel to HOST:PORT (or any gRPC target URI such as dns:///name:port).
+// How a channel authenticates the server and itself (PEM contents, not paths).
+struct ChannelSecurity {
+  bool tls = false;
+  std::string root_certs;      // CAs trusted for the server certificate; empty: system roots
+  std::string cert_chain;      // client certificate (mutual TLS), with private_key
+  std::string private_key;
+  std::string server_name;     // name checked in the server certificate instead of the host
+  std::string bearer_token;    // sent as "authorization: Bearer TOKEN" (TLS only)
+};
+
+// Paths as flags give them; any TLS field set turns TLS on.
+struct ChannelSecurityFiles {
+  std::string ca_file;
+  std::string cert_file;
+  std::string key_file;
+  std::string server_name;
+  std::string token_file;
+  bool tls = false;  // TLS with the system roots even when no file is given
+};
+
+// INVALID_ARGUMENT for a file that cannot be read, a certificate without its key (or the other
+// way round), or a token without TLS (it must not cross the network in plaintext).
+absl::StatusOr<ChannelSecurity> LoadChannelSecurity(const ChannelSecurityFiles& files);
+
+// The security MakeChannel(target) uses; plaintext until a main sets it from its flags.
+void SetDefaultChannelSecurity(ChannelSecurity security);
+ChannelSecurity DefaultChannelSecurity();
+
+// A channel to HOST:PORT (or any gRPC target URI such as dns:///name:port) with the default
+// security.
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
                                            int max_message_bytes = kDefaultMaxMessageBytes);
+std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
+                                           const ChannelSecurity& security,
+                                           int max_message_bytes = kDefaultMaxMessageBytes);
+
+// While one lives, calls made on this thread through MakeChannel channels send `request_id` as
+// `x-request-id` metadata, so a server's child calls log the id of the call they serve.
+class RequestIdScope {
+ public:
+  explicit RequestIdScope(std::string request_id);
+  ~RequestIdScope();
+  RequestIdScope(const RequestIdScope&) = delete;
+  RequestIdScope& operator=(const RequestIdScope&) = delete;
+
+ private:
+  std::string previous_;
+};
+// The id of the innermost scope on this thread ("" outside any).
+const std::string& CurrentRequestId();
 
 // Gives `context` the deadline (nothing for an infinite one).
 void SetDeadline(grpc::ClientContext& context, const Deadline& deadline);

@@ -4,9 +4,11 @@ if(NOT SYMBOLIZER_WITH_GRPC)
   return()
 endif()
 
-add_library(sym_server_common common/status.cc common/server_runner.cc common/worker_pool.cc)
+add_library(sym_server_common common/status.cc common/server_runner.cc common/worker_pool.cc
+  common/credentials.cc common/metrics.cc common/rpc_observer.cc)
 target_link_libraries(sym_server_common PUBLIC gRPC::grpc++ gRPC::grpc++_reflection sym_util
-  absl::strings absl::time absl::synchronization)
+  prometheus-cpp::core prometheus-cpp::pull nlohmann_json::nlohmann_json absl::strings
+  absl::str_format absl::time absl::random_random absl::synchronization)
 
 # Flags shared by the mains (--listen, --max_message_bytes, ...).
 add_library(sym_server_main common/main_util.cc)

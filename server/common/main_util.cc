@@ -9,6 +9,16 @@ ABSL_FLAG(std::string, listen, "", "HOST:PORT to listen on (port 0: any free por
 ABSL_FLAG(int, max_message_bytes, 256 << 20, "largest message received or sent, in bytes");
 ABSL_FLAG(double, shutdown_grace_seconds, 5,
           "on SIGTERM/SIGINT, how long in-flight calls may finish before they are cancelled");
+ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain: serve TLS (with --tls_key)");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
+ABSL_FLAG(std::string, tls_client_ca, "",
+          "PEM CA bundle: mutual TLS, clients must present a certificate it signed");
+ABSL_FLAG(std::string, auth_token_file, "",
+          "file holding a bearer token every call must send as 'authorization: Bearer TOKEN' "
+          "(health checks excepted; needs TLS)");
+ABSL_FLAG(std::string, metrics_listen, "",
+          "HOST:PORT serving Prometheus metrics at /metrics (empty: off)");
+ABSL_FLAG(bool, log_rpcs, true, "one JSON line per RPC on stderr (request id, code, latency)");
 
 namespace symbolizer::server {
 
@@ -18,6 +28,12 @@ ServerOptions ServerOptionsFromFlags(const std::string& default_listen) {
   options.listen = listen.empty() ? default_listen : listen;
   options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
   options.shutdown_grace = absl::Seconds(absl::GetFlag(FLAGS_shutdown_grace_seconds));
+  options.security.tls_cert_file = absl::GetFlag(FLAGS_tls_cert);
+  options.security.tls_key_file = absl::GetFlag(FLAGS_tls_key);
+  options.security.tls_client_ca_file = absl::GetFlag(FLAGS_tls_client_ca);
+  options.security.auth_token_file = absl::GetFlag(FLAGS_auth_token_file);
+  options.metrics_listen = absl::GetFlag(FLAGS_metrics_listen);
+  if (absl::GetFlag(FLAGS_log_rpcs)) options.rpc_log = StderrRpcLog();
   return options;
 }
 
@@ -27,6 +43,9 @@ int ServeUntilSignal(ServerRunner& runner, const std::string& name) {
     return 2;
   }
   std::fprintf(stderr, "%s listening on %s\n", name.c_str(), runner.address().c_str());
+  if (runner.metrics_port() != 0) {
+    std::fprintf(stderr, "%s metrics on port %d\n", name.c_str(), runner.metrics_port());
+  }
   std::fflush(stderr);
   const int signal_number = runner.WaitForShutdownSignalAndShutdown();
   std::fprintf(stderr, "%s: signal %d, shut down\n", name.c_str(), signal_number);

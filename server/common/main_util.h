@@ -9,8 +9,9 @@
 
 namespace symbolizer::server {
 
-// ServerOptions from --listen (default `default_listen`), --max_message_bytes and
-// --shutdown_grace_seconds.
+// ServerOptions from --listen (default `default_listen`), --max_message_bytes,
+// --shutdown_grace_seconds, --tls_cert/--tls_key/--tls_client_ca, --auth_token_file,
+// --metrics_listen and --log_rpcs.
 ServerOptions ServerOptionsFromFlags(const std::string& default_listen);
 
 // Starts `runner`, prints "<name> listening on HOST:PORT" to stderr, waits for SIGTERM/SIGINT,

@@ -1,7 +1,8 @@
 // Shared scaffolding of the three service binaries (and of the embedded CLI, which runs the same
-// servers in-process): listen, register services, the standard grpc.health.v1 service with a
-// status per service, server reflection, message size limits, and graceful shutdown on
-// SIGTERM/SIGINT.
+// servers in-process): listen (plaintext, TLS or mTLS, optionally behind a bearer token),
+// register services, the standard grpc.health.v1 service with a status per service, server
+// reflection, message size limits, the RPC observer (request ids, metrics, JSON logs), the
+// Prometheus /metrics endpoint, and graceful shutdown on SIGTERM/SIGINT.
 #ifndef SYMBOLIZER_SERVER_COMMON_SERVER_RUNNER_H_
 #define SYMBOLIZER_SERVER_COMMON_SERVER_RUNNER_H_
 
@@ -13,6 +14,12 @@
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "grpcpp/grpcpp.h"
+#include "server/common/credentials.h"
+#include "server/common/rpc_observer.h"
+
+namespace prometheus {
+class Exposer;
+}
 
 namespace symbolizer::server {
 
@@ -23,6 +30,12 @@ struct ServerOptions {
   int max_message_bytes = 256 << 20;
   // How long in-flight calls get to finish on shutdown before they are cancelled.
   absl::Duration shutdown_grace = absl::Seconds(5);
+  // Plaintext unless TLS files are given.
+  ServerSecurity security;
+  // HOST:PORT for the Prometheus endpoint (GET /metrics); empty: none.
+  std::string metrics_listen;
+  // One JSON line per RPC; empty: no RPC log (metrics and request ids stay on).
+  RpcLogSink rpc_log;
 };
 
 class ServerRunner {
@@ -36,11 +49,13 @@ class ServerRunner {
   // health status is reported under. Call before Start().
   void AddService(grpc::Service* service, std::string health_name);
 
-  // Builds and starts the server; every added service and "" report SERVING. UNAVAILABLE when the
-  // address cannot be bound.
+  // Builds and starts the server; every added service and "" report SERVING. INVALID_ARGUMENT for
+  // bad security options or files, UNAVAILABLE when an address cannot be bound.
   absl::Status Start();
   // The bound port, after Start().
   int port() const { return port_; }
+  // The bound metrics port, after Start() with metrics_listen (else 0).
+  int metrics_port() const { return metrics_port_; }
   // "127.0.0.1:<port>" for a wildcard or loopback listen address, else host:port as given.
   std::string address() const;
 
@@ -62,6 +77,8 @@ class ServerRunner {
  private:
   ServerOptions options_;
   std::vector<std::pair<grpc::Service*, std::string>> services_;
+  std::unique_ptr<prometheus::Exposer> exposer_;
+  int metrics_port_ = 0;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
   bool shut_down_ = false;

@@ -21,6 +21,17 @@ ABSL_FLAG(std::vector<std::string>, sim, {"127.0.0.1:50052"},
 ABSL_FLAG(int, max_concurrent_plans, 4, "plans that run at once");
 ABSL_FLAG(int, max_queued_plans, 16, "plans that may wait; more get RESOURCE_EXHAUSTED");
 ABSL_FLAG(int, expand_batch, 64, "states per Expand RPC");
+// How the planner connects to the grounder and the simulators (its own --tls_* flags are about
+// the port it serves).
+ABSL_FLAG(std::string, upstream_tls_ca, "",
+          "PEM CA bundle trusted for the grounder's and simulators' certificates: connect with TLS");
+ABSL_FLAG(std::string, upstream_tls_cert, "",
+          "PEM client certificate presented to the grounder and simulators (mutual TLS)");
+ABSL_FLAG(std::string, upstream_tls_key, "", "PEM private key of --upstream_tls_cert");
+ABSL_FLAG(std::string, upstream_tls_server_name, "",
+          "name expected in the upstream certificates instead of the address's host");
+ABSL_FLAG(std::string, upstream_auth_token_file, "",
+          "file with the bearer token sent to the grounder and simulators (needs upstream TLS)");
 
 int main(int argc, char** argv) {
   using namespace symbolizer;
@@ -31,6 +42,21 @@ int main(int argc, char** argv) {
   args = server::MergeRepeatedFlag(std::move(args), "sim");
   std::vector<char*> merged = server::ArgvOf(args);
   absl::ParseCommandLine(static_cast<int>(args.size()), merged.data());
+
+  client::ChannelSecurityFiles upstream;
+  upstream.ca_file = absl::GetFlag(FLAGS_upstream_tls_ca);
+  upstream.cert_file = absl::GetFlag(FLAGS_upstream_tls_cert);
+  upstream.key_file = absl::GetFlag(FLAGS_upstream_tls_key);
+  upstream.server_name = absl::GetFlag(FLAGS_upstream_tls_server_name);
+  upstream.token_file = absl::GetFlag(FLAGS_upstream_auth_token_file);
+  absl::StatusOr<client::ChannelSecurity> security = client::LoadChannelSecurity(upstream);
+  if (!security.ok()) {
+    std::fprintf(stderr, "symbolizer-planner: %s\n",
+                 std::string(security.status().message()).c_str());
+    return 2;
+  }
+  // Every channel this process opens (simulators, grounder) uses it.
+  client::SetDefaultChannelSecurity(*std::move(security));
 
   client::RemoteSimulatorOptions remote;
   remote.batch_size = static_cast<size_t>(std::max(1, absl::GetFlag(FLAGS_expand_batch)));

@@ -3,12 +3,15 @@
 #include <optional>
 #include <utility>
 
+#include "client/channel.h"
 #include "core/planner/planner.h"
 #include "core/search/search.h"
 #include "core/util/deadline.h"
 #include "core/util/status_macros.h"
 #include "proto/convert/convert.h"
 #include "server/common/deadline.h"
+#include "server/common/metrics.h"
+#include "server/common/rpc_observer.h"
 #include "server/common/status.h"
 
 namespace symbolizer::server {
@@ -27,6 +30,10 @@ absl::StatusOr<PlanResult> RunPlan(SimulatorPort& simulator, Grounder& grounder,
   control.on_progress = std::move(on_progress);
   Planner planner(simulator, grounder);
   absl::StatusOr<PlanResult> result = planner.Plan(request, control);
+  if (result.ok()) {
+    Metrics::Get().RecordPlan(SearchOutcomeName(result->outcome), result->stats.expanded,
+                              result->stats.successor_calls);
+  }
   // A world (or engine) the request names but nobody has is a bad argument of Plan, whatever
   // the simulator calls it.
   if (result.status().code() == absl::StatusCode::kNotFound) {
@@ -181,7 +188,9 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* 
                                                    v1::PlanResponse* response) {
   PlanReactor* reactor = Track(std::make_unique<PlanReactor>(*this));
   const Deadline deadline = DeadlineFromContext(*context);
-  const bool queued = pool_.TrySubmit([this, reactor, request, response, deadline] {
+  const bool queued = pool_.TrySubmit([this, reactor, request, response, deadline,
+                                       id = RequestIdOf(*context)] {
+    const client::RequestIdScope request_id(id);  // child calls carry this call's id
     absl::StatusOr<PlanResult> result =
         RunPlan(simulator_, grounder_, *request, deadline, &reactor->cancel(), nullptr);
     if (result.ok()) convert::ToProto(*result, response);
@@ -195,7 +204,9 @@ grpc::ServerWriteReactor<v1::PlanStreamResponse>* PlannerServiceImpl::PlanStream
     grpc::CallbackServerContext* context, const v1::PlanRequest* request) {
   PlanStreamReactor* reactor = Track(std::make_unique<PlanStreamReactor>(*this));
   const Deadline deadline = DeadlineFromContext(*context);
-  const bool queued = pool_.TrySubmit([this, reactor, request, deadline] {
+  const bool queued = pool_.TrySubmit([this, reactor, request, deadline,
+                                       id = RequestIdOf(*context)] {
+    const client::RequestIdScope request_id(id);  // child calls carry this call's id
     reactor->Complete(RunPlan(simulator_, grounder_, *request, deadline, &reactor->cancel(),
                               [reactor](const SearchProgress& p) { reactor->Progress(p); }));
   });

@@ -3,3 +3,19 @@ if(NOT SYMBOLIZER_WITH_GRPC)
 endif()
 symbolizer_test(NAME server_common_test SRCS server_common_test.cc
   DEPS sym_server_common sym_cli_flags LABELS unit)
+
+# Throw-away TLS material for the security tests, made at test time with the openssl command.
+find_program(OPENSSL_COMMAND openssl)
+if(OPENSSL_COMMAND)
+  set(tls_dir ${CMAKE_CURRENT_BINARY_DIR}/tls)
+  add_test(NAME server_tls_certs
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_test_certs.sh ${tls_dir})
+  set_tests_properties(server_tls_certs PROPERTIES FIXTURES_SETUP tls_certs LABELS unit)
+  symbolizer_test(NAME server_security_test SRCS security_test.cc
+    DEPS sym_simulator_service sym_client sym_health_proto LABELS unit)
+  target_compile_definitions(server_security_test PRIVATE SYMBOLIZER_TLS_DIR="${tls_dir}")
+  set_tests_properties(server_security_test PROPERTIES FIXTURES_REQUIRED tls_certs)
+endif()
+
+symbolizer_test(NAME server_observability_test SRCS observability_test.cc
+  DEPS sym_simulator_service sym_grounding_service sym_planner_service sym_client LABELS unit)

@@ -1,0 +1,87 @@
+#include "server/common/credentials.h"
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "core/util/read_file.h"
+#include "server/common/metrics.h"
+
+namespace symbolizer::server {
+namespace {
+
+// Same time whatever prefix matches, so the token cannot be guessed byte by byte.
+bool ConstantTimeEquals(absl::string_view a, absl::string_view b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+}  // namespace
+
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
+    const ServerSecurity& security) {
+  const bool tls = !security.tls_cert_file.empty() || !security.tls_key_file.empty();
+  if (!tls) {
+    if (!security.tls_client_ca_file.empty()) {
+      return absl::InvalidArgumentError("--tls_client_ca needs --tls_cert and --tls_key");
+    }
+    if (!security.auth_token_file.empty()) {
+      return absl::InvalidArgumentError(
+          "--auth_token_file needs TLS (--tls_cert and --tls_key): a bearer token must not be "
+          "sent in plaintext");
+    }
+    return grpc::InsecureServerCredentials();
+  }
+  if (security.tls_cert_file.empty() || security.tls_key_file.empty()) {
+    return absl::InvalidArgumentError("TLS needs both --tls_cert and --tls_key");
+  }
+  grpc::SslServerCredentialsOptions options;
+  grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
+  absl::StatusOr<std::string> cert = ReadNonEmptyFile(security.tls_cert_file, "TLS certificate");
+  if (!cert.ok()) return cert.status();
+  absl::StatusOr<std::string> key = ReadNonEmptyFile(security.tls_key_file, "TLS key");
+  if (!key.ok()) return key.status();
+  pair.cert_chain = *std::move(cert);
+  pair.private_key = *std::move(key);
+  options.pem_key_cert_pairs.push_back(std::move(pair));
+  if (!security.tls_client_ca_file.empty()) {
+    absl::StatusOr<std::string> ca = ReadNonEmptyFile(security.tls_client_ca_file, "TLS client CA");
+    if (!ca.ok()) return ca.status();
+    options.pem_root_certs = *std::move(ca);
+    options.client_certificate_request =
+        GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  }
+  std::shared_ptr<grpc::ServerCredentials> credentials = grpc::SslServerCredentials(options);
+  if (!security.auth_token_file.empty()) {
+    absl::StatusOr<std::string> token = ReadNonEmptyFile(security.auth_token_file, "auth token");
+    if (!token.ok()) return token.status();
+    credentials->SetAuthMetadataProcessor(std::make_shared<BearerTokenProcessor>(
+        std::string(absl::StripAsciiWhitespace(*token))));
+  }
+  return credentials;
+}
+
+grpc::Status BearerTokenProcessor::Process(const InputMetadata& auth_metadata,
+                                           grpc::AuthContext*, OutputMetadata* consumed,
+                                           OutputMetadata*) {
+  if (auto path = auth_metadata.find(":path"); path != auth_metadata.end()) {
+    const absl::string_view p(path->second.data(), path->second.size());
+    if (absl::StartsWith(p, "/grpc.health.v1.Health/")) return grpc::Status::OK;
+  }
+  auto [begin, end] = auth_metadata.equal_range("authorization");
+  for (auto it = begin; it != end; ++it) {
+    if (ConstantTimeEquals(absl::string_view(it->second.data(), it->second.size()), expected_)) {
+      // Consumed: services never see the token.
+      consumed->emplace(std::string(it->first.data(), it->first.size()),
+                        std::string(it->second.data(), it->second.size()));
+      return grpc::Status::OK;
+    }
+  }
+  Metrics::Get().RecordAuthFailure();
+  return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
+                      begin == end ? "missing bearer token (authorization metadata)"
+                                   : "wrong bearer token");
+}
+
+}  // namespace symbolizer::server

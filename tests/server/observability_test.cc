@@ -1,0 +1,278 @@
+// The RPC observer and the metrics endpoint on real loopback servers: simulator, oracle
+// grounder and planner wired over gRPC as in a deployment, with the planner's runner serving
+// /metrics. After real Plan calls it scrapes /metrics over HTTP and checks the named series
+// (counts by code, latency histograms, planner and simulator counters) with nonzero values,
+// checks the JSON log lines (request id from the client, carried into the planner's child calls,
+// and a fresh one when the client sends none) and the id echoed in the response metadata.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/synchronization/mutex.h"
+#include "client/channel.h"
+#include "client/planner_client.h"
+#include "client/remote_grounder.h"
+#include "client/remote_simulator.h"
+#include "core/grounding/grounder_factory.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+#include "server/common/server_runner.h"
+#include "server/grounding/grounding_service.h"
+#include "server/planner/planner_service.h"
+#include "server/simulator/simulator_service.h"
+#include "sim/simulator.h"
+
+namespace symbolizer {
+namespace {
+
+using nlohmann::json;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
+
+// GET http://127.0.0.1:port/path over a plain socket; the body ("" on failure).
+std::string HttpGet(int port, const std::string& path) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return "";
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string response;
+  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0) {
+    const std::string request =
+        absl::StrCat("GET ", path, " HTTP/1.0\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+    if (write(fd, request.data(), request.size()) == static_cast<ssize_t>(request.size())) {
+      char buffer[8192];
+      ssize_t n;
+      while ((n = read(fd, buffer, sizeof(buffer))) > 0) response.append(buffer, n);
+    }
+  }
+  close(fd);
+  if (!absl::StartsWith(response, "HTTP/1.") || !absl::StrContains(response.substr(0, 20), " 200")) {
+    return "";
+  }
+  const size_t body = response.find("\r\n\r\n");
+  return body == std::string::npos ? "" : response.substr(body + 4);
+}
+
+// The value of the series `name` whose labels include every one of `labels` (each
+// `key="value"`), summed over matching series; -1 when none matches.
+double SeriesValue(const std::string& text, const std::string& name,
+                   const std::vector<std::string>& labels = {}) {
+  double sum = 0;
+  bool found = false;
+  for (absl::string_view line : absl::StrSplit(text, '\n')) {
+    if (line.empty() || line[0] == '#') continue;
+    const size_t end_of_name = line.find_first_of("{ ");
+    if (end_of_name == absl::string_view::npos || line.substr(0, end_of_name) != name) continue;
+    const size_t space = line.rfind(' ');
+    const absl::string_view series = line.substr(0, space);
+    bool all = true;
+    for (const std::string& l : labels) all = all && absl::StrContains(series, l);
+    double value = 0;
+    if (all && absl::SimpleAtod(line.substr(space + 1), &value)) {
+      sum += value;
+      found = true;
+    }
+  }
+  return found ? sum : -1;
+}
+
+class LogLines {
+ public:
+  server::RpcLogSink Sink() {
+    return [this](absl::string_view line) {
+      absl::MutexLock lock(&mu_);
+      lines_.emplace_back(line);
+    };
+  }
+  std::vector<json> Parsed() {
+    absl::MutexLock lock(&mu_);
+    std::vector<json> out;
+    for (const std::string& l : lines_) out.push_back(json::parse(l));
+    return out;
+  }
+
+ private:
+  absl::Mutex mu_;
+  std::vector<std::string> lines_;
+};
+
+class ObservabilityTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    sim::RegisterBuiltinWorlds(registry_);
+    simulator_ = std::make_unique<sim::Simulator>(registry_);
+    sim_service_ = std::make_unique<server::SimulatorServiceImpl>(*simulator_);
+    sim_runner_ = Runner(sim_service_.get(), server::kSimulatorServiceName, false);
+
+    absl::StatusOr<std::unique_ptr<Grounder>> grounder = MakeGrounder(GrounderConfig());
+    ASSERT_TRUE(grounder.ok()) << grounder.status();
+    grounder_ = *std::move(grounder);
+    grounder_service_ = std::make_unique<server::GroundingServiceImpl>(*grounder_);
+    grounder_runner_ = Runner(grounder_service_.get(), server::kGroundingServiceName, false);
+
+    absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> remote =
+        client::RemoteSimulator::Connect({sim_runner_->address()});
+    ASSERT_TRUE(remote.ok()) << remote.status();
+    remote_simulator_ = *std::move(remote);
+    remote_grounder_ =
+        std::make_unique<client::RemoteGrounder>(client::MakeChannel(grounder_runner_->address()));
+    planner_service_ =
+        std::make_unique<server::PlannerServiceImpl>(*remote_simulator_, *remote_grounder_);
+    planner_runner_ = Runner(planner_service_.get(), server::kPlannerServiceName, true);
+    ASSERT_NE(planner_runner_->metrics_port(), 0);
+  }
+
+  std::unique_ptr<server::ServerRunner> Runner(grpc::Service* service, const char* name,
+                                               bool metrics) {
+    server::ServerOptions options;
+    options.rpc_log = logs_.Sink();
+    if (metrics) options.metrics_listen = "127.0.0.1:0";
+    auto runner = std::make_unique<server::ServerRunner>(options);
+    runner->AddService(service, name);
+    absl::Status started = runner->Start();
+    EXPECT_TRUE(started.ok()) << started;
+    return runner;
+  }
+
+  PlanRequest BlocksRequest() {
+    PlanRequest request;
+    request.domain_pddl = Slurp(kData + "blocks.pddl");
+    request.problem_pddl = Slurp(kData + "blocks/problem1.pddl");
+    return request;
+  }
+
+  LogLines logs_;
+  sim::WorldRegistry registry_;
+  std::unique_ptr<sim::Simulator> simulator_;
+  std::unique_ptr<server::SimulatorServiceImpl> sim_service_;
+  std::unique_ptr<server::ServerRunner> sim_runner_;
+  std::unique_ptr<Grounder> grounder_;
+  std::unique_ptr<server::GroundingServiceImpl> grounder_service_;
+  std::unique_ptr<server::ServerRunner> grounder_runner_;
+  std::unique_ptr<client::RemoteSimulator> remote_simulator_;
+  std::unique_ptr<client::RemoteGrounder> remote_grounder_;
+  std::unique_ptr<server::PlannerServiceImpl> planner_service_;
+  std::unique_ptr<server::ServerRunner> planner_runner_;
+};
+
+TEST_F(ObservabilityTest, MetricsEndpointServesTheNamedSeries) {
+  client::PlannerClient planner(client::MakeChannel(planner_runner_->address()));
+  absl::StatusOr<PlanResult> solved =
+      planner.Plan(BlocksRequest(), Budget(), Deadline::In(absl::Seconds(120)));
+  ASSERT_TRUE(solved.ok()) << solved.status();
+  ASSERT_EQ(solved->outcome, SearchOutcome::kSolved);
+  PlanRequest bad = BlocksRequest();
+  bad.world = "no-such-world";
+  EXPECT_EQ(planner.Plan(bad, Budget(), Deadline::In(absl::Seconds(60))).status().code(),
+            absl::StatusCode::kInvalidArgument);
+
+  const std::string text = HttpGet(planner_runner_->metrics_port(), "/metrics");
+  ASSERT_FALSE(text.empty());
+  const std::string planner_service = R"(service="symbolizer.v1.PlannerService")";
+  const std::string sim_service = R"(service="symbolizer.v1.SimulatorService")";
+  EXPECT_GE(SeriesValue(text, "symbolizer_rpc_total",
+                        {planner_service, R"(method="Plan")", R"(code="OK")"}),
+            1)
+      << text;
+  EXPECT_GE(SeriesValue(text, "symbolizer_rpc_total",
+                        {planner_service, R"(method="Plan")", R"(code="INVALID_ARGUMENT")"}),
+            1);
+  EXPECT_GE(SeriesValue(text, "symbolizer_rpc_duration_seconds_count",
+                        {planner_service, R"(method="Plan")"}),
+            2);
+  EXPECT_GT(SeriesValue(text, "symbolizer_rpc_duration_seconds_sum",
+                        {planner_service, R"(method="Plan")"}),
+            0);
+  EXPECT_GE(SeriesValue(text, "symbolizer_rpc_total", {sim_service, R"(method="Expand")"}), 1);
+  EXPECT_GE(SeriesValue(text, "symbolizer_rpc_total",
+                        {R"(service="symbolizer.v1.GroundingService")", R"(code="OK")"}),
+            1);
+  EXPECT_GE(SeriesValue(text, "symbolizer_planner_plans_total", {R"(outcome="SOLVED")"}), 1);
+  EXPECT_GE(SeriesValue(text, "symbolizer_planner_expansions_total"), solved->stats.expanded);
+  EXPECT_GT(solved->stats.expanded, 0);
+  EXPECT_GE(SeriesValue(text, "symbolizer_planner_successor_calls_total"),
+            solved->stats.successor_calls);
+  EXPECT_GT(SeriesValue(text, "symbolizer_sim_expanded_states_total"), 0);
+  EXPECT_GT(SeriesValue(text, "symbolizer_sim_successors_total"), 0);
+  // Present from the start, so dashboards and alerts see them before the first VLM call.
+  EXPECT_GE(SeriesValue(text, "symbolizer_grounder_vlm_calls_total"), 0);
+  EXPECT_GE(SeriesValue(text, "symbolizer_grounder_cache_hits_total"), 0);
+  EXPECT_GE(SeriesValue(text, "symbolizer_grounder_tokens_total", {R"(kind="prompt")"}), 0);
+  EXPECT_GE(SeriesValue(text, "symbolizer_auth_failures_total"), 0);
+  EXPECT_EQ(HttpGet(planner_runner_->metrics_port(), "/nothing-here"), "");
+}
+
+TEST_F(ObservabilityTest, LogLinesCarryTheRequestIdIntoChildCalls) {
+  client::PlannerClient planner(client::MakeChannel(planner_runner_->address()));
+  {
+    const client::RequestIdScope scope("obs-test-42");
+    absl::StatusOr<PlanResult> solved =
+        planner.Plan(BlocksRequest(), Budget(), Deadline::In(absl::Seconds(120)));
+    ASSERT_TRUE(solved.ok()) << solved.status();
+  }
+  bool plan_logged = false, reset_logged = false, grounding_logged = false;
+  for (const json& line : logs_.Parsed()) {
+    if (line["request_id"] != "obs-test-42") continue;
+    // (An Expand may be refused with FAILED_PRECONDITION until the replica knows the task key.)
+    EXPECT_TRUE(absl::StartsWith(line["peer"].get<std::string>(), "ipv4:127.0.0.1:")) << line;
+    EXPECT_GE(line["latency_ms"].get<double>(), 0) << line;
+    EXPECT_TRUE(absl::EndsWith(line["time"].get<std::string>(), "Z")) << line;
+    plan_logged |= line["service"] == "symbolizer.v1.PlannerService" && line["method"] == "Plan" &&
+                   line["code"] == "OK";
+    reset_logged |= line["service"] == "symbolizer.v1.SimulatorService" && line["method"] == "Reset";
+    grounding_logged |= line["service"] == "symbolizer.v1.GroundingService";
+  }
+  EXPECT_TRUE(plan_logged);
+  EXPECT_TRUE(reset_logged);
+  EXPECT_TRUE(grounding_logged);
+}
+
+TEST_F(ObservabilityTest, RequestIdIsEchoedOrMadeUp) {
+  auto stub = v1::PlannerService::NewStub(client::MakeChannel(planner_runner_->address()));
+  auto echoed = [&](const std::string& sent) {
+    grpc::ClientContext context;
+    if (!sent.empty()) context.AddMetadata("x-request-id", sent);
+    v1::ListEnginesResponse response;
+    grpc::Status status = stub->ListEngines(&context, v1::ListEnginesRequest(), &response);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    auto it = context.GetServerInitialMetadata().find("x-request-id");
+    return it == context.GetServerInitialMetadata().end()
+               ? std::string()
+               : std::string(it->second.data(), it->second.size());
+  };
+  EXPECT_EQ(echoed("client-chosen-7"), "client-chosen-7");
+  const std::string made_up = echoed("");
+  EXPECT_EQ(made_up.size(), 16u) << made_up;
+  EXPECT_NE(made_up, echoed(""));
+  // Not an id we repeat into logs and replies: replaced by a fresh one.
+  const std::string replaced = echoed("bad id with spaces\"}");
+  EXPECT_EQ(replaced.size(), 16u) << replaced;
+  bool logged = false;
+  for (const json& line : logs_.Parsed()) {
+    logged |= line["method"] == "ListEngines" && line["request_id"] == made_up;
+  }
+  EXPECT_TRUE(logged);
+}
+
+}  // namespace
+}  // namespace symbolizer
