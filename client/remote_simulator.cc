@@ -1,43 +1,78 @@
 #include "client/remote_simulator.h"
 
+#include <algorithm>
+#include <chrono>
+#include <optional>
+
 #include "absl/strings/str_cat.h"
 #include "client/channel.h"
 #include "core/util/status_macros.h"
+#include "proto/convert/convert.h"
 
 namespace symbolizer::client {
 namespace {
 
+// How often a thread waiting for sub-batches looks at the search's cancellation flag.
+constexpr absl::Duration kCancelPoll = absl::Milliseconds(5);
+
+int64_t SteadyNanos() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// Failures another replica may not share: the replica is gone or going (UNAVAILABLE, CANCELLED
+// by a server shutting down, ABORTED), or this attempt ran out of its own time while the
+// caller's deadline still holds.
+bool WorthRetrying(const absl::Status& status, const Deadline& deadline) {
+  switch (status.code()) {
+    case absl::StatusCode::kUnavailable:
+    case absl::StatusCode::kAborted:
+    case absl::StatusCode::kCancelled:
+      return true;
+    case absl::StatusCode::kDeadlineExceeded:
+      return !deadline.Expired();
+    default:
+      return false;
+  }
+}
+
+template <typename T>
+const absl::Status& StatusOf(const absl::StatusOr<T>& s) {
+  return s.status();
+}
+
+absl::Status AllFailed(size_t attempts, const absl::Status& last) {
+  return absl::Status(last.code(), absl::StrCat("simulator call failed on ", attempts,
+                                                " attempt(s) over every replica; last: ",
+                                                last.message()));
+}
+
 class RemoteSuccessorGenerator : public SuccessorGenerator {
  public:
-  RemoteSuccessorGenerator(RemoteSimulator& simulator, TaskSpec spec, size_t words_per_state,
-                           size_t num_actions, size_t batch, Deadline deadline,
-                           const CancellationFlag* cancel)
-      : simulator_(simulator),
-        spec_(std::move(spec)),
-        words_per_state_(words_per_state),
-        num_actions_(num_actions),
-        batch_(batch),
-        deadline_(deadline),
-        cancel_(cancel) {}
+  RemoteSuccessorGenerator(RemoteSimulator& simulator, RemoteSimulator::TaskShape task,
+                           Deadline deadline, const CancellationFlag* cancel)
+      : simulator_(simulator), task_(std::move(task)), deadline_(deadline), cancel_(cancel) {}
+  ~RemoteSuccessorGenerator() override {
+    // Every RPC has ended (ExpandBatch waits for them); drain the queue's shutdown.
+    cq_.Shutdown();
+    void* tag;
+    bool ok;
+    while (cq_.Next(&tag, &ok)) {
+    }
+  }
 
   absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) override {
-    if (cancel_ != nullptr && cancel_->cancelled()) {
-      return absl::CancelledError("expand: the search was cancelled");
-    }
-    if (deadline_.Expired()) return absl::DeadlineExceededError("expand: deadline passed");
-    return simulator_.NextClient().Expand(spec_, states, words_per_state_, num_actions_,
-                                          deadline_, out);
+    return simulator_.ExpandBatch(task_, states, deadline_, cancel_, cq_, out);
   }
-  size_t preferred_batch() const override { return batch_; }
+  size_t preferred_batch() const override { return simulator_.options().batch_size; }
 
  private:
   RemoteSimulator& simulator_;
-  const TaskSpec spec_;
-  const size_t words_per_state_;
-  const size_t num_actions_;
-  const size_t batch_;
+  const RemoteSimulator::TaskShape task_;
   const Deadline deadline_;
   const CancellationFlag* const cancel_;
+  grpc::CompletionQueue cq_;
 };
 
 }  // namespace
@@ -50,7 +85,9 @@ absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Create(
     if (channel == nullptr) return absl::InvalidArgumentError("null simulator channel");
     clients.push_back(std::make_unique<SimulatorClient>(std::move(channel)));
   }
-  if (options.batch_size == 0) options.batch_size = 1;
+  options.batch_size = std::max<size_t>(1, options.batch_size);
+  options.max_in_flight = std::max<size_t>(1, options.max_in_flight);
+  options.min_sub_batch = std::max<size_t>(1, options.min_sub_batch);
   return std::make_unique<RemoteSimulator>(std::move(clients), options);
 }
 
@@ -66,16 +103,62 @@ absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Connect(
 
 RemoteSimulator::RemoteSimulator(std::vector<std::unique_ptr<SimulatorClient>> clients,
                                  RemoteSimulatorOptions options)
-    : options_(options), clients_(std::move(clients)) {}
+    : options_(options),
+      clients_(std::move(clients)),
+      failed_until_(std::make_unique<std::atomic<int64_t>[]>(clients_.size())) {
+  for (size_t i = 0; i < clients_.size(); ++i) failed_until_[i].store(0);
+}
 
-SimulatorClient& RemoteSimulator::NextClient() {
-  return *clients_[next_.fetch_add(1, std::memory_order_relaxed) % clients_.size()];
+size_t RemoteSimulator::Pick(size_t preferred) const {
+  const size_t n = clients_.size();
+  const int64_t now = SteadyNanos();
+  for (size_t i = 0; i < n; ++i) {
+    const size_t r = (preferred + i) % n;
+    if (failed_until_[r].load(std::memory_order_relaxed) <= now) return r;
+  }
+  return preferred % n;
+}
+
+void RemoteSimulator::MarkFailed(size_t replica) {
+  failed_until_[replica].store(SteadyNanos() + absl::ToInt64Nanoseconds(options_.replica_backoff),
+                               std::memory_order_relaxed);
+}
+
+void RemoteSimulator::MarkHealthy(size_t replica) {
+  failed_until_[replica].store(0, std::memory_order_relaxed);
+}
+
+Deadline RemoteSimulator::AttemptDeadline(const Deadline& deadline) const {
+  if (options_.attempt_timeout == absl::InfiniteDuration()) return deadline;
+  return deadline.Min(Deadline::In(options_.attempt_timeout));
+}
+
+template <typename Call>
+auto RemoteSimulator::WithFailover(const Deadline& deadline, Call call) {
+  const size_t attempts = clients_.size() + 1;
+  size_t replica = Pick(next_.fetch_add(1, std::memory_order_relaxed));
+  for (size_t attempt = 1;; ++attempt) {
+    auto result = call(*clients_[replica], AttemptDeadline(deadline));
+    const absl::Status& status = StatusOf(result);
+    if (status.ok()) {
+      MarkHealthy(replica);
+      return result;
+    }
+    if (!WorthRetrying(status, deadline)) return result;
+    MarkFailed(replica);
+    if (attempt >= attempts) {
+      decltype(result) failed = AllFailed(attempt, status);
+      return failed;
+    }
+    replica = Pick(replica + 1);
+  }
 }
 
 void RemoteSimulator::Remember(const TaskSpec& spec, const TaskInfo& info) {
   absl::MutexLock lock(&mu_);
   if (shapes_.size() >= options_.info_cache_capacity) shapes_.clear();
-  shapes_[spec.Fingerprint()] = TaskShape{spec, info.words_per_state(), info.actions.size()};
+  shapes_[spec.Fingerprint()] =
+      TaskShape{spec, convert::TaskKey(spec), info.words_per_state(), info.actions.size()};
 }
 
 absl::StatusOr<RemoteSimulator::TaskShape> RemoteSimulator::ShapeOf(const TaskSpec& spec,
@@ -86,12 +169,16 @@ absl::StatusOr<RemoteSimulator::TaskShape> RemoteSimulator::ShapeOf(const TaskSp
     if (it != shapes_.end() && it->second.spec == spec) return it->second;
   }
   SYM_ASSIGN_OR_RETURN(ResetResult reset, Reset(spec, false, deadline));
-  return TaskShape{spec, reset.info.words_per_state(), reset.info.actions.size()};
+  return TaskShape{spec, convert::TaskKey(spec), reset.info.words_per_state(),
+                   reset.info.actions.size()};
 }
 
 absl::StatusOr<ResetResult> RemoteSimulator::Reset(const TaskSpec& spec, bool render,
                                                    const Deadline& deadline) {
-  SYM_ASSIGN_OR_RETURN(ResetResult result, NextClient().Reset(spec, render, deadline));
+  SYM_ASSIGN_OR_RETURN(ResetResult result,
+                       WithFailover(deadline, [&](SimulatorClient& client, const Deadline& d) {
+                         return client.Reset(spec, render, d);
+                       }));
   Remember(spec, result.info);
   return result;
 }
@@ -99,20 +186,136 @@ absl::StatusOr<ResetResult> RemoteSimulator::Reset(const TaskSpec& spec, bool re
 absl::StatusOr<std::unique_ptr<SuccessorGenerator>> RemoteSimulator::Successors(
     const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) {
   SYM_ASSIGN_OR_RETURN(TaskShape shape, ShapeOf(spec, deadline));
-  return std::unique_ptr<SuccessorGenerator>(std::make_unique<RemoteSuccessorGenerator>(
-      *this, spec, shape.words_per_state, shape.num_actions, options_.batch_size, deadline,
-      cancel));
+  return std::unique_ptr<SuccessorGenerator>(
+      std::make_unique<RemoteSuccessorGenerator>(*this, std::move(shape), deadline, cancel));
 }
 
 absl::StatusOr<std::optional<State>> RemoteSimulator::Step(const TaskSpec& spec,
                                                            const State& state, ActionId action,
                                                            const Deadline& deadline) {
-  return NextClient().Step(spec, state, action, deadline);
+  const std::string key = convert::TaskKey(spec);
+  return WithFailover(deadline, [&](SimulatorClient& client, const Deadline& d) {
+    return client.Step(spec, state, action, d, key);
+  });
 }
 
 absl::StatusOr<Observation> RemoteSimulator::Render(const TaskSpec& spec, const State& state,
                                                     const Deadline& deadline) {
-  return NextClient().Render(spec, state, RenderSettings{}, deadline);
+  return WithFailover(deadline, [&](SimulatorClient& client, const Deadline& d) {
+    return client.Render(spec, state, RenderSettings{}, d);
+  });
+}
+
+namespace {
+
+// One sub-batch of an Expand call and its current attempt.
+struct SubBatch {
+  size_t first = 0;
+  size_t count = 0;
+  size_t replica = 0;
+  size_t failures = 0;  // attempts that failed in a way worth retrying elsewhere
+  v1::ExpandRequest request;
+  v1::ExpandResponse response;
+  std::unique_ptr<grpc::ClientContext> context;
+  std::unique_ptr<grpc::ClientAsyncResponseReaderInterface<v1::ExpandResponse>> reader;
+  grpc::Status status;
+  bool in_flight = false;
+};
+
+}  // namespace
+
+absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task,
+                                          absl::Span<const StateView> states,
+                                          const Deadline& deadline,
+                                          const CancellationFlag* cancel,
+                                          grpc::CompletionQueue& cq, ExpandResult& out) {
+  auto cancelled = [cancel] { return cancel != nullptr && cancel->cancelled(); };
+  if (cancelled()) return absl::CancelledError("expand: the search was cancelled");
+  if (deadline.Expired()) return absl::DeadlineExceededError("expand: deadline passed");
+  out.Clear(task.words_per_state);
+  if (states.empty()) return absl::OkStatus();
+
+  // Split into at most max_in_flight contiguous sub-batches of at least min_sub_batch states.
+  const size_t n = states.size();
+  const size_t parts = std::clamp<size_t>(n / options_.min_sub_batch, 1, options_.max_in_flight);
+  std::vector<SubBatch> subs(parts);
+  const size_t first_replica = next_.fetch_add(parts, std::memory_order_relaxed);
+  for (size_t i = 0; i < parts; ++i) {
+    SubBatch& sub = subs[i];
+    sub.first = n * i / parts;
+    sub.count = n * (i + 1) / parts - sub.first;
+    SYM_RETURN_IF_ERROR(SimulatorClient::FillExpandStates(states.subspan(sub.first, sub.count),
+                                                          task.words_per_state, sub.request));
+    sub.request.set_task_key(task.key);
+    sub.replica = Pick(first_replica + i);
+  }
+
+  size_t in_flight = 0;
+  auto launch = [&](SubBatch& sub) {
+    sub.context = std::make_unique<grpc::ClientContext>();
+    SetDeadline(*sub.context, AttemptDeadline(deadline));
+    sub.response.Clear();
+    sub.in_flight = true;
+    ++in_flight;
+    sub.reader = clients_[sub.replica]->StartExpand(sub.context.get(), sub.request, &cq);
+    sub.reader->Finish(&sub.response, &sub.status, &sub);
+  };
+  // The next finished sub-batch, or nullptr when `poll` passed first.
+  auto next_finished = [&](absl::Duration poll) -> SubBatch* {
+    void* tag = nullptr;
+    bool ok = false;
+    const auto until = std::chrono::system_clock::now() + absl::ToChronoNanoseconds(poll);
+    if (cq.AsyncNext(&tag, &ok, until) != grpc::CompletionQueue::GOT_EVENT) return nullptr;
+    SubBatch* sub = static_cast<SubBatch*>(tag);
+    sub->in_flight = false;
+    --in_flight;
+    return sub;
+  };
+  // Stops every RPC still running and waits for them to end (their tags point into `subs`).
+  auto abandon = [&](absl::Status why) {
+    for (SubBatch& sub : subs) {
+      if (sub.in_flight) sub.context->TryCancel();
+    }
+    while (in_flight > 0) next_finished(absl::Seconds(1));
+    return why;
+  };
+
+  for (SubBatch& sub : subs) launch(sub);
+  size_t succeeded = 0;
+  while (succeeded < parts) {
+    SubBatch* sub = next_finished(kCancelPoll);
+    if (cancelled()) return abandon(absl::CancelledError("expand: the search was cancelled"));
+    if (sub == nullptr) {
+      if (deadline.Expired()) return abandon(absl::DeadlineExceededError("expand: deadline passed"));
+      continue;
+    }
+    const absl::Status status = FromGrpcStatus(sub->status, "Expand");
+    if (status.ok()) {
+      MarkHealthy(sub->replica);
+      ++succeeded;
+    } else if (status.code() == absl::StatusCode::kFailedPrecondition &&
+               !sub->request.has_spec()) {
+      // This replica has not compiled the task yet: send it the spec, once.
+      convert::ToProto(task.spec, sub->request.mutable_spec());
+      launch(*sub);
+    } else if (WorthRetrying(status, deadline)) {
+      // Like WithFailover: every replica once, plus one more try (a dns:/// channel balances
+      // over several servers by itself).
+      MarkFailed(sub->replica);
+      if (++sub->failures > clients_.size()) return abandon(AllFailed(sub->failures, status));
+      sub->replica = Pick(sub->replica + 1);
+      launch(*sub);
+    } else {
+      return abandon(status);
+    }
+  }
+
+  // Merge in batch order: the result does not depend on which replica answered when.
+  for (const SubBatch& sub : subs) {
+    SYM_RETURN_IF_ERROR(convert::AppendFromProto(sub.response, sub.count, task.words_per_state,
+                                                 task.num_actions, out));
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace symbolizer::client

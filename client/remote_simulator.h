@@ -1,6 +1,18 @@
-// RemoteSimulator: core's SimulatorPort over one or more SimulatorService replicas. Reset, Step
-// and Render go to one replica (round robin); the SuccessorGenerator it hands out sends one
-// batched Expand RPC per call, rotating over the replicas, so a search never sees the transport.
+// RemoteSimulator: core's SimulatorPort over one or more SimulatorService replicas (one channel
+// per --sim address; a dns:/// address is itself balanced round robin by its channel).
+//  - Fan-out: the SuccessorGenerator it hands out splits each Expand batch into up to
+//    `max_in_flight` sub-batches, sends them to the replicas at once (round robin), and merges
+//    the replies back in the batch's order, so the result is byte-identical to one in-process
+//    Expand whatever the replicas' timing.
+//  - Task keys: calls name the task by its content key (convert::TaskKey); the spec is resent
+//    only to a replica that answers FAILED_PRECONDITION (it has not compiled the task yet).
+//  - Fail-over: a call (or sub-batch) that fails with UNAVAILABLE, ABORTED, CANCELLED by the
+//    server, or DEADLINE_EXCEEDED of its own attempt is retried on the next replica, and the
+//    failed replica is passed over for `replica_backoff`; only when every replica has failed does
+//    the call fail.
+//  - Deadlines and cancellation: every attempt gets the caller's remaining deadline (capped by
+//    `attempt_timeout`); a search's CancellationFlag is polled while sub-batches are in flight,
+//    which are then cancelled, so a cancelled search stops within ~10 ms.
 // Replicas are stateless, so any of them can serve any call. Thread-safe.
 #ifndef SYMBOLIZER_CLIENT_REMOTE_SIMULATOR_H_
 #define SYMBOLIZER_CLIENT_REMOTE_SIMULATOR_H_
@@ -12,14 +24,24 @@
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
 #include "client/simulator_client.h"
 #include "core/planner/simulator_port.h"
 
 namespace symbolizer::client {
 
 struct RemoteSimulatorOptions {
-  // States per Expand RPC that searches are asked to send (SuccessorGenerator::preferred_batch).
+  // States per Expand call that searches are asked to send (SuccessorGenerator::preferred_batch).
   size_t batch_size = 64;
+  // Sub-batches of one Expand call in flight at once (spread over the replicas).
+  size_t max_in_flight = 4;
+  // Fewest states worth a sub-batch of their own: smaller batches are not split further.
+  size_t min_sub_batch = 16;
+  // Longest one attempt may take before it is retried elsewhere; infinite: only the caller's
+  // deadline bounds it.
+  absl::Duration attempt_timeout = absl::InfiniteDuration();
+  // How long a replica that failed is passed over (unless every replica is).
+  absl::Duration replica_backoff = absl::Seconds(1);
   // Compiled-task descriptions kept (atom/action counts for checking replies).
   size_t info_cache_capacity = 256;
 };
@@ -47,21 +69,41 @@ class RemoteSimulator : public SimulatorPort {
                   RemoteSimulatorOptions options);
 
   size_t num_replicas() const { return clients_.size(); }
-  // The replica the next call goes to.
-  SimulatorClient& NextClient();
+  const RemoteSimulatorOptions& options() const { return options_; }
 
- private:
+  // What a generator needs to know about its task.
   struct TaskShape {
     TaskSpec spec;
+    std::string key;  // convert::TaskKey(spec)
     size_t words_per_state = 0;
     size_t num_actions = 0;
   };
+  // The fan-out described above: fills `out` with the successors of `states`, in order. The
+  // calling thread drives the RPCs on `cq` (one queue per search, used by one thread at a time).
+  absl::Status ExpandBatch(const TaskShape& task, absl::Span<const StateView> states,
+                           const Deadline& deadline, const CancellationFlag* cancel,
+                           grpc::CompletionQueue& cq, ExpandResult& out);
+
+ private:
   // The task's shape, from the cache or by a Reset.
   absl::StatusOr<TaskShape> ShapeOf(const TaskSpec& spec, const Deadline& deadline);
   void Remember(const TaskSpec& spec, const TaskInfo& info);
 
+  // The first replica from `preferred` on (cyclically) that is not being passed over, or
+  // `preferred` itself when all are.
+  size_t Pick(size_t preferred) const;
+  void MarkFailed(size_t replica);
+  void MarkHealthy(size_t replica);
+  Deadline AttemptDeadline(const Deadline& deadline) const;
+  // Runs `call(client, attempt_deadline)` on one replica after another until it succeeds, fails
+  // with an error worth no retry, or every replica has failed.
+  template <typename Call>
+  auto WithFailover(const Deadline& deadline, Call call);
+
   RemoteSimulatorOptions options_;
   std::vector<std::unique_ptr<SimulatorClient>> clients_;
+  // Per replica: steady-clock nanoseconds until which it is passed over (0: healthy).
+  std::unique_ptr<std::atomic<int64_t>[]> failed_until_;
   std::atomic<size_t> next_{0};
   absl::Mutex mu_;
   absl::flat_hash_map<uint64_t, TaskShape> shapes_ ABSL_GUARDED_BY(mu_);

@@ -39,31 +39,54 @@ absl::StatusOr<ResetResult> SimulatorClient::Reset(const TaskSpec& spec, bool re
   return result;
 }
 
+namespace {
+
+// Sends `request` by task key alone when there is one, and once more with the spec if the server
+// does not know the key.
+template <typename Request, typename Response, typename Send>
+absl::Status SendByKey(const TaskSpec& spec, absl::string_view task_key, const Deadline& deadline,
+                       Request& request, Response& response, const char* method, Send send) {
+  if (task_key.empty()) {
+    convert::ToProto(spec, request.mutable_spec());
+  } else {
+    request.set_task_key(std::string(task_key));
+  }
+  for (;;) {
+    grpc::ClientContext context;
+    SetDeadline(context, deadline);
+    absl::Status status = FromGrpcStatus(send(&context, request, &response), method);
+    if (status.code() != absl::StatusCode::kFailedPrecondition || request.has_spec()) {
+      return status;
+    }
+    convert::ToProto(spec, request.mutable_spec());
+    response.Clear();
+  }
+}
+
+}  // namespace
+
 absl::StatusOr<std::optional<State>> SimulatorClient::Step(const TaskSpec& spec,
                                                            const State& state, ActionId action,
-                                                           const Deadline& deadline) {
-  grpc::ClientContext context;
-  SetDeadline(context, deadline);
+                                                           const Deadline& deadline,
+                                                           absl::string_view task_key) {
   v1::StepRequest request;
-  convert::ToProto(spec, request.mutable_spec());
   convert::ToProto(state.view(), request.mutable_state());
   request.set_action_id(action);
   v1::StepResponse response;
-  SYM_RETURN_IF_ERROR(FromGrpcStatus(stub_->Step(&context, request, &response), "Step"));
+  SYM_RETURN_IF_ERROR(SendByKey(spec, task_key, deadline, request, response, "Step",
+                                [this](grpc::ClientContext* c, const v1::StepRequest& q,
+                                       v1::StepResponse* r) { return stub_->Step(c, q, r); }));
   if (!response.applicable()) return std::optional<State>();
   SYM_ASSIGN_OR_RETURN(State next, convert::FromProto(response.next(), state.bits.size()));
   return std::optional<State>(std::move(next));
 }
 
-absl::Status SimulatorClient::Expand(const TaskSpec& spec, absl::Span<const StateView> states,
-                                     size_t words_per_state, size_t num_actions,
-                                     const Deadline& deadline, ExpandResult& out) {
-  grpc::ClientContext context;
-  SetDeadline(context, deadline);
-  v1::ExpandRequest request;
-  convert::ToProto(spec, request.mutable_spec());
+absl::Status SimulatorClient::FillExpandStates(absl::Span<const StateView> states,
+                                               size_t words_per_state,
+                                               v1::ExpandRequest& request) {
   request.set_num_states(static_cast<uint32_t>(states.size()));
   std::string* bits = request.mutable_bits();
+  bits->clear();
   bits->reserve(states.size() * words_per_state * 8);
   bool any_snapshot = false;
   for (const StateView& s : states) {
@@ -73,12 +96,30 @@ absl::Status SimulatorClient::Expand(const TaskSpec& spec, absl::Span<const Stat
     convert::AppendBits(s.bits, bits);
     any_snapshot = any_snapshot || !s.snapshot.empty();
   }
+  request.clear_snapshots();
   if (any_snapshot) {
     for (const StateView& s : states) request.add_snapshots(std::string(s.snapshot));
   }
+  return absl::OkStatus();
+}
+
+absl::Status SimulatorClient::Expand(const TaskSpec& spec, absl::Span<const StateView> states,
+                                     size_t words_per_state, size_t num_actions,
+                                     const Deadline& deadline, ExpandResult& out,
+                                     absl::string_view task_key) {
+  v1::ExpandRequest request;
+  SYM_RETURN_IF_ERROR(FillExpandStates(states, words_per_state, request));
   v1::ExpandResponse response;
-  SYM_RETURN_IF_ERROR(FromGrpcStatus(stub_->Expand(&context, request, &response), "Expand"));
+  SYM_RETURN_IF_ERROR(SendByKey(spec, task_key, deadline, request, response, "Expand",
+                                [this](grpc::ClientContext* c, const v1::ExpandRequest& q,
+                                       v1::ExpandResponse* r) { return stub_->Expand(c, q, r); }));
   return convert::FromProto(response, states.size(), words_per_state, num_actions, out);
+}
+
+std::unique_ptr<grpc::ClientAsyncResponseReaderInterface<v1::ExpandResponse>>
+SimulatorClient::StartExpand(grpc::ClientContext* context, const v1::ExpandRequest& request,
+                             grpc::CompletionQueue* cq) {
+  return stub_->AsyncExpand(context, request, cq);
 }
 
 absl::StatusOr<Observation> SimulatorClient::Render(const TaskSpec& spec, const State& state,

@@ -1,5 +1,7 @@
 // SimulatorClient: the SimulatorService RPCs as typed calls over core value types, returning
-// StatusOr. Thread-safe (a stub may be shared by many threads).
+// StatusOr. Thread-safe (a stub may be shared by many threads). Step and Expand may name the task
+// by its content key (convert::TaskKey): the spec then travels only when the server does not
+// know the key (it answers FAILED_PRECONDITION and the call is resent once with the spec).
 #ifndef SYMBOLIZER_CLIENT_SIMULATOR_CLIENT_H_
 #define SYMBOLIZER_CLIENT_SIMULATOR_CLIENT_H_
 
@@ -34,14 +36,24 @@ class SimulatorClient {
 
   absl::StatusOr<std::vector<WorldDescription>> ListWorlds(const Deadline& deadline);
   absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render, const Deadline& deadline);
-  // nullopt when the action is not applicable.
+  // nullopt when the action is not applicable. With a `task_key`, the spec is sent only if the
+  // server asks for it.
   absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
-                                            ActionId action, const Deadline& deadline);
+                                            ActionId action, const Deadline& deadline,
+                                            absl::string_view task_key = {});
   // One Expand RPC for all `states` (of `words_per_state` words each); `num_actions` bounds the
-  // action ids the reply may name. Fills `out`.
+  // action ids the reply may name. Fills `out`. With a `task_key`, as for Step.
   absl::Status Expand(const TaskSpec& spec, absl::Span<const StateView> states,
                       size_t words_per_state, size_t num_actions, const Deadline& deadline,
-                      ExpandResult& out);
+                      ExpandResult& out, absl::string_view task_key = {});
+  // The parents part of an Expand request: num_states, packed bits, snapshots (if any state has
+  // one). INVALID_ARGUMENT for a state that is not `words_per_state` words.
+  static absl::Status FillExpandStates(absl::Span<const StateView> states, size_t words_per_state,
+                                       v1::ExpandRequest& request);
+  // Starts one Expand RPC on `cq` without waiting (call Finish on the reader, then poll `cq`
+  // from the calling thread: no thread hand-off per call). `context` must outlive the call.
+  std::unique_ptr<grpc::ClientAsyncResponseReaderInterface<v1::ExpandResponse>> StartExpand(
+      grpc::ClientContext* context, const v1::ExpandRequest& request, grpc::CompletionQueue* cq);
   absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
                                      const RenderSettings& settings, const Deadline& deadline);
   absl::StatusOr<std::vector<Atom>> GroundTruth(const TaskSpec& spec, const State& state,

@@ -61,5 +61,7 @@ target_link_libraries(sym_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++
 target_compile_options(sym_health_proto PRIVATE -Wno-unused-parameter)
 
 # core <-> proto value converters. Never links grpc++.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 add_library(sym_proto_convert convert/convert.cc)
-target_link_libraries(sym_proto_convert PUBLIC sym_proto_msgs sym_task absl::time absl::span)
+target_link_libraries(sym_proto_convert PUBLIC sym_proto_msgs sym_task absl::time absl::span
+  PRIVATE OpenSSL::Crypto)

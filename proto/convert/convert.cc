@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "core/util/status_macros.h"
+#include "openssl/evp.h"
 
 namespace symbolizer::convert {
 namespace {
@@ -201,6 +202,32 @@ TaskSpec FromProto(const v1::TaskSpec& in) {
   return TaskSpec{in.world(), in.domain_pddl(), in.problem_pddl(), in.options_json()};
 }
 
+namespace {
+std::string TaskKeyOf(absl::string_view world, absl::string_view domain, absl::string_view problem,
+                      absl::string_view options) {
+  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
+  for (absl::string_view field : {world, domain, problem, options}) {
+    unsigned char length[8];
+    for (int b = 0; b < 8; ++b) length[b] = static_cast<unsigned char>(uint64_t{field.size()} >> (8 * b));
+    EVP_DigestUpdate(ctx, length, sizeof(length));
+    EVP_DigestUpdate(ctx, field.data(), field.size());
+  }
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int size = 0;
+  EVP_DigestFinal_ex(ctx, digest, &size);
+  EVP_MD_CTX_free(ctx);
+  return std::string(reinterpret_cast<const char*>(digest), size);
+}
+}  // namespace
+
+std::string TaskKey(const TaskSpec& spec) {
+  return TaskKeyOf(spec.world, spec.domain_pddl, spec.problem_pddl, spec.options_json);
+}
+std::string TaskKey(const v1::TaskSpec& spec) {
+  return TaskKeyOf(spec.world(), spec.domain_pddl(), spec.problem_pddl(), spec.options_json());
+}
+
 void ToProto(const TaskInfo& in, v1::TaskInfo* out) {
   out->set_problem_name(in.problem_name);
   ToProto(in.vocabulary, out->mutable_vocabulary());
@@ -246,7 +273,12 @@ void ToProto(const ExpandResult& in, v1::ExpandResponse* out) {
 absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, size_t words_per_state,
                        size_t num_actions, ExpandResult& out) {
   out.Clear(words_per_state);
-  if (in.words_per_state() != words_per_state) {
+  return AppendFromProto(in, num_parents, words_per_state, num_actions, out);
+}
+
+absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
+                             size_t words_per_state, size_t num_actions, ExpandResult& out) {
+  if (in.words_per_state() != words_per_state || out.words_per_state != words_per_state) {
     return absl::InvalidArgumentError(absl::StrCat("expand reply has ", in.words_per_state(),
                                                    " words per state, expected ", words_per_state));
   }
@@ -273,10 +305,18 @@ absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, size_t 
     return absl::InvalidArgumentError(absl::StrCat("expand reply has ", in.snapshots_size(),
                                                    " snapshots for ", n, " successors"));
   }
+  const size_t before = out.action.size();
   SYM_RETURN_IF_ERROR(ReadBits(in.bits(), n * words_per_state, "expand reply", &out.bits));
-  out.begin.assign(in.begin().begin(), in.begin().end());
-  out.action.assign(in.action().begin(), in.action().end());
-  out.snapshots.assign(in.snapshots().begin(), in.snapshots().end());
+  const uint32_t shift = static_cast<uint32_t>(before);
+  for (int i = 1; i < in.begin_size(); ++i) out.begin.push_back(shift + in.begin(i));
+  out.action.insert(out.action.end(), in.action().begin(), in.action().end());
+  // Snapshots: all successors have one or none do (the merged batch keeps that invariant).
+  if (in.snapshots_size() != 0) {
+    out.snapshots.resize(before);
+    out.snapshots.insert(out.snapshots.end(), in.snapshots().begin(), in.snapshots().end());
+  } else if (!out.snapshots.empty()) {
+    out.snapshots.resize(out.action.size());
+  }
   return absl::OkStatus();
 }
 

@@ -71,6 +71,10 @@ Observation FromProto(const v1::Observation& in);
 // --- Tasks. ---
 void ToProto(const TaskSpec& in, v1::TaskSpec* out);
 TaskSpec FromProto(const v1::TaskSpec& in);
+// The task's content key on the wire (ExpandRequest.task_key): SHA-256 over the four fields,
+// each preceded by its length, so the same spec has the same key in every process.
+std::string TaskKey(const TaskSpec& spec);
+std::string TaskKey(const v1::TaskSpec& spec);
 void ToProto(const TaskInfo& in, v1::TaskInfo* out);
 // Checks goal ids and the initial state's size, and builds the name index.
 absl::StatusOr<TaskInfo> FromProto(const v1::TaskInfo& in);
@@ -81,6 +85,11 @@ void ToProto(const ExpandResult& in, v1::ExpandResponse* out);
 // `num_parents` parents of `words_per_state` words. Clears `out` first.
 absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, size_t words_per_state,
                        size_t num_actions, ExpandResult& out);
+// The same checks, but appends the reply's parents after those already in `out` (whose
+// words_per_state must be set): how sub-batches answered by several replicas are merged back in
+// order. On error `out` may hold part of the reply.
+absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
+                             size_t words_per_state, size_t num_actions, ExpandResult& out);
 
 // --- Search. ---
 void ToProto(const Budget& in, v1::Budget* out);

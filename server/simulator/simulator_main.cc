@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   sim::RegisterBuiltinWorlds(registry);
   const int capacity = absl::GetFlag(FLAGS_cache_capacity);
   sim::Simulator simulator(registry, static_cast<size_t>(capacity < 1 ? 1 : capacity));
-  server::SimulatorServiceImpl service(simulator);
+  server::SimulatorServiceImpl service(simulator, static_cast<size_t>(capacity < 1 ? 1 : capacity));
   server::ServerRunner runner(server::ServerOptionsFromFlags("0.0.0.0:50052"));
   runner.AddService(&service, server::kSimulatorServiceName);
   return server::ServeUntilSignal(runner, "symbolizer-sim");

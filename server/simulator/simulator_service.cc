@@ -7,6 +7,7 @@
 #include "core/util/status_macros.h"
 #include "proto/convert/convert.h"
 #include "server/common/deadline.h"
+#include "server/common/metrics.h"
 #include "server/common/status.h"
 
 namespace symbolizer::server {
@@ -32,11 +33,9 @@ absl::Status DoReset(sim::Simulator& simulator, const Deadline& deadline,
   return absl::OkStatus();
 }
 
-absl::Status DoStep(sim::Simulator& simulator, const v1::StepRequest& request,
+absl::Status DoStep(const sim::WorldTask& task, const v1::StepRequest& request,
                     v1::StepResponse& response) {
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const sim::WorldTask> task,
-                       TaskOf(simulator, request.spec()));
-  const TaskInfo& info = task->info();
+  const TaskInfo& info = task.info();
   SYM_ASSIGN_OR_RETURN(State state,
                        convert::FromProto(request.state(), info.words_per_state(), &info));
   ActionId action = 0;
@@ -61,17 +60,15 @@ absl::Status DoStep(sim::Simulator& simulator, const v1::StepRequest& request,
     default:
       return absl::InvalidArgumentError("step request names no action");
   }
-  SYM_ASSIGN_OR_RETURN(std::optional<State> next, task->Step(state.view(), action));
+  SYM_ASSIGN_OR_RETURN(std::optional<State> next, task.Step(state.view(), action));
   response.set_applicable(next.has_value());
   if (next) convert::ToProtoWithAtoms(info, next->view(), response.mutable_next());
   return absl::OkStatus();
 }
 
-absl::Status DoExpand(sim::Simulator& simulator, const v1::ExpandRequest& request,
+absl::Status DoExpand(const sim::WorldTask& task, const v1::ExpandRequest& request,
                       v1::ExpandResponse& response) {
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const sim::WorldTask> task,
-                       TaskOf(simulator, request.spec()));
-  const size_t words = task->info().words_per_state();
+  const size_t words = task.info().words_per_state();
   const uint32_t n = request.num_states();
   if (n > kMaxExpandStates) {
     return absl::InvalidArgumentError(
@@ -92,7 +89,8 @@ absl::Status DoExpand(sim::Simulator& simulator, const v1::ExpandRequest& reques
   }
   ExpandResult result;
   result.Clear(words);
-  SYM_RETURN_IF_ERROR(task->Expand(views, result));
+  SYM_RETURN_IF_ERROR(task.Expand(views, result));
+  Metrics::Get().RecordExpand(n, static_cast<int64_t>(result.num_successors()));
   convert::ToProto(result, &response);
   return absl::OkStatus();
 }
@@ -152,12 +150,63 @@ grpc::Status SimulatorServiceImpl::Reset(grpc::ServerContext* context,
 
 grpc::Status SimulatorServiceImpl::Step(grpc::ServerContext*, const v1::StepRequest* request,
                                         v1::StepResponse* response) {
-  return ToGrpcStatus(DoStep(simulator_, *request, *response));
+  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
+      TaskFor(request->spec(), request->task_key());
+  if (!task.ok()) return ToGrpcStatus(task.status());
+  return ToGrpcStatus(DoStep(**task, *request, *response));
 }
 
-grpc::Status SimulatorServiceImpl::Expand(grpc::ServerContext*, const v1::ExpandRequest* request,
+grpc::Status SimulatorServiceImpl::Expand(grpc::ServerContext* context,
+                                          const v1::ExpandRequest* request,
                                           v1::ExpandResponse* response) {
-  return ToGrpcStatus(DoExpand(simulator_, *request, *response));
+  // A sub-batch whose caller has gone (cancelled, or failed over elsewhere) is not worth computing.
+  if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "expand cancelled");
+  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
+      TaskFor(request->spec(), request->task_key());
+  if (!task.ok()) return ToGrpcStatus(task.status());
+  return ToGrpcStatus(DoExpand(**task, *request, *response));
+}
+
+absl::StatusOr<std::shared_ptr<const sim::WorldTask>> SimulatorServiceImpl::TaskFor(
+    const v1::TaskSpec& spec, const std::string& task_key) {
+  if (spec.world().empty()) {
+    if (task_key.empty()) return absl::InvalidArgumentError("task spec has no world");
+    if (std::shared_ptr<const sim::WorldTask> task = FindKey(task_key)) return task;
+    return absl::FailedPreconditionError(
+        "this simulator replica does not know the task key; resend the call with its spec");
+  }
+  if (task_key.empty()) return TaskOf(simulator_, spec);
+  if (convert::TaskKey(spec) != task_key) {
+    return absl::InvalidArgumentError("task_key does not match the task spec");
+  }
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const sim::WorldTask> task, TaskOf(simulator_, spec));
+  RememberKey(task_key, task);
+  return task;
+}
+
+std::shared_ptr<const sim::WorldTask> SimulatorServiceImpl::FindKey(const std::string& key) {
+  absl::MutexLock lock(&mu_);
+  auto it = keys_.find(key);
+  if (it == keys_.end()) return nullptr;
+  keys_lru_.splice(keys_lru_.begin(), keys_lru_, it->second);
+  return it->second->second;
+}
+
+void SimulatorServiceImpl::RememberKey(const std::string& key,
+                                       std::shared_ptr<const sim::WorldTask> task) {
+  absl::MutexLock lock(&mu_);
+  auto it = keys_.find(key);
+  if (it != keys_.end()) {
+    it->second->second = std::move(task);
+    keys_lru_.splice(keys_lru_.begin(), keys_lru_, it->second);
+    return;
+  }
+  keys_lru_.emplace_front(key, std::move(task));
+  keys_[key] = keys_lru_.begin();
+  while (keys_lru_.size() > key_capacity_) {
+    keys_.erase(keys_lru_.back().first);
+    keys_lru_.pop_back();
+  }
 }
 
 grpc::Status SimulatorServiceImpl::Render(grpc::ServerContext*, const v1::RenderRequest* request,

@@ -1,9 +1,17 @@
 // SimulatorServiceImpl: the SimulatorService RPCs over an in-process sim::Simulator. A thin
 // adapter (convert, call the simulator, ToGrpcStatus); it keeps no per-client state, so replicas
-// are interchangeable. Expand is the planner's hot path and avoids per-state messages.
+// are interchangeable. Expand is the planner's hot path and avoids per-state messages; Expand and
+// Step may name their task by its content key (ExpandRequest.task_key), which this service maps
+// to the compiled task (LRU) so the spec need not travel with every call.
 #ifndef SYMBOLIZER_SERVER_SIMULATOR_SIMULATOR_SERVICE_H_
 #define SYMBOLIZER_SERVER_SIMULATOR_SIMULATOR_SERVICE_H_
 
+#include <list>
+#include <memory>
+#include <string>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/synchronization/mutex.h"
 #include "sim/simulator.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 
@@ -13,8 +21,10 @@ inline constexpr char kSimulatorServiceName[] = "symbolizer.v1.SimulatorService"
 
 class SimulatorServiceImpl final : public v1::SimulatorService::Service {
  public:
-  // Borrows `simulator`, which must outlive the service.
-  explicit SimulatorServiceImpl(sim::Simulator& simulator) : simulator_(simulator) {}
+  // Borrows `simulator`, which must outlive the service. Remembers the compiled tasks of up to
+  // `key_capacity` task keys (least recently used out).
+  explicit SimulatorServiceImpl(sim::Simulator& simulator, size_t key_capacity = 64)
+      : simulator_(simulator), key_capacity_(key_capacity < 1 ? 1 : key_capacity) {}
 
   grpc::Status ListWorlds(grpc::ServerContext* context, const v1::ListWorldsRequest* request,
                           v1::ListWorldsResponse* response) override;
@@ -29,8 +39,23 @@ class SimulatorServiceImpl final : public v1::SimulatorService::Service {
   grpc::Status GroundTruth(grpc::ServerContext* context, const v1::GroundTruthRequest* request,
                            v1::GroundTruthResponse* response) override;
 
+  // The task a request names by `spec` and/or `task_key` (see ExpandRequest.task_key):
+  // FAILED_PRECONDITION for a key this replica does not know and no spec, INVALID_ARGUMENT for a
+  // key that does not match the spec or a request that names no task.
+  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> TaskFor(const v1::TaskSpec& spec,
+                                                               const std::string& task_key);
+
  private:
+  std::shared_ptr<const sim::WorldTask> FindKey(const std::string& key);
+  void RememberKey(const std::string& key, std::shared_ptr<const sim::WorldTask> task);
+
   sim::Simulator& simulator_;
+  const size_t key_capacity_;
+  absl::Mutex mu_;
+  // Most recently used first.
+  std::list<std::pair<std::string, std::shared_ptr<const sim::WorldTask>>> keys_lru_
+      ABSL_GUARDED_BY(mu_);
+  absl::flat_hash_map<std::string, decltype(keys_lru_)::iterator> keys_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace symbolizer::server
