@@ -11,12 +11,19 @@ if(NOT sym_eval_git)
 endif()
 
 add_library(sym_eval_harness
-  metrics.cc eval_io.cc replay.cc prodg_score.cc suites.cc runner.cc plot.cc report.cc)
+  metrics.cc eval_io.cc replay.cc prodg_score.cc suites.cc runner.cc plot.cc report.cc
+  grounding_eval.cc)
 target_link_libraries(sym_eval_harness PUBLIC sym_planner sym_worlds sym_pddl sym_search
-  sym_grounding sym_task nlohmann_json::nlohmann_json absl::strings absl::str_format
+  sym_grounding sym_eval sym_task nlohmann_json::nlohmann_json absl::strings absl::str_format
   opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(sym_eval_harness PRIVATE
   SYMBOLIZER_VERSION="${PROJECT_VERSION}" SYMBOLIZER_GIT_COMMIT="${sym_eval_git}")
+# The VLM baselines (and VLM grounding in `eval grounding`) need the VLM backend.
+if(TARGET sym_vlm)
+  target_sources(sym_eval_harness PRIVATE baselines.cc)
+  target_link_libraries(sym_eval_harness PUBLIC sym_vlm)
+  target_compile_definitions(sym_eval_harness PUBLIC SYMBOLIZER_HAVE_VLM=1)
+endif()
 
 # The `eval` command reuses the CLI's shared flags (client/cli/flags.h) and grounder flags.
 if(TARGET sym_cli_flags AND TARGET sym_grounder_flags)

@@ -1,5 +1,6 @@
 #include "client/eval/eval_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -16,6 +17,7 @@
 #include "absl/strings/str_split.h"
 #include "client/cli/flags.h"
 #include "client/eval/eval_io.h"
+#include "client/eval/grounding_eval.h"
 #include "client/eval/prodg_score.h"
 #include "client/eval/report.h"
 #include "client/eval/runner.h"
@@ -23,6 +25,11 @@
 #include "core/grounding/grounder_factory.h"
 #include "server/grounding/grounder_flags.h"
 #include "sim/simulator.h"
+
+#if SYMBOLIZER_HAVE_VLM
+#include "client/eval/baselines.h"
+#include "core/grounding/vlm/vlm_client.h"
+#endif
 
 #ifndef SYMBOLIZER_DEFAULT_DATA_DIR
 #define SYMBOLIZER_DEFAULT_DATA_DIR "/work/shared/data"
@@ -40,6 +47,11 @@ ABSL_FLAG(int, eval_instances, 0, "eval planning: at most this many instances pe
 ABSL_FLAG(std::string, eval_data, SYMBOLIZER_DEFAULT_DATA_DIR, "eval: the shared data folder");
 ABSL_FLAG(double, eval_instance_deadline, 300,
           "eval planning: seconds for one instance's whole pipeline; 0: none");
+ABSL_FLAG(std::string, eval_baseline, "",
+          "eval planning: methods to run, comma separated: symbolizer (default), vlm-plan, "
+          "vlm-heuristic (the VLM from the --provider/--base-url/--model flags)");
+ABSL_FLAG(std::vector<std::string>, eval_domains, {},
+          "eval grounding: domain folder names to evaluate (default: all under --data)");
 
 namespace symbolizer::cli {
 namespace {
@@ -48,8 +60,16 @@ constexpr char kUsage[] =
     "usage: symbolizer eval prodg --domain FILE --pairs FILE [--format text|json] [--engine E]\n"
     "       symbolizer eval planning [--suite NAME[,NAME...]|dev] [--engine E]\n"
     "                  [--grounding oracle|noisy|vlm] [--noise-rates 0,0.05,0.1] [--seed S]\n"
+    "                  [--baseline symbolizer,vlm-plan,vlm-heuristic]\n"
     "                  [--out DIR] [--instances N] [--data DIR] [--format text|json]\n"
     "                  [--max_expansions N] [--time_limit S] [--engine_options k=v,...]\n"
+    "       symbolizer eval grounding [--data DIR] [--domains a,b] [--grounding oracle|noisy|vlm]\n"
+    "                  [--noise_drop R --noise_spurious R --seed S] [--instances N]\n"
+    "                  [--out DIR] [--format text|json]\n"
+    "VLM (--grounding vlm, --baseline vlm-*): --provider openai|gemini|vllm|llamacpp|ollama|mistral\n"
+    "       --base-url URL --model NAME [--examples DIR] [--num-examples K] [--temperature T]\n"
+    "       [--vlm-seed S] [--timeout S] [--max-tokens N] [--max-retries N] [--api-key-env VAR]\n"
+    "       [--api-key-file FILE] [--cache-dir DIR --cache-mode off|record|replay]\n"
     "suites: dev (all), prodg, sprite-blocks, sprite-hanoi, sprite-hanoi-color, bullet-blocks,\n"
     "        bullet-hanoi, kitchen, viplan-blocks, viplan-household\n";
 
@@ -61,7 +81,16 @@ std::string FlagAlias(std::string name) {
   static constexpr std::pair<const char*, const char*> kAliases[] = {
       {"pairs", "eval_pairs"}, {"suite", "eval_suite"},   {"noise_rates", "eval_noise_rates"},
       {"seed", "eval_seed"},   {"out", "eval_out"},       {"instances", "eval_instances"},
-      {"data", "eval_data"},   {"grounding", "backend"},  {"instance_deadline", "eval_instance_deadline"}};
+      {"data", "eval_data"},   {"grounding", "backend"},  {"instance_deadline", "eval_instance_deadline"},
+      {"baseline", "eval_baseline"}, {"domains", "eval_domains"},
+      // The VLM settings, spelled as `symbolizer ground` spells them.
+      {"examples", "vlm_examples_dir"}, {"num_examples", "vlm_num_examples"},
+      {"provider", "vlm_provider"},     {"base_url", "vlm_base_url"},
+      {"model", "vlm_model"},           {"temperature", "vlm_temperature"},
+      {"timeout", "vlm_timeout"},       {"max_tokens", "vlm_max_tokens"},
+      {"max_retries", "vlm_max_retries"}, {"cache_dir", "vlm_cache_dir"},
+      {"cache_mode", "vlm_cache_mode"}, {"api_key_env", "vlm_api_key_env"},
+      {"api_key_file", "vlm_api_key_file"}};
   for (const auto& [from, to] : kAliases) {
     if (name == from) return to;
   }
@@ -164,6 +193,78 @@ absl::StatusOr<std::vector<double>> NoiseRates() {
   return rates;
 }
 
+// --baseline: the methods to run; default Symbolizer alone.
+absl::StatusOr<std::vector<std::string>> Methods() {
+  const std::vector<std::string> known = {"symbolizer", "vlm-plan", "vlm-heuristic"};
+  std::vector<std::string> methods;
+  for (absl::string_view name : absl::StrSplit(absl::GetFlag(FLAGS_eval_baseline), ',')) {
+    if (name.empty()) continue;
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      return absl::InvalidArgumentError(absl::StrCat("--baseline: unknown method '", name,
+                                                     "'; known: ", absl::StrJoin(known, ", ")));
+    }
+    if (std::find(methods.begin(), methods.end(), name) == methods.end()) methods.emplace_back(name);
+  }
+  if (methods.empty()) methods.push_back("symbolizer");
+  return methods;
+}
+
+int RunGrounding(const std::vector<std::string>& given, const std::string& command_line) {
+  const auto started = std::chrono::steady_clock::now();
+  GrounderConfig grounder = server::GrounderConfigFromFlags();
+  if (Given(given, "eval_seed")) grounder.noise.seed = absl::GetFlag(FLAGS_eval_seed);
+  std::vector<std::string> only;
+  for (const std::string& d : absl::GetFlag(FLAGS_eval_domains)) {
+    if (!d.empty()) only.push_back(d);
+  }
+  const std::string data_dir = absl::GetFlag(FLAGS_eval_data);
+  absl::StatusOr<std::vector<eval::GroundingDomain>> data =
+      eval::LoadGroundingData(data_dir, only, absl::GetFlag(FLAGS_eval_instances));
+  if (!data.ok()) return Fail("grounding", data.status());
+  eval::GroundingEvalConfig config;
+  config.grounder = grounder;
+  config.instance_deadline_seconds = absl::GetFlag(FLAGS_eval_instance_deadline);
+  absl::StatusOr<eval::GroundingEvalResult> result = eval::RunGroundingEval(*data, config);
+  if (!result.ok()) return Fail("grounding", result.status());
+  eval::RunInfo info;
+  info.command = command_line;
+  info.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::vector<std::string> domains;
+  for (const eval::GroundingDomain& d : *data) domains.push_back(d.name);
+  info.configuration = {{"grounding", grounder.backend},
+                        {"data", data_dir},
+                        {"domains", domains},
+                        {"max_instances_per_domain", absl::GetFlag(FLAGS_eval_instances)}};
+  if (grounder.backend == "noisy") {
+    info.configuration["noise"] = {{"drop", grounder.noise.drop_atom_rate},
+                                   {"spurious", grounder.noise.spurious_atom_rate},
+                                   {"seed", grounder.noise.seed}};
+  }
+  if (grounder.backend == "vlm") {
+    info.configuration["vlm"] = {{"provider", grounder.vlm.provider},
+                                 {"model", grounder.vlm.model},
+                                 {"base_url", grounder.vlm.base_url},
+                                 {"examples", grounder.vlm.examples_dir.empty()
+                                                  ? "the query's domain folder"
+                                                  : grounder.vlm.examples_dir},
+                                 {"num_examples", grounder.vlm.num_examples},
+                                 {"temperature", grounder.vlm.temperature}};
+  }
+  const std::string out_dir = absl::GetFlag(FLAGS_eval_out);
+  if (!out_dir.empty()) {
+    absl::Status written = eval::WriteGroundingReport(out_dir, *result, info);
+    if (!written.ok()) return Fail("grounding", written);
+  }
+  if (absl::GetFlag(FLAGS_format) == "json") {
+    std::cout << eval::GroundingEvalJson(*result, info).dump(2) << "\n";
+  } else {
+    std::cout << eval::GroundingEvalMarkdown(*result, info);
+  }
+  if (result->errors > 0 && result->errors == static_cast<int>(result->instances.size())) return 2;
+  return result->errors > 0 ? 1 : 0;
+}
+
 int RunPlanning(const std::vector<std::string>& given, const std::string& command_line) {
   const auto started = std::chrono::steady_clock::now();
   absl::StatusOr<std::vector<double>> rates = NoiseRates();
@@ -176,6 +277,27 @@ int RunPlanning(const std::vector<std::string>& given, const std::string& comman
                                 "--noise-rates sweeps the noisy grounder; --grounding must be noisy"));
   }
   if (Given(given, "eval_seed")) base.noise.seed = absl::GetFlag(FLAGS_eval_seed);
+  absl::StatusOr<std::vector<std::string>> methods = Methods();
+  if (!methods.ok()) return Fail("planning", methods.status());
+  const bool uses_vlm_baseline =
+      std::any_of(methods->begin(), methods->end(), [](const std::string& m) { return m != "symbolizer"; });
+  if (sweep && uses_vlm_baseline) {
+    return Fail("planning", absl::InvalidArgumentError(
+                                "--noise-rates and the VLM baselines cannot be combined"));
+  }
+#if SYMBOLIZER_HAVE_VLM
+  std::unique_ptr<vlm::VlmClient> vlm_client;
+  if (uses_vlm_baseline) {
+    absl::StatusOr<std::unique_ptr<vlm::VlmClient>> made = vlm::MakeVlmClient(base.vlm);
+    if (!made.ok()) return Fail("planning", made.status());
+    vlm_client = std::move(made).value();
+  }
+#else
+  if (uses_vlm_baseline) {
+    return Fail("planning", absl::UnimplementedError(
+                                "this build has no VLM backend (core/grounding/vlm) for the baselines"));
+  }
+#endif
 
   std::vector<std::string> suite_names;
   for (absl::string_view name : absl::StrSplit(absl::GetFlag(FLAGS_eval_suite), ',')) {
@@ -225,13 +347,27 @@ int RunPlanning(const std::vector<std::string>& given, const std::string& comman
     if (!grounder.ok()) return Fail("planning", grounder.status());
     config.grounder = grounder_config;
     config.noise_rate = grounder_config.backend == "noisy" ? rate : 0;
-    for (const eval::Instance& instance : instances) {
-      eval::InstanceResult r = eval::RunInstance(instance, **grounder, simulator, config);
-      std::cerr << absl::StrFormat("%-18s %-40s noise %.3f  %s  len %3d  exp %7d  %.3fs%s\n", r.suite,
-                                   r.name, r.noise_rate, r.success ? "SUCCESS" : "FAILED ",
-                                   r.plan_length, r.stats.expanded, r.total_seconds,
-                                   r.success ? "" : absl::StrCat("  (", r.error.empty() ? r.failure : r.error, ")"));
-      results.push_back(std::move(r));
+    for (const std::string& method : *methods) {
+      for (const eval::Instance& instance : instances) {
+        eval::InstanceResult r;
+#if SYMBOLIZER_HAVE_VLM
+        if (method == eval::kMethodVlmPlan) {
+          r = eval::RunVlmPlanInstance(instance, *vlm_client, simulator, config);
+        } else if (method == eval::kMethodVlmHeuristic) {
+          r = eval::RunVlmHeuristicInstance(instance, **grounder, *vlm_client, simulator, config);
+        } else
+#endif
+        {
+          r = eval::RunInstance(instance, **grounder, simulator, config);
+        }
+        r.noise_rate = config.noise_rate;
+        std::cerr << absl::StrFormat(
+            "%-18s %-13s %-36s noise %.3f  %s  len %3d  exp %7d  vlm %4d  %.3fs%s\n", r.suite,
+            r.method, r.name, r.noise_rate, r.success ? "SUCCESS" : "FAILED ", r.plan_length,
+            r.stats.expanded, r.usage.vlm_calls, r.total_seconds,
+            r.success ? "" : absl::StrCat("  (", r.error.empty() ? r.failure : r.error, ")"));
+        results.push_back(std::move(r));
+      }
     }
   }
 
@@ -250,8 +386,9 @@ int RunPlanning(const std::vector<std::string>& given, const std::string& comman
       {"noise_rates", run_rates},
       {"data", suite_options.data_dir},
       {"max_instances_per_suite", suite_options.max_instances},
-      {"prodg_engine", "astar"}};
-  if (base.backend == "vlm") {
+      {"prodg_engine", "astar"},
+      {"methods", *methods}};
+  if (base.backend == "vlm" || uses_vlm_baseline) {
     info.configuration["vlm"] = {{"provider", base.vlm.provider},
                                  {"model", base.vlm.model},
                                  {"base_url", base.vlm.base_url},
@@ -319,6 +456,7 @@ int RunEvalCommand(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) absl::StrAppend(&command_line, " ", argv[i]);
   if (sub == "prodg") return RunProdg(given);
   if (sub == "planning") return RunPlanning(given, command_line);
+  if (sub == "grounding") return RunGrounding(given, command_line);
   std::cerr << "symbolizer eval: unknown subcommand '" << sub << "'\n" << kUsage;
   return 2;
 }

@@ -1,5 +1,6 @@
 #include "client/eval/report.h"
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <thread>
@@ -69,6 +70,7 @@ nlohmann::json ResultJson(const InstanceResult& r) {
           {"name", r.name},
           {"world", r.world},
           {"engine", r.engine},
+          {"method", r.method},
           {"size", r.size},
           {"noise_rate", r.noise_rate},
           {"error", r.error},
@@ -82,14 +84,33 @@ nlohmann::json ResultJson(const InstanceResult& r) {
           {"search_seconds", r.stats.search_seconds},
           {"total_seconds", r.total_seconds},
           {"vlm_calls", r.usage.vlm_calls},
+          {"vlm_cache_hits", r.usage.cache_hits},
           {"objects_f1", r.objects.F1()},
           {"atoms_f1", r.atoms.F1()},
           {"goal_f1", r.goal.F1()}};
 }
 
+// The results of one method (symbolizer, vlm-plan, vlm-heuristic).
+std::vector<InstanceResult> OfMethod(const std::vector<InstanceResult>& results,
+                                     const std::string& method) {
+  std::vector<InstanceResult> out;
+  for (const InstanceResult& r : results) {
+    if (r.method == method) out.push_back(r);
+  }
+  return out;
+}
+
 std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const RunInfo& info) {
-  const std::vector<Summary> suites = Summarize(results, SuiteKey);
-  const std::vector<Summary> groups = Summarize(results, GroupKey);
+  std::vector<std::string> methods;
+  for (const InstanceResult& r : results) {
+    if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) {
+      methods.push_back(r.method);
+    }
+  }
+  const std::vector<Summary> groups = Summarize(OfMethod(results, "symbolizer"), GroupKey);
+  const std::vector<Summary> plan_groups = Summarize(OfMethod(results, "vlm-plan"), GroupKey);
+  const std::vector<Summary> heuristic_groups =
+      Summarize(OfMethod(results, "vlm-heuristic"), GroupKey);
   std::string out = "# Symbolizer planning evaluation\n\n";
   absl::StrAppend(&out, Header(info));
 
@@ -100,12 +121,16 @@ std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const R
                   "| suite | instances | success rate | valid on grounded problem | mean plan length "
                   "| mean time (s) | mean search (s) | mean expansions | VLM calls | grounding F1 "
                   "(atoms) | errors |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const Summary& s : suites) {
-    absl::StrAppendFormat(&out, "| %s | %d | %s | %s | %.2f | %.3f | %.3f | %.1f | %d | %.3f | %d |\n",
-                          s.key, s.instances, Pct(s.successes, s.instances),
-                          Pct(s.valid_on_generated, s.instances), s.mean_plan_length,
-                          s.mean_seconds, s.mean_search_seconds, s.mean_expanded, s.vlm_calls,
-                          s.atoms_f1, s.errors);
+  // Baseline rows are labelled "suite / method".
+  for (const std::string& method : methods) {
+    for (const Summary& s : Summarize(OfMethod(results, method), SuiteKey)) {
+      const std::string label = method == "symbolizer" ? s.key : absl::StrCat(s.key, " / ", method);
+      absl::StrAppendFormat(
+          &out, "| %s | %d | %s | %s | %.2f | %.3f | %.3f | %.1f | %d | %.3f | %d |\n", label,
+          s.instances, Pct(s.successes, s.instances), Pct(s.valid_on_generated, s.instances),
+          s.mean_plan_length, s.mean_seconds, s.mean_search_seconds, s.mean_expanded, s.vlm_calls,
+          s.atoms_f1, s.errors);
+    }
   }
 
   absl::StrAppend(&out,
@@ -127,13 +152,15 @@ std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const R
 
   absl::StrAppend(&out,
                   "\n## Table 5 shape: planning without an action model (success)\n\n"
-                  "The simulator is the only transition model. The VLM baselines (direct VLM "
-                  "planning, VLM heuristic) are not implemented in this harness yet "
-                  "(docs/eval.md).\n\n"
+                  "The simulator is the only transition model. Baselines (`--baseline`): direct "
+                  "VLM planning (one structured-output call answers the whole plan) and a VLM "
+                  "heuristic (the model scores states inside gbfs-custom); every plan is judged "
+                  "by replay in the true world.\n\n"
                   "| domain | Symbolizer | direct VLM planning | VLM heuristic |\n|---|---|---|---|\n");
   for (const char* g : {"PDDLGym Blocks", "PDDLGym Hanoi", "PDDLGym Hanoi Color",
                         "PyBullet Blocks", "PyBullet Hanoi", "Kitchen"}) {
-    absl::StrAppend(&out, "| ", g, " | ", SuccessCell(groups, g), " | not run | not run |\n");
+    absl::StrAppend(&out, "| ", g, " | ", SuccessCell(groups, g), " | ",
+                    SuccessCell(plan_groups, g), " | ", SuccessCell(heuristic_groups, g), " |\n");
   }
 
   absl::StrAppend(&out,
@@ -148,7 +175,9 @@ std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const R
   std::string failures;
   for (const InstanceResult& r : results) {
     if (r.success) continue;
-    absl::StrAppend(&failures, "- ", r.suite, " ", r.name, " (noise ", r.noise_rate, "): ",
+    absl::StrAppend(&failures, "- ", r.suite, " ", r.name,
+                    r.method == "symbolizer" ? "" : absl::StrCat(" [", r.method, "]"), " (noise ",
+                    r.noise_rate, "): ",
                     r.error.empty() ? r.failure : absl::StrCat("error: ", r.error), "\n");
   }
   absl::StrAppend(&out, "\n## Failures\n\n", failures.empty() ? "None.\n" : failures);

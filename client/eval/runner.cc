@@ -54,6 +54,7 @@ InstanceResult RunInstance(const Instance& instance, Grounder& grounder, Simulat
   r.world = instance.spec.world;
   r.engine = instance.engine.empty() ? config.engine : instance.engine;
   r.noise_rate = config.noise_rate;
+  r.method = config.method;
   const Deadline deadline = config.instance_deadline_seconds > 0
                                 ? Deadline::In(absl::Seconds(config.instance_deadline_seconds))
                                 : Deadline::Infinite();
@@ -88,6 +89,7 @@ InstanceResult RunInstance(const Instance& instance, Grounder& grounder, Simulat
   SearchControl control;
   control.budget = config.budget;
   control.deadline = deadline;
+  control.evaluator = config.evaluator;
   Planner planner(simulator, grounder);
   absl::StatusOr<PlanResult> planned = planner.Plan(request, control);
   if (!planned.ok()) {

@@ -26,10 +26,13 @@ struct RunConfig {
   double instance_deadline_seconds = 0;  // whole pipeline per instance; 0: none
   GrounderConfig grounder;           // recorded in the report
   double noise_rate = 0;             // the sweep's rate for this run (noisy backend)
+  std::string method = "symbolizer";  // recorded; baselines.h sets its own
+  StateEvaluator* evaluator = nullptr;  // passed to the search (vlm-heuristic: gbfs-custom)
 };
 
 struct InstanceResult {
   std::string suite, group, name, world, engine;
+  std::string method = "symbolizer";  // symbolizer | vlm-plan | vlm-heuristic
   int size = 0;  // objects in the true task (the x axis of "search time vs problem size")
   double noise_rate = 0;
   std::string error;  // the pipeline failed (bad grounded problem, transport, ...): a failure

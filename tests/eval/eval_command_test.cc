@@ -1,10 +1,12 @@
 // The `symbolizer-eval` binary end to end: prodg JSON keys, planning on a small suite with a
 // report folder, and exit code 2 for bad input. Runs the real executable in a child process.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "absl/strings/str_cat.h"
@@ -12,6 +14,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/grounding/fake_vlm_server.h"
 
 namespace symbolizer::eval {
 namespace {
@@ -67,7 +70,74 @@ TEST(EvalCommandTest, ProdgJsonHasTheIssueKeys) {
   fs::remove_all(dir);
 }
 
+TEST(EvalCommandTest, GroundingPrintsPerDomainF1AsJsonAndWritesTheReport) {
+  const fs::path dir = fs::temp_directory_path() /
+                       absl::StrCat("eval_grounding_cmd_", ::testing::UnitTest::GetInstance()->random_seed());
+  ExecResult run = Exec(absl::StrCat("grounding --data ", kData, "/prodg --grounding oracle --format json --out ",
+                                     (dir / "out").string()));
+  ASSERT_EQ(run.code, 0) << run.out;
+  nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << run.out;
+  ASSERT_EQ(j["domains"].size(), 4u);  // three domains and "all"
+  for (const auto& d : j["domains"]) {
+    for (const char* variant : {"strict", "lenient"}) {
+      for (const char* part : {"objects", "atoms", "goal"}) {
+        EXPECT_DOUBLE_EQ(d[variant][part]["f1"].get<double>(), 1.0) << d["domain"] << variant << part;
+      }
+    }
+  }
+  EXPECT_EQ(j["instances"].size(), 21u);
+  absl::StatusOr<std::string> md = ReadTextFile((dir / "out" / "report.md").string());
+  ASSERT_TRUE(md.ok());
+  EXPECT_THAT(*md, ::testing::HasSubstr("| all | 21 | 1.000 | 1.000 | 1.000 |"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "results.json"));
+
+  // Noise on the atoms only, markdown by default.
+  ExecResult noisy = Exec(absl::StrCat("grounding --data ", kData,
+                                       "/prodg --domains hanoi --grounding noisy --noise_drop 0.5 --seed 2"));
+  EXPECT_EQ(noisy.code, 0);
+  EXPECT_THAT(noisy.out, ::testing::HasSubstr("| hanoi | 7 | 1.000 | 0."));
+  fs::remove_all(dir);
+}
+
+TEST(EvalCommandTest, VlmPlanBaselineThroughTheCommand) {
+  // The model answers an empty plan: a failure per instance (exit 1), not an error.
+  symbolizer::testing::FakeVlmServer server([](const symbolizer::testing::ReceivedRequest& r) {
+    if (r.path != "/v1/chat/completions") return symbolizer::testing::FakeResponse{404, {}, "{}"};
+    nlohmann::json reply = {
+        {"choices", nlohmann::json::array({{{"message", {{"role", "assistant"}, {"content", R"({"plan": []})"}}},
+                                            {"finish_reason", "stop"}}})}};
+    return symbolizer::testing::FakeResponse{200, {}, reply.dump()};
+  });
+  const std::string key = absl::StrCat(::testing::TempDir(), "/eval_cmd_key_", getpid());
+  std::ofstream(key) << "sk";
+  ExecResult run = Exec(absl::StrCat(
+      "planning --suite viplan-blocks --instances 2 --baseline symbolizer,vlm-plan --provider openai "
+      "--base-url ", server.url(), "/v1 --model m --api-key-file ", key, " --format json --data ", kData));
+  EXPECT_EQ(run.code, 1) << run.out;
+  nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << run.out;
+  ASSERT_EQ(j["results"].size(), 4u);
+  int vlm_plan = 0;
+  for (const auto& r : j["results"]) {
+    if (r["method"] == "vlm-plan") {
+      ++vlm_plan;
+      EXPECT_FALSE(r["success"].get<bool>());
+      EXPECT_EQ(r["error"], "");
+      EXPECT_EQ(r["vlm_calls"], 1);
+    } else {
+      EXPECT_TRUE(r["success"].get<bool>());
+    }
+  }
+  EXPECT_EQ(vlm_plan, 2);
+  EXPECT_EQ(server.request_count(), 2);
+}
+
 TEST(EvalCommandTest, BadInputExitsWithTwo) {
+  EXPECT_EQ(Exec("planning --baseline nope").code, 2);
+  EXPECT_EQ(Exec("planning --baseline vlm-plan --model m").code, 2);  // no base URL
+  EXPECT_EQ(Exec("grounding --data /nonexistent").code, 2);
+  EXPECT_EQ(Exec(absl::StrCat("grounding --data ", kData, "/prodg --grounding vlm")).code, 2);
   EXPECT_EQ(Exec("prodg --pairs /nonexistent.tsv").code, 2);  // no --domain
   EXPECT_EQ(Exec(absl::StrCat("prodg --domain ", kData, "/prodg/hanoi/domain.pddl --pairs /nonexistent.tsv")).code, 2);
   EXPECT_EQ(Exec("planning --suite nope").code, 2);

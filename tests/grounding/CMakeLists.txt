@@ -15,6 +15,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/wire_test.cc AND EXISTS ${CMAKE_CURRENT_SO
     DEPS sym_vlm sym_pddl sym_fake_vlm_server opencv_core opencv_imgcodecs
     LABELS unit grounding)
 endif()
+symbolizer_test(NAME vlm_planning_test
+  SRCS planning_test.cc
+  DEPS sym_vlm sym_pddl sym_fake_vlm_server
+  LABELS unit grounding)
 if(TARGET sym_eval AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_metrics_test.cc)
   symbolizer_test(NAME grounding_eval_test
     SRCS eval_metrics_test.cc

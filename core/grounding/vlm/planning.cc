@@ -31,6 +31,14 @@ GroundAction ActionFromText(absl::string_view text) {
   return action;
 }
 
+void AddUsage(GroundingUsage* total, const GroundingUsage& u) {
+  if (total == nullptr) return;
+  total->vlm_calls += u.vlm_calls;
+  total->cache_hits += u.cache_hits;
+  total->prompt_tokens += u.prompt_tokens;
+  total->completion_tokens += u.completion_tokens;
+}
+
 }  // namespace
 
 absl::StatusOr<PlanPrompt> BuildPlanPrompt(const PlanQuery& query, const Provider& provider) {
@@ -89,9 +97,10 @@ absl::StatusOr<std::vector<GroundAction>> ParsePlanReply(absl::string_view text)
 }
 
 absl::StatusOr<PlanAnswer> RequestPlan(VlmClient& client, const PlanQuery& query,
-                                       const Deadline& deadline) {
+                                       const Deadline& deadline, GroundingUsage* spent) {
   SYM_ASSIGN_OR_RETURN(PlanPrompt prompt, BuildPlanPrompt(query, client.provider()));
   SYM_ASSIGN_OR_RETURN(Completion completion, client.Complete(prompt.prompt, deadline));
+  AddUsage(spent, completion.usage);
   SYM_ASSIGN_OR_RETURN(std::vector<GroundAction> plan, ParsePlanReply(completion.text));
   PlanAnswer answer;
   answer.plan = std::move(plan);
@@ -128,9 +137,10 @@ absl::StatusOr<int64_t> ParseStateScoreReply(absl::string_view text) {
 }
 
 absl::StatusOr<StateScore> RequestStateScore(VlmClient& client, const StateScoreQuery& query,
-                                             const Deadline& deadline) {
+                                             const Deadline& deadline, GroundingUsage* spent) {
   SYM_ASSIGN_OR_RETURN(Prompt prompt, BuildStateScorePrompt(query, client.provider()));
   SYM_ASSIGN_OR_RETURN(Completion completion, client.Complete(prompt, deadline));
+  AddUsage(spent, completion.usage);
   SYM_ASSIGN_OR_RETURN(int64_t steps, ParseStateScoreReply(completion.text));
   StateScore score;
   score.steps_to_goal = steps;

@@ -52,8 +52,9 @@ struct PlanAnswer {
   PlanForm form = PlanForm::kGroundActions;
   GroundingUsage usage;
 };
+// `spent` (optional) gets the completion's cost added even when its reply is then rejected.
 absl::StatusOr<PlanAnswer> RequestPlan(VlmClient& client, const PlanQuery& query,
-                                       const Deadline& deadline);
+                                       const Deadline& deadline, GroundingUsage* spent = nullptr);
 
 struct StateScoreQuery {
   const Vocabulary& vocabulary;
@@ -75,7 +76,8 @@ struct StateScore {
   GroundingUsage usage;
 };
 absl::StatusOr<StateScore> RequestStateScore(VlmClient& client, const StateScoreQuery& query,
-                                             const Deadline& deadline);
+                                             const Deadline& deadline,
+                                             GroundingUsage* spent = nullptr);
 
 }  // namespace symbolizer::vlm
 

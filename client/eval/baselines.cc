@@ -1,0 +1,157 @@
+#include "client/eval/baselines.h"
+
+#include <chrono>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "client/eval/replay.h"
+#include "core/grounding/vlm/planning.h"
+#include "core/grounding/vlm/prompts.h"
+#include "core/grounding/vlm/schema.h"
+
+namespace symbolizer::eval {
+namespace {
+
+void Add(GroundingUsage& total, const GroundingUsage& u) {
+  total.vlm_calls += u.vlm_calls;
+  total.cache_hits += u.cache_hits;
+  total.prompt_tokens += u.prompt_tokens;
+  total.completion_tokens += u.completion_tokens;
+}
+
+std::vector<Object> WithoutConstants(const Vocabulary& v, const std::vector<Object>& objects) {
+  std::vector<Object> out;
+  for (const Object& o : objects) {
+    bool constant = false;
+    for (const Object& c : v.constants) constant = constant || c.name == o.name;
+    if (!constant) out.push_back(o);
+  }
+  return out;
+}
+
+// What the model is told the goal is: the instruction when the instance has one (ProDG), else
+// the goal literals.
+std::string GoalFor(const Instance& instance, const TaskInfo& task) {
+  if (!instance.goal_text.empty()) return instance.goal_text;
+  return vlm::AtomsLine(task.GoalAtoms());
+}
+
+std::string StatusText(const absl::Status& s) {
+  return absl::StrCat(absl::StatusCodeToString(s.code()), ": ", s.message());
+}
+
+// The model's estimate of the steps left, from the state's atoms (PDDLGym action literals left
+// out: they describe choices, not the scene) and the goal.
+class VlmStateEvaluator : public StateEvaluator {
+ public:
+  VlmStateEvaluator(vlm::VlmClient& client, std::string goal_text, Deadline deadline)
+      : client_(client), goal_text_(std::move(goal_text)), deadline_(deadline) {}
+
+  absl::Status Evaluate(const TaskInfo& task, absl::Span<const StateView> states,
+                        std::vector<int64_t>& values) override {
+    const std::vector<Object> objects = WithoutConstants(task.vocabulary, task.objects);
+    const std::string goal = goal_text_.empty() ? vlm::AtomsLine(task.GoalAtoms()) : goal_text_;
+    for (const StateView& state : states) {
+      std::vector<Atom> atoms;
+      for (Atom& a : task.AtomsOf(state)) {
+        if (!vlm::IsActionLiteral(task.vocabulary, a.predicate)) atoms.push_back(std::move(a));
+      }
+      vlm::StateScoreQuery query{task.vocabulary, objects, atoms, goal};
+      absl::StatusOr<vlm::StateScore> score =
+          vlm::RequestStateScore(client_, query, deadline_, &usage_);
+      if (!score.ok()) return score.status();
+      values.push_back(score->steps_to_goal);
+    }
+    return absl::OkStatus();
+  }
+
+  const GroundingUsage& usage() const { return usage_; }
+
+ private:
+  vlm::VlmClient& client_;
+  std::string goal_text_;
+  Deadline deadline_;
+  GroundingUsage usage_;
+};
+
+Deadline InstanceDeadline(const RunConfig& config) {
+  return config.instance_deadline_seconds > 0
+             ? Deadline::In(absl::Seconds(config.instance_deadline_seconds))
+             : Deadline::Infinite();
+}
+
+}  // namespace
+
+std::vector<std::string> PlanningMethods() {
+  return {kMethodSymbolizer, kMethodVlmPlan, kMethodVlmHeuristic};
+}
+
+InstanceResult RunVlmPlanInstance(const Instance& instance, vlm::VlmClient& client,
+                                  SimulatorPort& simulator, const RunConfig& config) {
+  const auto started = std::chrono::steady_clock::now();
+  InstanceResult r;
+  r.suite = instance.suite;
+  r.group = instance.group;
+  r.name = instance.name;
+  r.world = instance.spec.world;
+  r.engine = "none";
+  r.method = kMethodVlmPlan;
+  const Deadline deadline = InstanceDeadline(config);
+  auto finish = [&]() {
+    r.total_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return r;
+  };
+  // The scene as a robot would see it: the instance's own image, else the world's rendering of
+  // the true initial state.
+  absl::StatusOr<ResetResult> truth =
+      simulator.Reset(instance.spec, !instance.observation.has_value(), deadline);
+  if (!truth.ok()) {
+    r.error = absl::StrCat("the true task does not compile: ", truth.status().message());
+    return finish();
+  }
+  const TaskInfo& info = truth->info;
+  r.size = static_cast<int>(info.objects.size());
+  const Observation* scene = instance.observation ? &*instance.observation
+                                                  : (truth->observation ? &*truth->observation : nullptr);
+  if (scene == nullptr) {
+    r.error = absl::StrCat("world ", instance.spec.world, " renders no observation");
+    return finish();
+  }
+  const std::vector<Object> objects = WithoutConstants(info.vocabulary, info.objects);
+  const std::string goal = GoalFor(instance, info);
+  vlm::PlanQuery query{info.vocabulary, objects, info.actions, *scene, goal};
+  absl::StatusOr<vlm::PlanAnswer> answer = vlm::RequestPlan(client, query, deadline, &r.usage);
+  if (!answer.ok()) {
+    r.error = StatusText(answer.status());
+    return finish();
+  }
+  r.outcome = SearchOutcome::kSolved;  // the model answered a plan; the replay judges it
+  r.plan_length = static_cast<int>(answer->plan.size());
+  absl::StatusOr<ReplayResult> replay = ReplayPlan(simulator, instance.spec, answer->plan, deadline);
+  if (!replay.ok()) {
+    r.error = absl::StrCat("replay in the true world: ", replay.status().message());
+    return finish();
+  }
+  r.success = replay->reached_goal;
+  r.failure = replay->failure;
+  return finish();
+}
+
+InstanceResult RunVlmHeuristicInstance(const Instance& instance, Grounder& grounder,
+                                       vlm::VlmClient& client, SimulatorPort& simulator,
+                                       const RunConfig& config) {
+  VlmStateEvaluator evaluator(client, instance.goal_text, InstanceDeadline(config));
+  RunConfig heuristic = config;
+  heuristic.engine = "gbfs-custom";
+  heuristic.engine_options.clear();
+  heuristic.method = kMethodVlmHeuristic;
+  heuristic.evaluator = &evaluator;
+  Instance own_engine = instance;
+  own_engine.engine.clear();  // the protocol's engine (ProDG: astar) is what is replaced here
+  InstanceResult r = RunInstance(own_engine, grounder, simulator, heuristic);
+  Add(r.usage, evaluator.usage());
+  return r;
+}
+
+}  // namespace symbolizer::eval
