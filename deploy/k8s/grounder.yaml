@@ -13,6 +13,10 @@ spec:
   template:
     metadata:
       labels: {app.kubernetes.io/name: symbolizer-grounder, app.kubernetes.io/part-of: symbolizer}
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "9093"
+        prometheus.io/path: /metrics
     spec:
       terminationGracePeriodSeconds: 30
       securityContext:
@@ -25,9 +29,11 @@ spec:
           imagePullPolicy: IfNotPresent
           command: ["symbolizer-grounder"]
           args: ["--listen", "0.0.0.0:50053", "--backend", "oracle",
+                 "--metrics_listen", "0.0.0.0:9093",
                  "--shutdown_grace_seconds", "20"]
           ports:
             - {name: grpc, containerPort: 50053, protocol: TCP}
+            - {name: metrics, containerPort: 9093, protocol: TCP}
           readinessProbe:
             grpc: {port: 50053, service: symbolizer.v1.GroundingService}
             initialDelaySeconds: 2

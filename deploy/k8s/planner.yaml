@@ -13,6 +13,10 @@ spec:
   template:
     metadata:
       labels: {app.kubernetes.io/name: symbolizer-planner, app.kubernetes.io/part-of: symbolizer}
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "9091"
+        prometheus.io/path: /metrics
     spec:
       terminationGracePeriodSeconds: 60
       securityContext:
@@ -28,9 +32,11 @@ spec:
                  "--grounder", "symbolizer-grounder:50053",
                  "--sim", "dns:///symbolizer-sim:50052",
                  "--max_concurrent_plans", "4", "--max_queued_plans", "16",
+                 "--metrics_listen", "0.0.0.0:9091",
                  "--shutdown_grace_seconds", "45"]
           ports:
             - {name: grpc, containerPort: 50051, protocol: TCP}
+            - {name: metrics, containerPort: 9091, protocol: TCP}
           readinessProbe:
             grpc: {port: 50051, service: symbolizer.v1.PlannerService}
             initialDelaySeconds: 2

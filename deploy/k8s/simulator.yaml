@@ -14,6 +14,10 @@ spec:
   template:
     metadata:
       labels: {app.kubernetes.io/name: symbolizer-sim, app.kubernetes.io/part-of: symbolizer}
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "9092"
+        prometheus.io/path: /metrics
     spec:
       terminationGracePeriodSeconds: 30
       securityContext:
@@ -26,9 +30,11 @@ spec:
           imagePullPolicy: IfNotPresent
           command: ["symbolizer-sim"]
           args: ["--listen", "0.0.0.0:50052", "--cache_capacity", "64",
+                 "--metrics_listen", "0.0.0.0:9092",
                  "--shutdown_grace_seconds", "20"]
           ports:
             - {name: grpc, containerPort: 50052, protocol: TCP}
+            - {name: metrics, containerPort: 9092, protocol: TCP}
           readinessProbe:
             grpc: {port: 50052, service: symbolizer.v1.SimulatorService}
             initialDelaySeconds: 2

@@ -42,10 +42,11 @@ int ServeUntilSignal(ServerRunner& runner, const std::string& name) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), std::string(started.message()).c_str());
     return 2;
   }
-  std::fprintf(stderr, "%s listening on %s\n", name.c_str(), runner.address().c_str());
+  // The "listening on" line comes last: who waits for it finds everything up.
   if (runner.metrics_port() != 0) {
     std::fprintf(stderr, "%s metrics on port %d\n", name.c_str(), runner.metrics_port());
   }
+  std::fprintf(stderr, "%s listening on %s\n", name.c_str(), runner.address().c_str());
   std::fflush(stderr);
   const int signal_number = runner.WaitForShutdownSignalAndShutdown();
   std::fprintf(stderr, "%s: signal %d, shut down\n", name.c_str(), signal_number);

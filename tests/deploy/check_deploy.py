@@ -13,6 +13,11 @@ against the real binaries:
   - Kubernetes: Deployments with resource requests, gRPC readiness and liveness probes, non-root
     security contexts; Services whose selectors and target ports resolve; a headless Service
     for the simulator replicas; a CPU autoscaler on an existing Deployment;
+  - every service serves Prometheus metrics (--metrics_listen on a port of its own): exposed in
+    compose; in Kubernetes a containerPort named metrics and matching prometheus.io annotations;
+    live, each binary's /metrics answers with the RPC series after the health probes;
+  - live TLS: a simulator with --tls_cert/--tls_key/--auth_token_file is SERVING to
+    symbolizer-health over TLS (health checks need no token) and not to a plaintext probe;
   - the Dockerfile is multi-stage Debian 12, installs through scripts/install-deps.sh, ships
     the binaries and the health tool, and runs as a non-root user.
 
@@ -30,12 +35,17 @@ import re
 import signal
 import subprocess
 import sys
+import tempfile
+import threading
 import time
+import urllib.request
 
 import yaml
 
 BINARIES = ("symbolizer-planner", "symbolizer-grounder", "symbolizer-sim")
 HEALTH_TOOL = "symbolizer-health"
+HEALTH_TOOL_FLAGS = {f: False for f in ("addr", "service", "timeout", "tls_ca", "tls_cert",
+                                        "tls_key", "tls_server_name")}
 FLAG_LINE = re.compile(r"^\s+--([A-Za-z0-9_]+) \((.*?)\); default: (.*?);?$", re.MULTILINE)
 
 
@@ -125,12 +135,21 @@ def check_compose(compose, flags, health_names, errors):
         published = {int(str(p).split(":")[-1].split("/")[0]) for p in svc.get("ports", [])}
         if port not in exposed | published:
             errors.append(f"{where}: listen port {port} is neither exposed nor published")
+        mhost, mport = port_of((values.get("metrics_listen") or [""])[0])
+        if mport is None:
+            errors.append(f"{where}: no --metrics_listen HOST:PORT")
+        else:
+            if mhost not in ("0.0.0.0", "[::]"):
+                errors.append(f"{where}: metrics on {mhost}, unreachable for a scraper")
+            if mport == port:
+                errors.append(f"{where}: metrics port {mport} is the gRPC port")
+            if mport not in exposed | published:
+                errors.append(f"{where}: metrics port {mport} is neither exposed nor published")
         hc = (svc.get("healthcheck") or {}).get("test")
         if not isinstance(hc, list) or hc[:2] != ["CMD", HEALTH_TOOL]:
             errors.append(f"{where}: healthcheck must run [CMD, {HEALTH_TOOL}, ...]")
         else:
-            args = parse_command(hc[1:], {"addr": False, "service": False, "timeout": False},
-                                 f"{where} healthcheck", errors)
+            args = parse_command(hc[1:], HEALTH_TOOL_FLAGS, f"{where} healthcheck", errors)
             _, hport = port_of((args.get("addr") or [""])[0])
             if hport != port:
                 errors.append(f"{where}: healthcheck probes port {hport}, service listens on {port}")
@@ -213,6 +232,18 @@ def check_k8s(docs, flags, health_names, errors):
         if port is None or ports.get("grpc") != port:
             errors.append(f"{where}: --listen port {port} is not the containerPort named grpc "
                           f"({ports.get('grpc')})")
+        _, mport = port_of((values.get("metrics_listen") or [""])[0])
+        annotations = (tmpl.get("metadata") or {}).get("annotations") or {}
+        if mport is None:
+            errors.append(f"{where}: no --metrics_listen HOST:PORT")
+        elif ports.get("metrics") != mport:
+            errors.append(f"{where}: --metrics_listen port {mport} is not the containerPort named "
+                          f"metrics ({ports.get('metrics')})")
+        elif (str(annotations.get("prometheus.io/scrape")) != "true"
+              or str(annotations.get("prometheus.io/port")) != str(mport)
+              or annotations.get("prometheus.io/path", "/metrics") != "/metrics"):
+            errors.append(f"{where}: prometheus.io annotations {annotations} do not scrape "
+                          f"/metrics on port {mport}")
         for probe_name in ("readinessProbe", "livenessProbe"):
             probe = (c.get(probe_name) or {}).get("grpc")
             if not probe:
@@ -319,18 +350,30 @@ def check_dockerfile(text, errors):
 # Live: start each binary, probe its health with the names the configs use, stop it.
 
 def start(argv):
+    """(process, gRPC port, metrics port or None) once the binary prints its address."""
     proc = subprocess.Popen(argv, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
     deadline = time.time() + 30
     line = ""
+    metrics_port = None
     while time.time() < deadline:
         line = proc.stderr.readline()
+        m = re.search(r"metrics on port (\d+)", line)
+        if m:
+            metrics_port = int(m.group(1))
         m = re.search(r"listening on (\S+):(\d+)", line)
         if m:
-            return proc, int(m.group(2))
+            # Keep draining stderr (one JSON line per RPC) so the server never blocks on it.
+            threading.Thread(target=proc.stderr.read, daemon=True).start()
+            return proc, int(m.group(2)), metrics_port
         if not line and proc.poll() is not None:
             break
     proc.kill()
     raise RuntimeError(f"{argv[0]} did not start: {line}")
+
+
+def scrape(port):
+    with urllib.request.urlopen(f"http://127.0.0.1:{port}/metrics", timeout=10) as reply:
+        return reply.read().decode("utf-8")
 
 
 def stop(proc, name, errors):
@@ -344,38 +387,90 @@ def stop(proc, name, errors):
         errors.append(f"{name}: exit status {rc} after SIGTERM, expected 0")
 
 
-def health(tool, port, service):
-    argv = [tool, "--addr", f"127.0.0.1:{port}", "--timeout", "10"]
+def health(tool, port, service, extra=()):
+    argv = [tool, "--addr", f"127.0.0.1:{port}", "--timeout", "10"] + list(extra)
     if service is not None:
         argv += ["--service", service]
     return subprocess.run(argv, capture_output=True, text=True, timeout=60).returncode
 
 
+# A domain series each binary's /metrics must carry from the start.
+DOMAIN_SERIES = {"symbolizer-sim": "symbolizer_sim_expanded_states_total",
+                 "symbolizer-grounder": "symbolizer_grounder_vlm_calls_total",
+                 "symbolizer-planner": "symbolizer_planner_expansions_total"}
+
+
 def check_live(bin_dir, tool, health_names, errors):
     procs = []
     try:
-        sim, sim_port = start([os.path.join(bin_dir, "symbolizer-sim"), "--listen", "127.0.0.1:0"])
+        metrics = ["--metrics_listen", "127.0.0.1:0"]
+        sim, sim_port, sim_metrics = start(
+            [os.path.join(bin_dir, "symbolizer-sim"), "--listen", "127.0.0.1:0"] + metrics)
         procs.append(("symbolizer-sim", sim))
-        grd, grd_port = start([os.path.join(bin_dir, "symbolizer-grounder"),
-                               "--listen", "127.0.0.1:0", "--backend", "oracle"])
+        grd, grd_port, grd_metrics = start([os.path.join(bin_dir, "symbolizer-grounder"),
+                                            "--listen", "127.0.0.1:0", "--backend", "oracle"]
+                                           + metrics)
         procs.append(("symbolizer-grounder", grd))
-        pln, pln_port = start([os.path.join(bin_dir, "symbolizer-planner"), "--listen",
-                               "127.0.0.1:0", "--grounder", f"127.0.0.1:{grd_port}",
-                               "--sim", f"127.0.0.1:{sim_port}", "--sim", f"127.0.0.1:{sim_port}"])
+        pln, pln_port, pln_metrics = start(
+            [os.path.join(bin_dir, "symbolizer-planner"), "--listen", "127.0.0.1:0",
+             "--grounder", f"127.0.0.1:{grd_port}", "--sim", f"127.0.0.1:{sim_port}",
+             "--sim", f"127.0.0.1:{sim_port}"] + metrics)
         procs.append(("symbolizer-planner", pln))
-        for name, port in (("symbolizer-sim", sim_port), ("symbolizer-grounder", grd_port),
-                           ("symbolizer-planner", pln_port)):
+        for name, port, mport in (("symbolizer-sim", sim_port, sim_metrics),
+                                  ("symbolizer-grounder", grd_port, grd_metrics),
+                                  ("symbolizer-planner", pln_port, pln_metrics)):
             for service in (None, health_names[name]):
                 if health(tool, port, service) != 0:
                     errors.append(f"{name}: health service does not report {service or 'the server'} SERVING")
             # The probe must be able to fail: an unknown service name is not SERVING.
             if health(tool, port, "symbolizer.v1.NoSuchService") == 0:
                 errors.append(f"{name}: {HEALTH_TOOL} reports an unknown service as SERVING")
+            if mport is None:
+                errors.append(f"{name}: --metrics_listen given, no 'metrics on port' line")
+                continue
+            text = scrape(mport)
+            checks = re.findall(r'^symbolizer_rpc_total\{[^}]*service="grpc.health.v1.Health"'
+                                r'[^}]*\} (\S+)$', text, re.MULTILINE)
+            if not checks or sum(float(v) for v in checks) < 3:
+                errors.append(f"{name}: /metrics does not count the health checks: {checks}")
+            if not re.search(r"^" + DOMAIN_SERIES[name] + r" ", text, re.MULTILINE):
+                errors.append(f"{name}: /metrics has no {DOMAIN_SERIES[name]}")
     finally:
         for name, proc in reversed(procs):
             stop(proc, name, errors)
     if health(tool, 1, None) == 0:
         errors.append(f"{HEALTH_TOOL}: reports SERVING for a closed port")
+
+
+def check_live_tls(root, bin_dir, tool, health_names, errors):
+    """A simulator behind TLS and a bearer token, probed the way a TLS deployment would be."""
+    with tempfile.TemporaryDirectory() as tls:
+        made = subprocess.run([os.path.join(root, "tests", "server", "make_test_certs.sh"), tls],
+                              capture_output=True, text=True, timeout=120)
+        if made.returncode != 0:
+            errors.append(f"make_test_certs.sh failed: {made.stderr[:300]}")
+            return
+        sim_bin = os.path.join(bin_dir, "symbolizer-sim")
+        secure = ["--tls_cert", f"{tls}/server.pem", "--tls_key", f"{tls}/server.key",
+                  "--auth_token_file", f"{tls}/token.txt"]
+        proc, port, _ = start([sim_bin, "--listen", "127.0.0.1:0"] + secure)
+        try:
+            name = health_names["symbolizer-sim"]
+            if health(tool, port, name, ["--tls_ca", f"{tls}/ca.pem"]) != 0:
+                errors.append("symbolizer-sim with TLS + token: TLS health check not SERVING")
+            # Refused handshakes look transient to gRPC: short deadlines for the probes that must fail.
+            if health(tool, port, name, ["--timeout", "2"]) == 0:
+                errors.append("symbolizer-sim with TLS: a plaintext health check got through")
+            if health(tool, port, name, ["--timeout", "2", "--tls_ca", f"{tls}/other-ca.pem"]) == 0:
+                errors.append("symbolizer-sim with TLS: a probe trusting another CA got through")
+        finally:
+            stop(proc, "symbolizer-sim (TLS)", errors)
+        # A token without TLS is a configuration error, reported at start (exit 2).
+        bad = subprocess.run([sim_bin, "--listen", "127.0.0.1:0", "--auth_token_file",
+                              f"{tls}/token.txt"], capture_output=True, text=True, timeout=60)
+        if bad.returncode != 2 or "TLS" not in bad.stderr:
+            errors.append(f"symbolizer-sim --auth_token_file without TLS: exit {bad.returncode}, "
+                          f"{bad.stderr[:200]!r}")
 
 
 def check_runtime_packages(root, bin_dir, errors):
@@ -458,6 +553,10 @@ def self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
         next(n for n, s in c["services"].items() if s["command"][0] == "symbolizer-sim")))
     m_compose("wrong health service", lambda c: sim_services(c)[0]["healthcheck"]["test"].__setitem__(5, "symbolizer.v1.PlannerService"))
     m_compose("root user", lambda c: c["services"]["planner"].__setitem__("user", "0"))
+    m_compose("metrics port not exposed", lambda c: c["services"]["grounder"].__setitem__("expose", ["50053"]))
+    m_compose("no metrics flag", lambda c: sim_services(c)[1].__setitem__("command", sim_services(c)[1]["command"][:5]))
+    m_k8s("metrics annotation port", lambda d: [doc["spec"]["template"]["metadata"]["annotations"].__setitem__("prometheus.io/port", "1") for doc in d if doc.get("kind") == "Deployment" and doc["metadata"]["name"] == "symbolizer-sim"])
+    m_k8s("metrics containerPort", lambda d: deployment(d, "symbolizer-planner")["ports"].pop())
     m_k8s("probe port", lambda d: deployment(d, "symbolizer-sim")["readinessProbe"]["grpc"].__setitem__("port", 1))
     m_k8s("no headless", lambda d: [doc["spec"].pop("clusterIP", None) for doc in d if doc.get("kind") == "Service"])
     m_k8s("no requests", lambda d: deployment(d, "symbolizer-grounder")["resources"].pop("requests"))
@@ -499,6 +598,7 @@ def main():
         return self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names)
     errors = run_static(compose, docs, kustomization, k8s_dir, dockerfile, flags, names)
     check_live(args.bin_dir, tool, names, errors)
+    check_live_tls(args.root, args.bin_dir, tool, names, errors)
     check_runtime_packages(args.root, args.bin_dir, errors)
     for e in errors:
         print(e)
