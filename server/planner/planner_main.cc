@@ -1,5 +1,6 @@
 // symbolizer-planner: the PlannerService, talking to a grounding service (--grounder ADDR) and
-// one or more simulator replicas (--sim ADDR, repeatable; Expand batches go round robin).
+// one or more simulator replicas (--sim ADDR, repeatable): Expand batches are split into
+// sub-batches sent to the replicas concurrently, and failed calls are retried on the others.
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -20,7 +21,11 @@ ABSL_FLAG(std::vector<std::string>, sim, {"127.0.0.1:50052"},
           "simulator service address; repeat the flag (or give a comma list) for replicas");
 ABSL_FLAG(int, max_concurrent_plans, 4, "plans that run at once");
 ABSL_FLAG(int, max_queued_plans, 16, "plans that may wait; more get RESOURCE_EXHAUSTED");
-ABSL_FLAG(int, expand_batch, 64, "states per Expand RPC");
+ABSL_FLAG(int, expand_batch, 64, "states a search expands per step (split over the replicas)");
+ABSL_FLAG(int, expand_in_flight, 4, "sub-batches of one Expand step in flight at once");
+ABSL_FLAG(double, sim_attempt_timeout, 0,
+          "seconds one simulator call may take before it is retried on another replica; 0: only "
+          "the plan's deadline");
 // How the planner connects to the grounder and the simulators (its own --tls_* flags are about
 // the port it serves).
 ABSL_FLAG(std::string, upstream_tls_ca, "",
@@ -60,6 +65,10 @@ int main(int argc, char** argv) {
 
   client::RemoteSimulatorOptions remote;
   remote.batch_size = static_cast<size_t>(std::max(1, absl::GetFlag(FLAGS_expand_batch)));
+  remote.max_in_flight = static_cast<size_t>(std::max(1, absl::GetFlag(FLAGS_expand_in_flight)));
+  if (const double t = absl::GetFlag(FLAGS_sim_attempt_timeout); t > 0) {
+    remote.attempt_timeout = absl::Seconds(t);
+  }
   absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> simulator =
       client::RemoteSimulator::Connect(absl::GetFlag(FLAGS_sim), remote);
   if (!simulator.ok()) {

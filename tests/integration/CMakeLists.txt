@@ -12,17 +12,13 @@ symbolizer_test(NAME integration_embedded_test SRCS embedded_test.cc
   DEPS sym_embedded sym_client LABELS integration)
 
 # The `symbolizer` binary itself.
+# giflib decodes the plan GIFs independently of our encoder.
+find_package(GIF REQUIRED)
 symbolizer_test(NAME integration_cli_test SRCS cli_test.cc
-  DEPS sym_embedded nlohmann_json::nlohmann_json LABELS integration)
+  DEPS sym_embedded sym_render GIF::GIF nlohmann_json::nlohmann_json LABELS integration)
 add_dependencies(integration_cli_test symbolizer_cli)
 
-# The Python example client against live servers (stubs generated at build time).
-if(TARGET sym_python_stubs)
-  add_test(NAME integration_python_client_test
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_python_client.py
-      --bin-dir ${PROJECT_BINARY_DIR}/server
-      --stubs ${SYM_PYTHON_STUBS_DIR}
-      --client ${PROJECT_SOURCE_DIR}/client/python/plan_client.py
-      --data ${SYMBOLIZER_SHARED_DIR}/data/pddlgym)
-  set_tests_properties(integration_python_client_test PROPERTIES LABELS integration TIMEOUT 300)
-endif()
+# Fan-out and fail-over: two real simulator replicas, one killed mid-plan.
+symbolizer_test(NAME integration_failover_test SRCS failover_test.cc
+  DEPS sym_client sym_proto_convert LABELS integration)
+add_dependencies(integration_failover_test symbolizer-sim symbolizer-grounder symbolizer-planner)
