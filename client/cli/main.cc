@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "absl/flags/flag.h"
+#include "client/channel.h"
 #include "client/cli/flags.h"
 #include "client/cli/list_commands.h"
 #include "client/cli/plan_command.h"
@@ -20,7 +22,35 @@
 #include "client/eval/eval_command.h"
 #endif
 
+// How every channel to a running service (--planner, --sim, --grounder) is secured.
+ABSL_FLAG(std::string, tls_ca, "", "PEM CA bundle trusted for the services' certificates: TLS");
+ABSL_FLAG(bool, tls, false, "TLS with the system's trusted CAs (when --tls_ca is not given)");
+ABSL_FLAG(std::string, tls_cert, "", "PEM client certificate for servers that demand mutual TLS");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
+ABSL_FLAG(std::string, tls_server_name, "", "name expected in the server certificate");
+ABSL_FLAG(std::string, auth_token_file, "", "file with the bearer token to send (needs TLS)");
+
 namespace {
+
+// Sets the default channel security from the flags above; false (reason on stderr) when they
+// do not add up.
+bool ConfigureChannelSecurity(const char* command) {
+  symbolizer::client::ChannelSecurityFiles files;
+  files.ca_file = absl::GetFlag(FLAGS_tls_ca);
+  files.tls = absl::GetFlag(FLAGS_tls);
+  files.cert_file = absl::GetFlag(FLAGS_tls_cert);
+  files.key_file = absl::GetFlag(FLAGS_tls_key);
+  files.server_name = absl::GetFlag(FLAGS_tls_server_name);
+  files.token_file = absl::GetFlag(FLAGS_auth_token_file);
+  absl::StatusOr<symbolizer::client::ChannelSecurity> security =
+      symbolizer::client::LoadChannelSecurity(files);
+  if (!security.ok()) {
+    std::cerr << "symbolizer " << command << ": " << security.status().message() << "\n";
+    return false;
+  }
+  symbolizer::client::SetDefaultChannelSecurity(*std::move(security));
+  return true;
+}
 
 struct Command {
   const char* name;
@@ -74,6 +104,7 @@ int main(int argc, char** argv) {
       std::cerr << "symbolizer " << c.name << ": " << positional.status().message() << "\n";
       return 2;
     }
+    if (!help && !ConfigureChannelSecurity(c.name)) return 2;
     return c.run(argc - 1, argv + 1);
   }
   std::cerr << "symbolizer: unknown command '" << argv[1] << "'\n";

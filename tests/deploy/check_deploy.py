@@ -465,12 +465,56 @@ def check_live_tls(root, bin_dir, tool, health_names, errors):
                 errors.append("symbolizer-sim with TLS: a probe trusting another CA got through")
         finally:
             stop(proc, "symbolizer-sim (TLS)", errors)
+        cli = os.path.normpath(os.path.join(bin_dir, "..", "client", "symbolizer"))
+        if os.path.exists(cli):
+            check_tls_topology(root, bin_dir, cli, tls, errors)
         # A token without TLS is a configuration error, reported at start (exit 2).
         bad = subprocess.run([sim_bin, "--listen", "127.0.0.1:0", "--auth_token_file",
                               f"{tls}/token.txt"], capture_output=True, text=True, timeout=60)
         if bad.returncode != 2 or "TLS" not in bad.stderr:
             errors.append(f"symbolizer-sim --auth_token_file without TLS: exit {bad.returncode}, "
                           f"{bad.stderr[:200]!r}")
+
+
+def check_tls_topology(root, bin_dir, cli, tls, errors):
+    """Simulator, grounder and planner all behind TLS and the token, the planner reaching the
+    other two with its --upstream_* flags; the CLI plans through it with --tls_ca and the token."""
+    secure = ["--tls_cert", f"{tls}/server.pem", "--tls_key", f"{tls}/server.key",
+              "--auth_token_file", f"{tls}/token.txt"]
+    upstream = ["--upstream_tls_ca", f"{tls}/ca.pem",
+                "--upstream_auth_token_file", f"{tls}/token.txt"]
+    procs = []
+    try:
+        sim, sim_port, _ = start([os.path.join(bin_dir, "symbolizer-sim"), "--listen",
+                                  "127.0.0.1:0"] + secure)
+        procs.append(("symbolizer-sim (TLS)", sim))
+        grd, grd_port, _ = start([os.path.join(bin_dir, "symbolizer-grounder"), "--listen",
+                                  "127.0.0.1:0"] + secure)
+        procs.append(("symbolizer-grounder (TLS)", grd))
+        pln, pln_port, _ = start([os.path.join(bin_dir, "symbolizer-planner"), "--listen",
+                                  "127.0.0.1:0", "--sim", f"localhost:{sim_port}",
+                                  "--grounder", f"localhost:{grd_port}"] + secure + upstream)
+        procs.append(("symbolizer-planner (TLS)", pln))
+        data = os.path.join(root, "..", "shared", "data", "pddlgym")
+        plan = [cli, "plan", "--planner", f"localhost:{pln_port}", "--format", "json",
+                "--domain", os.path.join(data, "blocks.pddl"),
+                "--problem", os.path.join(data, "blocks", "problem1.pddl"), "--deadline", "60"]
+        ok = subprocess.run(plan + ["--tls_ca", f"{tls}/ca.pem",
+                                    "--auth_token_file", f"{tls}/token.txt"],
+                            capture_output=True, text=True, timeout=120)
+        if ok.returncode != 0 or '"SOLVED"' not in ok.stdout:
+            errors.append(f"TLS topology: plan with CA and token: exit {ok.returncode}, "
+                          f"{(ok.stdout + ok.stderr)[:300]!r}")
+        no_token = subprocess.run(plan + ["--tls_ca", f"{tls}/ca.pem"], capture_output=True,
+                                  text=True, timeout=120)
+        if no_token.returncode != 2 or "UNAUTHENTICATED" not in no_token.stderr.upper():
+            errors.append(f"TLS topology: plan without token: exit {no_token.returncode}, "
+                          f"{no_token.stderr[:300]!r}")
+    except RuntimeError as e:
+        errors.append(f"TLS topology: {e}")
+    finally:
+        for name, proc in reversed(procs):
+            stop(proc, name, errors)
 
 
 def check_runtime_packages(root, bin_dir, errors):
