@@ -22,3 +22,8 @@ add_dependencies(integration_cli_test symbolizer_cli)
 symbolizer_test(NAME integration_failover_test SRCS failover_test.cc
   DEPS sym_client sym_proto_convert LABELS integration)
 add_dependencies(integration_failover_test symbolizer-sim symbolizer-grounder symbolizer-planner)
+
+# Deadlines and cancellation of Plan: an in-process planner service over two real replicas.
+symbolizer_test(NAME integration_cancel_test SRCS cancel_test.cc
+  DEPS sym_planner_service sym_client LABELS integration)
+add_dependencies(integration_cancel_test symbolizer-sim)
