@@ -4,13 +4,23 @@
 // 40 blocks, two seeds each) and Hanoi (hanoi.pddl; 6..12 disks, peg1 -> peg3). Every plan is
 // validated by replaying it with WorldTask::Step.
 //
-// The successor generator is injected (SuccessorSource), so the same driver measures the
-// in-process generator here and a remote one later.
+// The successor generator is injected (SuccessorSource): in-process (straight to the compiled
+// world) and, with --remote, also through a real simulator gRPC server hosted in this process
+// on loopback (EmbeddedServices, client::RemoteSimulator's Expand RPCs). With --remote every
+// engine x instance runs both ways, one after the other, and the remote row carries the ratio
+// of its expansions/s to the in-process row's.
 //
 //   bench_search [--engines=gbfs,astar,...] [--instances=SUBSTR,...] [--time-limit=SECONDS]
-//                [--cpu-time-limit=SECONDS] [--batch=N] [--json=FILE] [--list]
-// --cpu-time-limit stops a search after that much CPU time of its thread (outcome CPU_LIMIT),
-// for shared machines where other processes eat the wall-clock budget. An engine may carry options: "symbolizer:weight=5:g_ties=high"; "astar-blind" is astar with
+//                [--cpu-time-limit=SECONDS] [--batch=N] [--remote] [--remote-batch=N]
+//                [--json=FILE] [--list]
+// --cpu-time-limit stops a search after that much CPU time (outcome CPU_LIMIT), for shared
+// machines where other processes eat the wall-clock budget: the searching thread's CPU time
+// in-process, the whole process's (search plus the server's threads) in remote mode.
+// --batch is the in-process batch (states per Expand call, default 1); --remote-batch the states
+// per Expand RPC (default 64, the planner's). Best-first engines expand the k best open nodes
+// before seeing their children, so their expansion counts depend on the batch; pass the same
+// value to both to compare like with like.
+// An engine may carry options: "symbolizer:weight=5:g_ties=high"; "astar-blind" is astar with
 // heuristic=blind.
 // --instances keeps instances whose name contains any of the substrings ("gen-blocks-40",
 // "hanoi-1", "pddlgym/blocks/"); the default is every instance. The JSON array goes to FILE,
@@ -22,6 +32,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -29,11 +40,16 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "core/search/search.h"
 #include "nlohmann/json.hpp"
 #include "sim/generators/instance_generators.h"
 #include "sim/pddl/pddl_world.h"
+#ifdef SYMBOLIZER_BENCH_REMOTE
+#include "client/remote_simulator.h"
+#include "server/embedded/embedded_services.h"
+#endif
 
 namespace symbolizer::bench {
 namespace {
@@ -44,9 +60,10 @@ struct Instance {
   std::string problem;
 };
 
-// Where successors come from: given a compiled task, a generator for one search.
+// Where successors come from: given the task's spec and its compiled form, a generator for one
+// search (which polls `cancel`).
 using SuccessorSource = std::function<absl::StatusOr<std::unique_ptr<SuccessorGenerator>>(
-    const std::shared_ptr<const sim::WorldTask>&)>;
+    const TaskSpec&, const std::shared_ptr<const sim::WorldTask>&, const CancellationFlag*)>;
 
 // The in-process generator: straight to the compiled world.
 class InProcessSuccessors : public SuccessorGenerator {
@@ -112,11 +129,13 @@ std::vector<Instance> AllInstances() {
 
 // This thread's CPU time: on a shared, loaded machine wall time overstates the search's cost,
 // so expansions/s are reported per CPU second as well.
-double CpuSeconds() {
+double CpuSeconds(clockid_t clock = CLOCK_THREAD_CPUTIME_ID) {
   timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  clock_gettime(clock, &ts);
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
+// The whole process: in remote mode the server's threads do the successor work.
+double ProcessCpuSeconds() { return CpuSeconds(CLOCK_PROCESS_CPUTIME_ID); }
 
 bool Replays(const sim::WorldTask& task, const std::vector<ActionId>& plan) {
   State s = task.info().initial;
@@ -134,6 +153,8 @@ struct Flags {
   double time_limit = 60;
   double cpu_time_limit = 0;  // > 0: also stop after this many CPU seconds of the search thread
   size_t batch = 1;
+  bool remote = false;
+  size_t remote_batch = 64;
   std::string json_path;
   bool list = false;
 };
@@ -155,6 +176,10 @@ bool ParseFlags(int argc, char** argv, Flags& f) {
       if (!absl::SimpleAtod(v, &f.cpu_time_limit) || f.cpu_time_limit <= 0) return false;
     } else if (const char* v = value("batch")) {
       if (!absl::SimpleAtoi(v, &f.batch) || f.batch == 0) return false;
+    } else if (const char* v = value("remote-batch")) {
+      if (!absl::SimpleAtoi(v, &f.remote_batch) || f.remote_batch == 0) return false;
+    } else if (arg == "--remote") {
+      f.remote = true;
     } else if (const char* v = value("json")) {
       f.json_path = v;
     } else if (arg == "--list") {
@@ -166,12 +191,119 @@ bool ParseFlags(int argc, char** argv, Flags& f) {
   return true;
 }
 
+// One search: engine label (with options) x instance x successor source; a JSON row.
+nlohmann::json RunOne(const Instance& inst, const TaskSpec& spec,
+                      const std::shared_ptr<const sim::WorldTask>& task, const std::string& engine,
+                      const std::string& mode, const SuccessorSource& source, const Flags& flags) {
+  const bool remote = mode == "remote";
+  // A CPU-time limit, for loaded machines where wall time says little: the progress callback
+  // runs on the searching thread, reads the CPU clock and cancels past the limit.
+  CancellationFlag cpu_stop;
+  auto successors = source(spec, task, &cpu_stop);
+  if (!successors.ok()) {
+    std::fprintf(stderr, "%s %s (%s): %s\n", inst.name.c_str(), engine.c_str(), mode.c_str(),
+                 std::string(successors.status().message()).c_str());
+    return nullptr;
+  }
+  SearchControl control;
+  control.budget.max_time = absl::Seconds(flags.time_limit);
+  control.cancel = &cpu_stop;
+  auto cpu_now = remote ? ProcessCpuSeconds : [] { return CpuSeconds(); };
+  const double cpu_begin = cpu_now();
+  if (flags.cpu_time_limit > 0) {
+    control.progress_interval = absl::Milliseconds(100);
+    const double limit = flags.cpu_time_limit;
+    control.on_progress = [&cpu_stop, cpu_begin, limit, cpu_now](const SearchProgress&) {
+      if (cpu_now() - cpu_begin >= limit) cpu_stop.Cancel();
+    };
+  }
+  EngineOptions options;
+  // "astar-blind" selects A* with heuristic=blind; "name:key=value:key=value" sets options.
+  std::vector<std::string> parts = absl::StrSplit(engine, ':');
+  std::string name = parts[0];
+  for (size_t k = 1; k < parts.size(); ++k) {
+    std::vector<std::string> kv = absl::StrSplit(parts[k], absl::MaxSplits('=', 1));
+    options[kv[0]] = kv.size() > 1 ? kv[1] : "";
+  }
+  if (name == "astar-blind") {
+    name = "astar";
+    options["heuristic"] = "blind";
+  }
+  const double cpu_start = CpuSeconds();
+  const double process_cpu_start = ProcessCpuSeconds();
+  auto r = RunSearch(name, options, task->info(), **successors, control);
+  const double cpu = CpuSeconds() - cpu_start;
+  const double process_cpu = ProcessCpuSeconds() - process_cpu_start;
+  if (!r.ok()) {
+    std::fprintf(stderr, "%s %s (%s): %s\n", inst.name.c_str(), engine.c_str(), mode.c_str(),
+                 std::string(r.status().message()).c_str());
+    return nullptr;
+  }
+  const bool solved = r->outcome == SearchOutcome::kSolved;
+  const std::string outcome = r->outcome == SearchOutcome::kCancelled && cpu_stop.cancelled()
+                                  ? "CPU_LIMIT"
+                                  : SearchOutcomeName(r->outcome);
+  const bool valid = solved && Replays(*task, r->plan);
+  const SearchStats& st = r->stats;
+  const double rate = st.search_seconds > 0 ? st.expanded / st.search_seconds : 0;
+  const double cpu_rate = cpu > 0 ? st.expanded / cpu : 0;
+  const double process_cpu_rate = process_cpu > 0 ? st.expanded / process_cpu : 0;
+  const double bytes_per_state =
+      st.stored_states > 0 ? static_cast<double>(st.peak_memory_bytes) / st.stored_states : 0;
+  return {{"instance", inst.name},
+          {"engine", engine},
+          {"mode", mode},
+          {"batch", (*successors)->preferred_batch()},
+          {"outcome", outcome},
+          {"solved", solved},
+          {"valid", valid},
+          {"plan_length", solved ? static_cast<int64_t>(r->plan.size()) : -1},
+          {"expanded", st.expanded},
+          {"generated", st.generated},
+          {"duplicates", st.duplicates},
+          {"pruned_by_novelty", st.pruned_by_novelty},
+          {"successor_calls", st.successor_calls},
+          {"stored_states", st.stored_states},
+          {"expansions_per_second", rate},
+          {"search_seconds", st.search_seconds},
+          {"cpu_seconds", cpu},
+          {"expansions_per_cpu_second", cpu_rate},
+          {"process_cpu_seconds", process_cpu},
+          {"expansions_per_process_cpu_second", process_cpu_rate},
+          {"peak_memory_bytes", st.peak_memory_bytes},
+          {"bytes_per_state", bytes_per_state},
+          {"atoms", task->info().atoms.size()},
+          {"words_per_state", task->info().words_per_state()}};
+}
+
+void PrintRow(const nlohmann::json& row, const nlohmann::json* in_process) {
+  const bool solved = row["solved"].get<bool>();
+  std::string ratio = "";
+  if (in_process != nullptr && (*in_process)["expansions_per_second"].get<double>() > 0) {
+    ratio = absl::StrFormat("%.2f", row["expansions_per_second"].get<double>() /
+                                        (*in_process)["expansions_per_second"].get<double>());
+  }
+  std::printf("%-34s %-14s %-7s %-16s %6s %10lld %9.0f %9.0f %8.3f %8.3f %9.3f %8.1f %7.1f %5s %6s\n",
+              row["instance"].get<std::string>().c_str(), row["engine"].get<std::string>().c_str(),
+              row["mode"].get<std::string>().c_str(), row["outcome"].get<std::string>().c_str(),
+              solved ? absl::StrCat(row["plan_length"].get<int64_t>()).c_str() : "-",
+              static_cast<long long>(row["expanded"].get<int64_t>()),
+              row["expansions_per_second"].get<double>(),
+              row["expansions_per_cpu_second"].get<double>(), row["search_seconds"].get<double>(),
+              row["cpu_seconds"].get<double>(), row["process_cpu_seconds"].get<double>(),
+              row["peak_memory_bytes"].get<int64_t>() / 1048576.0,
+              row["bytes_per_state"].get<double>(),
+              solved ? (row["valid"].get<bool>() ? "yes" : "NO") : "-", ratio.c_str());
+  std::fflush(stdout);
+}
+
 int Main(int argc, char** argv) {
   Flags flags;
   if (!ParseFlags(argc, argv, flags)) {
     std::fprintf(stderr,
                  "usage: bench_search [--engines=a,b] [--instances=substr,...] "
-                 "[--time-limit=S] [--cpu-time-limit=S] [--batch=N] [--json=FILE] [--list]\n");
+                 "[--time-limit=S] [--cpu-time-limit=S] [--batch=N] [--remote] "
+                 "[--remote-batch=N] [--json=FILE] [--list]\n");
     return 2;
   }
   if (flags.engines.empty()) {
@@ -189,14 +321,54 @@ int Main(int argc, char** argv) {
     return 0;
   }
   const size_t batch = flags.batch;
-  SuccessorSource source = [batch](const std::shared_ptr<const sim::WorldTask>& task)
+  // Mode name -> successor source, in name order: "local" runs first, so remote rows can refer
+  // to it.
+  std::map<std::string, SuccessorSource> sources;  // "local" < "remote"
+  sources["local"] = [batch](const TaskSpec&, const std::shared_ptr<const sim::WorldTask>& task,
+                             const CancellationFlag*)
       -> absl::StatusOr<std::unique_ptr<SuccessorGenerator>> {
     return std::unique_ptr<SuccessorGenerator>(std::make_unique<InProcessSuccessors>(task, batch));
   };
+#ifdef SYMBOLIZER_BENCH_REMOTE
+  // A real simulator server on a loopback port of this process (the planner and grounder that
+  // EmbeddedServices also starts stay idle), reached through RemoteSimulator's Expand RPCs.
+  std::unique_ptr<server::EmbeddedServices> services;
+  std::unique_ptr<client::RemoteSimulator> remote;
+  if (flags.remote) {
+    auto started = server::EmbeddedServices::Start(server::EmbeddedOptions());
+    if (!started.ok()) {
+      std::fprintf(stderr, "cannot start the simulator service: %s\n",
+                   std::string(started.status().message()).c_str());
+      return 1;
+    }
+    services = std::move(*started);
+    client::RemoteSimulatorOptions remote_options;
+    remote_options.batch_size = flags.remote_batch;
+    auto connected = client::RemoteSimulator::Connect({services->simulator_address()},
+                                                      remote_options);
+    if (!connected.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(connected.status().message()).c_str());
+      return 1;
+    }
+    remote = std::move(*connected);
+    const double time_limit = flags.time_limit;
+    sources["remote"] = [&remote, time_limit](const TaskSpec& spec,
+                                              const std::shared_ptr<const sim::WorldTask>&,
+                                              const CancellationFlag* cancel) {
+      // The RPC deadline outlives the search's own time budget, which ends it first.
+      return remote->Successors(spec, Deadline::In(absl::Seconds(time_limit + 60)), cancel);
+    };
+  }
+#else
+  if (flags.remote) {
+    std::fprintf(stderr, "--remote needs a build with SYMBOLIZER_WITH_GRPC\n");
+    return 2;
+  }
+#endif
 
-  std::printf("%-34s %-14s %-16s %6s %10s %9s %9s %8s %8s %8s %7s %5s\n", "instance", "engine",
-              "outcome", "plan", "expanded", "exp/s", "exp/cpu-s", "time_s", "cpu_s", "mem_MB",
-              "B/state", "valid");
+  std::printf("%-34s %-14s %-7s %-16s %6s %10s %9s %9s %8s %8s %9s %8s %7s %5s %6s\n",
+              "instance", "engine", "mode", "outcome", "plan", "expanded", "exp/s", "exp/cpu-s",
+              "time_s", "cpu_s", "proc_cpu", "mem_MB", "B/state", "valid", "ratio");
   nlohmann::json rows = nlohmann::json::array();
   for (const Instance& inst : instances) {
     TaskSpec spec;
@@ -209,95 +381,50 @@ int Main(int argc, char** argv) {
       continue;
     }
     for (const std::string& engine : flags.engines) {
-      auto successors = source(*task);
-      if (!successors.ok()) {
-        std::fprintf(stderr, "%s: %s\n", inst.name.c_str(), std::string(successors.status().message()).c_str());
-        continue;
+      nlohmann::json in_process;
+      for (const auto& [mode, source] : sources) {
+        nlohmann::json row = RunOne(inst, spec, *task, engine, mode, source, flags);
+        if (row.is_null()) continue;
+        const bool has_base = mode == "remote" && !in_process.is_null() &&
+                              in_process["expansions_per_second"].get<double>() > 0;
+        if (has_base) {
+          row["remote_vs_in_process"] = row["expansions_per_second"].get<double>() /
+                                        in_process["expansions_per_second"].get<double>();
+          row["same_result_as_in_process"] = row["outcome"] == in_process["outcome"] &&
+                                             row["plan_length"] == in_process["plan_length"] &&
+                                             row["expanded"] == in_process["expanded"];
+        }
+        PrintRow(row, has_base ? &in_process : nullptr);
+        if (mode == "local") in_process = row;
+        rows.push_back(std::move(row));
       }
-      SearchControl control;
-      control.budget.max_time = absl::Seconds(flags.time_limit);
-      // A CPU-time limit, for loaded machines where wall time says little: the progress callback
-      // runs on the searching thread, reads its CPU clock and cancels past the limit.
-      CancellationFlag cpu_stop;
-      const double cpu_begin = CpuSeconds();
-      if (flags.cpu_time_limit > 0) {
-        control.cancel = &cpu_stop;
-        control.progress_interval = absl::Milliseconds(100);
-        const double limit = flags.cpu_time_limit;
-        control.on_progress = [&cpu_stop, cpu_begin, limit](const SearchProgress&) {
-          if (CpuSeconds() - cpu_begin >= limit) cpu_stop.Cancel();
-        };
-      }
-      EngineOptions options;
-      std::string label = engine;
-      // "astar-blind" selects A* with heuristic=blind; "name:key=value:key=value" sets options.
-      std::vector<std::string> parts = absl::StrSplit(engine, ':');
-      std::string name = parts[0];
-      for (size_t k = 1; k < parts.size(); ++k) {
-        std::vector<std::string> kv = absl::StrSplit(parts[k], absl::MaxSplits('=', 1));
-        options[kv[0]] = kv.size() > 1 ? kv[1] : "";
-      }
-      if (name == "astar-blind") {
-        name = "astar";
-        options["heuristic"] = "blind";
-      }
-      const double cpu_start = CpuSeconds();
-      auto r = RunSearch(name, options, (*task)->info(), **successors, control);
-      const double cpu = CpuSeconds() - cpu_start;
-      if (!r.ok()) {
-        std::fprintf(stderr, "%s %s: %s\n", inst.name.c_str(), engine.c_str(),
-                     std::string(r.status().message()).c_str());
-        continue;
-      }
-      const bool solved = r->outcome == SearchOutcome::kSolved;
-      const std::string outcome = r->outcome == SearchOutcome::kCancelled && cpu_stop.cancelled()
-                                      ? "CPU_LIMIT"
-                                      : SearchOutcomeName(r->outcome);
-      const bool valid = solved && Replays(**task, r->plan);
-      const SearchStats& s = r->stats;
-      const double rate = s.search_seconds > 0 ? s.expanded / s.search_seconds : 0;
-      const double cpu_rate = cpu > 0 ? s.expanded / cpu : 0;
-      const double bytes_per_state =
-          s.stored_states > 0 ? static_cast<double>(s.peak_memory_bytes) / s.stored_states : 0;
-      std::printf("%-34s %-14s %-16s %6s %10lld %9.0f %9.0f %8.3f %8.3f %8.1f %7.1f %5s\n",
-                  inst.name.c_str(), label.c_str(), outcome.c_str(),
-                  solved ? absl::StrCat(r->plan.size()).c_str() : "-",
-                  static_cast<long long>(s.expanded), rate, cpu_rate, s.search_seconds, cpu,
-                  s.peak_memory_bytes / 1048576.0, bytes_per_state,
-                  solved ? (valid ? "yes" : "NO") : "-");
-      std::fflush(stdout);
-      rows.push_back({{"instance", inst.name},
-                      {"engine", label},
-                      {"outcome", outcome},
-                      {"solved", solved},
-                      {"valid", valid},
-                      {"plan_length", solved ? static_cast<int64_t>(r->plan.size()) : -1},
-                      {"expanded", s.expanded},
-                      {"generated", s.generated},
-                      {"duplicates", s.duplicates},
-                      {"pruned_by_novelty", s.pruned_by_novelty},
-                      {"successor_calls", s.successor_calls},
-                      {"stored_states", s.stored_states},
-                      {"expansions_per_second", rate},
-                      {"search_seconds", s.search_seconds},
-                      {"cpu_seconds", cpu},
-                      {"expansions_per_cpu_second", cpu_rate},
-                      {"peak_memory_bytes", s.peak_memory_bytes},
-                      {"bytes_per_state", bytes_per_state},
-                      {"atoms", (*task)->info().atoms.size()},
-                      {"words_per_state", (*task)->info().words_per_state()}});
     }
   }
-  // Coverage per engine.
+  // Coverage per engine and mode.
   std::printf("\ncoverage (solved and validated / instances):\n");
-  for (const std::string& engine : flags.engines) {
-    int solved = 0, total = 0;
-    for (const auto& row : rows) {
-      if (row["engine"] != engine) continue;
-      ++total;
-      solved += row["valid"].get<bool>();
+  for (const auto& [mode, source] : sources) {
+    for (const std::string& engine : flags.engines) {
+      int solved = 0, total = 0;
+      for (const auto& row : rows) {
+        if (row["engine"] != engine || row["mode"] != mode) continue;
+        ++total;
+        solved += row["valid"].get<bool>();
+      }
+      std::printf("  %-7s %-13s %d / %d\n", mode.c_str(), engine.c_str(), solved, total);
     }
-    std::printf("  %-13s %d / %d\n", engine.c_str(), solved, total);
+  }
+  if (flags.remote) {
+    // Median remote / in-process expansions-per-second ratio over the rows that have both.
+    std::vector<double> ratios;
+    for (const auto& row : rows) {
+      if (row.contains("remote_vs_in_process")) ratios.push_back(row["remote_vs_in_process"]);
+    }
+    if (!ratios.empty()) {
+      std::sort(ratios.begin(), ratios.end());
+      std::printf("remote / in-process expansions per second: median %.3f, min %.3f, max %.3f "
+                  "over %zu rows\n",
+                  ratios[ratios.size() / 2], ratios.front(), ratios.back(), ratios.size());
+    }
   }
   const std::string json = rows.dump(1);
   if (!flags.json_path.empty()) {

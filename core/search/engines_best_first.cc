@@ -32,8 +32,9 @@ class BestFirst : public Engine {
   BestFirst(const EngineEnv& env, const Params& p)
       : Engine(env),
         p_(p),
-        registry_(words()),
+        registry_(words(), StateRegistry::StorageFor(words())),
         fresh_(words()),
+        parent_of_expanded_(words()),
         novelty_(task().atoms.size(), p.width, p.novelty_bytes),
         partitioned_(task().atoms.size(), p.width, static_cast<size_t>(num_goals()) + 1,
                      p.novelty_bytes) {
@@ -81,19 +82,24 @@ class BestFirst : public Engine {
       Finish(SearchOutcome::kUnsolvable);
       return absl::OkStatus();
     }
-    // Stored bits never move, so the views point straight into the registry.
+    // The batch's states, unpacked once (sized first: the views point into the buffer).
+    const size_t w = words();
+    batch_bits_.resize(batch_.size() * w);
     views_.clear();
-    for (const StateId id : batch_) {
-      if (p_.mode == Mode::kSymbolizer) RecordExpanded(id);
+    for (size_t i = 0; i < batch_.size(); ++i) {
+      const StateId id = batch_[i];
+      uint64_t* bits = batch_bits_.data() + i * w;
+      registry_.Unpack(id, bits);
+      if (p_.mode == Mode::kSymbolizer) RecordExpanded(id, bits);
       views_.push_back(StateView{
-          registry_.span(id),
+          absl::Span<const uint64_t>(bits, w),
           snapshots_.empty() ? absl::string_view() : absl::string_view(snapshots_[id])});
     }
     SYM_RETURN_IF_ERROR(ExpandBatch(views_));
     const ExpandResult& r = result();
     for (size_t i = 0; i < batch_.size(); ++i) {
       const StateId parent = batch_[i];
-      const uint64_t* pbits = registry_.bits(parent);
+      const uint64_t* pbits = batch_bits_.data() + i * w;
       for (uint32_t j = r.begin[i]; j < r.begin[i + 1]; ++j) {
         if (Generate(parent, pbits, r, j)) return absl::OkStatus();
       }
@@ -136,14 +142,14 @@ class BestFirst : public Engine {
 
   // Symbolizer records a state's tuples when it is expanded (as the reference does). Its
   // parent was expanded, hence recorded, before it, so only tuples with a fresh atom are new.
-  void RecordExpanded(StateId id) {
-    const uint64_t* bits = registry_.bits(id);
+  void RecordExpanded(StateId id, const uint64_t* bits) {
     const StateId parent = nodes_[id].parent;
     if (parent == kNoState) {
       novelty_.Record(bits, nullptr);
       return;
     }
-    FreshBits(bits, registry_.bits(parent), words(), fresh_.data());
+    registry_.Unpack(parent, parent_of_expanded_.data());
+    FreshBits(bits, parent_of_expanded_.data(), words(), fresh_.data());
     novelty_.Record(bits, fresh_.data());
   }
 
@@ -153,7 +159,7 @@ class BestFirst : public Engine {
     const uint64_t* child = r.bits.data() + size_t{j} * w;
     const uint64_t hash = HashBits(child, w);
     const uint32_t g = nodes_[parent].g + 1;
-    StateId id = registry_.Find(child, hash);
+    StateId id = registry_.Find(child, hash, parent);
     if (id != kNoState) {
       Node& n = nodes_[id];
       if (reopen_ && g < n.g) {
@@ -197,7 +203,7 @@ class BestFirst : public Engine {
       default:
         break;
     }
-    id = registry_.Insert(child, hash);
+    id = registry_.Insert(child, hash, parent);
     nodes_.push_back(n);
     if (!r.snapshots.empty() || !snapshots_.empty()) {
       snapshots_.resize(id);
@@ -221,7 +227,9 @@ class BestFirst : public Engine {
   BucketOpenList open_;
   std::vector<StateId> batch_;
   std::vector<StateView> views_;
+  std::vector<uint64_t> batch_bits_;  // the batch's states, unpacked
   std::vector<uint64_t> fresh_;
+  std::vector<uint64_t> parent_of_expanded_;  // symbolizer: scratch for RecordExpanded
   NoveltyTable novelty_;             // symbolizer, gbfs-novelty
   PartitionedNovelty partitioned_;   // bfws: one table per goal count
 };

@@ -44,11 +44,14 @@ class BreadthFirst : public Engine {
       return absl::OkStatus();
     }
     const size_t batch = std::min(available, MaxBatch());
-    // Stored bits never move, so the views point straight into the registry.
+    // The batch's states, unpacked once (sized first: the views point into the buffer).
+    batch_bits_.resize(batch * w);
     views_.clear();
     for (size_t i = 0; i < batch; ++i) {
+      uint64_t* bits = batch_bits_.data() + i * w;
+      registry_->Unpack(static_cast<StateId>(next_ + i), bits);
       views_.push_back(StateView{
-          registry_->span(static_cast<StateId>(next_ + i)),
+          absl::Span<const uint64_t>(bits, w),
           snapshots_.empty() ? absl::string_view() : absl::string_view(snapshots_[next_ + i])});
     }
     const StateId first = static_cast<StateId>(next_);
@@ -57,11 +60,11 @@ class BreadthFirst : public Engine {
     const ExpandResult& r = result();
     for (size_t i = 0; i < batch; ++i) {
       const StateId parent = first + static_cast<StateId>(i);
-      const uint64_t* pbits = registry_->bits(parent);
+      const uint64_t* pbits = batch_bits_.data() + i * w;
       for (uint32_t j = r.begin[i]; j < r.begin[i + 1]; ++j) {
         const uint64_t* child = r.bits.data() + size_t{j} * w;
         const uint64_t hash = HashBits(child, w);
-        if (registry_->Find(child, hash) != kNoState) {
+        if (registry_->Find(child, hash, parent) != kNoState) {
           ++stats_.duplicates;
           continue;
         }
@@ -75,7 +78,7 @@ class BreadthFirst : public Engine {
             continue;
           }
         }
-        const StateId id = registry_->Insert(child, hash);
+        const StateId id = registry_->Insert(child, hash, parent);
         nodes_.push_back(Node{parent, r.action[j], nodes_[parent].g + 1});
         if (!r.snapshots.empty() || !snapshots_.empty()) {
           snapshots_.resize(id);
@@ -114,7 +117,7 @@ class BreadthFirst : public Engine {
     root_h_ = h;
     width_ = width;
     target_ = mode_ == WidthMode::kSiw ? h : 1;
-    registry_ = std::make_unique<StateRegistry>(words());
+    registry_ = std::make_unique<StateRegistry>(words(), StateRegistry::StorageFor(words()));
     registry_->Insert(root_bits_.data(), HashBits(root_bits_.data(), words()));
     nodes_.clear();
     nodes_.push_back(Node{});
@@ -137,7 +140,8 @@ class BreadthFirst : public Engine {
       return;
     }
     // SIW: the next subproblem starts where this one ended.
-    std::vector<uint64_t> bits(registry_->bits(id), registry_->bits(id) + words());
+    std::vector<uint64_t> bits(words());
+    registry_->Unpack(id, bits.data());
     std::string snapshot = snapshots_.empty() ? std::string() : snapshots_[id];
     Restart(bits.data(), snapshot, h, 1);
   }
@@ -179,6 +183,7 @@ class BreadthFirst : public Engine {
   int64_t peak_stored_ = 0;
   std::vector<ActionId> prefix_;  // SIW: the plan of the subproblems solved so far
   std::vector<StateView> views_;
+  std::vector<uint64_t> batch_bits_;  // the batch's states, unpacked
   std::vector<uint64_t> fresh_;
 };
 

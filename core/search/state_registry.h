@@ -1,10 +1,17 @@
-// StateRegistry: the set of states a search has stored, as packed bits in a chunked arena (large
-// contiguous blocks that never move, so growing never copies states and pointers to stored bits
-// stay valid), with an open-addressing hash table of state ids. A stored state costs
-// words_per_state * 8 bytes of arena plus 8 bytes per table slot (load factor at most 1/2);
-// the engines keep their per-node information (parent, action, g, ...) in ChunkedVectors
-// indexed by the same dense ids, handed out in insertion order, so iteration order never
-// depends on hash values.
+// StateRegistry: the set of states a search has stored, with an open-addressing hash table of
+// state ids. Two storage forms:
+//  - raw: packed bits in a chunked arena (large contiguous blocks that never move, so growing
+//    never copies states and pointers to stored bits stay valid): words_per_state * 8 bytes per
+//    state;
+//  - interned: the state cut into blocks of 4 words, each block position with its own table of
+//    the distinct blocks seen there; a state is its block ids (4 bytes per block). PDDLGym
+//    states are mostly static "action literals" and the varying atoms take few values per
+//    block, so a 40-block state (53 words, 424 bytes raw) costs 56 bytes of ids plus its share
+//    of the block tables. Encoding a successor reuses its parent's ids for the blocks it shares
+//    with it, so only the blocks an action changed are looked up.
+// Plus 8 bytes per table slot (load factor at most 1/2). The engines keep their per-node
+// information (parent, action, g, ...) in ChunkedVectors indexed by the same dense ids, handed
+// out in insertion order, so iteration order never depends on hash values.
 #ifndef SYMBOLIZER_CORE_SEARCH_STATE_REGISTRY_H_
 #define SYMBOLIZER_CORE_SEARCH_STATE_REGISTRY_H_
 
@@ -75,48 +82,117 @@ class ChunkedVector {
   size_t size_ = 0;
 };
 
+// Dense ids in an open-addressing table: a slot holds (id + 1) in the low 32 bits and the hash's
+// high 32 bits above (0 is empty); the index comes from those same bits, so growing never
+// rereads the stored items. Load factor at most 1/2.
+class IdTable {
+ public:
+  IdTable() : slots_(1024, 0), mask_(1023) {}
+  // The id whose item `is_equal(id)` accepts among those stored under `hash`, or kNoState.
+  template <typename Eq>
+  StateId Find(uint64_t hash, Eq&& is_equal) const {
+    const uint64_t tag = hash & kHigh;
+    for (size_t i = Index(tag);; i = (i + 1) & mask_) {
+      const uint64_t slot = slots_[i];
+      if (slot == 0) return kNoState;
+      if ((slot & kHigh) == tag) {
+        const StateId id = static_cast<StateId>((slot & 0xffffffffull) - 1);
+        if (is_equal(id)) return id;
+      }
+    }
+  }
+  // Adds `id` (the table's `count`-th item, counting from 1) under `hash`.
+  void Insert(uint64_t hash, StateId id, size_t count) {
+    if (count * 2 > slots_.size()) Grow();
+    size_t i = Index(hash);
+    while (slots_[i] != 0) i = (i + 1) & mask_;
+    slots_[i] = (hash & kHigh) | (uint64_t{id} + 1);
+  }
+  size_t MemoryBytes() const { return slots_.capacity() * sizeof(uint64_t); }
+
+ private:
+  static constexpr uint64_t kHigh = 0xffffffff00000000ull;
+  size_t Index(uint64_t hash_high) const { return (hash_high >> 32) & mask_; }
+  void Grow();
+
+  std::vector<uint64_t> slots_;
+  size_t mask_;
+};
+
+enum class StateStorage {
+  kRaw,       // packed bits; bits(id) points at them
+  kInterned,  // block ids; read a state with Unpack
+};
+
 class StateRegistry {
  public:
-  explicit StateRegistry(size_t words_per_state);
+  explicit StateRegistry(size_t words_per_state, StateStorage storage = StateStorage::kRaw);
+  // Interned for states of 8 words or more (where blocks can repeat), raw below.
+  static StateStorage StorageFor(size_t words_per_state) {
+    return words_per_state >= 8 ? StateStorage::kInterned : StateStorage::kRaw;
+  }
 
   size_t words_per_state() const { return words_; }
   size_t size() const { return size_; }
+  bool interned() const { return blocks_ != 0; }
 
   // The id of the stored state equal to `bits`, or kNoState. `hash` is HashBits(bits).
-  StateId Find(const uint64_t* bits, uint64_t hash) const;
-  // Stores `bits` (which must not be stored yet) and returns its new id.
-  StateId Insert(const uint64_t* bits, uint64_t hash);
+  // `similar`: a stored state likely to share most blocks with `bits` (its parent), which makes
+  // interned encoding cheaper; kNoState for none.
+  StateId Find(const uint64_t* bits, uint64_t hash, StateId similar = kNoState);
+  // Stores `bits` (which must not be stored yet) and returns its new id. Right after a Find of
+  // the same `bits` and `hash`, the encoding Find computed is reused.
+  StateId Insert(const uint64_t* bits, uint64_t hash, StateId similar = kNoState);
   // Find, then Insert when absent; `inserted` tells which happened.
-  StateId FindOrInsert(const uint64_t* bits, uint64_t hash, bool& inserted);
+  StateId FindOrInsert(const uint64_t* bits, uint64_t hash, bool& inserted,
+                       StateId similar = kNoState);
 
-  // The packed bits of state `id`; stable for the registry's lifetime.
+  // Writes the words_per_state words of state `id` to `out`.
+  void Unpack(StateId id, uint64_t* out) const;
+
+  // Raw storage only: the packed bits of state `id`, stable for the registry's lifetime.
   const uint64_t* bits(StateId id) const {
-    return chunks_[id >> kChunkBits].get() + size_t{id & (kChunkStates - 1)} * words_;
+    return raw_chunks_[id >> kChunkBits].get() + size_t{id & (kChunkStates - 1)} * words_;
   }
   absl::Span<const uint64_t> span(StateId id) const { return {bits(id), words_}; }
 
-  // Bytes held by the arena and the table (allocated, not just used).
-  size_t MemoryBytes() const {
-    return chunks_.size() * kChunkStates * words_ * sizeof(uint64_t) +
-           table_.capacity() * sizeof(uint64_t);
-  }
+  // Bytes held by the arena, the block tables and the state table (allocated, not just used).
+  size_t MemoryBytes() const;
 
  private:
   static constexpr size_t kChunkBits = 14;
   static constexpr size_t kChunkStates = size_t{1} << kChunkBits;
-  // A slot holds (id + 1) in the low 32 bits and the hash's high 32 bits above; 0 is empty.
-  // The table index comes from those same high bits, so growing never rereads the states.
-  static uint64_t MakeSlot(StateId id, uint64_t hash) {
-    return (hash & 0xffffffff00000000ull) | (uint64_t{id} + 1);
+  static constexpr size_t kBlockWords = 4;
+
+  // The distinct blocks seen at one block position.
+  struct BlockTable {
+    std::vector<uint64_t> values;  // kBlockWords words per block id
+    IdTable ids;
+    const uint64_t* value(uint32_t id) const { return values.data() + size_t{id} * kBlockWords; }
+    size_t size() const { return values.size() / kBlockWords; }
+  };
+
+  const uint32_t* key(StateId id) const {
+    return key_chunks_[id >> kChunkBits].get() + size_t{id & (kChunkStates - 1)} * blocks_;
   }
-  size_t Index(uint64_t hash_high) const { return (hash_high >> 32) & mask_; }
-  void Grow();
+  // Block p of `bits`, zero-padded past the last word.
+  const uint64_t* Block(const uint64_t* bits, size_t p, uint64_t* pad) const;
+  // Block ids of `bits` into key_, blocks [encoded_, blocks_). Without `insert`, stops and
+  // returns false at a block never stored at its position (then no stored state equals bits).
+  bool Encode(const uint64_t* bits, StateId similar, bool insert);
+  bool Equal(StateId id, const uint64_t* bits) const;
 
   size_t words_;
+  size_t blocks_ = 0;  // 0: raw storage
   size_t size_ = 0;
-  std::vector<ArenaBlock<uint64_t>> chunks_;
-  std::vector<uint64_t> table_;
-  size_t mask_ = 0;
+  IdTable table_;
+  std::vector<ArenaBlock<uint64_t>> raw_chunks_;
+  std::vector<ArenaBlock<uint32_t>> key_chunks_;
+  std::vector<BlockTable> block_tables_;
+  std::vector<uint32_t> key_;  // the encoding of `encoded_bits_`, its first `encoded_` blocks
+  const uint64_t* encoded_bits_ = nullptr;
+  uint64_t encoded_hash_ = 0;
+  size_t encoded_ = 0;
 };
 
 }  // namespace symbolizer::search

@@ -1,6 +1,7 @@
 // The search data structures against brute force: novelty tables of width 1 and 2 (dense,
 // hashed and saturated, with delta and full evaluation, with static atoms dropping out), the
 // state registry, and the bucket open list's order.
+#include <map>
 #include <random>
 #include <set>
 #include <utility>
@@ -188,6 +189,7 @@ TEST(StateRegistry, InsertFindAcrossGrowth) {
   std::mt19937_64 rng(11);
   const size_t words = 3;
   StateRegistry reg(words);
+  ASSERT_FALSE(reg.interned());
   std::vector<Bits> states;
   std::set<Bits> unique;
   for (int i = 0; i < 20000; ++i) {
@@ -212,6 +214,60 @@ TEST(StateRegistry, InsertFindAcrossGrowth) {
   EXPECT_EQ(reg.Find(absent.data(), HashBits(absent.data(), words)), kNoState);
   // Bytes per state: the arena's words plus the table's slots, amortised.
   EXPECT_LT(static_cast<double>(reg.MemoryBytes()) / reg.size(), words * 8 * 2 + 8 * 4 + 1);
+}
+
+// Interned storage, 10 words (two full blocks and a partial one): a search-like walk where each
+// state is a stored state with a few bits flipped, found and inserted with and without that
+// parent as the `similar` hint; every stored state unpacks to its bits; the static words make
+// it much smaller than raw storage of the same states.
+TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
+  const size_t words = 10;
+  ASSERT_EQ(StateRegistry::StorageFor(words), StateStorage::kInterned);
+  ASSERT_EQ(StateRegistry::StorageFor(7), StateStorage::kRaw);
+  StateRegistry reg(words, StateStorage::kInterned);
+  ASSERT_TRUE(reg.interned());
+  std::mt19937_64 rng(12);
+  StateRegistry raw(words);
+  Bits root(words, 0);
+  for (size_t w = 1; w < words; ++w) root[w] = rng();  // only words 0, 4 and 9 ever change
+  std::vector<Bits> states;
+  std::map<Bits, StateId> ids;
+  reg.Insert(root.data(), HashBits(root.data(), words));
+  raw.Insert(root.data(), HashBits(root.data(), words));
+  states.push_back(root);
+  ids[root] = 0;
+  for (int i = 0; i < 30000; ++i) {
+    const StateId parent = static_cast<StateId>(rng() % states.size());
+    Bits s = states[parent];
+    for (int f = 0; f < 2; ++f) s[rng() % 2 == 0 ? 0 : 4] ^= uint64_t{1} << (rng() % 5);
+    if (rng() % 50 == 0) s[words - 1] ^= 1;  // now and then the partial block changes too
+    const uint64_t hash = HashBits(s.data(), words);
+    const StateId hint = rng() % 3 == 0 ? kNoState : parent;
+    const StateId found = reg.Find(s.data(), hash, hint);
+    auto it = ids.find(s);
+    if (it != ids.end()) {
+      ASSERT_EQ(found, it->second) << "step " << i;
+      continue;
+    }
+    ASSERT_EQ(found, kNoState) << "step " << i;
+    // Insert sometimes straight after the Find (reusing its encoding), sometimes after an
+    // unrelated Find (encoding again).
+    if (rng() % 4 == 0) reg.Find(root.data(), HashBits(root.data(), words));
+    const StateId id = reg.Insert(s.data(), hash, rng() % 2 == 0 ? hint : kNoState);
+    ASSERT_EQ(id, states.size());
+    raw.Insert(s.data(), hash);
+    states.push_back(s);
+    ids[s] = id;
+  }
+  EXPECT_GT(states.size(), 1000u);
+  Bits out(words);
+  for (size_t id = 0; id < states.size(); ++id) {
+    reg.Unpack(static_cast<StateId>(id), out.data());
+    ASSERT_EQ(out, states[id]) << id;
+    ASSERT_EQ(reg.Find(states[id].data(), HashBits(states[id].data(), words)), id);
+  }
+  // 3 block ids of 4 bytes per state instead of 80 bytes of bits.
+  EXPECT_LT(reg.MemoryBytes() * 3, raw.MemoryBytes());
 }
 
 TEST(OpenList, LowestKeyFirstFifoWithinKey) {

@@ -1,0 +1,141 @@
+// Search through a real simulator service on loopback (EmbeddedServices' gRPC server, reached by
+// client::RemoteSimulator's Expand RPCs) against the same search in-process: for several engines
+// and small instances the outcome, the plan and the expanded / generated / duplicate counts are
+// identical, and the plan replays through the service's Step.
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "client/remote_simulator.h"
+#include "core/search/search.h"
+#include "gtest/gtest.h"
+#include "server/embedded/embedded_services.h"
+#include "sim/generators/instance_generators.h"
+#include "sim/simulator.h"
+
+namespace symbolizer {
+namespace {
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
+
+struct Instance {
+  std::string name;
+  TaskSpec spec;
+};
+
+std::vector<Instance> Instances() {
+  const std::string blocks = Slurp(kData + "blocks.pddl");
+  const std::string hanoi = Slurp(kData + "hanoi.pddl");
+  return {
+      {"pddlgym/blocks/problem5", TaskSpec{"pddl", blocks, Slurp(kData + "blocks/problem5.pddl"), ""}},
+      {"pddlgym/hanoi/problem1", TaskSpec{"pddl", hanoi, Slurp(kData + "hanoi/problem1.pddl"), ""}},
+      {"gen-blocks-6-s3", TaskSpec{"pddl", blocks, *sim::GenerateBlocksProblem(6, 3), ""}},
+      {"gen-hanoi-4", TaskSpec{"pddl", hanoi, *sim::GenerateHanoiProblem(4), ""}},
+  };
+}
+
+// The in-process generator, asking for the same batch as the remote one: best-first engines
+// expand the k best open nodes before seeing their children, so counts depend on the batch.
+class SameBatch : public SuccessorGenerator {
+ public:
+  SameBatch(std::unique_ptr<SuccessorGenerator> inner, size_t batch)
+      : inner_(std::move(inner)), batch_(batch) {}
+  absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) override {
+    return inner_->Expand(states, out);
+  }
+  size_t preferred_batch() const override { return batch_; }
+
+ private:
+  std::unique_ptr<SuccessorGenerator> inner_;
+  size_t batch_;
+};
+
+class RemoteSearchTest : public ::testing::TestWithParam<size_t> {
+ protected:
+  void SetUp() override {
+    absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
+        server::EmbeddedServices::Start(server::EmbeddedOptions());
+    ASSERT_TRUE(services.ok()) << services.status();
+    services_ = std::move(*services);
+    sim::RegisterBuiltinWorlds(registry_);
+    local_ = std::make_unique<sim::Simulator>(registry_);
+  }
+
+  std::unique_ptr<server::EmbeddedServices> services_;
+  sim::WorldRegistry registry_;
+  std::unique_ptr<sim::Simulator> local_;
+};
+
+TEST_P(RemoteSearchTest, RemoteSuccessorsGiveTheInProcessPlanAndCounts) {
+  const size_t batch = GetParam();
+  client::RemoteSimulatorOptions options;
+  options.batch_size = batch;
+  absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> remote =
+      client::RemoteSimulator::Connect({services_->simulator_address()}, options);
+  ASSERT_TRUE(remote.ok()) << remote.status();
+  const Deadline deadline = Deadline::In(absl::Seconds(120));
+  int solved = 0;
+  for (const Instance& inst : Instances()) {
+    absl::StatusOr<ResetResult> reset = local_->Reset(inst.spec, false, deadline);
+    ASSERT_TRUE(reset.ok()) << inst.name << ": " << reset.status();
+    const TaskInfo& info = reset->info;
+    for (const std::string engine : {"bfs", "astar", "gbfs", "symbolizer", "bfws", "siw"}) {
+      SCOPED_TRACE(inst.name + " " + engine + " batch " + std::to_string(batch));
+      SearchControl control;
+      control.budget.max_expansions = 200'000;
+
+      absl::StatusOr<std::unique_ptr<SuccessorGenerator>> local_successors =
+          local_->Successors(inst.spec, deadline, nullptr);
+      ASSERT_TRUE(local_successors.ok()) << local_successors.status();
+      SameBatch in_process(std::move(*local_successors), batch);
+      absl::StatusOr<SearchResult> want = RunSearch(engine, {}, info, in_process, control);
+      ASSERT_TRUE(want.ok()) << want.status();
+
+      absl::StatusOr<std::unique_ptr<SuccessorGenerator>> over_rpc =
+          (*remote)->Successors(inst.spec, deadline, nullptr);
+      ASSERT_TRUE(over_rpc.ok()) << over_rpc.status();
+      ASSERT_EQ((*over_rpc)->preferred_batch(), batch);
+      absl::StatusOr<SearchResult> got = RunSearch(engine, {}, info, **over_rpc, control);
+      ASSERT_TRUE(got.ok()) << got.status();
+
+      EXPECT_EQ(got->outcome, want->outcome);
+      EXPECT_EQ(got->plan, want->plan);
+      EXPECT_EQ(got->stats.expanded, want->stats.expanded);
+      EXPECT_EQ(got->stats.generated, want->stats.generated);
+      EXPECT_EQ(got->stats.duplicates, want->stats.duplicates);
+      EXPECT_EQ(got->stats.stored_states, want->stats.stored_states);
+      EXPECT_EQ(got->stats.successor_calls, want->stats.successor_calls);
+      EXPECT_GT(got->stats.expanded, 0);
+      if (engine != "siw") {
+        // Complete engines within the budget on these instances; siw may be incomplete.
+        ASSERT_EQ(got->outcome, SearchOutcome::kSolved);
+      }
+      if (got->outcome != SearchOutcome::kSolved) continue;
+      ++solved;
+      // The plan replays through the service.
+      State s = info.initial;
+      for (ActionId a : got->plan) {
+        absl::StatusOr<std::optional<State>> next = (*remote)->Step(inst.spec, s, a, deadline);
+        ASSERT_TRUE(next.ok()) << next.status();
+        ASSERT_TRUE(next->has_value()) << "action " << a << " not applicable";
+        s = std::move(**next);
+      }
+      EXPECT_TRUE(info.IsGoal(s.view()));
+    }
+  }
+  EXPECT_GE(solved, 20);
+}
+
+INSTANTIATE_TEST_SUITE_P(Batches, RemoteSearchTest, ::testing::Values(size_t{1}, size_t{16}));
+
+}  // namespace
+}  // namespace symbolizer
