@@ -121,7 +121,10 @@ InstanceResult RunVlmPlanInstance(const Instance& instance, vlm::VlmClient& clie
   const std::vector<Object> objects = WithoutConstants(info.vocabulary, info.objects);
   const std::string goal = GoalFor(instance, info);
   vlm::PlanQuery query{info.vocabulary, objects, info.actions, *scene, goal};
+  const int64_t requests_before = client.http_requests();
   absl::StatusOr<vlm::PlanAnswer> answer = vlm::RequestPlan(client, query, deadline, &r.usage);
+  // Every request counts, also those of a call that failed.
+  r.usage.vlm_calls = client.http_requests() - requests_before;
   if (!answer.ok()) {
     r.error = StatusText(answer.status());
     return finish();
@@ -149,8 +152,11 @@ InstanceResult RunVlmHeuristicInstance(const Instance& instance, Grounder& groun
   heuristic.evaluator = &evaluator;
   Instance own_engine = instance;
   own_engine.engine.clear();  // the protocol's engine (ProDG: astar) is what is replaced here
+  const int64_t requests_before = client.http_requests();
   InstanceResult r = RunInstance(own_engine, grounder, simulator, heuristic);
-  Add(r.usage, evaluator.usage());
+  GroundingUsage scoring = evaluator.usage();
+  scoring.vlm_calls = client.http_requests() - requests_before;  // failed calls included
+  Add(r.usage, scoring);
   return r;
 }
 

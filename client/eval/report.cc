@@ -125,11 +125,14 @@ std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const R
   for (const std::string& method : methods) {
     for (const Summary& s : Summarize(OfMethod(results, method), SuiteKey)) {
       const std::string label = method == "symbolizer" ? s.key : absl::StrCat(s.key, " / ", method);
+      // Direct planning grounds nothing and has no grounded problem to validate on.
+      const bool grounded = method != "vlm-plan";
       absl::StrAppendFormat(
-          &out, "| %s | %d | %s | %s | %.2f | %.3f | %.3f | %.1f | %d | %.3f | %d |\n", label,
-          s.instances, Pct(s.successes, s.instances), Pct(s.valid_on_generated, s.instances),
-          s.mean_plan_length, s.mean_seconds, s.mean_search_seconds, s.mean_expanded, s.vlm_calls,
-          s.atoms_f1, s.errors);
+          &out, "| %s | %d | %s | %s | %.2f | %.3f | %.3f | %.1f | %d | %s | %d |\n", label,
+          s.instances, Pct(s.successes, s.instances),
+          grounded ? Pct(s.valid_on_generated, s.instances) : "n/a", s.mean_plan_length,
+          s.mean_seconds, s.mean_search_seconds, s.mean_expanded, s.vlm_calls,
+          grounded ? absl::StrFormat("%.3f", s.atoms_f1) : "n/a", s.errors);
     }
   }
 

@@ -171,7 +171,10 @@ TEST_F(BaselinesTest, AnInvalidPlanIsACountedFailureAndAMalformedReplyAnError) {
   std::vector<std::string> plan = TruePlan(instance);
   ASSERT_GE(plan.size(), 2u);
   std::string answer;
-  FakeVlmServer server([&](const ReceivedRequest& r) { return Reply(r, answer); });
+  FakeVlmServer server([&](const ReceivedRequest& r) {
+    if (answer == "500") return FakeResponse{500, {}, R"({"error":{"message":"overloaded"}})"};
+    return Reply(r, answer);
+  });
   std::unique_ptr<vlm::VlmClient> client = Client(server, "openai");
   std::vector<InstanceResult> results;
 
@@ -204,17 +207,24 @@ TEST_F(BaselinesTest, AnInvalidPlanIsACountedFailureAndAMalformedReplyAnError) {
   EXPECT_THAT(results.back().error, HasSubstr("INTERNAL"));
   EXPECT_THAT(results.back().error, HasSubstr("not valid JSON"));
 
+  // A server error (no retries configured): the instance's error, and the call still counts.
+  answer = "500";
+  results.push_back(RunVlmPlanInstance(instance, *client, *simulator_, config_));
+  EXPECT_THAT(results.back().error, HasSubstr("UNAVAILABLE"));
+  EXPECT_EQ(results.back().usage.vlm_calls, 1);
+
   const std::vector<Summary> s = Summarize(results, SuiteKey);
   ASSERT_EQ(s.size(), 1u);
-  EXPECT_EQ(s[0].instances, 4);
+  EXPECT_EQ(s[0].instances, 5);
   EXPECT_EQ(s[0].successes, 0);
-  EXPECT_EQ(s[0].errors, 1);
-  EXPECT_EQ(s[0].vlm_calls, 4);
+  EXPECT_EQ(s[0].errors, 2);
+  EXPECT_EQ(s[0].vlm_calls, 5);
+  EXPECT_EQ(server.request_count(), 5);
 
   RunInfo info;
   info.command = "test";
   const std::string md = PlanningMarkdown(results, info);
-  EXPECT_THAT(md, HasSubstr("| viplan-blocks / vlm-plan | 4 | 0.00 (0/4) |"));
+  EXPECT_THAT(md, HasSubstr("| viplan-blocks / vlm-plan | 5 | 0.00 (0/5) | n/a |"));
   EXPECT_THAT(md, HasSubstr("[vlm-plan]"));
 }
 

@@ -74,6 +74,7 @@ absl::StatusOr<Completion> VlmClient::Complete(const Prompt& prompt, const Deadl
     absl::Duration timeout = std::min(call_timeout_, deadline.Remaining());
     absl::StatusOr<HttpResponse> response = transport_->Post(request, timeout);
     ++result.usage.vlm_calls;
+    ++http_requests_;
     CallOutcome outcome;
     if (!response.ok()) {
       outcome.status = response.status();

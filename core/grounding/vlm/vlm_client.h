@@ -50,6 +50,10 @@ class VlmClient {
 
   absl::StatusOr<Completion> Complete(const Prompt& prompt, const Deadline& deadline);
 
+  // HTTP requests sent so far, retries and failed calls included (a failed Complete reports no
+  // usage, so callers that must count every call read this before and after).
+  int64_t http_requests() const { return http_requests_.load(); }
+
  private:
   absl::Duration Backoff(int retry);
 
@@ -58,7 +62,8 @@ class VlmClient {
   std::unique_ptr<ReplyCache> cache_;
   RetryPolicy retry_;
   absl::Duration call_timeout_;
-  std::atomic<bool> use_fallback_{false};  // set once the primary schema field was rejected
+  std::atomic<bool> use_fallback_{false};
+  std::atomic<int64_t> http_requests_{0};  // set once the primary schema field was rejected
   std::mutex rng_mu_;
   std::mt19937_64 rng_;
 };
