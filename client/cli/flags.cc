@@ -34,7 +34,8 @@ ABSL_FLAG(int64_t, max_generated, 0, "generated-states budget; 0: unlimited");
 ABSL_FLAG(int64_t, max_successor_calls, 0, "successor-call budget; 0: unlimited");
 ABSL_FLAG(double, time_limit, 0, "search time limit in seconds; 0: unlimited");
 ABSL_FLAG(double, deadline, 0, "deadline of the whole call in seconds; 0: none");
-ABSL_FLAG(bool, progress, false, "print search progress to stderr while planning");
+ABSL_FLAG(bool, progress, false,
+          "plan: a progress line for every event the planner streams (default: see --help)");
 ABSL_FLAG(std::string, out, "", "output file (render: FILE.png; other commands: see their help)");
 
 namespace symbolizer::cli {
@@ -134,6 +135,7 @@ absl::StatusOr<std::vector<std::string>> ParseCommandFlags(int argc, char** argv
       name = body.substr(0, eq);
       value = body.substr(eq + 1);
     }
+    std::replace(name.begin(), name.end(), '-', '_');  // --picture-strip is --picture_strip
     absl::CommandLineFlag* flag = absl::FindCommandLineFlag(name);
     if (flag == nullptr && !value && name.rfind("no", 0) == 0) {
       absl::CommandLineFlag* negated = absl::FindCommandLineFlag(name.substr(2));

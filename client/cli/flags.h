@@ -30,7 +30,7 @@ ABSL_DECLARE_FLAG(int64_t, max_generated);
 ABSL_DECLARE_FLAG(int64_t, max_successor_calls);
 ABSL_DECLARE_FLAG(double, time_limit);          // search seconds; 0: none
 ABSL_DECLARE_FLAG(double, deadline);            // seconds for the whole call; 0: none
-ABSL_DECLARE_FLAG(bool, progress);              // stream progress to stderr
+ABSL_DECLARE_FLAG(bool, progress);              // every progress event to stderr
 ABSL_DECLARE_FLAG(std::string, out);            // output file (render, eval, ...)
 
 namespace symbolizer::cli {

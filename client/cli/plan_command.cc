@@ -1,21 +1,41 @@
 #include "client/cli/plan_command.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/time/time.h"
 #include "client/channel.h"
 #include "client/cli/flags.h"
+#include "client/cli/plan_picture.h"
+#include "client/cli/progress.h"
 #include "client/planner_client.h"
+#include "client/simulator_client.h"
 #include "core/util/status_macros.h"
 #include "nlohmann/json.hpp"
 #include "proto/convert/convert.h"
 #include "server/embedded/embedded_services.h"
 #include "server/grounding/grounder_flags.h"
+
+ABSL_FLAG(bool, quiet, false, "plan: no progress (and no picture notes) on stderr");
+ABSL_FLAG(double, progress_interval, 1.0,
+          "plan: seconds of search between progress lines when stderr is not a terminal");
+ABSL_FLAG(std::string, picture_strip, "",
+          "plan: write the solved plan as FILE.png, one rendered frame per step (initial first)");
+ABSL_FLAG(std::string, gif, "", "plan: write the solved plan as an animated FILE.gif");
+ABSL_FLAG(int, gif_delay_ms, 500, "plan: display time of each GIF frame in milliseconds");
+ABSL_FLAG(int, strip_columns, 0, "plan: frames per row of the picture strip; 0: one row");
+ABSL_FLAG(int, strip_gap, 8, "plan: grey pixels between the frames of the picture strip");
+ABSL_FLAG(int, frame_width, 0, "plan: width of each picture frame; 0: the world's default");
+ABSL_FLAG(int, frame_height, 0, "plan: height of each picture frame; 0: keep the aspect");
 
 namespace symbolizer::cli {
 namespace {
@@ -24,13 +44,42 @@ constexpr char kUsage[] =
     "usage: symbolizer plan --domain FILE --problem FILE [--engine NAME] [--planner ADDR]\n"
     "                       [--format text|json] [--world NAME] [--goal TEXT]\n"
     "                       [--max_expansions N] [--max_generated N] [--time_limit S]\n"
-    "                       [--engine_options k=v,...] [--progress] [--backend oracle|noisy|vlm]\n"
-    "                       [--sim ADDR ... --grounder ADDR]  (without --planner)\n";
+    "                       [--engine_options k=v,...] [--backend oracle|noisy|vlm]\n"
+    "                       [--quiet | --progress] [--progress_interval S]\n"
+    "                       [--picture_strip FILE.png [--strip_columns N] [--strip_gap PX]]\n"
+    "                       [--gif FILE.gif [--gif_delay_ms MS]] [--frame_width PX]\n"
+    "                       [--sim ADDR ... --grounder ADDR]  (without --planner)\n"
+    "Progress goes to stderr: one updating line on a terminal, a line every\n"
+    "--progress_interval seconds otherwise, every event with --progress, none with --quiet.\n";
 
 struct Reply {
   v1::PlanResponse response;
   std::string planner;  // address, or "embedded"
+  int picture_frames = 0;
 };
+
+PlanPictureOptions PictureOptionsFromFlags() {
+  PlanPictureOptions options;
+  options.strip_path = absl::GetFlag(FLAGS_picture_strip);
+  options.gif_path = absl::GetFlag(FLAGS_gif);
+  options.strip_columns = absl::GetFlag(FLAGS_strip_columns);
+  options.strip_gap = absl::GetFlag(FLAGS_strip_gap);
+  options.gif_delay_ms = absl::GetFlag(FLAGS_gif_delay_ms);
+  options.frame_width = absl::GetFlag(FLAGS_frame_width);
+  options.frame_height = absl::GetFlag(FLAGS_frame_height);
+  return options;
+}
+
+std::optional<ProgressPrinter> PrinterFromFlags() {
+  if (absl::GetFlag(FLAGS_quiet)) return std::nullopt;
+  ProgressPrinter::Mode mode = ProgressPrinter::Mode::kPeriodic;
+  if (absl::GetFlag(FLAGS_progress)) {
+    mode = ProgressPrinter::Mode::kEvery;
+  } else if (isatty(fileno(stderr))) {
+    mode = ProgressPrinter::Mode::kTerminal;
+  }
+  return ProgressPrinter(stderr, mode, absl::Seconds(absl::GetFlag(FLAGS_progress_interval)));
+}
 
 absl::StatusOr<v1::PlanRequest> BuildRequest() {
   const std::string domain_path = absl::GetFlag(FLAGS_domain);
@@ -54,35 +103,64 @@ absl::StatusOr<v1::PlanRequest> BuildRequest() {
   return request;
 }
 
+// Always the streaming RPC: progress while the search runs, the result last.
 absl::StatusOr<v1::PlanResponse> Call(client::PlannerClient& client, const v1::PlanRequest& request) {
-  const Deadline deadline = DeadlineFromFlags();
-  if (!absl::GetFlag(FLAGS_progress)) return client.Plan(request, deadline);
-  return client.PlanStream(request, deadline, [](const SearchProgress& p) {
-    std::fprintf(stderr, "progress: expanded %lld generated %lld best goal count %d elapsed %.2fs\n",
-                 static_cast<long long>(p.expanded), static_cast<long long>(p.generated),
-                 p.best_goal_count, p.elapsed_seconds);
-  });
+  std::optional<ProgressPrinter> printer = PrinterFromFlags();
+  absl::StatusOr<v1::PlanResponse> response =
+      client.PlanStream(request, DeadlineFromFlags(), [&printer](const SearchProgress& p) {
+        if (printer) printer->Update(p);
+      });
+  if (printer) printer->Finish();
+  return response;
+}
+
+// Replays a solved plan in the simulator at `sim_address` and writes the pictures asked for.
+// The plan belongs to the grounded problem the planner searched, so that is what is replayed.
+absl::Status WritePictures(const std::string& sim_address, const v1::PlanRequest& request,
+                           Reply& reply) {
+  const PlanPictureOptions options = PictureOptionsFromFlags();
+  const v1::PlanResponse& r = reply.response;
+  if (!options.wanted() || r.outcome() != v1::OUTCOME_SOLVED) return absl::OkStatus();
+  const TaskSpec spec{request.world().empty() ? "pddl" : request.world(), request.domain_pddl(),
+                      r.problem().problem_pddl(), request.world_options_json()};
+  std::vector<GroundAction> plan;
+  for (const v1::Action& a : r.plan().actions()) plan.push_back(convert::FromProto(a));
+  client::SimulatorClient simulator(client::MakeChannel(sim_address));
+  SYM_ASSIGN_OR_RETURN(reply.picture_frames,
+                       WritePlanPictures(simulator, spec, plan, options, DeadlineFromFlags()));
+  return absl::OkStatus();
 }
 
 absl::StatusOr<Reply> Plan(const v1::PlanRequest& request) {
   Reply reply;
   const std::string address = absl::GetFlag(FLAGS_planner);
+  const std::vector<std::string> sims = absl::GetFlag(FLAGS_sim);
   if (!address.empty()) {
     client::PlannerClient planner(client::MakeChannel(address));
     SYM_ASSIGN_OR_RETURN(reply.response, Call(planner, request));
     reply.planner = address;
+    if (!sims.empty()) {
+      SYM_RETURN_IF_ERROR(WritePictures(sims.front(), request, reply));
+    } else if (PictureOptionsFromFlags().wanted() &&
+               reply.response.outcome() == v1::OUTCOME_SOLVED) {
+      // The planner does not say where its simulator is: render with a local one.
+      SYM_ASSIGN_OR_RETURN(std::unique_ptr<server::EmbeddedServices> local,
+                           server::EmbeddedServices::Start(server::EmbeddedOptions()));
+      SYM_RETURN_IF_ERROR(WritePictures(local->simulator_address(), request, reply));
+    }
     return reply;
   }
   server::EmbeddedOptions options;
   options.grounder = server::GrounderConfigFromFlags();
   // Running simulator replicas / grounder, if given, replace the local ones.
-  options.sim_addresses = absl::GetFlag(FLAGS_sim);
+  options.sim_addresses = sims;
   options.grounder_address = absl::GetFlag(FLAGS_grounder);
   SYM_ASSIGN_OR_RETURN(std::unique_ptr<server::EmbeddedServices> services,
                        server::EmbeddedServices::Start(options));
   client::PlannerClient planner(client::MakeChannel(services->planner_address()));
   SYM_ASSIGN_OR_RETURN(reply.response, Call(planner, request));
   reply.planner = "embedded";
+  SYM_RETURN_IF_ERROR(WritePictures(services->simulator_address(), request, reply));
   return reply;
 }
 
@@ -167,6 +245,10 @@ int RunPlanCommand(int argc, char** argv) {
     std::cerr << "symbolizer plan: --format must be text or json, not '" << format << "'\n";
     return 2;
   }
+  if (absl::Status s = CheckPlanPictureOptions(PictureOptionsFromFlags()); !s.ok()) {
+    std::cerr << "symbolizer plan: " << s.message() << "\n";
+    return 2;
+  }
   absl::StatusOr<Reply> reply;
   absl::StatusOr<v1::PlanRequest> request = BuildRequest();
   if (request.ok()) reply = Plan(*request);
@@ -182,6 +264,17 @@ int RunPlanCommand(int argc, char** argv) {
     PrintJson(*reply);
   } else {
     PrintText(*reply);
+  }
+  if (PictureOptionsFromFlags().wanted() && !absl::GetFlag(FLAGS_quiet)) {
+    const PlanPictureOptions pictures = PictureOptionsFromFlags();
+    if (reply->picture_frames == 0) {
+      std::cerr << "symbolizer plan: no plan, so no picture written\n";
+    }
+    for (const std::string& path : {pictures.strip_path, pictures.gif_path}) {
+      if (reply->picture_frames > 0 && !path.empty()) {
+        std::cerr << "wrote " << path << " (" << reply->picture_frames << " frames)\n";
+      }
+    }
   }
   // A plan the simulator's replay rejects is not a plan a robot should run.
   const bool solved = reply->response.outcome() == v1::OUTCOME_SOLVED;

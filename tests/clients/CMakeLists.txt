@@ -13,3 +13,14 @@ add_test(NAME clients_node_client_test
     --data ${SYMBOLIZER_SHARED_DIR}/data/pddlgym)
 set_tests_properties(clients_node_client_test PROPERTIES
   LABELS integration TIMEOUT 900 SKIP_RETURN_CODE 77)
+
+# Python client (client/python) from the stubs generated at build time (sym_python_stubs).
+if(TARGET sym_python_stubs)
+  add_test(NAME clients_python_client_test
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_python_client.py
+      --bin-dir ${PROJECT_BINARY_DIR}/server
+      --stubs ${SYM_PYTHON_STUBS_DIR}
+      --client ${PROJECT_SOURCE_DIR}/client/python/plan_client.py
+      --data ${SYMBOLIZER_SHARED_DIR}/data/pddlgym)
+  set_tests_properties(clients_python_client_test PROPERTIES LABELS integration TIMEOUT 300)
+endif()

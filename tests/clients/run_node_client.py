@@ -11,32 +11,12 @@ import argparse
 import json
 import os
 import shutil
-import signal
 import subprocess
 import sys
-import threading
-import time
+
+from live_services import LiveServices, wait_for
 
 SKIP = 77
-
-
-def start(binary, args):
-    """Starts a server on 127.0.0.1:0; returns (process, address) once it prints its address."""
-    proc = subprocess.Popen([binary, "--listen", "127.0.0.1:0"] + args,
-                            stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 60
-    while time.time() < deadline:
-        line = proc.stderr.readline()
-        if not line:
-            break
-        if " listening on " in line:
-            address = line.strip().split(" listening on ")[1]
-            # Keep draining stderr so the server never blocks on a full pipe.
-            threading.Thread(target=proc.stderr.read, daemon=True).start()
-            return proc, address
-    proc.kill()
-    proc.wait()
-    raise RuntimeError("%s did not start" % binary)
 
 
 def install(source_dir, work_dir, npm):
@@ -74,77 +54,68 @@ def main():
         return 1
     client = [node, os.path.join(args.work_dir, "plan_client.js"), "--proto-dir", args.proto_dir]
 
-    procs = []
+    services = LiveServices(args.bin_dir)
     try:
-        sim, sim_addr = start(args.bin_dir + "/symbolizer-sim", [])
-        procs.append(sim)
-        grounder, grounder_addr = start(args.bin_dir + "/symbolizer-grounder", [])
-        procs.append(grounder)
-        planner, planner_addr = start(args.bin_dir + "/symbolizer-planner",
-                                      ["--grounder", grounder_addr, "--sim", sim_addr])
-        procs.append(planner)
-        base = client + ["--planner", planner_addr, "--domain", args.data + "/blocks.pddl",
-                         "--problem", args.data + "/blocks/problem1.pddl"]
-
-        # Wait for health through the client itself: --health with an empty budget exits 0/1
-        # once the planner is SERVING (1: no plan within 1 expansion), 2 while it is not.
-        deadline = time.time() + 60
-        while True:
-            run = subprocess.run(base + ["--health", "--max-expansions", "1", "--timeout", "5"],
-                                 capture_output=True, text=True, timeout=60)
-            if run.returncode in (0, 1) or time.time() > deadline:
-                break
-            time.sleep(0.5)
-        if run.returncode not in (0, 1):
-            failures.append("planner never became healthy: %s" % run.stderr)
-
-        for extra in (["--health"], ["--stream"]):
-            run = subprocess.run(base + extra, capture_output=True, text=True, timeout=240)
-            if run.returncode != 0:
-                failures.append("%s: exit %d: %s" % (extra, run.returncode, run.stderr))
-                continue
-            result = json.loads(run.stdout)
-            if result["outcome"] != "SOLVED" or not result["validated"]:
-                failures.append("%s: unexpected result %s" % (extra, run.stdout))
-            if len(result["plan"]) != 6:
-                failures.append("%s: expected the 6-step plan, got %s" % (extra, result["plan"]))
-            if not all(s.startswith("(") and s.endswith(")") for s in result["plan"]):
-                failures.append("%s: malformed plan %s" % (extra, result["plan"]))
-            if result["stats"]["expanded"] <= 0:
-                failures.append("%s: no expansions reported" % extra)
-            if extra == ["--stream"] and "progress: expanded" not in run.stderr:
-                # The planner sends at least one progress event before the result.
-                failures.append("--stream: no progress printed: %s" % run.stderr)
-
-        # A bad request exits 2 with the gRPC code on stderr, nothing on stdout.
-        run = subprocess.run(base + ["--world", "no-such-world"], capture_output=True, text=True,
-                             timeout=60)
-        if run.returncode != 2 or "INVALID_ARGUMENT" not in run.stderr or run.stdout:
-            failures.append("unknown world: exit %d, stderr %s" % (run.returncode, run.stderr))
-        # No server at all: UNAVAILABLE, exit 2.
-        run = subprocess.run(client + ["--planner", "127.0.0.1:1", "--timeout", "5", "--domain",
-                                       args.data + "/blocks.pddl", "--problem",
-                                       args.data + "/blocks/problem1.pddl"],
-                             capture_output=True, text=True, timeout=60)
-        if run.returncode != 2 or "UNAVAILABLE" not in run.stderr:
-            failures.append("no server: exit %d, stderr %s" % (run.returncode, run.stderr))
+        with services:
+            failures += check(client, services.planner, args.data)
     except (RuntimeError, OSError, ValueError, KeyError, subprocess.TimeoutExpired) as e:
         failures.append(str(e))
-    finally:
-        for proc in reversed(procs):
-            proc.send_signal(signal.SIGTERM)
-            try:
-                code = proc.wait(timeout=20)
-                if code != 0:
-                    failures.append("%s exited %d after SIGTERM" % (proc.args[0], code))
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait()
-                failures.append("%s ignored SIGTERM" % proc.args[0])
+    failures += services.failures
     for f in failures:
         print("FAIL:", f, file=sys.stderr)
     print("node client: %d failure(s)" % len(failures))
     return 1 if failures else 0
+
+
+def check(client, planner_addr, data):
+    """Runs the client against the planner; returns the failures."""
+    failures = []
+    base = client + ["--planner", planner_addr, "--domain", data + "/blocks.pddl",
+                     "--problem", data + "/blocks/problem1.pddl"]
+
+    # Wait for health through the client itself: --health with an empty budget exits 0/1
+    # once the planner is SERVING (1: no plan within 1 expansion), 2 while it is not.
+    probe = []
+
+    def healthy():
+        probe[:] = [subprocess.run(base + ["--health", "--max-expansions", "1", "--timeout", "5"],
+                                   capture_output=True, text=True, timeout=60)]
+        return probe[0].returncode in (0, 1)
+
+    if not wait_for(healthy):
+        failures.append("planner never became healthy: %s" % probe[0].stderr)
+
+    for extra in (["--health"], ["--stream"]):
+        run = subprocess.run(base + extra, capture_output=True, text=True, timeout=240)
+        if run.returncode != 0:
+            failures.append("%s: exit %d: %s" % (extra, run.returncode, run.stderr))
+            continue
+        result = json.loads(run.stdout)
+        if result["outcome"] != "SOLVED" or not result["validated"]:
+            failures.append("%s: unexpected result %s" % (extra, run.stdout))
+        if len(result["plan"]) != 6:
+            failures.append("%s: expected the 6-step plan, got %s" % (extra, result["plan"]))
+        if not all(s.startswith("(") and s.endswith(")") for s in result["plan"]):
+            failures.append("%s: malformed plan %s" % (extra, result["plan"]))
+        if result["stats"]["expanded"] <= 0:
+            failures.append("%s: no expansions reported" % extra)
+        if extra == ["--stream"] and "progress: expanded" not in run.stderr:
+            # The planner sends at least one progress event before the result.
+            failures.append("--stream: no progress printed: %s" % run.stderr)
+
+    # A bad request exits 2 with the gRPC code on stderr, nothing on stdout.
+    run = subprocess.run(base + ["--world", "no-such-world"], capture_output=True, text=True,
+                         timeout=60)
+    if run.returncode != 2 or "INVALID_ARGUMENT" not in run.stderr or run.stdout:
+        failures.append("unknown world: exit %d, stderr %s" % (run.returncode, run.stderr))
+    # No server at all: UNAVAILABLE, exit 2.
+    run = subprocess.run(client + ["--planner", "127.0.0.1:1", "--timeout", "5", "--domain",
+                                   data + "/blocks.pddl", "--problem",
+                                   data + "/blocks/problem1.pddl"],
+                         capture_output=True, text=True, timeout=60)
+    if run.returncode != 2 or "UNAVAILABLE" not in run.stderr:
+        failures.append("no server: exit %d, stderr %s" % (run.returncode, run.stderr))
+    return failures
 
 
 if __name__ == "__main__":

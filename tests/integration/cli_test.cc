@@ -1,18 +1,25 @@
 // The `symbolizer` binary as a user runs it: `plan --format json` (embedded and against a
-// planner address), text output, exit codes 0 / 1 / 2, and PDDL errors naming the real file.
+// planner address), text output, exit codes 0 / 1 / 2, PDDL errors naming the real file,
+// progress lines on stderr, and plan pictures (PNG strip, animated GIF decoded by giflib).
 #include <sys/wait.h>
 
+#include <gif_lib.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
+#include <opencv2/core.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "absl/strings/match.h"
+#include "absl/strings/str_split.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "server/embedded/embedded_services.h"
+#include "sim/render/image.h"
 
 namespace symbolizer {
 namespace {
@@ -159,6 +166,130 @@ TEST(CliTest, ListsEnginesAndWorlds) {
   bool has_pddl = false;
   for (const auto& w : j) has_pddl |= w.value("name", "") == "pddl";
   EXPECT_TRUE(has_pddl);
+}
+
+std::vector<std::string> ProgressLines(const std::string& err) {
+  std::vector<std::string> lines;
+  for (absl::string_view line : absl::StrSplit(err, '\n')) {
+    if (absl::StartsWith(line, "progress: expanded ")) lines.emplace_back(line);
+  }
+  return lines;
+}
+
+// A search that outlasts several progress intervals on a non-terminal stderr prints plain
+// progress lines ending with the final counts; --quiet prints none. The time limit makes the
+// search last 1.2 s whatever the machine (plain BFS cannot solve blocks_medium problem 10).
+TEST(CliTest, ProgressLinesOnStderrForALongPlan) {
+  const std::string task = "--domain " + kData + "blocks_medium.pddl --problem " + kData +
+                           "blocks_medium/problem10.pddl --engine bfs --noground_observation";
+  CliRun run =
+      Symbolizer("plan " + task + " --format json --progress_interval 0.25 --time_limit 1.2");
+  ASSERT_EQ(run.exit_code, 1) << run.err;
+  nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << run.out;
+  EXPECT_EQ(j.value("outcome", ""), "TIME_LIMIT");
+  const std::vector<std::string> lines = ProgressLines(run.err);
+  // Events come every 0.25 s; lines at >= 0.25, 0.5, 0.75, 1.0 s of search, then the last.
+  EXPECT_GE(lines.size(), 3u) << run.err;
+  ASSERT_FALSE(lines.empty()) << run.err;
+  EXPECT_THAT(lines.back(),
+              HasSubstr("expanded " + std::to_string(j["stats"].value("expanded", 0)) + ","));
+  EXPECT_THAT(lines.back(), HasSubstr("best goal count "));
+  EXPECT_EQ(run.err.find('\r'), std::string::npos) << "no terminal rewriting on a pipe";
+
+  CliRun quiet = Symbolizer("plan " + task + " --quiet --progress_interval 0.25 --time_limit 0.6");
+  EXPECT_EQ(quiet.exit_code, 1) << quiet.err;
+  EXPECT_TRUE(ProgressLines(quiet.err).empty()) << quiet.err;
+  // A plan much shorter than the interval prints nothing by default.
+  CliRun quick = Symbolizer("plan " + Blocks("problem1.pddl") + " --progress_interval 30");
+  ASSERT_EQ(quick.exit_code, 0) << quick.err;
+  EXPECT_TRUE(ProgressLines(quick.err).empty()) << quick.err;
+}
+
+struct DecodedGif {
+  int frames = 0;
+  int width = 0;
+  int height = 0;
+  std::vector<int> delays_cs;
+  int error = 0;
+};
+
+DecodedGif DecodeGifFile(const std::string& path) {
+  DecodedGif d;
+  GifFileType* gif = DGifOpenFileName(path.c_str(), &d.error);
+  if (gif == nullptr) return d;
+  if (DGifSlurp(gif) == GIF_OK) {
+    d.frames = gif->ImageCount;
+    d.width = gif->SWidth;
+    d.height = gif->SHeight;
+    for (int i = 0; i < gif->ImageCount; ++i) {
+      GraphicsControlBlock gcb;
+      d.delays_cs.push_back(DGifSavedExtensionToGCB(gif, i, &gcb) == GIF_OK ? gcb.DelayTime : -1);
+    }
+  } else {
+    d.error = gif->Error;
+  }
+  DGifCloseFile(gif, nullptr);
+  return d;
+}
+
+TEST(CliTest, PictureStripAndGifOfASpriteBlocksPlan) {
+  const std::string strip = TempPath("plan_strip.png");
+  const std::string gif = TempPath("plan.gif");
+  std::remove(strip.c_str());
+  std::remove(gif.c_str());
+  // Dashed spellings work too; --strip_gap 0 makes the strip exactly frames x frame width.
+  CliRun run = Symbolizer("plan --world sprite-blocks --problem " + kData +
+                          "blocks/problem1.pddl --format json --picture-strip " + strip +
+                          " --gif " + gif + " --gif-delay-ms 300 --strip_gap 0 --frame_width 120");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << run.out;
+  const int frames = j.value("plan_length", 0) + 1;
+  ASSERT_GT(frames, 2);
+  EXPECT_THAT(run.err, HasSubstr("wrote " + strip + " (" + std::to_string(frames) + " frames)"));
+
+  absl::StatusOr<cv::Mat> picture = sim::render::DecodeImage(Slurp(strip));
+  ASSERT_TRUE(picture.ok()) << picture.status();
+  EXPECT_EQ(picture->cols, frames * 120);
+  EXPECT_EQ(picture->rows, 120);  // sprite-blocks frames are square
+  // The first and last frames differ: the plan moved blocks.
+  const cv::Mat first = (*picture)(cv::Rect(0, 0, 120, 120));
+  const cv::Mat last = (*picture)(cv::Rect((frames - 1) * 120, 0, 120, 120));
+  EXPECT_GT(cv::norm(first, last, cv::NORM_L1), 0);
+
+  const DecodedGif decoded = DecodeGifFile(gif);
+  ASSERT_EQ(decoded.error, 0) << GifErrorString(decoded.error);
+  EXPECT_EQ(decoded.frames, frames);
+  EXPECT_EQ(decoded.width, 120);
+  EXPECT_EQ(decoded.height, 120);
+  for (int delay : decoded.delays_cs) EXPECT_EQ(delay, 30);
+
+  // Wrapped into rows of 2 with the default gap.
+  CliRun rows = Symbolizer("plan --world sprite-blocks --problem " + kData +
+                           "blocks/problem1.pddl --quiet --picture_strip " + strip +
+                           " --strip_columns 2 --frame_width 120");
+  ASSERT_EQ(rows.exit_code, 0) << rows.err;
+  picture = sim::render::DecodeImage(Slurp(strip));
+  ASSERT_TRUE(picture.ok()) << picture.status();
+  const int row_count = (frames + 1) / 2;
+  EXPECT_EQ(picture->cols, 2 * 120 + 3 * 8);
+  EXPECT_EQ(picture->rows, row_count * 120 + (row_count + 1) * 8);
+}
+
+TEST(CliTest, PictureErrorsExitTwo) {
+  // Bad file names are found before planning.
+  CliRun strip = Symbolizer("plan " + Blocks("problem1.pddl") + " --picture_strip out.bmp");
+  EXPECT_EQ(strip.exit_code, 2);
+  EXPECT_THAT(strip.err, HasSubstr("--picture_strip"));
+  EXPECT_TRUE(strip.out.empty());
+  CliRun gif = Symbolizer("plan " + Blocks("problem1.pddl") + " --gif out.png");
+  EXPECT_EQ(gif.exit_code, 2);
+  EXPECT_THAT(gif.err, HasSubstr(".gif"));
+  // The text-only pddl world has no images to draw.
+  CliRun text = Symbolizer("plan " + Blocks("problem1.pddl") + " --gif " + TempPath("text.gif"));
+  EXPECT_EQ(text.exit_code, 2);
+  EXPECT_THAT(text.err, HasSubstr("renders text"));
 }
 
 }  // namespace
