@@ -180,6 +180,51 @@ TEST(ConvertTest, ExpandRejectsInconsistentReplies) {
   EXPECT_FALSE(FromProto(bad, 2, 2, 2, out).ok());
 }
 
+// Sub-batches answered separately and appended in order equal the whole batch answered at once.
+TEST(ConvertTest, AppendedSubBatchesEqualTheWholeBatch) {
+  const ExpandResult whole = TwoParents();
+  ExpandResult first, second;
+  first.Clear(2);
+  second.Clear(2);
+  for (ExpandResult* part : {&first, &second}) {
+    const size_t parent = part == &first ? 0 : 1;
+    for (uint32_t j = whole.begin[parent]; j < whole.begin[parent + 1]; ++j) {
+      const StateView s = whole.successor(j);
+      part->Add(whole.action[j], s.bits, std::string(s.snapshot));
+    }
+    part->EndParent();
+  }
+  v1::ExpandResponse a, b;
+  ToProto(first, &a);
+  ToProto(second, &b);
+  ExpandResult merged;
+  merged.Clear(2);
+  ASSERT_TRUE(AppendFromProto(a, 1, 2, 2, merged).ok());
+  ASSERT_TRUE(AppendFromProto(b, 1, 2, 2, merged).ok());
+  EXPECT_EQ(merged.begin, whole.begin);
+  EXPECT_EQ(merged.action, whole.action);
+  EXPECT_EQ(merged.bits, whole.bits);
+  EXPECT_EQ(merged.snapshots, whole.snapshots);
+  EXPECT_FALSE(AppendFromProto(a, 2, 2, 2, merged).ok());  // parent count
+}
+
+// The task key is a content hash: the same for equal specs (core or wire form), different when
+// any field changes, including text moving between fields.
+TEST(ConvertTest, TaskKeyIsAStableContentHash) {
+  const TaskSpec spec{"pddl", "(define (domain d))", "(define (problem p))", ""};
+  v1::TaskSpec wire;
+  ToProto(spec, &wire);
+  EXPECT_EQ(TaskKey(spec).size(), 32u);
+  EXPECT_EQ(TaskKey(spec), TaskKey(wire));
+  EXPECT_EQ(TaskKey(spec), TaskKey(TaskSpec(spec)));
+  TaskSpec other = spec;
+  other.options_json = "{}";
+  EXPECT_NE(TaskKey(other), TaskKey(spec));
+  EXPECT_NE(TaskKey(TaskSpec{"pddl", "ab", "c", ""}), TaskKey(TaskSpec{"pddl", "a", "bc", ""}));
+  // SHA-256 of the length-prefixed fields: fixed across processes and builds.
+  EXPECT_EQ(TaskKey(TaskSpec{"", "", "", ""}).substr(0, 4), std::string("\x66\x68\x7a\xad", 4));
+}
+
 TEST(ConvertTest, OutcomesMirrorSearchOutcome) {
   for (SearchOutcome o : {SearchOutcome::kSolved, SearchOutcome::kUnsolvable,
                           SearchOutcome::kBudgetExhausted, SearchOutcome::kTimeLimit,
