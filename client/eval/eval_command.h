@@ -3,8 +3,11 @@
 //   eval prodg     --domain FILE --pairs FILE [--format text|json]
 //   eval planning  --suite NAME [--engine E] [--grounding oracle|noisy|vlm]
 //                  [--noise-rates 0,0.05,...] [--seed S] [--out DIR]
-//   eval grounding (grounding F1, when core/eval's metrics are in the build)
-// See docs/eval.md. Exit code: 0 done, 1 a planning suite below 100 % success, 2 bad input.
+//                  [--baseline symbolizer,vlm-plan,vlm-heuristic]
+//   eval grounding [--data DIR] [--domains a,b] [--grounding oracle|noisy|vlm] [--out DIR]
+// (VLM settings spelled as `symbolizer ground` spells them: --provider --base-url --model ...)
+// See docs/eval.md. Exit code: 0 done, 1 a planning instance failed or an instance could not be
+// grounded, 2 bad input.
 #ifndef SYMBOLIZER_CLIENT_EVAL_EVAL_COMMAND_H_
 #define SYMBOLIZER_CLIENT_EVAL_EVAL_COMMAND_H_
 
