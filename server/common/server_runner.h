@@ -36,6 +36,9 @@ struct ServerOptions {
   std::string metrics_listen;
   // One JSON line per RPC; empty: no RPC log (metrics and request ids stay on).
   RpcLogSink rpc_log;
+  // The RPC observer (request ids, RPC metrics, rpc_log). Off only to measure what it costs
+  // (bench_observer).
+  bool observe_rpcs = true;
 };
 
 class ServerRunner {
