@@ -6,11 +6,12 @@
 //   key 1x1     RemoteSimulator, task key, 1 replica, 1 RPC in flight (no sub-batches)
 //   key 1x4     RemoteSimulator, 1 replica, batch split into up to 4 sub-batches in flight
 //   key 2x4     RemoteSimulator, 2 replicas, up to 4 sub-batches in flight
+//   key 2x8     RemoteSimulator, 2 replicas, up to 8 sub-batches in flight
 // with each one's ratio to in-process. (2) Wall time of whole Plan calls through the three
 // embedded services (planner -> grounder + simulator over loopback), median and p90.
 //
 //   bench_rpc [--min_time=0.5] [--plans=20] [--instances=pddl,sprite-blocks,bullet-blocks]
-//             [--batches=1,16,64,256]
+//             [--batches=1,16,64,256,1024]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -123,7 +124,7 @@ int Main(int argc, char** argv) {
   for (const std::string& w : wanted) {
     if (w == "pddl" || w == "sprite-blocks") {
       instances.push_back({w + " blocks_medium/problem10", TaskSpec{w, medium_domain, medium, ""}, 4096,
-                           {1, 16, 64, 256}});
+                           {1, 16, 64, 256, 1024}});
     } else if (w == "bullet-blocks") {
       // Physics steps are slow: fewer states and smaller batches.
       instances.push_back({w + " blocks/problem1",
@@ -155,6 +156,7 @@ int Main(int argc, char** argv) {
   std::unique_ptr<client::RemoteSimulator> remote11 = remote_with(1, 1);
   std::unique_ptr<client::RemoteSimulator> remote14 = remote_with(1, 4);
   std::unique_ptr<client::RemoteSimulator> remote24 = remote_with(2, 4);
+  std::unique_ptr<client::RemoteSimulator> remote28 = remote_with(2, 8);
   client::SimulatorClient plain(client::MakeChannel(first.runner->address()));
 
   for (const Instance& instance : instances) {
@@ -190,7 +192,8 @@ int Main(int argc, char** argv) {
     std::vector<std::unique_ptr<SuccessorGenerator>> generators;
     for (auto& [name, remote] : {std::pair<const char*, client::RemoteSimulator*>{"key 1x1", remote11.get()},
                                  {"key 1x4", remote14.get()},
-                                 {"key 2x4", remote24.get()}}) {
+                                 {"key 2x4", remote24.get()},
+                                 {"key 2x8", remote28.get()}}) {
       auto gen = remote->Successors(instance.spec, Deadline::Infinite(), nullptr);
       if (!gen.ok()) {
         std::fprintf(stderr, "%s\n", gen.status().ToString().c_str());
@@ -207,7 +210,7 @@ int Main(int argc, char** argv) {
                 instance.label.c_str(), info.atoms.size(), info.actions.size(), states.size());
     std::printf("%-6s", "batch");
     for (const auto& way : ways) std::printf(" %13s", way.first);
-    std::printf("   ratio to in-process (spec/call, 1x1, 1x4, 2x4)\n");
+    std::printf("   ratio to in-process (spec/call, 1x1, 1x4, 2x4, 2x8)\n");
     for (size_t batch : only_batches.empty() ? instance.batches : only_batches) {
       std::vector<double> rates;
       for (const auto& way : ways) rates.push_back(Rate(way.second, views, batch, min_time));
