@@ -24,3 +24,8 @@ if(TARGET sym_python_stubs)
       --data ${SYMBOLIZER_SHARED_DIR}/data/pddlgym)
   set_tests_properties(clients_python_client_test PROPERTIES LABELS integration TIMEOUT 300)
 endif()
+
+# The CLI's progress printer and plan pictures (client/cli) against a loopback simulator.
+symbolizer_test(NAME clients_cli_pictures_test SRCS cli_pictures_test.cc
+  ${PROJECT_SOURCE_DIR}/client/cli/progress.cc ${PROJECT_SOURCE_DIR}/client/cli/plan_picture.cc
+  DEPS sym_embedded sym_client sym_render absl::str_format absl::time LABELS unit)
