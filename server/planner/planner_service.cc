@@ -80,7 +80,8 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanStreamRe
     {
       absl::MutexLock lock(&mu_);
       result_ready_ = true;
-      pending_progress_.reset();
+      // An unsent last progress event (the search's final counts) still goes out first.
+      if (!result.ok()) pending_progress_.reset();
       if (result.ok()) {
         convert::ToProto(*result, final_.mutable_result());
       } else {

@@ -277,6 +277,28 @@ TEST(CliTest, PictureStripAndGifOfASpriteBlocksPlan) {
   EXPECT_EQ(picture->rows, row_count * 120 + (row_count + 1) * 8);
 }
 
+// With --planner the pictures come from the simulator named by --sim, or a local one.
+TEST(CliTest, PicturesThroughAPlannerAddress) {
+  absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
+      server::EmbeddedServices::Start(server::EmbeddedOptions());
+  ASSERT_TRUE(services.ok()) << services.status();
+  const std::string task = "plan --world sprite-blocks --problem " + kData +
+                           "blocks/problem1.pddl --format json --quiet --frame_width 64 --planner " +
+                           (*services)->planner_address();
+  for (const std::string& sim : {" --sim " + (*services)->simulator_address(), std::string()}) {
+    const std::string gif = TempPath("remote.gif");
+    std::remove(gif.c_str());
+    CliRun run = Symbolizer(task + sim + " --gif " + gif);
+    ASSERT_EQ(run.exit_code, 0) << sim << ": " << run.err;
+    nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << run.out;
+    const DecodedGif decoded = DecodeGifFile(gif);
+    ASSERT_EQ(decoded.error, 0) << sim << ": " << GifErrorString(decoded.error);
+    EXPECT_EQ(decoded.frames, j.value("plan_length", 0) + 1) << sim;
+    EXPECT_EQ(decoded.width, 64) << sim;
+  }
+}
+
 TEST(CliTest, PictureErrorsExitTwo) {
   // Bad file names are found before planning.
   CliRun strip = Symbolizer("plan " + Blocks("problem1.pddl") + " --picture_strip out.bmp");
