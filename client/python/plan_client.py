@@ -20,6 +20,29 @@ import os
 import sys
 
 
+def open_channel(grpc, args):
+    """Plaintext, or TLS (and a bearer token) as the --tls-* / --auth-token-file flags say."""
+    if not args.tls_ca:
+        if args.tls_cert or args.tls_key or args.auth_token_file:
+            raise ValueError("--tls-cert, --tls-key and --auth-token-file need --tls-ca")
+        return grpc.insecure_channel(args.planner)
+
+    def read(path):
+        with open(path, "rb") as f:
+            return f.read()
+    credentials = grpc.ssl_channel_credentials(
+        root_certificates=read(args.tls_ca),
+        private_key=read(args.tls_key) if args.tls_key else None,
+        certificate_chain=read(args.tls_cert) if args.tls_cert else None)
+    if args.auth_token_file:
+        token = read(args.auth_token_file).decode("utf-8").strip()
+        credentials = grpc.composite_channel_credentials(
+            credentials, grpc.access_token_call_credentials(token))
+    options = ([("grpc.ssl_target_name_override", args.tls_server_name)]
+               if args.tls_server_name else [])
+    return grpc.secure_channel(args.planner, credentials, options)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--planner", default="127.0.0.1:50051", help="planner HOST:PORT")
@@ -34,6 +57,11 @@ def main():
     parser.add_argument("--timeout", type=float, default=120, help="call deadline in seconds")
     parser.add_argument("--stream", action="store_true", help="use PlanStream, print progress")
     parser.add_argument("--health", action="store_true", help="check health before planning")
+    parser.add_argument("--tls-ca", default="", help="PEM CA bundle of the planner: use TLS")
+    parser.add_argument("--tls-cert", default="", help="PEM client certificate (mutual TLS)")
+    parser.add_argument("--tls-key", default="", help="PEM key of --tls-cert")
+    parser.add_argument("--tls-server-name", default="", help="name expected in the certificate")
+    parser.add_argument("--auth-token-file", default="", help="bearer token file (needs TLS)")
     args = parser.parse_args()
 
     if args.stubs:
@@ -62,7 +90,11 @@ def main():
         request.goal_text = args.goal
     request.budget.max_expansions = args.max_expansions
 
-    channel = grpc.insecure_channel(args.planner)
+    try:
+        channel = open_channel(grpc, args)
+    except (OSError, ValueError) as e:
+        print("plan_client: %s" % e, file=sys.stderr)
+        return 2
     try:
         if args.health:
             health = health_pb2_grpc.HealthStub(channel)

@@ -478,7 +478,8 @@ def check_live_tls(root, bin_dir, tool, health_names, errors):
 
 def check_tls_topology(root, bin_dir, cli, tls, errors):
     """Simulator, grounder and planner all behind TLS and the token, the planner reaching the
-    other two with its --upstream_* flags; the CLI plans through it with --tls_ca and the token."""
+    other two with its --upstream_* flags; the CLI (and the Python client) plan through it with
+    the CA and the token."""
     secure = ["--tls_cert", f"{tls}/server.pem", "--tls_key", f"{tls}/server.key",
               "--auth_token_file", f"{tls}/token.txt"]
     upstream = ["--upstream_tls_ca", f"{tls}/ca.pem",
@@ -510,6 +511,19 @@ def check_tls_topology(root, bin_dir, cli, tls, errors):
         if no_token.returncode != 2 or "UNAUTHENTICATED" not in no_token.stderr.upper():
             errors.append(f"TLS topology: plan without token: exit {no_token.returncode}, "
                           f"{no_token.stderr[:300]!r}")
+        # The Python client, when this build generated its stubs.
+        stubs = os.path.normpath(os.path.join(bin_dir, "..", "client", "python", "gen"))
+        if os.path.isdir(stubs):
+            py = subprocess.run(
+                ["/usr/bin/python3", os.path.join(root, "client", "python", "plan_client.py"),
+                 "--planner", f"localhost:{pln_port}", "--stubs", stubs, "--health",
+                 "--domain", os.path.join(data, "blocks.pddl"),
+                 "--problem", os.path.join(data, "blocks", "problem1.pddl"),
+                 "--tls-ca", f"{tls}/ca.pem", "--auth-token-file", f"{tls}/token.txt"],
+                capture_output=True, text=True, timeout=120)
+            if py.returncode != 0 or "SOLVED" not in py.stdout:
+                errors.append(f"TLS topology: Python client with CA and token: exit "
+                              f"{py.returncode}, {(py.stdout + py.stderr)[:300]!r}")
     except RuntimeError as e:
         errors.append(f"TLS topology: {e}")
     finally:
