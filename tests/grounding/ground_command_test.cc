@@ -7,11 +7,13 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "core/grounding/vlm/reply_parser.h"
 #include "gmock/gmock.h"
@@ -226,6 +228,63 @@ TEST(GroundCliFailureTest, ExitsTwoWithTheReason) {
   RunResult bad_domain = RunCli("--domain /nonexistent.pddl --image x.jpg --model m --base-url u");
   EXPECT_EQ(bad_domain.exit_code, 2);
   EXPECT_THAT(bad_domain.err, HasSubstr("/nonexistent.pddl"));
+}
+
+// `symbolizer eval grounding` through the main CLI, the VLM on Gemini's wire format: a folder in
+// ProDG layout whose first problem is the query and whose other problem is the only possible
+// in-context example.
+TEST(EvalGroundingCliTest, ScoresAVlmOverGeminiPerDomain) {
+  setenv("GEMINI_API_KEY", "cli-test-key", 1);
+  const std::string src = ProdgDir("blocksworld");
+  pddl::Domain domain = LoadDomain(src + "/domain.pddl");
+  ProdgCase truth = LoadCase(domain, src, "problem3");
+  const std::string dir = absl::StrCat(::testing::TempDir(), "/eval_grounding_cli_", getpid(), "/blocksworld");
+  std::filesystem::create_directories(dir + "/problems");
+  std::filesystem::create_directories(dir + "/observations");
+  std::filesystem::create_directories(dir + "/instructions");
+  std::filesystem::copy_file(src + "/domain.pddl", dir + "/domain.pddl");
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"problem3", "problem3"},
+                                 {"problem5", "problem7"}}) {
+    std::filesystem::copy_file(src + "/problems/" + from + ".pddl", dir + "/problems/" + to + ".pddl");
+    std::filesystem::copy_file(src + "/observations/" + from + ".jpg", dir + "/observations/" + to + ".jpg");
+    std::filesystem::copy_file(src + "/instructions/" + from + ".txt", dir + "/instructions/" + to + ".txt");
+  }
+  FakeVlmServer server(TruthVlm(domain.vocabulary(), truth));
+  std::string command = absl::StrCat(
+      SYMBOLIZER_CLI_PATH, " eval grounding --data ", dir, " --instances 1 --grounding vlm",
+      " --provider gemini --base-url ", server.url(), " --model fake --num-examples 1",
+      " --format json 2>/dev/null");
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buffer[4096];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) out.append(buffer, n);
+  int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << out;
+  json j = json::parse(out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << out;
+  ASSERT_EQ(j["domains"].size(), 2u);  // blocksworld and all
+  for (const char* part : {"objects", "atoms", "goal"}) {
+    EXPECT_DOUBLE_EQ(j["domains"][0]["strict"][part]["f1"].get<double>(), 1.0) << part;
+  }
+  EXPECT_EQ(server.request_count(), 3);
+  // The one example is problem7's image, never the query's own.
+  const std::string query_image = absl::Base64Escape(truth.image);
+  for (const ReceivedRequest& r : server.requests()) {
+    EXPECT_NE(r.path.find(":generateContent"), std::string::npos);
+    json body = json::parse(r.body, nullptr, false);
+    const json& contents = body["contents"];
+    for (size_t i = 0; i + 1 < contents.size(); ++i) {
+      for (const json& p : contents[i]["parts"]) {
+        if (p.contains("inline_data")) {
+          EXPECT_NE(p["inline_data"]["data"], query_image);
+        }
+      }
+    }
+  }
+  std::filesystem::remove_all(std::filesystem::path(dir).parent_path());
 }
 
 #endif  // SYMBOLIZER_CLI_PATH
