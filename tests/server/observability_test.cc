@@ -230,7 +230,7 @@ TEST_F(ObservabilityTest, LogLinesCarryTheRequestIdIntoChildCalls) {
         planner.Plan(BlocksRequest(), Budget(), Deadline::In(absl::Seconds(120)));
     ASSERT_TRUE(solved.ok()) << solved.status();
   }
-  bool plan_logged = false, reset_logged = false, grounding_logged = false;
+  bool plan_logged = false, reset_logged = false, expand_logged = false, grounding_logged = false;
   for (const json& line : logs_.Parsed()) {
     if (line["request_id"] != "obs-test-42") continue;
     // (An Expand may be refused with FAILED_PRECONDITION until the replica knows the task key.)
@@ -240,10 +240,13 @@ TEST_F(ObservabilityTest, LogLinesCarryTheRequestIdIntoChildCalls) {
     plan_logged |= line["service"] == "symbolizer.v1.PlannerService" && line["method"] == "Plan" &&
                    line["code"] == "OK";
     reset_logged |= line["service"] == "symbolizer.v1.SimulatorService" && line["method"] == "Reset";
+    expand_logged |= line["service"] == "symbolizer.v1.SimulatorService" &&
+                     line["method"] == "Expand" && line["code"] == "OK";
     grounding_logged |= line["service"] == "symbolizer.v1.GroundingService";
   }
   EXPECT_TRUE(plan_logged);
   EXPECT_TRUE(reset_logged);
+  EXPECT_TRUE(expand_logged);  // the fan-out's sub-batches too
   EXPECT_TRUE(grounding_logged);
 }
 
