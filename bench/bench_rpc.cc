@@ -158,6 +158,18 @@ int Main(int argc, char** argv) {
   std::unique_ptr<client::RemoteSimulator> remote24 = remote_with(2, 4);
   std::unique_ptr<client::RemoteSimulator> remote28 = remote_with(2, 8);
   client::SimulatorClient plain(client::MakeChannel(first.runner->address()));
+  {
+    // The fixed cost every Expand pays on this machine: an RPC that does no work.
+    std::vector<double> rtt;
+    for (int i = 0; i < 200; ++i) {
+      const auto start = Clock::now();
+      if (!plain.ListWorlds(Deadline::Infinite()).ok()) return 1;
+      rtt.push_back(Seconds(Clock::now() - start));
+    }
+    std::sort(rtt.begin(), rtt.end());
+    std::printf("loopback RPC round trip (ListWorlds): median %.0f us, p90 %.0f us\n",
+                1e6 * rtt[rtt.size() / 2], 1e6 * rtt[rtt.size() * 9 / 10]);
+  }
 
   for (const Instance& instance : instances) {
     absl::StatusOr<ResetResult> reset = local.Reset(instance.spec, false, Deadline::Infinite());
