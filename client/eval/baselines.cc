@@ -1,6 +1,9 @@
 #include "client/eval/baselines.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <thread>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -47,20 +50,37 @@ class VlmStateEvaluator : public StateEvaluator {
   VlmStateEvaluator(vlm::VlmClient& client, std::string goal_text, Deadline deadline)
       : client_(client), goal_text_(std::move(goal_text)), deadline_(deadline) {}
 
+  // The batch's requests go out kParallel at a time (the client is thread-safe); the values, and
+  // so the search, do not depend on the order the replies arrive in.
   absl::Status Evaluate(const TaskInfo& task, absl::Span<const StateView> states,
                         std::vector<int64_t>& values) override {
+    constexpr size_t kParallel = 4;
     const std::vector<Object> objects = WithoutConstants(task.vocabulary, task.objects);
     const std::string goal = goal_text_.empty() ? vlm::AtomsLine(task.GoalAtoms()) : goal_text_;
-    for (const StateView& state : states) {
-      std::vector<Atom> atoms;
-      for (Atom& a : task.AtomsOf(state)) {
-        if (!vlm::IsActionLiteral(task.vocabulary, a.predicate)) atoms.push_back(std::move(a));
+    std::vector<std::vector<Atom>> atoms(states.size());
+    for (size_t i = 0; i < states.size(); ++i) {
+      for (Atom& a : task.AtomsOf(states[i])) {
+        if (!vlm::IsActionLiteral(task.vocabulary, a.predicate)) atoms[i].push_back(std::move(a));
       }
-      vlm::StateScoreQuery query{task.vocabulary, objects, atoms, goal};
-      absl::StatusOr<vlm::StateScore> score =
-          vlm::RequestStateScore(client_, query, deadline_, &usage_);
-      if (!score.ok()) return score.status();
-      values.push_back(score->steps_to_goal);
+    }
+    std::vector<absl::StatusOr<vlm::StateScore>> scores(states.size(),
+                                                        absl::UnknownError("not scored"));
+    std::vector<GroundingUsage> spent(states.size());
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+      for (size_t i = next++; i < states.size(); i = next++) {
+        vlm::StateScoreQuery query{task.vocabulary, objects, atoms[i], goal};
+        scores[i] = vlm::RequestStateScore(client_, query, deadline_, &spent[i]);
+      }
+    };
+    std::vector<std::thread> workers;
+    for (size_t t = 1; t < std::min(kParallel, states.size()); ++t) workers.emplace_back(work);
+    work();
+    for (std::thread& w : workers) w.join();
+    for (size_t i = 0; i < states.size(); ++i) {
+      Add(usage_, spent[i]);
+      if (!scores[i].ok()) return scores[i].status();
+      values.push_back(scores[i]->steps_to_goal);
     }
     return absl::OkStatus();
   }

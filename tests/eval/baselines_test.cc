@@ -267,7 +267,9 @@ TEST_F(BaselinesTest, HeuristicScoringFailuresAreTheInstancesError) {
   InstanceResult r = RunVlmHeuristicInstance(instances_[0], *grounder, *client, *simulator_, config_);
   EXPECT_FALSE(r.success);
   EXPECT_THAT(r.error, HasSubstr("steps_to_goal"));
-  EXPECT_EQ(r.usage.vlm_calls, 1);  // the rejected reply was still a call
+  // Rejected replies were still calls (the first expansion's children, scored concurrently).
+  EXPECT_GE(r.usage.vlm_calls, 1);
+  EXPECT_EQ(r.usage.vlm_calls, server.request_count());
 }
 
 }  // namespace
