@@ -22,6 +22,7 @@
 #include "client/channel.h"
 #include "client/simulator_client.h"
 #include "proto/convert/convert.h"
+#include "server/common/metrics.h"
 #include "server/common/server_runner.h"
 #include "server/simulator/simulator_service.h"
 #include "sim/simulator.h"
@@ -114,7 +115,8 @@ int main(int argc, char** argv) {
   ExpandResult out;
 
   for (int r = 0; r < rounds + 1; ++r) {  // round 0 warms up every server and channel
-    for (Config& c : configs) {
+    for (size_t k = 0; k < configs.size(); ++k) {
+      Config& c = configs[(k + r) % configs.size()];  // rotated: no config always goes first
       absl::Time start = absl::Now();
       double cpu = ProcessCpuSeconds();
       for (int i = 0; i < calls; ++i) {
@@ -151,6 +153,15 @@ int main(int argc, char** argv) {
                 n / c.expand_seconds, 100.0 * configs[0].expand_seconds / c.expand_seconds,
                 1e6 * c.expand_cpu / n);
   }
+  // The metrics part alone: what one RecordRpc (two labelled series looked up, a counter and a
+  // histogram updated) costs, without gRPC.
+  const int records = 200000;
+  const absl::Time start = absl::Now();
+  for (int i = 0; i < records; ++i) {
+    server::Metrics::Get().RecordRpc("symbolizer.v1.SimulatorService", "Expand", "OK", 1e-3);
+  }
+  std::printf("Metrics::RecordRpc alone: %.2f us/call\n",
+              1e6 * absl::ToDoubleSeconds(absl::Now() - start) / records);
   std::fclose(devnull);
   return 0;
 }
