@@ -192,6 +192,9 @@ int Main(int argc, char** argv) {
     }
     std::vector<StateView> views;
     for (const State& s : states) views.push_back(s.view());
+    ExpandResult all;
+    if (!(*in_process)->Expand(views, all).ok()) return 1;
+    const double per_state = static_cast<double>(all.num_successors()) / views.size();
 
     std::vector<std::pair<const char*, ExpandFn>> ways;
     ways.emplace_back("in-process", [&](absl::Span<const StateView> s, ExpandResult& out) {
@@ -218,8 +221,10 @@ int Main(int argc, char** argv) {
       });
     }
 
-    std::printf("\n%s: %zu atoms, %zu actions, %zu states in the benchmark set\n",
-                instance.label.c_str(), info.atoms.size(), info.actions.size(), states.size());
+    std::printf("\n%s: %zu atoms, %zu actions, %zu states in the benchmark set, %.1f successors "
+                "each\n",
+                instance.label.c_str(), info.atoms.size(), info.actions.size(), states.size(),
+                per_state);
     std::printf("%-6s", "batch");
     for (const auto& way : ways) std::printf(" %13s", way.first);
     std::printf("   ratio to in-process (spec/call, 1x1, 1x4, 2x4, 2x8)\n");
