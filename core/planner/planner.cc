@@ -121,6 +121,15 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
   SYM_RETURN_IF_ERROR(CheckRequest(request));
   const Deadline& deadline = control.deadline;
   PlanResult result;
+  // A cancelled plan stops between stages too, not only inside the search.
+  auto cancelled = [&] {
+    if (control.cancel == nullptr || !control.cancel->cancelled()) return false;
+    result.outcome = SearchOutcome::kCancelled;
+    result.validated = false;
+    result.total_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return true;
+  };
 
   TaskSpec original{request.world, request.domain_pddl, request.problem_pddl,
                     request.world_options_json};
@@ -146,6 +155,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
   }
 
   // b. The start.
+  if (cancelled()) return result;
   GroundedProblem problem;
   if (!request.problem_pddl.empty() && request.ground_observation) {
     if (!reset) {
@@ -208,6 +218,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
   SYM_ASSIGN_OR_RETURN(problem.init, CleanInit(vocabulary, problem.objects, problem.init));
 
   // The goal.
+  if (cancelled()) return result;
   std::vector<Atom> goal;
   if (!request.goal.empty()) {
     goal = request.goal;
@@ -238,6 +249,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
                                            problem.init, goal);
   const TaskSpec spec{request.world, request.domain_pddl, result.problem_pddl,
                       request.world_options_json};
+  if (cancelled()) return result;
   SYM_ASSIGN_OR_RETURN(ResetResult compiled, simulator_.Reset(spec, false, deadline));
   const TaskInfo& info = compiled.info;
 
@@ -261,6 +273,10 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
       }
       result.plan.push_back(info.actions[id]);
       if (!valid) continue;  // keep naming the rest of the plan for the report
+      if (control.cancel != nullptr && control.cancel->cancelled()) {
+        valid = false;  // not replayed to the end: not validated
+        continue;
+      }
       SYM_ASSIGN_OR_RETURN(std::optional<State> next, simulator_.Step(spec, state, id, deadline));
       if (!next) {
         valid = false;
