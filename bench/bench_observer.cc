@@ -69,8 +69,8 @@ int main(int argc, char** argv) {
   const int calls = absl::GetFlag(FLAGS_calls);
   const int rounds = absl::GetFlag(FLAGS_rounds);
   const std::string data = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
-  const TaskSpec spec{"pddl", Slurp(data + "blocks.pddl"), Slurp(data + absl::GetFlag(FLAGS_problem)),
-                      ""};
+  const TaskSpec spec{"pddl", Slurp(data + "blocks.pddl"),
+                      Slurp(data + absl::GetFlag(FLAGS_problem)), ""};
 
   sim::WorldRegistry registry;
   sim::RegisterBuiltinWorlds(registry);

@@ -25,8 +25,9 @@ class RequestIdInterceptor final : public grpc::experimental::Interceptor {
   // Taken when the call starts, on the calling thread.
   RequestIdInterceptor() : id_(current_request_id) {}
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
-    if (!id_.empty() && methods->QueryInterceptionHookPoint(
-                            grpc::experimental::InterceptionHookPoints::PRE_SEND_INITIAL_METADATA)) {
+    if (!id_.empty() &&
+        methods->QueryInterceptionHookPoint(
+            grpc::experimental::InterceptionHookPoints::PRE_SEND_INITIAL_METADATA)) {
       methods->GetSendInitialMetadata()->emplace("x-request-id", id_);
     }
     methods->Proceed();
@@ -109,8 +110,7 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target, int max_me
 }
 
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
-                                           const ChannelSecurity& security,
-                                           int max_message_bytes) {
+                                           const ChannelSecurity& security, int max_message_bytes) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(max_message_bytes);
   args.SetMaxSendMessageSize(max_message_bytes);

@@ -21,11 +21,11 @@ inline constexpr int kDefaultMaxMessageBytes = 256 << 20;
 // How a channel authenticates the server and itself (PEM contents, not paths).
 struct ChannelSecurity {
   bool tls = false;
-  std::string root_certs;      // CAs trusted for the server certificate; empty: system roots
-  std::string cert_chain;      // client certificate (mutual TLS), with private_key
+  std::string root_certs;  // CAs trusted for the server certificate; empty: system roots
+  std::string cert_chain;  // client certificate (mutual TLS), with private_key
   std::string private_key;
-  std::string server_name;     // name checked in the server certificate instead of the host
-  std::string bearer_token;    // sent as "authorization: Bearer TOKEN" (TLS only)
+  std::string server_name;   // name checked in the server certificate instead of the host
+  std::string bearer_token;  // sent as "authorization: Bearer TOKEN" (TLS only)
 };
 
 // Paths as flags give them; any TLS field set turns TLS on.

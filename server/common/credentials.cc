@@ -49,22 +49,20 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
     absl::StatusOr<std::string> ca = ReadNonEmptyFile(security.tls_client_ca_file, "TLS client CA");
     if (!ca.ok()) return ca.status();
     options.pem_root_certs = *std::move(ca);
-    options.client_certificate_request =
-        GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+    options.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
   }
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::SslServerCredentials(options);
   if (!security.auth_token_file.empty()) {
     absl::StatusOr<std::string> token = ReadNonEmptyFile(security.auth_token_file, "auth token");
     if (!token.ok()) return token.status();
-    credentials->SetAuthMetadataProcessor(std::make_shared<BearerTokenProcessor>(
-        std::string(absl::StripAsciiWhitespace(*token))));
+    credentials->SetAuthMetadataProcessor(
+        std::make_shared<BearerTokenProcessor>(std::string(absl::StripAsciiWhitespace(*token))));
   }
   return credentials;
 }
 
-grpc::Status BearerTokenProcessor::Process(const InputMetadata& auth_metadata,
-                                           grpc::AuthContext*, OutputMetadata* consumed,
-                                           OutputMetadata*) {
+grpc::Status BearerTokenProcessor::Process(const InputMetadata& auth_metadata, grpc::AuthContext*,
+                                           OutputMetadata* consumed, OutputMetadata*) {
   if (auto path = auth_metadata.find(":path"); path != auth_metadata.end()) {
     const absl::string_view p(path->second.data(), path->second.size());
     if (absl::StartsWith(p, "/grpc.health.v1.Health/")) return grpc::Status::OK;
@@ -79,9 +77,9 @@ grpc::Status BearerTokenProcessor::Process(const InputMetadata& auth_metadata,
     }
   }
   Metrics::Get().RecordAuthFailure();
-  return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
-                      begin == end ? "missing bearer token (authorization metadata)"
-                                   : "wrong bearer token");
+  return grpc::Status(
+      grpc::StatusCode::UNAUTHENTICATED,
+      begin == end ? "missing bearer token (authorization metadata)" : "wrong bearer token");
 }
 
 }  // namespace symbolizer::server

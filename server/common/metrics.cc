@@ -64,8 +64,8 @@ Metrics::Metrics()
                                 "successor states the simulator returned from Expand")
                       .Add({})) {}
 
-void Metrics::RecordRpc(absl::string_view service, absl::string_view method,
-                        absl::string_view code, double seconds) {
+void Metrics::RecordRpc(absl::string_view service, absl::string_view method, absl::string_view code,
+                        double seconds) {
   const std::string s(service), m(method);
   rpc_total_.Add({{"service", s}, {"method", m}, {"code", std::string(code)}}).Increment();
   rpc_duration_.Add({{"service", s}, {"method", m}}, LatencyBuckets()).Observe(seconds);

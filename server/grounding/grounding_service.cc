@@ -74,11 +74,10 @@ grpc::Status GroundingServiceImpl::GroundState(grpc::ServerContext* context,
 grpc::Status GroundingServiceImpl::GroundGoal(grpc::ServerContext* context,
                                               const v1::GroundGoalRequest* request,
                                               v1::GroundGoalResponse* response) {
-  return Answer(grounder_.GroundGoal(convert::FromProto(request->vocabulary()),
-                                     convert::ObjectsFromProto(request->objects()),
-                                     request->goal_text(),
-                                     convert::FromProto(request->observation()),
-                                     DeadlineFromContext(*context)),
+  return Answer(grounder_.GroundGoal(
+                    convert::FromProto(request->vocabulary()),
+                    convert::ObjectsFromProto(request->objects()), request->goal_text(),
+                    convert::FromProto(request->observation()), DeadlineFromContext(*context)),
                 response, [response](const GroundedGoal& goal) {
                   convert::ToProtoList(goal.literals, response->mutable_literals());
                 });

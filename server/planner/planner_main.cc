@@ -29,7 +29,7 @@ ABSL_FLAG(double, sim_attempt_timeout, 0,
 // How the planner connects to the grounder and the simulators (its own --tls_* flags are about
 // the port it serves).
 ABSL_FLAG(std::string, upstream_tls_ca, "",
-          "PEM CA bundle trusted for the grounder's and simulators' certificates: connect with TLS");
+          "PEM CA bundle for the grounder's and simulators' certificates: connect with TLS");
 ABSL_FLAG(std::string, upstream_tls_cert, "",
           "PEM client certificate presented to the grounder and simulators (mutual TLS)");
 ABSL_FLAG(std::string, upstream_tls_key, "", "PEM private key of --upstream_tls_cert");

@@ -44,12 +44,13 @@ double CounterValue(const std::string& name, const std::string& kind = "") {
 
 TEST(GrounderMetricsTest, VlmCallsTokensAndCacheHitsAreCounted) {
   FakeVlmServer vlm([](const ReceivedRequest&) {
-    json choice = {{"index", 0},
-                   {"message",
-                    {{"role", "assistant"},
-                     {"content", R"({"objects":[{"name":"a","type":"block"}]})"}}},
-                   {"finish_reason", "stop"}};
-    return FakeResponse{200, {},
+    json choice = {
+        {"index", 0},
+        {"message",
+         {{"role", "assistant"}, {"content", R"({"objects":[{"name":"a","type":"block"}]})"}}},
+        {"finish_reason", "stop"}};
+    return FakeResponse{200,
+                        {},
                         json{{"id", "c1"},
                              {"object", "chat.completion"},
                              {"choices", json::array({choice})},

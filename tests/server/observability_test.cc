@@ -66,7 +66,8 @@ std::string HttpGet(int port, const std::string& path) {
     }
   }
   close(fd);
-  if (!absl::StartsWith(response, "HTTP/1.") || !absl::StrContains(response.substr(0, 20), " 200")) {
+  if (!absl::StartsWith(response, "HTTP/1.") ||
+      !absl::StrContains(response.substr(0, 20), " 200")) {
     return "";
   }
   const size_t body = response.find("\r\n\r\n");
@@ -239,7 +240,8 @@ TEST_F(ObservabilityTest, LogLinesCarryTheRequestIdIntoChildCalls) {
     EXPECT_TRUE(absl::EndsWith(line["time"].get<std::string>(), "Z")) << line;
     plan_logged |= line["service"] == "symbolizer.v1.PlannerService" && line["method"] == "Plan" &&
                    line["code"] == "OK";
-    reset_logged |= line["service"] == "symbolizer.v1.SimulatorService" && line["method"] == "Reset";
+    reset_logged |=
+        line["service"] == "symbolizer.v1.SimulatorService" && line["method"] == "Reset";
     expand_logged |= line["service"] == "symbolizer.v1.SimulatorService" &&
                      line["method"] == "Expand" && line["code"] == "OK";
     grounding_logged |= line["service"] == "symbolizer.v1.GroundingService";

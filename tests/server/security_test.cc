@@ -9,12 +9,12 @@
 #include "absl/strings/str_cat.h"
 #include "client/channel.h"
 #include "client/simulator_client.h"
+#include "grpc_health/v1/health.grpc.pb.h"
 #include "gtest/gtest.h"
 #include "server/common/metrics.h"
 #include "server/common/server_runner.h"
 #include "server/simulator/simulator_service.h"
 #include "sim/simulator.h"
-#include "grpc_health/v1/health.grpc.pb.h"
 
 namespace symbolizer {
 namespace {
@@ -64,7 +64,8 @@ client::ChannelSecurityFiles TrustingCa(const std::string& ca = "ca.pem") {
 }
 
 // The code of one real RPC (ListWorlds) over a channel with `security`.
-absl::StatusCode ListWorldsCode(const std::string& address, const client::ChannelSecurity& security) {
+absl::StatusCode ListWorldsCode(const std::string& address,
+                                const client::ChannelSecurity& security) {
   client::SimulatorClient sim(client::MakeChannel(address, security));
   auto worlds = sim.ListWorlds(Deadline::In(absl::Seconds(10)));
   if (worlds.ok()) {
