@@ -24,16 +24,23 @@ void* AllocateArenaBlock(size_t bytes) {
 
 void ArenaBlockFree::operator()(void* p) const { std::free(p); }
 
+void IdTable::Allocate(size_t num_slots) {
+  slots_ = MakeArenaBlock<uint64_t>(num_slots);
+  std::memset(slots_.get(), 0, num_slots * sizeof(uint64_t));
+  mask_ = num_slots - 1;
+}
+
 void IdTable::Grow() {
-  std::vector<uint64_t> old;
-  old.swap(slots_);
-  slots_.assign(old.size() * 2, 0);
-  mask_ = slots_.size() - 1;
-  for (uint64_t slot : old) {
+  ArenaBlock<uint64_t> old = std::move(slots_);
+  const size_t old_slots = mask_ + 1;
+  Allocate(old_slots * 2);
+  uint64_t* slots = slots_.get();
+  for (size_t j = 0; j < old_slots; ++j) {
+    const uint64_t slot = old.get()[j];
     if (slot == 0) continue;
     size_t i = Index(slot);
-    while (slots_[i] != 0) i = (i + 1) & mask_;
-    slots_[i] = slot;
+    while (slots[i] != 0) i = (i + 1) & mask_;
+    slots[i] = slot;
   }
 }
 

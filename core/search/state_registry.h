@@ -87,13 +87,13 @@ class ChunkedVector {
 // rereads the stored items. Load factor at most 1/2.
 class IdTable {
  public:
-  IdTable() : slots_(1024, 0), mask_(1023) {}
+  IdTable() { Allocate(1024); }
   // The id whose item `is_equal(id)` accepts among those stored under `hash`, or kNoState.
   template <typename Eq>
   StateId Find(uint64_t hash, Eq&& is_equal) const {
     const uint64_t tag = hash & kHigh;
     for (size_t i = Index(tag);; i = (i + 1) & mask_) {
-      const uint64_t slot = slots_[i];
+      const uint64_t slot = slots_.get()[i];
       if (slot == 0) return kNoState;
       if ((slot & kHigh) == tag) {
         const StateId id = static_cast<StateId>((slot & 0xffffffffull) - 1);
@@ -103,20 +103,22 @@ class IdTable {
   }
   // Adds `id` (the table's `count`-th item, counting from 1) under `hash`.
   void Insert(uint64_t hash, StateId id, size_t count) {
-    if (count * 2 > slots_.size()) Grow();
+    if (count * 2 > mask_ + 1) Grow();
+    uint64_t* slots = slots_.get();
     size_t i = Index(hash);
-    while (slots_[i] != 0) i = (i + 1) & mask_;
-    slots_[i] = (hash & kHigh) | (uint64_t{id} + 1);
+    while (slots[i] != 0) i = (i + 1) & mask_;
+    slots[i] = (hash & kHigh) | (uint64_t{id} + 1);
   }
-  size_t MemoryBytes() const { return slots_.capacity() * sizeof(uint64_t); }
+  size_t MemoryBytes() const { return (mask_ + 1) * sizeof(uint64_t); }
 
  private:
   static constexpr uint64_t kHigh = 0xffffffff00000000ull;
   size_t Index(uint64_t hash_high) const { return (hash_high >> 32) & mask_; }
+  void Allocate(size_t num_slots);  // zeroed; num_slots a power of two
   void Grow();
 
-  std::vector<uint64_t> slots_;
-  size_t mask_;
+  ArenaBlock<uint64_t> slots_;  // large tables on huge pages, like the arena
+  size_t mask_ = 0;
 };
 
 enum class StateStorage {
@@ -127,9 +129,11 @@ enum class StateStorage {
 class StateRegistry {
  public:
   explicit StateRegistry(size_t words_per_state, StateStorage storage = StateStorage::kRaw);
-  // Interned for states of 8 words or more (where blocks can repeat), raw below.
+  // Interned for states of 16 words (128 bytes) or more, raw below: interning costs a block
+  // table lookup per changed block, which smaller states do not repay (A* on 15 blocks, 12
+  // words: 25 % fewer expansions per second interned, for 30 % less memory).
   static StateStorage StorageFor(size_t words_per_state) {
-    return words_per_state >= 8 ? StateStorage::kInterned : StateStorage::kRaw;
+    return words_per_state >= 16 ? StateStorage::kInterned : StateStorage::kRaw;
   }
 
   size_t words_per_state() const { return words_; }

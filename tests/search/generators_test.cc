@@ -90,6 +90,34 @@ TEST(BlocksGenerator, SmallInstancesSolveOptimallyAndValidate) {
   }
 }
 
+// 24 PDDLGym blocks: 16+-word states, which the engines store interned (block ids instead of
+// bits). Runs are the same run to run, with batches of 1 and 16; bfws solves it, and every plan
+// found replays.
+TEST(BlocksGenerator, LargeStatesInternedSolveAndRepeat) {
+  auto task = CompileText(ReadFile(Pddlgym("blocks.pddl")),
+                          *GenerateBlocksProblem(24, 1, BlocksStyle::kPddlGym));
+  ASSERT_TRUE(task.ok()) << task.status();
+  ASSERT_GE((*task)->info().words_per_state(), 16u);
+  for (const std::string engine : {"bfws", "gbfs-novelty", "siw", "bfs"}) {
+    for (size_t batch : {1u, 16u}) {
+      SearchControl control;
+      control.budget.max_expansions = 10'000;
+      WorldSuccessors a(*task, batch), b(*task, batch);
+      auto r1 = RunSearch(engine, {}, (*task)->info(), a, control);
+      auto r2 = RunSearch(engine, {}, (*task)->info(), b, control);
+      ASSERT_TRUE(r1.ok() && r2.ok()) << engine;
+      EXPECT_EQ(r1->plan, r2->plan) << engine;
+      EXPECT_EQ(r1->stats.expanded, r2->stats.expanded) << engine;
+      EXPECT_EQ(r1->stats.generated, r2->stats.generated) << engine;
+      if (engine == "bfws") {
+        ASSERT_EQ(r1->outcome, SearchOutcome::kSolved) << "batch " << batch;
+      }
+      if (r1->outcome != SearchOutcome::kSolved) continue;
+      EXPECT_TRUE(ValidatesByReplay(**task, r1->plan)) << engine;
+    }
+  }
+}
+
 TEST(HanoiGenerator, ParsesAndHasOptimalLengthTwoToTheNMinusOne) {
   const std::string gym_domain = ReadFile(Pddlgym("hanoi.pddl"));
   const std::string op_domain = ReadFile(Pddlgym("hanoi_operator_actions.pddl"));

@@ -216,14 +216,14 @@ TEST(StateRegistry, InsertFindAcrossGrowth) {
   EXPECT_LT(static_cast<double>(reg.MemoryBytes()) / reg.size(), words * 8 * 2 + 8 * 4 + 1);
 }
 
-// Interned storage, 10 words (two full blocks and a partial one): a search-like walk where each
+// Interned storage (forced), 10 words (two full blocks and a partial one): a search-like walk where each
 // state is a stored state with a few bits flipped, found and inserted with and without that
 // parent as the `similar` hint; every stored state unpacks to its bits; the static words make
 // it much smaller than raw storage of the same states.
 TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
   const size_t words = 10;
-  ASSERT_EQ(StateRegistry::StorageFor(words), StateStorage::kInterned);
-  ASSERT_EQ(StateRegistry::StorageFor(7), StateStorage::kRaw);
+  ASSERT_EQ(StateRegistry::StorageFor(53), StateStorage::kInterned);
+  ASSERT_EQ(StateRegistry::StorageFor(12), StateStorage::kRaw);
   StateRegistry reg(words, StateStorage::kInterned);
   ASSERT_TRUE(reg.interned());
   std::mt19937_64 rng(12);
