@@ -167,7 +167,7 @@ absl::StatusOr<std::vector<GroundingDomain>> LoadGroundingData(const std::string
   if (IsDomainFolder(root)) {
     folders.push_back(root);
   } else {
-    if (!IsDomainFolder(root) && fs::is_directory(root / "prodg", ec)) root /= "prodg";
+    if (fs::is_directory(root / "prodg", ec)) root /= "prodg";  // the shared data folder
     for (const fs::directory_entry& e : fs::directory_iterator(root, ec)) {
       if (e.is_directory() && IsDomainFolder(e.path())) folders.push_back(e.path());
     }
