@@ -48,6 +48,14 @@ bool ConfigureChannelSecurity(const char* command) {
     std::cerr << "symbolizer " << command << ": " << security.status().message() << "\n";
     return false;
   }
+  // The embedded servers are plaintext loopback; TLS towards them could only fail later.
+  if (security->tls && absl::GetFlag(FLAGS_planner).empty() && absl::GetFlag(FLAGS_sim).empty() &&
+      absl::GetFlag(FLAGS_grounder).empty()) {
+    std::cerr << "symbolizer " << command
+              << ": TLS flags secure connections to running services; give --planner, --sim or "
+                 "--grounder\n";
+    return false;
+  }
   symbolizer::client::SetDefaultChannelSecurity(*std::move(security));
   return true;
 }

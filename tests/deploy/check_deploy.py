@@ -511,6 +511,11 @@ def check_tls_topology(root, bin_dir, cli, tls, errors):
         if no_token.returncode != 2 or "UNAUTHENTICATED" not in no_token.stderr.upper():
             errors.append(f"TLS topology: plan without token: exit {no_token.returncode}, "
                           f"{no_token.stderr[:300]!r}")
+        embedded = subprocess.run([cli, "plan", "--tls_ca", f"{tls}/ca.pem"] + plan[4:],
+                                  capture_output=True, text=True, timeout=120)
+        if embedded.returncode != 2 or "running services" not in embedded.stderr:
+            errors.append(f"CLI: TLS flags without a service address: exit "
+                          f"{embedded.returncode}, {embedded.stderr[:200]!r}")
         # The Python client, when this build generated its stubs.
         stubs = os.path.normpath(os.path.join(bin_dir, "..", "client", "python", "gen"))
         if os.path.isdir(stubs):
