@@ -1,8 +1,9 @@
 // Fan-out and fail-over over real processes on loopback: two symbolizer-sim replicas, a
 // grounder and planners (--sim one replica, or both). A plan gives the same result on one
 // replica as on two (sub-batches are merged in order); SIGKILL of one replica in the middle of
-// a search is survived (the plan completes, validates, and is still the same plan); killing
-// every replica fails the plan with UNAVAILABLE. Also the task-key contract of Expand.
+// a search is survived (the plan completes, validates, and is still the same plan), and so is
+// one that hangs (SIGSTOP) once its attempts time out; killing every replica fails the plan with
+// UNAVAILABLE. Also the task-key contract of Expand.
 #include <signal.h>
 
 #include <fstream>
@@ -60,8 +61,9 @@ class FailoverTest : public ::testing::Test {
         << grounder_.log();
   }
   // A planner over `sims`, with small Expand steps so a search makes many calls.
-  void StartPlanner(testing::ServerProcess& planner, const std::vector<std::string>& sims) {
-    std::vector<std::string> args{"--grounder", grounder_.address(), "--expand_batch", "32"};
+  void StartPlanner(testing::ServerProcess& planner, const std::vector<std::string>& sims,
+                    std::vector<std::string> args = {}) {
+    args.insert(args.end(), {"--grounder", grounder_.address(), "--expand_batch", "32"});
     for (const std::string& s : sims) {
       args.push_back("--sim");
       args.push_back(s);
@@ -123,6 +125,36 @@ TEST_F(FailoverTest, ReplicaKilledMidPlanThePlanStillCompletesAndValidates) {
   // Fail-over changes who computes, not what: the same plan and the same search.
   EXPECT_EQ(PlanNames(*response), PlanNames(*expected));
   EXPECT_EQ(response->stats().expanded(), expected->stats().expanded());
+}
+
+// A replica that hangs (SIGSTOP: the connection stays up, nothing answers) is left behind by
+// the attempt timeout, and its calls are retried on the other replica.
+TEST_F(FailoverTest, HungReplicaIsPassedOverAfterTheAttemptTimeout) {
+  testing::ServerProcess reference, planner;
+  StartPlanner(reference, {sim_a_.address()});
+  StartPlanner(planner, {sim_a_.address(), sim_b_.address()}, {"--sim_attempt_timeout", "0.5"});
+  const v1::PlanRequest request = SlowRequest();
+  absl::StatusOr<v1::PlanResponse> expected =
+      client::PlannerClient(client::MakeChannel(reference.address()))
+          .Plan(request, Deadline::In(absl::Seconds(120)));
+  ASSERT_TRUE(expected.ok()) << expected.status();
+
+  int64_t expanded_at_stop = -1;
+  client::PlannerClient client(client::MakeChannel(planner.address()));
+  absl::StatusOr<v1::PlanResponse> response = client.PlanStream(
+      request, Deadline::In(absl::Seconds(120)), [&](const SearchProgress& progress) {
+        if (expanded_at_stop < 0 && progress.expanded > 0) {
+          expanded_at_stop = progress.expanded;
+          kill(sim_b_.pid(), SIGSTOP);
+        }
+      });
+  kill(sim_b_.pid(), SIGCONT);
+  ASSERT_GT(expanded_at_stop, 0);
+  ASSERT_TRUE(response.ok()) << response.status();
+  EXPECT_LT(expanded_at_stop, response->stats().expanded()) << "stopped after the search ended";
+  EXPECT_EQ(response->outcome(), v1::OUTCOME_SOLVED);
+  EXPECT_TRUE(response->validated());
+  EXPECT_EQ(PlanNames(*response), PlanNames(*expected));
 }
 
 TEST_F(FailoverTest, EveryReplicaKilledFailsThePlanWithUnavailable) {
