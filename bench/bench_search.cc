@@ -7,8 +7,9 @@
 // The successor generator is injected (SuccessorSource): in-process (straight to the compiled
 // world) and, with --remote, also through a real simulator gRPC server hosted in this process
 // on loopback (EmbeddedServices, client::RemoteSimulator's Expand RPCs). With --remote every
-// engine x instance runs both ways, one after the other, and the remote row carries the ratio
-// of its expansions/s to the in-process row's.
+// engine x instance runs both ways, one after the other, and the remote row carries the ratios
+// of its expansions per wall second and per process-CPU second to the in-process row's
+// ("ratio w/c").
 //
 //   bench_search [--engines=gbfs,astar,...] [--instances=SUBSTR,...] [--time-limit=SECONDS]
 //                [--cpu-time-limit=SECONDS] [--batch=N] [--remote] [--remote-batch=N]
@@ -279,11 +280,11 @@ nlohmann::json RunOne(const Instance& inst, const TaskSpec& spec,
 void PrintRow(const nlohmann::json& row, const nlohmann::json* in_process) {
   const bool solved = row["solved"].get<bool>();
   std::string ratio = "";
-  if (in_process != nullptr && (*in_process)["expansions_per_second"].get<double>() > 0) {
-    ratio = absl::StrFormat("%.2f", row["expansions_per_second"].get<double>() /
-                                        (*in_process)["expansions_per_second"].get<double>());
+  if (in_process != nullptr && row.contains("remote_vs_in_process")) {
+    ratio = absl::StrFormat("%.2f/%.2f", row["remote_vs_in_process"].get<double>(),
+                            row["remote_vs_in_process_cpu"].get<double>());
   }
-  std::printf("%-34s %-14s %-7s %-16s %6s %10lld %9.0f %9.0f %8.3f %8.3f %9.3f %8.1f %7.1f %5s %6s\n",
+  std::printf("%-34s %-14s %-7s %-16s %6s %10lld %9.0f %9.0f %8.3f %8.3f %9.3f %8.1f %7.1f %5s %9s\n",
               row["instance"].get<std::string>().c_str(), row["engine"].get<std::string>().c_str(),
               row["mode"].get<std::string>().c_str(), row["outcome"].get<std::string>().c_str(),
               solved ? absl::StrCat(row["plan_length"].get<int64_t>()).c_str() : "-",
@@ -366,9 +367,9 @@ int Main(int argc, char** argv) {
   }
 #endif
 
-  std::printf("%-34s %-14s %-7s %-16s %6s %10s %9s %9s %8s %8s %9s %8s %7s %5s %6s\n",
+  std::printf("%-34s %-14s %-7s %-16s %6s %10s %9s %9s %8s %8s %9s %8s %7s %5s %9s\n",
               "instance", "engine", "mode", "outcome", "plan", "expanded", "exp/s", "exp/cpu-s",
-              "time_s", "cpu_s", "proc_cpu", "mem_MB", "B/state", "valid", "ratio");
+              "time_s", "cpu_s", "proc_cpu", "mem_MB", "B/state", "valid", "ratio w/c");
   nlohmann::json rows = nlohmann::json::array();
   for (const Instance& inst : instances) {
     TaskSpec spec;
@@ -388,8 +389,13 @@ int Main(int argc, char** argv) {
         const bool has_base = mode == "remote" && !in_process.is_null() &&
                               in_process["expansions_per_second"].get<double>() > 0;
         if (has_base) {
+          // Per wall second, and per CPU second of the whole process (in remote mode that
+          // includes the server's threads; the fair figure on a loaded machine).
           row["remote_vs_in_process"] = row["expansions_per_second"].get<double>() /
                                         in_process["expansions_per_second"].get<double>();
+          const double base_cpu = in_process["expansions_per_process_cpu_second"].get<double>();
+          row["remote_vs_in_process_cpu"] =
+              base_cpu > 0 ? row["expansions_per_process_cpu_second"].get<double>() / base_cpu : 0;
           row["same_result_as_in_process"] = row["outcome"] == in_process["outcome"] &&
                                              row["plan_length"] == in_process["plan_length"] &&
                                              row["expanded"] == in_process["expanded"];
@@ -414,15 +420,17 @@ int Main(int argc, char** argv) {
     }
   }
   if (flags.remote) {
-    // Median remote / in-process expansions-per-second ratio over the rows that have both.
-    std::vector<double> ratios;
-    for (const auto& row : rows) {
-      if (row.contains("remote_vs_in_process")) ratios.push_back(row["remote_vs_in_process"]);
-    }
-    if (!ratios.empty()) {
+    // Median remote / in-process expansions-per-second ratios over the rows that have both.
+    for (const char* key : {"remote_vs_in_process", "remote_vs_in_process_cpu"}) {
+      std::vector<double> ratios;
+      for (const auto& row : rows) {
+        if (row.contains(key)) ratios.push_back(row[key]);
+      }
+      if (ratios.empty()) continue;
       std::sort(ratios.begin(), ratios.end());
-      std::printf("remote / in-process expansions per second: median %.3f, min %.3f, max %.3f "
-                  "over %zu rows\n",
+      std::printf("%s (expansions per %s second): median %.3f, min %.3f, max %.3f over %zu "
+                  "rows\n",
+                  key, std::string(key).ends_with("cpu") ? "process-CPU" : "wall",
                   ratios[ratios.size() / 2], ratios.front(), ratios.back(), ratios.size());
     }
   }
