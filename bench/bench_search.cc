@@ -110,8 +110,8 @@ std::vector<Instance> AllInstances() {
     });
     const std::string domain = ReadFile(data + domain_file);
     for (const std::string& f : files) {
-      out.push_back({absl::StrCat("pddlgym/", folder, "/", f), domain,
-                     ReadFile(data + folder + "/" + f)});
+      out.push_back(
+          {absl::StrCat("pddlgym/", folder, "/", f), domain, ReadFile(data + folder + "/" + f)});
     }
   }
   const std::string blocks_domain = ReadFile(data + "blocks.pddl");
@@ -284,17 +284,17 @@ void PrintRow(const nlohmann::json& row, const nlohmann::json* in_process) {
     ratio = absl::StrFormat("%.2f/%.2f", row["remote_vs_in_process"].get<double>(),
                             row["remote_vs_in_process_cpu"].get<double>());
   }
-  std::printf("%-34s %-14s %-7s %-16s %6s %10lld %9.0f %9.0f %8.3f %8.3f %9.3f %8.1f %7.1f %5s %9s\n",
-              row["instance"].get<std::string>().c_str(), row["engine"].get<std::string>().c_str(),
-              row["mode"].get<std::string>().c_str(), row["outcome"].get<std::string>().c_str(),
-              solved ? absl::StrCat(row["plan_length"].get<int64_t>()).c_str() : "-",
-              static_cast<long long>(row["expanded"].get<int64_t>()),
-              row["expansions_per_second"].get<double>(),
-              row["expansions_per_cpu_second"].get<double>(), row["search_seconds"].get<double>(),
-              row["cpu_seconds"].get<double>(), row["process_cpu_seconds"].get<double>(),
-              row["peak_memory_bytes"].get<int64_t>() / 1048576.0,
-              row["bytes_per_state"].get<double>(),
-              solved ? (row["valid"].get<bool>() ? "yes" : "NO") : "-", ratio.c_str());
+  std::printf(
+      "%-34s %-14s %-7s %-16s %6s %10lld %9.0f %9.0f %8.3f %8.3f %9.3f %8.1f %7.1f %5s %9s\n",
+      row["instance"].get<std::string>().c_str(), row["engine"].get<std::string>().c_str(),
+      row["mode"].get<std::string>().c_str(), row["outcome"].get<std::string>().c_str(),
+      solved ? absl::StrCat(row["plan_length"].get<int64_t>()).c_str() : "-",
+      static_cast<long long>(row["expanded"].get<int64_t>()),
+      row["expansions_per_second"].get<double>(), row["expansions_per_cpu_second"].get<double>(),
+      row["search_seconds"].get<double>(), row["cpu_seconds"].get<double>(),
+      row["process_cpu_seconds"].get<double>(), row["peak_memory_bytes"].get<int64_t>() / 1048576.0,
+      row["bytes_per_state"].get<double>(),
+      solved ? (row["valid"].get<bool>() ? "yes" : "NO") : "-", ratio.c_str());
   std::fflush(stdout);
 }
 
@@ -313,21 +313,23 @@ int Main(int argc, char** argv) {
   std::vector<Instance> instances;
   for (Instance& inst : AllInstances()) {
     bool keep = flags.instances.empty();
-    for (const std::string& s : flags.instances) keep = keep || inst.name.find(s) != std::string::npos;
+    for (const std::string& s : flags.instances)
+      keep = keep || inst.name.find(s) != std::string::npos;
     if (keep) instances.push_back(std::move(inst));
   }
   if (flags.list) {
     for (const Instance& i : instances) std::printf("%s\n", i.name.c_str());
-    for (const EngineInfo& e : ListEngines()) std::printf("engine %s: %s\n", e.name.c_str(), e.description.c_str());
+    for (const EngineInfo& e : ListEngines())
+      std::printf("engine %s: %s\n", e.name.c_str(), e.description.c_str());
     return 0;
   }
   const size_t batch = flags.batch;
   // Mode name -> successor source, in name order: "local" runs first, so remote rows can refer
   // to it.
   std::map<std::string, SuccessorSource> sources;  // "local" < "remote"
-  sources["local"] = [batch](const TaskSpec&, const std::shared_ptr<const sim::WorldTask>& task,
-                             const CancellationFlag*)
-      -> absl::StatusOr<std::unique_ptr<SuccessorGenerator>> {
+  sources["local"] =
+      [batch](const TaskSpec&, const std::shared_ptr<const sim::WorldTask>& task,
+              const CancellationFlag*) -> absl::StatusOr<std::unique_ptr<SuccessorGenerator>> {
     return std::unique_ptr<SuccessorGenerator>(std::make_unique<InProcessSuccessors>(task, batch));
   };
 #ifdef SYMBOLIZER_BENCH_REMOTE
@@ -345,8 +347,8 @@ int Main(int argc, char** argv) {
     services = std::move(*started);
     client::RemoteSimulatorOptions remote_options;
     remote_options.batch_size = flags.remote_batch;
-    auto connected = client::RemoteSimulator::Connect({services->simulator_address()},
-                                                      remote_options);
+    auto connected =
+        client::RemoteSimulator::Connect({services->simulator_address()}, remote_options);
     if (!connected.ok()) {
       std::fprintf(stderr, "%s\n", std::string(connected.status().message()).c_str());
       return 1;
@@ -367,9 +369,9 @@ int Main(int argc, char** argv) {
   }
 #endif
 
-  std::printf("%-34s %-14s %-7s %-16s %6s %10s %9s %9s %8s %8s %9s %8s %7s %5s %9s\n",
-              "instance", "engine", "mode", "outcome", "plan", "expanded", "exp/s", "exp/cpu-s",
-              "time_s", "cpu_s", "proc_cpu", "mem_MB", "B/state", "valid", "ratio w/c");
+  std::printf("%-34s %-14s %-7s %-16s %6s %10s %9s %9s %8s %8s %9s %8s %7s %5s %9s\n", "instance",
+              "engine", "mode", "outcome", "plan", "expanded", "exp/s", "exp/cpu-s", "time_s",
+              "cpu_s", "proc_cpu", "mem_MB", "B/state", "valid", "ratio w/c");
   nlohmann::json rows = nlohmann::json::array();
   for (const Instance& inst : instances) {
     TaskSpec spec;
@@ -378,7 +380,8 @@ int Main(int argc, char** argv) {
     spec.problem_pddl = inst.problem;
     auto task = sim::PddlTask::Compile(spec);
     if (!task.ok()) {
-      std::fprintf(stderr, "%s: %s\n", inst.name.c_str(), std::string(task.status().message()).c_str());
+      std::fprintf(stderr, "%s: %s\n", inst.name.c_str(),
+                   std::string(task.status().message()).c_str());
       continue;
     }
     for (const std::string& engine : flags.engines) {
@@ -428,10 +431,11 @@ int Main(int argc, char** argv) {
       }
       if (ratios.empty()) continue;
       std::sort(ratios.begin(), ratios.end());
-      std::printf("%s (expansions per %s second): median %.3f, min %.3f, max %.3f over %zu "
-                  "rows\n",
-                  key, std::string(key).ends_with("cpu") ? "process-CPU" : "wall",
-                  ratios[ratios.size() / 2], ratios.front(), ratios.back(), ratios.size());
+      std::printf(
+          "%s (expansions per %s second): median %.3f, min %.3f, max %.3f over %zu "
+          "rows\n",
+          key, std::string(key).ends_with("cpu") ? "process-CPU" : "wall",
+          ratios[ratios.size() / 2], ratios.front(), ratios.back(), ratios.size());
     }
   }
   const std::string json = rows.dump(1);

@@ -91,9 +91,9 @@ class BestFirst : public Engine {
       uint64_t* bits = batch_bits_.data() + i * w;
       registry_.Unpack(id, bits);
       if (p_.mode == Mode::kSymbolizer) RecordExpanded(id, bits);
-      views_.push_back(StateView{
-          absl::Span<const uint64_t>(bits, w),
-          snapshots_.empty() ? absl::string_view() : absl::string_view(snapshots_[id])});
+      views_.push_back(
+          StateView{absl::Span<const uint64_t>(bits, w),
+                    snapshots_.empty() ? absl::string_view() : absl::string_view(snapshots_[id])});
     }
     SYM_RETURN_IF_ERROR(ExpandBatch(views_));
     const ExpandResult& r = result();
@@ -230,8 +230,8 @@ class BestFirst : public Engine {
   std::vector<uint64_t> batch_bits_;  // the batch's states, unpacked
   std::vector<uint64_t> fresh_;
   std::vector<uint64_t> parent_of_expanded_;  // symbolizer: scratch for RecordExpanded
-  NoveltyTable novelty_;             // symbolizer, gbfs-novelty
-  PartitionedNovelty partitioned_;   // bfws: one table per goal count
+  NoveltyTable novelty_;                      // symbolizer, gbfs-novelty
+  PartitionedNovelty partitioned_;            // bfws: one table per goal count
 };
 
 }  // namespace
@@ -265,8 +265,8 @@ absl::StatusOr<std::unique_ptr<Engine>> MakeBestFirstEngine(const std::string& n
   if (p.mode == Mode::kSymbolizer || p.mode == Mode::kGbfsNovelty || p.mode == Mode::kBfws) {
     SYM_ASSIGN_OR_RETURN(int64_t width, opts.Int("width", 2, 1, 2));
     p.width = static_cast<int>(width);
-    SYM_ASSIGN_OR_RETURN(int64_t mb, opts.Int("novelty_memory_mb", kDefaultNoveltyMemoryMb, 1,
-                                               1 << 20));
+    SYM_ASSIGN_OR_RETURN(int64_t mb,
+                         opts.Int("novelty_memory_mb", kDefaultNoveltyMemoryMb, 1, 1 << 20));
     p.novelty_bytes = static_cast<size_t>(mb) << 20;
   } else {
     p.width = 1;

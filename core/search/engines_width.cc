@@ -21,7 +21,10 @@ enum class WidthMode { kBfs, kIw, kSiw };
 class BreadthFirst : public Engine {
  public:
   BreadthFirst(const EngineEnv& env, WidthMode mode, int width, size_t novelty_bytes)
-      : Engine(env), mode_(mode), max_width_(width), novelty_bytes_(novelty_bytes),
+      : Engine(env),
+        mode_(mode),
+        max_width_(width),
+        novelty_bytes_(novelty_bytes),
         fresh_(words()) {}
 
   absl::Status Initialize() override {
@@ -190,8 +193,8 @@ class BreadthFirst : public Engine {
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<Engine>> MakeWidthEngine(const std::string& name,
-                                                       const EngineOptions& options,
-                                                       const EngineEnv& env) {
+                                                        const EngineOptions& options,
+                                                        const EngineEnv& env) {
   OptionReader opts(options, name);
   WidthMode mode;
   int width = 0;
@@ -209,8 +212,8 @@ absl::StatusOr<std::unique_ptr<Engine>> MakeWidthEngine(const std::string& name,
   }
   size_t novelty_bytes = 0;
   if (mode != WidthMode::kBfs) {
-    SYM_ASSIGN_OR_RETURN(int64_t mb, opts.Int("novelty_memory_mb", kDefaultNoveltyMemoryMb, 1,
-                                               1 << 20));
+    SYM_ASSIGN_OR_RETURN(int64_t mb,
+                         opts.Int("novelty_memory_mb", kDefaultNoveltyMemoryMb, 1, 1 << 20));
     novelty_bytes = static_cast<size_t>(mb) << 20;
   }
   SYM_RETURN_IF_ERROR(opts.CheckAllUsed());

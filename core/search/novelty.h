@@ -35,8 +35,7 @@ class NoveltyTable {
  public:
   // `max_width` is 1 or 2. `max_pair_bytes` caps the memory of the pair table; the hashed form
   // holds up to `max_hashed_pairs` pairs (0: as many as fit in max_pair_bytes).
-  NoveltyTable(size_t num_atoms, int max_width, size_t max_pair_bytes,
-               size_t max_hashed_pairs = 0);
+  NoveltyTable(size_t num_atoms, int max_width, size_t max_pair_bytes, size_t max_hashed_pairs = 0);
 
   int max_width() const { return max_width_; }
   // The novelty rank of `state` (1..max_width+1) against the recorded states, looking only at
@@ -92,8 +91,8 @@ class NoveltyTable {
   std::vector<uint64_t> always_;   // atoms true in every recorded state
   std::vector<uint32_t> compact_;  // atom -> compact id (kNoId until seen outside "always")
   uint32_t num_compact_ = 0;
-  std::vector<uint64_t> pairs_;    // dense rows, stride_ words each, one per compact id
-  size_t stride_ = 0;              // words per row: room for 64 * stride_ compact ids
+  std::vector<uint64_t> pairs_;  // dense rows, stride_ words each, one per compact id
+  size_t stride_ = 0;            // words per row: room for 64 * stride_ compact ids
   absl::flat_hash_set<uint64_t> hashed_pairs_;
   mutable std::vector<uint32_t> scratch_all_, scratch_fresh_;
   mutable std::vector<uint64_t> scratch_bits_;

@@ -112,8 +112,7 @@ StateId StateRegistry::Insert(const uint64_t* bits, uint64_t hash, StateId simil
     if (bits != encoded_bits_ || hash != encoded_hash_) encoded_ = 0;
     Encode(bits, similar, true);
     if (slot == 0) key_chunks_.push_back(MakeArenaBlock<uint32_t>(kChunkStates * blocks_));
-    std::memcpy(key_chunks_.back().get() + slot * blocks_, key_.data(),
-                blocks_ * sizeof(uint32_t));
+    std::memcpy(key_chunks_.back().get() + slot * blocks_, key_.data(), blocks_ * sizeof(uint32_t));
     encoded_bits_ = nullptr;
   }
   ++size_;
@@ -143,7 +142,8 @@ void StateRegistry::Unpack(StateId id, uint64_t* out) const {
 }
 
 size_t StateRegistry::MemoryBytes() const {
-  size_t bytes = table_.MemoryBytes() + raw_chunks_.size() * kChunkStates * words_ * sizeof(uint64_t) +
+  size_t bytes = table_.MemoryBytes() +
+                 raw_chunks_.size() * kChunkStates * words_ * sizeof(uint64_t) +
                  key_chunks_.size() * kChunkStates * blocks_ * sizeof(uint32_t);
   for (const BlockTable& t : block_tables_) {
     bytes += t.values.capacity() * sizeof(uint64_t) + t.ids.MemoryBytes();

@@ -144,7 +144,10 @@ TEST(HanoiGenerator, ParsesAndHasOptimalLengthTwoToTheNMinusOne) {
   auto ours = CompileText(gym_domain, *GenerateHanoiProblem(3));
   auto theirs = CompileText(gym_domain, ReadFile(Pddlgym("hanoi/problem0.pddl")));
   ASSERT_TRUE(ours.ok() && theirs.ok());
-  auto sorted = [](std::vector<Atom> v) { std::sort(v.begin(), v.end()); return v; };
+  auto sorted = [](std::vector<Atom> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
   EXPECT_EQ(sorted((*ours)->info().AtomsOf((*ours)->info().initial.view())),
             sorted((*theirs)->info().AtomsOf((*theirs)->info().initial.view())));
   EXPECT_EQ(sorted((*ours)->info().GoalAtoms()), sorted((*theirs)->info().GoalAtoms()));

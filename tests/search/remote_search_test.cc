@@ -36,7 +36,8 @@ std::vector<Instance> Instances() {
   const std::string blocks = Slurp(kData + "blocks.pddl");
   const std::string hanoi = Slurp(kData + "hanoi.pddl");
   return {
-      {"pddlgym/blocks/problem5", TaskSpec{"pddl", blocks, Slurp(kData + "blocks/problem5.pddl"), ""}},
+      {"pddlgym/blocks/problem5",
+       TaskSpec{"pddl", blocks, Slurp(kData + "blocks/problem5.pddl"), ""}},
       {"pddlgym/hanoi/problem1", TaskSpec{"pddl", hanoi, Slurp(kData + "hanoi/problem1.pddl"), ""}},
       {"gen-blocks-6-s3", TaskSpec{"pddl", blocks, *sim::GenerateBlocksProblem(6, 3), ""}},
       {"gen-hanoi-4", TaskSpec{"pddl", hanoi, *sim::GenerateHanoiProblem(4), ""}},

@@ -20,7 +20,8 @@ using Bits = std::vector<uint64_t>;
 std::vector<uint32_t> TrueAtoms(const Bits& b) {
   std::vector<uint32_t> out;
   for (size_t w = 0; w < b.size(); ++w)
-    for (uint64_t x = b[w]; x; x &= x - 1) out.push_back(static_cast<uint32_t>(w * 64 + __builtin_ctzll(x)));
+    for (uint64_t x = b[w]; x; x &= x - 1)
+      out.push_back(static_cast<uint32_t>(w * 64 + __builtin_ctzll(x)));
   return out;
 }
 
@@ -31,7 +32,8 @@ class BruteNovelty {
   int Rank(const Bits& s) const {
     std::vector<uint32_t> t = TrueAtoms(s);
     if (records_ == 0) return 1;
-    for (uint32_t a : t) if (!atoms_.count(a)) return 1;
+    for (uint32_t a : t)
+      if (!atoms_.count(a)) return 1;
     if (width_ < 2) return 2;
     for (size_t i = 0; i < t.size(); ++i)
       for (size_t j = i + 1; j < t.size(); ++j)
@@ -58,7 +60,7 @@ struct Scenario {
   int width;
   size_t cap_bytes;
   int steps;
-  size_t num_static;  // atoms true in the root and (for the first half) in every state
+  size_t num_static;            // atoms true in the root and (for the first half) in every state
   size_t max_hashed_pairs = 0;  // 0: derived from cap_bytes
 };
 
@@ -84,7 +86,8 @@ void RunAgainstBruteForce(const Scenario& sc, uint32_t seed, bool expect_exact) 
   Bits fresh(words);
   int mismatches = 0, novel = 0;
   for (int step = 0; step < sc.steps; ++step) {
-    const Bits& parent = recorded[std::uniform_int_distribution<size_t>(0, recorded.size() - 1)(rng)];
+    const Bits& parent =
+        recorded[std::uniform_int_distribution<size_t>(0, recorded.size() - 1)(rng)];
     Bits child = parent;
     const int flips = 1 + static_cast<int>(rng() % 3);
     for (int f = 0; f < flips; ++f) {
@@ -208,7 +211,8 @@ TEST(StateRegistry, InsertFindAcrossGrowth) {
   EXPECT_GT(reg.size(), 10000u);
   for (size_t id = 0; id < states.size(); ++id) {
     ASSERT_EQ(reg.Find(states[id].data(), HashBits(states[id].data(), words)), id);
-    ASSERT_TRUE(std::equal(states[id].begin(), states[id].end(), reg.bits(static_cast<StateId>(id))));
+    ASSERT_TRUE(
+        std::equal(states[id].begin(), states[id].end(), reg.bits(static_cast<StateId>(id))));
   }
   Bits absent{0x100, 0, 0};
   EXPECT_EQ(reg.Find(absent.data(), HashBits(absent.data(), words)), kNoState);
@@ -216,8 +220,8 @@ TEST(StateRegistry, InsertFindAcrossGrowth) {
   EXPECT_LT(static_cast<double>(reg.MemoryBytes()) / reg.size(), words * 8 * 2 + 8 * 4 + 1);
 }
 
-// Interned storage (forced), 10 words (two full blocks and a partial one): a search-like walk where each
-// state is a stored state with a few bits flipped, found and inserted with and without that
+// Interned storage (forced), 10 words (two full blocks and a partial one): a search-like walk where
+// each state is a stored state with a few bits flipped, found and inserted with and without that
 // parent as the `similar` hint; every stored state unpacks to its bits; the static words make
 // it much smaller than raw storage of the same states.
 TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
