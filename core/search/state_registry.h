@@ -130,8 +130,8 @@ class StateRegistry {
  public:
   explicit StateRegistry(size_t words_per_state, StateStorage storage = StateStorage::kRaw);
   // Interned for states of 16 words (128 bytes) or more, raw below: interning costs a block
-  // table lookup per changed block, which smaller states do not repay (A* on 15 blocks, 12
-  // words: 25 % fewer expansions per second interned, for 30 % less memory).
+  // table lookup per changed block, which smaller states do not repay (A* on 15 PDDLGym blocks,
+  // 8 words: half the expansions per second interned, and no less memory).
   static StateStorage StorageFor(size_t words_per_state) {
     return words_per_state >= 16 ? StateStorage::kInterned : StateStorage::kRaw;
   }
