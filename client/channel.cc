@@ -8,7 +8,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
-#include "core/util/read_file.h"
+#include "core/util/file_io.h"
 #include "grpcpp/support/client_interceptor.h"
 
 namespace symbolizer::client {

@@ -1,8 +1,6 @@
 #include "client/cli/flags.h"
 
 #include <cctype>
-#include <fstream>
-#include <sstream>
 
 #include <algorithm>
 #include <optional>
@@ -39,15 +37,6 @@ ABSL_FLAG(bool, progress, false,
 ABSL_FLAG(std::string, out, "", "output file (render: FILE.png; other commands: see their help)");
 
 namespace symbolizer::cli {
-
-absl::StatusOr<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return absl::InvalidArgumentError(absl::StrCat("cannot read ", path));
-  return text.str();
-}
 
 Budget BudgetFromFlags() {
   Budget budget;

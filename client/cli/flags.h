@@ -35,8 +35,6 @@ ABSL_DECLARE_FLAG(std::string, out);            // output file (render, eval, ..
 
 namespace symbolizer::cli {
 
-// The whole file; NOT_FOUND / INVALID_ARGUMENT naming the path when it cannot be read.
-absl::StatusOr<std::string> ReadFile(const std::string& path);
 // --max_expansions, --max_generated, --max_successor_calls, --time_limit.
 Budget BudgetFromFlags();
 // --deadline.

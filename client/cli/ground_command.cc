@@ -1,15 +1,14 @@
 #include "client/cli/ground_command.h"
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <utility>
-#include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
 #include "core/pddl/pddl.h"
+#include "core/util/file_io.h"
 #include "core/util/status_macros.h"
 #include "nlohmann/json.hpp"
 
@@ -28,14 +27,6 @@ namespace {
 
 using json = nlohmann::json;
 
-absl::StatusOr<std::string> ReadWhole(const std::string& path, absl::string_view what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot read ", what, " file '", path, "'"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::vector<std::string> AtomStrings(const std::vector<Atom>& atoms) {
   std::vector<std::string> out;
   for (const Atom& a : atoms) out.push_back(a.ToString());
@@ -50,18 +41,18 @@ absl::StatusOr<GroundResult> RunGround(const GroundRequest& request, const Deadl
   if (request.image_path.empty() == request.text_path.empty()) {
     return absl::InvalidArgumentError("give exactly one of --image and --text");
   }
-  SYM_ASSIGN_OR_RETURN(std::string domain_text, ReadWhole(request.domain_path, "domain"));
+  SYM_ASSIGN_OR_RETURN(std::string domain_text, ReadFile(request.domain_path, "domain"));
   SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, request.domain_path));
   Vocabulary vocabulary = domain.vocabulary();
   Observation observation;
   std::string observation_path = request.image_path.empty() ? request.text_path : request.image_path;
   if (!request.image_path.empty()) {
-    SYM_ASSIGN_OR_RETURN(observation.image, ReadWhole(request.image_path, "image"));
+    SYM_ASSIGN_OR_RETURN(observation.image, ReadFile(request.image_path, "image"));
     if (observation.image.empty()) {
       return absl::InvalidArgumentError(absl::StrCat("image file '", request.image_path, "' is empty"));
     }
   } else {
-    SYM_ASSIGN_OR_RETURN(observation.text, ReadWhole(request.text_path, "text"));
+    SYM_ASSIGN_OR_RETURN(observation.text, ReadFile(request.text_path, "text"));
     if (absl::StripAsciiWhitespace(observation.text).empty()) {
       return absl::InvalidArgumentError(absl::StrCat("text file '", request.text_path, "' is empty"));
     }

@@ -1,11 +1,11 @@
 #include "client/cli/plan_picture.h"
 
-#include <fstream>
 #include <vector>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "core/util/file_io.h"
 #include "core/util/status_macros.h"
 #include "sim/render/gif.h"
 #include "sim/render/image.h"
@@ -15,14 +15,6 @@ namespace symbolizer::cli {
 namespace {
 
 namespace render = ::symbolizer::sim::render;
-
-absl::Status WriteFile(const std::string& path, absl::string_view bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) return absl::InvalidArgumentError(absl::StrCat("cannot write '", path, "'"));
-  return absl::OkStatus();
-}
 
 }  // namespace
 

@@ -1,15 +1,14 @@
 #include "client/cli/render_command.h"
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "core/util/file_io.h"
 #include "core/util/status_macros.h"
 #include "sim/render/image.h"
 
@@ -27,23 +26,6 @@ namespace symbolizer::cli {
 namespace {
 
 namespace render = ::symbolizer::sim::render;
-
-absl::StatusOr<std::string> ReadText(const std::string& path, absl::string_view what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return absl::InvalidArgumentError(absl::StrCat("cannot read ", what, " file '", path, "'"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-absl::Status WriteBytes(const std::string& path, absl::string_view bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) return absl::InvalidArgumentError(absl::StrCat("cannot write '", path, "'"));
-  return absl::OkStatus();
-}
 
 // "dir/name.png" -> "dir/name_step003.png".
 std::string StepPath(const std::string& out_path, size_t step) {
@@ -84,15 +66,15 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
   TaskSpec spec;
   spec.world = request.world;
   if (!request.domain_path.empty()) {
-    SYM_ASSIGN_OR_RETURN(spec.domain_pddl, ReadText(request.domain_path, "domain"));
+    SYM_ASSIGN_OR_RETURN(spec.domain_pddl, ReadFile(request.domain_path, "domain"));
   }
-  SYM_ASSIGN_OR_RETURN(spec.problem_pddl, ReadText(request.problem_path, "problem"));
+  SYM_ASSIGN_OR_RETURN(spec.problem_pddl, ReadFile(request.problem_path, "problem"));
   spec.options_json = request.options_json;
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const sim::WorldTask> task, world->Compile(spec));
 
   std::vector<State> states{task->info().initial};
   if (!request.plan_path.empty()) {
-    SYM_ASSIGN_OR_RETURN(const std::string plan_text, ReadText(request.plan_path, "plan"));
+    SYM_ASSIGN_OR_RETURN(const std::string plan_text, ReadFile(request.plan_path, "plan"));
     SYM_ASSIGN_OR_RETURN(const std::vector<GroundAction> plan,
                          ParsePlan(plan_text, request.plan_path));
     for (size_t i = 0; i < plan.size(); ++i) {
@@ -134,9 +116,9 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
   if (states.size() == 1) {
     if (image) {
       SYM_ASSIGN_OR_RETURN(const std::string bytes, bytes_for(observations[0]));
-      SYM_RETURN_IF_ERROR(WriteBytes(request.out_path, bytes));
+      SYM_RETURN_IF_ERROR(WriteFile(request.out_path, bytes));
     } else {
-      SYM_RETURN_IF_ERROR(WriteBytes(request.out_path, observations[0].text));
+      SYM_RETURN_IF_ERROR(WriteFile(request.out_path, observations[0].text));
     }
     written.push_back(request.out_path);
     return written;
@@ -147,11 +129,11 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
     const std::string path = StepPath(request.out_path, i);
     if (image) {
       SYM_ASSIGN_OR_RETURN(const std::string bytes, bytes_for(observations[i]));
-      SYM_RETURN_IF_ERROR(WriteBytes(path, bytes));
+      SYM_RETURN_IF_ERROR(WriteFile(path, bytes));
       SYM_ASSIGN_OR_RETURN(cv::Mat frame, render::DecodeImage(observations[i].image));
       frames.push_back(std::move(frame));
     } else {
-      SYM_RETURN_IF_ERROR(WriteBytes(path, observations[i].text));
+      SYM_RETURN_IF_ERROR(WriteFile(path, observations[i].text));
       absl::StrAppend(&all_text,
                       i == 0 ? "Initial state:\n" : absl::StrCat("After step ", i, ":\n"),
                       observations[i].text, "\n");
@@ -162,9 +144,9 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
     // A grey gap tells the frames apart on white backgrounds.
     const cv::Mat strip_image = render::HorizontalStrip(frames, 8, cv::Scalar(200, 200, 200));
     SYM_ASSIGN_OR_RETURN(const std::string strip, render::EncodeImage(strip_image, format));
-    SYM_RETURN_IF_ERROR(WriteBytes(request.out_path, strip));
+    SYM_RETURN_IF_ERROR(WriteFile(request.out_path, strip));
   } else {
-    SYM_RETURN_IF_ERROR(WriteBytes(request.out_path, all_text));
+    SYM_RETURN_IF_ERROR(WriteFile(request.out_path, all_text));
   }
   written.push_back(request.out_path);
   return written;

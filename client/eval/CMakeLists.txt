@@ -11,7 +11,7 @@ if(NOT sym_eval_git)
 endif()
 
 add_library(sym_eval_harness
-  metrics.cc eval_io.cc replay.cc prodg_score.cc suites.cc runner.cc plot.cc report.cc
+  metrics.cc replay.cc prodg_score.cc suites.cc runner.cc plot.cc report.cc
   grounding_eval.cc)
 target_link_libraries(sym_eval_harness PUBLIC sym_planner sym_worlds sym_pddl sym_search
   sym_grounding sym_eval sym_task nlohmann_json::nlohmann_json absl::strings absl::str_format

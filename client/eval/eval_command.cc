@@ -16,13 +16,13 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "client/cli/flags.h"
-#include "client/eval/eval_io.h"
 #include "client/eval/grounding_eval.h"
 #include "client/eval/prodg_score.h"
 #include "client/eval/report.h"
 #include "client/eval/runner.h"
 #include "client/eval/suites.h"
 #include "core/grounding/grounder_factory.h"
+#include "core/util/file_io.h"
 #include "server/grounding/grounder_flags.h"
 #include "sim/simulator.h"
 
@@ -149,9 +149,9 @@ int RunProdg(const std::vector<std::string>& given) {
     std::cerr << "symbolizer eval prodg: --domain FILE and --pairs FILE are required\n" << kUsage;
     return 2;
   }
-  absl::StatusOr<std::string> domain = eval::ReadTextFile(domain_path);
+  absl::StatusOr<std::string> domain = ReadFile(domain_path);
   if (!domain.ok()) return Fail("prodg", domain.status());
-  absl::StatusOr<std::string> pairs_text = eval::ReadTextFile(pairs_path);
+  absl::StatusOr<std::string> pairs_text = ReadFile(pairs_path);
   if (!pairs_text.ok()) return Fail("prodg", pairs_text.status());
   absl::StatusOr<std::vector<eval::ProdgPair>> pairs = eval::ParsePairs(
       *pairs_text, std::filesystem::path(pairs_path).parent_path().string());

@@ -10,9 +10,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
-#include "client/eval/eval_io.h"
 #include "core/grounding/grounder_factory.h"
 #include "core/pddl/pddl.h"
+#include "core/util/file_io.h"
 #include "core/util/status_macros.h"
 
 #if SYMBOLIZER_HAVE_VLM
@@ -42,7 +42,7 @@ absl::StatusOr<GroundingDomain> LoadDomainFolder(const fs::path& root, int max_c
   d.name = root.filename().string();
   d.dir = root.string();
   const std::string domain_path = (root / "domain.pddl").string();
-  SYM_ASSIGN_OR_RETURN(std::string domain_text, ReadTextFile(domain_path));
+  SYM_ASSIGN_OR_RETURN(std::string domain_text, ReadFile(domain_path));
   SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, domain_path));
   d.vocabulary = domain.vocabulary();
   std::vector<fs::path> problems;
@@ -61,23 +61,23 @@ absl::StatusOr<GroundingDomain> LoadDomainFolder(const fs::path& root, int max_c
     for (const char* ext : {".jpg", ".jpeg", ".png"}) {
       const fs::path image = root / "observations" / (c.stem + ext);
       if (!fs::exists(image, ec)) continue;
-      SYM_ASSIGN_OR_RETURN(c.observation.image, ReadTextFile(image.string()));
+      SYM_ASSIGN_OR_RETURN(c.observation.image, ReadFile(image.string()));
       c.observation.mime_type = std::string(ext) == ".png" ? "image/png" : "image/jpeg";
       observed = true;
       break;
     }
     const fs::path text = root / "observations" / (c.stem + ".txt");
     if (!observed && fs::exists(text, ec)) {
-      SYM_ASSIGN_OR_RETURN(c.observation.text, ReadTextFile(text.string()));
+      SYM_ASSIGN_OR_RETURN(c.observation.text, ReadFile(text.string()));
       observed = true;
     }
     if (!observed) continue;  // a problem without an observation is not an instance
     const fs::path instruction = root / "instructions" / (c.stem + ".txt");
     if (fs::exists(instruction, ec)) {
-      SYM_ASSIGN_OR_RETURN(std::string t, ReadTextFile(instruction.string()));
+      SYM_ASSIGN_OR_RETURN(std::string t, ReadFile(instruction.string()));
       c.instruction = std::string(absl::StripAsciiWhitespace(t));
     }
-    SYM_ASSIGN_OR_RETURN(std::string problem_text, ReadTextFile(path.string()));
+    SYM_ASSIGN_OR_RETURN(std::string problem_text, ReadFile(path.string()));
     SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
                          pddl::ParseProblem(problem_text, domain, path.string()));
     GroundTruth truth;
@@ -296,8 +296,8 @@ absl::Status WriteGroundingReport(const std::string& out_dir, const GroundingEva
                                   const RunInfo& info) {
   nlohmann::json doc = GroundingEvalJson(result, info);
   doc["versions"] = Versions();
-  SYM_RETURN_IF_ERROR(WriteTextFile(out_dir + "/results.json", doc.dump(2) + "\n"));
-  return WriteTextFile(out_dir + "/report.md", GroundingEvalMarkdown(result, info));
+  SYM_RETURN_IF_ERROR(WriteFile(out_dir + "/results.json", doc.dump(2) + "\n"));
+  return WriteFile(out_dir + "/report.md", GroundingEvalMarkdown(result, info));
 }
 
 }  // namespace symbolizer::eval

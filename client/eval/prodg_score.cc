@@ -1,6 +1,7 @@
 #include "client/eval/prodg_score.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -8,15 +9,21 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
-#include "client/eval/eval_io.h"
 #include "client/eval/replay.h"
 #include "core/pddl/pddl.h"
 #include "core/pddl/sexpr.h"
 #include "core/pddl/validate.h"
+#include "core/util/file_io.h"
 #include "core/util/status_macros.h"
 
 namespace symbolizer::eval {
 namespace {
+
+// `path` when absolute, else `base_dir`/`path`.
+std::string ResolvePath(const std::string& base_dir, const std::string& path) {
+  if (path.empty() || path[0] == '/' || base_dir.empty()) return path;
+  return (std::filesystem::path(base_dir) / path).string();
+}
 
 using pddl::SExpr;
 
@@ -149,7 +156,7 @@ absl::StatusOr<ProdgScore> ScoreProdg(const std::string& domain_text,
   for (const ProdgPair& pair : pairs) {
     auto it = truths.find(pair.truth);
     if (it == truths.end()) {
-      SYM_ASSIGN_OR_RETURN(std::string text, ReadTextFile(pair.truth));
+      SYM_ASSIGN_OR_RETURN(std::string text, ReadFile(pair.truth));
       absl::StatusOr<pddl::Problem> problem = pddl::ParseProblem(text, domain, pair.truth);
       if (!problem.ok()) {
         return absl::InvalidArgumentError(
@@ -163,7 +170,7 @@ absl::StatusOr<ProdgScore> ScoreProdg(const std::string& domain_text,
     PairScore s;
     s.pair = pair;
     ProblemItems generated;
-    absl::StatusOr<std::string> text = ReadTextFile(pair.generated);
+    absl::StatusOr<std::string> text = ReadFile(pair.generated);
     absl::StatusOr<pddl::Problem> problem = absl::UnknownError("not read");
     if (!text.ok()) {
       s.error = std::string(text.status().message());

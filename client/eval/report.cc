@@ -8,10 +8,10 @@
 #include "absl/base/config.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/eval/eval_io.h"
 #include "client/eval/plot.h"
-#include "opencv2/core/version.hpp"
+#include "core/util/file_io.h"
 #include "core/util/status_macros.h"
+#include "opencv2/core/version.hpp"
 
 #ifndef SYMBOLIZER_VERSION
 #define SYMBOLIZER_VERSION "unknown"
@@ -222,8 +222,8 @@ absl::Status WriteReport(const std::string& out_dir, const std::vector<InstanceR
                         {"versions", Versions()},
                         {"wall_seconds", info.wall_seconds},
                         {"results", rows}};
-  SYM_RETURN_IF_ERROR(WriteTextFile(out_dir + "/results.json", doc.dump(2) + "\n"));
-  SYM_RETURN_IF_ERROR(WriteTextFile(
+  SYM_RETURN_IF_ERROR(WriteFile(out_dir + "/results.json", doc.dump(2) + "\n"));
+  SYM_RETURN_IF_ERROR(WriteFile(
       out_dir + "/report.md", sweep ? SweepMarkdown(results, info) : PlanningMarkdown(results, info)));
 
   // Search time vs problem size, one series per suite (noise-free runs only in a sweep).
@@ -248,7 +248,7 @@ absl::Status WriteReport(const std::string& out_dir, const std::vector<InstanceR
     if (!s.points.empty()) time_chart.series.push_back(std::move(s));
   }
   if (absl::StatusOr<std::string> png = DrawChartPng(time_chart); png.ok()) {
-    SYM_RETURN_IF_ERROR(WriteTextFile(out_dir + "/search_time_vs_size.png", *png));
+    SYM_RETURN_IF_ERROR(WriteFile(out_dir + "/search_time_vs_size.png", *png));
   }
 
   if (sweep) {
@@ -275,9 +275,9 @@ absl::Status WriteReport(const std::string& out_dir, const std::vector<InstanceR
       f1.series.push_back(std::move(by_f1));
     }
     SYM_ASSIGN_OR_RETURN(std::string png, DrawChartPng(success));
-    SYM_RETURN_IF_ERROR(WriteTextFile(out_dir + "/noise_sweep.png", png));
+    SYM_RETURN_IF_ERROR(WriteFile(out_dir + "/noise_sweep.png", png));
     SYM_ASSIGN_OR_RETURN(std::string png_f1, DrawChartPng(f1));
-    SYM_RETURN_IF_ERROR(WriteTextFile(out_dir + "/success_vs_f1.png", png_f1));
+    SYM_RETURN_IF_ERROR(WriteFile(out_dir + "/success_vs_f1.png", png_f1));
   }
   return absl::OkStatus();
 }

@@ -9,8 +9,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
-#include "client/eval/eval_io.h"
 #include "core/pddl/pddl.h"
+#include "core/util/file_io.h"
 #include "core/util/status_macros.h"
 
 namespace symbolizer::eval {
@@ -52,7 +52,7 @@ absl::StatusOr<std::vector<Instance>> FolderInstances(const std::string& suite,
                                                       const fs::path& dir, bool builtin_domain) {
   std::string domain;
   if (!builtin_domain) {
-    SYM_ASSIGN_OR_RETURN(domain, ReadTextFile(domain_file.string()));
+    SYM_ASSIGN_OR_RETURN(domain, ReadFile(domain_file.string()));
   }
   SYM_ASSIGN_OR_RETURN(std::vector<fs::path> files, PddlFiles(dir));
   std::vector<Instance> out;
@@ -61,7 +61,7 @@ absl::StatusOr<std::vector<Instance>> FolderInstances(const std::string& suite,
     instance.suite = suite;
     instance.group = group;
     instance.name = absl::StrCat(dir.filename().string(), "/", f.stem().string());
-    SYM_ASSIGN_OR_RETURN(std::string problem, ReadTextFile(f.string()));
+    SYM_ASSIGN_OR_RETURN(std::string problem, ReadFile(f.string()));
     instance.spec = TaskSpec{world, domain, std::move(problem), ""};
     out.push_back(std::move(instance));
   }
@@ -117,14 +117,14 @@ absl::StatusOr<std::vector<Instance>> ProdgInstances(const std::string& prodg_di
       {"blocksworld", "ProDG Blocks"}, {"cooking", "ProDG Cooking"}, {"hanoi", "ProDG Hanoi"}};
   for (const auto& [folder, group] : domains) {
     const fs::path root = fs::path(prodg_dir) / folder;
-    SYM_ASSIGN_OR_RETURN(std::string domain_text, ReadTextFile((root / "domain.pddl").string()));
+    SYM_ASSIGN_OR_RETURN(std::string domain_text, ReadFile((root / "domain.pddl").string()));
     SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
     SYM_ASSIGN_OR_RETURN(std::vector<fs::path> files, PddlFiles(root / "problems"));
     int count = 0;
     for (const fs::path& f : files) {
       if (max_per_domain > 0 && count++ >= max_per_domain) break;
       const std::string stem = f.stem().string();
-      SYM_ASSIGN_OR_RETURN(std::string problem_text, ReadTextFile(f.string()));
+      SYM_ASSIGN_OR_RETURN(std::string problem_text, ReadFile(f.string()));
       absl::StatusOr<pddl::Problem> problem = pddl::ParseProblem(problem_text, domain, f.string());
       if (!problem.ok()) return problem.status();
       std::optional<std::vector<Atom>> goal = problem->GoalLiterals();
@@ -140,7 +140,7 @@ absl::StatusOr<std::vector<Instance>> ProdgInstances(const std::string& prodg_di
       instance.engine = "astar";
       Observation observation;
       SYM_ASSIGN_OR_RETURN(observation.image,
-                           ReadTextFile((root / "observations" / (stem + ".jpg")).string()));
+                           ReadFile((root / "observations" / (stem + ".jpg")).string()));
       observation.mime_type = "image/jpeg";
       GroundTruth truth;
       truth.objects = problem->objects;
@@ -149,7 +149,7 @@ absl::StatusOr<std::vector<Instance>> ProdgInstances(const std::string& prodg_di
       observation.truth = std::move(truth);
       instance.observation = std::move(observation);
       SYM_ASSIGN_OR_RETURN(std::string instruction,
-                           ReadTextFile((root / "instructions" / (stem + ".txt")).string()));
+                           ReadFile((root / "instructions" / (stem + ".txt")).string()));
       instance.goal_text = std::string(absl::StripAsciiWhitespace(instruction));
       out.push_back(std::move(instance));
     }

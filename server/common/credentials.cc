@@ -3,7 +3,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "core/util/read_file.h"
+#include "core/util/file_io.h"
 #include "server/common/metrics.h"
 
 namespace symbolizer::server {

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
-#include "client/eval/eval_io.h"
+#include "core/util/file_io.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
@@ -46,7 +46,7 @@ TEST(EvalCommandTest, ProdgJsonHasTheIssueKeys) {
   const fs::path dir = fs::temp_directory_path() /
                        absl::StrCat("eval_command_test_", ::testing::UnitTest::GetInstance()->random_seed());
   const std::string truth = kData + "/prodg/hanoi/problems/problem2.pddl";
-  ASSERT_TRUE(WriteTextFile((dir / "pairs.tsv").string(), absl::StrCat(truth, "\t", truth, "\n")).ok());
+  ASSERT_TRUE(WriteFile((dir / "pairs.tsv").string(), absl::StrCat(truth, "\t", truth, "\n")).ok());
   ExecResult run = Exec(absl::StrCat("prodg --domain ", kData, "/prodg/hanoi/domain.pddl --pairs ",
                               (dir / "pairs.tsv").string(), " --format json"));
   ASSERT_EQ(run.code, 0) << run.out;
@@ -87,7 +87,7 @@ TEST(EvalCommandTest, GroundingPrintsPerDomainF1AsJsonAndWritesTheReport) {
     }
   }
   EXPECT_EQ(j["instances"].size(), 21u);
-  absl::StatusOr<std::string> md = ReadTextFile((dir / "out" / "report.md").string());
+  absl::StatusOr<std::string> md = ReadFile((dir / "out" / "report.md").string());
   ASSERT_TRUE(md.ok());
   EXPECT_THAT(*md, ::testing::HasSubstr("| all | 21 | 1.000 | 1.000 | 1.000 |"));
   EXPECT_TRUE(fs::exists(dir / "out" / "results.json"));

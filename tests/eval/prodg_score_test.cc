@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "client/eval/eval_io.h"
+#include "core/util/file_io.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "sim/simulator.h"
@@ -34,11 +34,11 @@ class ProdgScoreTest : public ::testing::Test {
 
   std::string Write(const std::string& name, const std::string& text) {
     const std::string path = (dir_ / name).string();
-    EXPECT_TRUE(WriteTextFile(path, text).ok());
+    EXPECT_TRUE(WriteFile(path, text).ok());
     return path;
   }
   std::string Domain(const std::string& domain) {
-    absl::StatusOr<std::string> text = ReadTextFile(kProdg + "/" + domain + "/domain.pddl");
+    absl::StatusOr<std::string> text = ReadFile(kProdg + "/" + domain + "/domain.pddl");
     EXPECT_TRUE(text.ok()) << text.status();
     return text.value_or("");
   }

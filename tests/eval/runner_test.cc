@@ -6,12 +6,12 @@
 #include <filesystem>
 
 #include "absl/strings/str_cat.h"
-#include "client/eval/eval_io.h"
 #include "client/eval/plot.h"
 #include "client/eval/replay.h"
 #include "client/eval/report.h"
 #include "client/eval/suites.h"
 #include "core/grounding/grounder_factory.h"
+#include "core/util/file_io.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "sim/simulator.h"
@@ -89,11 +89,11 @@ TEST_F(RunnerTest, OracleSolvesSpriteViplanAndProdgInstancesByTrueReplay) {
   RunInfo info;
   info.command = "test";
   ASSERT_TRUE(WriteReport(out.string(), results, info, /*sweep=*/false).ok());
-  absl::StatusOr<std::string> md = ReadTextFile((out / "report.md").string());
+  absl::StatusOr<std::string> md = ReadFile((out / "report.md").string());
   ASSERT_TRUE(md.ok());
   EXPECT_THAT(*md, ::testing::HasSubstr("| ProDG Blocks | 1.00 (2/2) | 1.00 (2/2) |"));
   EXPECT_THAT(*md, ::testing::HasSubstr("| PDDLGym Blocks | 1.00 (2/2) |"));
-  absl::StatusOr<std::string> png = ReadTextFile((out / "search_time_vs_size.png").string());
+  absl::StatusOr<std::string> png = ReadFile((out / "search_time_vs_size.png").string());
   ASSERT_TRUE(png.ok());
   EXPECT_EQ(png->substr(1, 3), "PNG");
   fs::remove_all(out);

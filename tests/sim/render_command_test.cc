@@ -94,7 +94,7 @@ TEST_F(RenderCommandTest, BadPlansNameTheStep) {
   r.plan_path = Write("syntax.txt", "(move d1 peg2)\n(move d1 & peg3)\n");
   EXPECT_THAT(RunRender(registry_, r).status().message(), testing::HasSubstr("syntax.txt:2"));
   r.plan_path = Path("missing.txt");
-  EXPECT_EQ(RunRender(registry_, r).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(RunRender(registry_, r).status().code(), absl::StatusCode::kNotFound);
   r.plan_path.clear();
   r.out_path = Path("h.gif");
   EXPECT_EQ(RunRender(registry_, r).status().code(), absl::StatusCode::kInvalidArgument);

@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
 #include <random>
-#include <sstream>
 
 #include "absl/strings/escaping.h"
 #include "absl/strings/numbers.h"
@@ -14,20 +12,13 @@
 #include "core/grounding/vlm/image.h"
 #include "core/grounding/vlm/reply_cache.h"
 #include "core/pddl/pddl.h"
+#include "core/util/file_io.h"
 #include "core/util/status_macros.h"
 
 namespace symbolizer::vlm {
 namespace {
 
 namespace fs = std::filesystem;
-
-absl::StatusOr<std::string> ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot read ", path.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // "problem10" after "problem9": compare the trailing number when both stems have one.
 bool NaturalLess(const std::string& a, const std::string& b) {
@@ -49,7 +40,7 @@ absl::StatusOr<ExampleSet> LoadExamples(const std::string& dir, int max_image_si
   if (!fs::is_directory(root, ec)) {
     return absl::NotFoundError(absl::StrCat("examples folder ", dir, " does not exist"));
   }
-  SYM_ASSIGN_OR_RETURN(std::string domain_text, ReadFile(root / "domain.pddl"));
+  SYM_ASSIGN_OR_RETURN(std::string domain_text, ReadFile((root / "domain.pddl").string()));
   SYM_ASSIGN_OR_RETURN(pddl::Domain domain,
                        pddl::ParseDomain(domain_text, (root / "domain.pddl").string()));
   ExampleSet set;
@@ -69,7 +60,7 @@ absl::StatusOr<ExampleSet> LoadExamples(const std::string& dir, int max_image_si
     for (const char* ext : {".jpg", ".jpeg", ".png"}) {
       fs::path image = root / "observations" / (stem + ext);
       if (!fs::exists(image, ec)) continue;
-      SYM_ASSIGN_OR_RETURN(std::string bytes, ReadFile(image));
+      SYM_ASSIGN_OR_RETURN(std::string bytes, ReadFile(image.string()));
       absl::StatusOr<PreparedImage> prepared = PrepareImage(bytes, max_image_side);
       if (!prepared.ok()) {
         return absl::InvalidArgumentError(
@@ -85,17 +76,17 @@ absl::StatusOr<ExampleSet> LoadExamples(const std::string& dir, int max_image_si
     if (!have_observation) {
       fs::path text = root / "observations" / (stem + ".txt");
       if (fs::exists(text, ec)) {
-        SYM_ASSIGN_OR_RETURN(ex.text, ReadFile(text));
+        SYM_ASSIGN_OR_RETURN(ex.text, ReadFile(text.string()));
         have_observation = true;
       }
     }
     if (!have_observation) continue;  // a problem without an observation is no example
     fs::path instruction = root / "instructions" / (stem + ".txt");
     if (fs::exists(instruction, ec)) {
-      SYM_ASSIGN_OR_RETURN(std::string text, ReadFile(instruction));
+      SYM_ASSIGN_OR_RETURN(std::string text, ReadFile(instruction.string()));
       ex.instruction = std::string(absl::StripAsciiWhitespace(text));
     }
-    SYM_ASSIGN_OR_RETURN(std::string problem_text, ReadFile(path));
+    SYM_ASSIGN_OR_RETURN(std::string problem_text, ReadFile(path.string()));
     SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
                          pddl::ParseProblem(problem_text, domain, path.string()));
     for (const Object& o : problem.objects) {
