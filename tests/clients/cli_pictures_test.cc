@@ -2,8 +2,6 @@
 // WritePlanPictures against a real simulator service on loopback (frames per step, and the
 // errors for a bad plan, a text world and bad file names).
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,6 +13,7 @@
 #include "gtest/gtest.h"
 #include "server/embedded/embedded_services.h"
 #include "sim/render/image.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::cli {
 namespace {
@@ -22,13 +21,6 @@ namespace {
 using ::testing::HasSubstr;
 
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 SearchProgress At(double seconds, int64_t expanded) {
   return SearchProgress{expanded, 2 * expanded, 3, seconds};
@@ -78,7 +70,7 @@ class PlanPicturesTest : public ::testing::Test {
     services_ = *std::move(services);
     simulator_ = std::make_unique<client::SimulatorClient>(
         client::MakeChannel(services_->simulator_address()));
-    spec_ = TaskSpec{"sprite-blocks", "", Slurp(kData + "blocks/problem1.pddl"), ""};
+    spec_ = TaskSpec{"sprite-blocks", "", ReadTestFile(kData + "blocks/problem1.pddl"), ""};
   }
   std::string Path(const std::string& name) {
     return ::testing::TempDir() + "/cli_pictures_test_" + name;
@@ -121,7 +113,7 @@ TEST_F(PlanPicturesTest, OneFramePerStateAlongThePlan) {
       WritePlanPictures(*simulator_, spec_, Plan({pick, put}), options, Deadline::Infinite());
   ASSERT_TRUE(frames.ok()) << frames.status();
   EXPECT_EQ(*frames, 3);
-  absl::StatusOr<cv::Mat> strip = sim::render::DecodeImage(Slurp(options.strip_path));
+  absl::StatusOr<cv::Mat> strip = sim::render::DecodeImage(ReadTestFile(options.strip_path));
   ASSERT_TRUE(strip.ok()) << strip.status();
   EXPECT_EQ(strip->cols, 3 * 64);
   // Picking up and putting down again: the first and last frames are the same scene.
@@ -137,7 +129,7 @@ TEST_F(PlanPicturesTest, OneFramePerStateAlongThePlan) {
   frames = WritePlanPictures(*simulator_, spec_, {}, options, Deadline::Infinite());
   ASSERT_TRUE(frames.ok()) << frames.status();
   EXPECT_EQ(*frames, 1);
-  EXPECT_EQ(Slurp(options.gif_path).substr(0, 6), "GIF89a");
+  EXPECT_EQ(ReadTestFile(options.gif_path).substr(0, 6), "GIF89a");
 }
 
 TEST_F(PlanPicturesTest, BadPlansWorldsAndNamesAreInvalidArguments) {
@@ -167,7 +159,7 @@ TEST_F(PlanPicturesTest, BadPlansWorldsAndNamesAreInvalidArguments) {
   EXPECT_EQ(inapplicable.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(inapplicable.status().message(), HasSubstr("plan step 2"));
 
-  const TaskSpec text{"pddl", Slurp(kData + "blocks.pddl"), Slurp(kData + "blocks/problem1.pddl"),
+  const TaskSpec text{"pddl", ReadTestFile(kData + "blocks.pddl"), ReadTestFile(kData + "blocks/problem1.pddl"),
                       ""};
   absl::StatusOr<int> text_world =
       WritePlanPictures(*simulator_, text, {}, options, Deadline::Infinite());

@@ -24,6 +24,7 @@
 
 #ifdef SYMBOLIZER_GROUND_COMMAND_LOGIC_ONLY
 #include "client/cli/ground_command.h"
+#include "tests/testing/test_files.h"
 #endif
 
 namespace symbolizer {
@@ -167,7 +168,7 @@ RunResult RunCli(const std::string& args) {
   while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) result.out.append(buffer, n);
   int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.err = ::symbolizer::testing::ReadFileOrDie(err_path);
+  result.err = ReadTestFile(err_path);
   return result;
 }
 

@@ -4,9 +4,7 @@
 #define SYMBOLIZER_TESTS_GROUNDING_GROUNDING_TEST_UTIL_H_
 
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,6 +13,7 @@
 #include "core/task/vocabulary.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::testing {
 
@@ -23,16 +22,8 @@ inline std::string ProdgDir(const std::string& domain) {
   return SharedDir() + "/data/prodg/" + domain;
 }
 
-inline std::string ReadFileOrDie(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  EXPECT_TRUE(in.good()) << "cannot read " << path;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 inline pddl::Domain LoadDomain(const std::string& path) {
-  auto domain = pddl::ParseDomain(ReadFileOrDie(path), path);
+  auto domain = pddl::ParseDomain(ReadTestFile(path), path);
   EXPECT_TRUE(domain.ok()) << domain.status();
   return domain.ok() ? *domain : pddl::Domain{};
 }
@@ -50,13 +41,13 @@ inline ProdgCase LoadCase(const pddl::Domain& domain, const std::string& dir,
                           const std::string& stem) {
   ProdgCase c;
   c.stem = stem;
-  c.image = ReadFileOrDie(dir + "/observations/" + stem + ".jpg");
-  c.instruction = ReadFileOrDie(dir + "/instructions/" + stem + ".txt");
+  c.image = ReadTestFile(dir + "/observations/" + stem + ".jpg");
+  c.instruction = ReadTestFile(dir + "/instructions/" + stem + ".txt");
   while (!c.instruction.empty() && (c.instruction.back() == '\n' || c.instruction.back() == ' ')) {
     c.instruction.pop_back();
   }
   std::string path = dir + "/problems/" + stem + ".pddl";
-  auto problem = pddl::ParseProblem(ReadFileOrDie(path), domain, path);
+  auto problem = pddl::ParseProblem(ReadTestFile(path), domain, path);
   EXPECT_TRUE(problem.ok()) << problem.status();
   if (!problem.ok()) return c;
   c.objects = problem->objects;

@@ -9,6 +9,7 @@
 
 #include "gtest/gtest.h"
 #include "tests/grounding/grounding_test_util.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::vlm {
 namespace {
@@ -20,7 +21,7 @@ std::string Encode(const cv::Mat& m, const char* ext) {
 }
 
 TEST(ImageTest, ProdgJpegStaysJpegAtItsSize) {
-  std::string raw = ::symbolizer::testing::ReadFileOrDie(
+  std::string raw = ReadTestFile(
       ::symbolizer::testing::ProdgDir("hanoi") + "/observations/problem1.jpg");
   EXPECT_EQ(SniffImageMime(raw), "image/jpeg");
   auto prepared = PrepareImage(raw, 768);

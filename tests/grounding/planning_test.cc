@@ -17,6 +17,7 @@
 #include "gtest/gtest.h"
 #include "tests/grounding/fake_vlm_server.h"
 #include "tests/grounding/grounding_test_util.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::vlm {
 namespace {
@@ -142,7 +143,7 @@ TEST(PlanWireTest, OpenAiAndGeminiRequestsCarryImageGoalActionsAndTheEnum) {
   Vocabulary v = Blocks();
   std::vector<Object> objects = BlockObjects(3);
   std::vector<GroundAction> actions = BlockActions(v, 3);
-  const std::string image = ::symbolizer::testing::ReadFileOrDie(
+  const std::string image = ReadTestFile(
       ::symbolizer::testing::ProdgDir("blocksworld") + "/observations/problem1.jpg");
   Observation scene;
   scene.image = image;

@@ -15,6 +15,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/grounding/grounding_test_util.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::vlm {
 namespace {
@@ -280,7 +281,7 @@ TEST(SchemaTest, ReportSchemaSizes) {
     Vocabulary v = domain.vocabulary();
     std::vector<Object> largest;
     for (const auto& file : std::filesystem::directory_iterator(e.problems)) {
-      std::string text = ::symbolizer::testing::ReadFileOrDie(file.path().string());
+      std::string text = ReadTestFile(file.path().string());
       auto problem = pddl::ParseProblem(text, domain, file.path().string());
       ASSERT_TRUE(problem.ok()) << problem.status();
       if (problem->objects.size() > largest.size()) largest = problem->objects;

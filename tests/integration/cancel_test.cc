@@ -6,10 +6,8 @@
 // Plan's deadline must reach every child call and end the search when it passes.
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -25,18 +23,12 @@
 #include "server/planner/planner_service.h"
 #include "symbolizer/v1/planner.grpc.pb.h"
 #include "tests/integration/server_process.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
 const std::string kBin = std::string(SYMBOLIZER_BINARY_DIR) + "/server/";
@@ -150,8 +142,8 @@ class CancelTest : public ::testing::Test {
   static v1::PlanRequest EndlessRequest() {
     v1::PlanRequest request;
     request.set_world("pddl");
-    request.set_domain_pddl(Slurp(kData + "blocks_medium.pddl"));
-    request.set_problem_pddl(Slurp(kData + "blocks_medium/problem10.pddl"));
+    request.set_domain_pddl(ReadTestFile(kData + "blocks_medium.pddl"));
+    request.set_problem_pddl(ReadTestFile(kData + "blocks_medium/problem10.pddl"));
     request.mutable_ground_observation()->set_value(false);
     request.set_engine("bfs");
     return request;

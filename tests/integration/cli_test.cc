@@ -20,6 +20,7 @@
 #include "nlohmann/json.hpp"
 #include "server/embedded/embedded_services.h"
 #include "sim/render/image.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer {
 namespace {
@@ -34,13 +35,6 @@ struct CliRun {
   std::string out;
   std::string err;
 };
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "/cli_test_" + std::to_string(getpid()) + "_" + name;
@@ -57,7 +51,7 @@ CliRun Symbolizer(const std::string& args) {
   while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) run.out.append(buffer, n);
   const int status = pclose(pipe);
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.err = Slurp(err_path);
+  run.err = ReadTestFile(err_path);
   return run;
 }
 
@@ -249,7 +243,7 @@ TEST(CliTest, PictureStripAndGifOfASpriteBlocksPlan) {
   ASSERT_GT(frames, 2);
   EXPECT_THAT(run.err, HasSubstr("wrote " + strip + " (" + std::to_string(frames) + " frames)"));
 
-  absl::StatusOr<cv::Mat> picture = sim::render::DecodeImage(Slurp(strip));
+  absl::StatusOr<cv::Mat> picture = sim::render::DecodeImage(ReadTestFile(strip));
   ASSERT_TRUE(picture.ok()) << picture.status();
   EXPECT_EQ(picture->cols, frames * 120);
   EXPECT_EQ(picture->rows, 120);  // sprite-blocks frames are square
@@ -270,7 +264,7 @@ TEST(CliTest, PictureStripAndGifOfASpriteBlocksPlan) {
                            "blocks/problem1.pddl --quiet --picture_strip " + strip +
                            " --strip_columns 2 --frame_width 120");
   ASSERT_EQ(rows.exit_code, 0) << rows.err;
-  picture = sim::render::DecodeImage(Slurp(strip));
+  picture = sim::render::DecodeImage(ReadTestFile(strip));
   ASSERT_TRUE(picture.ok()) << picture.status();
   const int row_count = (frames + 1) / 2;
   EXPECT_EQ(picture->cols, 2 * 120 + 3 * 8);

@@ -1,8 +1,6 @@
 // The three services in one process (EmbeddedServices, the CLI's default), over real loopback
 // gRPC: remote Expand is byte-identical to in-process Expand, symbolic starts and goal atoms
 // plan, budgets end as outcomes, and engines are listed.
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "client/channel.h"
@@ -13,21 +11,15 @@
 #include "proto/convert/convert.h"
 #include "server/embedded/embedded_services.h"
 #include "sim/simulator.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer {
 namespace {
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
 
 TaskSpec BlocksSpec(const std::string& problem) {
-  return TaskSpec{"pddl", Slurp(kData + "blocks.pddl"), Slurp(kData + "blocks/" + problem), ""};
+  return TaskSpec{"pddl", ReadTestFile(kData + "blocks.pddl"), ReadTestFile(kData + "blocks/" + problem), ""};
 }
 
 class EmbeddedTest : public ::testing::Test {

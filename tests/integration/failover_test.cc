@@ -6,9 +6,7 @@
 // UNAVAILABLE. Also the task-key contract of Expand.
 #include <signal.h>
 
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include "client/channel.h"
@@ -17,16 +15,10 @@
 #include "proto/convert/convert.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 #include "tests/integration/server_process.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer {
 namespace {
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
 const std::string kBin = std::string(SYMBOLIZER_BINARY_DIR) + "/server/";
@@ -37,8 +29,8 @@ const std::string kBin = std::string(SYMBOLIZER_BINARY_DIR) + "/server/";
 v1::PlanRequest SlowRequest() {
   v1::PlanRequest request;
   request.set_world("pddl");
-  request.set_domain_pddl(Slurp(kData + "blocks_medium.pddl"));
-  request.set_problem_pddl(Slurp(kData + "blocks_medium/problem1.pddl"));
+  request.set_domain_pddl(ReadTestFile(kData + "blocks_medium.pddl"));
+  request.set_problem_pddl(ReadTestFile(kData + "blocks_medium/problem1.pddl"));
   request.mutable_ground_observation()->set_value(false);
   request.set_engine("gbfs");
   return request;

@@ -1,9 +1,7 @@
 // The three real service binaries on loopback ports: plan a PDDLGym blocks problem through
 // planner -> grounder + simulator, replay the plan independently, check health and reflection
 // of every server, bad requests (INVALID_ARGUMENT / NOT_FOUND), and SIGTERM shutdown (exit 0).
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include "client/channel.h"
@@ -14,18 +12,12 @@
 #include "gtest/gtest.h"
 #include "proto/convert/convert.h"
 #include "tests/integration/server_process.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer {
 namespace {
 
 using ::testing::HasSubstr;
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
 const std::string kBin = std::string(SYMBOLIZER_BINARY_DIR) + "/server/";
@@ -53,8 +45,8 @@ class ServicesTest : public ::testing::Test {
   static v1::PlanRequest BlocksRequest(const std::string& problem) {
     v1::PlanRequest request;
     request.set_world("pddl");
-    request.set_domain_pddl(Slurp(kData + "blocks.pddl"));
-    request.set_problem_pddl(Slurp(kData + "blocks/" + problem));
+    request.set_domain_pddl(ReadTestFile(kData + "blocks.pddl"));
+    request.set_problem_pddl(ReadTestFile(kData + "blocks/" + problem));
     return request;
   }
 
@@ -173,7 +165,7 @@ TEST_F(ServicesTest, SimulatorRejectsBadInput) {
   TaskSpec unknown{"no-such-world", "", "", ""};
   EXPECT_EQ(sim.Reset(unknown, false, Deadline::In(absl::Seconds(30))).status().code(),
             absl::StatusCode::kNotFound);
-  TaskSpec spec{"pddl", Slurp(kData + "blocks.pddl"), Slurp(kData + "blocks/problem1.pddl"), ""};
+  TaskSpec spec{"pddl", ReadTestFile(kData + "blocks.pddl"), ReadTestFile(kData + "blocks/problem1.pddl"), ""};
   absl::StatusOr<ResetResult> reset = sim.Reset(spec, false, Deadline::In(absl::Seconds(30)));
   ASSERT_TRUE(reset.ok()) << reset.status();
   // A state of the wrong size, and an action id outside the action space.

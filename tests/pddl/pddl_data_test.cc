@@ -15,14 +15,13 @@
 #include "gtest/gtest.h"
 #include "sim/pddl/pddl_world.h"
 #include "tests/pddl/test_util.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::pddl {
 namespace {
 
 namespace fs = std::filesystem;
 using testing::Bfs;
-using testing::ReadFileOrDie;
-using testing::SharedData;
 
 struct Pair {
   std::string domain;
@@ -52,7 +51,7 @@ std::vector<Pair> PairsOf(const std::string& domain, const std::string& dir, boo
 }
 
 std::shared_ptr<const sim::PddlTask> CompileOrFail(const Pair& p) {
-  TaskSpec spec{"pddl", ReadFileOrDie(p.domain), ReadFileOrDie(p.problem), ""};
+  TaskSpec spec{"pddl", ReadTestFile(p.domain), ReadTestFile(p.problem), ""};
   auto task = sim::PddlTask::Compile(spec, p.domain, p.problem);
   EXPECT_TRUE(task.ok()) << p.problem << ": " << task.status();
   return task.ok() ? *task : nullptr;
@@ -61,7 +60,7 @@ std::shared_ptr<const sim::PddlTask> CompileOrFail(const Pair& p) {
 std::vector<Pair> ProdgPairs() {
   std::vector<Pair> out;
   for (const char* d : {"blocksworld", "cooking", "hanoi"}) {
-    std::string base = SharedData(std::string("prodg/") + d);
+    std::string base = SharedDataPath(std::string("prodg/") + d);
     auto v = PairsOf(base + "/domain.pddl", base + "/problems", false);
     out.insert(out.end(), v.begin(), v.end());
   }
@@ -71,12 +70,12 @@ std::vector<Pair> ProdgPairs() {
 std::vector<Pair> PddlgymTrainPairs() {
   std::vector<Pair> out;
   for (const char* n : {"blocks", "blocks_operator_actions", "hanoi", "hanoi_operator_actions"}) {
-    std::string base = SharedData(std::string("pddlgym/") + n);
+    std::string base = SharedDataPath(std::string("pddlgym/") + n);
     auto v = PairsOf(base + ".pddl", base, false);
     out.insert(out.end(), v.begin(), v.end());
   }
-  auto v = PairsOf(SharedData("pddlgym/blocks_operator_actions.pddl"),
-                   SharedData("pddlgym/blocks_subgoal_problems_train"), false);
+  auto v = PairsOf(SharedDataPath("pddlgym/blocks_operator_actions.pddl"),
+                   SharedDataPath("pddlgym/blocks_subgoal_problems_train"), false);
   out.insert(out.end(), v.begin(), v.end());
   return out;
 }
@@ -210,7 +209,7 @@ TEST(PddlDataTest, ProdgAndPddlgymProblemsSolveByBfs) {
 }
 
 TEST(PddlDataTest, BlocksMediumCompiles) {
-  auto pairs = PairsOf(SharedData("pddlgym/blocks_medium.pddl"), SharedData("pddlgym/blocks_medium"),
+  auto pairs = PairsOf(SharedDataPath("pddlgym/blocks_medium.pddl"), SharedDataPath("pddlgym/blocks_medium"),
                        false);
   ASSERT_EQ(pairs.size(), 40u);
   for (const Pair& p : pairs) {
@@ -222,7 +221,7 @@ TEST(PddlDataTest, BlocksMediumCompiles) {
 }
 
 TEST(PddlDataTest, ViplanSimpleBfsLengths) {
-  std::string base = SharedData("viplan/blocksworld");
+  std::string base = SharedDataPath("viplan/blocksworld");
   auto pairs = PairsOf(base + "/domain.pddl", base + "/problems/simple", false);
   ASSERT_EQ(pairs.size(), 25u);
   std::vector<size_t> lengths;
@@ -241,7 +240,7 @@ TEST(PddlDataTest, ViplanSimpleBfsLengths) {
 }
 
 TEST(PddlDataTest, ViplanOtherProblemsCompile) {
-  std::string base = SharedData("viplan/blocksworld");
+  std::string base = SharedDataPath("viplan/blocksworld");
   std::vector<Pair> pairs = PairsOf(base + "/domain.pddl", base + "/problems", true);
   auto extra = PairsOf(base + "/domain.pddl", base + "/extra", false);
   pairs.insert(pairs.end(), extra.begin(), extra.end());
@@ -250,7 +249,7 @@ TEST(PddlDataTest, ViplanOtherProblemsCompile) {
 }
 
 TEST(PddlDataTest, HouseholdTasksParseAndGround) {
-  std::string base = SharedData("viplan/household");
+  std::string base = SharedDataPath("viplan/household");
   auto pairs = PairsOf(base + "/domain.pddl", base + "/simple", false);
   ASSERT_EQ(pairs.size(), 5u);
   for (const Pair& p : pairs) {
@@ -271,11 +270,11 @@ std::vector<Pair> AllSmallPairs() {
   std::vector<Pair> pairs = ProdgPairs();
   std::vector<Pair> gym = PddlgymTrainPairs();
   pairs.insert(pairs.end(), gym.begin(), gym.end());
-  std::string vb = SharedData("viplan/blocksworld");
+  std::string vb = SharedDataPath("viplan/blocksworld");
   for (const auto& v : {PairsOf(vb + "/domain.pddl", vb + "/problems", true),
                         PairsOf(vb + "/domain.pddl", vb + "/extra", false),
-                        PairsOf(SharedData("viplan/household/domain.pddl"),
-                                SharedData("viplan/household/simple"), false)}) {
+                        PairsOf(SharedDataPath("viplan/household/domain.pddl"),
+                                SharedDataPath("viplan/household/simple"), false)}) {
     pairs.insert(pairs.end(), v.begin(), v.end());
   }
   return pairs;

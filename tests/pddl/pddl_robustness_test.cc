@@ -11,13 +11,12 @@
 #include "gtest/gtest.h"
 #include "sim/pddl/pddl_world.h"
 #include "tests/pddl/test_util.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::pddl {
 namespace {
 
 using ::testing::HasSubstr;
-using testing::ReadFileOrDie;
-using testing::SharedData;
 
 std::string Mutate(std::string text, std::mt19937& rng) {
   static constexpr char kAlphabet[] = "()?-: ;\nabcxyz=0";
@@ -52,8 +51,8 @@ TEST(PddlRobustnessTest, MutatedFilesCompileOrFailCleanly) {
   std::mt19937 rng(12345);
   int ok = 0, failed = 0;
   for (const Source& s : sources) {
-    std::string domain = ReadFileOrDie(SharedData(s.domain));
-    std::string problem = ReadFileOrDie(SharedData(s.problem));
+    std::string domain = ReadTestFile(SharedDataPath(s.domain));
+    std::string problem = ReadTestFile(SharedDataPath(s.problem));
     ASSERT_FALSE(domain.empty());
     ASSERT_FALSE(problem.empty());
     for (int i = 0; i < 150; ++i) {

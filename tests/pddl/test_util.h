@@ -3,28 +3,16 @@
 #ifndef SYMBOLIZER_TESTS_PDDL_TEST_UTIL_H_
 #define SYMBOLIZER_TESTS_PDDL_TEST_UTIL_H_
 
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/hash/hash.h"
 #include "sim/pddl/pddl_world.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::pddl::testing {
-
-inline std::string ReadFileOrDie(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-inline std::string SharedData(const std::string& rel) {
-  return std::string(SYMBOLIZER_SHARED_DIR) + "/data/" + rel;
-}
 
 // Shortest plan (action ids) to a goal state, or nullopt when none within `max_states`.
 inline std::optional<std::vector<ActionId>> Bfs(const sim::PddlTask& task,

@@ -4,8 +4,6 @@
 // state; goal literals, goal text, the problem's goal) and the error codes.
 #include "core/planner/planner.h"
 
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,6 +12,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "sim/simulator.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer {
 namespace {
@@ -22,13 +21,6 @@ using ::testing::HasSubstr;
 
 std::string DataPath(const std::string& rel) {
   return std::string(SYMBOLIZER_SHARED_DIR) + "/data/" + rel;
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 struct Case {
@@ -78,8 +70,8 @@ class PlannerTest : public ::testing::Test {
   PlanRequest Request(const Case& c) {
     PlanRequest request;
     request.world = "pddl";
-    request.domain_pddl = ReadFile(DataPath(c.domain));
-    request.problem_pddl = ReadFile(DataPath(c.problem));
+    request.domain_pddl = ReadTestFile(DataPath(c.domain));
+    request.problem_pddl = ReadTestFile(DataPath(c.problem));
     return request;
   }
 
@@ -177,7 +169,7 @@ TEST_F(PlannerTest, ClientObservationWithGoalTextUsesTheOracleTruth) {
   request.world = "pddl";
   request.domain_pddl = scene.domain_pddl;
   request.observation = reset->observation;
-  request.goal_text = ReadFile(DataPath(c.instruction));
+  request.goal_text = ReadTestFile(DataPath(c.instruction));
   ASSERT_FALSE(request.goal_text.empty());
   auto result = planner_.Plan(request, Control());
   ASSERT_TRUE(result.ok()) << result.status();
@@ -194,7 +186,7 @@ TEST_F(PlannerTest, SceneWithGoalText) {
   const Case c{"prodg/hanoi/domain.pddl", "prodg/hanoi/problems/problem2.pddl",
                "prodg/hanoi/instructions/problem2.txt"};
   PlanRequest request = Request(c);
-  request.goal_text = ReadFile(DataPath(c.instruction));
+  request.goal_text = ReadTestFile(DataPath(c.instruction));
   auto result = planner_.Plan(request, Control());
   ASSERT_TRUE(result.ok()) << result.status();
   EXPECT_EQ(result->outcome, SearchOutcome::kSolved);

@@ -8,13 +8,13 @@
 #include "gtest/gtest.h"
 #include "sim/generators/instance_generators.h"
 #include "tests/search/pddl_fixture.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::sim {
 namespace {
 
 using testing_search::CompileText;
 using testing_search::Pddlgym;
-using testing_search::ReadFile;
 using testing_search::ValidatesByReplay;
 using testing_search::WorldSuccessors;
 
@@ -39,8 +39,8 @@ TEST(RandomTowers, PartitionOfAllBlocksDeterministic) {
 }
 
 TEST(BlocksGenerator, BothStylesParseWithTheirDomainAndHaveTheRightShape) {
-  const std::string gym_domain = ReadFile(Pddlgym("blocks.pddl"));
-  const std::string op_domain = ReadFile(Pddlgym("blocks_operator_actions.pddl"));
+  const std::string gym_domain = ReadTestFile(Pddlgym("blocks.pddl"));
+  const std::string op_domain = ReadTestFile(Pddlgym("blocks_operator_actions.pddl"));
   ASSERT_FALSE(gym_domain.empty());
   for (int n : {1, 4, 10, 40}) {
     for (BlocksStyle style : {BlocksStyle::kPddlGym, BlocksStyle::kOperatorActions}) {
@@ -75,7 +75,7 @@ TEST(BlocksGenerator, BothStylesParseWithTheirDomainAndHaveTheRightShape) {
 }
 
 TEST(BlocksGenerator, SmallInstancesSolveOptimallyAndValidate) {
-  const std::string domain = ReadFile(Pddlgym("blocks.pddl"));
+  const std::string domain = ReadTestFile(Pddlgym("blocks.pddl"));
   for (uint64_t seed = 0; seed < 4; ++seed) {
     auto task = CompileText(domain, *GenerateBlocksProblem(5, seed));
     ASSERT_TRUE(task.ok()) << task.status();
@@ -94,7 +94,7 @@ TEST(BlocksGenerator, SmallInstancesSolveOptimallyAndValidate) {
 // bits). Runs are the same run to run, with batches of 1 and 16; bfws solves it, and every plan
 // found replays.
 TEST(BlocksGenerator, LargeStatesInternedSolveAndRepeat) {
-  auto task = CompileText(ReadFile(Pddlgym("blocks.pddl")),
+  auto task = CompileText(ReadTestFile(Pddlgym("blocks.pddl")),
                           *GenerateBlocksProblem(24, 1, BlocksStyle::kPddlGym));
   ASSERT_TRUE(task.ok()) << task.status();
   ASSERT_GE((*task)->info().words_per_state(), 16u);
@@ -119,8 +119,8 @@ TEST(BlocksGenerator, LargeStatesInternedSolveAndRepeat) {
 }
 
 TEST(HanoiGenerator, ParsesAndHasOptimalLengthTwoToTheNMinusOne) {
-  const std::string gym_domain = ReadFile(Pddlgym("hanoi.pddl"));
-  const std::string op_domain = ReadFile(Pddlgym("hanoi_operator_actions.pddl"));
+  const std::string gym_domain = ReadTestFile(Pddlgym("hanoi.pddl"));
+  const std::string op_domain = ReadTestFile(Pddlgym("hanoi_operator_actions.pddl"));
   for (int n = 1; n <= 6; ++n) {
     for (HanoiStyle style : {HanoiStyle::kPddlGym, HanoiStyle::kOperatorActions}) {
       absl::StatusOr<std::string> text = GenerateHanoiProblem(n, style);
@@ -142,7 +142,7 @@ TEST(HanoiGenerator, ParsesAndHasOptimalLengthTwoToTheNMinusOne) {
   }
   // The 3-disk instance matches PDDLGym's own hanoi problem0 up to formatting: same facts.
   auto ours = CompileText(gym_domain, *GenerateHanoiProblem(3));
-  auto theirs = CompileText(gym_domain, ReadFile(Pddlgym("hanoi/problem0.pddl")));
+  auto theirs = CompileText(gym_domain, ReadTestFile(Pddlgym("hanoi/problem0.pddl")));
   ASSERT_TRUE(ours.ok() && theirs.ok());
   auto sorted = [](std::vector<Atom> v) {
     std::sort(v.begin(), v.end());

@@ -4,23 +4,15 @@
 #ifndef SYMBOLIZER_TESTS_SEARCH_PDDL_FIXTURE_H_
 #define SYMBOLIZER_TESTS_SEARCH_PDDL_FIXTURE_H_
 
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/successor/successor_generator.h"
 #include "sim/pddl/pddl_world.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::testing_search {
-
-inline std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 inline std::string Pddlgym(const std::string& rel) {
   return std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/" + rel;

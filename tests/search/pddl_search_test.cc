@@ -7,13 +7,13 @@
 #include "core/search/search.h"
 #include "gtest/gtest.h"
 #include "tests/search/pddl_fixture.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer {
 namespace {
 
 using testing_search::CompileText;
 using testing_search::Pddlgym;
-using testing_search::ReadFile;
 using testing_search::ValidatesByReplay;
 using testing_search::WorldSuccessors;
 
@@ -31,7 +31,7 @@ std::vector<Problem> Problems(const std::string& folder, const std::string& doma
   std::sort(files.begin(), files.end());
   for (const std::string& f : files) {
     out.push_back({folder + "/" + std::filesystem::path(f).filename().string(),
-                   ReadFile(Pddlgym(domain_file)), ReadFile(f)});
+                   ReadTestFile(Pddlgym(domain_file)), ReadTestFile(f)});
   }
   return out;
 }
@@ -116,7 +116,7 @@ TEST(PddlSearch, BfwsSolvesBlocksMedium) {
 }
 
 TEST(PddlSearch, SameResultRunToRun) {
-  auto task = CompileText(ReadFile(Pddlgym("blocks.pddl")), ReadFile(Pddlgym("blocks/problem9.pddl")));
+  auto task = CompileText(ReadTestFile(Pddlgym("blocks.pddl")), ReadTestFile(Pddlgym("blocks/problem9.pddl")));
   ASSERT_TRUE(task.ok());
   for (const EngineInfo& e : ListEngines()) {
     WorldSuccessors a(*task, 4), b(*task, 4);

@@ -2,9 +2,7 @@
 // client::RemoteSimulator's Expand RPCs) against the same search in-process: for several engines
 // and small instances the outcome, the plan and the expanded / generated / duplicate counts are
 // identical, and the plan replays through the service's Step.
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,16 +12,10 @@
 #include "server/embedded/embedded_services.h"
 #include "sim/generators/instance_generators.h"
 #include "sim/simulator.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer {
 namespace {
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
 
@@ -33,12 +25,12 @@ struct Instance {
 };
 
 std::vector<Instance> Instances() {
-  const std::string blocks = Slurp(kData + "blocks.pddl");
-  const std::string hanoi = Slurp(kData + "hanoi.pddl");
+  const std::string blocks = ReadTestFile(kData + "blocks.pddl");
+  const std::string hanoi = ReadTestFile(kData + "hanoi.pddl");
   return {
       {"pddlgym/blocks/problem5",
-       TaskSpec{"pddl", blocks, Slurp(kData + "blocks/problem5.pddl"), ""}},
-      {"pddlgym/hanoi/problem1", TaskSpec{"pddl", hanoi, Slurp(kData + "hanoi/problem1.pddl"), ""}},
+       TaskSpec{"pddl", blocks, ReadTestFile(kData + "blocks/problem5.pddl"), ""}},
+      {"pddlgym/hanoi/problem1", TaskSpec{"pddl", hanoi, ReadTestFile(kData + "hanoi/problem1.pddl"), ""}},
       {"gen-blocks-6-s3", TaskSpec{"pddl", blocks, *sim::GenerateBlocksProblem(6, 3), ""}},
       {"gen-hanoi-4", TaskSpec{"pddl", hanoi, *sim::GenerateHanoiProblem(4), ""}},
   };

@@ -9,9 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -32,18 +30,12 @@
 #include "server/planner/planner_service.h"
 #include "server/simulator/simulator_service.h"
 #include "sim/simulator.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer {
 namespace {
 
 using nlohmann::json;
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
 
@@ -157,8 +149,8 @@ class ObservabilityTest : public ::testing::Test {
 
   PlanRequest BlocksRequest() {
     PlanRequest request;
-    request.domain_pddl = Slurp(kData + "blocks.pddl");
-    request.problem_pddl = Slurp(kData + "blocks/problem1.pddl");
+    request.domain_pddl = ReadTestFile(kData + "blocks.pddl");
+    request.problem_pddl = ReadTestFile(kData + "blocks/problem1.pddl");
     return request;
   }
 

@@ -12,11 +12,11 @@
 #include "sim/render/image.h"
 #include "sim/sprite/sprite_worlds.h"
 #include "tests/sim/world_test_util.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::cli {
 namespace {
 
-using sim::testing_util::ReadFile;
 using sim::testing_util::SharedPath;
 
 class RenderCommandTest : public ::testing::Test {
@@ -45,13 +45,13 @@ TEST_F(RenderCommandTest, InitialStateImage) {
   auto written = RunRender(registry_, r);
   ASSERT_TRUE(written.ok()) << written.status();
   EXPECT_THAT(*written, testing::ElementsAre(r.out_path));
-  auto image = sim::render::DecodeImage(ReadFile(r.out_path));
+  auto image = sim::render::DecodeImage(ReadTestFile(r.out_path));
   ASSERT_TRUE(image.ok());
   EXPECT_EQ(image->size(), cv::Size(480, 480));
   r.out_path = Path("init.jpg");
   r.width = 240;
   ASSERT_TRUE(RunRender(registry_, r).ok());
-  const std::string jpeg = ReadFile(r.out_path);
+  const std::string jpeg = ReadTestFile(r.out_path);
   EXPECT_EQ(jpeg.substr(0, 2), std::string("\xff\xd8", 2));
   EXPECT_EQ(sim::render::DecodeImage(jpeg)->size(), cv::Size(240, 240));
 }
@@ -70,10 +70,10 @@ TEST_F(RenderCommandTest, PlanGivesOneImagePerStepAndAStrip) {
   EXPECT_EQ((*written)[0], Path("run_step000.png"));
   EXPECT_EQ((*written)[3], Path("run_step003.png"));
   for (size_t i = 0; i < 4; ++i) {
-    EXPECT_EQ(sim::render::DecodeImage(ReadFile((*written)[i]))->size(), cv::Size(600, 400));
+    EXPECT_EQ(sim::render::DecodeImage(ReadTestFile((*written)[i]))->size(), cv::Size(600, 400));
   }
-  EXPECT_NE(ReadFile((*written)[0]), ReadFile((*written)[1]));
-  auto strip = sim::render::DecodeImage(ReadFile(r.out_path));
+  EXPECT_NE(ReadTestFile((*written)[0]), ReadTestFile((*written)[1]));
+  auto strip = sim::render::DecodeImage(ReadTestFile(r.out_path));
   ASSERT_TRUE(strip.ok());
   EXPECT_EQ(strip->cols, 4 * 600 + 5 * 8);
   EXPECT_EQ(strip->rows, 400 + 2 * 8);
@@ -111,13 +111,13 @@ TEST_F(RenderCommandTest, HanoiAndBlocksPlans) {
   r.out_path = Path("hanoi.png");
   auto written = RunRender(registry_, r);
   ASSERT_TRUE(written.ok()) << written.status();
-  EXPECT_EQ(sim::render::DecodeImage(ReadFile(r.out_path))->rows, 225 + 16);
+  EXPECT_EQ(sim::render::DecodeImage(ReadTestFile(r.out_path))->rows, 225 + 16);
   r.world = "sprite-blocks";
   r.problem_path = SharedPath("data/pddlgym/blocks/problem3.pddl");
   r.plan_path = Write("blocks.txt", "");
   r.out_path = Path("blocks.png");
   ASSERT_TRUE(RunRender(registry_, r).ok());  // an empty plan renders the initial state only
-  EXPECT_EQ(sim::render::DecodeImage(ReadFile(r.out_path))->size(), cv::Size(480, 480));
+  EXPECT_EQ(sim::render::DecodeImage(ReadTestFile(r.out_path))->size(), cv::Size(480, 480));
 }
 
 TEST_F(RenderCommandTest, TextWorldWritesDescriptions) {
@@ -133,7 +133,7 @@ TEST_F(RenderCommandTest, TextWorldWritesDescriptions) {
     written = RunRender(registry_, r);
   }
   ASSERT_TRUE(written.ok()) << written.status();
-  const std::string text = ReadFile(r.out_path);
+  const std::string text = ReadTestFile(r.out_path);
   EXPECT_THAT(text, testing::HasSubstr("door_1 is open."));
   EXPECT_THAT(text, testing::HasSubstr("door_1 is closed."));
 }

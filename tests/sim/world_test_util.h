@@ -3,23 +3,15 @@
 #ifndef SYMBOLIZER_TESTS_SIM_WORLD_TEST_UTIL_H_
 #define SYMBOLIZER_TESTS_SIM_WORLD_TEST_UTIL_H_
 
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
 #include "sim/world/world.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::sim::testing_util {
-
-inline std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 inline std::string SharedPath(const std::string& relative) {
   return std::string(SYMBOLIZER_SHARED_DIR) + "/" + relative;

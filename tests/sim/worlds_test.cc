@@ -15,12 +15,12 @@
 #include "sim/viplan/household.h"
 #include "sim/viplan/viplan_worlds.h"
 #include "tests/sim/world_test_util.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::sim {
 namespace {
 
 using testing_util::BfsPlan;
-using testing_util::ReadFile;
 using testing_util::SharedPath;
 
 std::vector<std::string> PddlFiles(const std::string& dir) {
@@ -67,10 +67,10 @@ cv::Mat Image(const WorldTask& task, const State& s, RenderOptions options = {})
 
 TEST(SpriteWorldsTest, PddlgymTrainProblemsSolveWithBuiltinAndGivenDomain) {
   SpriteWorld world(SpriteKind::kBlocks);
-  const std::string domain = ReadFile(SharedPath("data/pddlgym/blocks.pddl"));
+  const std::string domain = ReadTestFile(SharedPath("data/pddlgym/blocks.pddl"));
   for (const std::string& file : PddlFiles("data/pddlgym/blocks")) {
     for (const std::string& d : {std::string(), domain}) {
-      auto task = MustCompile(world, TaskSpec{"sprite-blocks", d, ReadFile(file), ""});
+      auto task = MustCompile(world, TaskSpec{"sprite-blocks", d, ReadTestFile(file), ""});
       ASSERT_NE(task, nullptr) << file;
       auto plan = BfsPlan(*task);
       ASSERT_TRUE(plan.has_value()) << file;
@@ -78,16 +78,16 @@ TEST(SpriteWorldsTest, PddlgymTrainProblemsSolveWithBuiltinAndGivenDomain) {
     }
   }
   // The operator-actions variant (0-ary handempty, no robot) draws and plans too.
-  const std::string ops = ReadFile(SharedPath("data/pddlgym/blocks_operator_actions.pddl"));
+  const std::string ops = ReadTestFile(SharedPath("data/pddlgym/blocks_operator_actions.pddl"));
   for (const std::string& file : PddlFiles("data/pddlgym/blocks_operator_actions")) {
-    auto task = MustCompile(world, TaskSpec{"sprite-blocks", ops, ReadFile(file), ""});
+    auto task = MustCompile(world, TaskSpec{"sprite-blocks", ops, ReadTestFile(file), ""});
     ASSERT_NE(task, nullptr);
     EXPECT_TRUE(BfsPlan(*task).has_value()) << file;
     EXPECT_EQ(Image(*task, task->info().initial).size(), cv::Size(480, 480));
   }
   SpriteWorld hanoi(SpriteKind::kHanoi);
   for (const std::string& file : PddlFiles("data/pddlgym/hanoi")) {
-    auto task = MustCompile(hanoi, TaskSpec{"sprite-hanoi", "", ReadFile(file), ""});
+    auto task = MustCompile(hanoi, TaskSpec{"sprite-hanoi", "", ReadTestFile(file), ""});
     ASSERT_NE(task, nullptr);
     auto plan = BfsPlan(*task);
     ASSERT_TRUE(plan.has_value()) << file;
@@ -193,13 +193,13 @@ TEST(SpriteWorldsTest, RenderOptionsAndRejections) {
 TEST(ViplanWorldsTest, SimpleSplitSolvableWithOptimalLengthsAndReferencePlansValid) {
   ViplanBlocksWorld world;
   const nlohmann::json metadata = nlohmann::json::parse(
-      ReadFile(SharedPath("data/viplan/blocksworld/problems/simple/metadata.json")), nullptr,
+      ReadTestFile(SharedPath("data/viplan/blocksworld/problems/simple/metadata.json")), nullptr,
       false);
   ASSERT_FALSE(metadata.is_discarded());
   int files = 0;
   for (const std::string& file : PddlFiles("data/viplan/blocksworld/problems/simple")) {
     ++files;
-    auto task = MustCompile(world, TaskSpec{"viplan-blocks", "", ReadFile(file), ""});
+    auto task = MustCompile(world, TaskSpec{"viplan-blocks", "", ReadTestFile(file), ""});
     ASSERT_NE(task, nullptr);
     auto plan = BfsPlan(*task);
     ASSERT_TRUE(plan.has_value()) << file;
@@ -223,7 +223,7 @@ TEST(ViplanWorldsTest, ColumnsImageShowsBlocksInTheirColumns) {
       world,
       TaskSpec{
           "viplan-blocks", "",
-          ReadFile(SharedPath("data/viplan/blocksworld/problems/simple/simple_problem_3.pddl")),
+          ReadTestFile(SharedPath("data/viplan/blocksworld/problems/simple/simple_problem_3.pddl")),
           ""});
   ASSERT_NE(task, nullptr);
   cv::Mat image = Image(*task, task->info().initial);
@@ -288,7 +288,7 @@ TEST(ViplanWorldsTest, HouseholdSimpleTasksSolvableWithTextObservations) {
 
 TEST(ViplanWorldsTest, SceneGeneratorFollowsItsRules) {
   auto domain =
-      pddl::ParseDomain(ReadFile(SharedPath("data/viplan/household/domain.pddl")), "domain");
+      pddl::ParseDomain(ReadTestFile(SharedPath("data/viplan/household/domain.pddl")), "domain");
   ASSERT_TRUE(domain.ok()) << domain.status();
   const std::string text = R"((define (problem p) (:domain igibson)
       (:objects apple_1 knife_1 - movable table_1 counter_1 - object fridge_1 - container)

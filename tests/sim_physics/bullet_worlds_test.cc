@@ -4,24 +4,16 @@
 
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <thread>
 
 #include "absl/container/flat_hash_map.h"
 #include "gtest/gtest.h"
 #include "opencv2/imgcodecs.hpp"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer::sim::bullet {
 namespace {
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::shared_ptr<const PhysicsTask> Blocks(const std::string& problem, const std::string& options = "{}") {
   absl::StatusOr<std::shared_ptr<const PhysicsTask>> t =
@@ -106,7 +98,7 @@ TEST(BulletBlocksTest, RandomWalkReadBackEqualsPddl) {
 }
 
 TEST(BulletBlocksTest, PddlgymProblemWithRobotAndActionLiterals) {
-  std::string problem = ReadFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/blocks/problem1.pddl");
+  std::string problem = ReadTestFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/blocks/problem1.pddl");
   ASSERT_FALSE(problem.empty());
   auto t = Blocks(problem);
   ASSERT_NE(t, nullptr);
@@ -345,14 +337,14 @@ TEST(BulletWorldsTest, EveryPddlgymTrainProblemLoads) {
   int loaded = 0;
   for (const char* folder : {"blocks", "blocks_operator_actions", "blocks_medium", "hanoi",
                              "hanoi_operator_actions"}) {
-    const std::string domain = ReadFile(root + folder + ".pddl");
+    const std::string domain = ReadTestFile(root + folder + ".pddl");
     ASSERT_FALSE(domain.empty()) << folder;
     std::vector<std::string> files;
     for (const auto& e : std::filesystem::directory_iterator(root + folder)) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     for (const std::string& file : files) {
       const bool hanoi = std::string(folder).rfind("hanoi", 0) == 0;
-      TaskSpec spec{hanoi ? "bullet-hanoi" : "bullet-blocks", domain, ReadFile(file), "{}"};
+      TaskSpec spec{hanoi ? "bullet-hanoi" : "bullet-blocks", domain, ReadTestFile(file), "{}"};
       absl::StatusOr<std::shared_ptr<const PhysicsTask>> t =
           hanoi ? CompileBulletHanoi(spec) : CompileBulletBlocks(spec);
       ASSERT_TRUE(t.ok()) << file << ": " << t.status();
@@ -372,9 +364,9 @@ TEST(BulletHanoiTest, RandomWalkReadBackEqualsPddl) {
 
 TEST(BulletHanoiTest, PddlgymProblemsCompileAndWalk) {
   for (const char* name : {"problem0.pddl", "problem1.pddl"}) {
-    std::string problem = ReadFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/hanoi/" + name);
+    std::string problem = ReadTestFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/hanoi/" + name);
     ASSERT_FALSE(problem.empty());
-    std::string domain = ReadFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/hanoi.pddl");
+    std::string domain = ReadTestFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/hanoi.pddl");
     absl::StatusOr<std::shared_ptr<const PhysicsTask>> t =
         CompileBulletHanoi(TaskSpec{"bullet-hanoi", domain, problem, "{}"});
     ASSERT_TRUE(t.ok()) << t.status();
@@ -384,7 +376,7 @@ TEST(BulletHanoiTest, PddlgymProblemsCompileAndWalk) {
 
 TEST(BulletHanoiTest, PddlgymProblemWithMoveLiteralsNeedsNoDomain) {
   std::string problem =
-      ReadFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/hanoi/problem1.pddl");
+      ReadTestFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/hanoi/problem1.pddl");
   ASSERT_FALSE(problem.empty());
   absl::StatusOr<std::shared_ptr<const PhysicsTask>> t =
       CompileBulletHanoi(TaskSpec{"bullet-hanoi", "", problem, "{}"});
