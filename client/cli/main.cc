@@ -1,7 +1,7 @@
 // `symbolizer`: the command-line client. Subcommands are dispatched from one table; each lives
 // in client/cli/<name>_command.{h,cc} as `int Run<Name>Command(int argc, char** argv)` (argv[0]
-// is the subcommand name) and shares its flags through client/cli/flags.h. Commands written in
-// other folders' issues join the table when their file exists (HAVE_<NAME>_COMMAND).
+// is the subcommand name) and shares its flags through client/cli/flags.h; `eval` lives with the
+// evaluation harness in client/eval.
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -12,15 +12,9 @@
 #include "client/cli/flags.h"
 #include "client/cli/list_commands.h"
 #include "client/cli/plan_command.h"
-#if HAVE_RENDER_COMMAND
 #include "client/cli/render_command.h"
-#endif
-#if HAVE_GROUND_COMMAND
 #include "client/cli/ground_command.h"
-#endif
-#if HAVE_EVAL_COMMAND
 #include "client/eval/eval_command.h"
-#endif
 
 // How every channel to a running service (--planner, --sim, --grounder) is secured.
 ABSL_FLAG(std::string, tls_ca, "", "PEM CA bundle trusted for the services' certificates: TLS");
@@ -75,16 +69,10 @@ constexpr Command kCommands[] = {
      symbolizer::cli::RunPlanCommand, false},
     {"engines", "list the search engines", symbolizer::cli::RunEnginesCommand, false},
     {"worlds", "list the simulated worlds", symbolizer::cli::RunWorldsCommand, false},
-#if HAVE_RENDER_COMMAND
     {"render", "render states or a plan as images", symbolizer::cli::RunRenderCommand, true},
-#endif
-#if HAVE_GROUND_COMMAND
     {"ground", "ground an observation into objects and atoms", symbolizer::cli::RunGroundCommand,
      false},
-#endif
-#if HAVE_EVAL_COMMAND
     {"eval", "run an evaluation suite", symbolizer::cli::RunEvalCommand, false},
-#endif
 };
 
 int Usage(std::ostream& out, int code) {

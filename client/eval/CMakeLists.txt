@@ -37,8 +37,3 @@ if(TARGET sym_cli_flags AND TARGET sym_grounder_flags)
   target_link_libraries(symbolizer-eval PRIVATE sym_eval_command)
 endif()
 
-# `symbolizer eval ...`: the same command inside the main CLI.
-if(TARGET sym_eval_command AND TARGET symbolizer_cli)
-  target_link_libraries(symbolizer_cli PRIVATE sym_eval_command)
-  target_compile_definitions(symbolizer_cli PRIVATE HAVE_EVAL_COMMAND=1)
-endif()
