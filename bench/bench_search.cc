@@ -12,7 +12,8 @@
 // ("ratio w/c").
 //
 //   bench_search [--engines=gbfs,astar,...] [--instances=SUBSTR,...] [--time-limit=SECONDS]
-//                [--cpu-time-limit=SECONDS] [--batch=N] [--remote] [--remote-batch=N]
+//                [--cpu-time-limit=SECONDS] [--max-expansions=N] [--batch=N] [--remote]
+//                [--remote-batch=N]
 //                [--json=FILE] [--list]
 // --cpu-time-limit stops a search after that much CPU time (outcome CPU_LIMIT), for shared
 // machines where other processes eat the wall-clock budget: the searching thread's CPU time
@@ -153,6 +154,7 @@ struct Flags {
   std::vector<std::string> instances;
   double time_limit = 60;
   double cpu_time_limit = 0;  // > 0: also stop after this many CPU seconds of the search thread
+  int64_t max_expansions = 0;  // > 0: a fixed amount of work, so two builds' runs compare exactly
   size_t batch = 1;
   bool remote = false;
   size_t remote_batch = 64;
@@ -173,6 +175,8 @@ bool ParseFlags(int argc, char** argv, Flags& f) {
       f.instances = absl::StrSplit(v, ',', absl::SkipEmpty());
     } else if (const char* v = value("time-limit")) {
       if (!absl::SimpleAtod(v, &f.time_limit) || f.time_limit <= 0) return false;
+    } else if (const char* v = value("max-expansions")) {
+      if (!absl::SimpleAtoi(v, &f.max_expansions) || f.max_expansions <= 0) return false;
     } else if (const char* v = value("cpu-time-limit")) {
       if (!absl::SimpleAtod(v, &f.cpu_time_limit) || f.cpu_time_limit <= 0) return false;
     } else if (const char* v = value("batch")) {
@@ -208,6 +212,7 @@ nlohmann::json RunOne(const Instance& inst, const TaskSpec& spec,
   }
   SearchControl control;
   control.budget.max_time = absl::Seconds(flags.time_limit);
+  control.budget.max_expansions = flags.max_expansions;
   control.cancel = &cpu_stop;
   auto cpu_now = remote ? ProcessCpuSeconds : [] { return CpuSeconds(); };
   const double cpu_begin = cpu_now();
@@ -303,7 +308,7 @@ int Main(int argc, char** argv) {
   if (!ParseFlags(argc, argv, flags)) {
     std::fprintf(stderr,
                  "usage: bench_search [--engines=a,b] [--instances=substr,...] "
-                 "[--time-limit=S] [--cpu-time-limit=S] [--batch=N] [--remote] "
+                 "[--time-limit=S] [--cpu-time-limit=S] [--max-expansions=N] [--batch=N] [--remote] "
                  "[--remote-batch=N] [--json=FILE] [--list]\n");
     return 2;
   }

@@ -682,6 +682,18 @@ void GroundedTask::BuildTriggers() {
   for (ActionId a = 0; a < ops_.size(); ++a) {
     if (trigger[a] >= 0) trigger_ops_[fill[trigger[a]]++] = a;
   }
+  trigger_words_.clear();
+  trigger_masks_.clear();
+  for (size_t w = 0; w < words_; ++w) {
+    uint64_t mask = 0;
+    for (size_t b = 0; b < 64 && w * 64 + b < atoms_.size(); ++b) {
+      const size_t atom = w * 64 + b;
+      if (trigger_begin_[atom + 1] > trigger_begin_[atom]) mask |= uint64_t{1} << b;
+    }
+    if (mask == 0) continue;
+    trigger_words_.push_back(static_cast<uint32_t>(w));
+    trigger_masks_.push_back(mask);
+  }
 }
 
 std::optional<AtomId> GroundedTask::FindAtom(const Atom& positive_atom) const {
@@ -737,8 +749,9 @@ void GroundedTask::Apply(absl::Span<const uint64_t> parent, ActionId a, uint64_t
 void GroundedTask::ApplicableActions(absl::Span<const uint64_t> bits,
                                      std::vector<ActionId>& out) const {
   const size_t first = out.size();
-  for (size_t w = 0; w < words_; ++w) {
-    for (uint64_t word = bits[w]; word != 0; word &= word - 1) {
+  for (size_t i = 0; i < trigger_words_.size(); ++i) {
+    const size_t w = trigger_words_[i];
+    for (uint64_t word = bits[w] & trigger_masks_[i]; word != 0; word &= word - 1) {
       AtomId atom = static_cast<AtomId>(w * 64 + __builtin_ctzll(word));
       for (uint32_t i = trigger_begin_[atom], end = trigger_begin_[atom + 1]; i < end; ++i) {
         ActionId a = trigger_ops_[i];

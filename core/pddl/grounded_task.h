@@ -126,6 +126,10 @@ class GroundedTask {
   std::vector<uint32_t> trigger_begin_;  // per atom, into trigger_ops_; size atoms+1
   std::vector<ActionId> trigger_ops_;
   std::vector<ActionId> untriggered_ops_;
+  // The words holding at least one trigger atom, with a mask of those atoms: the scan skips
+  // the rest (PDDLGym's static action literals are thousands of true atoms that trigger nothing).
+  std::vector<uint32_t> trigger_words_;
+  std::vector<uint64_t> trigger_masks_;
 
   absl::flat_hash_map<Atom, AtomId> atom_index_;
   absl::flat_hash_map<GroundAction, ActionId> action_index_;

@@ -44,13 +44,45 @@ void IdTable::Grow() {
   }
 }
 
+void StateRegistry::BlockTable::Append(const uint64_t* block) {
+  uint64_t* slot;
+  if (count < kFirstBlocks) {
+    if (!first) first = MakeArenaBlock<uint64_t>(kFirstBlocks * kBlockWords);
+    slot = first.get() + count * kBlockWords;
+  } else {
+    const size_t i = count - kFirstBlocks;
+    if ((i >> kChunkBits) == chunks.size()) {
+      chunks.push_back(MakeArenaBlock<uint64_t>((size_t{1} << kChunkBits) * kBlockWords));
+    }
+    slot = chunks.back().get() + (i & ((size_t{1} << kChunkBits) - 1)) * kBlockWords;
+  }
+  std::memcpy(slot, block, kBlockWords * sizeof(uint64_t));
+  ++count;
+}
+
+size_t StateRegistry::BlockTable::MemoryBytes() const {
+  const size_t blocks = (first ? kFirstBlocks : 0) + chunks.size() * (size_t{1} << kChunkBits);
+  return blocks * kBlockWords * sizeof(uint64_t) + ids.MemoryBytes();
+}
+
 StateRegistry::StateRegistry(size_t words_per_state, StateStorage storage)
     : words_(words_per_state) {
+  std::fill(std::begin(recent_ids_), std::end(recent_ids_), kNoState);
   if (storage == StateStorage::kInterned && words_ > 0) {
     blocks_ = (words_ + kBlockWords - 1) / kBlockWords;
     block_tables_.resize(blocks_);
     key_.resize(blocks_);
+    pending_.resize(blocks_);
+    pending_hash_.resize(blocks_);
+    recent_bits_.assign(kRecent * blocks_ * kBlockWords, 0);
   }
+}
+
+const uint64_t* StateRegistry::RecentBits(StateId id) const {
+  for (size_t i = 0; i < kRecent; ++i) {
+    if (recent_ids_[i] == id) return recent_bits_.data() + i * blocks_ * kBlockWords;
+  }
+  return nullptr;
 }
 
 const uint64_t* StateRegistry::Block(const uint64_t* bits, size_t p, uint64_t* pad) const {
@@ -62,28 +94,46 @@ const uint64_t* StateRegistry::Block(const uint64_t* bits, size_t p, uint64_t* p
 
 bool StateRegistry::Encode(const uint64_t* bits, StateId similar, bool insert) {
   const uint32_t* like = similar != kNoState ? key(similar) : nullptr;
+  const uint64_t* like_bits = like != nullptr ? RecentBits(similar) : nullptr;
+  constexpr size_t kBlockBytes = kBlockWords * sizeof(uint64_t);
   uint64_t pad[kBlockWords];
-  for (; encoded_ < blocks_; ++encoded_) {
-    const size_t p = encoded_;
-    BlockTable& t = block_tables_[p];
+  // First the blocks that differ from `similar`'s, their table slots prefetched together so
+  // the misses overlap; then their lookups.
+  size_t pending = 0;
+  for (size_t p = encoded_; p < blocks_; ++p) {
     const uint64_t* block = Block(bits, p, pad);
-    if (like != nullptr &&
-        std::memcmp(t.value(like[p]), block, kBlockWords * sizeof(uint64_t)) == 0) {
-      key_[p] = like[p];
-      continue;
+    if (like != nullptr) {
+      const uint64_t* old =
+          like_bits != nullptr ? like_bits + p * kBlockWords : block_tables_[p].value(like[p]);
+      if (std::memcmp(old, block, kBlockBytes) == 0) {
+        key_[p] = like[p];
+        continue;
+      }
     }
     const uint64_t h = HashBits(block, kBlockWords);
-    StateId id = t.ids.Find(h, [&](StateId b) {
-      return std::memcmp(t.value(b), block, kBlockWords * sizeof(uint64_t)) == 0;
-    });
+    block_tables_[p].ids.Prefetch(h);
+    pending_[pending] = static_cast<uint32_t>(p);
+    pending_hash_[pending++] = h;
+  }
+  for (size_t i = 0; i < pending; ++i) {
+    const size_t p = pending_[i];
+    BlockTable& t = block_tables_[p];
+    const uint64_t* block = Block(bits, p, pad);
+    const uint64_t h = pending_hash_[i];
+    StateId id =
+        t.ids.Find(h, [&](StateId b) { return std::memcmp(t.value(b), block, kBlockBytes) == 0; });
     if (id == kNoState) {
-      if (!insert) return false;
+      if (!insert) {
+        encoded_ = p;  // the blocks before p are encoded; Insert resumes here
+        return false;
+      }
       id = static_cast<StateId>(t.size());
-      t.values.insert(t.values.end(), block, block + kBlockWords);
+      t.Append(block);
       t.ids.Insert(h, id, t.size());
     }
     key_[p] = id;
   }
+  encoded_ = blocks_;
   return true;
 }
 
@@ -93,6 +143,7 @@ bool StateRegistry::Equal(StateId id, const uint64_t* bits) const {
 }
 
 StateId StateRegistry::Find(const uint64_t* bits, uint64_t hash, StateId similar) {
+  table_.Prefetch(hash);
   if (blocks_ != 0) {
     encoded_bits_ = bits;
     encoded_hash_ = hash;
@@ -104,15 +155,18 @@ StateId StateRegistry::Find(const uint64_t* bits, uint64_t hash, StateId similar
 
 StateId StateRegistry::Insert(const uint64_t* bits, uint64_t hash, StateId similar) {
   const StateId id = static_cast<StateId>(size_);
-  const size_t slot = size_ & (kChunkStates - 1);
   if (blocks_ == 0) {
-    if (slot == 0) raw_chunks_.push_back(MakeArenaBlock<uint64_t>(kChunkStates * words_));
+    const size_t slot = size_ & (kRawChunkStates - 1);
+    if (slot == 0) raw_chunks_.push_back(MakeArenaBlock<uint64_t>(kRawChunkStates * words_));
     std::memcpy(raw_chunks_.back().get() + slot * words_, bits, words_ * sizeof(uint64_t));
   } else {
     if (bits != encoded_bits_ || hash != encoded_hash_) encoded_ = 0;
     Encode(bits, similar, true);
-    if (slot == 0) key_chunks_.push_back(MakeArenaBlock<uint32_t>(kChunkStates * blocks_));
-    std::memcpy(key_chunks_.back().get() + slot * blocks_, key_.data(), blocks_ * sizeof(uint32_t));
+    if (size_ == 0) key_chunks_.push_back(MakeArenaBlock<uint32_t>(kFirstKeyStates * blocks_));
+    if (size_ >= kFirstKeyStates && ((size_ - kFirstKeyStates) & (kKeyChunkStates - 1)) == 0) {
+      key_chunks_.push_back(MakeArenaBlock<uint32_t>(kKeyChunkStates * blocks_));
+    }
+    std::memcpy(KeySlot(id), key_.data(), blocks_ * sizeof(uint32_t));
     encoded_bits_ = nullptr;
   }
   ++size_;
@@ -134,20 +188,23 @@ void StateRegistry::Unpack(StateId id, uint64_t* out) const {
     return;
   }
   const uint32_t* k = key(id);
+  uint64_t* recent = recent_bits_.data() + recent_next_ * blocks_ * kBlockWords;
+  recent_ids_[recent_next_] = id;
+  recent_next_ = (recent_next_ + 1) % kRecent;
   for (size_t p = 0; p < blocks_; ++p) {
-    const size_t first = p * kBlockWords;
-    const size_t n = std::min(kBlockWords, words_ - first);
-    std::memcpy(out + first, block_tables_[p].value(k[p]), n * sizeof(uint64_t));
+    std::memcpy(recent + p * kBlockWords, block_tables_[p].value(k[p]),
+                kBlockWords * sizeof(uint64_t));
   }
+  std::memcpy(out, recent, words_ * sizeof(uint64_t));
 }
 
 size_t StateRegistry::MemoryBytes() const {
+  const size_t key_states =
+      key_chunks_.empty() ? 0 : kFirstKeyStates + (key_chunks_.size() - 1) * kKeyChunkStates;
   size_t bytes = table_.MemoryBytes() +
-                 raw_chunks_.size() * kChunkStates * words_ * sizeof(uint64_t) +
-                 key_chunks_.size() * kChunkStates * blocks_ * sizeof(uint32_t);
-  for (const BlockTable& t : block_tables_) {
-    bytes += t.values.capacity() * sizeof(uint64_t) + t.ids.MemoryBytes();
-  }
+                 raw_chunks_.size() * kRawChunkStates * words_ * sizeof(uint64_t) +
+                 key_states * blocks_ * sizeof(uint32_t);
+  for (const BlockTable& t : block_tables_) bytes += t.MemoryBytes();
   return bytes;
 }
 

@@ -28,15 +28,33 @@ namespace symbolizer::search {
 using StateId = uint32_t;
 inline constexpr StateId kNoState = 0xffffffffu;
 
-// A fast 64-bit hash of a packed state (deterministic, unsalted).
+// A fast 64-bit hash of a packed state (deterministic, unsalted). Four independent lanes, so
+// a 53-word state is a chain of 14 multiplies rather than 53.
 inline uint64_t HashBits(const uint64_t* bits, size_t words) {
-  uint64_t h = 0x9e3779b97f4a7c15ull ^ words;
-  for (size_t i = 0; i < words; ++i) {
-    h ^= bits[i];
-    h *= 0xff51afd7ed558ccdull;
-    h ^= h >> 32;
+  constexpr uint64_t kMul = 0xff51afd7ed558ccdull;
+  uint64_t a = 0x9e3779b97f4a7c15ull ^ words, b = 0xc2b2ae3d27d4eb4full, c = 0x165667b19e3779f9ull,
+           d = 0x27d4eb2f165667c5ull;
+  size_t i = 0;
+  for (; i + 4 <= words; i += 4) {
+    a = (a ^ bits[i]) * kMul;
+    b = (b ^ bits[i + 1]) * kMul;
+    c = (c ^ bits[i + 2]) * kMul;
+    d = (d ^ bits[i + 3]) * kMul;
+    a ^= a >> 32;
+    b ^= b >> 32;
+    c ^= c >> 32;
+    d ^= d >> 32;
   }
-  h *= 0xc4ceb9fe1a85ec53ull;
+  for (; i < words; ++i) {
+    a = (a ^ bits[i]) * kMul;
+    a ^= a >> 32;
+  }
+  uint64_t h = a;
+  h = (h ^ b) * kMul;
+  h ^= h >> 32;
+  h = (h ^ c) * kMul;
+  h ^= h >> 32;
+  h = (h ^ d) * 0xc4ceb9fe1a85ec53ull;
   h ^= h >> 29;
   return h;
 }
@@ -55,8 +73,17 @@ ArenaBlock<T> MakeArenaBlock(size_t n) {
   return ArenaBlock<T>(static_cast<T*>(AllocateArenaBlock(n * sizeof(T))));
 }
 
+// Chunk bits giving chunks of at least 2 MB of T (so they get huge pages) and at least 2^16
+// elements.
+template <typename T>
+constexpr size_t HugeChunkBits() {
+  size_t bits = 16;
+  while ((size_t{1} << bits) * sizeof(T) < (size_t{2} << 20)) ++bits;
+  return bits;
+}
+
 // A vector whose elements never move: fixed-size chunks, allocated as needed.
-template <typename T, size_t kChunkBits = 16>
+template <typename T, size_t kChunkBits = HugeChunkBits<T>()>
 class ChunkedVector {
  public:
   static constexpr size_t kChunk = size_t{1} << kChunkBits;
@@ -101,6 +128,8 @@ class IdTable {
       }
     }
   }
+  // Starts loading the slot `hash` probes first.
+  void Prefetch(uint64_t hash) const { __builtin_prefetch(slots_.get() + Index(hash & kHigh)); }
   // Adds `id` (the table's `count`-th item, counting from 1) under `hash`.
   void Insert(uint64_t hash, StateId id, size_t count) {
     if (count * 2 > mask_ + 1) Grow();
@@ -156,7 +185,7 @@ class StateRegistry {
 
   // Raw storage only: the packed bits of state `id`, stable for the registry's lifetime.
   const uint64_t* bits(StateId id) const {
-    return raw_chunks_[id >> kChunkBits].get() + size_t{id & (kChunkStates - 1)} * words_;
+    return raw_chunks_[id >> kRawChunkBits].get() + size_t{id & (kRawChunkStates - 1)} * words_;
   }
   absl::Span<const uint64_t> span(StateId id) const { return {bits(id), words_}; }
 
@@ -164,20 +193,41 @@ class StateRegistry {
   size_t MemoryBytes() const;
 
  private:
-  static constexpr size_t kChunkBits = 14;
-  static constexpr size_t kChunkStates = size_t{1} << kChunkBits;
+  static constexpr size_t kRawChunkBits = 14;
+  static constexpr size_t kRawChunkStates = size_t{1} << kRawChunkBits;
+  // Interned keys: a first chunk of 2^12 states (small searches stay small), then chunks of
+  // 2^16 states, 2 MB or more (huge pages) from 8 blocks up; 2^14-state chunks came from malloc
+  // and faulted in every 4 KB page (7 % of a 40-block search's time).
+  static constexpr size_t kFirstKeyStates = size_t{1} << 12;
+  static constexpr size_t kKeyChunkBits = 16;
+  static constexpr size_t kKeyChunkStates = size_t{1} << kKeyChunkBits;
   static constexpr size_t kBlockWords = 4;
 
-  // The distinct blocks seen at one block position.
+  // The distinct blocks seen at one block position. Values live in chunks that never move (a
+  // small first one, then 2 MB ones on huge pages): a growing vector copied them and faulted
+  // in every new 4 KB page.
   struct BlockTable {
-    std::vector<uint64_t> values;  // kBlockWords words per block id
+    static constexpr size_t kFirstBlocks = 1024;
+    static constexpr size_t kChunkBits = 16;  // 2^16 blocks of 32 bytes: 2 MB
+    ArenaBlock<uint64_t> first;
+    std::vector<ArenaBlock<uint64_t>> chunks;
+    size_t count = 0;
     IdTable ids;
-    const uint64_t* value(uint32_t id) const { return values.data() + size_t{id} * kBlockWords; }
-    size_t size() const { return values.size() / kBlockWords; }
+    const uint64_t* value(uint32_t id) const {
+      if (id < kFirstBlocks) return first.get() + size_t{id} * kBlockWords;
+      const size_t i = id - kFirstBlocks;
+      return chunks[i >> kChunkBits].get() + (i & ((size_t{1} << kChunkBits) - 1)) * kBlockWords;
+    }
+    size_t size() const { return count; }
+    void Append(const uint64_t* block);
+    size_t MemoryBytes() const;
   };
 
-  const uint32_t* key(StateId id) const {
-    return key_chunks_[id >> kChunkBits].get() + size_t{id & (kChunkStates - 1)} * blocks_;
+  const uint32_t* key(StateId id) const { return KeySlot(id); }
+  uint32_t* KeySlot(StateId id) const {  // the chunks' memory, not the registry's members
+    if (id < kFirstKeyStates) return key_chunks_[0].get() + size_t{id} * blocks_;
+    const size_t i = id - kFirstKeyStates;
+    return key_chunks_[1 + (i >> kKeyChunkBits)].get() + (i & (kKeyChunkStates - 1)) * blocks_;
   }
   // Block p of `bits`, zero-padded past the last word.
   const uint64_t* Block(const uint64_t* bits, size_t p, uint64_t* pad) const;
@@ -193,6 +243,16 @@ class StateRegistry {
   std::vector<ArenaBlock<uint64_t>> raw_chunks_;
   std::vector<ArenaBlock<uint32_t>> key_chunks_;
   std::vector<BlockTable> block_tables_;
+  // The states last unpacked (ids and bits, a small ring): an engine passes a just-expanded
+  // parent as `similar`, so its children are compared with it here, in cache, instead of
+  // through its block ids in the block tables.
+  static constexpr size_t kRecent = 8;
+  const uint64_t* RecentBits(StateId id) const;
+  mutable StateId recent_ids_[kRecent];
+  mutable std::vector<uint64_t> recent_bits_;
+  mutable size_t recent_next_ = 0;
+  std::vector<uint32_t> pending_;  // Encode's scratch: blocks to look up and their hashes
+  std::vector<uint64_t> pending_hash_;
   std::vector<uint32_t> key_;  // the encoding of `encoded_bits_`, its first `encoded_` blocks
   const uint64_t* encoded_bits_ = nullptr;
   uint64_t encoded_hash_ = 0;
