@@ -59,9 +59,10 @@ inline uint64_t HashBits(const uint64_t* bits, size_t words) {
   return h;
 }
 
-// Large arena blocks: 2 MB aligned and marked for transparent huge pages when they are at least
-// that big, so first touching them costs one page fault per 2 MB instead of one per 4 KB (page
-// faults were a fifth of a 40-block search's time). Freed with std::free.
+// Large arena blocks: 2 MB aligned (rounded up to whole 2 MB) and marked for transparent huge
+// pages when they are at least 1 MB, so first touching them costs one page fault per 2 MB
+// instead of one per 4 KB (page faults were a fifth of a 40-block search's time; raw chunks of
+// 14-word states are 1.8 MB). Freed with std::free.
 void* AllocateArenaBlock(size_t bytes);
 struct ArenaBlockFree {
   void operator()(void* p) const;
