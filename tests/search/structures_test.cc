@@ -222,8 +222,8 @@ TEST(StateRegistry, InsertFindAcrossGrowth) {
 
 // Interned storage (forced), 10 words (two full blocks and a partial one): a search-like walk where
 // each state is a stored state with a few bits flipped, found and inserted with and without that
-// parent as the `similar` hint; every stored state unpacks to its bits; the static words make
-// it much smaller than raw storage of the same states.
+// parent as the `similar` hint (the parent unpacked just before or not); every stored state
+// unpacks to its bits; the static words make it much smaller than raw storage of the same states.
 TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
   const size_t words = 10;
   ASSERT_EQ(StateRegistry::StorageFor(53), StateStorage::kInterned);
@@ -247,6 +247,13 @@ TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
     if (rng() % 50 == 0) s[words - 1] ^= 1;  // now and then the partial block changes too
     const uint64_t hash = HashBits(s.data(), words);
     const StateId hint = rng() % 3 == 0 ? kNoState : parent;
+    // Half the time the parent was just unpacked, as an engine does before expanding it: the
+    // registry then compares with its cached bits instead of its block ids.
+    if (rng() % 2 == 0) {
+      Bits unpacked(words);
+      reg.Unpack(parent, unpacked.data());
+      ASSERT_EQ(unpacked, states[parent]);
+    }
     const StateId found = reg.Find(s.data(), hash, hint);
     auto it = ids.find(s);
     if (it != ids.end()) {
