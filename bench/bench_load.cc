@@ -44,6 +44,7 @@ ABSL_FLAG(std::string, problem, "blocks/problem1.pddl",
 ABSL_FLAG(std::string, engine, "", "search engine (default: the planner's)");
 ABSL_FLAG(double, call_deadline, 60, "deadline of each Plan call, seconds");
 ABSL_FLAG(int, max_concurrent_plans, 4, "in-process planner: plans that run at once");
+ABSL_FLAG(int, expand_in_flight, 4, "in-process planner: Expand sub-batches in flight at once");
 
 namespace symbolizer {
 namespace {
@@ -131,6 +132,7 @@ int Main(int argc, char** argv) {
   if (address.empty()) {
     server::EmbeddedOptions options;
     options.planner.max_concurrent_plans = absl::GetFlag(FLAGS_max_concurrent_plans);
+    options.expand_in_flight = static_cast<size_t>(absl::GetFlag(FLAGS_expand_in_flight));
     // Every bench call may wait: the queue bound is not what is measured here.
     options.planner.max_queued_plans = concurrency;
     absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> started =

@@ -7,10 +7,10 @@
 
 namespace symbolizer::search {
 
-void* AllocateArenaBlock(size_t bytes) {
+void* AllocateArenaBlock(size_t bytes, bool huge_pages) {
   constexpr size_t kHugePage = size_t{2} << 20;
   void* p = nullptr;
-  if (bytes >= kHugePage / 2) {  // rounding up 1-2 MB wastes less than the 4 KB faults cost
+  if (huge_pages && bytes >= kHugePage / 2) {  // rounding up 1-2 MB wastes less than the 4 KB faults cost
     const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
     p = std::aligned_alloc(kHugePage, rounded);
     if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);  // a hint; failure is harmless
@@ -157,7 +157,10 @@ StateId StateRegistry::Insert(const uint64_t* bits, uint64_t hash, StateId simil
   const StateId id = static_cast<StateId>(size_);
   if (blocks_ == 0) {
     const size_t slot = size_ & (kRawChunkStates - 1);
-    if (slot == 0) raw_chunks_.push_back(MakeArenaBlock<uint64_t>(kRawChunkStates * words_));
+    if (slot == 0) {
+      raw_chunks_.push_back(
+          MakeArenaBlock<uint64_t>(kRawChunkStates * words_, /*huge_pages=*/!raw_chunks_.empty()));
+    }
     std::memcpy(raw_chunks_.back().get() + slot * words_, bits, words_ * sizeof(uint64_t));
   } else {
     if (bits != encoded_bits_ || hash != encoded_hash_) encoded_ = 0;

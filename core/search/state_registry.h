@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <new>
 #include <type_traits>
 #include <vector>
 
@@ -59,19 +60,22 @@ inline uint64_t HashBits(const uint64_t* bits, size_t words) {
   return h;
 }
 
-// Large arena blocks: 2 MB aligned (rounded up to whole 2 MB) and marked for transparent huge
-// pages when they are at least 1 MB, so first touching them costs one page fault per 2 MB
-// instead of one per 4 KB (page faults were a fifth of a 40-block search's time; raw chunks of
-// 14-word states are 1.8 MB). Freed with std::free.
-void* AllocateArenaBlock(size_t bytes);
+// Large arena blocks: with `huge_pages`, 2 MB aligned (rounded up to whole 2 MB) and marked for
+// transparent huge pages when they are at least 1 MB, so first touching them costs one page
+// fault per 2 MB instead of one per 4 KB (page faults were a fifth of a 40-block search's time;
+// raw chunks of 14-word states are 1.8 MB). A structure's first chunk goes without: a huge page
+// is zeroed whole when first touched, which dominated small searches (a 6-step plan expands ~30
+// states), so only a search that outgrows its first chunk pays for huge pages. Freed with
+// std::free.
+void* AllocateArenaBlock(size_t bytes, bool huge_pages);
 struct ArenaBlockFree {
   void operator()(void* p) const;
 };
 template <typename T>
 using ArenaBlock = std::unique_ptr<T[], ArenaBlockFree>;
 template <typename T>
-ArenaBlock<T> MakeArenaBlock(size_t n) {
-  return ArenaBlock<T>(static_cast<T*>(AllocateArenaBlock(n * sizeof(T))));
+ArenaBlock<T> MakeArenaBlock(size_t n, bool huge_pages = true) {
+  return ArenaBlock<T>(static_cast<T*>(AllocateArenaBlock(n * sizeof(T), huge_pages)));
 }
 
 // Chunk bits giving chunks of at least 2 MB of T (so they get huge pages) and at least 2^16
@@ -93,10 +97,10 @@ class ChunkedVector {
   const T& operator[](size_t i) const { return chunks_[i >> kChunkBits][i & (kChunk - 1)]; }
   void push_back(const T& v) {
     if ((size_ & (kChunk - 1)) == 0 && (size_ >> kChunkBits) == chunks_.size()) {
-      chunks_.push_back(MakeArenaBlock<T>(kChunk));
-      std::uninitialized_value_construct_n(chunks_.back().get(), kChunk);
+      chunks_.push_back(MakeArenaBlock<T>(kChunk, /*huge_pages=*/!chunks_.empty()));
     }
-    (*this)[size_++] = v;
+    // Constructed one element at a time: touching a whole new chunk up front is what costs.
+    new (&(*this)[size_++]) T(v);
   }
   void clear() {
     chunks_.clear();

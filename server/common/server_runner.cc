@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/synchronization/mutex.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/health_check_service_interface.h"
 #include "prometheus/exposer.h"
@@ -26,6 +27,9 @@ void ServerRunner::AddService(grpc::Service* service, std::string health_name) {
 
 absl::Status ServerRunner::Start() {
   if (server_ != nullptr) return absl::FailedPreconditionError("server already started");
+  // Debian's Abseil is built without NDEBUG, so absl::Mutex keeps a lock graph for deadlock
+  // detection on every lock even in our release builds (3 % of a loaded planner's CPU).
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
       MakeServerCredentials(options_.security);
   if (!credentials.ok()) return credentials.status();

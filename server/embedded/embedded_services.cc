@@ -1,5 +1,7 @@
 #include "server/embedded/embedded_services.h"
 
+#include <algorithm>
+
 #include "absl/strings/str_cat.h"
 #include "client/channel.h"
 #include "core/grounding/grounder_factory.h"
@@ -36,6 +38,7 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
 
   client::RemoteSimulatorOptions remote;
   remote.batch_size = options.expand_batch;
+  remote.max_in_flight = std::max<size_t>(1, options.expand_in_flight);
   SYM_ASSIGN_OR_RETURN(s->remote_simulator_,
                        client::RemoteSimulator::Connect(s->sim_addresses_, remote));
   s->remote_grounder_ =

@@ -25,6 +25,7 @@ struct EmbeddedOptions {
   GrounderConfig grounder;           // default: oracle
   PlannerServiceOptions planner;
   size_t expand_batch = 64;          // states per Expand RPC
+  size_t expand_in_flight = 4;       // sub-batches of one Expand step in flight at once
   std::string host = "127.0.0.1";    // every server listens on host:0
   // Running services to use instead of starting local ones (the planner always runs here).
   std::vector<std::string> sim_addresses;
