@@ -123,33 +123,23 @@ TEST(CustomHeuristic, WithoutAnEvaluatorItIsGreedyOnGoalCount) {
 TEST(CustomHeuristic, EvaluatorFailuresAndBadAnswersAreErrors) {
   Grid maze = Maze();
   TaskInfo task = maze.Task();
-  {
+  auto run = [&](GridEvaluator& eval) {
     FnSuccessors succ(maze.Fn());
-    GridEvaluator eval(maze, PerfectDistance(maze));
-    eval.fail_ = true;
     SearchControl control;
     control.evaluator = &eval;
-    absl::StatusOr<SearchResult> r = RunSearch("gbfs-custom", {}, task, succ, control);
-    EXPECT_EQ(r.status().code(), absl::StatusCode::kUnavailable);
-  }
-  {
-    FnSuccessors succ(maze.Fn());
-    GridEvaluator eval(maze, PerfectDistance(maze));
-    eval.short_answer_ = true;
-    SearchControl control;
-    control.evaluator = &eval;
-    absl::StatusOr<SearchResult> r = RunSearch("gbfs-custom", {}, task, succ, control);
-    EXPECT_EQ(r.status().code(), absl::StatusCode::kInternal);
-  }
-  {
-    FnSuccessors succ(maze.Fn());
-    GridEvaluator eval(maze, [](int, int) { return -1; });
-    SearchControl control;
-    control.evaluator = &eval;
-    absl::StatusOr<SearchResult> r = RunSearch("gbfs-custom", {}, task, succ, control);
-    EXPECT_EQ(r.status().code(), absl::StatusCode::kInternal);
-    EXPECT_THAT(r.status().message(), ::testing::HasSubstr("negative"));
-  }
+    return RunSearch("gbfs-custom", {}, task, succ, control).status();
+  };
+  GridEvaluator failing(maze, PerfectDistance(maze));
+  failing.fail_ = true;
+  EXPECT_EQ(run(failing).code(), absl::StatusCode::kUnavailable);
+  GridEvaluator short_answer(maze, PerfectDistance(maze));
+  short_answer.short_answer_ = true;
+  EXPECT_EQ(run(short_answer).code(), absl::StatusCode::kInternal);
+  GridEvaluator negative(maze, [](int, int) { return -1; });
+  const absl::Status status = run(negative);
+  EXPECT_EQ(status.code(), absl::StatusCode::kInternal);
+  EXPECT_THAT(status.message(), ::testing::HasSubstr("negative"));
+
   FnSuccessors succ(maze.Fn());
   EXPECT_EQ(RunSearch("gbfs-custom", {{"width", "2"}}, task, succ, {}).status().code(),
             absl::StatusCode::kInvalidArgument);
