@@ -15,23 +15,6 @@
 namespace symbolizer::eval {
 namespace {
 
-void Add(GroundingUsage& total, const GroundingUsage& u) {
-  total.vlm_calls += u.vlm_calls;
-  total.cache_hits += u.cache_hits;
-  total.prompt_tokens += u.prompt_tokens;
-  total.completion_tokens += u.completion_tokens;
-}
-
-std::vector<Object> WithoutConstants(const Vocabulary& v, const std::vector<Object>& objects) {
-  std::vector<Object> out;
-  for (const Object& o : objects) {
-    bool constant = false;
-    for (const Object& c : v.constants) constant = constant || c.name == o.name;
-    if (!constant) out.push_back(o);
-  }
-  return out;
-}
-
 // What the model is told the goal is: the instruction when the instance has one (ProDG), else
 // the goal literals.
 std::string GoalFor(const Instance& instance, const TaskInfo& task) {
@@ -55,7 +38,7 @@ class VlmStateEvaluator : public StateEvaluator {
   absl::Status Evaluate(const TaskInfo& task, absl::Span<const StateView> states,
                         std::vector<int64_t>& values) override {
     constexpr size_t kParallel = 4;
-    const std::vector<Object> objects = WithoutConstants(task.vocabulary, task.objects);
+    const std::vector<Object> objects = task.vocabulary.WithoutConstants(task.objects);
     const std::string goal = goal_text_.empty() ? vlm::AtomsLine(task.GoalAtoms()) : goal_text_;
     std::vector<std::vector<Atom>> atoms(states.size());
     for (size_t i = 0; i < states.size(); ++i) {
@@ -78,7 +61,7 @@ class VlmStateEvaluator : public StateEvaluator {
     work();
     for (std::thread& w : workers) w.join();
     for (size_t i = 0; i < states.size(); ++i) {
-      Add(usage_, spent[i]);
+      usage_ += spent[i];
       if (!scores[i].ok()) return scores[i].status();
       values.push_back(scores[i]->steps_to_goal);
     }
@@ -93,12 +76,6 @@ class VlmStateEvaluator : public StateEvaluator {
   Deadline deadline_;
   GroundingUsage usage_;
 };
-
-Deadline InstanceDeadline(const RunConfig& config) {
-  return config.instance_deadline_seconds > 0
-             ? Deadline::In(absl::Seconds(config.instance_deadline_seconds))
-             : Deadline::Infinite();
-}
 
 }  // namespace
 
@@ -138,7 +115,7 @@ InstanceResult RunVlmPlanInstance(const Instance& instance, vlm::VlmClient& clie
     r.error = absl::StrCat("world ", instance.spec.world, " renders no observation");
     return finish();
   }
-  const std::vector<Object> objects = WithoutConstants(info.vocabulary, info.objects);
+  const std::vector<Object> objects = info.vocabulary.WithoutConstants(info.objects);
   const std::string goal = GoalFor(instance, info);
   vlm::PlanQuery query{info.vocabulary, objects, info.actions, *scene, goal};
   const int64_t requests_before = client.http_requests();
@@ -151,13 +128,7 @@ InstanceResult RunVlmPlanInstance(const Instance& instance, vlm::VlmClient& clie
   }
   r.outcome = SearchOutcome::kSolved;  // the model answered a plan; the replay judges it
   r.plan_length = static_cast<int>(answer->plan.size());
-  absl::StatusOr<ReplayResult> replay = ReplayPlan(simulator, instance.spec, answer->plan, deadline);
-  if (!replay.ok()) {
-    r.error = absl::StrCat("replay in the true world: ", replay.status().message());
-    return finish();
-  }
-  r.success = replay->reached_goal;
-  r.failure = replay->failure;
+  JudgeByReplay(simulator, instance.spec, answer->plan, deadline, r);
   return finish();
 }
 
@@ -176,7 +147,7 @@ InstanceResult RunVlmHeuristicInstance(const Instance& instance, Grounder& groun
   InstanceResult r = RunInstance(own_engine, grounder, simulator, heuristic);
   GroundingUsage scoring = evaluator.usage();
   scoring.vlm_calls = client.http_requests() - requests_before;  // failed calls included
-  Add(r.usage, scoring);
+  r.usage += scoring;
   return r;
 }
 

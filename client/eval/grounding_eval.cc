@@ -94,24 +94,6 @@ absl::StatusOr<GroundingDomain> LoadDomainFolder(const fs::path& root, int max_c
   return d;
 }
 
-std::vector<Object> WithoutConstants(const Vocabulary& v, const std::vector<Object>& objects) {
-  std::vector<Object> out;
-  for (const Object& o : objects) {
-    if (std::none_of(v.constants.begin(), v.constants.end(),
-                     [&](const Object& c) { return c.name == o.name; })) {
-      out.push_back(o);
-    }
-  }
-  return out;
-}
-
-void Add(GroundingUsage& total, const GroundingUsage& u) {
-  total.vlm_calls += u.vlm_calls;
-  total.cache_hits += u.cache_hits;
-  total.prompt_tokens += u.prompt_tokens;
-  total.completion_tokens += u.completion_tokens;
-}
-
 // The grounder for one instance: one shared backend for oracle / noisy; for a VLM a fresh one
 // told which problem is the query's own (never an in-context example).
 class GrounderSource {
@@ -217,16 +199,16 @@ absl::StatusOr<GroundingEvalResult> RunGroundingEval(const std::vector<Grounding
       absl::Status status = [&]() -> absl::Status {
         SYM_ASSIGN_OR_RETURN(GroundedState state,
                              grounder->GroundState(domain.vocabulary, c.observation, deadline));
-        sample.objects = WithoutConstants(domain.vocabulary, state.objects);
+        sample.objects = domain.vocabulary.WithoutConstants(state.objects);
         sample.atoms = state.atoms;
-        Add(r.usage, state.usage);
+        r.usage += state.usage;
         r.diagnostics = std::move(state.diagnostics);
         if (!sample.has_goal) return absl::OkStatus();
         SYM_ASSIGN_OR_RETURN(GroundedGoal goal,
                              grounder->GroundGoal(domain.vocabulary, state.objects, c.instruction,
                                                   c.observation, deadline));
         sample.goal = std::move(goal.literals);
-        Add(r.usage, goal.usage);
+        r.usage += goal.usage;
         for (std::string& d : goal.diagnostics) r.diagnostics.push_back(std::move(d));
         return absl::OkStatus();
       }();
@@ -239,7 +221,7 @@ absl::StatusOr<GroundingEvalResult> RunGroundingEval(const std::vector<Grounding
         ++result.errors;
       }
       r.score = ScoreSample(sample);
-      Add(result.usage, r.usage);
+      result.usage += r.usage;
       scores.push_back(r.score);
       result.instances.push_back(std::move(r));
     }

@@ -10,17 +10,6 @@
 namespace symbolizer::eval {
 namespace {
 
-// Objects without the domain's constants (the planner drops them from the grounded problem).
-std::vector<Object> WithoutConstants(const Vocabulary& vocabulary, std::vector<Object> objects) {
-  std::vector<Object> out;
-  for (Object& o : objects) {
-    bool constant = false;
-    for (const Object& c : vocabulary.constants) constant = constant || c.name == o.name;
-    if (!constant) out.push_back(std::move(o));
-  }
-  return out;
-}
-
 // When the pipeline rejected the grounded problem (e.g. a physics world cannot realise a
 // spurious atom) the planner reports no grounding; ground the same observation again (the
 // backends are deterministic for one observation) so the F1 of what failed is still measured.
@@ -37,12 +26,30 @@ void MeasureGrounding(const Instance& instance, const TaskInfo& info, Grounder& 
   std::vector<Atom> true_atoms = observation->truth ? observation->truth->atoms
                                                     : info.AtomsOf(info.initial.view());
   std::vector<Object> true_objects = observation->truth ? observation->truth->objects : info.objects;
-  r.objects = MatchObjects(WithoutConstants(info.vocabulary, grounded->objects),
-                           WithoutConstants(info.vocabulary, true_objects));
+  r.objects = MatchObjects(info.vocabulary.WithoutConstants(grounded->objects),
+                           info.vocabulary.WithoutConstants(true_objects));
   r.atoms = MatchAtoms(grounded->atoms, true_atoms);
 }
 
 }  // namespace
+
+Deadline InstanceDeadline(const RunConfig& config) {
+  return config.instance_deadline_seconds > 0
+             ? Deadline::In(absl::Seconds(config.instance_deadline_seconds))
+             : Deadline::Infinite();
+}
+
+void JudgeByReplay(SimulatorPort& simulator, const TaskSpec& truth,
+                   const std::vector<GroundAction>& plan, const Deadline& deadline,
+                   InstanceResult& r) {
+  absl::StatusOr<ReplayResult> replay = ReplayPlan(simulator, truth, plan, deadline);
+  if (!replay.ok()) {
+    r.error = absl::StrCat("replay in the true world: ", replay.status().message());
+    return;
+  }
+  r.success = replay->reached_goal;
+  r.failure = replay->failure;
+}
 
 InstanceResult RunInstance(const Instance& instance, Grounder& grounder, SimulatorPort& simulator,
                            const RunConfig& config) {
@@ -55,9 +62,7 @@ InstanceResult RunInstance(const Instance& instance, Grounder& grounder, Simulat
   r.engine = instance.engine.empty() ? config.engine : instance.engine;
   r.noise_rate = config.noise_rate;
   r.method = config.method;
-  const Deadline deadline = config.instance_deadline_seconds > 0
-                                ? Deadline::In(absl::Seconds(config.instance_deadline_seconds))
-                                : Deadline::Infinite();
+  const Deadline deadline = InstanceDeadline(config);
   auto finish = [&]() {
     r.total_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -115,8 +120,8 @@ InstanceResult RunInstance(const Instance& instance, Grounder& grounder, Simulat
     true_atoms = info.AtomsOf(info.initial.view());
     true_goal = info.GoalAtoms();
   }
-  r.objects = MatchObjects(WithoutConstants(info.vocabulary, planned->objects),
-                           WithoutConstants(info.vocabulary, true_objects));
+  r.objects = MatchObjects(info.vocabulary.WithoutConstants(planned->objects),
+                           info.vocabulary.WithoutConstants(true_objects));
   r.atoms = MatchAtoms(planned->init, true_atoms);
   r.goal = MatchAtoms(planned->goal, true_goal);
 
@@ -124,13 +129,7 @@ InstanceResult RunInstance(const Instance& instance, Grounder& grounder, Simulat
     r.failure = absl::StrCat("search: ", SearchOutcomeName(planned->outcome));
     return finish();
   }
-  absl::StatusOr<ReplayResult> replay = ReplayPlan(simulator, instance.spec, planned->plan, deadline);
-  if (!replay.ok()) {
-    r.error = absl::StrCat("replay in the true world: ", replay.status().message());
-    return finish();
-  }
-  r.success = replay->reached_goal;
-  r.failure = replay->failure;
+  JudgeByReplay(simulator, instance.spec, planned->plan, deadline, r);
   return finish();
 }
 

@@ -47,6 +47,15 @@ struct InstanceResult {
   MatchCounts objects, atoms, goal;  // grounded vs true
 };
 
+// The time one instance may take (config.instance_deadline_seconds; <= 0: unbounded).
+Deadline InstanceDeadline(const RunConfig& config);
+
+// The success check of every method: replays `plan` in the true task and records
+// `success` / `failure` in `r`, or `error` when the replay itself could not run.
+void JudgeByReplay(SimulatorPort& simulator, const TaskSpec& truth,
+                   const std::vector<GroundAction>& plan, const Deadline& deadline,
+                   InstanceResult& r);
+
 // Never fails: every problem is recorded in the result (error / failure).
 InstanceResult RunInstance(const Instance& instance, Grounder& grounder, SimulatorPort& simulator,
                            const RunConfig& config);

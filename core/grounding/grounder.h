@@ -23,6 +23,14 @@ struct GroundingUsage {
   int64_t cache_hits = 0;
   int64_t prompt_tokens = 0;
   int64_t completion_tokens = 0;
+
+  GroundingUsage& operator+=(const GroundingUsage& more) {
+    vlm_calls += more.vlm_calls;
+    cache_hits += more.cache_hits;
+    prompt_tokens += more.prompt_tokens;
+    completion_tokens += more.completion_tokens;
+    return *this;
+  }
 };
 
 struct GroundedState {

@@ -14,13 +14,6 @@
 namespace symbolizer {
 namespace {
 
-void AddUsage(GroundingUsage& total, const GroundingUsage& more) {
-  total.vlm_calls += more.vlm_calls;
-  total.cache_hits += more.cache_hits;
-  total.prompt_tokens += more.prompt_tokens;
-  total.completion_tokens += more.completion_tokens;
-}
-
 // The start and goal as named facts, before they are compiled.
 struct GroundedProblem {
   std::string name = "grounded";
@@ -168,7 +161,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
     }
     SYM_ASSIGN_OR_RETURN(GroundedState grounded,
                          grounder_.GroundState(vocabulary, *reset->observation, deadline));
-    AddUsage(result.grounding, grounded.usage);
+    result.grounding += grounded.usage;
     problem.name = reset->info.problem_name.empty() ? "grounded" : reset->info.problem_name;
     problem.objects = std::move(grounded.objects);
     problem.init = std::move(grounded.atoms);
@@ -206,7 +199,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
   } else if (request.observation) {
     SYM_ASSIGN_OR_RETURN(GroundedState grounded,
                          grounder_.GroundState(vocabulary, *request.observation, deadline));
-    AddUsage(result.grounding, grounded.usage);
+    result.grounding += grounded.usage;
     problem.objects = std::move(grounded.objects);
     problem.init = std::move(grounded.atoms);
     problem.observation = request.observation;
@@ -227,7 +220,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
                          grounder_.GroundGoal(vocabulary, problem.objects, request.goal_text,
                                               problem.observation.value_or(Observation{}),
                                               deadline));
-    AddUsage(result.grounding, grounded.usage);
+    result.grounding += grounded.usage;
     if (grounded.literals.empty()) {
       return absl::InvalidArgumentError(
           absl::StrCat("the goal text grounded to no literals: \"", request.goal_text, "\""));

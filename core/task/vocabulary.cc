@@ -32,6 +32,16 @@ bool Vocabulary::IsSubtype(absl::string_view type, absl::string_view ancestor) c
   return IsSubtypeIn(types, type, ancestor);
 }
 
+std::vector<Object> Vocabulary::WithoutConstants(std::vector<Object> objects) const {
+  std::vector<Object> out;
+  for (Object& o : objects) {
+    const bool constant = std::any_of(constants.begin(), constants.end(),
+                                      [&](const Object& c) { return c.name == o.name; });
+    if (!constant) out.push_back(std::move(o));
+  }
+  return out;
+}
+
 const PredicateDef* Vocabulary::FindPredicate(absl::string_view name) const {
   for (const PredicateDef& p : predicates) {
     if (p.name == name) return &p;

@@ -54,6 +54,8 @@ struct Vocabulary {
   bool HasType(absl::string_view name) const;
   // Every type name, `object` first, then in declaration order.
   std::vector<std::string> TypeNames() const;
+  // `objects` without the domain's constants (which grounded problems do not list).
+  std::vector<Object> WithoutConstants(std::vector<Object> objects) const;
 
   // OK when `atom` names a known predicate with the right arity and every argument is one of
   // `objects` (or a constant) whose type fits the parameter. INVALID_ARGUMENT naming the problem
