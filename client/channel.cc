@@ -114,8 +114,14 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(max_message_bytes);
   args.SetMaxSendMessageSize(max_message_bytes);
-  // A DNS name may stand for many replicas (a headless Service): spread calls over all of them.
-  if (absl::StartsWith(target, "dns:///")) args.SetLoadBalancingPolicyName("round_robin");
+  // A name may stand for many replicas (a headless Service, `compose --scale`): spread calls
+  // over every address it resolves to, whether spelled host:port or dns:///host:port. The set
+  // follows DNS: it is resolved again whenever a connection closes, which servers force by
+  // their maximum connection age.
+  args.SetLoadBalancingPolicyName("round_robin");
+  // Re-resolution is rate limited (gRPC's default: 30 s); 5 s lets a new replica get calls soon
+  // after the first connection is recycled, at a bounded cost to DNS.
+  args.SetInt(GRPC_ARG_DNS_MIN_TIME_BETWEEN_RESOLUTIONS_MS, 5000);
   if (security.tls && !security.server_name.empty()) {
     args.SetSslTargetNameOverride(security.server_name);
   }

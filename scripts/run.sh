@@ -4,7 +4,8 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/install-deps.sh"
-"$root/scripts/build.sh"
+# Only the CLI (and what it links): no tests, no benches.
+"$root/scripts/build.sh" --target symbolizer_cli
 shared="$root/../shared/data/pddlgym"
 exec "${BUILD_DIR:-$root/build}/client/symbolizer" plan \
   --domain "$shared/blocks.pddl" --problem "$shared/blocks/problem1.pddl" "$@"

@@ -7,6 +7,7 @@ endif()
 add_library(sym_server_common common/status.cc common/server_runner.cc common/worker_pool.cc
   common/credentials.cc common/metrics.cc common/rpc_observer.cc)
 target_link_libraries(sym_server_common PUBLIC gRPC::grpc++ gRPC::grpc++_reflection sym_util
+  sym_health_proto
   prometheus-cpp::core prometheus-cpp::pull nlohmann_json::nlohmann_json absl::strings
   absl::str_format absl::time absl::random_random absl::synchronization)
 
@@ -26,9 +27,9 @@ target_link_libraries(sym_grounding_service PUBLIC sym_server_common sym_proto s
 add_library(sym_grounder_flags grounding/grounder_flags.cc)
 target_link_libraries(sym_grounder_flags PUBLIC sym_grounding absl::flags)
 
-add_library(sym_planner_service planner/planner_service.cc)
+add_library(sym_planner_service planner/planner_service.cc planner/upstream_health.cc)
 target_link_libraries(sym_planner_service PUBLIC sym_server_common sym_proto sym_proto_convert
-  sym_client sym_planner absl::synchronization)
+  sym_client sym_planner sym_health_proto absl::synchronization)
 
 add_library(sym_embedded embedded/embedded_services.cc)
 target_link_libraries(sym_embedded PUBLIC sym_simulator_service sym_grounding_service
@@ -40,5 +41,5 @@ add_executable(symbolizer-grounder grounding/grounding_main.cc)
 target_link_libraries(symbolizer-grounder PRIVATE sym_grounding_service sym_grounder_flags
   sym_server_main absl::flags_parse)
 add_executable(symbolizer-planner planner/planner_main.cc)
-target_link_libraries(symbolizer-planner PRIVATE sym_planner_service sym_server_main
+target_link_libraries(symbolizer-planner PRIVATE sym_planner_service sym_server_main sym_worlds
   absl::flags_parse)

@@ -93,8 +93,10 @@ class Simulator::Cache {
   absl::flat_hash_map<uint64_t, std::vector<EntryList::iterator>> index_;
 };
 
-Simulator::Simulator(const WorldRegistry& registry, size_t cache_capacity)
-    : registry_(registry), cache_(std::make_unique<Cache>(cache_capacity)) {}
+Simulator::Simulator(const WorldRegistry& registry, size_t cache_capacity, size_t expand_batch)
+    : registry_(registry),
+      expand_batch_(expand_batch < 1 ? 1 : expand_batch),
+      cache_(std::make_unique<Cache>(cache_capacity)) {}
 
 Simulator::~Simulator() = default;
 
@@ -129,7 +131,7 @@ absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Simulator::Successors(
     const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) {
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec));
   return std::unique_ptr<SuccessorGenerator>(
-      std::make_unique<LocalSuccessorGenerator>(std::move(task), deadline, cancel));
+      std::make_unique<LocalSuccessorGenerator>(std::move(task), deadline, cancel, expand_batch_));
 }
 
 absl::StatusOr<std::optional<State>> Simulator::Step(const TaskSpec& spec, const State& state,

@@ -15,7 +15,11 @@ namespace symbolizer::sim {
 class Simulator : public SimulatorPort {
  public:
   // Borrows `registry`. Keeps up to `cache_capacity` compiled tasks (least recently used out).
-  explicit Simulator(const WorldRegistry& registry, size_t cache_capacity = 64);
+  // `expand_batch` is the states per Expand call its successor generators ask a search for: a
+  // planner that runs over this simulator instead of a remote one passes the remote batch size,
+  // so both transports expand in the same order and give the same plans.
+  explicit Simulator(const WorldRegistry& registry, size_t cache_capacity = 64,
+                     size_t expand_batch = 1);
   ~Simulator() override;
 
   const WorldRegistry& registry() const { return registry_; }
@@ -36,6 +40,7 @@ class Simulator : public SimulatorPort {
  private:
   class Cache;
   const WorldRegistry& registry_;
+  const size_t expand_batch_;
   std::unique_ptr<Cache> cache_;
 };
 

@@ -15,6 +15,7 @@
 #include "client/cli/render_command.h"
 #include "client/cli/ground_command.h"
 #include "client/eval/eval_command.h"
+#include "core/util/build_info.h"
 
 // How every channel to a running service (--planner, --sim, --grounder) is secured.
 ABSL_FLAG(std::string, tls_ca, "", "PEM CA bundle trusted for the services' certificates: TLS");
@@ -76,7 +77,8 @@ constexpr Command kCommands[] = {
 };
 
 int Usage(std::ostream& out, int code) {
-  out << "usage: symbolizer <command> [flags]   (symbolizer <command> --help for its flags)\n\n";
+  out << "usage: symbolizer <command> [flags]   (symbolizer <command> --help for its flags)\n"
+      << "       symbolizer --version\n\n";
   for (const Command& c : kCommands) out << "  " << c.name << "\t" << c.description << "\n";
   return code;
 }
@@ -88,6 +90,10 @@ int main(int argc, char** argv) {
   if (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0 ||
       std::strcmp(argv[1], "-h") == 0) {
     return Usage(std::cout, 0);
+  }
+  if (std::strcmp(argv[1], "--version") == 0 || std::strcmp(argv[1], "version") == 0) {
+    std::cout << symbolizer::VersionText("symbolizer") << "\n";
+    return 0;
   }
   for (const Command& c : kCommands) {
     if (std::strcmp(argv[1], c.name) != 0) continue;

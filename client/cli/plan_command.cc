@@ -200,6 +200,7 @@ void PrintJson(const Reply& reply) {
       {"engine", absl::GetFlag(FLAGS_engine)},
       {"world", absl::GetFlag(FLAGS_world)},
       {"planner", reply.planner},
+      {"warnings", std::vector<std::string>(r.warnings().begin(), r.warnings().end())},
   };
   std::cout << out.dump(2) << "\n";
 }
@@ -222,6 +223,7 @@ void PrintText(const Reply& reply) {
       s.expanded(), s.generated(), s.duplicates(), s.successor_calls(), s.search_seconds(),
       r.total_seconds());
   std::cout << "engine: " << absl::GetFlag(FLAGS_engine) << ", planner: " << reply.planner << "\n";
+  for (const std::string& w : r.warnings()) std::cout << "warning: " << w << "\n";
 }
 
 }  // namespace

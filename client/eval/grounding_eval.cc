@@ -88,6 +88,7 @@ absl::StatusOr<GroundingDomain> LoadDomainFolder(const fs::path& root, int max_c
     }
     truth.atoms = problem.init;
     if (std::optional<std::vector<Atom>> goal = problem.GoalLiterals()) truth.goal = *goal;
+    truth.goal_text = c.instruction;  // the goal is what the instruction means
     c.observation.truth = std::move(truth);
     d.cases.push_back(std::move(c));
   }

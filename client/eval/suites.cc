@@ -146,11 +146,12 @@ absl::StatusOr<std::vector<Instance>> ProdgInstances(const std::string& prodg_di
       truth.objects = problem->objects;
       truth.atoms = problem->init;
       truth.goal = *goal;
-      observation.truth = std::move(truth);
-      instance.observation = std::move(observation);
       SYM_ASSIGN_OR_RETURN(std::string instruction,
                            ReadFile((root / "instructions" / (stem + ".txt")).string()));
       instance.goal_text = std::string(absl::StripAsciiWhitespace(instruction));
+      truth.goal_text = instance.goal_text;  // the goal is what this instruction means
+      observation.truth = std::move(truth);
+      instance.observation = std::move(observation);
       out.push_back(std::move(instance));
     }
   }

@@ -7,10 +7,16 @@
 
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
 #include "core/util/status_macros.h"
 
 namespace symbolizer {
 namespace {
+
+std::string CollapseWhitespace(absl::string_view text) {
+  return absl::StrJoin(absl::StrSplit(text, absl::ByAnyChar(" \t\r\n"), absl::SkipEmpty()), " ");
+}
 
 // FNV-1a, 64 bit: stable across processes and builds (absl::Hash is salted per process).
 class StableHasher {
@@ -245,7 +251,7 @@ absl::StatusOr<GroundedState> OracleGrounder::GroundAtoms(const Vocabulary& voca
 
 absl::StatusOr<GroundedGoal> OracleGrounder::GroundGoal(const Vocabulary& vocabulary,
                                                         const std::vector<Object>& objects,
-                                                        const std::string& /*goal_text*/,
+                                                        const std::string& goal_text,
                                                         const Observation& observation,
                                                         const Deadline& deadline) {
   SYM_RETURN_IF_ERROR(CheckDeadline(deadline));
@@ -253,6 +259,16 @@ absl::StatusOr<GroundedGoal> OracleGrounder::GroundGoal(const Vocabulary& vocabu
     return absl::FailedPreconditionError(
         "the oracle grounder grounds a goal only from an observation whose ground truth "
         "carries the scene's goal; this observation has none");
+  }
+  // The oracle reads no language: it knows the meaning of the one instruction that came with the
+  // ground truth, and nothing else. Any other text would be silently replaced by the scene's
+  // own goal.
+  const std::string known = CollapseWhitespace(observation.truth->goal_text);
+  if (const std::string asked = CollapseWhitespace(goal_text); !asked.empty() && asked != known) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "the oracle grounder cannot ground goal text (\"", goal_text,
+        "\"): it knows only the scene's own goal. Ground goal text with the vlm backend, or give "
+        "the goal as atoms, or leave the goal out to plan the problem's own goal"));
   }
   GroundedGoal goal;
   for (const Atom& literal : observation.truth->goal) {

@@ -245,6 +245,13 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
   if (cancelled()) return result;
   SYM_ASSIGN_OR_RETURN(ResetResult compiled, simulator_.Reset(spec, false, deadline));
   const TaskInfo& info = compiled.info;
+  if (info.actions.empty()) {
+    result.warnings.push_back(absl::StrCat(
+        "the task has no ground actions: no action of the domain applies to these objects in "
+        "world '", request.world, "'. Does the domain fit the world (a built-in world simulates "
+        "its own actions, named as in its domain: see ListWorlds) and do the object types "
+        "match the action parameters?"));
+  }
 
   // d. Search through the simulator's successors.
   SYM_ASSIGN_OR_RETURN(std::unique_ptr<SuccessorGenerator> successors,

@@ -54,6 +54,8 @@ struct PlanResult {
   bool validated = false;
   GroundingUsage grounding;
   double total_seconds = 0;
+  // What may explain a surprising outcome, one sentence each (not errors: the plan stands).
+  std::vector<std::string> warnings;
 };
 
 class Planner {

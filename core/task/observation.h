@@ -16,6 +16,8 @@ struct GroundTruth {
   std::vector<Object> objects;
   std::vector<Atom> atoms;  // atoms that hold
   std::vector<Atom> goal;   // goal literals, when the scene comes with a goal
+  // The instruction `goal` is the meaning of; empty when the goal is only the scene's own.
+  std::string goal_text;
 };
 
 struct Observation {

@@ -177,6 +177,7 @@ void ToProto(const Observation& in, v1::Observation* out) {
     ToProtoList(in.truth->objects, t->mutable_objects());
     ToProtoList(in.truth->atoms, t->mutable_atoms());
     ToProtoList(in.truth->goal, t->mutable_goal());
+    t->set_goal_text(in.truth->goal_text);
   }
 }
 
@@ -187,7 +188,8 @@ Observation FromProto(const v1::Observation& in) {
   out.text = in.text();
   if (in.has_truth()) {
     out.truth = GroundTruth{ObjectsFromProto(in.truth().objects()),
-                            AtomsFromProto(in.truth().atoms()), AtomsFromProto(in.truth().goal())};
+                            AtomsFromProto(in.truth().atoms()), AtomsFromProto(in.truth().goal()),
+                            in.truth().goal_text()};
   }
   return out;
 }
@@ -482,6 +484,7 @@ void ToProto(const PlanResult& in, v1::PlanResponse* out) {
   out->set_validated(in.validated);
   ToProto(in.grounding, out->mutable_grounding());
   out->set_total_seconds(in.total_seconds);
+  for (const std::string& w : in.warnings) out->add_warnings(w);
 }
 
 absl::StatusOr<PlanResult> FromProto(const v1::PlanResponse& in) {
@@ -496,6 +499,7 @@ absl::StatusOr<PlanResult> FromProto(const v1::PlanResponse& in) {
   out.validated = in.validated();
   out.grounding = FromProto(in.grounding());
   out.total_seconds = in.total_seconds();
+  out.warnings.assign(in.warnings().begin(), in.warnings().end());
   return out;
 }
 

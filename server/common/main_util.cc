@@ -9,6 +9,11 @@ ABSL_FLAG(std::string, listen, "", "HOST:PORT to listen on (port 0: any free por
 ABSL_FLAG(int, max_message_bytes, 256 << 20, "largest message received or sent, in bytes");
 ABSL_FLAG(double, shutdown_grace_seconds, 5,
           "on SIGTERM/SIGINT, how long in-flight calls may finish before they are cancelled");
+ABSL_FLAG(double, max_connection_age_seconds, 300,
+          "clients are asked to reconnect (and re-resolve DNS, finding new replicas) after a "
+          "connection is this old; calls in flight finish first. 0: never");
+ABSL_FLAG(double, keepalive_seconds, 60,
+          "ping an idle client connection after this long to detect dead peers; 0: never");
 ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain: serve TLS (with --tls_key)");
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
 ABSL_FLAG(std::string, tls_client_ca, "",
@@ -28,6 +33,11 @@ ServerOptions ServerOptionsFromFlags(const std::string& default_listen) {
   options.listen = listen.empty() ? default_listen : listen;
   options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
   options.shutdown_grace = absl::Seconds(absl::GetFlag(FLAGS_shutdown_grace_seconds));
+  auto seconds_or_never = [](double s) {
+    return s > 0 ? absl::Seconds(s) : absl::InfiniteDuration();
+  };
+  options.max_connection_age = seconds_or_never(absl::GetFlag(FLAGS_max_connection_age_seconds));
+  options.keepalive_time = seconds_or_never(absl::GetFlag(FLAGS_keepalive_seconds));
   options.security.tls_cert_file = absl::GetFlag(FLAGS_tls_cert);
   options.security.tls_key_file = absl::GetFlag(FLAGS_tls_key);
   options.security.tls_client_ca_file = absl::GetFlag(FLAGS_tls_client_ca);
@@ -37,11 +47,13 @@ ServerOptions ServerOptionsFromFlags(const std::string& default_listen) {
   return options;
 }
 
-int ServeUntilSignal(ServerRunner& runner, const std::string& name) {
+int ServeUntilSignal(ServerRunner& runner, const std::string& name,
+                     const std::function<void()>& on_started) {
   if (absl::Status started = runner.Start(); !started.ok()) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), std::string(started.message()).c_str());
     return 2;
   }
+  if (on_started) on_started();
   // The "listening on" line comes last: who waits for it finds everything up.
   if (runner.metrics_port() != 0) {
     std::fprintf(stderr, "%s metrics on port %d\n", name.c_str(), runner.metrics_port());

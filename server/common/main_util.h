@@ -3,6 +3,7 @@
 #ifndef SYMBOLIZER_SERVER_COMMON_MAIN_UTIL_H_
 #define SYMBOLIZER_SERVER_COMMON_MAIN_UTIL_H_
 
+#include <functional>
 #include <string>
 
 #include "server/common/server_runner.h"
@@ -10,13 +11,15 @@
 namespace symbolizer::server {
 
 // ServerOptions from --listen (default `default_listen`), --max_message_bytes,
-// --shutdown_grace_seconds, --tls_cert/--tls_key/--tls_client_ca, --auth_token_file,
+// --shutdown_grace_seconds, --max_connection_age_seconds, --keepalive_seconds, --tls_cert/--tls_key/--tls_client_ca, --auth_token_file,
 // --metrics_listen and --log_rpcs.
 ServerOptions ServerOptionsFromFlags(const std::string& default_listen);
 
-// Starts `runner`, prints "<name> listening on HOST:PORT" to stderr, waits for SIGTERM/SIGINT,
-// shuts down gracefully. Returns the process exit code (0 after a signal, 2 if it cannot start).
-int ServeUntilSignal(ServerRunner& runner, const std::string& name);
+// Starts `runner`, runs `on_started` (if any), prints "<name> listening on HOST:PORT" to stderr,
+// waits for SIGTERM/SIGINT, shuts down gracefully. Returns the process exit code (0 after a
+// signal, 2 if it cannot start).
+int ServeUntilSignal(ServerRunner& runner, const std::string& name,
+                     const std::function<void()>& on_started = {});
 
 }  // namespace symbolizer::server
 

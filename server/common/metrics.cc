@@ -2,6 +2,9 @@
 
 #include <string>
 
+#include "core/util/build_info.h"
+#include "prometheus/gauge.h"
+
 namespace symbolizer::server {
 namespace {
 
@@ -62,7 +65,15 @@ Metrics::Metrics()
                            .Add({})),
       successors_(CounterFamily(*registry_, "symbolizer_sim_successors_total",
                                 "successor states the simulator returned from Expand")
-                      .Add({})) {}
+                      .Add({})) {
+  // The Prometheus "info" idiom: a constant 1 whose labels say what is running.
+  prometheus::BuildGauge()
+      .Name("symbolizer_build_info")
+      .Help("version, build type and source revision of this binary (always 1)")
+      .Register(*registry_)
+      .Add({{"version", kVersion}, {"build_type", kBuildType}, {"revision", kGitRevision}})
+      .Set(1);
+}
 
 void Metrics::RecordRpc(absl::string_view service, absl::string_view method, absl::string_view code,
                         double seconds) {

@@ -2,11 +2,15 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
+#include <climits>
+#include <cstdint>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/synchronization/mutex.h"
+#include "grpc_health/v1/health.pb.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/health_check_service_interface.h"
 #include "prometheus/exposer.h"
@@ -45,6 +49,9 @@ absl::Status ServerRunner::Start() {
     const std::vector<int> ports = exposer_->GetListeningPorts();
     metrics_port_ = ports.empty() ? 0 : ports.front();
   }
+  // The health service's messages in the generated descriptor pool, so that reflection can
+  // describe grpc.health.v1.Health too (the built-in service does not link them).
+  grpc::health::v1::HealthCheckRequest::descriptor();
   // Both are process-wide switches that take effect for servers built afterwards.
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -52,6 +59,21 @@ absl::Status ServerRunner::Start() {
   builder.AddListeningPort(options_.listen, *credentials, &port_);
   builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
   builder.SetMaxSendMessageSize(options_.max_message_bytes);
+  auto milliseconds = [](absl::Duration d) {
+    return static_cast<int>(std::min<int64_t>(absl::ToInt64Milliseconds(d), INT32_MAX));
+  };
+  if (options_.max_connection_age != absl::InfiniteDuration()) {
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS,
+                               milliseconds(options_.max_connection_age));
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS, INT32_MAX);
+  }
+  if (options_.keepalive_time != absl::InfiniteDuration()) {
+    builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, milliseconds(options_.keepalive_time));
+    builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 20000);
+    // Clients may ping as often as we do.
+    builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS,
+                               milliseconds(options_.keepalive_time) / 2);
+  }
   for (auto& [service, name] : services_) builder.RegisterService(service);
   if (options_.observe_rpcs) {
     std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> observers;
@@ -63,7 +85,8 @@ absl::Status ServerRunner::Start() {
     server_.reset();
     return absl::UnavailableError(absl::StrCat("cannot listen on ", options_.listen));
   }
-  SetServing(true);
+  health_ = server_->GetHealthCheckService();
+  SetServing(options_.serving_at_start);
   return absl::OkStatus();
 }
 
@@ -77,18 +100,18 @@ std::string ServerRunner::address() const {
 }
 
 void ServerRunner::SetServing(bool serving) {
-  if (server_ == nullptr) return;
-  grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService();
-  if (health == nullptr) return;
+  grpc::HealthCheckServiceInterface* health = health_.load();
+  if (health == nullptr || (serving && shut_down_)) return;
   health->SetServingStatus(serving);  // every registered name
   health->SetServingStatus("", serving);
   for (auto& [service, name] : services_) health->SetServingStatus(name, serving);
 }
 
 void ServerRunner::Shutdown() {
-  if (server_ == nullptr || shut_down_) return;
-  shut_down_ = true;
+  if (server_ == nullptr || shut_down_.exchange(true)) return;
   SetServing(false);
+  // And no later SetServing(true) from another thread can undo it.
+  if (grpc::HealthCheckServiceInterface* health = health_.load()) health->Shutdown();
   auto grace = std::chrono::system_clock::now() + absl::ToChronoNanoseconds(options_.shutdown_grace);
   server_->Shutdown(grace);
 }

@@ -6,6 +6,7 @@
 #ifndef SYMBOLIZER_SERVER_COMMON_SERVER_RUNNER_H_
 #define SYMBOLIZER_SERVER_COMMON_SERVER_RUNNER_H_
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,12 +31,22 @@ struct ServerOptions {
   int max_message_bytes = 256 << 20;
   // How long in-flight calls get to finish on shutdown before they are cancelled.
   absl::Duration shutdown_grace = absl::Seconds(5);
+  // Connections are told to go away (GOAWAY) after this age; calls in flight finish, new calls
+  // go over a new connection after the client re-resolves its target, so a fleet that grows
+  // behind one DNS name gets traffic on its new members. Infinite: never.
+  absl::Duration max_connection_age = absl::InfiniteDuration();
+  // The server pings an idle connection after this long, to find dead peers (and keep
+  // middleboxes from dropping it). Infinite: never.
+  absl::Duration keepalive_time = absl::InfiniteDuration();
   // Plaintext unless TLS files are given.
   ServerSecurity security;
   // HOST:PORT for the Prometheus endpoint (GET /metrics); empty: none.
   std::string metrics_listen;
   // One JSON line per RPC; empty: no RPC log (metrics and request ids stay on).
   RpcLogSink rpc_log;
+  // Health after Start(): SERVING, or NOT_SERVING until SetServing(true) (for a server that must
+  // first find its own upstreams).
+  bool serving_at_start = true;
   // The RPC observer (request ids, RPC metrics, rpc_log). Off only to measure what it costs
   // (bench_observer).
   bool observe_rpcs = true;
@@ -52,7 +63,8 @@ class ServerRunner {
   // health status is reported under. Call before Start().
   void AddService(grpc::Service* service, std::string health_name);
 
-  // Builds and starts the server; every added service and "" report SERVING. INVALID_ARGUMENT for
+  // Builds and starts the server; every added service and "" report SERVING (or NOT_SERVING, see
+  // ServerOptions::serving_at_start). INVALID_ARGUMENT for
   // bad security options or files, UNAVAILABLE when an address cannot be bound.
   absl::Status Start();
   // The bound port, after Start().
@@ -62,7 +74,8 @@ class ServerRunner {
   // "127.0.0.1:<port>" for a wildcard or loopback listen address, else host:port as given.
   std::string address() const;
 
-  // Marks every service (and "") NOT_SERVING or SERVING again.
+  // Marks every service (and "") NOT_SERVING or SERVING again; after Shutdown() they stay
+  // NOT_SERVING. Thread-safe.
   void SetServing(bool serving);
   // Stops accepting calls, lets in-flight calls finish until the grace period ends, then
   // cancels them. Idempotent.
@@ -84,7 +97,9 @@ class ServerRunner {
   int metrics_port_ = 0;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
-  bool shut_down_ = false;
+  // SetServing may run on another thread, even before Start() has finished.
+  std::atomic<grpc::HealthCheckServiceInterface*> health_{nullptr};
+  std::atomic<bool> shut_down_{false};
 };
 
 // Parses "--listen HOST:PORT"-style flags into options (flags live in each main).

@@ -15,17 +15,31 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
   ServerOptions server_options;
   server_options.listen = absl::StrCat(options.host, ":0");
 
+  // Local services are also served over gRPC (for the CLI's render and replay calls and for
+  // other clients), but the planner calls them in-process: no RPC where none is needed.
+  SimulatorPort* simulator = nullptr;
   s->sim_addresses_ = options.sim_addresses;
   if (s->sim_addresses_.empty()) {
     sim::RegisterBuiltinWorlds(s->registry_);
-    s->simulator_ = std::make_unique<sim::Simulator>(s->registry_);
+    // The remote batch size, so that a plan expands exactly as it would over remote replicas.
+    s->simulator_ = std::make_unique<sim::Simulator>(s->registry_, /*cache_capacity=*/64,
+                                                     std::max<size_t>(1, options.expand_batch));
     s->sim_service_ = std::make_unique<SimulatorServiceImpl>(*s->simulator_);
     s->sim_runner_ = std::make_unique<ServerRunner>(server_options);
     s->sim_runner_->AddService(s->sim_service_.get(), kSimulatorServiceName);
     SYM_RETURN_IF_ERROR(s->sim_runner_->Start());
     s->sim_addresses_.push_back(s->sim_runner_->address());
+    simulator = s->simulator_.get();
+  } else {
+    client::RemoteSimulatorOptions remote;
+    remote.batch_size = options.expand_batch;
+    remote.max_in_flight = std::max<size_t>(1, options.expand_in_flight);
+    SYM_ASSIGN_OR_RETURN(s->remote_simulator_,
+                         client::RemoteSimulator::Connect(s->sim_addresses_, remote));
+    simulator = s->remote_simulator_.get();
   }
 
+  Grounder* grounder = nullptr;
   s->grounder_address_ = options.grounder_address;
   if (s->grounder_address_.empty()) {
     SYM_ASSIGN_OR_RETURN(s->grounder_, MakeGrounder(options.grounder));
@@ -34,17 +48,15 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
     s->grounder_runner_->AddService(s->grounder_service_.get(), kGroundingServiceName);
     SYM_RETURN_IF_ERROR(s->grounder_runner_->Start());
     s->grounder_address_ = s->grounder_runner_->address();
+    grounder = s->grounder_.get();
+  } else {
+    s->remote_grounder_ =
+        std::make_unique<client::RemoteGrounder>(client::MakeChannel(s->grounder_address_));
+    grounder = s->remote_grounder_.get();
   }
 
-  client::RemoteSimulatorOptions remote;
-  remote.batch_size = options.expand_batch;
-  remote.max_in_flight = std::max<size_t>(1, options.expand_in_flight);
-  SYM_ASSIGN_OR_RETURN(s->remote_simulator_,
-                       client::RemoteSimulator::Connect(s->sim_addresses_, remote));
-  s->remote_grounder_ =
-      std::make_unique<client::RemoteGrounder>(client::MakeChannel(s->grounder_address_));
-  s->planner_service_ = std::make_unique<PlannerServiceImpl>(
-      *s->remote_simulator_, *s->remote_grounder_, options.planner);
+  s->planner_service_ =
+      std::make_unique<PlannerServiceImpl>(*simulator, *grounder, options.planner);
   s->planner_runner_ = std::make_unique<ServerRunner>(server_options);
   s->planner_runner_->AddService(s->planner_service_.get(), kPlannerServiceName);
   SYM_RETURN_IF_ERROR(s->planner_runner_->Start());

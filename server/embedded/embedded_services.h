@@ -1,6 +1,8 @@
-// All three services in one process, each a real gRPC server on a loopback ephemeral port, wired
-// planner -> grounder and planner -> simulator over gRPC exactly as in a deployment. This is the
-// `symbolizer` CLI's embedded default (no --planner) and the integration tests' fixture.
+// All three services in one process, each a real gRPC server on a loopback ephemeral port. The
+// planner calls the local simulator and grounder in-process (same plans and expansion counts as
+// over gRPC, without an RPC per Expand batch) and remote ones, when given, over gRPC with
+// fan-out and fail-over as in a deployment. This is the `symbolizer` CLI's embedded default (no
+// --planner) and the integration tests' fixture.
 #ifndef SYMBOLIZER_SERVER_EMBEDDED_EMBEDDED_SERVICES_H_
 #define SYMBOLIZER_SERVER_EMBEDDED_EMBEDDED_SERVICES_H_
 
@@ -24,10 +26,10 @@ namespace symbolizer::server {
 struct EmbeddedOptions {
   GrounderConfig grounder;           // default: oracle
   PlannerServiceOptions planner;
-  size_t expand_batch = 64;          // states per Expand RPC
+  size_t expand_batch = 64;          // states a search step expands (per Expand RPC when remote)
   size_t expand_in_flight = 4;       // sub-batches of one Expand step in flight at once
   std::string host = "127.0.0.1";    // every server listens on host:0
-  // Running services to use instead of starting local ones (the planner always runs here).
+  // Running services to use over gRPC instead of local ones (the planner always runs here).
   std::vector<std::string> sim_addresses;
   std::string grounder_address;
 };

@@ -6,6 +6,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "core/grounding/grounder_factory.h"
+#include "core/util/build_info.h"
 #include "server/common/main_util.h"
 #include "server/grounding/grounder_flags.h"
 #include "server/grounding/grounding_service.h"
@@ -13,6 +14,7 @@
 int main(int argc, char** argv) {
   using namespace symbolizer;
   server::ServerRunner::BlockShutdownSignals();
+  SetVersionFlagText("symbolizer-grounder");
   absl::SetProgramUsageMessage(
       "symbolizer-grounder --listen HOST:PORT [--backend oracle|noisy|vlm]: the grounding service");
   absl::ParseCommandLine(argc, argv);

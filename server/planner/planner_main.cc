@@ -1,6 +1,7 @@
 // symbolizer-planner: the PlannerService, talking to a grounding service (--grounder ADDR) and
 // one or more simulator replicas (--sim ADDR, repeatable): Expand batches are split into
 // sub-batches sent to the replicas concurrently, and failed calls are retried on the others.
+// With --sim_in_process it simulates itself with the built-in worlds instead.
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -13,12 +14,22 @@
 #include "client/channel.h"
 #include "client/remote_grounder.h"
 #include "client/remote_simulator.h"
+#include "core/util/build_info.h"
 #include "server/common/main_util.h"
 #include "server/planner/planner_service.h"
+#include "server/planner/upstream_health.h"
+#include "sim/simulator.h"
+#include "sim/world/world.h"
 
 ABSL_FLAG(std::string, grounder, "127.0.0.1:50053", "grounding service address");
 ABSL_FLAG(std::vector<std::string>, sim, {"127.0.0.1:50052"},
           "simulator service address; repeat the flag (or give a comma list) for replicas");
+ABSL_FLAG(bool, sim_in_process, false,
+          "simulate in this process with the built-in worlds instead of calling --sim replicas "
+          "(no RPC per Expand batch; for a planner deployed without simulator replicas)");
+ABSL_FLAG(double, upstream_wait_seconds, 30,
+          "a plan that arrives while the grounder or every simulator is not serving waits this "
+          "long (within its deadline) for them before it fails UNAVAILABLE");
 ABSL_FLAG(int, max_concurrent_plans, 4, "plans that run at once");
 ABSL_FLAG(int, max_queued_plans, 16, "plans that may wait; more get RESOURCE_EXHAUSTED");
 ABSL_FLAG(int, expand_batch, 64, "states a search expands per step (split over the replicas)");
@@ -41,8 +52,10 @@ ABSL_FLAG(std::string, upstream_auth_token_file, "",
 int main(int argc, char** argv) {
   using namespace symbolizer;
   server::ServerRunner::BlockShutdownSignals();
+  SetVersionFlagText("symbolizer-planner");
   absl::SetProgramUsageMessage(
-      "symbolizer-planner --listen HOST:PORT --grounder ADDR --sim ADDR [--sim ADDR ...]");
+      "symbolizer-planner --listen HOST:PORT --grounder ADDR (--sim ADDR [--sim ADDR ...] | "
+      "--sim_in_process)");
   std::vector<std::string> args(argv, argv + argc);
   args = server::MergeRepeatedFlag(std::move(args), "sim");
   std::vector<char*> merged = server::ArgvOf(args);
@@ -69,19 +82,52 @@ int main(int argc, char** argv) {
   if (const double t = absl::GetFlag(FLAGS_sim_attempt_timeout); t > 0) {
     remote.attempt_timeout = absl::Seconds(t);
   }
-  absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> simulator =
-      client::RemoteSimulator::Connect(absl::GetFlag(FLAGS_sim), remote);
-  if (!simulator.ok()) {
-    std::fprintf(stderr, "symbolizer-planner: %s\n",
-                 std::string(simulator.status().message()).c_str());
-    return 2;
+  sim::WorldRegistry registry;
+  std::unique_ptr<SimulatorPort> simulator;
+  if (absl::GetFlag(FLAGS_sim_in_process)) {
+    sim::RegisterBuiltinWorlds(registry);
+    simulator = std::make_unique<sim::Simulator>(registry, /*cache_capacity=*/64, remote.batch_size);
+  } else {
+    absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> remote_simulator =
+        client::RemoteSimulator::Connect(absl::GetFlag(FLAGS_sim), remote);
+    if (!remote_simulator.ok()) {
+      std::fprintf(stderr, "symbolizer-planner: %s\n",
+                   std::string(remote_simulator.status().message()).c_str());
+      return 2;
+    }
+    simulator = *std::move(remote_simulator);
   }
   client::RemoteGrounder grounder(client::MakeChannel(absl::GetFlag(FLAGS_grounder)));
+
+  // Health tells the truth: NOT_SERVING until the grounder and a simulator are.
+  server::ServerOptions server_options = server::ServerOptionsFromFlags("0.0.0.0:50051");
+  server_options.serving_at_start = false;
+  server::ServerRunner runner(server_options);
+  server::UpstreamHealthOptions watch;
+  watch.grounder = absl::GetFlag(FLAGS_grounder);
+  if (!absl::GetFlag(FLAGS_sim_in_process)) watch.simulators = absl::GetFlag(FLAGS_sim);
+  watch.max_wait = absl::Seconds(std::max(0.0, absl::GetFlag(FLAGS_upstream_wait_seconds)));
+  std::string last_problems = "?";  // only the watcher thread touches it
+  server::UpstreamHealth upstreams(
+      watch, [](const std::string& address) { return client::MakeChannel(address); },
+      [&runner, &last_problems](bool ready, const std::string& problems) {
+        runner.SetServing(ready);
+        if (problems == last_problems) return;
+        last_problems = problems;
+        std::fprintf(stderr, "symbolizer-planner: %s\n",
+                     problems.empty() ? "upstreams serving"
+                                      : ("upstreams not serving: " + problems).c_str());
+      });
+
   server::PlannerServiceOptions options;
   options.max_concurrent_plans = absl::GetFlag(FLAGS_max_concurrent_plans);
   options.max_queued_plans = absl::GetFlag(FLAGS_max_queued_plans);
-  server::PlannerServiceImpl service(**simulator, grounder, options);
-  server::ServerRunner runner(server::ServerOptionsFromFlags("0.0.0.0:50051"));
+  options.await_upstreams = [&upstreams](const Deadline& deadline,
+                                         const CancellationFlag* cancel) {
+    return upstreams.AwaitReady(deadline, cancel);
+  };
+  server::PlannerServiceImpl service(*simulator, grounder, options);
   runner.AddService(&service, server::kPlannerServiceName);
-  return server::ServeUntilSignal(runner, "symbolizer-planner");
+  return server::ServeUntilSignal(runner, "symbolizer-planner",
+                                  [&] { runner.SetServing(upstreams.ready()); });
 }

@@ -18,11 +18,13 @@ namespace symbolizer::server {
 namespace {
 
 // The whole pipeline for one request. Runs on a worker thread.
-absl::StatusOr<PlanResult> RunPlan(SimulatorPort& simulator, Grounder& grounder,
-                                   const v1::PlanRequest& wire, const Deadline& deadline,
-                                   const CancellationFlag* cancel,
-                                   std::function<void(const SearchProgress&)> on_progress) {
+absl::StatusOr<PlanResult> RunPlan(
+    SimulatorPort& simulator, Grounder& grounder,
+    const std::function<absl::Status(const Deadline&, const CancellationFlag*)>& await_upstreams,
+    const v1::PlanRequest& wire, const Deadline& deadline, const CancellationFlag* cancel,
+    std::function<void(const SearchProgress&)> on_progress) {
   SYM_ASSIGN_OR_RETURN(PlanRequest request, convert::FromProto(wire));
+  if (await_upstreams) SYM_RETURN_IF_ERROR(await_upstreams(deadline, cancel));
   SearchControl control;
   control.budget = convert::FromProto(wire.budget());
   control.deadline = deadline;
@@ -160,6 +162,7 @@ PlannerServiceImpl::PlannerServiceImpl(SimulatorPort& simulator, Grounder& groun
                                        PlannerServiceOptions options)
     : simulator_(simulator),
       grounder_(grounder),
+      await_upstreams_(std::move(options.await_upstreams)),
       pool_(options.max_concurrent_plans, options.max_queued_plans) {}
 
 PlannerServiceImpl::~PlannerServiceImpl() = default;
@@ -193,7 +196,8 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* 
                                        id = RequestIdOf(*context)] {
     const client::RequestIdScope request_id(id);  // child calls carry this call's id
     absl::StatusOr<PlanResult> result =
-        RunPlan(simulator_, grounder_, *request, deadline, &reactor->cancel(), nullptr);
+        RunPlan(simulator_, grounder_, await_upstreams_, *request, deadline, &reactor->cancel(),
+                nullptr);
     if (result.ok()) convert::ToProto(*result, response);
     reactor->Finish(ToGrpcStatus(result.status()));
   });
@@ -208,7 +212,8 @@ grpc::ServerWriteReactor<v1::PlanStreamResponse>* PlannerServiceImpl::PlanStream
   const bool queued = pool_.TrySubmit([this, reactor, request, deadline,
                                        id = RequestIdOf(*context)] {
     const client::RequestIdScope request_id(id);  // child calls carry this call's id
-    reactor->Complete(RunPlan(simulator_, grounder_, *request, deadline, &reactor->cancel(),
+    reactor->Complete(RunPlan(simulator_, grounder_, await_upstreams_, *request, deadline,
+                              &reactor->cancel(),
                               [reactor](const SearchProgress& p) { reactor->Progress(p); }));
   });
   if (!queued) reactor->Complete(Overloaded());

@@ -7,6 +7,7 @@
 #ifndef SYMBOLIZER_SERVER_PLANNER_PLANNER_SERVICE_H_
 #define SYMBOLIZER_SERVER_PLANNER_PLANNER_SERVICE_H_
 
+#include <functional>
 #include <memory>
 
 #include "absl/container/flat_hash_map.h"
@@ -25,6 +26,9 @@ struct PlannerServiceOptions {
   int max_concurrent_plans = 4;
   // Plans that may wait for a worker; more get RESOURCE_EXHAUSTED.
   int max_queued_plans = 16;
+  // Before each plan, on its worker: returns once the upstreams can serve it (waiting within
+  // the plan's deadline) or the error the plan fails with. Empty: no wait.
+  std::function<absl::Status(const Deadline&, const CancellationFlag*)> await_upstreams;
 };
 
 class PlannerServiceImpl final : public v1::PlannerService::CallbackService {
@@ -58,6 +62,7 @@ class PlannerServiceImpl final : public v1::PlannerService::CallbackService {
 
   SimulatorPort& simulator_;
   Grounder& grounder_;
+  const std::function<absl::Status(const Deadline&, const CancellationFlag*)> await_upstreams_;
   absl::Mutex mu_;
   absl::flat_hash_map<Call*, std::unique_ptr<Call>> calls_ ABSL_GUARDED_BY(mu_);
   // Declared last: destroyed (joined) first, while everything it uses is alive.

@@ -5,6 +5,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "core/util/build_info.h"
 #include "server/common/main_util.h"
 #include "server/simulator/simulator_service.h"
 #include "sim/simulator.h"
@@ -14,6 +15,7 @@ ABSL_FLAG(int, cache_capacity, 64, "compiled tasks kept in memory (least recentl
 int main(int argc, char** argv) {
   using namespace symbolizer;
   server::ServerRunner::BlockShutdownSignals();
+  SetVersionFlagText("symbolizer-sim");
   absl::SetProgramUsageMessage("symbolizer-sim --listen HOST:PORT: the simulator service");
   absl::ParseCommandLine(argc, argv);
   sim::WorldRegistry registry;

@@ -14,16 +14,25 @@ from live_services import LiveServices
 
 
 def reflected_services(address, stubs):
-    """The service names a server lists through reflection."""
+    """The service names a server lists through reflection, each with whether reflection also
+    serves the file that defines it (what grpcurl-style tools need to call it)."""
     sys.path.insert(0, stubs)
     import grpc
     from grpc_reflection.v1alpha import reflection_pb2, reflection_pb2_grpc
     with grpc.insecure_channel(address) as channel:
         stub = reflection_pb2_grpc.ServerReflectionStub(channel)
         request = reflection_pb2.ServerReflectionRequest(list_services="")
+        names = []
         for response in stub.ServerReflectionInfo(iter([request]), timeout=30):
-            return sorted(s.name for s in response.list_services_response.service)
-    return []
+            names = sorted(s.name for s in response.list_services_response.service)
+            break
+        described = {}
+        for name in names:
+            request = reflection_pb2.ServerReflectionRequest(file_containing_symbol=name)
+            for response in stub.ServerReflectionInfo(iter([request]), timeout=30):
+                described[name] = response.HasField("file_descriptor_response")
+                break
+        return described
 
 
 def main():
@@ -54,9 +63,11 @@ def check(services, args):
     for address, service in ((services.sim, "symbolizer.v1.SimulatorService"),
                              (services.grounder, "symbolizer.v1.GroundingService"),
                              (services.planner, "symbolizer.v1.PlannerService")):
-        names = reflected_services(address, args.stubs)
-        if service not in names or "grpc.health.v1.Health" not in names:
-            failures.append("reflection on %s lists %s" % (address, names))
+        described = reflected_services(address, args.stubs)
+        for name in (service, "grpc.health.v1.Health"):
+            if not described.get(name):
+                failures.append("reflection on %s does not describe %s: %s"
+                                % (address, name, described))
     base = ["/usr/bin/python3", args.client, "--planner", services.planner, "--stubs", args.stubs,
             "--domain", args.data + "/blocks.pddl"]
     for extra, problem in (["--health"], "problem1.pddl"), (["--stream"], "problem3.pddl"):

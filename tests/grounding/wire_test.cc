@@ -496,6 +496,16 @@ TEST(ProviderTest, ApiKeysComeFromFileOrEnvironmentAndAreRequiredForHostedProvid
   auto missing = ResolveApiKey(config);
   EXPECT_EQ(missing.status().code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_THAT(std::string(missing.status().message()), HasSubstr("SYMBOLIZER_TEST_UNSET_KEY_VAR"));
+  config.base_url = "https://api.openai.com/v1";
+  EXPECT_EQ(ResolveApiKey(config).status().code(), absl::StatusCode::kFailedPrecondition);
+  // A local server speaking the OpenAI or Gemini dialect needs no key.
+  config.base_url = "http://127.0.0.1:8000/v1";
+  EXPECT_TRUE(ResolveApiKey(config).ok());
+  config.provider = "gemini";
+  EXPECT_TRUE(ResolveApiKey(config).ok());
+  config.base_url = "https://generativelanguage.googleapis.com";
+  EXPECT_EQ(ResolveApiKey(config).status().code(), absl::StatusCode::kFailedPrecondition);
+  config.base_url = "";
   config.provider = "vllm";
   EXPECT_TRUE(ResolveApiKey(config).ok());  // local servers need none
   setenv("SYMBOLIZER_TEST_KEY_VAR", " from-env \n", 1);

@@ -16,7 +16,7 @@ symbolizer_test(NAME integration_embedded_test SRCS embedded_test.cc
 find_package(GIF REQUIRED)
 symbolizer_test(NAME integration_cli_test SRCS cli_test.cc
   DEPS sym_embedded sym_render GIF::GIF nlohmann_json::nlohmann_json LABELS integration)
-add_dependencies(integration_cli_test symbolizer_cli)
+add_dependencies(integration_cli_test symbolizer_cli symbolizer-sim symbolizer-grounder symbolizer-planner)
 
 # Fan-out and fail-over: two real simulator replicas, one killed mid-plan.
 symbolizer_test(NAME integration_failover_test SRCS failover_test.cc
@@ -27,3 +27,16 @@ add_dependencies(integration_failover_test symbolizer-sim symbolizer-grounder sy
 symbolizer_test(NAME integration_cancel_test SRCS cancel_test.cc
   DEPS sym_planner_service sym_client LABELS integration)
 add_dependencies(integration_cancel_test symbolizer-sim)
+
+# Truthful readiness: the planner binary's health and plans follow its upstreams.
+symbolizer_test(NAME integration_readiness_test SRCS readiness_test.cc
+  DEPS sym_client sym_health_proto LABELS integration)
+add_dependencies(integration_readiness_test symbolizer-sim symbolizer-grounder symbolizer-planner)
+
+# Balancing that follows the fleet: replicas added behind one DNS name get Expand calls.
+add_test(NAME integration_dns_fleet_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dns_fleet_test.py
+    --bin-dir ${PROJECT_BINARY_DIR}/server --cli ${PROJECT_BINARY_DIR}/client/symbolizer
+    --data ${SYMBOLIZER_SHARED_DIR}/data/pddlgym)
+set_tests_properties(integration_dns_fleet_test PROPERTIES
+  LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -16,6 +16,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_split.h"
 #include "gmock/gmock.h"
+#include "core/util/build_info.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "server/embedded/embedded_services.h"
@@ -104,6 +105,53 @@ TEST(CliTest, PlanWithLocalPlannerAndRemoteSimulatorAndGrounder) {
                            (*services)->grounder_address());
   EXPECT_EQ(dead.exit_code, 2);
   EXPECT_THAT(dead.err, HasSubstr("UNAVAILABLE"));
+}
+
+TEST(CliTest, GoalTextTheOracleCannotReadIsABadArgument) {
+  // The default (oracle) grounder knows only the problem's own goal: planning that goal instead
+  // of the text would be a silent wrong answer.
+  CliRun run = Symbolizer("plan " + Blocks("problem1.pddl") + " --goal 'put a on the table'");
+  EXPECT_EQ(run.exit_code, 2) << run.out;
+  EXPECT_THAT(run.err, HasSubstr("INVALID_ARGUMENT"));
+  EXPECT_THAT(run.err, HasSubstr("cannot ground goal text"));
+  EXPECT_THAT(run.err, HasSubstr("vlm backend"));
+}
+
+TEST(CliTest, TaskWithoutGroundActionsIsUnsolvableWithAWarning) {
+  // The only action takes a robot; the problem has none: nothing can ever happen.
+  const std::string domain = TempPath("robotless-domain.pddl");
+  const std::string problem = TempPath("robotless-problem.pddl");
+  std::ofstream(domain) << "(define (domain d) (:requirements :typing :negative-preconditions)\n"
+                           "  (:types block robot) (:predicates (on ?b - block) (held ?r - robot))\n"
+                           "  (:action grab :parameters (?r - robot) :precondition (not (held ?r))\n"
+                           "    :effect (held ?r)))\n";
+  std::ofstream(problem) << "(define (problem p) (:domain d) (:objects a - block)\n"
+                            "  (:init (on a)) (:goal (not (on a))))\n";
+  CliRun run = Symbolizer("plan --domain " + domain + " --problem " + problem);
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("outcome: UNSOLVABLE"));
+  EXPECT_THAT(run.out, HasSubstr("warning: the task has no ground actions"));
+  CliRun json = Symbolizer("plan --format json --domain " + domain + " --problem " + problem);
+  nlohmann::json j = nlohmann::json::parse(json.out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << json.out;
+  ASSERT_EQ(j["warnings"].size(), 1u);
+}
+
+TEST(CliTest, VersionSaysTheBuildType) {
+  CliRun run = Symbolizer("--version");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr(std::string("symbolizer ") + kVersion + " (" + kBuildType + " build"));
+  for (const char* server : {"symbolizer-planner", "symbolizer-sim", "symbolizer-grounder"}) {
+    const std::string binary = std::string(SYMBOLIZER_BINARY_DIR) + "/server/" + server;
+    FILE* pipe = popen((binary + " --version 2>&1").c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string out;
+    char buffer[512];
+    while (fgets(buffer, sizeof(buffer), pipe) != nullptr) out += buffer;
+    pclose(pipe);
+    EXPECT_THAT(out, HasSubstr(std::string(server) + " " + kVersion + " (" + kBuildType + " build"));
+    EXPECT_EQ(out.find("Debug build (NDEBUG"), std::string::npos) << out;
+  }
 }
 
 TEST(CliTest, PlanTextShowsOutcomePlanAndValidation) {

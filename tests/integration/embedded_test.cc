@@ -1,6 +1,7 @@
 // The three services in one process (EmbeddedServices, the CLI's default), over real loopback
-// gRPC: remote Expand is byte-identical to in-process Expand, symbolic starts and goal atoms
-// plan, budgets end as outcomes, and engines are listed.
+// gRPC: remote Expand is byte-identical to in-process Expand, a plan through the in-process
+// simulator sends no Expand RPC and equals the plan through remote replicas, symbolic starts and
+// goal atoms plan, budgets end as outcomes, and engines are listed.
 #include <string>
 
 #include "client/channel.h"
@@ -8,7 +9,9 @@
 #include "client/remote_simulator.h"
 #include "client/simulator_client.h"
 #include "gtest/gtest.h"
+#include "prometheus/metric_family.h"
 #include "proto/convert/convert.h"
+#include "server/common/metrics.h"
 #include "server/embedded/embedded_services.h"
 #include "sim/simulator.h"
 #include "tests/testing/test_files.h"
@@ -69,6 +72,59 @@ TEST_F(EmbeddedTest, RemoteExpandMatchesInProcessExpand) {
   EXPECT_EQ(got.action, expected.action);
   EXPECT_EQ(got.bits, expected.bits);
   EXPECT_EQ(got.snapshots, expected.snapshots);
+}
+
+// Expand RPCs this process's simulator services have answered.
+double ExpandRpcs() {
+  double n = 0;
+  for (const prometheus::MetricFamily& family : server::Metrics::Get().registry()->Collect()) {
+    if (family.name != "symbolizer_rpc_total") continue;
+    for (const prometheus::ClientMetric& metric : family.metric) {
+      for (const prometheus::ClientMetric::Label& label : metric.label) {
+        if (label.name == "method" && label.value == "Expand") n += metric.counter.value;
+      }
+    }
+  }
+  return n;
+}
+
+TEST_F(EmbeddedTest, InProcessSimulatorPlansLikeRemoteReplicasWithoutExpandRpcs) {
+  // The same embedded planner, but over two simulator replicas reached by gRPC (this fixture's
+  // simulator, twice): the fan-out path.
+  server::EmbeddedOptions over_grpc;
+  over_grpc.sim_addresses = {services_->simulator_address(), services_->simulator_address()};
+  absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> remote =
+      server::EmbeddedServices::Start(over_grpc);
+  ASSERT_TRUE(remote.ok()) << remote.status();
+
+  for (const char* engine : {"gbfs", "astar", "bfws", "symbolizer"}) {
+    SCOPED_TRACE(engine);
+    const TaskSpec spec = BlocksSpec("problem5.pddl");
+    PlanRequest request;
+    request.domain_pddl = spec.domain_pddl;
+    request.problem_pddl = spec.problem_pddl;
+    request.engine = engine;
+    client::PlannerClient in_process(client::MakeChannel(services_->planner_address()));
+    client::PlannerClient fanned_out(client::MakeChannel((*remote)->planner_address()));
+
+    const double expand_rpcs_before = ExpandRpcs();
+    absl::StatusOr<PlanResult> a = in_process.Plan(request, Budget(), Deadline::In(absl::Seconds(60)));
+    ASSERT_TRUE(a.ok()) << a.status();
+    EXPECT_EQ(ExpandRpcs(), expand_rpcs_before) << "the in-process path sent Expand RPCs";
+
+    absl::StatusOr<PlanResult> b = fanned_out.Plan(request, Budget(), Deadline::In(absl::Seconds(60)));
+    ASSERT_TRUE(b.ok()) << b.status();
+    EXPECT_GT(ExpandRpcs(), expand_rpcs_before) << "the remote path sent no Expand RPC";
+
+    EXPECT_EQ(a->outcome, SearchOutcome::kSolved);
+    EXPECT_TRUE(a->validated);
+    EXPECT_EQ(a->outcome, b->outcome);
+    EXPECT_EQ(a->plan, b->plan);
+    EXPECT_EQ(a->stats.expanded, b->stats.expanded);
+    EXPECT_EQ(a->stats.generated, b->stats.generated);
+    EXPECT_EQ(a->stats.successor_calls, b->stats.successor_calls);
+    EXPECT_EQ(a->stats.stored_states, b->stats.stored_states);
+  }
 }
 
 TEST_F(EmbeddedTest, CancelledSearchStopsWithCancelled) {

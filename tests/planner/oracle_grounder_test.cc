@@ -57,14 +57,34 @@ TEST(OracleGrounderTest, ReturnsTheGroundTruth) {
   OracleGrounder oracle;
   Vocabulary v = BlocksVocabulary();
   Observation o = Tower(4);
+  o.truth->goal_text = "reverse the tower";
   auto state = oracle.GroundState(v, o, Deadline::Infinite());
   ASSERT_TRUE(state.ok()) << state.status();
   EXPECT_EQ(state->objects, o.truth->objects);
   EXPECT_EQ(state->atoms, o.truth->atoms);
-  auto goal = oracle.GroundGoal(v, state->objects, "reverse the tower", o, Deadline::Infinite());
+  auto goal = oracle.GroundGoal(v, state->objects, " reverse  the\ttower\n", o, Deadline::Infinite());
   ASSERT_TRUE(goal.ok()) << goal.status();
   EXPECT_EQ(goal->literals, o.truth->goal);
   EXPECT_EQ(goal->usage.vlm_calls, 0);
+}
+
+TEST(OracleGrounderTest, RefusesGoalTextItCannotRead) {
+  OracleGrounder oracle;
+  Vocabulary v = BlocksVocabulary();
+  Observation o = Tower(3);  // a rendered scene: its truth has a goal but no instruction
+  // No text: the scene's own goal.
+  auto own = oracle.GroundGoal(v, o.truth->objects, "", o, Deadline::Infinite());
+  ASSERT_TRUE(own.ok()) << own.status();
+  EXPECT_EQ(own->literals, o.truth->goal);
+  // Text it was not given the meaning of: refused, not silently replaced by the scene's goal.
+  auto other = oracle.GroundGoal(v, o.truth->objects, "put b0 on top", o, Deadline::Infinite());
+  EXPECT_EQ(other.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(other.status().message()), HasSubstr("vlm backend"));
+  o.truth->goal_text = "reverse the tower";
+  EXPECT_EQ(oracle.GroundGoal(v, o.truth->objects, "put b0 on top", o, Deadline::Infinite())
+                .status()
+                .code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 TEST(OracleGrounderTest, LeavesOutAtomsOverObjectsNotGiven) {
@@ -171,7 +191,7 @@ TEST(NoisyGrounderTest, FullSpaceDoesNotLoop) {
   v.predicates = {PredicateDef{"lit", {}}};
   Observation o;
   o.text = "on";
-  o.truth = GroundTruth{{}, {Atom{"lit", {}}}, {}};
+  o.truth = GroundTruth{{}, {Atom{"lit", {}}}, {}, ""};
   OracleGrounder noisy(NoiseConfig{0, 5.0, 1});
   auto got = noisy.GroundState(v, o, Deadline::Infinite());
   ASSERT_TRUE(got.ok());

@@ -66,7 +66,7 @@ class LineTask : public WorldTask {
   absl::StatusOr<Observation> Render(StateView s, const RenderOptions&) const override {
     Observation o;
     o.text = "line";
-    o.truth = ::symbolizer::GroundTruth{info_.objects, info_.AtomsOf(s), info_.GoalAtoms()};
+    o.truth = ::symbolizer::GroundTruth{info_.objects, info_.AtomsOf(s), info_.GoalAtoms(), ""};
     return o;
   }
 

@@ -278,7 +278,7 @@ TEST(ConvertTest, ObservationKeepsGroundTruth) {
   o.image = std::string("\x89PNG\0\1", 6);
   o.mime_type = "image/png";
   o.truth = GroundTruth{{Object{"a", "block"}}, {Atom{"clear", {"a"}, false}},
-                        {Atom{"on", {"a", "b"}, true}}};
+                        {Atom{"on", {"a", "b"}, true}}, "put a on b"};
   v1::Observation wire;
   ToProto(o, &wire);
   Observation back = FromProto(wire);
@@ -287,6 +287,7 @@ TEST(ConvertTest, ObservationKeepsGroundTruth) {
   ASSERT_TRUE(back.truth.has_value());
   EXPECT_EQ(back.truth->objects, o.truth->objects);
   EXPECT_EQ(back.truth->goal, o.truth->goal);
+  EXPECT_EQ(back.truth->goal_text, "put a on b");
   EXPECT_FALSE(FromProto(v1::Observation()).truth.has_value());
 }
 

@@ -23,6 +23,7 @@
 #include "client/remote_grounder.h"
 #include "client/remote_simulator.h"
 #include "core/grounding/grounder_factory.h"
+#include "core/util/build_info.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "server/common/server_runner.h"
@@ -197,6 +198,10 @@ TEST_F(ObservabilityTest, MetricsEndpointServesTheNamedSeries) {
                         {planner_service, R"(method="Plan")"}),
             0);
   EXPECT_GE(SeriesValue(text, "symbolizer_rpc_total", {sim_service, R"(method="Expand")"}), 1);
+  EXPECT_EQ(SeriesValue(text, "symbolizer_build_info",
+                        {absl::StrCat(R"(build_type=")", kBuildType, R"(")"),
+                         absl::StrCat(R"(version=")", kVersion, R"(")")}),
+            1);
   EXPECT_GE(SeriesValue(text, "symbolizer_rpc_total",
                         {R"(service="symbolizer.v1.GroundingService")", R"(code="OK")"}),
             1);

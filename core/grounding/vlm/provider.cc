@@ -421,8 +421,16 @@ absl::StatusOr<std::string> ResolveApiKey(const VlmConfig& config) {
   }
   const char* value = std::getenv(env.c_str());
   std::string key = value == nullptr ? "" : std::string(absl::StripAsciiWhitespace(value));
-  bool hosted = *name == "openai" || *name == "mistral" || absl::StartsWith(*name, "gemini");
-  if (key.empty() && hosted) {
+  // A hosted provider's own endpoint needs a key; a server of the user's speaking its dialect
+  // (vLLM, llama.cpp, Ollama behind --base-url) may run without one. Without a key no
+  // Authorization header is sent, and a server that wants one answers 401 (UNAUTHENTICATED).
+  const bool hosted_dialect =
+      *name == "openai" || *name == "mistral" || absl::StartsWith(*name, "gemini");
+  const bool hosted_endpoint = config.base_url.empty() ||
+                               absl::StrContains(config.base_url, "api.openai.com") ||
+                               absl::StrContains(config.base_url, "api.mistral.ai") ||
+                               absl::StrContains(config.base_url, "googleapis.com");
+  if (key.empty() && hosted_dialect && hosted_endpoint) {
     return absl::FailedPreconditionError(absl::StrCat(
         "no API key for provider ", *name, ": set ", env, " or give a key file"));
   }
