@@ -28,8 +28,11 @@
 // "hanoi-1", "pddlgym/blocks/"); the default is every instance. The JSON array goes to FILE,
 // or to stdout after the table when --json is not given.
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -126,7 +129,101 @@ std::vector<Instance> AllInstances() {
   for (int n = 6; n <= 12; ++n) {
     out.push_back({absl::StrCat("gen-hanoi-", n), hanoi_domain, *sim::GenerateHanoiProblem(n)});
   }
+  // ViPlan's symbolic problems (blocksworld and household), every .pddl under each domain's
+  // folder but the domain itself.
+  const std::string viplan = std::string(SYMBOLIZER_SHARED_DIR) + "/data/viplan/";
+  for (const char* domain_dir : {"blocksworld", "household"}) {
+    const std::string dir = viplan + domain_dir;
+    const std::string domain = ReadFile(dir + "/domain.pddl");
+    std::vector<std::string> files;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir, ec)) {
+      if (e.path().extension() == ".pddl" && e.path().filename() != "domain.pddl") {
+        files.push_back(std::filesystem::relative(e.path(), dir).string());
+      }
+    }
+    std::sort(files.begin(), files.end());
+    for (const std::string& f : files) {
+      out.push_back({absl::StrCat("viplan/", domain_dir, "/", f), domain, ReadFile(dir + "/" + f)});
+    }
+  }
   return out;
+}
+
+// Fast Downward (built outside the repository by ../shared/anchors/build-fast-downward.sh) as a
+// measuring instrument: its fast-downward.py run on the same domain and problem files, its
+// figures read from its log. "fd-gbfs" is eager_greedy([goalcount()]), "fd-astar"
+// astar(goalcount()), "fd-lama-first" the lama-first alias.
+struct FdRun {
+  bool ran = false;
+  bool solved = false;
+  int64_t expanded = 0;
+  int64_t plan_length = -1;
+  int64_t registered_states = 0;
+  double search_seconds = 0;
+  double wall_seconds = 0;
+  int64_t peak_memory_kb = 0;
+};
+
+const char* FdSearchArgs(const std::string& engine) {
+  if (engine == "fd-gbfs") return "--search 'eager_greedy([goalcount()])'";
+  if (engine == "fd-astar") return "--search 'astar(goalcount())'";
+  if (engine == "fd-lama-first") return "";  // an alias, given before the files
+  return nullptr;
+}
+
+// The number after `label` in `log` (its last occurrence), or -1.
+double FdFigure(const std::string& log, const std::string& label) {
+  const size_t at = log.rfind(label);
+  if (at == std::string::npos) return -1;
+  double value = -1;
+  const std::string rest = log.substr(at + label.size(), 32);
+  std::sscanf(rest.c_str(), "%lf", &value);
+  return value;
+}
+
+FdRun RunFastDownward(const std::string& fd, const Instance& inst, const std::string& engine,
+                      double time_limit) {
+  FdRun run;
+  const char* search = FdSearchArgs(engine);
+  if (search == nullptr) return run;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / absl::StrCat("bench_search_fd_", ::getpid());
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "domain.pddl") << inst.domain;
+  std::ofstream(dir / "problem.pddl") << inst.problem;
+  const std::string alias = engine == "fd-lama-first" ? "--alias lama-first " : "";
+  const std::string command = absl::StrCat(
+      "cd '", dir.string(), "' && rm -f sas_plan* && python3 '", fd, "' ", alias,
+      "--search-time-limit ", static_cast<int>(time_limit), " domain.pddl problem.pddl ", search,
+      " 2>&1");
+  const auto start = std::chrono::steady_clock::now();
+  std::string log;
+  if (FILE* pipe = ::popen(command.c_str(), "r")) {
+    char buffer[4096];
+    while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) log.append(buffer, n);
+    ::pclose(pipe);
+  }
+  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.ran = log.find("search") != std::string::npos;
+  run.solved = log.find("Solution found") != std::string::npos;
+  run.expanded = static_cast<int64_t>(FdFigure(log, "Expanded "));
+  run.plan_length = run.solved ? static_cast<int64_t>(FdFigure(log, "Plan length: ")) : -1;
+  run.registered_states = static_cast<int64_t>(FdFigure(log, "Number of registered states: "));
+  run.search_seconds = FdFigure(log, "Search time: ");
+  run.peak_memory_kb = static_cast<int64_t>(FdFigure(log, "Peak memory: "));
+  std::filesystem::remove_all(dir);
+  return run;
+}
+
+// Fast Downward's path: --fd, else $FAST_DOWNWARD; a directory means its fast-downward.py.
+std::string FdPath(const std::string& flag) {
+  std::string path = flag;
+  if (path.empty()) {
+    if (const char* env = std::getenv("FAST_DOWNWARD")) path = env;
+  }
+  if (!path.empty() && std::filesystem::is_directory(path)) path += "/fast-downward.py";
+  return path.empty() || std::filesystem::exists(path) ? path : std::string();
 }
 
 // This thread's CPU time: on a shared, loaded machine wall time overstates the search's cost,
@@ -159,6 +256,8 @@ struct Flags {
   bool remote = false;
   size_t remote_batch = 64;
   std::string json_path;
+  std::string fd;               // Fast Downward's fast-downward.py (--fd or $FAST_DOWNWARD)
+  std::string coverage_path;    // --coverage-table=FILE: a markdown coverage table
   bool list = false;
 };
 
@@ -187,6 +286,10 @@ bool ParseFlags(int argc, char** argv, Flags& f) {
       f.remote = true;
     } else if (const char* v = value("json")) {
       f.json_path = v;
+    } else if (const char* v = value("fd")) {
+      f.fd = v;
+    } else if (const char* v = value("coverage-table")) {
+      f.coverage_path = v;
     } else if (arg == "--list") {
       f.list = true;
     } else {
@@ -245,10 +348,12 @@ nlohmann::json RunOne(const Instance& inst, const TaskSpec& spec,
                  std::string(r.status().message()).c_str());
     return nullptr;
   }
-  const bool solved = r->outcome == SearchOutcome::kSolved;
-  const std::string outcome = r->outcome == SearchOutcome::kCancelled && cpu_stop.cancelled()
-                                  ? "CPU_LIMIT"
-                                  : SearchOutcomeName(r->outcome);
+  const bool cpu_limit = r->outcome == SearchOutcome::kCancelled && cpu_stop.cancelled();
+  // An anytime engine stopped by the CPU limit keeps its best plan, as it does at a time limit.
+  const bool solved =
+      r->outcome == SearchOutcome::kSolved || (cpu_limit && !r->improvements.empty());
+  const std::string outcome =
+      solved ? "SOLVED" : cpu_limit ? "CPU_LIMIT" : SearchOutcomeName(r->outcome);
   const bool valid = solved && Replays(*task, r->plan);
   const SearchStats& st = r->stats;
   const double rate = st.search_seconds > 0 ? st.expanded / st.search_seconds : 0;
@@ -264,6 +369,9 @@ nlohmann::json RunOne(const Instance& inst, const TaskSpec& spec,
           {"solved", solved},
           {"valid", valid},
           {"plan_length", solved ? static_cast<int64_t>(r->plan.size()) : -1},
+          {"plans_found", r->improvements.size()},
+          {"first_plan_length", solved ? r->improvements.front().length : -1},
+          {"proven_optimal", r->proven_optimal},
           {"expanded", st.expanded},
           {"generated", st.generated},
           {"duplicates", st.duplicates},
@@ -282,12 +390,52 @@ nlohmann::json RunOne(const Instance& inst, const TaskSpec& spec,
           {"words_per_state", task->info().words_per_state()}};
 }
 
+// A Fast Downward run as a row with the keys of ours (CPU figures: FD runs alone in its process,
+// its search time is what it reports).
+nlohmann::json FdRow(const Instance& inst, const std::string& engine, const Flags& flags) {
+  const FdRun fd = RunFastDownward(flags.fd, inst, engine, flags.time_limit);
+  if (!fd.ran) {
+    std::fprintf(stderr, "%s %s: Fast Downward did not run\n", inst.name.c_str(), engine.c_str());
+    return nullptr;
+  }
+  const double rate = fd.search_seconds > 0 ? fd.expanded / fd.search_seconds : 0;
+  const int64_t peak = fd.peak_memory_kb * 1024;
+  return {{"instance", inst.name},
+          {"engine", engine},
+          {"mode", "fd"},
+          {"batch", 1},
+          {"outcome", fd.solved ? "SOLVED" : "NOT_SOLVED"},
+          {"solved", fd.solved},
+          {"valid", fd.solved},  // FD validates nothing here; its plans are not replayed
+          {"plan_length", fd.plan_length},
+          {"plans_found", fd.solved ? 1 : 0},
+          {"proven_optimal", false},
+          {"expanded", fd.expanded},
+          {"generated", 0},
+          {"duplicates", 0},
+          {"pruned_by_novelty", 0},
+          {"successor_calls", 0},
+          {"stored_states", fd.registered_states},
+          {"expansions_per_second", rate},
+          {"search_seconds", fd.search_seconds},
+          {"cpu_seconds", fd.search_seconds},
+          {"expansions_per_cpu_second", rate},
+          {"process_cpu_seconds", fd.wall_seconds},
+          {"expansions_per_process_cpu_second", rate},
+          {"peak_memory_bytes", peak},
+          {"bytes_per_state",
+           fd.registered_states > 0 ? static_cast<double>(peak) / fd.registered_states : 0}};
+}
+
 void PrintRow(const nlohmann::json& row, const nlohmann::json* in_process) {
   const bool solved = row["solved"].get<bool>();
   std::string ratio = "";
   if (in_process != nullptr && row.contains("remote_vs_in_process")) {
     ratio = absl::StrFormat("%.2f/%.2f", row["remote_vs_in_process"].get<double>(),
                             row["remote_vs_in_process_cpu"].get<double>());
+  }
+  if (row.contains("ours_vs_fd")) {
+    ratio = absl::StrFormat("fd x%.2f", row["ours_vs_fd"].get<double>());
   }
   std::printf(
       "%-34s %-14s %-7s %-16s %6s %10lld %9.0f %9.0f %8.3f %8.3f %9.3f %8.1f %7.1f %5s %9s\n",
@@ -303,13 +451,69 @@ void PrintRow(const nlohmann::json& row, const nlohmann::json* in_process) {
   std::fflush(stdout);
 }
 
+// The instance group a coverage table column counts.
+std::string GroupOf(const std::string& instance) {
+  if (instance.rfind("gen-blocks", 0) == 0) return "generated Blocks 10-40";
+  if (instance.rfind("gen-hanoi", 0) == 0) return "generated Hanoi 6-12";
+  if (instance.rfind("pddlgym/blocks_medium/", 0) == 0) return "PDDLGym blocks_medium";
+  if (instance.rfind("pddlgym/", 0) == 0) return "PDDLGym small";
+  if (instance.rfind("viplan/", 0) == 0) return "ViPlan";
+  return "other";
+}
+
+// A markdown table: per engine (ours in-process, Fast Downward's), per instance group, solved /
+// instances, and the mean of plan length over the shortest any row found on the instance.
+void WriteCoverageTable(const nlohmann::json& rows, const Flags& flags) {
+  std::map<std::string, int64_t> shortest;
+  std::vector<std::string> groups, engines;
+  for (const auto& row : rows) {
+    if (row["mode"] == "remote") continue;
+    const std::string inst = row["instance"], group = GroupOf(inst), engine = row["engine"];
+    if (std::find(groups.begin(), groups.end(), group) == groups.end()) groups.push_back(group);
+    if (std::find(engines.begin(), engines.end(), engine) == engines.end()) engines.push_back(engine);
+    if (!row["valid"].get<bool>()) continue;
+    const int64_t len = row["plan_length"];
+    if (!shortest.contains(inst) || len < shortest[inst]) shortest[inst] = len;
+  }
+  std::ofstream out(flags.coverage_path);
+  out << "| engine |";
+  for (const std::string& g : groups) out << " " << g << " |";
+  out << " plan length / shortest found |\n|---|";
+  for (size_t i = 0; i < groups.size(); ++i) out << "---|";
+  out << "---|\n";
+  for (const std::string& engine : engines) {
+    out << "| " << engine << " |";
+    double ratio_sum = 0;
+    int ratio_n = 0;
+    for (const std::string& g : groups) {
+      int solved = 0, total = 0;
+      for (const auto& row : rows) {
+        if (row["mode"] == "remote" || row["engine"] != engine || GroupOf(row["instance"]) != g) continue;
+        ++total;
+        if (!row["valid"].get<bool>()) continue;
+        ++solved;
+        const int64_t best = shortest[row["instance"].get<std::string>()];
+        if (best > 0) {
+          ratio_sum += static_cast<double>(row["plan_length"].get<int64_t>()) / best;
+          ++ratio_n;
+        }
+      }
+      out << " " << solved << " / " << total << " |";
+    }
+    out << absl::StrFormat(" %s |\n", ratio_n > 0 ? absl::StrFormat("%.2f", ratio_sum / ratio_n) : "-");
+  }
+  out << "\n(" << absl::StrFormat("%.0f", flags.time_limit) << " s per search";
+  if (flags.cpu_time_limit > 0) out << absl::StrFormat(", %.0f CPU s", flags.cpu_time_limit);
+  out << "; Fast Downward rows: its own outcome, plans not replayed)\n";
+}
+
 int Main(int argc, char** argv) {
   Flags flags;
   if (!ParseFlags(argc, argv, flags)) {
     std::fprintf(stderr,
                  "usage: bench_search [--engines=a,b] [--instances=substr,...] "
                  "[--time-limit=S] [--cpu-time-limit=S] [--max-expansions=N] [--batch=N] [--remote] "
-                 "[--remote-batch=N] [--json=FILE] [--list]\n");
+                 "[--remote-batch=N] [--fd=PATH] [--coverage-table=FILE] [--json=FILE] [--list]\n");
     return 2;
   }
   if (flags.engines.empty()) {
@@ -327,6 +531,10 @@ int Main(int argc, char** argv) {
     for (const EngineInfo& e : ListEngines())
       std::printf("engine %s: %s\n", e.name.c_str(), e.description.c_str());
     return 0;
+  }
+  flags.fd = FdPath(flags.fd);
+  if (flags.fd.empty()) {
+    std::fprintf(stderr, "Fast Downward not given (--fd=PATH or $FAST_DOWNWARD): its rows are skipped\n");
   }
   const size_t batch = flags.batch;
   // Mode name -> successor source, in name order: "local" runs first, so remote rows can refer
@@ -390,6 +598,14 @@ int Main(int argc, char** argv) {
       continue;
     }
     for (const std::string& engine : flags.engines) {
+      if (FdSearchArgs(engine) != nullptr) {  // a Fast Downward configuration
+        if (flags.fd.empty()) continue;
+        nlohmann::json row = FdRow(inst, engine, flags);
+        if (row.is_null()) continue;
+        PrintRow(row, nullptr);
+        rows.push_back(std::move(row));
+        continue;
+      }
       nlohmann::json in_process;
       for (const auto& [mode, source] : sources) {
         nlohmann::json row = RunOne(inst, spec, *task, engine, mode, source, flags);
@@ -408,14 +624,29 @@ int Main(int argc, char** argv) {
                                              row["plan_length"] == in_process["plan_length"] &&
                                              row["expanded"] == in_process["expanded"];
         }
+        // gbfs and A* beside Fast Downward's same search: its row, then ours with the ratio of
+        // our expansions per CPU second to its expansions per second.
+        const std::string fd_twin = absl::StrCat("fd-", engine);
+        if (mode == "local" && !flags.fd.empty() && (engine == "gbfs" || engine == "astar")) {
+          nlohmann::json fd = FdRow(inst, fd_twin, flags);
+          if (!fd.is_null()) {
+            PrintRow(fd, nullptr);
+            const double fd_rate = fd["expansions_per_second"].get<double>();
+            if (fd_rate > 0) row["ours_vs_fd"] = row["expansions_per_cpu_second"].get<double>() / fd_rate;
+            row["fd_bytes_per_state"] = fd["bytes_per_state"];
+            rows.push_back(std::move(fd));
+          }
+        }
         PrintRow(row, has_base ? &in_process : nullptr);
         if (mode == "local") in_process = row;
         rows.push_back(std::move(row));
       }
     }
   }
+  if (!flags.coverage_path.empty()) WriteCoverageTable(rows, flags);
   // Coverage per engine and mode.
   std::printf("\ncoverage (solved and validated / instances):\n");
+  sources["fd"] = nullptr;  // Fast Downward's rows, when it ran
   for (const auto& [mode, source] : sources) {
     for (const std::string& engine : flags.engines) {
       int solved = 0, total = 0;

@@ -18,7 +18,8 @@ ABSL_FLAG(std::string, world_options, "", "world options as a JSON object");
 ABSL_FLAG(std::string, format, "text", "output format: text or json");
 ABSL_FLAG(std::string, planner, "",
           "planner service HOST:PORT; empty: run all three services in-process");
-ABSL_FLAG(std::string, engine, "symbolizer", "search engine (see `symbolizer engines`)");
+ABSL_FLAG(std::string, engine, symbolizer::kDefaultEngine,
+          "search engine (see `symbolizer engines`; eval: default symbolizer, the paper's)");
 ABSL_FLAG(std::vector<std::string>, engine_options, {},
           "engine options as key=value, comma separated (e.g. width=2)");
 ABSL_FLAG(std::vector<std::string>, sim, {},

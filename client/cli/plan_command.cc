@@ -12,6 +12,7 @@
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/time/time.h"
 #include "client/channel.h"
 #include "client/cli/flags.h"
@@ -109,7 +110,12 @@ absl::StatusOr<v1::PlanResponse> Call(client::PlannerClient& client, const v1::P
   std::optional<ProgressPrinter> printer = PrinterFromFlags();
   absl::StatusOr<v1::PlanResponse> response =
       client.PlanStream(request, DeadlineFromFlags(), [&printer](const SearchProgress& p) {
-        if (printer) printer->Update(p);
+        if (!printer) return;
+        printer->Update(p);
+        if (!p.new_plan.empty()) {  // an anytime engine found a better plan
+          std::fprintf(stderr, "\nplan %d: %zu steps (expanded %lld, %.2fs)\n", p.plans_found,
+                       p.new_plan.size(), static_cast<long long>(p.expanded), p.elapsed_seconds);
+        }
       });
   if (printer) printer->Finish();
   return response;
@@ -176,10 +182,14 @@ void PrintJson(const Reply& reply) {
   nlohmann::json goal = nlohmann::json::array();
   for (const v1::Atom& a : r.problem().goal()) goal.push_back(convert::FromProto(a).ToString());
   const v1::SearchStats& s = r.stats();
+  nlohmann::json lengths = nlohmann::json::array();
+  for (const v1::PlanImprovement& p : r.improvements()) lengths.push_back(p.length());
   nlohmann::json out = {
       {"outcome", convert::OutcomeName(r.outcome())},
       {"plan", plan},
       {"plan_length", r.plan().actions_size()},
+      {"plan_lengths_found", lengths},
+      {"proven_optimal", r.proven_optimal()},
       {"validated", r.validated()},
       {"stats",
        {{"expanded", s.expanded()},
@@ -214,6 +224,11 @@ void PrintText(const Reply& reply) {
       std::cout << absl::StrFormat("%4d. %s\n", step++, ActionText(a));
     }
     std::cout << "validated: " << (r.validated() ? "yes" : "NO") << "\n";
+    std::vector<std::string> lengths;
+    for (const v1::PlanImprovement& p : r.improvements()) lengths.push_back(absl::StrCat(p.length()));
+    std::cout << "plans found: " << lengths.size() << " (lengths " << absl::StrJoin(lengths, ", ")
+              << "; the last is the one above), proven optimal: "
+              << (r.proven_optimal() ? "yes" : "no") << "\n";
   }
   const v1::SearchStats& s = r.stats();
   std::cout << absl::StrFormat(

@@ -327,8 +327,8 @@ int RunPlanning(const std::vector<std::string>& given, const std::string& comman
               << " has no instances in this build (its world is not registered)\n";
   }
 
-  eval::RunConfig config;
-  config.engine = absl::GetFlag(FLAGS_engine);
+  eval::RunConfig config;  // the paper's engine unless --engine names another
+  if (Given(given, "engine")) config.engine = absl::GetFlag(FLAGS_engine);
   absl::StatusOr<EngineOptions> engine_options = EngineOptionsFromFlags();
   if (!engine_options.ok()) return Fail("planning", engine_options.status());
   config.engine_options = *engine_options;

@@ -20,7 +20,9 @@
 namespace symbolizer::eval {
 
 struct RunConfig {
-  std::string engine = kDefaultEngine;  // unless the instance fixes one (ProDG: astar)
+  // The paper's engine (not kDefaultEngine: the evaluation reproduces the paper), unless the
+  // instance fixes one (ProDG: astar).
+  std::string engine = "symbolizer";
   EngineOptions engine_options;
   Budget budget;                     // per instance
   double instance_deadline_seconds = 0;  // whole pipeline per instance; 0: none

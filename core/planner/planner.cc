@@ -254,6 +254,8 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
                                  control));
   result.outcome = search.outcome;
   result.stats = search.stats;
+  result.improvements = std::move(search.improvements);
+  result.proven_optimal = search.proven_optimal;
 
   // e, f. Replay the plan step by step; only a replay that reaches the goal validates it.
   if (search.outcome == SearchOutcome::kSolved) {

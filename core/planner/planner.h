@@ -45,6 +45,9 @@ struct PlanResult {
   SearchOutcome outcome = SearchOutcome::kUnsolvable;
   std::vector<GroundAction> plan;
   SearchStats stats;
+  // When solved: every plan the search found (the last is `plan`), and whether it is optimal.
+  std::vector<PlanImprovement> improvements;
+  bool proven_optimal = false;
   // The problem that was planned (after grounding).
   std::vector<Object> objects;
   std::vector<Atom> init;

@@ -26,10 +26,38 @@ Engine::Engine(const EngineEnv& env) : env_(env), words_(env.task.words_per_stat
   }
   best_goal_count_ = num_goals_;
   result_.Clear(words_);
+#if defined(__x86_64__)
+  has_popcnt_ = __builtin_cpu_supports("popcnt");
+#endif
+}
+
+// One body, compiled twice: for any CPU, and (inlined into a popcnt-target function) with the
+// popcnt instruction.
+[[gnu::always_inline]] static inline int CountUnsatisfied(const std::vector<uint32_t>& words,
+                                                   const std::vector<uint64_t>& pos,
+                                                   const std::vector<uint64_t>& neg,
+                                                   const uint64_t* bits) {
+  int n = 0;
+  for (size_t i = 0; i < words.size(); ++i) {
+    const size_t w = words[i];
+    n += __builtin_popcountll(pos[i] & ~bits[w]) + __builtin_popcountll(neg[i] & bits[w]);
+  }
+  return n;
+}
+
+int Engine::GoalCountPortable(const uint64_t* bits) const {
+  return CountUnsatisfied(goal_words_, goal_pos_, goal_neg_, bits);
+}
+
+#if defined(__x86_64__)
+__attribute__((target("popcnt")))
+#endif
+int Engine::GoalCountPopcnt(const uint64_t* bits) const {
+  return CountUnsatisfied(goal_words_, goal_pos_, goal_neg_, bits);
 }
 
 size_t Engine::MaxBatch() const {
-  size_t batch = std::max<size_t>(1, env_.successors.preferred_batch());
+  size_t batch = batch_ > 0 ? batch_ : std::max<size_t>(1, env_.successors.preferred_batch());
   const int64_t max_exp = env_.control.budget.max_expansions;
   if (max_exp > 0) {
     const int64_t left = std::max<int64_t>(1, max_exp - stats_.expanded);
@@ -98,22 +126,58 @@ absl::StatusOr<SearchResult> RunEngine(Engine& engine, const EngineEnv& env) {
   auto sample_memory = [&] {
     peak_memory = std::max<int64_t>(peak_memory, static_cast<int64_t>(engine.MemoryBytes()));
   };
+  auto progress = [&](double seconds) {
+    SearchProgress p;
+    p.expanded = stats.expanded;
+    p.generated = stats.generated;
+    p.best_goal_count = engine.best_goal_count();
+    p.elapsed_seconds = seconds;
+    p.plans_found = static_cast<int>(engine.improvements().size());
+    if (p.plans_found > 0) p.best_plan_length = engine.improvements().back().length;
+    return p;
+  };
   auto finish = [&](SearchOutcome outcome) -> absl::StatusOr<SearchResult> {
     sample_memory();
     SearchResult result;
+    // An anytime engine stopped by a budget still has its best plan.
+    const bool has_plan = !engine.improvements().empty();
+    if (has_plan && (outcome == SearchOutcome::kTimeLimit ||
+                     outcome == SearchOutcome::kBudgetExhausted)) {
+      outcome = SearchOutcome::kSolved;
+    }
     result.outcome = outcome;
-    if (outcome == SearchOutcome::kSolved) result.plan = std::move(engine.plan());
     result.stats = stats;
     result.stats.stored_states = std::max(stats.stored_states, engine.StoredStates());
     result.stats.peak_memory_bytes = peak_memory;
     result.stats.search_seconds =
         std::chrono::duration<double>(Clock::now() - start).count();
+    // A cancelled anytime search still hands back its best plan (the outcome says CANCELLED).
+    if (outcome == SearchOutcome::kSolved || (outcome == SearchOutcome::kCancelled && has_plan)) {
+      result.plan = std::move(engine.plan());
+      result.improvements = engine.improvements();
+      if (!has_plan) {
+        result.improvements.push_back({static_cast<int>(result.plan.size()), stats.expanded,
+                                       result.stats.search_seconds});
+      }
+      result.proven_optimal = engine.proven_optimal() || result.plan.empty();
+    }
     if (control.on_progress) {
-      control.on_progress(SearchProgress{stats.expanded, stats.generated,
-                                         engine.best_goal_count(),
-                                         result.stats.search_seconds});
+      SearchProgress last = progress(result.stats.search_seconds);
+      last.plans_found = static_cast<int>(result.improvements.size());
+      if (outcome == SearchOutcome::kSolved) last.best_plan_length = static_cast<int>(result.plan.size());
+      control.on_progress(last);
     }
     return result;
+  };
+  // Each better plan of an anytime engine is announced at once, with its actions.
+  size_t announced = 0;
+  auto announce_plans = [&] {
+    if (engine.improvements().size() == announced) return;
+    announced = engine.improvements().size();
+    if (!control.on_progress) return;
+    SearchProgress p = progress(std::chrono::duration<double>(Clock::now() - start).count());
+    for (ActionId a : engine.plan()) p.new_plan.push_back(env.task.actions[a]);
+    control.on_progress(p);
   };
   // A generator told to stop reports it as a status; that is our outcome, not an error.
   auto stop_status = [&](const absl::Status& status) -> absl::StatusOr<SearchResult> {
@@ -130,6 +194,7 @@ absl::StatusOr<SearchResult> RunEngine(Engine& engine, const EngineEnv& env) {
     return finish(SearchOutcome::kCancelled);
   }
   if (absl::Status s = engine.Initialize(); !s.ok()) return stop_status(s);
+  announce_plans();
   while (!engine.done()) {
     if (control.cancel != nullptr && control.cancel->cancelled()) {
       return finish(SearchOutcome::kCancelled);
@@ -149,12 +214,11 @@ absl::StatusOr<SearchResult> RunEngine(Engine& engine, const EngineEnv& env) {
       }
       if (control.on_progress && now >= next_progress) {
         next_progress = now + progress_every;
-        control.on_progress(
-            SearchProgress{stats.expanded, stats.generated, engine.best_goal_count(),
-                           std::chrono::duration<double>(now - start).count()});
+        control.on_progress(progress(std::chrono::duration<double>(now - start).count()));
       }
     }
     if (absl::Status s = engine.Step(); !s.ok()) return stop_status(s);
+    announce_plans();
   }
   return finish(engine.outcome());
 }

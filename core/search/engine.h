@@ -57,28 +57,36 @@ class Engine {
   std::vector<ActionId>& plan() { return plan_; }
   SearchStats& stats() { return stats_; }
   int best_goal_count() const { return best_goal_count_; }
+  // Anytime engines: every better plan so far (plan() holds the last); RunEngine streams each
+  // one as it appears, and a search that ends on a budget with a plan is solved.
+  const std::vector<PlanImprovement>& improvements() const { return improvements_; }
+  // Valid when solved: no shorter plan exists.
+  bool proven_optimal() const { return proven_optimal_; }
 
-  // Upper bound on states per Expand call: the generator's preferred batch, capped by what is
-  // left of the expansion budget.
+  // Upper bound on states per Expand call: the engine's batch option when set, else the
+  // generator's preferred batch; capped by what is left of the expansion budget.
   size_t MaxBatch() const;
+  // States per Expand call regardless of the generator's preference (0: its preference). A
+  // best-first engine expands the k best open nodes before it sees their children, so its run
+  // depends on k, never on the generator or the replicas behind it.
+  void set_batch(size_t k) { batch_ = k; }
 
  protected:
   void Finish(SearchOutcome outcome) {
     done_ = true;
     outcome_ = outcome;
   }
-  // Unsatisfied goal literals of a packed state (popcounts over goal masks).
+  // Unsatisfied goal literals of a packed state (popcounts over goal masks). The build does
+  // not target the popcnt instruction (a library call per word instead, ~6 % of a 40-block
+  // search), so the count uses it when the CPU has it, chosen once per engine.
   int GoalCount(const uint64_t* bits) const {
-    int n = 0;
-    for (size_t i = 0; i < goal_words_.size(); ++i) {
-      const size_t w = goal_words_[i];
-      n += __builtin_popcountll(goal_pos_[i] & ~bits[w]) + __builtin_popcountll(goal_neg_[i] & bits[w]);
-    }
-    return n;
+    return has_popcnt_ ? GoalCountPopcnt(bits) : GoalCountPortable(bits);
   }
   void NoteGoalCount(int h) {
     if (h < best_goal_count_) best_goal_count_ = h;
   }
+  void set_proven_optimal() { proven_optimal_ = true; }
+  std::vector<PlanImprovement>& mutable_improvements() { return improvements_; }
   int num_goals() const { return num_goals_; }
   size_t words() const { return words_; }
   const TaskInfo& task() const { return env_.task; }
@@ -100,11 +108,17 @@ class Engine {
   std::vector<uint32_t> goal_words_;  // words of the state holding goal atoms
   std::vector<uint64_t> goal_pos_;    // per goal word: atoms that must be true
   std::vector<uint64_t> goal_neg_;    // per goal word: atoms that must be false
+  bool has_popcnt_ = false;
+  int GoalCountPortable(const uint64_t* bits) const;
+  int GoalCountPopcnt(const uint64_t* bits) const;
   int best_goal_count_ = 0;
   ExpandResult result_;
   bool done_ = false;
   SearchOutcome outcome_ = SearchOutcome::kUnsolvable;
   std::vector<ActionId> plan_;
+  std::vector<PlanImprovement> improvements_;
+  bool proven_optimal_ = false;
+  size_t batch_ = 0;
 };
 
 // Runs `engine` to completion under env.control (budget, deadline, cancellation, progress).
@@ -138,6 +152,11 @@ absl::StatusOr<std::unique_ptr<Engine>> MakeWidthEngine(const std::string& name,
 absl::StatusOr<std::unique_ptr<Engine>> MakeCustomHeuristicEngine(const std::string& name,
                                                                   const EngineOptions& options,
                                                                   const EngineEnv& env);
+
+// anytime (engine_anytime.cc): a first plan with bfws, then bounded weighted-A* restarts.
+absl::StatusOr<std::unique_ptr<Engine>> MakeAnytimeEngine(const std::string& name,
+                                                          const EngineOptions& options,
+                                                          const EngineEnv& env);
 
 // Default cap on the novelty tables' memory, overridable with option novelty_memory_mb.
 inline constexpr int64_t kDefaultNoveltyMemoryMb = 512;

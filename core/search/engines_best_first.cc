@@ -16,13 +16,19 @@ namespace {
 
 enum class Mode { kGbfs, kAstar, kSymbolizer, kGbfsNovelty, kBfws };
 
+constexpr uint32_t kNoBound = 0xffffffffu;
+
 struct Params {
   Mode mode = Mode::kGbfs;
   bool blind = false;         // astar: h = 0
   int width = 2;              // novelty width for symbolizer / gbfs-novelty / bfws
   bool high_g_first = false;  // symbolizer: among equal f, prefer larger g
-  int weight = 1;             // symbolizer: f = g + weight * goal count
+  int weight = 1;             // symbolizer, astar: f = g + weight * goal count
   size_t novelty_bytes = 0;
+  // Only plans of at most `bound` steps: a child deeper than that, or at that depth and not a
+  // goal, is dropped (the anytime engine's restarts prune by the best plan's length).
+  uint32_t bound = kNoBound;
+  size_t batch = 0;  // states per Expand call; 0: the generator's preference
 };
 
 constexpr uint32_t kMaxKeyPart = (1u << 21) - 1;
@@ -38,8 +44,12 @@ class BestFirst : public Engine {
         novelty_(task().atoms.size(), p.width, p.novelty_bytes),
         partitioned_(task().atoms.size(), p.width, static_cast<size_t>(num_goals()) + 1,
                      p.novelty_bytes) {
-    reopen_ = p.mode == Mode::kAstar || p.mode == Mode::kSymbolizer;
+    // Under a bound every engine reopens states reached on a shorter path: otherwise a state
+    // first reached too deep would hide the plans through it, and "no plan within the bound"
+    // would not mean none exists.
+    reopen_ = p.mode == Mode::kAstar || p.mode == Mode::kSymbolizer || p.bound != kNoBound;
     goal_at_generation_ = p.mode == Mode::kGbfsNovelty || p.mode == Mode::kBfws;
+    set_batch(p.batch);
   }
 
   absl::Status Initialize() override {
@@ -72,6 +82,8 @@ class BestFirst : public Engine {
       if (n.closed || e.g != n.g) continue;  // stale after a reopening, or expanded already
       if (!goal_at_generation_ && n.h == 0) {
         plan() = ExtractPlan(nodes_, e.id);
+        // Blind A* expands in order of g: the first goal is a shortest plan.
+        if (p_.mode == Mode::kAstar && p_.blind) set_proven_optimal();
         Finish(SearchOutcome::kSolved);
         return absl::OkStatus();
       }
@@ -125,7 +137,7 @@ class BestFirst : public Engine {
         return PackKey(n.h);
       case Mode::kAstar: {
         const uint32_t h = p_.blind ? 0 : n.h;
-        return PackKey(n.g + h, h);
+        return PackKey(n.g + static_cast<uint64_t>(p_.weight) * h, h);
       }
       case Mode::kSymbolizer: {
         const uint64_t f = n.g + static_cast<uint64_t>(p_.weight) * n.h;
@@ -159,6 +171,7 @@ class BestFirst : public Engine {
     const uint64_t* child = r.bits.data() + size_t{j} * w;
     const uint64_t hash = HashBits(child, w);
     const uint32_t g = nodes_[parent].g + 1;
+    if (g >= p_.bound && (g > p_.bound || GoalCount(child) != 0)) return false;
     StateId id = registry_.Find(child, hash, parent);
     if (id != kNoState) {
       Node& n = nodes_[id];
@@ -248,6 +261,8 @@ absl::StatusOr<std::unique_ptr<Engine>> MakeBestFirstEngine(const std::string& n
     absl::StatusOr<std::string> h = opts.Choice("heuristic", "goalcount", {"goalcount", "blind"});
     if (!h.ok()) return h.status();
     p.blind = *h == "blind";
+    SYM_ASSIGN_OR_RETURN(int64_t weight, opts.Int("weight", 1, 1, 1000));
+    p.weight = static_cast<int>(weight);
   } else if (name == "symbolizer") {
     p.mode = Mode::kSymbolizer;
     absl::StatusOr<std::string> ties = opts.Choice("g_ties", "low", {"low", "high"});
@@ -272,6 +287,10 @@ absl::StatusOr<std::unique_ptr<Engine>> MakeBestFirstEngine(const std::string& n
     p.width = 1;
     p.novelty_bytes = 0;
   }
+  SYM_ASSIGN_OR_RETURN(int64_t bound, opts.Int("bound", kNoBound, 0, kNoBound - 1));
+  p.bound = static_cast<uint32_t>(bound);
+  SYM_ASSIGN_OR_RETURN(int64_t batch, opts.Int("batch", 0, 1, 1 << 20));
+  p.batch = static_cast<size_t>(batch);
   SYM_RETURN_IF_ERROR(opts.CheckAllUsed());
   return std::unique_ptr<Engine>(std::make_unique<BestFirst>(env, p));
 }

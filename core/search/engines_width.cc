@@ -139,6 +139,7 @@ class BreadthFirst : public Engine {
     prefix_.insert(prefix_.end(), sub.begin(), sub.end());
     if (h == 0) {
       plan() = prefix_;
+      if (mode_ == WidthMode::kBfs) set_proven_optimal();  // breadth-first: a shortest plan
       Finish(SearchOutcome::kSolved);
       return;
     }

@@ -27,6 +27,11 @@ std::vector<EngineEntry> BuiltinEngines() {
   using search::MakeBestFirstEngine;
   using search::MakeWidthEngine;
   std::vector<EngineEntry> engines = {
+      {{"anytime",
+        "the default: a first plan with bfws, then weighted A* restarts (w = 5, 3, 2, 1) bounded "
+        "by the best plan's length until the budget ends or one proves it optimal (options "
+        "width, novelty_memory_mb, batch, improve_seconds)"},
+       search::MakeAnytimeEngine},
       {{"astar",
         "A* on goal count (option heuristic=blind: admissible, optimal plan length); reopens on "
         "cheaper paths"},

@@ -52,10 +52,25 @@ struct SearchStats {
   double search_seconds = 0;
 };
 
+// One plan found by the search, in the order found; each shorter than the one before.
+struct PlanImprovement {
+  int length = 0;
+  int64_t expanded = 0;  // expansions when it was found
+  double seconds = 0;    // since the search started
+};
+
 struct SearchResult {
   SearchOutcome outcome = SearchOutcome::kUnsolvable;
-  std::vector<ActionId> plan;  // action ids of the task's action space
+  // Action ids of the task's action space. Set when solved, and when an anytime search with a
+  // plan was cancelled.
+  std::vector<ActionId> plan;
   SearchStats stats;
+  // With a plan: every plan found, the last one being `plan` (anytime engines find several;
+  // the others one).
+  std::vector<PlanImprovement> improvements;
+  // With a plan: no shorter plan exists (an exhaustive bounded search, bfs, blind A*, or an
+  // empty plan proved it).
+  bool proven_optimal = false;
 };
 
 struct SearchProgress {
@@ -63,6 +78,10 @@ struct SearchProgress {
   int64_t generated = 0;
   int best_goal_count = 0;  // fewest unsatisfied goal literals seen so far
   double elapsed_seconds = 0;
+  int plans_found = 0;       // anytime engines: plans found so far
+  int best_plan_length = 0;  // the shortest of them, when plans_found > 0
+  // Set only on the event announcing a better plan (anytime engines): that plan.
+  std::vector<GroundAction> new_plan = {};
 };
 
 // A caller-supplied heuristic, for engines that take one (`gbfs-custom`): one estimate per
@@ -96,7 +115,9 @@ struct EngineInfo {
   std::string description;  // one line, shown by `symbolizer engines`
 };
 
-inline constexpr char kDefaultEngine[] = "symbolizer";
+// The engine used when none is named: `anytime` (a first plan fast, then shorter ones). The
+// paper's engine is `symbolizer`; the evaluation names it explicitly.
+inline constexpr char kDefaultEngine[] = "anytime";
 
 // Every engine, sorted by name.
 std::vector<EngineInfo> ListEngines();

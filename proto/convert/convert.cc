@@ -400,9 +400,20 @@ void ToProto(const SearchProgress& in, v1::PlanProgress* out) {
   out->set_generated(in.generated);
   out->set_best_goal_count(in.best_goal_count);
   out->set_elapsed_seconds(in.elapsed_seconds);
+  out->set_plans_found(in.plans_found);
+  out->set_best_plan_length(in.best_plan_length);
+  if (!in.new_plan.empty()) ToProtoList(in.new_plan, out->mutable_new_plan()->mutable_actions());
 }
 SearchProgress FromProto(const v1::PlanProgress& in) {
-  return SearchProgress{in.expanded(), in.generated(), in.best_goal_count(), in.elapsed_seconds()};
+  SearchProgress out;
+  out.expanded = in.expanded();
+  out.generated = in.generated();
+  out.best_goal_count = in.best_goal_count();
+  out.elapsed_seconds = in.elapsed_seconds();
+  out.plans_found = in.plans_found();
+  out.best_plan_length = in.best_plan_length();
+  out.new_plan = ActionsFromProto(in.new_plan().actions());
+  return out;
 }
 
 void ToProto(const GroundingUsage& in, v1::GroundingUsage* out) {
@@ -482,6 +493,13 @@ void ToProto(const PlanResult& in, v1::PlanResponse* out) {
   out->set_validated(in.validated);
   ToProto(in.grounding, out->mutable_grounding());
   out->set_total_seconds(in.total_seconds);
+  out->set_proven_optimal(in.proven_optimal);
+  for (const PlanImprovement& p : in.improvements) {
+    v1::PlanImprovement* o = out->add_improvements();
+    o->set_length(p.length);
+    o->set_expanded(p.expanded);
+    o->set_seconds(p.seconds);
+  }
 }
 
 absl::StatusOr<PlanResult> FromProto(const v1::PlanResponse& in) {
@@ -496,6 +514,10 @@ absl::StatusOr<PlanResult> FromProto(const v1::PlanResponse& in) {
   out.validated = in.validated();
   out.grounding = FromProto(in.grounding());
   out.total_seconds = in.total_seconds();
+  out.proven_optimal = in.proven_optimal();
+  for (const v1::PlanImprovement& p : in.improvements()) {
+    out.improvements.push_back({p.length(), p.expanded(), p.seconds()});
+  }
   return out;
 }
 

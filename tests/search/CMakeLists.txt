@@ -9,6 +9,8 @@ if(TARGET sym_pddl_world AND TARGET sym_generators)
     LABELS search)
   symbolizer_test(NAME search_generators_test SRCS generators_test.cc
     DEPS sym_search sym_generators sym_pddl_world LABELS search)
+  symbolizer_test(NAME search_anytime_test SRCS anytime_test.cc
+    DEPS sym_search sym_generators sym_pddl_world LABELS search)
 endif()
 # The same searches through a real simulator service on loopback (needs the gRPC build).
 if(TARGET sym_embedded AND TARGET sym_generators)

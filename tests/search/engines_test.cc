@@ -2,6 +2,7 @@
 // plans, unsolvable instances, budgets, deadline, cancellation, batching, determinism and bad
 // input.
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "absl/time/time.h"
@@ -18,8 +19,9 @@ using testing_search::Grid;
 using testing_search::Maze;
 using testing_search::Switches;
 
-const std::vector<std::string> kAllEngines = {"astar", "bfs", "bfws", "gbfs", "gbfs-custom",
-                                              "gbfs-novelty", "iw1", "iw2", "siw", "symbolizer"};
+const std::vector<std::string> kAllEngines = {"anytime", "astar",        "bfs", "bfws",
+                                              "gbfs",    "gbfs-custom",  "gbfs-novelty",
+                                              "iw1",     "iw2",          "siw", "symbolizer"};
 
 SearchResult Search(const std::string& engine, const TaskInfo& task, FnSuccessors& succ,
                  const SearchControl& control = {}, const EngineOptions& options = {}) {
@@ -54,6 +56,12 @@ TEST(EngineRegistry, UnknownEngineAndBadOptionsAreInvalidArgument) {
   r = RunSearch("bfws", {{"width", "3"}}, task, succ, {});
   EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
   r = RunSearch("symbolizer", {{"weight", "x"}}, task, succ, {});
+  EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
+  r = RunSearch("anytime", {{"weight", "2"}}, task, succ, {});
+  EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
+  r = RunSearch("gbfs", {{"batch", "0"}}, task, succ, {});
+  EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
+  r = RunSearch("astar", {{"bound", "-3"}}, task, succ, {});
   EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(succ.calls(), 0);
 }
@@ -90,6 +98,29 @@ TEST(Engines, OptimalEnginesFindShortestPathInMaze) {
     EXPECT_TRUE(succ.Validates(task, r.plan)) << engine;
     EXPECT_EQ(r.stats.expanded, succ.states_expanded()) << engine;
     EXPECT_EQ(r.stats.successor_calls, succ.calls()) << engine;
+  }
+  // Engines that can tell say the plan is optimal; goal-count A* cannot.
+  for (auto [engine, options, proven] :
+       std::vector<std::tuple<std::string, EngineOptions, bool>>{
+           {"bfs", {}, true},
+           {"astar", {{"heuristic", "blind"}}, true},
+           {"astar", {}, false},
+           {"anytime", {}, true}}) {
+    FnSuccessors succ(g.Fn());
+    SearchResult r = Search(engine, task, succ, {}, options);
+    EXPECT_EQ(static_cast<int>(r.plan.size()), optimal) << engine;
+    EXPECT_EQ(r.proven_optimal, proven) << engine;
+    ASSERT_FALSE(r.improvements.empty()) << engine;
+    EXPECT_EQ(r.improvements.back().length, optimal) << engine;
+  }
+  // A bound at the optimum still finds it; one step less leaves no plan.
+  for (const std::string engine : {"astar", "gbfs", "bfws", "symbolizer"}) {
+    FnSuccessors succ(g.Fn()), succ2(g.Fn());
+    SearchResult r = Search(engine, task, succ, {}, {{"bound", std::to_string(optimal)}});
+    EXPECT_EQ(r.outcome, SearchOutcome::kSolved) << engine;
+    EXPECT_EQ(static_cast<int>(r.plan.size()), optimal) << engine;
+    r = Search(engine, task, succ2, {}, {{"bound", std::to_string(optimal - 1)}});
+    EXPECT_EQ(r.outcome, SearchOutcome::kUnsolvable) << engine;
   }
 }
 

@@ -130,5 +130,56 @@ TEST_P(RemoteSearchTest, RemoteSuccessorsGiveTheInProcessPlanAndCounts) {
 
 INSTANTIATE_TEST_SUITE_P(Batches, RemoteSearchTest, ::testing::Values(size_t{1}, size_t{16}));
 
+// The batch option fixes the states per Expand call, so one engine run is the same in-process
+// and over one or two replicas (each call split into sub-batches spread over them).
+TEST(BatchedRemoteSearch, SameRunInProcessAndOverOneOrTwoReplicas) {
+  std::vector<std::unique_ptr<server::EmbeddedServices>> replicas;
+  for (int i = 0; i < 2; ++i) {
+    absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> s =
+        server::EmbeddedServices::Start(server::EmbeddedOptions());
+    ASSERT_TRUE(s.ok()) << s.status();
+    replicas.push_back(std::move(*s));
+  }
+  client::RemoteSimulatorOptions options;
+  options.batch_size = 8;  // the generator's preference; the engines' batch option overrides it
+  auto one = client::RemoteSimulator::Connect({replicas[0]->simulator_address()}, options);
+  auto two = client::RemoteSimulator::Connect(
+      {replicas[0]->simulator_address(), replicas[1]->simulator_address()}, options);
+  ASSERT_TRUE(one.ok() && two.ok());
+  sim::WorldRegistry registry;
+  sim::RegisterBuiltinWorlds(registry);
+  sim::Simulator local(registry);
+  const Deadline deadline = Deadline::In(absl::Seconds(120));
+  for (const Instance& inst : Instances()) {
+    absl::StatusOr<ResetResult> reset = local.Reset(inst.spec, false, deadline);
+    ASSERT_TRUE(reset.ok()) << reset.status();
+    for (const std::string engine : {"gbfs", "astar", "symbolizer", "bfws", "anytime"}) {
+      SCOPED_TRACE(inst.name + " " + engine);
+      const EngineOptions batch = {{"batch", "48"}};
+      SearchControl control;
+      control.budget.max_expansions = 200'000;
+      std::vector<SearchResult> runs;
+      for (client::RemoteSimulator* source : {static_cast<client::RemoteSimulator*>(nullptr),
+                                              one->get(), two->get()}) {
+        absl::StatusOr<std::unique_ptr<SuccessorGenerator>> successors =
+            source == nullptr ? local.Successors(inst.spec, deadline, nullptr)
+                              : source->Successors(inst.spec, deadline, nullptr);
+        ASSERT_TRUE(successors.ok()) << successors.status();
+        absl::StatusOr<SearchResult> r = RunSearch(engine, batch, reset->info, **successors, control);
+        ASSERT_TRUE(r.ok()) << r.status();
+        ASSERT_EQ(r->outcome, SearchOutcome::kSolved);
+        runs.push_back(std::move(*r));
+      }
+      for (const SearchResult& r : runs) {
+        EXPECT_EQ(r.plan, runs[0].plan);
+        EXPECT_EQ(r.stats.expanded, runs[0].stats.expanded);
+        EXPECT_EQ(r.stats.generated, runs[0].stats.generated);
+        EXPECT_EQ(r.stats.successor_calls, runs[0].stats.successor_calls);
+        EXPECT_EQ(r.proven_optimal, runs[0].proven_optimal);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace symbolizer
