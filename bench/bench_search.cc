@@ -655,6 +655,7 @@ int Main(int argc, char** argv) {
         ++total;
         solved += row["valid"].get<bool>();
       }
+      if (total == 0) continue;
       std::printf("  %-7s %-13s %d / %d\n", mode.c_str(), engine.c_str(), solved, total);
     }
   }

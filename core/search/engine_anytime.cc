@@ -10,6 +10,7 @@
 #include <chrono>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,7 @@ class Anytime : public Engine {
       Finish(SearchOutcome::kSolved);
       return absl::OkStatus();
     }
+    if (!phase_) return EliminateStep();
     SYM_RETURN_IF_ERROR(phase_->Step());
     stats_ = finished_;
     AddStats(stats_, phase_->stats());
@@ -66,6 +68,74 @@ class Anytime : public Engine {
 
  private:
   static constexpr int64_t kClockEvery = 256;
+  static constexpr int64_t kEliminationCalls = 200'000;
+
+  // Records plan() as the best plan so far.
+  void NoteImprovement() {
+    const auto now = std::chrono::steady_clock::now();
+    if (improvements().empty() && improve_time_ != absl::InfiniteDuration()) {
+      improve_until_ = now + absl::ToChronoNanoseconds(improve_time_);
+    }
+    mutable_improvements().push_back({static_cast<int>(plan().size()), stats_.expanded,
+                                      std::chrono::duration<double>(now - start_).count()});
+  }
+
+  // `state` after `action`, or nullopt when it does not apply (one successor call).
+  absl::StatusOr<std::optional<State>> Apply(const State& state, ActionId action) {
+    const StateView view = state.view();
+    SYM_RETURN_IF_ERROR(ExpandBatch(absl::Span<const StateView>(&view, 1)));
+    const ExpandResult& r = result();
+    for (uint32_t j = r.begin[0]; j < r.begin[1]; ++j) {
+      if (r.action[j] != action) continue;
+      const uint64_t* bits = r.bits.data() + size_t{j} * words();
+      return State(std::vector<uint64_t>(bits, bits + words()),
+                   r.snapshots.empty() ? std::string() : r.snapshots[j]);
+    }
+    return std::nullopt;
+  }
+
+  // One successor call of greedy action elimination on plan(): first the plan's states
+  // (states_), then for each action i in turn the plan without it, skipping later actions that
+  // no longer apply (tail_); a tail that ends in a goal replaces the plan from i on.
+  absl::Status EliminateStep() {
+    std::vector<ActionId>& p = plan();
+    if (++elimination_calls_ > kEliminationCalls) return StartPhase();
+    if (states_.size() < p.size() + 1) {  // replaying the plan
+      SYM_ASSIGN_OR_RETURN(std::optional<State> next, Apply(states_.back(), p[states_.size() - 1]));
+      if (!next) return StartPhase();  // the world does not replay it: leave the plan alone
+      states_.push_back(std::move(*next));
+      return absl::OkStatus();
+    }
+    if (next_ < p.size()) {
+      SYM_ASSIGN_OR_RETURN(std::optional<State> after,
+                           Apply(tail_states_.empty() ? states_[drop_] : tail_states_.back(), p[next_]));
+      if (after) {
+        tail_.push_back(p[next_]);
+        tail_states_.push_back(std::move(*after));
+      }
+      ++next_;
+      if (next_ < p.size()) return absl::OkStatus();
+    }
+    // The candidate without action drop_ is complete.
+    const State& last = tail_states_.empty() ? states_[drop_] : tail_states_.back();
+    if (GoalCount(last.bits.data()) == 0) {
+      p.resize(drop_);
+      p.insert(p.end(), tail_.begin(), tail_.end());
+      states_.resize(drop_ + 1);
+      for (State& st : tail_states_) states_.push_back(std::move(st));
+      NoteImprovement();
+    } else {
+      ++drop_;
+    }
+    return drop_ < p.size() ? BeginCandidate() : StartPhase();
+  }
+
+  absl::Status BeginCandidate() {
+    tail_.clear();
+    tail_states_.clear();
+    next_ = drop_ + 1;
+    return absl::OkStatus();
+  }
 
   // The next phase's options: bfws first, then weighted A* under the best plan's length.
   EngineOptions PhaseOptions(std::string& name) {
@@ -84,6 +154,7 @@ class Anytime : public Engine {
   }
 
   absl::Status StartPhase() {
+    finished_ = stats_;  // everything so far, elimination included
     // The phase's expansion cap is what is left of ours, so max_expansions stays exact.
     const int64_t max_exp = env_.control.budget.max_expansions;
     if (max_exp > 0) phase_control_.budget.max_expansions = std::max<int64_t>(1, max_exp - stats_.expanded);
@@ -97,18 +168,14 @@ class Anytime : public Engine {
 
   absl::Status EndPhase() {
     NoteGoalCount(phase_->best_goal_count());
-    AddStats(finished_, phase_->stats());
-    finished_.stored_states = std::max(finished_.stored_states, phase_->StoredStates());
     stats_ = finished_;
+    AddStats(stats_, phase_->stats());
+    stats_.stored_states = std::max(stats_.stored_states, phase_->StoredStates());
     const SearchOutcome outcome = phase_->outcome();
     if (outcome == SearchOutcome::kSolved) {
       // Phases after the first are bounded, so every plan they find is shorter.
       plan() = std::move(phase_->plan());
-      const auto now = std::chrono::steady_clock::now();
-      if (improvements().empty()) improve_until_ = now + absl::ToChronoNanoseconds(improve_time_);
-      mutable_improvements().push_back(
-          {static_cast<int>(plan().size()), stats_.expanded,
-           std::chrono::duration<double>(now - start_).count()});
+      NoteImprovement();
       if (plan().empty() || phase_->proven_optimal()) {
         set_proven_optimal();
         Finish(SearchOutcome::kSolved);
@@ -123,7 +190,13 @@ class Anytime : public Engine {
     }
     phase_.reset();  // free its memory before the next one allocates
     ++phase_index_;
-    return StartPhase();
+    // One state per call is cheap only where the search itself expands one at a time.
+    const size_t batch = batch_ > 0 ? batch_ : env_.successors.preferred_batch();
+    if (batch > 1) return StartPhase();
+    elimination_calls_ = 0;
+    states_.assign(1, task().initial);
+    drop_ = 0;
+    return BeginCandidate();  // Step runs the elimination while phase_ is empty
   }
 
   SearchControl phase_control_;
@@ -136,6 +209,13 @@ class Anytime : public Engine {
   SearchStats finished_;  // of the phases that ended
   int64_t steps_ = 0;
   std::chrono::steady_clock::time_point start_;
+  // Action elimination: the plan's states, the action left out, the next action to try and
+  // the candidate's actions and states after the one left out.
+  std::vector<State> states_;
+  size_t drop_ = 0, next_ = 0;
+  std::vector<ActionId> tail_;
+  std::vector<State> tail_states_;
+  int64_t elimination_calls_ = 0;
   std::chrono::steady_clock::time_point improve_until_ = std::chrono::steady_clock::time_point::max();
 };
 
