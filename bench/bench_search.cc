@@ -1,7 +1,8 @@
 // bench_search: solved, plan length, expanded, expansions/s, time, memory and bytes per stored
 // state for each engine x instance. Instances: the PDDLGym problems in the shared data, plus
 // generated Blocksworld (PDDLGym's 4-operator blocks.pddl with action literals; 10, 15, 20, 30,
-// 40 blocks, two seeds each) and Hanoi (hanoi.pddl; 6..12 disks, peg1 -> peg3). Every plan is
+// 40 blocks, two seeds each) and Hanoi (hanoi.pddl; 6..12 disks, peg1 -> peg3), and ViPlan's
+// symbolic problems. Every plan is
 // validated by replaying it with WorldTask::Step.
 //
 // The successor generator is injected (SuccessorSource): in-process (straight to the compiled
@@ -13,8 +14,12 @@
 //
 //   bench_search [--engines=gbfs,astar,...] [--instances=SUBSTR,...] [--time-limit=SECONDS]
 //                [--cpu-time-limit=SECONDS] [--max-expansions=N] [--batch=N] [--remote]
-//                [--remote-batch=N]
+//                [--remote-batch=N] [--fd=PATH] [--coverage-table=FILE]
 //                [--json=FILE] [--list]
+// --fd (or $FAST_DOWNWARD): Fast Downward's fast-downward.py, built outside the repository as a
+// measuring instrument; gbfs and astar rows then come with its same search beside them and the
+// ratio of rates, and fd-gbfs / fd-astar / fd-lama-first can be named as engines. Skipped when
+// absent. --coverage-table writes solved / instances per engine and instance group as markdown.
 // --cpu-time-limit stops a search after that much CPU time (outcome CPU_LIMIT), for shared
 // machines where other processes eat the wall-clock budget: the searching thread's CPU time
 // in-process, the whole process's (search plus the server's threads) in remote mode.
@@ -470,7 +475,8 @@ void WriteCoverageTable(const nlohmann::json& rows, const Flags& flags) {
     if (row["mode"] == "remote") continue;
     const std::string inst = row["instance"], group = GroupOf(inst), engine = row["engine"];
     if (std::find(groups.begin(), groups.end(), group) == groups.end()) groups.push_back(group);
-    if (std::find(engines.begin(), engines.end(), engine) == engines.end()) engines.push_back(engine);
+    if (std::find(engines.begin(), engines.end(), engine) == engines.end())
+      engines.push_back(engine);
     if (!row["valid"].get<bool>()) continue;
     const int64_t len = row["plan_length"];
     if (!shortest.contains(inst) || len < shortest[inst]) shortest[inst] = len;
@@ -488,7 +494,8 @@ void WriteCoverageTable(const nlohmann::json& rows, const Flags& flags) {
     for (const std::string& g : groups) {
       int solved = 0, total = 0;
       for (const auto& row : rows) {
-        if (row["mode"] == "remote" || row["engine"] != engine || GroupOf(row["instance"]) != g) continue;
+        if (row["mode"] == "remote" || row["engine"] != engine || GroupOf(row["instance"]) != g)
+          continue;
         ++total;
         if (!row["valid"].get<bool>()) continue;
         ++solved;
@@ -500,7 +507,8 @@ void WriteCoverageTable(const nlohmann::json& rows, const Flags& flags) {
       }
       out << " " << solved << " / " << total << " |";
     }
-    out << absl::StrFormat(" %s |\n", ratio_n > 0 ? absl::StrFormat("%.2f", ratio_sum / ratio_n) : "-");
+    out << absl::StrFormat(" %s |\n",
+                           ratio_n > 0 ? absl::StrFormat("%.2f", ratio_sum / ratio_n) : "-");
   }
   out << "\n(" << absl::StrFormat("%.0f", flags.time_limit) << " s per search";
   if (flags.cpu_time_limit > 0) out << absl::StrFormat(", %.0f CPU s", flags.cpu_time_limit);
@@ -510,10 +518,11 @@ void WriteCoverageTable(const nlohmann::json& rows, const Flags& flags) {
 int Main(int argc, char** argv) {
   Flags flags;
   if (!ParseFlags(argc, argv, flags)) {
-    std::fprintf(stderr,
-                 "usage: bench_search [--engines=a,b] [--instances=substr,...] "
-                 "[--time-limit=S] [--cpu-time-limit=S] [--max-expansions=N] [--batch=N] [--remote] "
-                 "[--remote-batch=N] [--fd=PATH] [--coverage-table=FILE] [--json=FILE] [--list]\n");
+    std::fprintf(
+        stderr,
+        "usage: bench_search [--engines=a,b] [--instances=substr,...] "
+        "[--time-limit=S] [--cpu-time-limit=S] [--max-expansions=N] [--batch=N] [--remote] "
+        "[--remote-batch=N] [--fd=PATH] [--coverage-table=FILE] [--json=FILE] [--list]\n");
     return 2;
   }
   if (flags.engines.empty()) {
@@ -534,7 +543,8 @@ int Main(int argc, char** argv) {
   }
   flags.fd = FdPath(flags.fd);
   if (flags.fd.empty()) {
-    std::fprintf(stderr, "Fast Downward not given (--fd=PATH or $FAST_DOWNWARD): its rows are skipped\n");
+    std::fprintf(stderr,
+                 "Fast Downward not given (--fd=PATH or $FAST_DOWNWARD): its rows are skipped\n");
   }
   const size_t batch = flags.batch;
   // Mode name -> successor source, in name order: "local" runs first, so remote rows can refer
@@ -632,7 +642,8 @@ int Main(int argc, char** argv) {
           if (!fd.is_null()) {
             PrintRow(fd, nullptr);
             const double fd_rate = fd["expansions_per_second"].get<double>();
-            if (fd_rate > 0) row["ours_vs_fd"] = row["expansions_per_cpu_second"].get<double>() / fd_rate;
+            if (fd_rate > 0)
+              row["ours_vs_fd"] = row["expansions_per_cpu_second"].get<double>() / fd_rate;
             row["fd_bytes_per_state"] = fd["bytes_per_state"];
             rows.push_back(std::move(fd));
           }

@@ -225,7 +225,8 @@ void PrintText(const Reply& reply) {
     }
     std::cout << "validated: " << (r.validated() ? "yes" : "NO") << "\n";
     std::vector<std::string> lengths;
-    for (const v1::PlanImprovement& p : r.improvements()) lengths.push_back(absl::StrCat(p.length()));
+    for (const v1::PlanImprovement& p : r.improvements())
+      lengths.push_back(absl::StrCat(p.length()));
     std::cout << "plans found: " << lengths.size() << " (lengths " << absl::StrJoin(lengths, ", ")
               << "; the last is the one above), proven optimal: "
               << (r.proven_optimal() ? "yes" : "no") << "\n";

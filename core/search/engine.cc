@@ -164,7 +164,8 @@ absl::StatusOr<SearchResult> RunEngine(Engine& engine, const EngineEnv& env) {
     if (control.on_progress) {
       SearchProgress last = progress(result.stats.search_seconds);
       last.plans_found = static_cast<int>(result.improvements.size());
-      if (outcome == SearchOutcome::kSolved) last.best_plan_length = static_cast<int>(result.plan.size());
+      if (outcome == SearchOutcome::kSolved)
+        last.best_plan_length = static_cast<int>(result.plan.size());
       control.on_progress(last);
     }
     return result;

@@ -107,8 +107,9 @@ class Anytime : public Engine {
       return absl::OkStatus();
     }
     if (next_ < p.size()) {
-      SYM_ASSIGN_OR_RETURN(std::optional<State> after,
-                           Apply(tail_states_.empty() ? states_[drop_] : tail_states_.back(), p[next_]));
+      SYM_ASSIGN_OR_RETURN(
+          std::optional<State> after,
+          Apply(tail_states_.empty() ? states_[drop_] : tail_states_.back(), p[next_]));
       if (after) {
         tail_.push_back(p[next_]);
         tail_states_.push_back(std::move(*after));
@@ -157,7 +158,8 @@ class Anytime : public Engine {
     finished_ = stats_;  // everything so far, elimination included
     // The phase's expansion cap is what is left of ours, so max_expansions stays exact.
     const int64_t max_exp = env_.control.budget.max_expansions;
-    if (max_exp > 0) phase_control_.budget.max_expansions = std::max<int64_t>(1, max_exp - stats_.expanded);
+    if (max_exp > 0)
+      phase_control_.budget.max_expansions = std::max<int64_t>(1, max_exp - stats_.expanded);
     std::string name;
     const EngineOptions options = PhaseOptions(name);
     SYM_ASSIGN_OR_RETURN(phase_, MakeBestFirstEngine(name, options, phase_env_));
@@ -216,7 +218,8 @@ class Anytime : public Engine {
   std::vector<ActionId> tail_;
   std::vector<State> tail_states_;
   int64_t elimination_calls_ = 0;
-  std::chrono::steady_clock::time_point improve_until_ = std::chrono::steady_clock::time_point::max();
+  std::chrono::steady_clock::time_point improve_until_ =
+      std::chrono::steady_clock::time_point::max();
 };
 
 }  // namespace
@@ -243,9 +246,8 @@ absl::StatusOr<std::unique_ptr<Engine>> MakeAnytimeEngine(const std::string& nam
   const absl::Duration improve_time = caller_limits_time && !options.contains("improve_seconds")
                                           ? absl::InfiniteDuration()
                                           : absl::Seconds(improve);
-  return std::unique_ptr<Engine>(std::make_unique<Anytime>(env, std::move(first),
-                                                           static_cast<size_t>(batch),
-                                                           improve_time));
+  return std::unique_ptr<Engine>(
+      std::make_unique<Anytime>(env, std::move(first), static_cast<size_t>(batch), improve_time));
 }
 
 }  // namespace symbolizer::search

@@ -38,8 +38,8 @@ std::vector<Case> SmallCases() {
     texts.push_back({"blocks-7-s" + std::to_string(seed),
                      {blocks, *sim::GenerateBlocksProblem(7, seed, sim::BlocksStyle::kPddlGym)}});
   }
-  texts.push_back({"pddlgym/blocks/problem9",
-                   {blocks, ReadTestFile(Pddlgym("blocks/problem9.pddl"))}});
+  texts.push_back(
+      {"pddlgym/blocks/problem9", {blocks, ReadTestFile(Pddlgym("blocks/problem9.pddl"))}});
   std::vector<Case> out;
   for (const auto& [name, text] : texts) {
     auto task = CompileText(text.first, text.second);
@@ -170,12 +170,21 @@ TEST(PaperEngine, ExpansionCountsAreUnchanged) {
   const std::string problem9 = ReadTestFile(Pddlgym("blocks/problem9.pddl"));
   const std::vector<Pin> pins = {
       {"pddlgym/blocks/problem9", blocks, problem9, {}, 4082, 12469, 19},
-      {"pddlgym/blocks/problem9 g_ties=high", blocks, problem9, {{"g_ties", "high"}}, 2907, 9188,
+      {"pddlgym/blocks/problem9 g_ties=high",
+       blocks,
+       problem9,
+       {{"g_ties", "high"}},
+       2907,
+       9188,
        19},
       {"gen-hanoi-7", hanoi, *sim::GenerateHanoiProblem(7), {}, 1876, 5627, 127},
-      {"gen-blocks-10-s2 g_ties=high", blocks,
-       *sim::GenerateBlocksProblem(10, 2, sim::BlocksStyle::kPddlGym), {{"g_ties", "high"}},
-       50160, 280658, 18},
+      {"gen-blocks-10-s2 g_ties=high",
+       blocks,
+       *sim::GenerateBlocksProblem(10, 2, sim::BlocksStyle::kPddlGym),
+       {{"g_ties", "high"}},
+       50160,
+       280658,
+       18},
   };
   for (const Pin& p : pins) {
     SCOPED_TRACE(p.name);

@@ -165,7 +165,8 @@ TEST(BatchedRemoteSearch, SameRunInProcessAndOverOneOrTwoReplicas) {
             source == nullptr ? local.Successors(inst.spec, deadline, nullptr)
                               : source->Successors(inst.spec, deadline, nullptr);
         ASSERT_TRUE(successors.ok()) << successors.status();
-        absl::StatusOr<SearchResult> r = RunSearch(engine, batch, reset->info, **successors, control);
+        absl::StatusOr<SearchResult> r =
+            RunSearch(engine, batch, reset->info, **successors, control);
         ASSERT_TRUE(r.ok()) << r.status();
         ASSERT_EQ(r->outcome, SearchOutcome::kSolved);
         runs.push_back(std::move(*r));
