@@ -1,5 +1,6 @@
 // bench_physics: successors per second per core of the physics worlds (bullet-blocks with
-// 3/10/20 blocks, bullet-hanoi with 5/7 disks, kitchen), and render / encode time per image.
+// 3/10/20/40 blocks, bullet-hanoi with 5/7/12/15 disks, kitchen), and render / encode time per
+// image. A scene the world refuses is printed as "refused" with the world's message.
 // Method: a seeded random walk collects up to 40 distinct states; each is expanded repeatedly on
 // one thread for about `seconds` seconds in total; successors/s = successors / CPU time of that
 // thread (per core, robust to a busy machine), wall-clock rate printed beside it. Render and
@@ -119,8 +120,10 @@ int main(int argc, char** argv) {
   std::vector<Row> rows;
   auto run = [&](const std::string& name, absl::StatusOr<std::shared_ptr<const PhysicsTask>> task) {
     if (!task.ok()) {
-      std::fprintf(stderr, "%s: %s\n", name.c_str(), std::string(task.status().message()).c_str());
-      std::exit(1);
+      std::printf("%-18s refused: %s\n", name.c_str(),
+                  std::string(task.status().message()).c_str());
+      std::fflush(stdout);
+      return;
     }
     rows.push_back(Measure(name, **task, seconds));
     const Row& r = rows.back();
@@ -129,11 +132,13 @@ int main(int argc, char** argv) {
                 r.render_ms, r.png_ms, r.png_bytes, r.jpeg_ms);
     std::fflush(stdout);
   };
-  for (auto [n, towers] : {std::pair{3, 2}, std::pair{10, 4}, std::pair{20, 6}}) {
-    run("bullet-blocks/" + std::to_string(n),
+  // Rows are blocks/towers: 40 blocks in towers of 10, and in two towers of 20.
+  for (auto [n, towers] : {std::pair{3, 2}, std::pair{10, 4}, std::pair{20, 6}, std::pair{40, 4},
+                           std::pair{40, 2}}) {
+    run("bullet-blocks/" + std::to_string(n) + "/" + std::to_string(towers),
         bullet::CompileBulletBlocks(TaskSpec{"bullet-blocks", "", bullet::BlocksProblem(n, towers), "{}"}));
   }
-  for (int d : {5, 7}) {
+  for (int d : {5, 7, 12, 15}) {
     run("bullet-hanoi/" + std::to_string(d),
         bullet::CompileBulletHanoi(TaskSpec{"bullet-hanoi", "", bullet::HanoiProblem(d), "{}"}));
   }

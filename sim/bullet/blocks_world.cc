@@ -2,6 +2,7 @@
 // support (plus an optional "sloppy gripper" offset), physics settles every placement.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "absl/strings/match.h"
@@ -10,6 +11,7 @@
 #include "btBulletDynamicsCommon.h"
 #include "core/util/status_macros.h"
 #include "sim/bullet/bullet_worlds.h"
+#include "sim/pddl/scene_rules.h"
 
 namespace symbolizer::sim::bullet {
 
@@ -83,6 +85,47 @@ struct SkillCall {
   int y = -1;
 };
 
+struct Point2 {
+  float x, y;
+};
+
+float Cross(Point2 o, Point2 a, Point2 b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+// The overlap of two convex counter-clockwise polygons (Sutherland-Hodgman: clip `subject` by
+// every edge of `clip`); empty when they do not overlap.
+std::vector<Point2> ClipConvex(std::vector<Point2> subject, const std::vector<Point2>& clip) {
+  for (size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
+    const Point2 a = clip[e], b = clip[(e + 1) % clip.size()];
+    std::vector<Point2> kept;
+    for (size_t i = 0; i < subject.size(); ++i) {
+      const Point2 p = subject[i], q = subject[(i + 1) % subject.size()];
+      const float dp = Cross(a, b, p), dq = Cross(a, b, q);
+      if (dp >= 0) kept.push_back(p);
+      if ((dp >= 0) != (dq >= 0)) {
+        const float t = dp / (dp - dq);
+        kept.push_back({p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)});
+      }
+    }
+    subject = std::move(kept);
+  }
+  return subject;
+}
+
+// How far `p` lies inside a convex counter-clockwise polygon (negative outside; -1 m for an
+// empty polygon).
+float InsideDistance(const std::vector<Point2>& polygon, Point2 p) {
+  if (polygon.size() < 3) return -1;
+  float inside = std::numeric_limits<float>::max();
+  for (size_t e = 0; e < polygon.size(); ++e) {
+    const Point2 a = polygon[e], b = polygon[(e + 1) % polygon.size()];
+    const float length = std::hypot(b.x - a.x, b.y - a.y);
+    if (length > 0) inside = std::min(inside, Cross(a, b, p) / length);
+  }
+  return inside;
+}
+
 // True when the problem's :objects declare something of type robot.
 bool DeclaresRobot(absl::string_view problem) {
   absl::StatusOr<pddl::SExpr> e = pddl::ReadSExpr(problem, "problem");
@@ -141,7 +184,6 @@ class BlocksTask final : public PhysicsTask {
                                  std::string* why) const override {
     const SkillCall& call = skills_[action];
     Layout next = parent;
-    std::vector<int> settle;
     switch (call.skill) {
       case Skill::kPickUp:
       case Skill::kUnstack:
@@ -159,7 +201,7 @@ class BlocksTask final : public PhysicsTask {
         }
         next.poses[call.x] = BodyPose{};
         next.poses[call.x].position = {SlotX(*slot), 0, kHalf + kDropGap};
-        settle = {call.x};
+        if (!SettleOn(next, {call.x}, WithinReach(next, call.x), scratch, why)) return std::nullopt;
         break;
       }
       case Skill::kStack: {
@@ -173,16 +215,20 @@ class BlocksTask final : public PhysicsTask {
         auto q = render3d::YawQuaternion(yaw);
         p.rotation = {q[0], q[1], q[2], q[3]};
         next.poses[call.x] = p.Quantised();
-        settle = Chain(call.y, parent_bits);
-        settle.push_back(call.x);
+        // The placed block settles on the blocks it can touch, held in place; the tower under
+        // it must then bear the new load (rigid-body statics, see Balanced).
+        if (!SettleOn(next, {call.x}, WithinReach(next, call.x), scratch, why)) return std::nullopt;
+        std::vector<int> tower = Chain(call.y, parent_bits);
+        tower.push_back(call.x);
+        if (!Balanced(next, tower, why)) return std::nullopt;
         break;
       }
     }
-    if (settle.empty()) return next;
-    std::optional<std::vector<BodyPose>> settled = SettleStable(scratch, Bodies(next, settle), why);
-    if (!settled) return std::nullopt;
-    Place(settle, *settled, next);
     return next;
+  }
+
+  std::vector<std::vector<int>> InitialSettleGroups(const Layout& layout) const override {
+    return GroupsByLevel(layout, 2 * kHalf);
   }
 
   absl::Status ReadGeometry(const Layout& layout, std::vector<uint64_t>& bits) const override {
@@ -238,19 +284,19 @@ class BlocksTask final : public PhysicsTask {
     };
     for (int i = 0; i < n; ++i) {
       if (support[i] >= 0) {
-        SYM_RETURN_IF_ERROR(set(on_[i * n + support[i]],
+        SYM_RETURN_IF_ERROR(set(rules_.on(i, support[i]),
                                 absl::StrCat("(on ", blocks_[i], " ", blocks_[support[i]], ")")));
       } else if (support[i] == -1) {
-        SYM_RETURN_IF_ERROR(set(ontable_[i], absl::StrCat("(ontable ", blocks_[i], ")")));
+        SYM_RETURN_IF_ERROR(set(rules_.ontable(i), absl::StrCat("(ontable ", blocks_[i], ")")));
       }
       if (i == layout.held) {
-        SYM_RETURN_IF_ERROR(set(holding_[i], absl::StrCat("(holding ", blocks_[i], ")")));
-      } else if (above[i] < 0 && has_clear_) {
-        SYM_RETURN_IF_ERROR(set(clear_[i], absl::StrCat("(clear ", blocks_[i], ")")));
+        SYM_RETURN_IF_ERROR(set(rules_.holding(i), absl::StrCat("(holding ", blocks_[i], ")")));
+      } else if (above[i] < 0 && rules_.has_clear()) {
+        SYM_RETURN_IF_ERROR(set(rules_.clear(i), absl::StrCat("(clear ", blocks_[i], ")")));
       }
     }
-    const std::vector<int>& hand = layout.held < 0 ? handempty_ : handfull_;
-    if (hand.empty() && (layout.held < 0 ? has_handempty_ : has_handfull_)) {
+    const std::vector<int>& hand = layout.held < 0 ? rules_.handempty() : rules_.handfull();
+    if (hand.empty() && (layout.held < 0 ? rules_.has_handempty() : rules_.has_handfull())) {
       return absl::InvalidArgumentError(absl::StrCat("the geometry shows (",
                                                      layout.held < 0 ? "handempty" : "handfull",
                                                      "), which is outside the atom space"));
@@ -260,91 +306,16 @@ class BlocksTask final : public PhysicsTask {
   }
 
   absl::StatusOr<Layout> CanonicalLayout(absl::Span<const uint64_t> bits) const override {
+    SYM_ASSIGN_OR_RETURN(BlocksRules::Scene scene, rules_.Read(bits));
     const int n = blocks_.size();
     Layout layout;
     layout.poses.resize(n);
-    std::vector<int> support(n, -1), above(n, -1);
-    for (int i = 0; i < n; ++i) {
-      std::vector<std::string> supports;
-      if (HasBit(bits, ontable_[i])) supports.push_back("the table");
-      if (HasBit(bits, holding_[i])) supports.push_back("the gripper");
-      for (int j = 0; j < n; ++j) {
-        if (!HasBit(bits, on_[i * n + j])) continue;
-        supports.push_back(blocks_[j]);
-        support[i] = j;
-      }
-      if (supports.size() > 1) {
-        return absl::InvalidArgumentError(absl::StrCat("block ", blocks_[i], " cannot be on ",
-                                                       absl::StrJoin(supports, " and "), " at once"));
-      }
-      if (supports.empty() && has_ontable_) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "block ", blocks_[i], " is neither on the table, on a block, nor held"));
-      }
-      if (HasBit(bits, holding_[i])) {
-        if (layout.held >= 0) {
-          return absl::InvalidArgumentError(absl::StrCat("the gripper cannot hold both ",
-                                                         blocks_[layout.held], " and ", blocks_[i]));
-        }
-        layout.held = i;
-      }
-      if (support[i] == i) {
-        return absl::InvalidArgumentError(absl::StrCat("block ", blocks_[i], " cannot be on itself"));
-      }
-    }
-    for (int i = 0; i < n; ++i) {
-      if (support[i] < 0) continue;
-      if (support[i] == layout.held) {
-        return absl::InvalidArgumentError(absl::StrCat("block ", blocks_[i], " cannot be on ",
-                                                       blocks_[support[i]], ", which is held"));
-      }
-      if (above[support[i]] >= 0) {
-        return absl::InvalidArgumentError(absl::StrCat("blocks ", blocks_[above[support[i]]],
-                                                       " and ", blocks_[i], " cannot both be on ",
-                                                       blocks_[support[i]]));
-      }
-      above[support[i]] = i;
-    }
-    for (int i = 0; i < n; ++i) {  // every chain must end on the table (no cycles)
-      int b = i, steps = 0;
-      while (support[b] >= 0 && steps <= n) b = support[b], ++steps;
-      if (steps > n) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("the on atoms form a cycle through block ", blocks_[i]));
-      }
-    }
-    for (int i = 0; i < n; ++i) {
-      bool clear = above[i] < 0 && i != layout.held;
-      if (has_clear_ && HasBit(bits, clear_[i]) != clear) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "(clear ", blocks_[i], ") is ", clear ? "missing" : "stated", " but block ", blocks_[i],
-            clear ? " has nothing on it" : (i == layout.held ? " is held" : " has a block on it")));
-      }
-    }
-    if (handempty_.empty() && has_handempty_ && layout.held < 0) {
-      return absl::InvalidArgumentError("(handempty) is missing although nothing is held");
-    }
-    if (handfull_.empty() && has_handfull_ && layout.held >= 0) {
-      return absl::InvalidArgumentError("(handfull) is missing although a block is held");
-    }
-    for (int a : handempty_) {
-      if (HasBit(bits, a) != (layout.held < 0)) {
-        return absl::InvalidArgumentError(
-            layout.held < 0 ? "(handempty) is missing although nothing is held"
-                            : "(handempty) is stated although a block is held");
-      }
-    }
-    for (int a : handfull_) {
-      if (HasBit(bits, a) != (layout.held >= 0)) {
-        return absl::InvalidArgumentError(layout.held >= 0
-                                              ? "(handfull) is missing although a block is held"
-                                              : "(handfull) is stated although nothing is held");
-      }
-    }
+    layout.held = scene.held;
+    const std::vector<int>& above = scene.above;
     // Towers in slots, in object order of their bottom block.
     int slot = 0;
     for (int i = 0; i < n; ++i) {
-      if (support[i] >= 0 || i == layout.held) continue;
+      if (scene.below[i] >= 0 || i == layout.held) continue;
       int level = 0;
       for (int b = i; b >= 0; b = above[b], ++level) {
         layout.poses[b].position = {SlotX(slot), 0, kHalf + 2 * kHalf * level};
@@ -395,41 +366,12 @@ class BlocksTask final : public PhysicsTask {
 
   absl::Status Setup(std::shared_ptr<const PddlTask> symbolic, const ViewOptions& view) {
     const TaskInfo& info = symbolic->info();
-    const bool typed = symbolic->domain().FindPredicate("on") != nullptr &&
-                       std::any_of(symbolic->domain().types.begin(), symbolic->domain().types.end(),
-                                   [](const TypeDef& t) { return t.name == "block"; });
-    for (const Object& o : info.objects) {
-      bool is_block = typed ? symbolic->domain().IsSubtype(o.type, "block") : o.type != "robot";
-      if (is_block) blocks_.push_back(o.name);
-    }
-    if (blocks_.empty()) return absl::InvalidArgumentError("bullet-blocks: the problem has no blocks");
+    SYM_ASSIGN_OR_RETURN(rules_, BlocksRules::For(symbolic->domain(), info));
+    blocks_ = rules_.blocks();
     if (blocks_.size() > 64) {
       return absl::InvalidArgumentError("bullet-blocks: at most 64 blocks fit on the table");
     }
-    info_ = info;  // AtomIdOf needs the index before Init copies it again
     const int n = blocks_.size();
-    on_.assign(n * n, -1);
-    ontable_.assign(n, -1);
-    clear_.assign(n, -1);
-    holding_.assign(n, -1);
-    for (int i = 0; i < n; ++i) {
-      ontable_[i] = AtomIdOf("ontable", {blocks_[i]});
-      clear_[i] = AtomIdOf("clear", {blocks_[i]});
-      holding_[i] = AtomIdOf("holding", {blocks_[i]});
-      for (int j = 0; j < n; ++j) on_[i * n + j] = AtomIdOf("on", {blocks_[i], blocks_[j]});
-    }
-    has_ontable_ = symbolic->domain().FindPredicate("ontable") != nullptr;
-    has_clear_ = symbolic->domain().FindPredicate("clear") != nullptr;
-    has_handempty_ = symbolic->domain().FindPredicate("handempty") != nullptr;
-    has_handfull_ = symbolic->domain().FindPredicate("handfull") != nullptr;
-    for (size_t a = 0; a < info.atoms.size(); ++a) {
-      if (info.atoms[a].predicate == "handempty") handempty_.push_back(a);
-      if (info.atoms[a].predicate == "handfull") handfull_.push_back(a);
-    }
-    geometric_atoms_.clear();
-    for (const auto* v : {&on_, &ontable_, &clear_, &holding_, &handempty_, &handfull_}) {
-      geometric_atoms_.insert(geometric_atoms_.end(), v->begin(), v->end());
-    }
     auto index = [&](const std::string& name) {
       return static_cast<int>(std::find(blocks_.begin(), blocks_.end(), name) - blocks_.begin());
     };
@@ -463,7 +405,7 @@ class BlocksTask final : public PhysicsTask {
     }
     for (int i = 0; i < n; ++i) colours_.push_back(ObjectColour(blocks_[i], i));
     table_mesh_ = render3d::MakeBox({SlotX(n - 1) + kSpacing, 0.12f, 0.01f});
-    return Init(std::move(symbolic), view, geometric_atoms_);
+    return Init(std::move(symbolic), view, rules_.SceneAtoms());
   }
 
   float SlotX(int slot) const { return (slot - (static_cast<int>(blocks_.size()) - 1) * 0.5f) * kSpacing; }
@@ -476,12 +418,69 @@ class BlocksTask final : public PhysicsTask {
       chain.push_back(b);
       int below = -1;
       for (int j = 0; j < n; ++j) {
-        if (HasBit(bits, on_[b * n + j])) below = j;
+        if (HasBit(bits, rules_.on(b, j))) below = j;
       }
       b = below;
     }
     std::reverse(chain.begin(), chain.end());  // bottom up: canonical load order
     return chain;
+  }
+
+  // The blocks other than `x` that `x` can touch before the stability limit trips: those whose
+  // centre lies within two half-diagonals plus the limit and the drop gap of x's centre, per axis.
+  std::vector<int> WithinReach(const Layout& layout, int x) const {
+    const float reach = 2 * std::sqrt(2.0f) * kHalf + limits_.max_displacement + 2 * kDropGap;
+    const float reach_z = 2 * kHalf + limits_.max_displacement + 2 * kDropGap;
+    const BodyPose& px = layout.poses[x];
+    std::vector<int> near;
+    for (int j = 0; j < static_cast<int>(blocks_.size()); ++j) {
+      if (j == x || j == layout.held) continue;
+      const BodyPose& q = layout.poses[j];
+      if (std::fabs(q.position[0] - px.position[0]) < reach &&
+          std::fabs(q.position[1] - px.position[1]) < reach &&
+          std::fabs(q.position[2] - px.position[2]) < reach_z) {
+        near.push_back(j);
+      }
+    }
+    return near;
+  }
+
+  // Rigid-body statics of a tower (bottom up): every block rests on its support's top face, so
+  // the tower stands iff, at every interface, the centre of mass of the blocks above lies inside
+  // the contact patch (the overlap of the two faces), with a margin: a load on the very edge
+  // tips at the slightest disturbance. Bullet settles the placed block; this decides whether
+  // the blocks below, at rest and held in place during that settle, bear it.
+  bool Balanced(const Layout& layout, const std::vector<int>& tower, std::string* why) const {
+    constexpr float kMargin = 0.0005f;  // m
+    for (size_t i = tower.size(); i-- > 1;) {
+      float cx = 0, cy = 0;
+      for (size_t k = i; k < tower.size(); ++k) {
+        cx += layout.poses[tower[k]].position[0];
+        cy += layout.poses[tower[k]].position[1];
+      }
+      const float n = static_cast<float>(tower.size() - i);
+      const std::vector<Point2> patch =
+          ClipConvex(Face(layout.poses[tower[i - 1]]), Face(layout.poses[tower[i]]));
+      const float inside = InsideDistance(patch, {cx / n, cy / n});
+      if (inside < kMargin) {
+        *why = absl::StrCat("the ", tower.size() - i, " block(s) from ", blocks_[tower[i]],
+                            " up would tip over the edge of ", blocks_[tower[i - 1]],
+                            ": their centre of mass is ", -inside * 1000,
+                            " mm outside its contact face");
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // A block's square face seen from above, counter-clockwise.
+  std::vector<Point2> Face(const BodyPose& p) const {
+    const float yaw = p.Yaw(), c = std::cos(yaw), s = std::sin(yaw);
+    std::vector<Point2> face;
+    for (auto [u, v] : {std::pair{-1, -1}, std::pair{1, -1}, std::pair{1, 1}, std::pair{-1, 1}}) {
+      face.push_back({p.position[0] + kHalf * (c * u - s * v), p.position[1] + kHalf * (s * u + c * v)});
+    }
+    return face;
   }
 
   std::optional<int> FreeSlot(const Layout& layout) const {
@@ -501,11 +500,7 @@ class BlocksTask final : public PhysicsTask {
   BodySpec spec_;
   float place_offset_ = 0;
   std::vector<std::string> blocks_;
-  std::vector<int> on_, ontable_, clear_, holding_, handempty_, handfull_, geometric_atoms_;
-  bool has_ontable_ = true;
-  bool has_clear_ = true;
-  bool has_handempty_ = true;
-  bool has_handfull_ = true;
+  BlocksRules rules_;  // the scene's atoms and the acceptance rule (sim/pddl/scene_rules.h)
   std::vector<SkillCall> skills_;
   std::vector<render3d::Rgb> colours_;
   render3d::Mesh block_mesh_, gripper_mesh_, table_mesh_;

@@ -11,6 +11,7 @@
 #include "core/pddl/sexpr.h"
 #include "core/util/status_macros.h"
 #include "sim/bullet/bullet_worlds.h"
+#include "sim/pddl/scene_rules.h"
 
 namespace symbolizer::sim::bullet {
 
@@ -56,6 +57,7 @@ constexpr float kDropGap = 0.001f;
 constexpr float kEps = 0.003f;       // read-back height tolerance
 constexpr float kAxisTol = 0.005f;   // read-back: disk centre to peg axis
 constexpr float kTiltLimit = 10.0f;  // degrees
+constexpr size_t kMaxDisks = 24;     // the largest disk's radius is then 20.4 cm
 
 class HanoiTask final : public PhysicsTask {
  public:
@@ -87,29 +89,32 @@ class HanoiTask final : public PhysicsTask {
   size_t NumBodies() const override { return disks_.size(); }
   const BodySpec* SpecOf(int body) const override { return &specs_[body]; }
 
-  std::optional<Layout> Simulate(const Layout& parent, absl::Span<const uint64_t> parent_bits,
+  std::optional<Layout> Simulate(const Layout& parent, absl::Span<const uint64_t> /*parent_bits*/,
                                  ActionId action, Scratch& scratch,
                                  std::string* why) const override {
     const Move& m = moves_[action];
     Layout next = parent;
     BodyPose p;
-    std::vector<int> settle;
+    std::vector<int> support;
     if (m.to_disk >= 0) {
       const BodyPose& below = parent.poses[m.to_disk];
       p.position = {below.position[0], below.position[1],
                     below.position[2] + 2 * kHalfThick + kDropGap};
-      settle = Chain(m.to_disk, parent_bits);
+      support = {m.to_disk};
     } else {
       p.position = {PegX(m.to_peg), 0, kHalfThick + kDropGap};
     }
     next.poses[m.disk] = p;
     // The source stack only loses its top disk: bodies at rest under a load stay at rest when
-    // it is lifted, so only the target stack is simulated (small scratch worlds, SIM.md §4.7).
-    settle.push_back(m.disk);
-    std::optional<std::vector<BodyPose>> settled = SettleStable(scratch, Bodies(next, settle), why);
-    if (!settled) return std::nullopt;
-    Place(settle, *settled, next);
+    // it is lifted. The disk settles on the target's top disk, held in place: tilt-locked disks
+    // cannot tip, so the stack under it bears any load centred on the peg. Disks on other pegs
+    // are out of reach (pegs stand 4 cm further apart than the largest disk is wide).
+    if (!SettleOn(next, {m.disk}, support, scratch, why)) return std::nullopt;
     return next;
+  }
+
+  std::vector<std::vector<int>> InitialSettleGroups(const Layout& layout) const override {
+    return GroupsByLevel(layout, 2 * kHalfThick);
   }
 
   absl::Status ReadGeometry(const Layout& layout, std::vector<uint64_t>& bits) const override {
@@ -153,7 +158,7 @@ class HanoiTask final : public PhysicsTask {
             absl::StrCat("two disks rest on ", objects_[support]));
       }
       covered[support] = true;
-      int atom = on_[d * objects_.size() + support];
+      int atom = rules_.on(d, support);
       if (atom < 0) {
         return absl::InvalidArgumentError(absl::StrCat("the geometry shows (on ", disks_[d], " ",
                                                        objects_[support],
@@ -163,67 +168,27 @@ class HanoiTask final : public PhysicsTask {
     }
     for (size_t o = 0; o < objects_.size(); ++o) {
       if (covered[o]) continue;
-      if (clear_[o] < 0 && has_clear_) {
+      if (rules_.clear(o) < 0 && rules_.has_clear()) {
         return absl::InvalidArgumentError(absl::StrCat(
             "the geometry shows (clear ", objects_[o], "), which is outside the atom space"));
       }
-      SetBit(bits, clear_[o]);
+      SetBit(bits, rules_.clear(o));
     }
     return absl::OkStatus();
   }
 
   absl::StatusOr<Layout> CanonicalLayout(absl::Span<const uint64_t> bits) const override {
-    const int nd = disks_.size(), no = objects_.size();
-    std::vector<int> support(nd, -1), above(no, -1);
-    for (int d = 0; d < nd; ++d) {
-      std::vector<std::string> names;
-      for (int o = 0; o < no; ++o) {
-        if (!HasBit(bits, on_[d * no + o])) continue;
-        names.push_back(objects_[o]);
-        support[d] = o;
-      }
-      if (names.size() != 1) {
-        return absl::InvalidArgumentError(
-            names.empty() ? absl::StrCat("disk ", disks_[d], " is on nothing")
-                          : absl::StrCat("disk ", disks_[d], " cannot be on ",
-                                         absl::StrJoin(names, " and "), " at once"));
-      }
-      int o = support[d];
-      if (o == disk_object_[d]) {
-        return absl::InvalidArgumentError(absl::StrCat("disk ", disks_[d], " cannot be on itself"));
-      }
-      if (disk_of_object_[o] >= 0 && rank_[disk_of_object_[o]] < rank_[d]) {
-        return absl::InvalidArgumentError(absl::StrCat("disk ", disks_[d], " cannot rest on the smaller disk ",
-                                                       objects_[o]));
-      }
-      if (above[o] >= 0) {
-        return absl::InvalidArgumentError(absl::StrCat("disks ", disks_[above[o]], " and ", disks_[d],
-                                                       " cannot both be on ", objects_[o]));
-      }
-      above[o] = d;
-    }
-    for (int o = 0; o < no; ++o) {
-      bool clear = above[o] < 0;
-      if (has_clear_ && HasBit(bits, clear_[o]) != clear) {
-        return absl::InvalidArgumentError(absl::StrCat("(clear ", objects_[o], ") is ",
-                                                       clear ? "missing" : "stated", " but ",
-                                                       objects_[o],
-                                                       clear ? " has nothing on it" : " has a disk on it"));
-      }
-    }
+    SYM_ASSIGN_OR_RETURN(HanoiRules::Scene scene, rules_.Read(bits));
+    const int nd = disks_.size();
+    const std::vector<int>& above = scene.above;
     Layout layout;
     layout.poses.resize(nd);
-    int placed = 0;
     for (size_t g = 0; g < pegs_.size(); ++g) {
       int level = 0;
       for (int d = above[peg_object_[g]]; d >= 0; d = above[disk_object_[d]], ++level) {
         if (level > nd) break;
         layout.poses[d].position = {PegX(g), 0, kHalfThick + 2 * kHalfThick * level};
-        ++placed;
       }
-    }
-    if (placed != nd) {
-      return absl::InvalidArgumentError("the on atoms form a cycle: some disks stand on no peg");
     }
     return layout;
   }
@@ -264,62 +229,23 @@ class HanoiTask final : public PhysicsTask {
 
   absl::Status Setup(std::shared_ptr<const PddlTask> symbolic, const ViewOptions& view) {
     const TaskInfo& info = symbolic->info();
-    info_ = info;
-    for (const Object& o : info.objects) objects_.push_back(o.name);
-    const int no = objects_.size();
+    SYM_ASSIGN_OR_RETURN(rules_, HanoiRules::For(symbolic->domain(), symbolic->problem(), info));
+    objects_ = rules_.objects();
+    disk_object_ = rules_.disk_objects();
+    peg_object_ = rules_.peg_objects();
+    const int no = objects_.size(), nd = disk_object_.size();
+    if (disk_object_.size() > kMaxDisks) {
+      return absl::InvalidArgumentError(absl::StrCat("bullet-hanoi: at most ", kMaxDisks, " disks"));
+    }
     auto index = [&](const std::string& name) {
       return static_cast<int>(std::find(objects_.begin(), objects_.end(), name) - objects_.begin());
     };
-    // (smaller x y): y is smaller than x. Disks are the objects that are smaller than something.
-    std::vector<std::vector<bool>> smaller(no, std::vector<bool>(no, false));
-    std::vector<bool> is_disk(no, false);
-    for (const Atom& a : symbolic->problem().init) {
-      if (a.predicate != "smaller" || a.args.size() != 2) continue;
-      int x = index(a.args[0]), y = index(a.args[1]);
-      if (x >= no || y >= no) continue;
-      smaller[x][y] = true;
-      is_disk[y] = true;
+    for (int o = 0; o < no; ++o) disk_of_object_.push_back(rules_.disk_of(o));
+    for (int d = 0; d < nd; ++d) {
+      disks_.push_back(objects_[disk_object_[d]]);
+      rank_.push_back(rules_.rank(d));
     }
-    disk_of_object_.assign(no, -1);
-    for (int o = 0; o < no; ++o) {
-      if (is_disk[o]) {
-        disk_of_object_[o] = disks_.size();
-        disks_.push_back(objects_[o]);
-        disk_object_.push_back(o);
-      } else {
-        pegs_.push_back(objects_[o]);
-        peg_object_.push_back(o);
-      }
-    }
-    if (pegs_.empty() || disks_.empty()) {
-      return absl::InvalidArgumentError(
-          "bullet-hanoi needs pegs and disks: disks are the objects named as the smaller (second) "
-          "argument of a (smaller ?x ?y) atom, pegs the others");
-    }
-    if (disks_.size() > 12) return absl::InvalidArgumentError("bullet-hanoi: at most 12 disks");
-    const int nd = disks_.size();
-    // Sizes: the smaller relation must totally order the disks.
-    rank_.assign(nd, 0);
-    for (int a = 0; a < nd; ++a) {
-      for (int b = 0; b < nd; ++b) {
-        if (a == b) continue;
-        bool ab = smaller[disk_object_[a]][disk_object_[b]], ba = smaller[disk_object_[b]][disk_object_[a]];
-        if (ab == ba) {
-          return absl::InvalidArgumentError(absl::StrCat(
-              "the smaller atoms must order every pair of disks exactly one way; ", disks_[a], " and ",
-              disks_[b], ab ? " are each smaller than the other" : " are not ordered"));
-        }
-        if (ab) ++rank_[a];  // b is smaller than a
-      }
-    }
-    for (int a = 0; a < nd; ++a) {
-      for (int b = a + 1; b < nd; ++b) {
-        if (rank_[a] == rank_[b]) {
-          return absl::InvalidArgumentError(
-              absl::StrCat("the smaller atoms are not transitive around ", disks_[a]));
-        }
-      }
-    }
+    for (int o : peg_object_) pegs_.push_back(objects_[o]);
     float max_radius = kMinRadius + kRadiusStep * (nd - 1);
     peg_spacing_ = 2 * max_radius + 0.04f;
     peg_half_height_ = (nd + 1) * kHalfThick + 0.02f;
@@ -336,20 +262,6 @@ class HanoiTask final : public PhysicsTask {
     }
     peg_mesh_ = render3d::MakeCylinder(0.006f, peg_half_height_, 12);
     base_mesh_ = render3d::MakeBox({PegX(pegs_.size() - 1) + peg_spacing_ * 0.5f, max_radius + 0.03f, 0.01f});
-    has_clear_ = symbolic->domain().FindPredicate("clear") != nullptr;
-    on_.assign(nd * no, -1);
-    clear_.assign(no, -1);
-    std::vector<int> owned;
-    for (int o = 0; o < no; ++o) {
-      clear_[o] = AtomIdOf("clear", {objects_[o]});
-      owned.push_back(clear_[o]);
-    }
-    for (int d = 0; d < nd; ++d) {
-      for (int o = 0; o < no; ++o) {
-        on_[d * no + o] = AtomIdOf("on", {disks_[d], objects_[o]});
-        owned.push_back(on_[d * no + o]);
-      }
-    }
     for (const GroundAction& a : info.actions) {
       if (a.name != "move" || a.args.size() != 3) {
         return absl::InvalidArgumentError(absl::StrCat("bullet-hanoi has no skill for action ",
@@ -369,39 +281,22 @@ class HanoiTask final : public PhysicsTask {
       }
       moves_.push_back(m);
     }
-    return Init(std::move(symbolic), view, owned);
+    return Init(std::move(symbolic), view, rules_.SceneAtoms());
   }
 
   float PegX(size_t g) const {
     return (static_cast<float>(g) - (static_cast<float>(pegs_.size()) - 1) * 0.5f) * peg_spacing_;
   }
 
-  // `d` and the disks under it, bottom up.
-  std::vector<int> Chain(int d, absl::Span<const uint64_t> bits) const {
-    const int nd = disks_.size(), no = objects_.size();
-    std::vector<int> chain;
-    for (int b = d; b >= 0 && static_cast<int>(chain.size()) <= nd;) {
-      chain.push_back(b);
-      int below = -1;
-      for (int o = 0; o < no; ++o) {
-        if (HasBit(bits, on_[b * no + o])) below = disk_of_object_[o];
-      }
-      b = below;
-    }
-    std::reverse(chain.begin(), chain.end());
-    return chain;
-  }
-
   std::vector<std::string> objects_, disks_, pegs_;
   std::vector<int> disk_object_, peg_object_, disk_of_object_, rank_;
-  std::vector<int> on_, clear_;
   std::vector<Move> moves_;
   std::vector<std::unique_ptr<btCylinderShapeZ>> shapes_;
   std::vector<BodySpec> specs_;
   std::vector<render3d::Mesh> disk_meshes_;
   std::vector<render3d::Rgb> colours_;
   render3d::Mesh peg_mesh_, base_mesh_;
-  bool has_clear_ = true;
+  HanoiRules rules_;  // the scene's atoms and the acceptance rule (sim/pddl/scene_rules.h)
   float peg_spacing_ = 0.2f;
   float peg_half_height_ = 0.1f;
 };

@@ -148,7 +148,7 @@ SettleResult Scratch::Settle(absl::Span<const SimBody> bodies, const SettleParam
   // Tall stacks need more solver iterations to stand (10 let a 6-block tower jitter for 370
   // steps and an 8-block tower fall; 4 per body, up to the cap, kept 16-block towers standing).
   int dynamic = 0;
-  for (const SimBody& b : bodies) dynamic += b.spec->mass > 0;
+  for (const SimBody& b : bodies) dynamic += b.dynamic();
   s.world.getSolverInfo().m_numIterations =
       std::clamp(params.min_solver_iterations + params.solver_iterations_per_body * dynamic,
                  params.min_solver_iterations, params.max_solver_iterations);
@@ -161,9 +161,10 @@ SettleResult Scratch::Settle(absl::Span<const SimBody> bodies, const SettleParam
   for (const SimBody& b : bodies) {
     // Bullet's API is not const-correct; shapes are only read during simulation.
     auto* shape = const_cast<btCollisionShape*>(b.spec->shape);
+    const float mass = b.dynamic() ? b.spec->mass : 0.0f;
     btVector3 inertia(0, 0, 0);
-    if (b.spec->mass > 0) shape->calculateLocalInertia(b.spec->mass, inertia);
-    btRigidBody::btRigidBodyConstructionInfo info(b.spec->mass, nullptr, shape, inertia);
+    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, inertia);
     info.m_startWorldTransform.setOrigin(
         btVector3(b.pose.position[0], b.pose.position[1], b.pose.position[2]));
     info.m_startWorldTransform.setRotation(
@@ -175,7 +176,7 @@ SettleResult Scratch::Settle(absl::Span<const SimBody> bodies, const SettleParam
     s.bodies.emplace_back(info);
     btRigidBody& rb = s.bodies.back();
     if (b.spec->tilt_locked) rb.setAngularFactor(btVector3(0, 0, 1));
-    if (b.spec->mass > 0) rb.setActivationState(DISABLE_DEACTIVATION);
+    if (mass > 0) rb.setActivationState(DISABLE_DEACTIVATION);
     s.world.addRigidBody(&rb);
   }
   SettleResult result;
@@ -202,6 +203,10 @@ SettleResult Scratch::Settle(absl::Span<const SimBody> bodies, const SettleParam
   }
   result.poses.reserve(bodies.size());
   for (size_t i = 1; i < s.bodies.size(); ++i) {
+    if (bodies[i - 1].fixed) {
+      result.poses.push_back(bodies[i - 1].pose);
+      continue;
+    }
     const btTransform& t = s.bodies[i].getWorldTransform();
     BodyPose p;
     p.position = {static_cast<float>(t.getOrigin().x()), static_cast<float>(t.getOrigin().y()),

@@ -69,6 +69,10 @@ struct BodySpec {
 struct SimBody {
   const BodySpec* spec = nullptr;
   BodyPose pose;
+  // Held in place for this settle (loaded as a static body): a body at rest under its load that
+  // the action does not touch. Its pose is returned unchanged.
+  bool fixed = false;
+  bool dynamic() const { return !fixed && spec->mass > 0; }
 };
 
 struct SettleParams {
@@ -80,7 +84,8 @@ struct SettleParams {
   // Settled bodies tilted less than this are stored exactly upright (yaw only): micro-tilts from
   // contact noise would otherwise make the next settle rock on an edge.
   float snap_upright_deg = 1.0f;
-  // Sequential-impulse iterations: min + per_body * dynamic bodies, capped.
+  // Sequential-impulse iterations: min + per_body * dynamic bodies, capped. Bodies held in
+  // place (SimBody::fixed) do not count.
   int min_solver_iterations = 10;
   int solver_iterations_per_body = 4;
   int max_solver_iterations = 60;

@@ -114,20 +114,17 @@ absl::Status PhysicsTask::Init(std::shared_ptr<const PddlTask> symbolic, ViewOpt
     if (atom >= 0) geometric_mask_[atom >> 6] |= uint64_t{1} << (atom & 63);
   }
   SYM_ASSIGN_OR_RETURN(Layout initial, CanonicalLayout(info_.initial.bits));
-  // Settle the canonical layout once so the initial state is a physical rest pose.
+  // Settle the canonical layout so the initial state is a physical rest pose.
   {
-    std::vector<int> which;
-    for (int b = 0; b < static_cast<int>(initial.poses.size()); ++b) {
-      if (b != initial.held) which.push_back(b);
-    }
     ScratchPool::Lease scratch = pool_.Get();
     std::string why;
-    std::optional<std::vector<BodyPose>> settled =
-        SettleStable(*scratch, Bodies(initial, which), &why);
-    if (!settled) {
-      return absl::InvalidArgumentError(absl::StrCat("initial scene is unstable: ", why));
+    std::vector<int> below;
+    for (const std::vector<int>& group : InitialSettleGroups(initial)) {
+      if (!SettleOn(initial, group, below, *scratch, &why)) {
+        return absl::InvalidArgumentError(absl::StrCat("initial scene is unstable: ", why));
+      }
+      below.insert(below.end(), group.begin(), group.end());
     }
-    Place(which, *settled, initial);
   }
   info_.initial.snapshot = EncodeLayout(initial);
   absl::StatusOr<std::vector<uint64_t>> back = ReadBack(initial, info_.initial.bits);
@@ -171,6 +168,40 @@ absl::StatusOr<Layout> PhysicsTask::LayoutOf(StateView state) const {
   return layout;
 }
 
+std::vector<std::vector<int>> PhysicsTask::InitialSettleGroups(const Layout& layout) const {
+  std::vector<int> all;
+  for (int b = 0; b < static_cast<int>(layout.poses.size()); ++b) {
+    if (b != layout.held) all.push_back(b);
+  }
+  return {all};
+}
+
+std::vector<std::vector<int>> PhysicsTask::GroupsByLevel(const Layout& layout, float level_height) {
+  std::vector<std::vector<int>> groups;
+  for (int b = 0; b < static_cast<int>(layout.poses.size()); ++b) {
+    if (b == layout.held) continue;
+    const size_t level = static_cast<size_t>(
+        std::max(0L, std::lround(layout.poses[b].position[2] / level_height - 0.5f)));
+    if (groups.size() <= level) groups.resize(level + 1);
+    groups[level].push_back(b);
+  }
+  return groups;
+}
+
+bool PhysicsTask::SettleOn(Layout& layout, const std::vector<int>& moving,
+                           const std::vector<int>& resting, Scratch& scratch,
+                           std::string* why) const {
+  if (moving.empty()) return true;
+  std::vector<SimBody> bodies = statics_;
+  for (int b : resting) bodies.push_back(SimBody{SpecOf(b), layout.poses[b], /*fixed=*/true});
+  for (int b : moving) bodies.push_back(SimBody{SpecOf(b), layout.poses[b]});
+  std::optional<std::vector<BodyPose>> settled = SettleStable(scratch, bodies, why);
+  if (!settled) return false;
+  const size_t first = statics_.size() + resting.size();
+  for (size_t k = 0; k < moving.size(); ++k) layout.poses[moving[k]] = (*settled)[first + k];
+  return true;
+}
+
 std::vector<SimBody> PhysicsTask::Bodies(const Layout& layout, const std::vector<int>& which) const {
   std::vector<SimBody> bodies = statics_;
   for (int b : which) bodies.push_back(SimBody{SpecOf(b), layout.poses[b]});
@@ -192,7 +223,7 @@ std::optional<std::vector<BodyPose>> PhysicsTask::SettleStable(Scratch& scratch,
     return std::nullopt;
   }
   for (size_t i = 0; i < bodies.size(); ++i) {
-    if (bodies[i].spec->mass <= 0) continue;
+    if (!bodies[i].dynamic()) continue;
     float d2 = 0;
     for (int k = 0; k < 3; ++k) {
       float d = r.poses[i].position[k] - bodies[i].pose.position[k];

@@ -105,10 +105,25 @@ class PhysicsTask : public WorldTask {
   virtual void BuildScene(const Layout& layout, std::vector<render3d::Instance>& scene) const = 0;
   virtual render3d::Camera DefaultCamera() const = 0;
 
-  // Settles `bodies` and applies the stability limits; nullopt (with `why`) when unstable.
+  // The initial scene's settle order: groups of bodies, each group settled on the groups before
+  // it, which are held in place (see SettleOn). Default: every body not held, in one group.
+  virtual std::vector<std::vector<int>> InitialSettleGroups(const Layout& layout) const;
+  // The bodies not held, grouped by height level (z / level_height, rounded), bottom up: a
+  // stack's initial settle, built the way the skills build it, one level on the one below.
+  static std::vector<std::vector<int>> GroupsByLevel(const Layout& layout, float level_height);
+
+  // Settles `bodies` and applies the stability limits to the dynamic ones; nullopt (with `why`)
+  // when unstable.
   std::optional<std::vector<BodyPose>> SettleStable(Scratch& scratch,
                                                     const std::vector<SimBody>& bodies,
                                                     std::string* why) const;
+  // Settles the bodies `moving` of `layout` on the bodies `resting`, which are held in place:
+  // they are at rest under their load and the action does not touch them, so they only serve
+  // as supports and obstacles (whether a stack bears the new load is the world's own check,
+  // e.g. the blocks' balance test). Applies the stability limits to `moving` and writes their
+  // settled poses into `layout`; false, with `why`, when unstable.
+  bool SettleOn(Layout& layout, const std::vector<int>& moving, const std::vector<int>& resting,
+                Scratch& scratch, std::string* why) const;
   // Static scenery (statics_) followed by the listed bodies at their layout poses.
   std::vector<SimBody> Bodies(const Layout& layout, const std::vector<int>& which) const;
   // Writes settled poses (the result of settling Bodies(layout, which)) back into `layout`.

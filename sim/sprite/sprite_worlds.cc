@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/util/status_macros.h"
 #include "sim/pddl/pddl_world.h"
+#include "sim/pddl/scene_rules.h"
 #include "sim/render/image.h"
 #include "sim/sprite/pddlgym_problems.h"
 #include "sim/sprite/sprite_renderers.h"
@@ -44,6 +45,18 @@ absl::Status CheckRenderable(SpriteKind kind, const Vocabulary& vocabulary) {
     }
   }
   return absl::OkStatus();
+}
+
+// The acceptance rule every scene world of the domain applies to the initial state (the Bullet
+// worlds too), so that they accept the same problems and refuse the others alike.
+absl::Status CheckScene(SpriteKind kind, const PddlTask& pddl) {
+  const TaskInfo& info = pddl.info();
+  if (kind == SpriteKind::kBlocks) {
+    SYM_ASSIGN_OR_RETURN(BlocksRules rules, BlocksRules::For(pddl.domain(), info));
+    return rules.Read(info.initial.bits).status();
+  }
+  SYM_ASSIGN_OR_RETURN(HanoiRules rules, HanoiRules::For(pddl.domain(), pddl.problem(), info));
+  return rules.Read(info.initial.bits).status();
 }
 
 class SpriteTask final : public WorldTask {
@@ -127,6 +140,7 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> SpriteWorld::Compile(const Task
   }
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl, PddlTask::Compile(pddl_spec));
   SYM_RETURN_IF_ERROR(CheckRenderable(kind_, pddl->info().vocabulary));
+  SYM_RETURN_IF_ERROR(CheckScene(kind_, *pddl));
   return std::make_shared<const SpriteTask>(kind_, std::move(pddl));
 }
 

@@ -155,6 +155,9 @@ TEST(BulletBlocksTest, SloppyStackingTopplesAndIsRejected) {
   absl::StatusOr<Trial> trial = t->Try(s.view(), topple);
   ASSERT_TRUE(trial.ok());
   EXPECT_EQ(trial->outcome, Outcome::kUnstable) << trial->detail;
+  EXPECT_NE(trial->detail.find("2 block(s) from blue up would tip over the edge of red"),
+            std::string::npos)
+      << trial->detail;
   absl::StatusOr<std::optional<State>> next = t->Step(s.view(), topple);
   ASSERT_TRUE(next.ok());
   EXPECT_FALSE(next->has_value());
@@ -175,6 +178,48 @@ TEST(BulletBlocksTest, SloppyStackingTopplesAndIsRejected) {
     n = **step;
   }
   EXPECT_TRUE(neat->info().IsGoal(n.view()));
+}
+
+TEST(BulletBlocksTest, TallTowersStandAndTakeMoreBlocks) {
+  // A 24-block tower and a loose block: the initial scene settles, and the 25th block stacks.
+  std::string init = "(ontable b1)";
+  std::string objects = "b1";
+  for (int i = 2; i <= 24; ++i) {
+    objects += " b" + std::to_string(i);
+    init += " (on b" + std::to_string(i) + " b" + std::to_string(i - 1) + ")";
+  }
+  const std::string problem = "(define (problem tall) (:domain blocks) (:objects " + objects +
+                              " b25 - block) (:init " + init +
+                              " (ontable b25) (clear b24) (clear b25) (handempty)) (:goal (on b25 b24)))";
+  auto t = Blocks(problem);
+  ASSERT_NE(t, nullptr);
+  State s = t->info().initial;
+  for (const char* a : {"(pick-up b25)", "(stack b25 b24)"}) {
+    absl::StatusOr<std::optional<State>> next = t->Step(s.view(), Action(*t, a));
+    ASSERT_TRUE(next.ok() && next->has_value()) << a << ": " << t->Try(s.view(), Action(*t, a))->detail;
+    s = **next;
+  }
+  EXPECT_TRUE(t->info().IsGoal(s.view()));
+  absl::StatusOr<Layout> layout = t->LayoutOf(s.view());
+  ASSERT_TRUE(layout.ok());
+  EXPECT_NEAR(layout->poses[24].position[2], 0.025f + 24 * 0.05f, 0.001f);
+  EXPECT_LT(layout->poses[24].TiltDegrees(), 1.0f);
+}
+
+TEST(BulletBlocksTest, FortyBlockRandomWalkReadBackEqualsPddl) {
+  auto t = Blocks(BlocksProblem(40, 2));  // two towers of 20
+  ASSERT_NE(t, nullptr);
+  RandomWalkAgrees(*t, 40, 11);
+}
+
+TEST(BulletHanoiTest, FifteenDisksWalkAndTwentyFiveAreRefused) {
+  auto t = Hanoi(HanoiProblem(15));
+  ASSERT_NE(t, nullptr);
+  RandomWalkAgrees(*t, 40, 5);
+  absl::StatusOr<std::shared_ptr<const PhysicsTask>> big =
+      CompileBulletHanoi(TaskSpec{"bullet-hanoi", "", HanoiProblem(25), "{}"});
+  ASSERT_FALSE(big.ok());
+  EXPECT_NE(big.status().message().find("at most 24 disks"), std::string::npos) << big.status();
 }
 
 TEST(BulletBlocksTest, BfsOverExpandSolvesFourBlocks) {
