@@ -36,6 +36,7 @@ absl::StatusOr<ResetResult> SimulatorClient::Reset(const TaskSpec& spec, bool re
   ResetResult result;
   SYM_ASSIGN_OR_RETURN(result.info, convert::FromProto(response.info()));
   if (response.has_observation()) result.observation = convert::FromProto(response.observation());
+  result.completed_problem_pddl = response.completed_problem_pddl();
   return result;
 }
 

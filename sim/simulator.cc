@@ -116,6 +116,7 @@ absl::StatusOr<ResetResult> Simulator::Reset(const TaskSpec& spec, bool render,
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec));
   ResetResult result;
   result.info = task->info();
+  result.completed_problem_pddl = task->CompletedProblemPddl();
   if (render) {
     SYM_RETURN_IF_ERROR(CheckDeadline(deadline, "rendering the initial state"));
     SYM_ASSIGN_OR_RETURN(Observation observation,

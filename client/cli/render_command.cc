@@ -70,7 +70,20 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
   }
   SYM_ASSIGN_OR_RETURN(spec.problem_pddl, ReadFile(request.problem_path, "problem"));
   spec.options_json = request.options_json;
+  if (!request.format.empty() && request.format != "text" && request.format != "pddl") {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "render --format ", request.format, ": expected text (the observation) or pddl"));
+  }
+  if (request.format == "pddl" && !request.plan_path.empty()) {
+    return absl::InvalidArgumentError("render --format pddl writes the initial state; drop --plan");
+  }
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const sim::WorldTask> task, world->Compile(spec));
+  if (request.format == "pddl") {
+    const std::string completed = task->CompletedProblemPddl();
+    SYM_RETURN_IF_ERROR(
+        WriteFile(request.out_path, completed.empty() ? spec.problem_pddl : completed));
+    return std::vector<std::string>{request.out_path};
+  }
 
   std::vector<State> states{task->info().initial};
   if (!request.plan_path.empty()) {
@@ -157,9 +170,12 @@ int RunRenderCommand(int argc, char** argv) {
   constexpr const char* kUsage =
       "usage: symbolizer render --world NAME [--domain FILE] --problem FILE --out FILE.png\n"
       "                         [--plan FILE] [--width N] [--height N] [--world_options JSON]\n"
+      "                         [--format text|pddl]\n"
       "Writes the initial state's observation to --out; with --plan (one action per line,\n"
       "\"(unstack a b)\"), also FILE_stepNNN.png for the initial state and after every action,\n"
-      "and --out becomes the horizontal strip of all steps. Text worlds write text.\n";
+      "and --out becomes the horizontal strip of all steps. Text worlds write text.\n"
+      "--format pddl writes the problem with the :init the world starts from instead\n"
+      "(viplan-household: the completed scene).\n";
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
       std::cout << kUsage;
@@ -175,6 +191,7 @@ int RunRenderCommand(int argc, char** argv) {
   request.options_json = absl::GetFlag(FLAGS_world_options);
   request.width = absl::GetFlag(FLAGS_width);
   request.height = absl::GetFlag(FLAGS_height);
+  request.format = absl::GetFlag(FLAGS_format);
   if (request.world.empty() || request.problem_path.empty() || request.out_path.empty()) {
     std::cerr << kUsage;
     return 2;

@@ -24,12 +24,16 @@ struct RenderRequest {
   std::string options_json;  // world options
   int width = 0;             // 0: the world's default size
   int height = 0;
+  // "text" (or empty): the observation; "pddl": the problem with the :init the world starts
+  // from (viplan-household: the completed scene; other worlds: the problem as given).
+  std::string format;
 };
 
 // Renders as requested and returns the paths written: without a plan, just out_path; with a
 // plan, out_path's stem + "_stepNNN" + extension for the initial state and after each action,
-// then the strip at out_path itself. INVALID_ARGUMENT for unreadable files, a bad plan line
-// (with its line number) or an action that does not apply; NOT_FOUND for an unknown world.
+// then the strip at out_path itself. With format "pddl", just out_path (no plan allowed).
+// INVALID_ARGUMENT for unreadable files, a bad plan line (with its line number), an action that
+// does not apply or an unknown format; NOT_FOUND for an unknown world.
 absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& registry,
                                                    const RenderRequest& request);
 

@@ -49,6 +49,23 @@ void JudgeByReplay(SimulatorPort& simulator, const TaskSpec& truth,
   }
   r.success = replay->reached_goal;
   r.failure = replay->failure;
+  if (!r.success) return;
+  // A world that completes the given :init (viplan-household) planned for the completed state:
+  // the plan must also reach the goal on that PDDL, in the generic `pddl` world (or in the same
+  // world when the spec relies on its built-in domain; completing a complete :init adds nothing).
+  absl::StatusOr<ResetResult> reset = simulator.Reset(truth, false, deadline);
+  if (!reset.ok() || reset->completed_problem_pddl.empty()) return;
+  const TaskSpec completed{truth.domain_pddl.empty() ? truth.world : "pddl", truth.domain_pddl,
+                           reset->completed_problem_pddl, ""};
+  absl::StatusOr<ReplayResult> on_completed = ReplayPlan(simulator, completed, plan, deadline);
+  if (!on_completed.ok()) {
+    r.error = absl::StrCat("replay on the completed initial state: ",
+                           on_completed.status().message());
+    r.success = false;
+  } else if (!on_completed->reached_goal) {
+    r.success = false;
+    r.failure = absl::StrCat("on the completed initial state: ", on_completed->failure);
+  }
 }
 
 InstanceResult RunInstance(const Instance& instance, Grounder& grounder, SimulatorPort& simulator,

@@ -51,7 +51,9 @@ struct InstanceResult {
 Deadline InstanceDeadline(const RunConfig& config);
 
 // The success check of every method: replays `plan` in the true task and records
-// `success` / `failure` in `r`, or `error` when the replay itself could not run.
+// `success` / `failure` in `r`, or `error` when the replay itself could not run. When the
+// world completes the task's :init (Reset's completed_problem_pddl), the plan must also reach
+// the goal when replayed on that completed problem in the `pddl` world.
 void JudgeByReplay(SimulatorPort& simulator, const TaskSpec& truth,
                    const std::vector<GroundAction>& plan, const Deadline& deadline,
                    InstanceResult& r);

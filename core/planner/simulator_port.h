@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "absl/status/statusor.h"
 #include "core/successor/successor_generator.h"
@@ -18,6 +19,9 @@ namespace symbolizer {
 struct ResetResult {
   TaskInfo info;                           // includes the initial state
   std::optional<Observation> observation;  // when requested: the initial state's view
+  // The problem with the :init the world starts from, when the world completes the given :init
+  // (viplan-household); empty otherwise. Plans are made for this initial state.
+  std::string completed_problem_pddl;
 };
 
 class SimulatorPort {

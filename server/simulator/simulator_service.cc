@@ -30,6 +30,7 @@ absl::Status DoReset(sim::Simulator& simulator, const Deadline& deadline,
                                        deadline));
   convert::ToProto(result.info, response.mutable_info());
   if (result.observation) convert::ToProto(*result.observation, response.mutable_observation());
+  response.set_completed_problem_pddl(std::move(result.completed_problem_pddl));
   return absl::OkStatus();
 }
 

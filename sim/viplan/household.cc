@@ -1,9 +1,11 @@
 #include "sim/viplan/household.h"
 
+#include <algorithm>
 #include <set>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/pddl/writer.h"
 
 namespace symbolizer::sim::viplan {
 namespace {
@@ -92,6 +94,21 @@ void CompleteHouseholdInit(const pddl::Domain& domain, uint64_t seed, pddl::Prob
       }
     }
   }
+}
+
+std::string WriteHouseholdProblem(const pddl::Domain& domain, const pddl::Problem& problem) {
+  std::vector<Object> objects;
+  for (const Object& o : problem.objects) {
+    const bool constant = std::any_of(domain.constants.begin(), domain.constants.end(),
+                                      [&](const Object& c) { return c.name == o.name; });
+    if (!constant) objects.push_back(o);
+  }
+  // The writer takes goal literals; the goal formula (forall, or, ...) is written as it is.
+  std::string text = pddl::WriteProblem(problem.domain_name, problem.name, objects, problem.init, {});
+  const absl::string_view empty_goal = "(:goal (and)))\n";
+  text.resize(text.size() - empty_goal.size());
+  absl::StrAppend(&text, "(:goal ", pddl::FormulaToString(problem.goal), "))\n");
+  return text;
 }
 
 std::string DescribeHousehold(const Vocabulary& vocabulary, const std::vector<Object>& objects,

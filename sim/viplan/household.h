@@ -29,6 +29,11 @@ namespace symbolizer::sim::viplan {
 // Appends the generated atoms to problem.init (see the rules above).
 void CompleteHouseholdInit(const pddl::Domain& domain, uint64_t seed, pddl::Problem& problem);
 
+// `problem` (completed) as PDDL text: its objects without the domain's constants, its :init and
+// its goal formula unchanged. Parses back to the same problem, so a plan can be checked against
+// the completed initial state with any PDDL tool.
+std::string WriteHouseholdProblem(const pddl::Domain& domain, const pddl::Problem& problem);
+
 // "Objects: ... / cabinet_1 is closed. / bowl_1 is inside cabinet_1. / ... / Your hand is empty.
 // / Within reach: sink_1." One sentence per line, in a fixed order.
 std::string DescribeHousehold(const Vocabulary& vocabulary, const std::vector<Object>& objects,

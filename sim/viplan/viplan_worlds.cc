@@ -84,7 +84,10 @@ class ColumnsTask final : public WrappedTask {
 
 class HouseholdTask final : public WrappedTask {
  public:
-  using WrappedTask::WrappedTask;
+  explicit HouseholdTask(std::shared_ptr<const PddlTask> pddl)
+      : WrappedTask(std::move(pddl)),
+        completed_(viplan::WriteHouseholdProblem(pddl_->domain(), pddl_->problem())) {}
+  std::string CompletedProblemPddl() const override { return completed_; }
 
   absl::StatusOr<Observation> Render(StateView state, const RenderOptions&) const override {
     SYM_RETURN_IF_ERROR(pddl_->CheckState(state));
@@ -93,6 +96,9 @@ class HouseholdTask final : public WrappedTask {
     obs.text = viplan::DescribeHousehold(info().vocabulary, info().objects, obs.truth->atoms);
     return obs;
   }
+
+ private:
+  std::string completed_;  // the problem with its completed :init
 };
 
 absl::Status NeedPredicate(const Vocabulary& v, absl::string_view world, absl::string_view name,

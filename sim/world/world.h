@@ -40,6 +40,9 @@ class WorldTask {
   // An observation of the state: an image for visual worlds, a text description otherwise.
   // Carries the ground truth (for the oracle grounder). UNIMPLEMENTED for worlds without a view.
   virtual absl::StatusOr<Observation> Render(StateView state, const RenderOptions& options) const = 0;
+  // The problem as PDDL with the :init the world actually starts from, when the world completes
+  // the spec's :init (viplan-household); empty when it starts from the :init as given.
+  virtual std::string CompletedProblemPddl() const { return ""; }
 };
 
 class World {
