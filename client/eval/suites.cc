@@ -8,6 +8,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_replace.h"
 #include "absl/strings/strip.h"
 #include "core/pddl/pddl.h"
 #include "core/util/file_io.h"
@@ -98,8 +99,68 @@ bool HasWorld(const sim::WorldRegistry& registry, const std::string& world) {
   return registry.Find(world).ok();
 }
 
-void Append(std::vector<Instance>& to, std::vector<Instance> more) {
-  for (Instance& i : more) to.push_back(std::move(i));
+// The split folders under `root` (ViPlan's layout: simple/, medium/, hard/, ...): the three
+// named splits first, in difficulty order, then any other folder by name.
+std::vector<fs::path> SplitFolders(const fs::path& root) {
+  std::vector<fs::path> dirs;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(root, ec)) {
+    if (e.is_directory()) dirs.push_back(e.path());
+  }
+  auto rank = [](const fs::path& p) {
+    const std::string n = p.filename().string();
+    return std::make_pair(n == "simple" ? 0 : n == "medium" ? 1 : n == "hard" ? 2 : 3, n);
+  };
+  std::sort(dirs.begin(), dirs.end(),
+            [&](const fs::path& a, const fs::path& b) { return rank(a) < rank(b); });
+  return dirs;
+}
+
+// Where a suite's problems live under --data, and how they are read.
+// The suite's world has the suite's name.
+struct SuiteData {
+  const char* group;     // table row; "%s" is replaced by the split folder's name
+  const char* domain;    // domain file under --data; "" for the world's built-in domain
+  const char* problems;  // a folder of *.pddl files under --data, or of split folders
+  bool splits = false;   // `problems` holds split folders (ViPlan: simple/ medium/ hard/ ...)
+};
+
+// The suites that read --data. A suite whose folder is missing runs the world's examples.
+const SuiteData* FindSuiteData(const std::string& suite) {
+  static const std::pair<const char*, SuiteData> kSuites[] = {
+      {"sprite-blocks", {"PDDLGym Blocks", "pddlgym/blocks.pddl", "pddlgym/blocks"}},
+      {"sprite-hanoi", {"PDDLGym Hanoi", "pddlgym/hanoi.pddl", "pddlgym/hanoi"}},
+      {"sprite-hanoi-color", {"PDDLGym Hanoi Color", "pddlgym/hanoi.pddl", "pddlgym/hanoi"}},
+      {"bullet-blocks", {"PyBullet Blocks", "", "pddlgym/blocks_operator_actions"}},
+      {"bullet-hanoi", {"PyBullet Hanoi", "", "pddlgym/hanoi_operator_actions"}},
+      {"viplan-blocks", {"ViPlan Blocksworld (%s)", "viplan/blocksworld/domain.pddl",
+        "viplan/blocksworld/problems", true}},
+      {"viplan-household", {"ViPlan Household (%s)", "viplan/household/domain.pddl",
+        "viplan/household", true}},
+  };
+  for (const auto& [name, data] : kSuites) {
+    if (suite == name) return &data;
+  }
+  return nullptr;
+}
+
+// Every problem of `data` under `root`; NOT_FOUND when its domain file is missing.
+absl::StatusOr<std::vector<Instance>> DataInstances(const std::string& suite, const SuiteData& data,
+                                                    const fs::path& root) {
+  const fs::path problems = root / data.problems;
+  std::vector<fs::path> folders = {problems};
+  if (data.splits) folders = SplitFolders(problems);
+  const bool builtin_domain = data.domain[0] == '\0';
+  std::vector<Instance> out;
+  for (const fs::path& folder : folders) {
+    const std::string group =
+        absl::StrReplaceAll(data.group, {{"%s", folder.filename().string()}});
+    SYM_ASSIGN_OR_RETURN(std::vector<Instance> more,
+                         FolderInstances(suite, group, suite, root / data.domain, folder,
+                                         builtin_domain));
+    for (Instance& i : more) out.push_back(std::move(i));
+  }
+  return out;
 }
 
 }  // namespace
@@ -161,7 +222,6 @@ absl::StatusOr<std::vector<Instance>> BuildSuite(const std::string& name,
                                                  const SuiteOptions& options,
                                                  const sim::WorldRegistry& registry) {
   const fs::path data(options.data_dir);
-  const fs::path pddlgym = data / "pddlgym";
   std::vector<Instance> out;
   if (name == "prodg") {
     SYM_ASSIGN_OR_RETURN(out, ProdgInstances((data / "prodg").string(), options.max_instances));
@@ -173,36 +233,15 @@ absl::StatusOr<std::vector<Instance>> BuildSuite(const std::string& name,
                                                    absl::StrJoin(known, ", ")));
   }
   if (!HasWorld(registry, name)) return out;  // the world is not in this build
-  if (name == "sprite-blocks") {
-    SYM_ASSIGN_OR_RETURN(out, FolderInstances(name, "PDDLGym Blocks", name,
-                                              pddlgym / "blocks.pddl", pddlgym / "blocks", false));
-  } else if (name == "sprite-hanoi") {
-    SYM_ASSIGN_OR_RETURN(out, FolderInstances(name, "PDDLGym Hanoi", name, pddlgym / "hanoi.pddl",
-                                              pddlgym / "hanoi", false));
-  } else if (name == "sprite-hanoi-color") {
-    out = ExampleInstances(name, "PDDLGym Hanoi Color", name, registry);
-    SYM_ASSIGN_OR_RETURN(std::vector<Instance> more,
-                         FolderInstances(name, "PDDLGym Hanoi Color", name,
-                                         pddlgym / "hanoi.pddl", pddlgym / "hanoi", false));
-    Append(out, std::move(more));
-  } else if (name == "bullet-blocks") {
-    out = ExampleInstances(name, "PyBullet Blocks", name, registry);
-    SYM_ASSIGN_OR_RETURN(std::vector<Instance> more,
-                         FolderInstances(name, "PyBullet Blocks", name, {},
-                                         pddlgym / "blocks_operator_actions", true));
-    Append(out, std::move(more));
-  } else if (name == "bullet-hanoi") {
-    out = ExampleInstances(name, "PyBullet Hanoi", name, registry);
-    SYM_ASSIGN_OR_RETURN(std::vector<Instance> more,
-                         FolderInstances(name, "PyBullet Hanoi", name, {},
-                                         pddlgym / "hanoi_operator_actions", true));
-    Append(out, std::move(more));
-  } else if (name == "kitchen") {
-    out = ExampleInstances(name, "Kitchen", name, registry);
-  } else if (name == "viplan-blocks") {
-    out = ExampleInstances(name, "ViPlan Blocksworld (simple)", name, registry);
-  } else if (name == "viplan-household") {
-    out = ExampleInstances(name, "ViPlan Household (simple)", name, registry);
+  const SuiteData* suite_data = FindSuiteData(name);
+  std::error_code ec;
+  if (suite_data != nullptr && fs::is_directory(data / suite_data->problems, ec)) {
+    SYM_ASSIGN_OR_RETURN(out, DataInstances(name, *suite_data, data));
+  } else {
+    // No data for this suite (the kitchen has no data format at all): the world's examples
+    // (ViPlan's are its simple split).
+    const char* group = suite_data != nullptr ? suite_data->group : "Kitchen";
+    out = ExampleInstances(name, absl::StrReplaceAll(group, {{"%s", "simple"}}), name, registry);
   }
   Truncate(out, options.max_instances);
   return out;

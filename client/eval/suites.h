@@ -1,6 +1,8 @@
 // The planning suites of the evaluation: named lists of instances over the registered worlds and
-// the development data (/work/shared/data layout: pddlgym/, viplan/, prodg/). A suite is built
-// fresh from files and world examples each run, so it always reflects the data on disk.
+// a data folder (the /work/shared/data layout: pddlgym/, viplan/, prodg/). Every suite reads its
+// problems from that folder (ViPlan's: every split folder there), so any split of the same format
+// can be evaluated; only a suite whose folder is missing falls back to its world's built-in
+// examples (the kitchen has no data format and always does). A suite is built fresh each run.
 #ifndef SYMBOLIZER_CLIENT_EVAL_SUITES_H_
 #define SYMBOLIZER_CLIENT_EVAL_SUITES_H_
 
@@ -35,8 +37,8 @@ struct SuiteOptions {
 // The suite names, in report order ("dev" runs all of them).
 std::vector<std::string> SuiteNames();
 
-// INVALID_ARGUMENT for an unknown suite name (listing the known ones); NOT_FOUND when a data
-// folder the suite reads is missing. A suite over a world this build lacks is empty (the report
+// INVALID_ARGUMENT for an unknown suite name (listing the known ones); NOT_FOUND when a suite's
+// folder is present but its domain file is not (ProDG: when its folders are missing). A suite over a world this build lacks is empty (the report
 // says so) rather than an error, so `dev` still runs the rest.
 absl::StatusOr<std::vector<Instance>> BuildSuite(const std::string& name,
                                                  const SuiteOptions& options,

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "core/util/file_io.h"
@@ -131,6 +132,49 @@ TEST(EvalCommandTest, VlmPlanBaselineThroughTheCommand) {
   }
   EXPECT_EQ(vlm_plan, 2);
   EXPECT_EQ(server.request_count(), 2);
+}
+
+// Every suite takes its problems from --data: a scratch folder in ViPlan's layout with a split
+// that is not shipped ("medium", "hard") runs exactly those problems, not the built-in ones.
+TEST(EvalCommandTest, ViplanSuitesRunTheProblemsOfTheDataFolder) {
+  const fs::path dir = fs::temp_directory_path() /
+                       absl::StrCat("eval_suite_data_", ::testing::UnitTest::GetInstance()->random_seed());
+  const fs::path blocks = dir / "viplan" / "blocksworld", household = dir / "viplan" / "household";
+  fs::create_directories(blocks / "problems" / "medium");
+  fs::create_directories(household / "hard");
+  const fs::path shipped = fs::path(kData) / "viplan";
+  fs::copy_file(shipped / "blocksworld" / "domain.pddl", blocks / "domain.pddl");
+  fs::copy_file(shipped / "blocksworld" / "problems" / "simple" / "simple_problem_3.pddl",
+                blocks / "problems" / "medium" / "scratch_a.pddl");
+  fs::copy_file(shipped / "blocksworld" / "problems" / "simple" / "simple_problem_7.pddl",
+                blocks / "problems" / "medium" / "scratch_b.pddl");
+  fs::copy_file(shipped / "household" / "domain.pddl", household / "domain.pddl");
+  fs::copy_file(shipped / "household" / "simple" / "sorting_books_simple.pddl",
+                household / "hard" / "scratch_books.pddl");
+
+  ExecResult run = Exec(absl::StrCat("planning --suite viplan-blocks,viplan-household ",
+                                     "--grounding oracle --format json --data ", dir.string()));
+  EXPECT_EQ(run.code, 0) << run.out;
+  nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << run.out;
+  std::vector<std::string> names, groups;
+  for (const auto& row : j["results"]) {
+    names.push_back(row["name"].get<std::string>());
+    groups.push_back(row["group"].get<std::string>());
+    EXPECT_TRUE(row["success"].get<bool>()) << row.dump();
+  }
+  EXPECT_THAT(names, ::testing::ElementsAre("medium/scratch_a", "medium/scratch_b",
+                                            "hard/scratch_books"));
+  EXPECT_THAT(groups, ::testing::ElementsAre("ViPlan Blocksworld (medium)",
+                                             "ViPlan Blocksworld (medium)", "ViPlan Household (hard)"));
+
+  // Without data for a suite, its world's built-in examples run (ViPlan's simple split).
+  ExecResult builtin = Exec(absl::StrCat("planning --suite viplan-household --instances 1 ",
+                                         "--grounding oracle --format json --data ",
+                                         (dir / "nothing").string()));
+  EXPECT_EQ(builtin.code, 0) << builtin.out;
+  EXPECT_THAT(builtin.out, ::testing::HasSubstr("\"ViPlan Household (simple)\""));
+  fs::remove_all(dir);
 }
 
 TEST(EvalCommandTest, BadInputExitsWithTwo) {

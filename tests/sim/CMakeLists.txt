@@ -21,3 +21,9 @@ find_package(GIF)
 if(GIF_FOUND)
   symbolizer_test(NAME gif_test SRCS gif_test.cc DEPS sym_render GIF::GIF LABELS unit)
 endif()
+# The worlds through the `symbolizer` binary and the Reset RPC (scale, acceptance, household PDDL).
+if(TARGET symbolizer_cli AND TARGET sym_embedded)
+  symbolizer_test(NAME worlds_cli_test SRCS worlds_cli_test.cc
+    DEPS sym_embedded sym_client nlohmann_json::nlohmann_json LABELS unit)
+  add_dependencies(worlds_cli_test symbolizer_cli)
+endif()
