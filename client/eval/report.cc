@@ -168,12 +168,16 @@ std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const R
 
   absl::StrAppend(&out,
                   "\n## Table 6 shape: ViPlan (success by split)\n\n"
-                  "Only the simple splits are in the development data (medium and hard are held "
-                  "out).\n\n| benchmark | simple | medium | hard |\n|---|---|---|---|\n");
-  absl::StrAppend(&out, "| Blocksworld | ", SuccessCell(groups, "ViPlan Blocksworld (simple)"),
-                  " | held out | held out |\n");
-  absl::StrAppend(&out, "| Household | ", SuccessCell(groups, "ViPlan Household (simple)"),
-                  " | held out | held out |\n");
+                  "A split runs when --data holds its folder (the development data has only the "
+                  "simple splits).\n\n| benchmark | simple | medium | hard |\n|---|---|---|---|\n");
+  for (const char* benchmark : {"Blocksworld", "Household"}) {
+    absl::StrAppend(&out, "| ", benchmark);
+    for (const char* split : {"simple", "medium", "hard"}) {
+      absl::StrAppend(&out, " | ",
+                      SuccessCell(groups, absl::StrCat("ViPlan ", benchmark, " (", split, ")")));
+    }
+    absl::StrAppend(&out, " |\n");
+  }
 
   std::string failures;
   for (const InstanceResult& r : results) {

@@ -153,7 +153,8 @@ TEST(EvalCommandTest, ViplanSuitesRunTheProblemsOfTheDataFolder) {
                 household / "hard" / "scratch_books.pddl");
 
   ExecResult run = Exec(absl::StrCat("planning --suite viplan-blocks,viplan-household ",
-                                     "--grounding oracle --format json --data ", dir.string()));
+                                     "--grounding oracle --format json --data ", dir.string(),
+                                     " --out ", (dir / "out").string()));
   EXPECT_EQ(run.code, 0) << run.out;
   nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
   ASSERT_FALSE(j.is_discarded()) << run.out;
@@ -167,6 +168,10 @@ TEST(EvalCommandTest, ViplanSuitesRunTheProblemsOfTheDataFolder) {
                                             "hard/scratch_books"));
   EXPECT_THAT(groups, ::testing::ElementsAre("ViPlan Blocksworld (medium)",
                                              "ViPlan Blocksworld (medium)", "ViPlan Household (hard)"));
+  // Table 6 reports them by split.
+  const std::string report = ReadFile((dir / "out" / "report.md").string()).value_or("");
+  EXPECT_THAT(report, ::testing::HasSubstr("| Blocksworld | not run | 1.00 (2/2) | not run |"));
+  EXPECT_THAT(report, ::testing::HasSubstr("| Household | not run | not run | 1.00 (1/1) |"));
 
   // Without data for a suite, its world's built-in examples run (ViPlan's simple split).
   ExecResult builtin = Exec(absl::StrCat("planning --suite viplan-household --instances 1 ",
