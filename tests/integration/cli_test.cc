@@ -20,6 +20,7 @@
 #include "nlohmann/json.hpp"
 #include "server/embedded/embedded_services.h"
 #include "sim/render/image.h"
+#include "tests/testing/command.h"
 #include "tests/testing/test_files.h"
 
 namespace symbolizer {
@@ -30,30 +31,13 @@ using ::testing::HasSubstr;
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
 const std::string kCli = std::string(SYMBOLIZER_BINARY_DIR) + "/client/symbolizer";
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using CliRun = CommandRun;
 
 std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "/cli_test_" + std::to_string(getpid()) + "_" + name;
 }
 
-CliRun Symbolizer(const std::string& args) {
-  const std::string err_path = TempPath("stderr.txt");
-  const std::string command = kCli + " " + args + " 2>" + err_path;
-  CliRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) run.out.append(buffer, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.err = ReadTestFile(err_path);
-  return run;
-}
+CliRun Symbolizer(const std::string& args) { return RunCommand(kCli + " " + args); }
 
 std::string Blocks(const std::string& problem) {
   return "--domain " + kData + "blocks.pddl --problem " + kData + "blocks/" + problem;
