@@ -38,6 +38,12 @@
 // The harness's own flags carry an eval_ prefix so they cannot clash with other commands'; the
 // user-facing spellings (--suite, --pairs, --seed, --out, --noise-rates, ...) are aliases.
 ABSL_FLAG(std::string, eval_pairs, "", "eval prodg: file of generated<TAB>truth problem paths");
+ABSL_FLAG(
+    std::string, eval_outputs, "",
+    "eval prodg: a folder in ViLaIn's results layout (<domain>/<step>/problems/problemK.pddl), "
+    "scored against the ProDG problems under --data");
+ABSL_FLAG(std::string, eval_protocol, "strict",
+          "eval prodg: strict (the file read as a whole) or vilain (ViLaIn's section rules)");
 ABSL_FLAG(std::string, eval_suite, "dev", "eval planning: suite name(s), comma separated, or dev");
 ABSL_FLAG(std::vector<std::string>, eval_noise_rates, {},
           "eval planning: noise sweep rates (noisy grounder, drop = spurious = rate)");
@@ -57,7 +63,8 @@ namespace symbolizer::cli {
 namespace {
 
 constexpr char kUsage[] =
-    "usage: symbolizer eval prodg --domain FILE --pairs FILE [--format text|json] [--engine E]\n"
+    "usage: symbolizer eval prodg (--domain FILE --pairs FILE | --outputs DIR [--data DIR])\n"
+    "                  [--protocol strict|vilain] [--format text|json] [--engine E]\n"
     "       symbolizer eval planning [--suite NAME[,NAME...]|dev] [--engine E]\n"
     "                  [--grounding oracle|noisy|vlm] [--noise-rates 0,0.05,0.1] [--seed S]\n"
     "                  [--baseline symbolizer,vlm-plan,vlm-heuristic]\n"
@@ -66,7 +73,8 @@ constexpr char kUsage[] =
     "       symbolizer eval grounding [--data DIR] [--domains a,b] [--grounding oracle|noisy|vlm]\n"
     "                  [--noise_drop R --noise_spurious R --seed S] [--instances N]\n"
     "                  [--out DIR] [--format text|json]\n"
-    "VLM (--grounding vlm, --baseline vlm-*): --provider openai|gemini|vllm|llamacpp|ollama|mistral\n"
+    "VLM (--grounding vlm, --baseline vlm-*): --provider "
+    "openai|gemini|vllm|llamacpp|ollama|mistral\n"
     "       --base-url URL --model NAME [--examples DIR] [--num-examples K] [--temperature T]\n"
     "       [--vlm-seed S] [--timeout S] [--max-tokens N] [--max-retries N] [--api-key-env VAR]\n"
     "       [--api-key-file FILE] [--cache-dir DIR --cache-mode off|record|replay]\n"
@@ -79,17 +87,32 @@ std::string FlagAlias(std::string name) {
     if (c == '-') c = '_';
   }
   static constexpr std::pair<const char*, const char*> kAliases[] = {
-      {"pairs", "eval_pairs"}, {"suite", "eval_suite"},   {"noise_rates", "eval_noise_rates"},
-      {"seed", "eval_seed"},   {"out", "eval_out"},       {"instances", "eval_instances"},
-      {"data", "eval_data"},   {"grounding", "backend"},  {"instance_deadline", "eval_instance_deadline"},
-      {"baseline", "eval_baseline"}, {"domains", "eval_domains"},
+      {"pairs", "eval_pairs"},
+      {"outputs", "eval_outputs"},
+      {"protocol", "eval_protocol"},
+      {"suite", "eval_suite"},
+      {"noise_rates", "eval_noise_rates"},
+      {"seed", "eval_seed"},
+      {"out", "eval_out"},
+      {"instances", "eval_instances"},
+      {"data", "eval_data"},
+      {"grounding", "backend"},
+      {"instance_deadline", "eval_instance_deadline"},
+      {"baseline", "eval_baseline"},
+      {"domains", "eval_domains"},
       // The VLM settings, spelled as `symbolizer ground` spells them.
-      {"examples", "vlm_examples_dir"}, {"num_examples", "vlm_num_examples"},
-      {"provider", "vlm_provider"},     {"base_url", "vlm_base_url"},
-      {"model", "vlm_model"},           {"temperature", "vlm_temperature"},
-      {"timeout", "vlm_timeout"},       {"max_tokens", "vlm_max_tokens"},
-      {"max_retries", "vlm_max_retries"}, {"cache_dir", "vlm_cache_dir"},
-      {"cache_mode", "vlm_cache_mode"}, {"api_key_env", "vlm_api_key_env"},
+      {"examples", "vlm_examples_dir"},
+      {"num_examples", "vlm_num_examples"},
+      {"provider", "vlm_provider"},
+      {"base_url", "vlm_base_url"},
+      {"model", "vlm_model"},
+      {"temperature", "vlm_temperature"},
+      {"timeout", "vlm_timeout"},
+      {"max_tokens", "vlm_max_tokens"},
+      {"max_retries", "vlm_max_retries"},
+      {"cache_dir", "vlm_cache_dir"},
+      {"cache_mode", "vlm_cache_mode"},
+      {"api_key_env", "vlm_api_key_env"},
       {"api_key_file", "vlm_api_key_file"}};
   for (const auto& [from, to] : kAliases) {
     if (name == from) return to;
@@ -142,11 +165,69 @@ int Fail(const std::string& sub, const absl::Status& status) {
   return 2;
 }
 
+// The ProDG folder under --data: its prodg/ when there is one (the shared data folder).
+std::string ProdgTruthDir() {
+  const std::filesystem::path data = absl::GetFlag(FLAGS_eval_data);
+  std::error_code ec;
+  return std::filesystem::is_directory(data / "prodg", ec) ? (data / "prodg").string()
+                                                           : data.string();
+}
+
+// --outputs DIR: every domain and step of ViLaIn's layout, under both protocols side by side.
+int RunProdgOutputs(const eval::ProdgOptions& options, SimulatorPort& simulator) {
+  absl::StatusOr<std::vector<eval::ProdgGroup>> groups =
+      eval::ListVilainOutputs(absl::GetFlag(FLAGS_eval_outputs), ProdgTruthDir());
+  if (!groups.ok()) return Fail("prodg", groups.status());
+  std::vector<eval::ProdgGroupScore> scores;
+  for (eval::ProdgGroup& group : *groups) {
+    absl::StatusOr<std::string> domain = ReadFile(group.domain_path);
+    if (!domain.ok()) return Fail("prodg", domain.status());
+    absl::StatusOr<eval::ProdgScore> score =
+        eval::ScoreProdg(*domain, group.pairs, options, simulator);
+    eval::ProdgOptions other = options;
+    other.plan = false;
+    other.protocol = options.protocol == eval::ProdgProtocol::kStrict
+                         ? eval::ProdgProtocol::kVilain
+                         : eval::ProdgProtocol::kStrict;
+    absl::StatusOr<eval::ProdgScore> other_score =
+        score.ok() ? eval::ScoreProdg(*domain, group.pairs, other, simulator) : score;
+    if (!other_score.ok()) {
+      return Fail("prodg", absl::Status(other_score.status().code(),
+                                        WithFilePaths(std::string(other_score.status().message()),
+                                                      group.domain_path, "")));
+    }
+    scores.push_back({std::move(group), std::move(*score), std::move(*other_score)});
+  }
+  if (absl::GetFlag(FLAGS_format) == "json") {
+    std::cout << eval::ProdgGroupsJson(scores).dump(2) << "\n";
+  } else {
+    std::cout << eval::ProdgGroupsMarkdown(scores);
+  }
+  return 0;
+}
+
 int RunProdg(const std::vector<std::string>& given) {
+  eval::ProdgOptions options;
+  absl::StatusOr<eval::ProdgProtocol> protocol =
+      eval::ParseProdgProtocol(absl::GetFlag(FLAGS_eval_protocol));
+  if (!protocol.ok()) return Fail("prodg", protocol.status());
+  options.protocol = *protocol;
+  if (Given(given, "engine")) options.engine = absl::GetFlag(FLAGS_engine);
+  absl::StatusOr<EngineOptions> engine_options = EngineOptionsFromFlags();
+  if (!engine_options.ok()) return Fail("prodg", engine_options.status());
+  options.engine_options = *engine_options;
+  options.budget = EvalBudget(1000000, 60);
+  sim::WorldRegistry registry;
+  sim::RegisterBuiltinWorlds(registry);
+  sim::Simulator simulator(registry);
+  if (!absl::GetFlag(FLAGS_eval_outputs).empty()) return RunProdgOutputs(options, simulator);
+
   const std::string domain_path = absl::GetFlag(FLAGS_domain);
   const std::string pairs_path = absl::GetFlag(FLAGS_eval_pairs);
   if (domain_path.empty() || pairs_path.empty()) {
-    std::cerr << "symbolizer eval prodg: --domain FILE and --pairs FILE are required\n" << kUsage;
+    std::cerr << "symbolizer eval prodg: --domain FILE and --pairs FILE (or --outputs DIR) are "
+                 "required\n"
+              << kUsage;
     return 2;
   }
   absl::StatusOr<std::string> domain = ReadFile(domain_path);
@@ -156,15 +237,6 @@ int RunProdg(const std::vector<std::string>& given) {
   absl::StatusOr<std::vector<eval::ProdgPair>> pairs = eval::ParsePairs(
       *pairs_text, std::filesystem::path(pairs_path).parent_path().string());
   if (!pairs.ok()) return Fail("prodg", pairs.status());
-  eval::ProdgOptions options;
-  if (Given(given, "engine")) options.engine = absl::GetFlag(FLAGS_engine);
-  absl::StatusOr<EngineOptions> engine_options = EngineOptionsFromFlags();
-  if (!engine_options.ok()) return Fail("prodg", engine_options.status());
-  options.engine_options = *engine_options;
-  options.budget = EvalBudget(1000000, 60);
-  sim::WorldRegistry registry;
-  sim::RegisterBuiltinWorlds(registry);
-  sim::Simulator simulator(registry);
   absl::StatusOr<eval::ProdgScore> score = eval::ScoreProdg(*domain, *pairs, options, simulator);
   if (!score.ok()) {
     return Fail("prodg", absl::Status(score.status().code(),

@@ -3,14 +3,17 @@
 namespace symbolizer::eval {
 
 double MatchCounts::F1() const {
-  const int64_t denominator = 2 * tp + fp + fn;
-  if (denominator == 0) return 1.0;
-  return 2.0 * static_cast<double>(tp) / static_cast<double>(denominator);
+  if (tp == 0) return fp == 0 && fn == 0 ? 1.0 : 0.0;
+  // 2PR / (P + R) with P = tp_predicted / (tp_predicted + fp), R = tp / (tp + fn), in integers so
+  // that for sets (tp_predicted == tp) it rounds exactly as 2TP / (2TP + FP + FN).
+  const int64_t numerator = 2 * tp_predicted * tp;
+  const int64_t denominator = tp_predicted * (tp + fn) + tp * (tp_predicted + fp);
+  return static_cast<double>(numerator) / static_cast<double>(denominator);
 }
 
 double MatchCounts::Precision() const {
-  if (tp + fp == 0) return 1.0;
-  return static_cast<double>(tp) / static_cast<double>(tp + fp);
+  if (tp_predicted + fp == 0) return 1.0;
+  return static_cast<double>(tp_predicted) / static_cast<double>(tp_predicted + fp);
 }
 
 double MatchCounts::Recall() const {
@@ -26,6 +29,16 @@ MatchCounts MatchAtoms(const std::vector<Atom>& predicted, const std::vector<Ato
 MatchCounts MatchObjects(const std::vector<Object>& predicted, const std::vector<Object>& truth) {
   return Match(std::set<Object>(predicted.begin(), predicted.end()),
                std::set<Object>(truth.begin(), truth.end()));
+}
+
+MatchCounts MatchLists(const std::vector<std::string>& predicted,
+                       const std::vector<std::string>& truth) {
+  const std::set<std::string> predicted_set(predicted.begin(), predicted.end());
+  const std::set<std::string> truth_set(truth.begin(), truth.end());
+  MatchCounts c;
+  for (const std::string& t : truth) ++(predicted_set.count(t) ? c.tp : c.fn);
+  for (const std::string& p : predicted) ++(truth_set.count(p) ? c.tp_predicted : c.fp);
+  return c;
 }
 
 void F1Accumulator::Add(const MatchCounts& c) {

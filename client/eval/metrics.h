@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "core/task/atom.h"
@@ -15,19 +16,24 @@
 namespace symbolizer::eval {
 
 struct MatchCounts {
-  int64_t tp = 0;
-  int64_t fp = 0;
-  int64_t fn = 0;
+  int64_t tp = 0;  // truth items found among the predicted ones
+  int64_t fp = 0;  // predicted items not in the truth
+  int64_t fn = 0;  // truth items not predicted
+  // Predicted items found in the truth: tp for sets; more when a predicted list repeats a
+  // matched item (MatchLists, the ViLaIn protocol, counts every entry on both sides).
+  int64_t tp_predicted = 0;
 
   MatchCounts& operator+=(const MatchCounts& o) {
     tp += o.tp;
     fp += o.fp;
     fn += o.fn;
+    tp_predicted += o.tp_predicted;
     return *this;
   }
-  // 2TP / (2TP + FP + FN); 1.0 when both sets are empty (nothing to find, nothing claimed).
+  // The harmonic mean of Precision and Recall, i.e. 2TP / (2TP + FP + FN) for sets; 1.0 when
+  // both sides are empty (nothing to find, nothing claimed).
   double F1() const;
-  double Precision() const;  // TP / (TP + FP); 1.0 when nothing was predicted
+  double Precision() const;  // tp_predicted / (tp_predicted + FP); 1.0 when nothing was predicted
   double Recall() const;     // TP / (TP + FN); 1.0 when there was nothing to find
 };
 
@@ -43,8 +49,16 @@ MatchCounts Match(const std::set<T>& predicted, const std::set<T>& truth) {
     }
   }
   c.fn = static_cast<int64_t>(truth.size()) - c.tp;
+  c.tp_predicted = c.tp;
   return c;
 }
+
+// ViLaIn's list matching (scripts/evaluate.py, extended to precision as its README suggests):
+// a truth entry counts as found when an equal string is anywhere in `predicted`, a predicted
+// entry as matched when an equal string is anywhere in `truth`; entries are not de-duplicated,
+// so a repeated entry counts once per occurrence on its side.
+MatchCounts MatchLists(const std::vector<std::string>& predicted,
+                       const std::vector<std::string>& truth);
 
 MatchCounts MatchAtoms(const std::vector<Atom>& predicted, const std::vector<Atom>& truth);
 MatchCounts MatchObjects(const std::vector<Object>& predicted, const std::vector<Object>& truth);

@@ -8,6 +8,7 @@
 #include "absl/base/config.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "client/eval/paper_tables.h"
 #include "client/eval/plot.h"
 #include "core/util/file_io.h"
 #include "core/util/status_macros.h"
@@ -136,44 +137,74 @@ std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const R
     }
   }
 
+  // The paper-shaped tables: this run's columns first, then every column of the paper's table
+  // as "ours / paper" (this run reproduces none of them: they need hosted VLMs).
+  const PaperTables& paper = PaperTables::Embedded();
   absl::StrAppend(&out,
                   "\n## Table 4 shape: planning with the ground-truth action model (success)\n\n"
                   "ProDG: image + instruction -> grounded problem -> A* (goal count) with the "
-                  "ground-truth domain -> validated.\n\n"
-                  "| domain | valid for the generated problem | valid for the ground-truth problem |\n"
-                  "|---|---|---|\n");
+                  "ground-truth domain -> validated. This run's cells are fractions; the paper's "
+                  "are percentages. The ViLaIn GPT-4† columns are scored from ViLaIn's published "
+                  "outputs by `eval prodg --outputs`.\n\n");
+  std::vector<PaperRow> rows;
   for (const char* g : {"ProDG Blocks", "ProDG Cooking", "ProDG Hanoi", "PDDLGym Blocks",
                         "PDDLGym Hanoi", "PyBullet Blocks", "PyBullet Hanoi"}) {
     const Summary* s = Find(groups, g);
-    if (s == nullptr) {
-      absl::StrAppend(&out, "| ", g, " | not run | not run |\n");
-    } else {
-      absl::StrAppend(&out, "| ", g, " | ", Pct(s->valid_on_generated, s->instances), " | ",
-                      Pct(s->successes, s->instances), " |\n");
-    }
+    rows.push_back({g,
+                    {s == nullptr ? "not run" : Pct(s->valid_on_generated, s->instances),
+                     s == nullptr ? "not run" : Pct(s->successes, s->instances)},
+                    {}});
   }
+  absl::StrAppend(&out, paper.Markdown(4,
+                                       {"this run: valid for the generated problem",
+                                        "this run: valid for the ground-truth problem"},
+                                       rows));
 
-  absl::StrAppend(&out,
-                  "\n## Table 5 shape: planning without an action model (success)\n\n"
-                  "The simulator is the only transition model. Baselines (`--baseline`): direct "
-                  "VLM planning (one structured-output call answers the whole plan) and a VLM "
-                  "heuristic (the model scores states inside gbfs-custom); every plan is judged "
-                  "by replay in the true world.\n\n"
-                  "| domain | Symbolizer | direct VLM planning | VLM heuristic |\n|---|---|---|---|\n");
-  for (const char* g : {"PDDLGym Blocks", "PDDLGym Hanoi", "PDDLGym Hanoi Color",
-                        "PyBullet Blocks", "PyBullet Hanoi", "Kitchen"}) {
-    absl::StrAppend(&out, "| ", g, " | ", SuccessCell(groups, g), " | ",
-                    SuccessCell(plan_groups, g), " | ", SuccessCell(heuristic_groups, g), " |\n");
+  absl::StrAppend(
+      &out,
+      "\n## Table 5 shape: planning without an action model (success)\n\n"
+      "The simulator is the only transition model. Baselines (`--baseline`): direct "
+      "VLM planning (one structured-output call answers the whole plan) and a VLM "
+      "heuristic (the model scores states inside gbfs-custom); every plan is judged "
+      "by replay in the true world. The paper's columns used Gemini 3.1 Flash Lite.\n\n");
+  rows.clear();
+  // Our group -> the paper's row.
+  for (const auto& [g, paper_row] : std::vector<std::pair<const char*, const char*>>{
+           {"PDDLGym Blocks", "PDDLGym Blocksworld"},
+           {"PDDLGym Hanoi", "PDDLGym Hanoi"},
+           {"PDDLGym Hanoi Color", "PDDLGym Hanoi Color"},
+           {"PyBullet Blocks", "PyBullet Blocks"},
+           {"PyBullet Hanoi", "PyBullet Hanoi"},
+           {"Kitchen", "Kitchen"}}) {
+    rows.push_back(
+        {paper_row,
+         {SuccessCell(groups, g), SuccessCell(plan_groups, g), SuccessCell(heuristic_groups, g)},
+         {}});
   }
+  absl::StrAppend(&out, paper.Markdown(5,
+                                       {"this run: Symbolizer", "this run: direct VLM planning",
+                                        "this run: VLM heuristic"},
+                                       rows));
 
   absl::StrAppend(&out,
                   "\n## Table 6 shape: ViPlan (success by split)\n\n"
                   "Only the simple splits are in the development data (medium and hard are held "
-                  "out).\n\n| benchmark | simple | medium | hard |\n|---|---|---|---|\n");
-  absl::StrAppend(&out, "| Blocksworld | ", SuccessCell(groups, "ViPlan Blocksworld (simple)"),
-                  " | held out | held out |\n");
-  absl::StrAppend(&out, "| Household | ", SuccessCell(groups, "ViPlan Household (simple)"),
-                  " | held out | held out |\n");
+                  "out).\n\n");
+  rows.clear();
+  for (const char* benchmark : {"Blocksworld", "Household"}) {
+    for (const char* split : {"Simple", "Medium", "Hard"}) {
+      const std::string cell =
+          std::string(split) == "Simple"
+              ? SuccessCell(groups, absl::StrCat("ViPlan ", benchmark, " (simple)"))
+              : "held out";
+      rows.push_back({absl::StrCat(benchmark, " ", split), {cell}, {}});
+    }
+  }
+  absl::StrAppend(&out, paper.Markdown(6, {"this run: Symbolizer"}, rows));
+  absl::StrAppend(&out,
+                  "\nPaper cells read `ours / paper` (client/eval/data/paper_tables.tsv, cited by "
+                  "table, row and column); `n/r (hosted VLM)`: the paper's figure needs a hosted "
+                  "VLM, not reproducible here.\n");
 
   std::string failures;
   for (const InstanceResult& r : results) {

@@ -67,6 +67,14 @@ TEST(EvalCommandTest, ProdgJsonHasTheIssueKeys) {
   EXPECT_THAT(planning.out, ::testing::HasSubstr("| viplan-household | 2 | 1.00 (2/2) |"));
   EXPECT_TRUE(fs::exists(dir / "out" / "report.md"));
   EXPECT_TRUE(fs::exists(dir / "out" / "results.json"));
+  // Every paper-shaped table shows the paper's figures beside ours, hosted-VLM cells marked.
+  EXPECT_THAT(planning.out, ::testing::HasSubstr("| ProDG Blocks | not run | not run | "
+                                                 "n/r (hosted VLM) / 90.0 |"));
+  EXPECT_THAT(planning.out, ::testing::HasSubstr("| Household Simple | 1.00 (2/2) | "
+                                                 "n/r (hosted VLM) / 0.92 | n/r (hosted VLM) / "
+                                                 "0.08 (0.92) |"));
+  EXPECT_THAT(planning.out, ::testing::HasSubstr("| Kitchen | not run | not run | not run | "
+                                                 "n/r (hosted VLM) / 0.60 |"));
   fs::remove_all(dir);
 }
 
@@ -133,6 +141,183 @@ TEST(EvalCommandTest, VlmPlanBaselineThroughTheCommand) {
   EXPECT_EQ(server.request_count(), 2);
 }
 
+// Per-file counts {tp, fp, fn} of objects, init and goal.
+struct Counts {
+  int64_t tp, fp, fn;
+};
+void ExpectCounts(const nlohmann::json& counts, const Counts& want, const std::string& what) {
+  EXPECT_EQ(counts["tp"].get<int64_t>(), want.tp) << what;
+  EXPECT_EQ(counts["fp"].get<int64_t>(), want.fp) << what;
+  EXPECT_EQ(counts["fn"].get<int64_t>(), want.fn) << what;
+}
+
+// tests/data/prodg_malformed: generated problems 1-6 of ProDG blocksworld problem 1 (5 objects,
+// 9 init atoms, 3 goal atoms), each malformed in its own way (see the README there). Both
+// protocols through the binary, with the counts worked out by hand from the rules in
+// docs/eval.md.
+TEST(EvalCommandTest, ProdgProtocolsScoreTheMalformedFixturesAsDocumented) {
+  const std::string fixtures = std::string(SYMBOLIZER_SOURCE_DIR) + "/tests/data/prodg_malformed";
+  struct Expected {
+    const char* why;
+    bool parsed;
+    Counts strict[3], vilain[3];
+  };
+  const Expected expected[] = {
+      // The define closed after :init: strict reads no s-expression; vilain every section.
+      {"init closed early, goal outside the define",
+       false,
+       {{0, 0, 5}, {0, 0, 9}, {0, 0, 3}},
+       {{5, 0, 0}, {9, 0, 0}, {3, 0, 0}}},
+      // (:goal (and (on ...)) (on ...) (on ...)): strict keeps the :goal's three literals; vilain
+      // stops at the ")" closing the (and ...).
+      {"goal conjunction closed early",
+       false,
+       {{5, 0, 0}, {9, 0, 0}, {3, 0, 0}},
+       {{5, 0, 0}, {9, 0, 0}, {1, 0, 2}}},
+      {"no :objects", false, {{0, 0, 5}, {9, 0, 0}, {3, 0, 0}}, {{0, 0, 5}, {9, 0, 0}, {3, 0, 0}}},
+      // Prose around the problem and a stray ")": strict reads nothing; vilain reads the
+      // comment in :init as words of the next atom, which then misses.
+      {"stray text, comment, extra )",
+       false,
+       {{0, 0, 5}, {0, 0, 9}, {0, 0, 3}},
+       {{5, 0, 0}, {8, 1, 1}, {3, 0, 0}}},
+      // (:OBJECTS / (:INIT: strict folds case; vilain's markers are lower case. The repeated init
+      // atom counts once (strict) or is not read (vilain); the negative literal is an extra item.
+      {"upper-case sections, repeated atom, negative goal",
+       true,
+       {{5, 0, 0}, {9, 0, 0}, {3, 1, 0}},
+       {{0, 0, 5}, {0, 0, 9}, {3, 1, 0}}},
+      // Untyped objects differ from typed truth items under both protocols.
+      {"untyped objects, repeated goal atom",
+       false,
+       {{0, 5, 5}, {9, 0, 0}, {3, 0, 0}},
+       {{0, 5, 5}, {9, 0, 0}, {3, 0, 0}}},
+  };
+  const char* const parts[] = {"objects", "init", "goal"};
+  for (const char* protocol : {"strict", "vilain"}) {
+    SCOPED_TRACE(protocol);
+    ExecResult run = Exec(absl::StrCat("prodg --outputs ", fixtures, " --data ", kData,
+                                       " --protocol ", protocol, " --format json"));
+    ASSERT_EQ(run.code, 0) << run.out;
+    nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << run.out;
+    EXPECT_EQ(j["protocol"], protocol);
+    ASSERT_EQ(j["groups"].size(), 1u);
+    const nlohmann::json& g = j["groups"][0];
+    EXPECT_EQ(g["domain"], "blocksworld");
+    EXPECT_EQ(g["step"], "fixtures");
+    EXPECT_EQ(g["other_protocol"]["protocol"],
+              std::string(protocol) == "strict" ? "vilain" : "strict");
+    ASSERT_EQ(g["details"].size(), 6u);
+    const bool vilain = std::string(protocol) == "vilain";
+    for (size_t k = 0; k < 6; ++k) {
+      const Expected& e = expected[k];
+      const nlohmann::json& d = g["details"][k];
+      EXPECT_THAT(d["generated"].get<std::string>(),
+                  ::testing::EndsWith(absl::StrCat("/problem", k + 1, ".pddl")));
+      EXPECT_EQ(d["parsed"].get<bool>(), e.parsed) << e.why;
+      for (int p = 0; p < 3; ++p) {
+        ExpectCounts(d[parts[p]], vilain ? e.vilain[p] : e.strict[p],
+                     absl::StrCat(e.why, ": ", parts[p]));
+      }
+    }
+    // The repeated goal atom of problem 6 is matched twice under vilain (precision 4/4).
+    EXPECT_EQ(g["details"][5]["goal"]["tp_predicted"].get<int>(), vilain ? 4 : 3);
+  }
+
+  // Text: both protocols side by side, then the paper-shaped tables.
+  ExecResult text = Exec(absl::StrCat("prodg --outputs ", fixtures, " --data ", kData));
+  ASSERT_EQ(text.code, 0);
+  // objects micro F1: strict tp 10 fp 5 fn 20 (20/45), vilain tp 15 fp 5 fn 15 (30/50).
+  EXPECT_THAT(text.out,
+              ::testing::HasSubstr("| blocksworld | fixtures | 6 | 0.167 | 0.444 | 0.600 | "
+                                   "not in the paper | "));
+  EXPECT_THAT(text.out, ::testing::HasSubstr("## Table 1 shape"));
+  EXPECT_THAT(text.out,
+              ::testing::HasSubstr(
+                  "| ProDG Blocks | `eval prodg --outputs` / 0.970 | `eval prodg --outputs` "
+                  "/ 0.980 | n/r (hosted VLM) / 0.929 |"));
+}
+
+// ViLaIn's published GPT-4 outputs (problems 1-7, 70 files per domain and step): under
+// --protocol vilain the pooled counts are those of ViLaIn's section rules, worked out for every
+// file independently of this code (a separate reading of evaluate.py's rules over the same
+// files); under strict, the files that are not one s-expression score nothing.
+TEST(EvalCommandTest, ProdgVilainProtocolOnViLaInsPublishedOutputs) {
+  struct Group {
+    const char* domain;
+    const char* step;
+    Counts objects, init, goal;  // vilain, pooled over the 70 files
+    int unreadable;              // files the strict reading rejects
+  };
+  const Group groups[] = {
+      {"blocksworld", "plain", {400, 20, 10}, {462, 115, 148}, {227, 11, 33}, 1},
+      {"blocksworld", "refine_once", {405, 20, 5}, {491, 189, 119}, {234, 8, 26}, 0},
+      {"blocksworld", "refine_twice", {406, 20, 4}, {492, 205, 118}, {232, 12, 28}, 2},
+      {"cooking", "plain", {540, 20, 0}, {399, 91, 241}, {232, 6, 8}, 0},
+      {"cooking", "refine_once", {540, 20, 0}, {637, 7, 3}, {240, 0, 0}, 0},
+      {"cooking", "refine_twice", {540, 20, 0}, {640, 3, 0}, {240, 0, 0}, 0},
+      {"hanoi", "plain", {540, 70, 20}, {1089, 667, 1481}, {10, 340, 340}, 1},
+      {"hanoi", "refine_once", {539, 70, 21}, {1337, 719, 1233}, {159, 237, 191}, 2},
+      {"hanoi", "refine_twice", {538, 68, 22}, {1324, 855, 1246}, {156, 239, 194}, 2},
+  };
+  ExecResult run = Exec(absl::StrCat("prodg --outputs ", kData, "/vilain_gpt4_outputs --data ",
+                                     kData, " --protocol vilain --format json"));
+  ASSERT_EQ(run.code, 0) << run.out;
+  nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << run.out;
+  ASSERT_EQ(j["groups"].size(), 9u);
+  for (size_t i = 0; i < 9; ++i) {
+    const Group& want = groups[i];
+    const nlohmann::json& g = j["groups"][i];
+    const std::string name = absl::StrCat(want.domain, "/", want.step);
+    ASSERT_EQ(g["domain"], want.domain);
+    ASSERT_EQ(g["step"], want.step);
+    EXPECT_EQ(g["pairs"].get<int>(), 70) << name;
+    ExpectCounts(g["counts"]["objects"], want.objects, name + " objects");
+    ExpectCounts(g["counts"]["init"], want.init, name + " init");
+    ExpectCounts(g["counts"]["goal"], want.goal, name + " goal");
+    const Counts& o = want.objects;
+    EXPECT_DOUBLE_EQ(g["objects_f1_micro"].get<double>(),
+                     2.0 * o.tp / static_cast<double>(2 * o.tp + o.fp + o.fn))
+        << name;
+  }
+
+  // Strict: the files that are not one s-expression score nothing; every other file scores as
+  // under vilain (on these outputs the two readings differ only there).
+  ExecResult strict_run = Exec(absl::StrCat(
+      "prodg --outputs ", kData, "/vilain_gpt4_outputs --data ", kData, " --format json"));
+  ASSERT_EQ(strict_run.code, 0);
+  nlohmann::json strict = nlohmann::json::parse(strict_run.out, nullptr, false);
+  ASSERT_FALSE(strict.is_discarded());
+  EXPECT_EQ(strict["protocol"], "strict");
+  for (size_t i = 0; i < 9; ++i) {
+    const nlohmann::json& s = strict["groups"][i];
+    const nlohmann::json& v = j["groups"][i];
+    const std::string name = absl::StrCat(groups[i].domain, "/", groups[i].step);
+    EXPECT_EQ(s["objects_f1_micro"], v["other_protocol"]["objects_f1_micro"]) << name;
+    int unreadable = 0;
+    for (size_t k = 0; k < 70; ++k) {
+      const nlohmann::json& sd = s["details"][k];
+      const nlohmann::json& vd = v["details"][k];
+      EXPECT_TRUE(vd["readable"].get<bool>());
+      for (const char* part : {"objects", "init", "goal"}) {
+        if (sd["readable"].get<bool>()) {
+          EXPECT_EQ(sd[part]["tp"], vd[part]["tp"]) << name << " " << k << part;
+          EXPECT_EQ(sd[part]["fp"], vd[part]["fp"]) << name << " " << k << part;
+        } else {
+          EXPECT_EQ(sd[part]["tp"].get<int>() + sd[part]["fp"].get<int>(), 0) << name << " " << k;
+        }
+      }
+      unreadable += !sd["readable"].get<bool>();
+    }
+    EXPECT_EQ(unreadable, groups[i].unreadable) << name;
+    if (unreadable > 0) {
+      EXPECT_LT(s["objects_f1_micro"].get<double>(), v["objects_f1_micro"].get<double>()) << name;
+    }
+  }
+}
+
 TEST(EvalCommandTest, BadInputExitsWithTwo) {
   EXPECT_EQ(Exec("planning --baseline nope").code, 2);
   EXPECT_EQ(Exec("planning --baseline vlm-plan --model m").code, 2);  // no base URL
@@ -143,6 +328,12 @@ TEST(EvalCommandTest, BadInputExitsWithTwo) {
   EXPECT_EQ(Exec("planning --suite nope").code, 2);
   EXPECT_EQ(Exec("planning --noise-rates 0,2").code, 2);
   EXPECT_EQ(Exec("frobnicate").code, 2);
+  EXPECT_EQ(
+      Exec(absl::StrCat("prodg --outputs ", kData, "/vilain_gpt4_outputs --protocol lenient")).code,
+      2);
+  EXPECT_EQ(Exec("prodg --outputs /nonexistent").code, 2);
+  EXPECT_EQ(Exec(absl::StrCat("prodg --outputs ", kData, "/prodg")).code,
+            2);  // not ViLaIn's layout
 }
 
 }  // namespace

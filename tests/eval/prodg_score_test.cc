@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "client/eval/paper_tables.h"
 #include "core/util/file_io.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -186,6 +187,151 @@ TEST(ExtractProblemItemsTest, NormalisesCaseTypesAndPolarity) {
             (std::vector<Atom>{{"clear", {"a"}, true}, {"on", {"b", "a"}, false}}));
   EXPECT_FALSE(ExtractProblemItems("(:objects a").ok());
   EXPECT_FALSE(ExtractProblemItems("(domain x)").ok());
+}
+
+// ---- The vilain protocol (issue 16): ViLaIn's section rules ----
+
+using ::testing::ElementsAre;
+using ::testing::IsEmpty;
+
+TEST(VilainSectionsTest, ReadEachSectionByPositionWhateverTheFileStructure) {
+  // :init closed one parenthesis early: the define ends there and (:goal ...) is outside it.
+  SectionItems s = ExtractVilainSections(
+      "(define (problem p) (:domain d)\n (:objects a b - block\n\t r - robot c)\n"
+      " (:init (on a b)\n   (clear  a)))\n (:goal (and (on b a) (not (clear b)))))\n)");
+  EXPECT_THAT(s.objects, ElementsAre("a - block", "b - block", "r - robot", "c"));
+  EXPECT_THAT(s.init, ElementsAre("(on a b)", "(clear a)"));
+  // "(not (clear b))" reads as one item, the words since the last parenthesis.
+  EXPECT_THAT(s.goal, ElementsAre("(on b a)", "(not clear b)"));
+
+  // The goal's (and ...) closed after its first atom: reading stops at the ")" closing it.
+  s = ExtractVilainSections("(:init (x)) (:goal (and (on a b)) (on b c))");
+  EXPECT_THAT(s.goal, ElementsAre("(on a b)"));
+  // No (:objects: no objects; objects need an (:init after them, init a (:goal after it.
+  s = ExtractVilainSections("(define (:init (on a b)) (:goal (on a b)))");
+  EXPECT_THAT(s.objects, IsEmpty());
+  EXPECT_THAT(s.init, ElementsAre("(on a b)"));
+  s = ExtractVilainSections("(:goal (g)) (:objects a) (:init (on a b))");
+  EXPECT_THAT(s.objects, ElementsAre("a"));
+  EXPECT_THAT(s.init, IsEmpty());
+  EXPECT_THAT(s.goal, ElementsAre("(g)"));
+  // Case-sensitive markers: (:OBJECTS / (:INIT are not sections; words keep their case.
+  s = ExtractVilainSections("(:OBJECTS a) (:INIT (On A b)) (:goal (On A b))");
+  EXPECT_THAT(s.objects, IsEmpty());
+  EXPECT_THAT(s.init, IsEmpty());
+  EXPECT_THAT(s.goal, ElementsAre("(On A b)"));
+  // Greedy spans: objects run to the last (:init, so the first :init's words become names; an
+  // erased ")" or "(:init" between two spaces leaves an empty name; init reading stops at the
+  // ")" closing the first :init; a comment is text.
+  s = ExtractVilainSections("(:objects a ) b (:init (p a)) (:init (q)) (:goal ; c\n (p a))");
+  EXPECT_THAT(s.objects, ElementsAre("a", "", "b", "", "(p", "a"));
+  EXPECT_THAT(s.init, ElementsAre("(p a)"));
+  EXPECT_THAT(s.goal, ElementsAre("(; c p a)"));
+  // No sections at all.
+  s = ExtractVilainSections("I cannot help with that.");
+  EXPECT_THAT(s.objects, IsEmpty());
+  EXPECT_THAT(s.init, IsEmpty());
+  EXPECT_THAT(s.goal, IsEmpty());
+}
+
+TEST(VilainSectionsTest, ListMatchingCountsEveryEntryOnItsSide) {
+  // Truth [a, b, c]; predicted [a, a, d]: a found (recall 1/3); a, a matched, d not (2/3).
+  const MatchCounts c = MatchLists({"a", "a", "d"}, {"a", "b", "c"});
+  EXPECT_EQ(c.tp, 1);
+  EXPECT_EQ(c.fn, 2);
+  EXPECT_EQ(c.tp_predicted, 2);
+  EXPECT_EQ(c.fp, 1);
+  EXPECT_DOUBLE_EQ(c.Precision(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(c.Recall(), 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(c.F1(), 2 * (2.0 / 3) * (1.0 / 3) / (2.0 / 3 + 1.0 / 3));
+  // Without repeats it is set matching, and F1 is exactly 2TP / (2TP + FP + FN).
+  const MatchCounts s = MatchLists({"a", "d", "b"}, {"a", "b", "c"});
+  EXPECT_EQ(s.F1(), 4.0 / 6.0);
+  EXPECT_EQ(MatchLists({}, {}).F1(), 1.0);
+  EXPECT_EQ(MatchLists({"x"}, {}).F1(), 0.0);
+}
+
+// The malformed files among ViLaIn's published GPT-4 outputs (problems 1-7): each closes its goal
+// with one ")" too many, so the strict reading scores nothing, while ViLaIn's rules score every
+// section. Expected counts: the section rules applied by hand to each file and its truth.
+TEST_F(ProdgScoreTest, MalformedVilainOutputsScoreOnlyUnderTheVilainProtocol) {
+  const std::string outputs = std::string(SYMBOLIZER_SHARED_DIR) + "/data/vilain_gpt4_outputs";
+  struct Case {
+    const char* domain;
+    const char* step;
+    int k;
+    MatchCounts objects, init, goal;  // vilain: tp, fp, fn
+  };
+  const Case cases[] = {
+      {"blocksworld", "refine_twice", 27, {6, 0, 0}, {8, 2, 2}, {3, 2, 2}},
+      {"blocksworld", "refine_twice", 61, {6, 1, 1}, {5, 8, 5}, {4, 1, 1}},
+      {"hanoi", "refine_once", 66, {12, 1, 0}, {11, 13, 64}, {0, 10, 9}},
+      {"hanoi", "refine_once", 70, {12, 1, 0}, {14, 11, 61}, {0, 10, 9}},
+      {"hanoi", "refine_twice", 66, {12, 1, 0}, {12, 10, 63}, {0, 9, 9}},
+      {"hanoi", "refine_twice", 70, {12, 0, 0}, {15, 8, 60}, {0, 9, 9}},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(absl::StrCat(c.domain, "/", c.step, "/problem", c.k));
+    const ProdgPair pair{
+        absl::StrCat(outputs, "/", c.domain, "/", c.step, "/problems/problem", c.k, ".pddl"),
+        absl::StrCat(kProdg, "/", c.domain, "/problems/problem", (c.k - 1) / 10 + 1, ".pddl")};
+    ProdgOptions options;
+    options.plan = false;
+    absl::StatusOr<ProdgScore> strict = ScoreProdg(Domain(c.domain), {pair}, options, *simulator_);
+    options.protocol = ProdgProtocol::kVilain;
+    absl::StatusOr<ProdgScore> vilain = ScoreProdg(Domain(c.domain), {pair}, options, *simulator_);
+    ASSERT_TRUE(strict.ok() && vilain.ok());
+    const PairScore& s = strict->pairs[0];
+    const PairScore& v = vilain->pairs[0];
+    EXPECT_FALSE(s.readable);
+    EXPECT_FALSE(s.parsed);
+    EXPECT_FALSE(v.parsed);  // `parsed` is the strict parser's verdict under both protocols
+    EXPECT_TRUE(v.readable);
+    EXPECT_EQ(s.objects.tp + s.init.tp + s.goal.tp + s.objects.fp + s.init.fp + s.goal.fp, 0);
+    EXPECT_EQ(s.objects.fn, c.objects.tp + c.objects.fn);  // every truth item missed
+    for (const auto& [got, want] :
+         {std::pair{v.objects, c.objects}, std::pair{v.init, c.init}, std::pair{v.goal, c.goal}}) {
+      EXPECT_EQ(got.tp, want.tp);
+      EXPECT_EQ(got.fp, want.fp);
+      EXPECT_EQ(got.fn, want.fn);
+      EXPECT_EQ(got.tp_predicted, want.tp);  // these files repeat no item
+    }
+  }
+}
+
+TEST(PaperTablesTest, TheEmbeddedDataFileHoldsThePapersCells) {
+  const PaperTables& paper = PaperTables::Embedded();
+  // Tables 1-3: 10 rows x 7 columns; Table 4: 7 x 7; Table 5: 6 x 3; Table 6: 6 x 5.
+  EXPECT_EQ(paper.cells().size(), 3 * 70 + 49 + 18 + 30);
+  const PaperCell* hanoi = paper.Find(1, "ProDG Hanoi", "ViLaIn GPT-4†, two retries");
+  ASSERT_NE(hanoi, nullptr);
+  EXPECT_EQ(hanoi->figure, "0.890");
+  EXPECT_FALSE(hanoi->hosted_vlm);
+  const PaperCell* pro = paper.Find(4, "ProDG Blocks", "Symbolizer Gem. 3.1-Pro");
+  ASSERT_NE(pro, nullptr);
+  EXPECT_EQ(pro->figure, "90.0");
+  EXPECT_TRUE(pro->hosted_vlm);
+  EXPECT_EQ(paper.Find(6, "Household Simple", "ViPlan-Planner")->figure, "0.08 (0.92)");
+  EXPECT_FALSE(paper.Find(1, "PDDLGym Hanoi", "ViLaIn GPT-4†, no retry")->reported());
+  EXPECT_EQ(paper.Columns(5), (std::vector<std::string>{"Symbolizer", "Symbolizer + VLM heuristic",
+                                                        "Direct VLM plan"}));
+
+  const std::string md =
+      paper.Markdown(3, {"this run"},
+                     {{"ProDG Hanoi", {"0.5"}, {{"ViLaIn GPT-4†, no retry", "0.029"}}},
+                      {"PDDLGym Hanoi", {"1.0"}, {}}});
+  EXPECT_THAT(md,
+              ::testing::HasSubstr("| ProDG Hanoi | 0.5 | 0.029 / 0.020 | "
+                                   "`eval prodg --outputs` / 0.330 | n/r (hosted VLM) / 0.407 |"));
+  EXPECT_THAT(md, ::testing::HasSubstr("| PDDLGym Hanoi | 1.0 | not in the paper | not in the "
+                                       "paper | n/r (hosted VLM) / 0.412 |"));
+
+  EXPECT_EQ(PaperTables::Parse("1\tProDG Blocks\tcol\t0.9\n").status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(PaperTables::Parse("x\tr\tc\t0.9\thosted-vlm\n").status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(PaperTables::Parse("# only a comment\n\n1\tr\tc\t0.9\thosted-vlm\n")->cells().size(),
+            1);
 }
 
 }  // namespace
