@@ -239,7 +239,8 @@ std::string GroundingEvalMarkdown(const GroundingEvalResult& result, const RunIn
                   "Per-instance F1 averaged per domain (macro); strict: exact names, types, "
                   "argument order and negation; lenient: the paper's variant (lower-cased, a true "
                   "atom counts as recalled when a permutation of its arguments was predicted).\n\n",
-                  GroundingMarkdownTable(result.summaries));
+                  GroundingMarkdownTable(result.summaries),
+                  GroundingPaperMarkdown(result.summaries));
   absl::StrAppend(&out, "\nVLM calls: ", result.usage.vlm_calls, ", cache hits: ",
                   result.usage.cache_hits, ", tokens: ", result.usage.prompt_tokens, " in / ",
                   result.usage.completion_tokens, " out. Instances that failed to ground (scored "

@@ -100,4 +100,11 @@ std::string PaperTables::Markdown(int table, const std::vector<std::string>& thi
   return out;
 }
 
+std::string ProdgPaperRow(absl::string_view domain_folder) {
+  if (domain_folder == "blocksworld") return "ProDG Blocks";
+  if (domain_folder == "cooking") return "ProDG Cooking";
+  if (domain_folder == "hanoi") return "ProDG Hanoi";
+  return absl::StrCat("ProDG ", domain_folder);
+}
+
 }  // namespace symbolizer::eval

@@ -61,6 +61,10 @@ class PaperTables {
   std::vector<PaperCell> cells_;
 };
 
+// The paper's row for a ProDG domain folder: "ProDG Blocks", "ProDG Cooking", "ProDG Hanoi";
+// "ProDG <folder>" (a row the paper does not have) for any other folder.
+std::string ProdgPaperRow(absl::string_view domain_folder);
+
 }  // namespace symbolizer::eval
 
 #endif  // SYMBOLIZER_CLIENT_EVAL_PAPER_TABLES_H_

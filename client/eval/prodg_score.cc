@@ -486,13 +486,6 @@ std::string ProdgScoreText(const ProdgScore& score) {
 
 namespace {
 
-struct PaperName {
-  const char* folder;
-  const char* paper;
-};
-constexpr PaperName kPaperDomains[] = {
-    {"blocksworld", "ProDG Blocks"}, {"cooking", "ProDG Cooking"}, {"hanoi", "ProDG Hanoi"}};
-
 // Tables 1-3 of the paper report F1 (ours: micro over all generated files of the cell); Table 4
 // planning success in percent (ours: a plan found by our A* with the ground-truth domain on the
 // generated problem that the validator accepts on the ground-truth problem).
@@ -512,12 +505,7 @@ std::string PaperFigure(const ProdgGroup& group, int table) {
 
 }  // namespace
 
-std::string PaperRowOf(const ProdgGroup& group) {
-  for (const PaperName& d : kPaperDomains) {
-    if (group.domain == d.folder) return d.paper;
-  }
-  return absl::StrCat("ProDG ", group.domain);
-}
+std::string PaperRowOf(const ProdgGroup& group) { return ProdgPaperRow(group.domain); }
 
 std::string PaperColumnOf(const ProdgGroup& group, int table) {
   if (group.step == "plain") return "ViLaIn GPT-4†, no retry";

@@ -218,6 +218,35 @@ std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const R
   return out;
 }
 
+std::string GroundingPaperMarkdown(const std::vector<DomainSummary>& summaries) {
+  const PaperTables& paper = PaperTables::Embedded();
+  std::string out;
+  const char* const titles[] = {"Table 1 shape: object grounding, F1",
+                                "Table 2 shape: predicate (initial state) grounding, F1",
+                                "Table 3 shape: goal grounding, F1"};
+  for (int table = 1; table <= 3; ++table) {
+    std::vector<PaperRow> rows;
+    for (const DomainSummary& d : summaries) {
+      if (d.domain == "all") continue;
+      const auto [strict, lenient] = table == 1   ? std::pair{d.objects, d.objects_lenient}
+                                     : table == 2 ? std::pair{d.atoms, d.atoms_lenient}
+                                                  : std::pair{d.goal, d.goal_lenient};
+      rows.push_back({ProdgPaperRow(d.domain),
+                      {absl::StrFormat("%.3f", strict.f1), absl::StrFormat("%.3f", lenient.f1)},
+                      {}});
+    }
+    absl::StrAppend(&out, "\n## ", titles[table - 1], " (paper Table ", table, ")\n\n",
+                    paper.Markdown(table, {"this run: F1", "this run: F1 (lenient)"}, rows));
+  }
+  absl::StrAppend(&out,
+                  "\nThe paper's Symbolizer columns average per-instance F1 with the lenient "
+                  "matching; its ViLaIn GPT-4† columns pool ViLaIn's published outputs, which "
+                  "`eval prodg --outputs DIR --protocol vilain` scores. Paper cells read `ours / "
+                  "paper` (client/eval/data/paper_tables.tsv); `n/r (hosted VLM)`: needs a hosted "
+                  "VLM, not reproducible here.\n");
+  return out;
+}
+
 std::string SweepMarkdown(const std::vector<InstanceResult>& results, const RunInfo& info) {
   std::string out = "# Symbolizer noise sweep\n\n";
   absl::StrAppend(&out, Header(info));

@@ -11,6 +11,7 @@
 
 #include "absl/status/status.h"
 #include "client/eval/runner.h"
+#include "core/eval/grounding_metrics.h"
 #include "nlohmann/json.hpp"
 
 namespace symbolizer::eval {
@@ -30,6 +31,11 @@ nlohmann::json ResultJson(const InstanceResult& r);
 std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const RunInfo& info);
 // The noise sweep: one row per (suite, rate) with success and grounding F1.
 std::string SweepMarkdown(const std::vector<InstanceResult>& results, const RunInfo& info);
+
+// Tables 1-3 in the paper's shape for `eval grounding`: one line per domain (ProDG folders map to
+// the paper's ProDG rows), this run's F1 (strict and lenient, macro over instances) beside every
+// paper column, hosted-VLM cells marked as such.
+std::string GroundingPaperMarkdown(const std::vector<DomainSummary>& summaries);
 
 // Writes into `out_dir`: report.md, results.json, and the plots search_time_vs_size.png and (for
 // a sweep, i.e. results with more than one noise rate) noise_sweep.png.

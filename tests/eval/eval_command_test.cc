@@ -98,6 +98,10 @@ TEST(EvalCommandTest, GroundingPrintsPerDomainF1AsJsonAndWritesTheReport) {
   absl::StatusOr<std::string> md = ReadFile((dir / "out" / "report.md").string());
   ASSERT_TRUE(md.ok());
   EXPECT_THAT(*md, ::testing::HasSubstr("| all | 21 | 1.000 | 1.000 | 1.000 |"));
+  // Tables 1-3 in the paper's shape, the paper's figures beside ours.
+  EXPECT_THAT(*md, ::testing::HasSubstr("| ProDG Hanoi | 1.000 | 1.000 | `eval prodg --outputs` / "
+                                        "0.890 | `eval prodg --outputs` / 0.890 | n/r (hosted VLM) "
+                                        "/ 0.897 |"));
   EXPECT_TRUE(fs::exists(dir / "out" / "results.json"));
 
   // Noise on the atoms only, markdown by default.
