@@ -59,6 +59,17 @@ TEST(EvalCommandTest, ProdgJsonHasTheIssueKeys) {
     EXPECT_DOUBLE_EQ(j[key].get<double>(), 1.0) << key;
   }
   EXPECT_EQ(j["pairs"].get<int>(), 1);
+  EXPECT_EQ(j["protocol"], "strict");
+  // The truth against itself under ViLaIn's rules too.
+  ExecResult vilain =
+      Exec(absl::StrCat("prodg --domain ", kData, "/prodg/hanoi/domain.pddl --pairs ",
+                        (dir / "pairs.tsv").string(), " --protocol vilain --format json"));
+  ASSERT_EQ(vilain.code, 0) << vilain.out;
+  j = nlohmann::json::parse(vilain.out, nullptr, false);
+  EXPECT_EQ(j["protocol"], "vilain");
+  EXPECT_DOUBLE_EQ(j["init_f1_micro"].get<double>(), 1.0);
+  EXPECT_EQ(j["counts"]["init"]["tp"].get<int>(), 25);    // hanoi problem 2: 25 init atoms
+  EXPECT_EQ(j["counts"]["objects"]["tp"].get<int>(), 7);  // 3 pegs, 4 disks
 
   // Planning with --suite/--out aliases: a report folder with the tables.
   ExecResult planning = Exec(absl::StrCat("planning --suite viplan-household --instances 2 --grounding oracle --out ",
@@ -245,8 +256,8 @@ TEST(EvalCommandTest, ProdgProtocolsScoreTheMalformedFixturesAsDocumented) {
 
 // ViLaIn's published GPT-4 outputs (problems 1-7, 70 files per domain and step): under
 // --protocol vilain the pooled counts are those of ViLaIn's section rules, worked out for every
-// file independently of this code (a separate reading of evaluate.py's rules over the same
-// files); under strict, the files that are not one s-expression score nothing.
+// file by a separate script (not this code) applying evaluate.py's rules as docs/eval.md states
+// them; under strict, the files that are not one s-expression score nothing.
 TEST(EvalCommandTest, ProdgVilainProtocolOnViLaInsPublishedOutputs) {
   struct Group {
     const char* domain;
