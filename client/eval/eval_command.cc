@@ -73,8 +73,7 @@ constexpr char kUsage[] =
     "       symbolizer eval grounding [--data DIR] [--domains a,b] [--grounding oracle|noisy|vlm]\n"
     "                  [--noise_drop R --noise_spurious R --seed S] [--instances N]\n"
     "                  [--out DIR] [--format text|json]\n"
-    "VLM (--grounding vlm, --baseline vlm-*): --provider "
-    "openai|gemini|vllm|llamacpp|ollama|mistral\n"
+    "VLM (--grounding vlm, --baseline vlm-*): --provider openai|gemini|vllm|llamacpp|ollama|mistral\n"
     "       --base-url URL --model NAME [--examples DIR] [--num-examples K] [--temperature T]\n"
     "       [--vlm-seed S] [--timeout S] [--max-tokens N] [--max-retries N] [--api-key-env VAR]\n"
     "       [--api-key-file FILE] [--cache-dir DIR --cache-mode off|record|replay]\n"
@@ -87,32 +86,18 @@ std::string FlagAlias(std::string name) {
     if (c == '-') c = '_';
   }
   static constexpr std::pair<const char*, const char*> kAliases[] = {
-      {"pairs", "eval_pairs"},
-      {"outputs", "eval_outputs"},
-      {"protocol", "eval_protocol"},
-      {"suite", "eval_suite"},
-      {"noise_rates", "eval_noise_rates"},
-      {"seed", "eval_seed"},
-      {"out", "eval_out"},
-      {"instances", "eval_instances"},
-      {"data", "eval_data"},
-      {"grounding", "backend"},
-      {"instance_deadline", "eval_instance_deadline"},
-      {"baseline", "eval_baseline"},
-      {"domains", "eval_domains"},
+      {"pairs", "eval_pairs"}, {"outputs", "eval_outputs"}, {"protocol", "eval_protocol"},
+      {"suite", "eval_suite"},   {"noise_rates", "eval_noise_rates"},
+      {"seed", "eval_seed"},   {"out", "eval_out"},       {"instances", "eval_instances"},
+      {"data", "eval_data"},   {"grounding", "backend"},  {"instance_deadline", "eval_instance_deadline"},
+      {"baseline", "eval_baseline"}, {"domains", "eval_domains"},
       // The VLM settings, spelled as `symbolizer ground` spells them.
-      {"examples", "vlm_examples_dir"},
-      {"num_examples", "vlm_num_examples"},
-      {"provider", "vlm_provider"},
-      {"base_url", "vlm_base_url"},
-      {"model", "vlm_model"},
-      {"temperature", "vlm_temperature"},
-      {"timeout", "vlm_timeout"},
-      {"max_tokens", "vlm_max_tokens"},
-      {"max_retries", "vlm_max_retries"},
-      {"cache_dir", "vlm_cache_dir"},
-      {"cache_mode", "vlm_cache_mode"},
-      {"api_key_env", "vlm_api_key_env"},
+      {"examples", "vlm_examples_dir"}, {"num_examples", "vlm_num_examples"},
+      {"provider", "vlm_provider"},     {"base_url", "vlm_base_url"},
+      {"model", "vlm_model"},           {"temperature", "vlm_temperature"},
+      {"timeout", "vlm_timeout"},       {"max_tokens", "vlm_max_tokens"},
+      {"max_retries", "vlm_max_retries"}, {"cache_dir", "vlm_cache_dir"},
+      {"cache_mode", "vlm_cache_mode"}, {"api_key_env", "vlm_api_key_env"},
       {"api_key_file", "vlm_api_key_file"}};
   for (const auto& [from, to] : kAliases) {
     if (name == from) return to;
