@@ -1,21 +1,22 @@
-# Symbolizer on one machine: the planner, the grounding service and two simulator replicas, all
-# from the one image built by the top-level Dockerfile. The planner fans Expand batches out to
-# both replicas (--sim twice). Each service is health-checked through the standard gRPC health
-# service (symbolizer-health, shipped in the image). Run from the repository root:
+# Symbolizer on one machine: the planner, the grounding service and N simulator replicas (2 by
+# default), all from the one image the top-level Dockerfile builds (only the sim service has a
+# `build:`, the others use its image). Works with Compose v1.29 (Debian's docker-compose) and
+# v2 (`docker compose`) alike. From the repository root (docs/deploy.md):
 #
-#   docker compose -f deploy/compose/docker-compose.yml up --build -d
-#   docker compose -f deploy/compose/docker-compose.yml ps        # all four "healthy"
+#   docker-compose -p symbolizer -f deploy/compose/docker-compose.yml build
+#   docker-compose -p symbolizer -f deploy/compose/docker-compose.yml up -d
+#   docker-compose -p symbolizer -f deploy/compose/docker-compose.yml up -d --scale sim=3
 #
-# then plan through the published planner port 50051 (see docs/deploy.md). Every service serves
-# Prometheus metrics at /metrics on its 909x port (exposed on the compose network for a
-# Prometheus container to scrape) and logs one JSON line per RPC to stderr (docker compose logs).
-name: symbolizer
+# (v2: `docker compose` for `docker-compose`.) The planner reaches the simulators by one DNS
+# name (--sim dns:///sim:50052): the network's DNS returns every replica and the planner
+# spreads Expand batches over them with round_robin. Only the planner's port is published, on
+# 127.0.0.1 (plaintext: never on every interface; docs/deploy.md says how with TLS). Every
+# service serves Prometheus metrics at /metrics on its 909x port (on the compose network), is
+# health-checked through the standard gRPC health service (symbolizer-health, in the image) and
+# logs one JSON line per RPC to stderr (docker-compose logs).
 
 x-symbolizer: &symbolizer
   image: symbolizer:latest
-  build:
-    context: ../..
-    dockerfile: Dockerfile
   restart: unless-stopped
   init: true
   stop_signal: SIGTERM
@@ -25,28 +26,21 @@ x-symbolizer: &symbolizer
   user: "10001:10001"
 
 services:
-  sim-1:
+  sim:
     <<: *symbolizer
+    build:
+      context: ../..
+      dockerfile: Dockerfile
+      # apt inside the build reaches the mirror also where Docker has no default bridge.
+      network: host
+    scale: 2
     command: ["symbolizer-sim", "--listen", "0.0.0.0:50052", "--cache_capacity", "64",
               "--metrics_listen", "0.0.0.0:9092"]
     expose: ["50052", "9092"]
     healthcheck:
       test: ["CMD", "symbolizer-health", "--addr", "127.0.0.1:50052",
              "--service", "symbolizer.v1.SimulatorService"]
-      interval: 10s
-      timeout: 5s
-      retries: 5
-      start_period: 10s
-
-  sim-2:
-    <<: *symbolizer
-    command: ["symbolizer-sim", "--listen", "0.0.0.0:50052", "--cache_capacity", "64",
-              "--metrics_listen", "0.0.0.0:9092"]
-    expose: ["50052", "9092"]
-    healthcheck:
-      test: ["CMD", "symbolizer-health", "--addr", "127.0.0.1:50052",
-             "--service", "symbolizer.v1.SimulatorService"]
-      interval: 10s
+      interval: 5s
       timeout: 5s
       retries: 5
       start_period: 10s
@@ -57,10 +51,11 @@ services:
     command: ["symbolizer-grounder", "--listen", "0.0.0.0:50053", "--backend", "oracle",
               "--metrics_listen", "0.0.0.0:9093"]
     expose: ["50053", "9093"]
+    depends_on: [sim]  # not a runtime need: the sim service builds the image they share
     healthcheck:
       test: ["CMD", "symbolizer-health", "--addr", "127.0.0.1:50053",
              "--service", "symbolizer.v1.GroundingService"]
-      interval: 10s
+      interval: 5s
       timeout: 5s
       retries: 5
       start_period: 10s
@@ -69,19 +64,18 @@ services:
     <<: *symbolizer
     command: ["symbolizer-planner", "--listen", "0.0.0.0:50051",
               "--grounder", "grounder:50053",
-              "--sim", "sim-1:50052", "--sim", "sim-2:50052",
+              "--sim", "dns:///sim:50052",
               "--max_concurrent_plans", "4", "--max_queued_plans", "16",
               "--metrics_listen", "0.0.0.0:9091"]
-    ports: ["50051:50051"]
+    ports: ["127.0.0.1:${SYMBOLIZER_PLANNER_PORT:-50051}:50051"]
     expose: ["9091"]
     depends_on:
-      sim-1: {condition: service_healthy}
-      sim-2: {condition: service_healthy}
+      sim: {condition: service_healthy}
       grounder: {condition: service_healthy}
     healthcheck:
       test: ["CMD", "symbolizer-health", "--addr", "127.0.0.1:50051",
              "--service", "symbolizer.v1.PlannerService"]
-      interval: 10s
+      interval: 5s
       timeout: 5s
       retries: 5
       start_period: 10s

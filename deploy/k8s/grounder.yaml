@@ -7,7 +7,7 @@ metadata:
   namespace: symbolizer
   labels: {app.kubernetes.io/name: symbolizer-grounder, app.kubernetes.io/part-of: symbolizer}
 spec:
-  replicas: 1
+  replicas: 2
   selector:
     matchLabels: {app.kubernetes.io/name: symbolizer-grounder}
   template:
@@ -19,10 +19,23 @@ spec:
         prometheus.io/path: /metrics
     spec:
       terminationGracePeriodSeconds: 30
+      # Replicas on different nodes (and zones) where the cluster has room for it.
+      topologySpreadConstraints:
+        - maxSkew: 1
+          topologyKey: kubernetes.io/hostname
+          whenUnsatisfiable: ScheduleAnyway
+          labelSelector:
+            matchLabels: {app.kubernetes.io/name: symbolizer-grounder}
+        - maxSkew: 1
+          topologyKey: topology.kubernetes.io/zone
+          whenUnsatisfiable: ScheduleAnyway
+          labelSelector:
+            matchLabels: {app.kubernetes.io/name: symbolizer-grounder}
       securityContext:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
+        seccompProfile: {type: RuntimeDefault}
       containers:
         - name: grounder
           image: symbolizer:latest
@@ -64,4 +77,39 @@ metadata:
 spec:
   selector: {app.kubernetes.io/name: symbolizer-grounder}
   ports:
-    - {name: grpc, port: 50053, targetPort: grpc, protocol: TCP}
+    - {name: grpc, port: 50053, targetPort: grpc, protocol: TCP, appProtocol: grpc}
+---
+# Voluntary disruptions (node drains, upgrades) take down one replica at a time.
+apiVersion: policy/v1
+kind: PodDisruptionBudget
+metadata:
+  name: symbolizer-grounder
+  namespace: symbolizer
+  labels: {app.kubernetes.io/name: symbolizer-grounder, app.kubernetes.io/part-of: symbolizer}
+spec:
+  maxUnavailable: 1
+  selector:
+    matchLabels: {app.kubernetes.io/name: symbolizer-grounder}
+---
+# Only the planner calls this service; Prometheus may scrape its metrics port. (Probes come from
+# the kubelet on the pod's node, which NetworkPolicies always admit.)
+apiVersion: networking.k8s.io/v1
+kind: NetworkPolicy
+metadata:
+  name: symbolizer-grounder
+  namespace: symbolizer
+  labels: {app.kubernetes.io/name: symbolizer-grounder, app.kubernetes.io/part-of: symbolizer}
+spec:
+  podSelector:
+    matchLabels: {app.kubernetes.io/name: symbolizer-grounder}
+  policyTypes: [Ingress]
+  ingress:
+    - from:
+        - podSelector:
+            matchLabels: {app.kubernetes.io/name: symbolizer-planner}
+      ports:
+        - {port: grpc, protocol: TCP}
+    - from:
+        - namespaceSelector: {}
+      ports:
+        - {port: metrics, protocol: TCP}

@@ -7,7 +7,7 @@ metadata:
   namespace: symbolizer
   labels: {app.kubernetes.io/name: symbolizer-planner, app.kubernetes.io/part-of: symbolizer}
 spec:
-  replicas: 1
+  replicas: 2
   selector:
     matchLabels: {app.kubernetes.io/name: symbolizer-planner}
   template:
@@ -19,10 +19,23 @@ spec:
         prometheus.io/path: /metrics
     spec:
       terminationGracePeriodSeconds: 60
+      # Replicas on different nodes (and zones) where the cluster has room for it.
+      topologySpreadConstraints:
+        - maxSkew: 1
+          topologyKey: kubernetes.io/hostname
+          whenUnsatisfiable: ScheduleAnyway
+          labelSelector:
+            matchLabels: {app.kubernetes.io/name: symbolizer-planner}
+        - maxSkew: 1
+          topologyKey: topology.kubernetes.io/zone
+          whenUnsatisfiable: ScheduleAnyway
+          labelSelector:
+            matchLabels: {app.kubernetes.io/name: symbolizer-planner}
       securityContext:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
+        seccompProfile: {type: RuntimeDefault}
       containers:
         - name: planner
           image: symbolizer:latest
@@ -67,4 +80,16 @@ metadata:
 spec:
   selector: {app.kubernetes.io/name: symbolizer-planner}
   ports:
-    - {name: grpc, port: 50051, targetPort: grpc, protocol: TCP}
+    - {name: grpc, port: 50051, targetPort: grpc, protocol: TCP, appProtocol: grpc}
+---
+# Voluntary disruptions (node drains, upgrades) take down one replica at a time.
+apiVersion: policy/v1
+kind: PodDisruptionBudget
+metadata:
+  name: symbolizer-planner
+  namespace: symbolizer
+  labels: {app.kubernetes.io/name: symbolizer-planner, app.kubernetes.io/part-of: symbolizer}
+spec:
+  maxUnavailable: 1
+  selector:
+    matchLabels: {app.kubernetes.io/name: symbolizer-planner}

@@ -1,6 +1,7 @@
 # Simulator replicas: stateless (every request carries its state), so they scale freely. The
 # headless Service gives the planner one DNS name that resolves to every ready replica; the HPA
-# adds replicas when CPU is busy (Expand is CPU bound).
+# adds replicas when CPU is busy (Expand is CPU bound) and owns the replica count: the Deployment
+# sets none, so `kubectl apply` does not reset what the HPA chose.
 apiVersion: apps/v1
 kind: Deployment
 metadata:
@@ -8,7 +9,6 @@ metadata:
   namespace: symbolizer
   labels: {app.kubernetes.io/name: symbolizer-sim, app.kubernetes.io/part-of: symbolizer}
 spec:
-  replicas: 2
   selector:
     matchLabels: {app.kubernetes.io/name: symbolizer-sim}
   template:
@@ -20,10 +20,23 @@ spec:
         prometheus.io/path: /metrics
     spec:
       terminationGracePeriodSeconds: 30
+      # Replicas on different nodes (and zones) where the cluster has room for it.
+      topologySpreadConstraints:
+        - maxSkew: 1
+          topologyKey: kubernetes.io/hostname
+          whenUnsatisfiable: ScheduleAnyway
+          labelSelector:
+            matchLabels: {app.kubernetes.io/name: symbolizer-sim}
+        - maxSkew: 1
+          topologyKey: topology.kubernetes.io/zone
+          whenUnsatisfiable: ScheduleAnyway
+          labelSelector:
+            matchLabels: {app.kubernetes.io/name: symbolizer-sim}
       securityContext:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
+        seccompProfile: {type: RuntimeDefault}
       containers:
         - name: sim
           image: symbolizer:latest
@@ -67,7 +80,7 @@ spec:
   publishNotReadyAddresses: false
   selector: {app.kubernetes.io/name: symbolizer-sim}
   ports:
-    - {name: grpc, port: 50052, targetPort: grpc, protocol: TCP}
+    - {name: grpc, port: 50052, targetPort: grpc, protocol: TCP, appProtocol: grpc}
 ---
 apiVersion: autoscaling/v2
 kind: HorizontalPodAutoscaler
@@ -83,3 +96,38 @@ spec:
       resource:
         name: cpu
         target: {type: Utilization, averageUtilization: 70}
+---
+# Voluntary disruptions (node drains, upgrades) take down one replica at a time.
+apiVersion: policy/v1
+kind: PodDisruptionBudget
+metadata:
+  name: symbolizer-sim
+  namespace: symbolizer
+  labels: {app.kubernetes.io/name: symbolizer-sim, app.kubernetes.io/part-of: symbolizer}
+spec:
+  maxUnavailable: 1
+  selector:
+    matchLabels: {app.kubernetes.io/name: symbolizer-sim}
+---
+# Only the planner calls this service; Prometheus may scrape its metrics port. (Probes come from
+# the kubelet on the pod's node, which NetworkPolicies always admit.)
+apiVersion: networking.k8s.io/v1
+kind: NetworkPolicy
+metadata:
+  name: symbolizer-sim
+  namespace: symbolizer
+  labels: {app.kubernetes.io/name: symbolizer-sim, app.kubernetes.io/part-of: symbolizer}
+spec:
+  podSelector:
+    matchLabels: {app.kubernetes.io/name: symbolizer-sim}
+  policyTypes: [Ingress]
+  ingress:
+    - from:
+        - podSelector:
+            matchLabels: {app.kubernetes.io/name: symbolizer-planner}
+      ports:
+        - {port: grpc, protocol: TCP}
+    - from:
+        - namespaceSelector: {}
+      ports:
+        - {port: metrics, protocol: TCP}

@@ -105,8 +105,35 @@ def port_of(address):
 # ---------------------------------------------------------------------------------------------
 # Compose.
 
+# Top-level keys both Compose v1.29 (Debian's) and v2 accept; v1 rejects `name:`.
+COMPOSE_TOP_LEVEL = {"version", "services", "networks", "volumes", "secrets", "configs"}
+
+
+def replicas_of(svc):
+    """How many containers `up` starts for a compose service by default."""
+    return int(svc.get("scale", (svc.get("deploy") or {}).get("replicas", 1)))
+
+
+def host_ip_of(published):
+    """The host address of a `ports:` entry ("127.0.0.1:50051:50051" -> 127.0.0.1), or None
+    when it binds every interface."""
+    if isinstance(published, dict):
+        return published.get("host_ip")
+    parts = str(published).rsplit(":", 2)
+    return parts[0] if len(parts) == 3 else None
+
+
 def check_compose(compose, flags, health_names, errors):
+    for key in compose:
+        if key not in COMPOSE_TOP_LEVEL and not key.startswith("x-"):
+            errors.append(f"compose: top-level {key!r} breaks Compose v1.29 (Debian's)")
     services = compose.get("services") or {}
+    builders = [n for n, s in services.items() if s.get("build")]
+    if len(builders) != 1:
+        errors.append(f"compose: the image must be built once, by one service, not by {builders}")
+    images = {s.get("image") for s in services.values()}
+    if len(images) != 1 or None in images:
+        errors.append(f"compose: every service must run the one image, not {sorted(map(str, images))}")
     listen = {}   # service -> (binary, port)
     for name, svc in services.items():
         where = f"compose service {name}"
@@ -133,6 +160,15 @@ def check_compose(compose, flags, health_names, errors):
             errors.append(f"{where}: must run as a non-root user")
         exposed = {int(str(p).split(":")[-1].split("/")[0]) for p in svc.get("expose", [])}
         published = {int(str(p).split(":")[-1].split("/")[0]) for p in svc.get("ports", [])}
+        # Plaintext gRPC only on the host's loopback; with TLS any interface may be published.
+        if "tls_cert" not in values:
+            for p in svc.get("ports", []):
+                if host_ip_of(p) not in ("127.0.0.1", "::1", "[::1]"):
+                    errors.append(f"{where}: publishes {p} beyond 127.0.0.1 without TLS")
+        if binary == "symbolizer-sim":
+            # `--scale sim=N` needs replicas that differ only by their container.
+            if svc.get("container_name") or svc.get("ports"):
+                errors.append(f"{where}: container_name or host ports keep it from scaling")
         if port not in exposed | published:
             errors.append(f"{where}: listen port {port} is neither exposed nor published")
         mhost, mport = port_of((values.get("metrics_listen") or [""])[0])
@@ -161,8 +197,8 @@ def check_compose(compose, flags, health_names, errors):
     by_binary = {}
     for name, (binary, _, _) in listen.items():
         by_binary.setdefault(binary, []).append(name)
-    if len(by_binary.get("symbolizer-sim", [])) < 2:
-        errors.append("compose: needs two or more simulator replicas")
+    if sum(replicas_of(services[n]) for n in by_binary.get("symbolizer-sim", [])) < 2:
+        errors.append("compose: needs two or more simulator replicas (scale: 2)")
     for b in ("symbolizer-planner", "symbolizer-grounder"):
         if len(by_binary.get(b, [])) != 1:
             errors.append(f"compose: needs exactly one {b} service")
@@ -183,13 +219,17 @@ def check_compose(compose, flags, health_names, errors):
                 errors.append(f"{where}: --{flag} {addr}: {host} listens on {listen[host][1]}")
             if flag == "sim":
                 sims.add(host)
+                # A plain HOST:PORT gets pick_first: one replica of a scaled service.
+                if not addr.startswith("dns:///"):
+                    errors.append(f"{where}: --sim {addr} reaches one replica; dns:///{addr} "
+                                  f"spreads over all of them (round_robin)")
             cond = ((services[name].get("depends_on") or {}).get(host) or {}).get("condition")
             if cond != "service_healthy":
                 errors.append(f"{where}: must depend on {host} being service_healthy")
         if not values.get("grounder"):
             errors.append(f"{where}: no --grounder")
-        if len(sims) < 2:
-            errors.append(f"{where}: --sim must name at least two simulator replicas")
+        if sum(replicas_of(services[h]) for h in sims) < 2:
+            errors.append(f"{where}: --sim must reach at least two simulator replicas")
         published = [str(p) for p in services[name].get("ports", [])]
         if not any(p.split(":")[-1] == str(port) for p in published):
             errors.append(f"{where}: the planner's port {port} is not published")
@@ -203,6 +243,8 @@ def check_k8s(docs, flags, health_names, errors):
     deployments = {d["metadata"]["name"]: d for d in docs if d.get("kind") == "Deployment"}
     services = {d["metadata"]["name"]: d for d in docs if d.get("kind") == "Service"}
     hpas = [d for d in docs if d.get("kind") == "HorizontalPodAutoscaler"]
+    pdbs = [d for d in docs if d.get("kind") == "PodDisruptionBudget"]
+    policies = [d for d in docs if d.get("kind") == "NetworkPolicy"]
     info = {}  # deployment -> (binary, port, values, pod labels)
     for name, dep in deployments.items():
         where = f"k8s Deployment {name}"
@@ -216,6 +258,13 @@ def check_k8s(docs, flags, health_names, errors):
         psc = pod.get("securityContext") or {}
         if not psc.get("runAsNonRoot") or psc.get("runAsUser", 0) == 0:
             errors.append(f"{where}: pod must run as non-root (runAsNonRoot, runAsUser != 0)")
+        if (psc.get("seccompProfile") or {}).get("type") != "RuntimeDefault":
+            errors.append(f"{where}: pod needs seccompProfile RuntimeDefault")
+        if not any(c.get("topologyKey") == "kubernetes.io/hostname"
+                   and matches((c.get("labelSelector") or {}).get("matchLabels"), labels)
+                   for c in pod.get("topologySpreadConstraints") or []):
+            errors.append(f"{where}: needs a topology spread over kubernetes.io/hostname "
+                          f"selecting its own pods")
         containers = pod.get("containers") or []
         if len(containers) != 1:
             errors.append(f"{where}: expected one container")
@@ -262,9 +311,8 @@ def check_k8s(docs, flags, health_names, errors):
         info[name] = (binary, port, values, labels)
 
     def selected(svc):
-        sel = (svc.get("spec") or {}).get("selector") or {}
         return [d for d, (_, _, _, labels) in info.items()
-                if sel and all(labels.get(k) == v for k, v in sel.items())]
+                if matches((svc.get("spec") or {}).get("selector"), labels)]
 
     svc_port = {}  # service name -> (binary, port, headless)
     for name, svc in services.items():
@@ -278,6 +326,8 @@ def check_k8s(docs, flags, health_names, errors):
             tp = p.get("targetPort", p.get("port"))
             if tp not in ("grpc", port):
                 errors.append(f"{where}: targetPort {tp} is not the server's gRPC port {port}")
+            if p.get("appProtocol") != "grpc":
+                errors.append(f"{where}: port {p.get('port')} needs appProtocol: grpc")
             svc_port[name] = (binary, p.get("port"),
                               (svc.get("spec") or {}).get("clusterIP") == "None")
     if not any(b == "symbolizer-sim" and headless for b, _, headless in svc_port.values()):
@@ -314,6 +364,70 @@ def check_k8s(docs, flags, health_names, errors):
             errors.append(f"{where}: needs a CPU resource metric")
         if (hpa.get("spec") or {}).get("minReplicas", 1) < 2:
             errors.append(f"{where}: keep at least two replicas")
+        if "replicas" in (deployments.get(ref.get("name")) or {}).get("spec", {}):
+            errors.append(f"{where}: Deployment {ref.get('name')} sets replicas, which every "
+                          f"kubectl apply resets under the HPA")
+    check_disruption_budgets(deployments, info, hpas, pdbs, errors)
+    check_network_policies(info, policies, errors)
+
+
+def matches(selector, labels):
+    """Whether matchLabels `selector` (non-empty) selects pods labelled `labels`."""
+    selector = (selector or {}).get("matchLabels", selector) or {}
+    return bool(selector) and all(labels.get(k) == v for k, v in selector.items())
+
+
+def check_disruption_budgets(deployments, info, hpas, pdbs, errors):
+    """Every Deployment has a PodDisruptionBudget that lets a drain proceed one pod at a time."""
+    for name, (_, _, _, labels) in info.items():
+        where = f"k8s Deployment {name}"
+        mine = [p for p in pdbs if matches((p.get("spec") or {}).get("selector"), labels)]
+        if len(mine) != 1:
+            errors.append(f"{where}: needs one PodDisruptionBudget, has {len(mine)}")
+            continue
+        spec = mine[0].get("spec") or {}
+        least = min([(h.get("spec") or {}).get("minReplicas", 1) for h in hpas
+                     if (h.get("spec") or {}).get("scaleTargetRef", {}).get("name") == name]
+                    or [(deployments[name].get("spec") or {}).get("replicas", 1)])
+        if "maxUnavailable" in spec:
+            if int(spec["maxUnavailable"]) < 1:
+                errors.append(f"{where}: PodDisruptionBudget maxUnavailable 0 blocks every drain")
+        elif int(spec.get("minAvailable", least)) >= least:
+            errors.append(f"{where}: PodDisruptionBudget minAvailable "
+                          f"{spec.get('minAvailable')} of {least} replicas blocks every drain")
+        if least < 2:
+            errors.append(f"{where}: one replica: every drain is an outage")
+
+
+def check_network_policies(info, policies, errors):
+    """Only the planner's pods may reach the simulator's and the grounder's gRPC ports."""
+    def only_planner(peer):
+        selector = peer.get("podSelector")
+        return set(peer) == {"podSelector"} and all(
+            matches(selector, labels) == (b == "symbolizer-planner")
+            for b, _, _, labels in info.values())
+
+    for name, (binary, port, _, labels) in info.items():
+        if binary == "symbolizer-planner":
+            continue
+        where = f"k8s Deployment {name}"
+        mine = [p for p in policies if matches((p.get("spec") or {}).get("podSelector"), labels)
+                and "Ingress" in ((p.get("spec") or {}).get("policyTypes") or [])]
+        if not mine:
+            errors.append(f"{where}: no NetworkPolicy limits who reaches it")
+            continue
+        admitted = False
+        for rule in (r for p in mine for r in (p.get("spec") or {}).get("ingress") or []):
+            ports = rule.get("ports")
+            if ports and not any(q.get("port") in ("grpc", port) for q in ports):
+                continue
+            peers = rule.get("from")
+            if not peers or not all(only_planner(peer) for peer in peers):
+                errors.append(f"{where}: NetworkPolicy lets {peers or 'everyone'} reach its "
+                              f"gRPC port, not only the planner")
+            admitted = True
+        if not admitted:
+            errors.append(f"{where}: NetworkPolicy does not let the planner reach port {port}")
 
 
 def check_kustomization(k8s_dir, kustomization, errors):
@@ -331,9 +445,14 @@ def check_dockerfile(text, errors):
     stages = re.findall(r"^FROM\s+(\S+)(?:\s+AS\s+(\S+))?", text, re.MULTILINE | re.IGNORECASE)
     if len(stages) < 2:
         errors.append("Dockerfile: must be multi-stage")
-    for image, _ in stages:
-        if not image.startswith("debian:bookworm"):
+    names = set()
+    for image, name in stages:
+        if not image.startswith("debian:bookworm") and image not in names:
             errors.append(f"Dockerfile: stage from {image}, not Debian 12 (bookworm)")
+        names.add(name)
+    # The compile layer must survive edits to docs, tests and deploy files.
+    if re.search(r"^COPY\s+\.\s", text, re.MULTILINE):
+        errors.append("Dockerfile: COPY . invalidates the build on any edit; copy the sources")
     if "scripts/install-deps.sh" not in text or "scripts/debian-packages.txt" not in text:
         errors.append("Dockerfile: must install through scripts/install-deps.sh and the package list")
     for b in BINARIES + ("client/symbolizer", HEALTH_TOOL):
@@ -414,7 +533,7 @@ def check_live(bin_dir, tool, health_names, errors):
         pln, pln_port, pln_metrics = start(
             [os.path.join(bin_dir, "symbolizer-planner"), "--listen", "127.0.0.1:0",
              "--grounder", f"127.0.0.1:{grd_port}", "--sim", f"127.0.0.1:{sim_port}",
-             "--sim", f"127.0.0.1:{sim_port}"] + metrics)
+             "--sim", f"dns:///127.0.0.1:{sim_port}"] + metrics)
         procs.append(("symbolizer-planner", pln))
         for name, port, mport in (("symbolizer-sim", sim_port, sim_metrics),
                                   ("symbolizer-grounder", grd_port, grd_metrics),
@@ -536,13 +655,18 @@ def check_tls_topology(root, bin_dir, cli, tls, errors):
             stop(proc, name, errors)
 
 
-def check_runtime_packages(root, bin_dir, errors):
-    script = os.path.join(root, "deploy", "docker", "runtime-packages.sh")
-    out = subprocess.run([script, os.path.join(bin_dir, "symbolizer-sim")], capture_output=True,
-                         text=True, timeout=300)
-    pkgs = out.stdout.split()
-    if out.returncode != 0 or "libc6" not in pkgs or not any(p.startswith("libgrpc++") for p in pkgs):
-        errors.append(f"runtime-packages.sh: unexpected output {pkgs[:10]} ({out.stderr[:300]})")
+def check_runtime_libs(root, bin_dir, errors):
+    """runtime-libs.sh copies a binary's libraries as plain files named by their sonames."""
+    script = os.path.join(root, "deploy", "docker", "runtime-libs.sh")
+    with tempfile.TemporaryDirectory() as out:
+        run = subprocess.run([script, out, os.path.join(bin_dir, "symbolizer-sim")],
+                             capture_output=True, text=True, timeout=300)
+        libs = sorted(os.listdir(out))
+        links = [n for n in libs if os.path.islink(os.path.join(out, n))]
+        if (run.returncode != 0 or links or "libc.so.6" not in libs
+                or not any(n.startswith("libgrpc++.so.") for n in libs)):
+            errors.append(f"runtime-libs.sh: exit {run.returncode}, {libs[:8]}, symlinks "
+                          f"{links[:3]} ({run.stderr[:300]})")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -564,7 +688,8 @@ def health_service_names(root):
 
 def load(root):
     with open(os.path.join(root, "deploy/compose/docker-compose.yml"), encoding="utf-8") as f:
-        compose = yaml.safe_load(f)
+        # ${VAR:-default} as Compose reads it with VAR unset.
+        compose = yaml.safe_load(re.sub(r"\$\{[A-Za-z_][A-Za-z0-9_]*:-([^}]*)\}", r"\1", f.read()))
     k8s_dir = os.path.join(root, "deploy/k8s")
     docs, kustomization = [], None
     for path in sorted(glob.glob(os.path.join(k8s_dir, "*.yaml"))):
@@ -601,6 +726,12 @@ def self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
                     return c
         raise RuntimeError(binary)
 
+    def doc_of(d, kind, name):
+        return next(doc for doc in d if doc.get("kind") == kind and doc["metadata"]["name"] == name)
+
+    def pod_of(d, name):
+        return doc_of(d, "Deployment", name)["spec"]["template"]["spec"]
+
     mutations = []
 
     def m_compose(label, fn):
@@ -612,12 +743,20 @@ def self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
     m_compose("bogus flag", lambda c: sim_services(c)[0]["command"].append("--no_such_flag=1"))
     m_compose("flag without value", lambda c: sim_services(c)[0]["command"].append("--cache_capacity"))
     m_compose("healthcheck port", lambda c: c["services"]["grounder"]["healthcheck"]["test"].__setitem__(3, "127.0.0.1:1"))
-    m_compose("one replica", lambda c: c["services"].pop(
-        next(n for n, s in c["services"].items() if s["command"][0] == "symbolizer-sim")))
+    m_compose("one replica", lambda c: sim_services(c)[0].__setitem__("scale", 1))
+    m_compose("top-level name", lambda c: c.__setitem__("name", "symbolizer"))
+    m_compose("image built twice", lambda c: c["services"]["planner"].__setitem__(
+        "build", sim_services(c)[0]["build"]))
+    m_compose("another image", lambda c: c["services"]["grounder"].__setitem__("image", "x:1"))
+    m_compose("sim by host:port", lambda c: c["services"]["planner"]["command"].__setitem__(
+        c["services"]["planner"]["command"].index("dns:///sim:50052"), "sim:50052"))
+    m_compose("sim container_name", lambda c: sim_services(c)[0].__setitem__("container_name", "s"))
+    m_compose("planner on all interfaces", lambda c: c["services"]["planner"].__setitem__(
+        "ports", ["50051:50051"]))
     m_compose("wrong health service", lambda c: sim_services(c)[0]["healthcheck"]["test"].__setitem__(5, "symbolizer.v1.PlannerService"))
     m_compose("root user", lambda c: c["services"]["planner"].__setitem__("user", "0"))
     m_compose("metrics port not exposed", lambda c: c["services"]["grounder"].__setitem__("expose", ["50053"]))
-    m_compose("no metrics flag", lambda c: sim_services(c)[1].__setitem__("command", sim_services(c)[1]["command"][:5]))
+    m_compose("no metrics flag", lambda c: sim_services(c)[0].__setitem__("command", sim_services(c)[0]["command"][:5]))
     m_k8s("metrics annotation port", lambda d: [doc["spec"]["template"]["metadata"]["annotations"].__setitem__("prometheus.io/port", "1") for doc in d if doc.get("kind") == "Deployment" and doc["metadata"]["name"] == "symbolizer-sim"])
     m_k8s("metrics containerPort", lambda d: deployment(d, "symbolizer-planner")["ports"].pop())
     m_k8s("probe port", lambda d: deployment(d, "symbolizer-sim")["readinessProbe"]["grpc"].__setitem__("port", 1))
@@ -626,6 +765,16 @@ def self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
     m_k8s("bogus k8s flag", lambda d: deployment(d, "symbolizer-planner")["args"].extend(["--colour", "blue"]))
     m_k8s("no hpa", lambda d: [doc.__setitem__("kind", "Ignored") for doc in d if doc.get("kind") == "HorizontalPodAutoscaler"])
     m_k8s("exec probe", lambda d: deployment(d, "symbolizer-planner").__setitem__("livenessProbe", {"exec": {"command": ["true"]}}))
+    m_k8s("replicas under the HPA", lambda d: doc_of(d, "Deployment", "symbolizer-sim")["spec"].__setitem__("replicas", 2))
+    m_k8s("no PDB", lambda d: doc_of(d, "PodDisruptionBudget", "symbolizer-grounder").__setitem__("kind", "Ignored"))
+    m_k8s("PDB blocks drains", lambda d: doc_of(d, "PodDisruptionBudget", "symbolizer-sim")["spec"].__setitem__("maxUnavailable", 0))
+    m_k8s("no spread", lambda d: pod_of(d, "symbolizer-planner").pop("topologySpreadConstraints"))
+    m_k8s("no seccomp", lambda d: pod_of(d, "symbolizer-sim")["securityContext"].pop("seccompProfile"))
+    m_k8s("no appProtocol", lambda d: doc_of(d, "Service", "symbolizer-grounder")["spec"]["ports"][0].pop("appProtocol"))
+    m_k8s("no NetworkPolicy", lambda d: doc_of(d, "NetworkPolicy", "symbolizer-sim").__setitem__("kind", "Ignored"))
+    m_k8s("NetworkPolicy open", lambda d: doc_of(d, "NetworkPolicy", "symbolizer-grounder")["spec"]["ingress"][0].pop("from"))
+    m_k8s("NetworkPolicy admits the part-of label", lambda d: doc_of(d, "NetworkPolicy", "symbolizer-sim")["spec"]["ingress"][0]["from"][0].__setitem__(
+        "podSelector", {"matchLabels": {"app.kubernetes.io/part-of": "symbolizer"}}))
 
     baseline = run_static(compose, docs, kustomization, k8s_dir, dockerfile, flags, names)
     if baseline:
@@ -640,10 +789,14 @@ def self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
     bad_docker = dockerfile.replace("USER 10001:10001", "USER root")
     if not run_static(compose, docs, kustomization, k8s_dir, bad_docker, flags, names):
         missed.append("Dockerfile root user")
+    whole = dockerfile.replace("COPY core /src/core", "COPY . /src")
+    if whole == dockerfile or not run_static(compose, docs, kustomization, k8s_dir, whole,
+                                             flags, names):
+        missed.append("Dockerfile COPY .")
     if missed:
         print("self-check FAILED; mutations not caught:", ", ".join(missed))
         return 1
-    print(f"self-check ok: {len(mutations) + 1} mutations caught")
+    print(f"self-check ok: {len(mutations) + 2} mutations caught")
     return 0
 
 
@@ -662,7 +815,7 @@ def main():
     errors = run_static(compose, docs, kustomization, k8s_dir, dockerfile, flags, names)
     check_live(args.bin_dir, tool, names, errors)
     check_live_tls(args.root, args.bin_dir, tool, names, errors)
-    check_runtime_packages(args.root, args.bin_dir, errors)
+    check_runtime_libs(args.root, args.bin_dir, errors)
     for e in errors:
         print(e)
     if errors:
