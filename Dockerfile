@@ -39,9 +39,13 @@ RUN /src/deploy/docker/runtime-libs.sh /out/lib /out/bin/*
 
 FROM debian:bookworm-slim AS base
 ENV DEBIAN_FRONTEND=noninteractive
+# apt-get clean: Docker Hub's images drop the downloaded .deb files by themselves, one made with
+# debootstrap (../shared/tools/local-docker.sh) keeps them (90 MB) unless told.
 RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends ca-certificates python3 python3-grpcio \
- && rm -rf /var/lib/apt/lists/* /var/cache/debconf/*-old /var/log/apt /var/log/dpkg.log \
+ && apt-get clean \
+ && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /var/cache/debconf/*-old /var/log/apt \
+      /var/log/dpkg.log \
  && useradd --system --uid 10001 --user-group --no-create-home --shell /usr/sbin/nologin symbolizer
 
 FROM base AS libs

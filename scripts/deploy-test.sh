@@ -15,7 +15,8 @@
 # Environment: COMPOSE ("docker-compose" or "docker compose"; default: whichever is installed),
 # SYMBOLIZER_SHARED_DIR (data and tools, default ../shared), PLANNER_PORT (published on
 # 127.0.0.1, default a free one), SCALE_OUT_WAIT (seconds the planner gets to find a new
-# simulator by itself, default 30). Exit status 0 when every step passed.
+# simulator by itself, default 30), MAX_IMAGE_MB (the image size target, default 300). Exit
+# status 0 when every step passed; a failed check is reported and the later steps still run.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -24,6 +25,7 @@ data="$shared/data/pddlgym"
 compose_file="$root/deploy/compose/docker-compose.yml"
 project="symbolizer-e2e"
 scale_out_wait="${SCALE_OUT_WAIT:-30}"
+max_image_mb="${MAX_IMAGE_MB:-300}"
 work="$(mktemp -d /tmp/symbolizer-deploy-test.XXXXXX)"
 t0=$(date +%s)
 engine_started=0
@@ -38,7 +40,11 @@ if [ -z "${COMPOSE:-}" ]; then
   else COMPOSE="docker compose"; fi
 fi
 # The planner's host port: given, or a free one (so a deployment already on 50051 is left alone).
-port="${PLANNER_PORT:-$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')}"
+free_port() {
+  /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0))
+print(s.getsockname()[1])'
+}
+port="${PLANNER_PORT:-$(free_port)}"
 export SYMBOLIZER_PLANNER_PORT="$port"
 compose() { $COMPOSE -p "$project" -f "$compose_file" "$@"; }
 
@@ -66,7 +72,8 @@ trap cleanup EXIT
 if docker info > /dev/null 2>&1; then
   log "engine: a Docker engine is running ($(docker version --format '{{.Server.Version}}'))"
 else
-  [ -x "$shared/tools/local-docker.sh" ] || die "no Docker engine running and no $shared/tools/local-docker.sh"
+  [ -x "$shared/tools/local-docker.sh" ] ||
+    die "no Docker engine running and no $shared/tools/local-docker.sh"
   log "engine: none running; starting one with $shared/tools/local-docker.sh"
   engine_started=1
   "$shared/tools/local-docker.sh" start > "$work/engine.log" 2>&1 ||
@@ -88,8 +95,9 @@ steps="$(grep -c '^Step ' "$work/build.log" || true)"
 cached="$(grep -c 'Using cache' "$work/build.log" || true)"
 size_bytes="$(docker image inspect symbolizer:latest --format '{{.Size}}')"
 size_mb=$((size_bytes / 1000 / 1000))
-log "build: ${build_s} s (${cached} of ${steps} steps from the layer cache); image symbolizer:latest ${size_mb} MB"
-[ "$size_mb" -le 300 ] || fail "image is ${size_mb} MB, more than 300 MB"
+log "build: ${build_s} s (${cached} of ${steps} steps from the layer cache);" \
+  "image symbolizer:latest ${size_mb} MB"
+[ "$size_mb" -le "$max_image_mb" ] || fail "image is ${size_mb} MB, more than ${max_image_mb} MB"
 
 # --- 3. up, healthy, metrics --------------------------------------------------------------
 log "up: planner on 127.0.0.1:$port"
@@ -103,7 +111,9 @@ name_of() { docker inspect --format '{{.Name}}' "$1" | sed 's#^/##'; }
 wait_healthy() {
   local want=$1 deadline=$(($(date +%s) + 90)) states
   while :; do
-    states="$(for c in $(containers); do docker inspect --format '{{.State.Health.Status}}' "$c"; done)"
+    states="$(for c in $(containers); do
+      docker inspect --format '{{.State.Health.Status}}' "$c"
+    done)"
     if [ "$(grep -c '^healthy$' <<< "$states")" -ge "$want" ] &&
        ! grep -qv '^healthy$' <<< "$states"; then
       return 0
@@ -197,13 +207,15 @@ report() {  # prints "name:+delta ..." and returns 0 when every simulator got ca
   echo "$line"
   return $all
 }
-plan_round() { for p in problem1 problem3 problem5; do plan_cli "$p" > /dev/null 2>&1 || true; done; }
+plan_round() {
+  for p in problem1 problem3 problem5; do plan_cli "$p" > /dev/null 2>&1 || true; done
+}
 
 log "scale: compose up -d --scale sim=3 --no-recreate"
 compose up -d --scale sim=3 --no-recreate > "$work/scale.log" 2>&1 ||
   { cat "$work/scale.log"; die "scaling failed"; }
 wait_healthy 5 || die "the third simulator did not become healthy"
-log "scale: three simulators healthy: $(for c in $(containers sim); do name_of "$c"; done | tr '\n' ' ')"
+log "scale: three simulators healthy: $(for c in $(containers sim); do name_of "$c"; done | xargs)"
 mark
 deadline=$(($(date +%s) + scale_out_wait))
 spread=1
@@ -217,9 +229,12 @@ if [ "$spread" = 0 ]; then
 else
   # gRPC's DNS resolver re-resolves only when a connection drops; until the servers close
   # connections after a maximum age, a running planner keeps the replicas it resolved first.
-  log "scale: after ${scale_out_wait} s of plans the planner still has not used the new replica:$counts"
-  log "scale: (no server-side max connection age yet, so it does not re-resolve sim); restarting the planner"
-  compose restart planner > "$work/restart.log" 2>&1 || { cat "$work/restart.log"; die "restart failed"; }
+  log "scale: after ${scale_out_wait} s of plans the running planner has not used the new" \
+    "replica:$counts"
+  log "scale: (servers set no max connection age yet, so it does not re-resolve sim);" \
+    "restarting the planner"
+  compose restart planner > "$work/restart.log" 2>&1 ||
+    { cat "$work/restart.log"; die "restart failed"; }
   wait_healthy 5 || die "the planner did not come back healthy"
   mark
   plan_round

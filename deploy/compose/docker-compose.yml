@@ -9,11 +9,13 @@
 #
 # (v2: `docker compose` for `docker-compose`.) The planner reaches the simulators by one DNS
 # name (--sim dns:///sim:50052): the network's DNS returns every replica and the planner
-# spreads Expand batches over them with round_robin. Only the planner's port is published, on
-# 127.0.0.1 (plaintext: never on every interface; docs/deploy.md says how with TLS). Every
-# service serves Prometheus metrics at /metrics on its 909x port (on the compose network), is
-# health-checked through the standard gRPC health service (symbolizer-health, in the image) and
-# logs one JSON line per RPC to stderr (docker-compose logs).
+# spreads Expand batches over them with round_robin (a running planner picks up replicas added
+# later when it re-resolves the name: docs/deploy.md, "Scaling the simulators"). Only the
+# planner's port is published, on 127.0.0.1 (plaintext: never on every interface;
+# docs/deploy.md says how with TLS). Every service serves Prometheus metrics at /metrics on its
+# 909x port (on the compose network), is health-checked through the standard gRPC health
+# service (symbolizer-health, in the image) and logs one JSON line per RPC to stderr
+# (docker-compose logs).
 
 x-symbolizer: &symbolizer
   image: symbolizer:latest

@@ -133,7 +133,8 @@ def check_compose(compose, flags, health_names, errors):
         errors.append(f"compose: the image must be built once, by one service, not by {builders}")
     images = {s.get("image") for s in services.values()}
     if len(images) != 1 or None in images:
-        errors.append(f"compose: every service must run the one image, not {sorted(map(str, images))}")
+        errors.append(f"compose: every service must run the one image, not "
+                      f"{sorted(map(str, images))}")
     listen = {}   # service -> (binary, port)
     for name, svc in services.items():
         where = f"compose service {name}"
