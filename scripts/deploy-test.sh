@@ -211,8 +211,9 @@ plan_round() {
   for p in problem1 problem3 problem5; do plan_cli "$p" > /dev/null 2>&1 || true; done
 }
 
-log "scale: compose up -d --scale sim=3 --no-recreate"
-compose up -d --scale sim=3 --no-recreate > "$work/scale.log" 2>&1 ||
+# --no-deps ... sim: only the simulators change; the running planner is left as it is.
+log "scale: compose up -d --no-deps --no-recreate --scale sim=3 sim"
+compose up -d --no-deps --no-recreate --scale sim=3 sim > "$work/scale.log" 2>&1 ||
   { cat "$work/scale.log"; die "scaling failed"; }
 wait_healthy 5 || die "the third simulator did not become healthy"
 log "scale: three simulators healthy: $(for c in $(containers sim); do name_of "$c"; done | xargs)"

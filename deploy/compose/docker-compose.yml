@@ -3,9 +3,10 @@
 # `build:`, the others use its image). Works with Compose v1.29 (Debian's docker-compose) and
 # v2 (`docker compose`) alike. From the repository root (docs/deploy.md):
 #
-#   docker-compose -p symbolizer -f deploy/compose/docker-compose.yml build
-#   docker-compose -p symbolizer -f deploy/compose/docker-compose.yml up -d
-#   docker-compose -p symbolizer -f deploy/compose/docker-compose.yml up -d --scale sim=3
+#   F=deploy/compose/docker-compose.yml
+#   docker-compose -p symbolizer -f $F build
+#   docker-compose -p symbolizer -f $F up -d
+#   docker-compose -p symbolizer -f $F up -d --no-deps --scale sim=3 sim     # three simulators
 #
 # (v2: `docker compose` for `docker-compose`.) The planner reaches the simulators by one DNS
 # name (--sim dns:///sim:50052): the network's DNS returns every replica and the planner
@@ -43,7 +44,7 @@ services:
       test: ["CMD", "symbolizer-health", "--addr", "127.0.0.1:50052",
              "--service", "symbolizer.v1.SimulatorService"]
       interval: 5s
-      timeout: 5s
+      timeout: 10s  # a Python start inside the container, on a busy host
       retries: 5
       start_period: 10s
 
@@ -58,7 +59,7 @@ services:
       test: ["CMD", "symbolizer-health", "--addr", "127.0.0.1:50053",
              "--service", "symbolizer.v1.GroundingService"]
       interval: 5s
-      timeout: 5s
+      timeout: 10s  # a Python start inside the container, on a busy host
       retries: 5
       start_period: 10s
 
@@ -78,6 +79,6 @@ services:
       test: ["CMD", "symbolizer-health", "--addr", "127.0.0.1:50051",
              "--service", "symbolizer.v1.PlannerService"]
       interval: 5s
-      timeout: 5s
+      timeout: 10s  # a Python start inside the container, on a busy host
       retries: 5
       start_period: 10s
