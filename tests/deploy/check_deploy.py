@@ -19,7 +19,12 @@ against the real binaries:
   - live TLS: a simulator with --tls_cert/--tls_key/--auth_token_file is SERVING to
     symbolizer-health over TLS (health checks need no token) and not to a plaintext probe;
   - the Dockerfile is multi-stage Debian 12, installs through scripts/install-deps.sh, ships
-    the binaries and the health tool, and runs as a non-root user.
+    the binaries and the health tool, and runs as a non-root user;
+  - scale-out (issue #15): compose builds one image once, keeps to keys Compose v1.29 accepts,
+    reaches the simulators by a dns:/// name of a scalable service, publishes plaintext ports
+    on 127.0.0.1 only; Kubernetes sets no replicas under the HPA and has PodDisruptionBudgets,
+    topology spread, RuntimeDefault seccomp, appProtocol grpc, and NetworkPolicies that let only
+    the planner reach the simulator and the grounder.
 
   check_deploy.py --root SRC --bin-dir DIR [--cli PATH] [--self-check]
 
