@@ -24,7 +24,7 @@ shared="${SYMBOLIZER_SHARED_DIR:-$root/../shared}"
 data="$shared/data/pddlgym"
 compose_file="$root/deploy/compose/docker-compose.yml"
 project="symbolizer-e2e"
-scale_out_wait="${SCALE_OUT_WAIT:-30}"
+scale_out_wait="${SCALE_OUT_WAIT:-90}"
 max_image_mb="${MAX_IMAGE_MB:-300}"
 work="$(mktemp -d /tmp/symbolizer-deploy-test.XXXXXX)"
 t0=$(date +%s)
@@ -228,22 +228,10 @@ done
 if [ "$spread" = 0 ]; then
   log "scale: without a restart, Expand calls per simulator:$counts"
 else
-  # gRPC's DNS resolver re-resolves only when a connection drops; until the servers close
-  # connections after a maximum age, a running planner keeps the replicas it resolved first.
-  log "scale: after ${scale_out_wait} s of plans the running planner has not used the new" \
+  # The simulators recycle connections after 30 s (compose file), and the planner re-resolves
+  # `sim` then: a new replica that still gets nothing is a failure, not something to restart.
+  fail "scale: after ${scale_out_wait} s of plans the running planner has not used every" \
     "replica:$counts"
-  log "scale: (servers set no max connection age yet, so it does not re-resolve sim);" \
-    "restarting the planner"
-  compose restart planner > "$work/restart.log" 2>&1 ||
-    { cat "$work/restart.log"; die "restart failed"; }
-  wait_healthy 5 || die "the planner did not come back healthy"
-  mark
-  plan_round
-  if counts="$(report)"; then
-    log "scale: after the planner restart, Expand calls per simulator:$counts"
-  else
-    fail "scale: not every simulator received Expand calls:$counts"
-  fi
 fi
 
 # --- 6. lose a simulator ------------------------------------------------------------------

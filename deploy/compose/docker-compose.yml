@@ -10,8 +10,9 @@
 #
 # (v2: `docker compose` for `docker-compose`.) The planner reaches the simulators by one DNS
 # name (--sim dns:///sim:50052): the network's DNS returns every replica and the planner
-# spreads Expand batches over them with round_robin (a running planner picks up replicas added
-# later when it re-resolves the name: docs/deploy.md, "Scaling the simulators"). Only the
+# spreads Expand batches over them with round_robin; a running planner picks up replicas added
+# later when the simulators recycle its connections (--max_connection_age_seconds) and it
+# re-resolves the name (docs/deploy.md, "Scaling the simulators"). Only the
 # planner's port is published, on 127.0.0.1 (plaintext: never on every interface;
 # docs/deploy.md says how with TLS). Every service serves Prometheus metrics at /metrics on its
 # 909x port (on the compose network), is health-checked through the standard gRPC health
@@ -37,8 +38,10 @@ services:
       # apt inside the build reaches the mirror also where Docker has no default bridge.
       network: host
     scale: 2
+    # Connections older than 30 s are recycled, so the planner re-resolves `sim` and a replica
+    # added with --scale gets Expand calls within about that long.
     command: ["symbolizer-sim", "--listen", "0.0.0.0:50052", "--cache_capacity", "64",
-              "--metrics_listen", "0.0.0.0:9092"]
+              "--metrics_listen", "0.0.0.0:9092", "--max_connection_age_seconds", "30"]
     expose: ["50052", "9092"]
     healthcheck:
       test: ["CMD", "symbolizer-health", "--addr", "127.0.0.1:50052",
