@@ -5,9 +5,14 @@ if(NOT SYMBOLIZER_WITH_GRPC)
 endif()
 
 add_library(sym_client
-  channel.cc simulator_client.cc grounding_client.cc planner_client.cc remote_simulator.cc)
+  channel.cc simulator_client.cc grounding_client.cc planner_client.cc remote_simulator.cc
+  execution_client.cc)
 target_link_libraries(sym_client PUBLIC sym_proto sym_proto_convert sym_grounding sym_task
   absl::synchronization absl::flat_hash_map)
+
+# The simulated robot of `symbolizer execute` and `eval execution` (true world + disturbances).
+add_library(sym_robot simulated_robot.cc)
+target_link_libraries(sym_robot PUBLIC sym_planner sym_pddl sym_task absl::strings)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)

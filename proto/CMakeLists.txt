@@ -6,7 +6,7 @@ if(NOT SYMBOLIZER_WITH_GRPC)
 endif()
 
 set(SYM_PROTO_NAMES symbolizer/v1/common symbolizer/v1/simulator symbolizer/v1/grounding
-  symbolizer/v1/planner grpc_health/v1/health)
+  symbolizer/v1/planner symbolizer/v1/execution grpc_health/v1/health)
 set(SYM_PROTO_SRC_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(SYM_PROTO_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 # The proto sources, for other folders (client/python generates Python stubs from them).
@@ -65,3 +65,9 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 add_library(sym_proto_convert convert/convert.cc)
 target_link_libraries(sym_proto_convert PUBLIC sym_proto_msgs sym_task absl::time absl::span
   PRIVATE OpenSSL::Crypto)
+
+# ExecutionService and Validate converters (core/execution <-> proto).
+if(TARGET sym_execution)
+  add_library(sym_execution_convert convert/execution_convert.cc)
+  target_link_libraries(sym_execution_convert PUBLIC sym_proto_convert sym_execution)
+endif()

@@ -28,11 +28,15 @@ target_link_libraries(sym_grounder_flags PUBLIC sym_grounding absl::flags)
 
 add_library(sym_planner_service planner/planner_service.cc)
 target_link_libraries(sym_planner_service PUBLIC sym_server_common sym_proto sym_proto_convert
-  sym_client sym_planner absl::synchronization)
+  sym_execution_convert sym_client sym_planner absl::synchronization)
+
+add_library(sym_execution_service execution/execution_service.cc)
+target_link_libraries(sym_execution_service PUBLIC sym_server_common sym_proto
+  sym_execution_convert sym_client absl::synchronization)
 
 add_library(sym_embedded embedded/embedded_services.cc)
 target_link_libraries(sym_embedded PUBLIC sym_simulator_service sym_grounding_service
-  sym_planner_service sym_client)
+  sym_planner_service sym_execution_service sym_client)
 
 add_executable(symbolizer-sim simulator/simulator_main.cc)
 target_link_libraries(symbolizer-sim PRIVATE sym_simulator_service sym_server_main absl::flags_parse)
@@ -40,5 +44,5 @@ add_executable(symbolizer-grounder grounding/grounding_main.cc)
 target_link_libraries(symbolizer-grounder PRIVATE sym_grounding_service sym_grounder_flags
   sym_server_main absl::flags_parse)
 add_executable(symbolizer-planner planner/planner_main.cc)
-target_link_libraries(symbolizer-planner PRIVATE sym_planner_service sym_server_main
-  absl::flags_parse)
+target_link_libraries(symbolizer-planner PRIVATE sym_planner_service sym_execution_service
+  sym_grounding_service sym_server_main absl::flags_parse)

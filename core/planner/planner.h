@@ -52,6 +52,8 @@ struct PlanResult {
   std::string problem_pddl;
   // True when the plan was replayed step by step in the simulator and reached the goal.
   bool validated = false;
+  // The atoms after each step of the validation replay (the predicted trajectory).
+  std::vector<std::vector<Atom>> trajectory;
   GroundingUsage grounding;
   double total_seconds = 0;
 };

@@ -482,6 +482,9 @@ void ToProto(const PlanResult& in, v1::PlanResponse* out) {
   out->set_validated(in.validated);
   ToProto(in.grounding, out->mutable_grounding());
   out->set_total_seconds(in.total_seconds);
+  for (const std::vector<Atom>& state : in.trajectory) {
+    ToProtoList(state, out->add_trajectory()->mutable_atoms());
+  }
 }
 
 absl::StatusOr<PlanResult> FromProto(const v1::PlanResponse& in) {
@@ -496,6 +499,9 @@ absl::StatusOr<PlanResult> FromProto(const v1::PlanResponse& in) {
   out.validated = in.validated();
   out.grounding = FromProto(in.grounding());
   out.total_seconds = in.total_seconds();
+  for (const v1::StateAtoms& state : in.trajectory()) {
+    out.trajectory.push_back(AtomsFromProto(state.atoms()));
+  }
   return out;
 }
 

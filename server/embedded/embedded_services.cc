@@ -45,8 +45,13 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
       std::make_unique<client::RemoteGrounder>(client::MakeChannel(s->grounder_address_));
   s->planner_service_ = std::make_unique<PlannerServiceImpl>(
       *s->remote_simulator_, *s->remote_grounder_, options.planner);
+  s->execution_service_ = std::make_unique<ExecutionServiceImpl>(
+      *s->remote_simulator_, *s->remote_grounder_, options.execution);
+  s->grounding_proxy_ = std::make_unique<GroundingServiceImpl>(*s->remote_grounder_);
   s->planner_runner_ = std::make_unique<ServerRunner>(server_options);
   s->planner_runner_->AddService(s->planner_service_.get(), kPlannerServiceName);
+  s->planner_runner_->AddService(s->execution_service_.get(), kExecutionServiceName);
+  s->planner_runner_->AddService(s->grounding_proxy_.get(), kGroundingServiceName);
   SYM_RETURN_IF_ERROR(s->planner_runner_->Start());
   return s;
 }

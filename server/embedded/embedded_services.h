@@ -13,6 +13,7 @@
 #include "client/remote_simulator.h"
 #include "core/grounding/grounder_config.h"
 #include "server/common/server_runner.h"
+#include "server/execution/execution_service.h"
 #include "server/grounding/grounding_service.h"
 #include "server/planner/planner_service.h"
 #include "server/simulator/simulator_service.h"
@@ -24,6 +25,7 @@ namespace symbolizer::server {
 struct EmbeddedOptions {
   GrounderConfig grounder;           // default: oracle
   PlannerServiceOptions planner;
+  ExecutionServiceOptions execution;
   size_t expand_batch = 64;          // states per Expand RPC
   size_t expand_in_flight = 4;       // sub-batches of one Expand step in flight at once
   std::string host = "127.0.0.1";    // every server listens on host:0
@@ -63,6 +65,9 @@ class EmbeddedServices {
   std::unique_ptr<client::RemoteSimulator> remote_simulator_;
   std::unique_ptr<client::RemoteGrounder> remote_grounder_;
   std::unique_ptr<PlannerServiceImpl> planner_service_;
+  // Hosted by the planner's server, as in symbolizer-planner.
+  std::unique_ptr<ExecutionServiceImpl> execution_service_;
+  std::unique_ptr<GroundingServiceImpl> grounding_proxy_;
   std::unique_ptr<ServerRunner> planner_runner_;
 };
 

@@ -14,6 +14,8 @@
 #include "client/remote_grounder.h"
 #include "client/remote_simulator.h"
 #include "server/common/main_util.h"
+#include "server/execution/execution_service.h"
+#include "server/grounding/grounding_service.h"
 #include "server/planner/planner_service.h"
 
 ABSL_FLAG(std::string, grounder, "127.0.0.1:50053", "grounding service address");
@@ -21,6 +23,9 @@ ABSL_FLAG(std::vector<std::string>, sim, {"127.0.0.1:50052"},
           "simulator service address; repeat the flag (or give a comma list) for replicas");
 ABSL_FLAG(int, max_concurrent_plans, 4, "plans that run at once");
 ABSL_FLAG(int, max_queued_plans, 16, "plans that may wait; more get RESOURCE_EXHAUSTED");
+ABSL_FLAG(int, max_sessions, 64, "execution sessions open at once; more get RESOURCE_EXHAUSTED");
+ABSL_FLAG(double, session_idle_timeout, 300,
+          "seconds an execution session may wait for the controller before it is reaped");
 ABSL_FLAG(int, expand_batch, 64, "states a search expands per step (split over the replicas)");
 ABSL_FLAG(int, expand_in_flight, 4, "sub-batches of one Expand step in flight at once");
 ABSL_FLAG(double, sim_attempt_timeout, 0,
@@ -81,7 +86,16 @@ int main(int argc, char** argv) {
   options.max_concurrent_plans = absl::GetFlag(FLAGS_max_concurrent_plans);
   options.max_queued_plans = absl::GetFlag(FLAGS_max_queued_plans);
   server::PlannerServiceImpl service(**simulator, grounder, options);
+  server::ExecutionServiceOptions execution;
+  execution.max_sessions = absl::GetFlag(FLAGS_max_sessions);
+  execution.idle_timeout = absl::Seconds(absl::GetFlag(FLAGS_session_idle_timeout));
+  execution.max_concurrent_steps = options.max_concurrent_plans;
+  server::ExecutionServiceImpl execution_service(**simulator, grounder, execution);
+  // The grounding service proxied, so a controller needs only this address.
+  server::GroundingServiceImpl grounding_proxy(grounder);
   server::ServerRunner runner(server::ServerOptionsFromFlags("0.0.0.0:50051"));
   runner.AddService(&service, server::kPlannerServiceName);
+  runner.AddService(&execution_service, server::kExecutionServiceName);
+  runner.AddService(&grounding_proxy, server::kGroundingServiceName);
   return server::ServeUntilSignal(runner, "symbolizer-planner");
 }

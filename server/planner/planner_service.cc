@@ -4,11 +4,13 @@
 #include <utility>
 
 #include "client/channel.h"
+#include "core/execution/replay.h"
 #include "core/planner/planner.h"
 #include "core/search/search.h"
 #include "core/util/deadline.h"
 #include "core/util/status_macros.h"
 #include "proto/convert/convert.h"
+#include "proto/convert/execution_convert.h"
 #include "server/common/deadline.h"
 #include "server/common/metrics.h"
 #include "server/common/rpc_observer.h"
@@ -16,6 +18,12 @@
 
 namespace symbolizer::server {
 namespace {
+
+// A world the request names but nobody has is a bad argument, whatever the simulator calls it.
+absl::Status AsArgumentError(absl::Status status) {
+  if (absl::IsNotFound(status)) return absl::InvalidArgumentError(status.message());
+  return status;
+}
 
 // The whole pipeline for one request. Runs on a worker thread.
 absl::StatusOr<PlanResult> RunPlan(SimulatorPort& simulator, Grounder& grounder,
@@ -34,11 +42,7 @@ absl::StatusOr<PlanResult> RunPlan(SimulatorPort& simulator, Grounder& grounder,
     Metrics::Get().RecordPlan(SearchOutcomeName(result->outcome), result->stats.expanded,
                               result->stats.successor_calls);
   }
-  // A world (or engine) the request names but nobody has is a bad argument of Plan, whatever
-  // the simulator calls it.
-  if (result.status().code() == absl::StatusCode::kNotFound) {
-    return absl::InvalidArgumentError(result.status().message());
-  }
+  if (!result.ok()) return AsArgumentError(result.status());
   return result;
 }
 
@@ -225,6 +229,27 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::ListEngines(grpc::CallbackServerCo
   }
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(grpc::Status::OK);
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* PlannerServiceImpl::Validate(grpc::CallbackServerContext* context,
+                                                       const v1::ValidateRequest* request,
+                                                       v1::ValidateResponse* response) {
+  PlanReactor* reactor = Track(std::make_unique<PlanReactor>(*this));
+  const Deadline deadline = DeadlineFromContext(*context);
+  const bool queued = pool_.TrySubmit([this, reactor, request, response, deadline,
+                                       id = RequestIdOf(*context)] {
+    const client::RequestIdScope request_id(id);
+    absl::Status status = [&]() -> absl::Status {
+      SYM_ASSIGN_OR_RETURN(execution::ValidateQuery query, convert::FromProto(*request));
+      SYM_ASSIGN_OR_RETURN(execution::Validation validation,
+                           execution::Validate(simulator_, query, deadline));
+      convert::ToProto(validation, response);
+      return absl::OkStatus();
+    }();
+    reactor->Finish(ToGrpcStatus(AsArgumentError(status)));
+  });
+  if (!queued) reactor->Finish(ToGrpcStatus(Overloaded()));
   return reactor;
 }
 

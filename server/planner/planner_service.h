@@ -43,6 +43,9 @@ class PlannerServiceImpl final : public v1::PlannerService::CallbackService {
   grpc::ServerUnaryReactor* ListEngines(grpc::CallbackServerContext* context,
                                         const v1::ListEnginesRequest* request,
                                         v1::ListEnginesResponse* response) override;
+  grpc::ServerUnaryReactor* Validate(grpc::CallbackServerContext* context,
+                                     const v1::ValidateRequest* request,
+                                     v1::ValidateResponse* response) override;
 
   // A reactor the service owns until gRPC reports it done.
   class Call {

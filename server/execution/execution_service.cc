@@ -1,0 +1,342 @@
+#include "server/execution/execution_service.h"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "client/channel.h"
+#include "core/execution/session.h"
+#include "core/util/deadline.h"
+#include "core/util/status_macros.h"
+#include "prometheus/counter.h"
+#include "prometheus/gauge.h"
+#include "proto/convert/convert.h"
+#include "proto/convert/execution_convert.h"
+#include "server/common/deadline.h"
+#include "server/common/metrics.h"
+#include "server/common/rpc_observer.h"
+#include "server/common/status.h"
+
+namespace symbolizer::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The execution counters, registered once in the process's metrics registry.
+struct ExecutionMetrics {
+  static ExecutionMetrics &Get() {
+    static ExecutionMetrics *metrics = new ExecutionMetrics(*Metrics::Get().registry());
+    return *metrics;
+  }
+  explicit ExecutionMetrics(prometheus::Registry &registry)
+      : active(prometheus::BuildGauge()
+                   .Name("symbolizer_execution_sessions_active")
+                   .Help("Execution sessions open now")
+                   .Register(registry)
+                   .Add({})),
+        sessions(prometheus::BuildCounter()
+                     .Name("symbolizer_execution_sessions_total")
+                     .Help("Execution sessions ended, by final status")
+                     .Register(registry)),
+        divergences(prometheus::BuildCounter()
+                        .Name("symbolizer_execution_divergences_total")
+                        .Help("Reports whose observed state diverged from the prediction")
+                        .Register(registry)
+                        .Add({})),
+        replans(prometheus::BuildCounter()
+                    .Name("symbolizer_execution_replans_total")
+                    .Help("Replans from an observed state")
+                    .Register(registry)
+                    .Add({})) {}
+
+  prometheus::Gauge &active;
+  prometheus::Family<prometheus::Counter> &sessions;
+  prometheus::Counter &divergences;
+  prometheus::Counter &replans;
+};
+
+}  // namespace
+
+// One stream. A read, the handling of the message on a worker, and the write of
+// its answer follow each other strictly, so at most one of them is in flight;
+// `mu_` guards the hand-offs with the reaper.
+class ExecuteReactor final
+    : public grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse> {
+ public:
+  ExecuteReactor(ExecutionServiceImpl &service, Deadline deadline, std::string request_id)
+      : service_(service), deadline_(deadline), request_id_(std::move(request_id)) {}
+
+  // Accepted: counts as a session and waits for the first request.
+  void Begin() {
+    counted_ = true;
+    ExecutionMetrics::Get().active.Increment();
+    ReadNext();
+  }
+  void Reject(const grpc::Status &status) { End(status); }
+
+  void OnReadDone(bool ok) override {
+    {
+      absl::MutexLock lock(&mu_);
+      waiting_ = false;
+      if (finished_) return;
+    }
+    if (!ok) {  // the client half-closed (or the call broke): the session ends
+      Closed();
+      return;
+    }
+    const bool queued = service_.pool_.TrySubmit([this, request = std::move(request_)] {
+      const client::RequestIdScope id(request_id_);
+      Handle(request);
+    });
+    if (!queued) {
+      End(
+          ToGrpcStatus(absl::ResourceExhaustedError("execution service is at its limit of "
+                                                    "concurrent steps; retry later")));
+    }
+  }
+
+  void OnWriteDone(bool ok) override {
+    if (!ok) {
+      End(grpc::Status(grpc::StatusCode::CANCELLED, "stream broken"));
+      return;
+    }
+    ReadNext();
+  }
+  void OnCancel() override { cancel_.Cancel(); }
+  void OnDone() override { service_.Release(this, counted_); }
+
+  // From the reaper thread: ends a session idle for longer than `limit`.
+  void ReapIfIdle(Clock::time_point now, absl::Duration limit) {
+    {
+      absl::MutexLock lock(&mu_);
+      if (finished_ || !waiting_ || now - idle_since_ < absl::ToChronoNanoseconds(limit)) return;
+      finished_ = true;
+    }
+    cancel_.Cancel();
+    Finish(grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                        absl::StrCat("execution session idle for more than ",
+                                     absl::FormatDuration(limit), "; reaped")));
+  }
+
+ private:
+  void ReadNext() {
+    {
+      absl::MutexLock lock(&mu_);
+      if (finished_) return;
+      waiting_ = true;
+      idle_since_ = Clock::now();
+    }
+    request_.Clear();
+    StartRead(&request_);
+  }
+
+  // Finishes once.
+  void End(const grpc::Status &status) {
+    {
+      absl::MutexLock lock(&mu_);
+      if (finished_) return;
+      finished_ = true;
+    }
+    Finish(status);
+  }
+
+  // Sends `response`; the last one also finishes the stream with OK.
+  void Send(const execution::SessionUpdate &update, v1::ExecuteResponse response) {
+    Count(update);
+    response_ = std::move(response);
+    if (update.status == execution::SessionStatus::kRunning) {
+      StartWrite(&response_);
+      return;
+    }
+    {
+      absl::MutexLock lock(&mu_);
+      if (finished_) return;
+      finished_ = true;
+    }
+    ExecutionMetrics::Get()
+        .sessions.Add({{"status", execution::SessionStatusName(update.status)}})
+        .Increment();
+    StartWriteAndFinish(&response_, grpc::WriteOptions(), grpc::Status::OK);
+  }
+
+  void Count(const execution::SessionUpdate &update) {
+    ExecutionMetrics &metrics = ExecutionMetrics::Get();
+    if (!update.divergence.empty()) metrics.divergences.Increment();
+    if (update.replanned) metrics.replans.Increment();
+  }
+
+  void Closed() {
+    if (session_ == nullptr) {
+      End(ToGrpcStatus(absl::InvalidArgumentError("the stream closed before a start message")));
+      return;
+    }
+    execution::SessionUpdate update = session_->Stop("the client closed the stream");
+    v1::ExecuteResponse response;
+    convert::ToProto(update, &response);
+    Send(update, std::move(response));
+  }
+
+  // One request, on a worker.
+  void Handle(const v1::ExecuteRequest &request) {
+    absl::StatusOr<std::pair<execution::SessionUpdate, v1::ExecuteResponse>> answer =
+        Answer(request);
+    if (!answer.ok()) {
+      absl::Status status = answer.status();
+      // A world or engine nobody has is a bad argument, whatever the simulator
+      // calls it.
+      if (absl::IsNotFound(status)) status = absl::InvalidArgumentError(status.message());
+      End(ToGrpcStatus(status));
+      return;
+    }
+    Send(answer->first, std::move(answer->second));
+  }
+
+  absl::StatusOr<std::pair<execution::SessionUpdate, v1::ExecuteResponse>> Answer(
+      const v1::ExecuteRequest &request) {
+    v1::ExecuteResponse response;
+    switch (request.kind_case()) {
+      case v1::ExecuteRequest::kStart: {
+        if (session_ != nullptr) {
+          return absl::InvalidArgumentError("a session is opened once, by the first message");
+        }
+        SYM_ASSIGN_OR_RETURN(PlanRequest plan, convert::FromProto(request.start().plan()));
+        SYM_ASSIGN_OR_RETURN(execution::MonitorOptions monitor,
+                             convert::FromProto(request.start().monitor()));
+        SearchControl control;
+        control.budget = convert::FromProto(request.start().plan().budget());
+        control.deadline = deadline_;
+        control.cancel = &cancel_;
+        SYM_ASSIGN_OR_RETURN(execution::Session::Opened opened,
+                             execution::Session::Open(service_.simulator_, service_.grounder_, plan,
+                                                      monitor, control));
+        session_ = std::move(opened.session);
+        Metrics::Get().RecordPlan(SearchOutcomeName(opened.plan.outcome),
+                                  opened.plan.stats.expanded, opened.plan.stats.successor_calls);
+        convert::ToProto(opened.update, &response);
+        convert::ToProto(opened.plan, response.mutable_initial());
+        return std::make_pair(std::move(opened.update), std::move(response));
+      }
+      case v1::ExecuteRequest::kReport: {
+        if (session_ == nullptr) {
+          return absl::InvalidArgumentError("the first message must be `start`");
+        }
+        SYM_ASSIGN_OR_RETURN(execution::StepReport report, convert::FromProto(request.report()));
+        SYM_ASSIGN_OR_RETURN(execution::SessionUpdate update,
+                             session_->Report(report, deadline_, &cancel_));
+        convert::ToProto(update, &response);
+        return std::make_pair(std::move(update), std::move(response));
+      }
+      case v1::ExecuteRequest::kStop: {
+        if (session_ == nullptr) {
+          return absl::InvalidArgumentError("the first message must be `start`");
+        }
+        execution::SessionUpdate update = session_->Stop(request.stop().reason());
+        convert::ToProto(update, &response);
+        return std::make_pair(std::move(update), std::move(response));
+      }
+      default:
+        return absl::InvalidArgumentError("an ExecuteRequest needs start, report or stop");
+    }
+  }
+
+  ExecutionServiceImpl &service_;
+  const Deadline deadline_;
+  const std::string request_id_;
+  CancellationFlag cancel_;
+  bool counted_ = false;
+  // Touched by one step at a time (read -> worker -> write).
+  std::unique_ptr<execution::Session> session_;
+  v1::ExecuteRequest request_;
+  v1::ExecuteResponse response_;
+
+  absl::Mutex mu_;
+  bool finished_ ABSL_GUARDED_BY(mu_) = false;
+  bool waiting_ ABSL_GUARDED_BY(mu_) = false;  // a read is pending
+  Clock::time_point idle_since_ ABSL_GUARDED_BY(mu_);
+};
+
+ExecutionServiceImpl::ExecutionServiceImpl(SimulatorPort &simulator, Grounder &grounder,
+                                           ExecutionServiceOptions options)
+    : simulator_(simulator),
+      grounder_(grounder),
+      options_(options),
+      pool_(std::max(1, options.max_concurrent_steps), std::max(0, options.max_queued_steps)) {
+  ExecutionMetrics::Get();  // the families exist before the first scrape
+  reaper_ = std::thread([this] { ReapIdle(); });
+}
+
+ExecutionServiceImpl::~ExecutionServiceImpl() {
+  {
+    absl::MutexLock lock(&mu_);
+    stopping_ = true;
+  }
+  reaper_.join();
+}
+
+grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse> *ExecutionServiceImpl::Execute(
+    grpc::CallbackServerContext *context) {
+  auto reactor =
+      std::make_shared<ExecuteReactor>(*this, DeadlineFromContext(*context), RequestIdOf(*context));
+  bool admitted = false;
+  {
+    absl::MutexLock lock(&mu_);
+    calls_.emplace(reactor.get(), reactor);
+    if (active_ < options_.max_sessions) {
+      ++active_;
+      admitted = true;
+    }
+  }
+  if (admitted) {
+    reactor->Begin();
+  } else {
+    reactor->Reject(ToGrpcStatus(absl::ResourceExhaustedError(
+        absl::StrCat("execution service is at its limit of ", options_.max_sessions,
+                     " open sessions; retry later"))));
+  }
+  return reactor.get();
+}
+
+int ExecutionServiceImpl::active_sessions() {
+  absl::MutexLock lock(&mu_);
+  return active_;
+}
+
+void ExecutionServiceImpl::Release(ExecuteReactor *reactor, bool counted) {
+  std::shared_ptr<ExecuteReactor> owned;
+  {
+    absl::MutexLock lock(&mu_);
+    auto it = calls_.find(reactor);
+    if (it == calls_.end()) return;
+    owned = std::move(it->second);
+    calls_.erase(it);
+    if (counted) --active_;
+  }
+  if (counted) ExecutionMetrics::Get().active.Decrement();
+  // `owned` (and the session) is destroyed here, outside the lock, unless the
+  // reaper still holds it for a moment.
+}
+
+void ExecutionServiceImpl::ReapIdle() {
+  // Checks a few times per idle period, at least once a second.
+  const absl::Duration period =
+      std::clamp(options_.idle_timeout / 4, absl::Milliseconds(20), absl::Seconds(1));
+  absl::MutexLock lock(&mu_);
+  while (!stopping_) {
+    mu_.AwaitWithTimeout(absl::Condition(&stopping_), period);
+    if (stopping_) break;
+    std::vector<std::shared_ptr<ExecuteReactor>> calls;
+    calls.reserve(calls_.size());
+    for (auto &[raw, call] : calls_) calls.push_back(call);
+    mu_.Unlock();
+    const auto now = Clock::now();
+    for (const auto &call : calls) call->ReapIfIdle(now, options_.idle_timeout);
+    calls.clear();  // a released call may be destroyed here, without the lock
+    mu_.Lock();
+  }
+}
+
+}  // namespace symbolizer::server

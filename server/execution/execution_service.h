@@ -1,0 +1,72 @@
+// ExecutionServiceImpl: the ExecutionService over core/execution's Session. One
+// bidirectional stream is one session; each message is handled on a bounded
+// worker pool (never on a gRPC thread), one at a time per session. Sessions are
+// bounded in number (RESOURCE_EXHAUSTED beyond max_sessions) and in idle time:
+// a session that waits for a request longer than idle_timeout is reaped with
+// DEADLINE_EXCEEDED. Cancelling the call stops a running plan or replan.
+// Metrics: symbolizer_execution_sessions_active, _sessions_total{status},
+// _divergences_total, _replans_total.
+#ifndef SYMBOLIZER_SERVER_EXECUTION_EXECUTION_SERVICE_H_
+#define SYMBOLIZER_SERVER_EXECUTION_EXECUTION_SERVICE_H_
+
+#include <memory>
+#include <thread>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+#include "core/grounding/grounder.h"
+#include "core/planner/simulator_port.h"
+#include "server/common/worker_pool.h"
+#include "symbolizer/v1/execution.grpc.pb.h"
+
+namespace symbolizer::server {
+
+inline constexpr char kExecutionServiceName[] = "symbolizer.v1.ExecutionService";
+
+struct ExecutionServiceOptions {
+  // Sessions open at once; more get RESOURCE_EXHAUSTED.
+  int max_sessions = 64;
+  // How long a session may wait for the controller's next request.
+  absl::Duration idle_timeout = absl::Minutes(5);
+  // Session messages (plans, groundings, replans) handled at once, and waiting.
+  int max_concurrent_steps = 4;
+  int max_queued_steps = 64;
+};
+
+class ExecuteReactor;
+
+class ExecutionServiceImpl final : public v1::ExecutionService::CallbackService {
+ public:
+  // Borrows both; they must outlive the service and be thread-safe.
+  ExecutionServiceImpl(SimulatorPort &simulator, Grounder &grounder,
+                       ExecutionServiceOptions options = {});
+  // Destroy only after the server has shut down (every call finished).
+  ~ExecutionServiceImpl() override;
+
+  grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse> *Execute(
+      grpc::CallbackServerContext *context) override;
+
+  // Sessions open now.
+  int active_sessions();
+
+ private:
+  friend class ExecuteReactor;
+  void Release(ExecuteReactor *reactor, bool counted);
+  void ReapIdle();
+
+  SimulatorPort &simulator_;
+  Grounder &grounder_;
+  const ExecutionServiceOptions options_;
+  absl::Mutex mu_;
+  absl::flat_hash_map<ExecuteReactor *, std::shared_ptr<ExecuteReactor>> calls_
+      ABSL_GUARDED_BY(mu_);
+  int active_ ABSL_GUARDED_BY(mu_) = 0;
+  bool stopping_ ABSL_GUARDED_BY(mu_) = false;
+  WorkerPool pool_;
+  std::thread reaper_;  // started last, joined first
+};
+
+}  // namespace symbolizer::server
+
+#endif  // SYMBOLIZER_SERVER_EXECUTION_EXECUTION_SERVICE_H_
