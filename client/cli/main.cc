@@ -9,6 +9,7 @@
 
 #include "absl/flags/flag.h"
 #include "client/channel.h"
+#include "client/cli/execute_command.h"
 #include "client/cli/flags.h"
 #include "client/cli/list_commands.h"
 #include "client/cli/plan_command.h"
@@ -72,6 +73,8 @@ constexpr Command kCommands[] = {
     {"render", "render states or a plan as images", symbolizer::cli::RunRenderCommand, true},
     {"ground", "ground an observation into objects and atoms", symbolizer::cli::RunGroundCommand,
      false},
+    {"execute", "execute a plan on a simulated robot, monitoring and replanning (closed loop)",
+     symbolizer::cli::RunExecuteCommand, false},
     {"eval", "run an evaluation suite", symbolizer::cli::RunEvalCommand, false},
 };
 

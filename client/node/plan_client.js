@@ -227,4 +227,4 @@ if (require.main === module) {
   main(process.argv.slice(2)).then((code) => { process.exitCode = code; });
 }
 
-module.exports = {parseArgs, summarize};
+module.exports = {parseArgs, summarize, loadPackage, grpcCodeName, deadlineAfter};

@@ -12,7 +12,8 @@ endif()
 set(outputs "")
 set(protos "")
 foreach(name symbolizer/v1/common symbolizer/v1/simulator symbolizer/v1/grounding
-        symbolizer/v1/planner grpc_health/v1/health grpc_reflection/v1alpha/reflection)
+        symbolizer/v1/planner symbolizer/v1/execution grpc_health/v1/health
+        grpc_reflection/v1alpha/reflection)
   list(APPEND protos ${SYM_PROTO_ROOT}/${name}.proto)
   list(APPEND outputs ${out_dir}/${name}_pb2.py ${out_dir}/${name}_pb2_grpc.py)
 endforeach()

@@ -23,6 +23,15 @@ if(TARGET sym_python_stubs)
       --client ${PROJECT_SOURCE_DIR}/client/python/plan_client.py
       --data ${SYMBOLIZER_SHARED_DIR}/data/pddlgym)
   set_tests_properties(clients_python_client_test PROPERTIES LABELS integration TIMEOUT 300)
+
+  # The Python robot controller (client/python/robot_controller.py): a closed-loop session.
+  add_test(NAME clients_python_controller_test
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_python_controller.py
+      --bin-dir ${PROJECT_BINARY_DIR}/server
+      --stubs ${SYM_PYTHON_STUBS_DIR}
+      --client ${PROJECT_SOURCE_DIR}/client/python/robot_controller.py
+      --data ${SYMBOLIZER_SHARED_DIR}/data/pddlgym)
+  set_tests_properties(clients_python_controller_test PROPERTIES LABELS integration TIMEOUT 300)
 endif()
 
 # The CLI's progress printer and plan pictures (client/cli) against a loopback simulator.

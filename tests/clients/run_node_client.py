@@ -3,6 +3,7 @@
 folder (from client/node/package-lock.json), starts symbolizer-sim, symbolizer-grounder and
 symbolizer-planner on loopback ephemeral ports, waits for the planner's gRPC health, runs
 client/node/plan_client.js (unary with a health check, then streaming, then a bad request) and
+client/node/execute_client.js (a closed-loop session with a slipped grasp),
 checks what it prints, and stops the servers with SIGTERM (expecting exit 0).
 
 Skips (ctest SKIP_RETURN_CODE 77) only when node or npm is not installed."""
@@ -22,7 +23,7 @@ SKIP = 77
 def install(source_dir, work_dir, npm):
     """Copies the client and its lock file to work_dir and runs `npm ci` there."""
     os.makedirs(work_dir, exist_ok=True)
-    for name in ("package.json", "package-lock.json", "plan_client.js"):
+    for name in ("package.json", "package-lock.json", "plan_client.js", "execute_client.js"):
         shutil.copy(os.path.join(source_dir, name), os.path.join(work_dir, name))
     run = subprocess.run([npm, "ci", "--no-audit", "--no-fund"], cwd=work_dir,
                          capture_output=True, text=True, timeout=600)
@@ -58,6 +59,8 @@ def main():
     try:
         with services:
             failures += check(client, services.planner, args.data)
+            failures += check_execute([node, os.path.join(args.work_dir, "execute_client.js"),
+                                       "--proto-dir", args.proto_dir], services, args.data)
     except (RuntimeError, OSError, ValueError, KeyError, subprocess.TimeoutExpired) as e:
         failures.append(str(e))
     failures += services.failures
@@ -65,6 +68,22 @@ def main():
         print("FAIL:", f, file=sys.stderr)
     print("node client: %d failure(s)" % len(failures))
     return 1 if failures else 0
+
+
+def check_execute(client, services, data):
+    """One closed-loop session with a slipped first grasp (execute_client.js); the failures."""
+    run = subprocess.run(client + ["--planner", services.planner, "--sim", services.sim,
+                                   "--domain", data + "/blocks.pddl",
+                                   "--problem", data + "/blocks/problem1.pddl",
+                                   "--slip-step", "0"],
+                         capture_output=True, text=True, timeout=240)
+    if run.returncode != 0:
+        return ["execute: exit %d: %s" % (run.returncode, run.stderr)]
+    result = json.loads(run.stdout)
+    if (result["status"] != "SESSION_STATUS_GOAL_REACHED" or not result["goal_truly_holds"]
+            or result["replans"] != 1 or "divergence:" not in run.stderr):
+        return ["execute: unexpected result %s %s" % (run.stdout, run.stderr)]
+    return []
 
 
 def check(client, planner_addr, data):

@@ -1,0 +1,63 @@
+#!/usr/bin/python3
+"""ctest driver of the Python robot controller (client/python/robot_controller.py): starts the
+three service binaries on loopback ports (live_services.py), checks that the planner alone
+offers the ExecutionService and the proxied GroundingService (reflection), runs the controller
+without a disturbance and with a slipped grasp, checks the JSON it prints (goal truly reached,
+replans), and stops the servers with SIGTERM (expecting exit 0)."""
+
+import argparse
+import json
+import subprocess
+import sys
+
+from live_services import LiveServices
+from run_python_client import reflected_services
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--bin-dir", required=True)
+    parser.add_argument("--stubs", required=True)
+    parser.add_argument("--client", required=True)
+    parser.add_argument("--data", required=True)
+    args = parser.parse_args()
+
+    failures = []
+    services = LiveServices(args.bin_dir)
+    try:
+        with services:
+            failures += check(services, args)
+    except (RuntimeError, OSError, ValueError, KeyError, subprocess.TimeoutExpired) as e:
+        failures.append(str(e))
+    failures += services.failures
+    for f in failures:
+        print("FAIL:", f, file=sys.stderr)
+    print("python robot controller: %d failure(s)" % len(failures))
+    return 1 if failures else 0
+
+
+def check(services, args):
+    failures = []
+    names = reflected_services(services.planner, args.stubs)
+    for service in ("symbolizer.v1.ExecutionService", "symbolizer.v1.GroundingService"):
+        if service not in names:
+            failures.append("the planner does not offer %s: %s" % (service, names))
+    base = ["/usr/bin/python3", args.client, "--planner", services.planner, "--sim",
+            services.sim, "--stubs", args.stubs, "--domain", args.data + "/blocks.pddl",
+            "--problem", args.data + "/blocks/problem1.pddl"]
+    for extra, replans in (([], 0), (["--slip-step", "0"], 1)):
+        run = subprocess.run(base + extra, capture_output=True, text=True, timeout=240)
+        if run.returncode != 0:
+            failures.append("%s: exit %d: %s" % (extra, run.returncode, run.stderr))
+            continue
+        result = json.loads(run.stdout)
+        if (result["status"] != "SESSION_STATUS_GOAL_REACHED" or not result["goal_truly_holds"]
+                or result["replans"] != replans or result["actions_executed"] <= 0):
+            failures.append("%s: unexpected result %s" % (extra, run.stdout))
+        if extra and "divergence:" not in run.stderr:
+            failures.append("slip: no divergence printed: %s" % run.stderr)
+    return failures
+
+
+if __name__ == "__main__":
+    sys.exit(main())
