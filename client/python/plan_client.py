@@ -20,6 +20,15 @@ import os
 import sys
 
 
+def read_task(domain_path, problem_path):
+    """The PDDL domain and problem texts; OSError when one cannot be read."""
+    with open(domain_path) as f:
+        domain = f.read()
+    with open(problem_path) as f:
+        problem = f.read()
+    return domain, problem
+
+
 def open_channel(grpc, args):
     """Plaintext, or TLS (and a bearer token) as the --tls-* / --auth-token-file flags say."""
     if not args.tls_ca:
@@ -76,10 +85,7 @@ def main():
         return 2
 
     try:
-        with open(args.domain) as f:
-            domain = f.read()
-        with open(args.problem) as f:
-            problem = f.read()
+        domain, problem = read_task(args.domain, args.problem)
     except OSError as e:
         print("plan_client: %s" % e, file=sys.stderr)
         return 2

@@ -24,6 +24,7 @@ import os
 import queue
 import sys
 
+from plan_client import read_task  # the example client beside this one
 
 def atom_text(atom):
     return "(%s)" % " ".join([atom.predicate] + list(atom.args))
@@ -77,10 +78,7 @@ def main():
         print("robot_controller: cannot import the stubs (%s); pass --stubs" % e, file=sys.stderr)
         return 2
     try:
-        with open(args.domain) as f:
-            domain = f.read()
-        with open(args.problem) as f:
-            problem = f.read()
+        domain, problem = read_task(args.domain, args.problem)
     except OSError as e:
         print("robot_controller: %s" % e, file=sys.stderr)
         return 2

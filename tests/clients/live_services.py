@@ -3,6 +3,7 @@
 probe, and stop them with SIGTERM, expecting exit 0."""
 
 import signal
+import sys
 import subprocess
 import threading
 import time
@@ -81,3 +82,20 @@ class LiveServices:
                 proc.wait()
                 self.failures.append("%s ignored SIGTERM" % proc.args[0])
         self.procs = []
+
+
+def run_checks(bin_dir, check, label):
+    """Runs check(services) -> failures with the three services up, prints the failures (and
+    those of a server that did not stop cleanly) and returns the exit code."""
+    failures = []
+    services = LiveServices(bin_dir)
+    try:
+        with services:
+            failures += check(services)
+    except (RuntimeError, OSError, ValueError, KeyError, subprocess.TimeoutExpired) as e:
+        failures.append(str(e))
+    failures += services.failures
+    for f in failures:
+        print("FAIL:", f, file=sys.stderr)
+    print("%s: %d failure(s)" % (label, len(failures)))
+    return 1 if failures else 0

@@ -10,7 +10,7 @@ import json
 import subprocess
 import sys
 
-from live_services import LiveServices
+from live_services import run_checks
 from run_python_client import reflected_services
 
 
@@ -22,18 +22,8 @@ def main():
     parser.add_argument("--data", required=True)
     args = parser.parse_args()
 
-    failures = []
-    services = LiveServices(args.bin_dir)
-    try:
-        with services:
-            failures += check(services, args)
-    except (RuntimeError, OSError, ValueError, KeyError, subprocess.TimeoutExpired) as e:
-        failures.append(str(e))
-    failures += services.failures
-    for f in failures:
-        print("FAIL:", f, file=sys.stderr)
-    print("python robot controller: %d failure(s)" % len(failures))
-    return 1 if failures else 0
+    return run_checks(args.bin_dir, lambda services: check(services, args),
+                      "python robot controller")
 
 
 def check(services, args):

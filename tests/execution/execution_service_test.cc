@@ -160,6 +160,22 @@ SessionRun Execute(v1::ExecutionService::Stub &stub, const v1::ExecuteRequest &s
   return run;
 }
 
+// A session opened with `start`; `first` is the server's first response.
+struct OpenSession {
+  OpenSession(v1::ExecutionService::Stub &stub, const v1::ExecuteRequest &start)
+      : stream(stub.Execute(&context)) {
+    EXPECT_TRUE(stream->Write(start));
+    EXPECT_TRUE(stream->Read(&first));
+  }
+  // Sends `request` and reads the answer into `response`.
+  bool Exchange(const v1::ExecuteRequest &request, v1::ExecuteResponse &response) {
+    return stream->Write(request) && stream->Read(&response);
+  }
+  grpc::ClientContext context;
+  std::unique_ptr<Stream> stream;
+  v1::ExecuteResponse first;
+};
+
 void Faithfully(uint32_t, const v1::Action &action, TrueWorld &world) { world.Execute(action); }
 
 double CounterValue(const std::string &name) {
@@ -313,17 +329,13 @@ TEST_F(ExecutionServiceTest, KnockedBlockInBulletBlocksIsReplannedAround) {
 TEST_F(ExecutionServiceTest, DivergenceOffThePlanDoesNotReplan) {
   const TaskSpec spec{"pddl", kBlocksDomain, kSmallProblem, ""};
   for (v1::AtomScope scope : {v1::ATOM_SCOPE_ALL, v1::ATOM_SCOPE_RELEVANT}) {
-    auto stub = PlannerStub();
-    grpc::ClientContext context;
-    std::unique_ptr<Stream> stream = stub->Execute(&context);
-    ASSERT_TRUE(stream->Write(Start(spec, scope)));
-    v1::ExecuteResponse first, second;
-    ASSERT_TRUE(stream->Read(&first));
+    OpenSession session(*PlannerStub(), Start(spec, scope));
+    const v1::ExecuteResponse &first = session.first;
     ASSERT_EQ(first.plan().actions_size(), 2);  // pick-up a, stack a b
     // Exactly the prediction, except that e is reported no longer clear.
     std::vector<Atom> seen = convert::AtomsFromProto(first.predicted(0).atoms());
-    ASSERT_TRUE(stream->Write(ReportAtoms(0, Without(seen, A("(clear e)")))));
-    ASSERT_TRUE(stream->Read(&second));
+    v1::ExecuteResponse second;
+    ASSERT_TRUE(session.Exchange(ReportAtoms(0, Without(seen, A("(clear e)"))), second));
     EXPECT_EQ(second.status(), v1::SESSION_STATUS_RUNNING);
     EXPECT_FALSE(second.replanned());
     EXPECT_EQ(second.replans(), 0);
@@ -334,84 +346,66 @@ TEST_F(ExecutionServiceTest, DivergenceOffThePlanDoesNotReplan) {
     } else {
       EXPECT_EQ(second.divergence().missing_size(), 0) << "(clear e) is off the plan";
     }
-    stream->WritesDone();
-    ASSERT_TRUE(stream->Read(&second));  // half-close ends the session
+    session.stream->WritesDone();
+    ASSERT_TRUE(session.stream->Read(&second));  // half-close ends the session
     EXPECT_EQ(second.status(), v1::SESSION_STATUS_CANCELLED);
-    EXPECT_TRUE(stream->Finish().ok());
+    EXPECT_TRUE(session.stream->Finish().ok());
   }
 }
 
 TEST_F(ExecutionServiceTest, UnsolvableObservedStateFailsWithAReason) {
   const TaskSpec spec{"pddl", kBlocksDomain, kSmallProblem, ""};
-  auto stub = PlannerStub();
-  grpc::ClientContext context;
-  std::unique_ptr<Stream> stream = stub->Execute(&context);
-  ASSERT_TRUE(stream->Write(Start(spec)));
-  v1::ExecuteResponse first, second;
-  ASSERT_TRUE(stream->Read(&first));
+  OpenSession session(*PlannerStub(), Start(spec));
   // The hand is seen neither empty nor full: no action applies any more.
-  std::vector<Atom> seen = convert::AtomsFromProto(first.initial().problem().init());
-  ASSERT_TRUE(stream->Write(ReportAtoms(0, Without(seen, A("(handempty robot)")))));
-  ASSERT_TRUE(stream->Read(&second));
+  std::vector<Atom> seen = convert::AtomsFromProto(session.first.initial().problem().init());
+  v1::ExecuteResponse second;
+  ASSERT_TRUE(session.Exchange(ReportAtoms(0, Without(seen, A("(handempty robot)"))), second));
   EXPECT_EQ(second.status(), v1::SESSION_STATUS_FAILED);
   EXPECT_TRUE(second.replanned());
   EXPECT_EQ(second.replan().outcome(), v1::OUTCOME_UNSOLVABLE);
   EXPECT_NE(second.reason().find("unreachable from the observed state"), std::string::npos)
       << second.reason();
   EXPECT_FALSE(second.has_next_action());
-  EXPECT_FALSE(stream->Read(&second));
-  EXPECT_TRUE(stream->Finish().ok());
+  EXPECT_FALSE(session.stream->Read(&second));
+  EXPECT_TRUE(session.stream->Finish().ok());
 }
 
 TEST_F(ExecutionServiceTest, MaxReplansZeroFailsOnTheFirstBrokenPlan) {
   const TaskSpec spec{"pddl", kBlocksDomain, kSmallProblem, ""};
-  auto stub = PlannerStub();
-  grpc::ClientContext context;
-  std::unique_ptr<Stream> stream = stub->Execute(&context);
   v1::ExecuteRequest start = Start(spec);
   start.mutable_start()->mutable_monitor()->mutable_max_replans()->set_value(0);
-  ASSERT_TRUE(stream->Write(start));
-  v1::ExecuteResponse first, second;
-  ASSERT_TRUE(stream->Read(&first));
+  OpenSession session(*PlannerStub(), start);
   v1::ExecuteRequest failed;
   failed.mutable_report()->set_step(0);
   failed.mutable_report()->set_action_failed(true);  // nothing seen: no effect assumed
-  ASSERT_TRUE(stream->Write(failed));
-  ASSERT_TRUE(stream->Read(&second));
+  v1::ExecuteResponse second;
+  ASSERT_TRUE(session.Exchange(failed, second));
   EXPECT_EQ(second.status(), v1::SESSION_STATUS_FAILED);
   EXPECT_NE(second.reason().find("limit of 0 replans"), std::string::npos) << second.reason();
-  EXPECT_TRUE(stream->Finish().ok());
+  EXPECT_TRUE(session.stream->Finish().ok());
 }
 
 TEST_F(ExecutionServiceTest, StopEndsTheSessionAsCancelled) {
   const TaskSpec spec{"pddl", kBlocksDomain, kSmallProblem, ""};
-  auto stub = PlannerStub();
-  grpc::ClientContext context;
-  std::unique_ptr<Stream> stream = stub->Execute(&context);
-  ASSERT_TRUE(stream->Write(Start(spec)));
-  v1::ExecuteResponse response;
-  ASSERT_TRUE(stream->Read(&response));
+  OpenSession session(*PlannerStub(), Start(spec));
   v1::ExecuteRequest stop;
   stop.mutable_stop()->set_reason("operator pressed stop");
-  ASSERT_TRUE(stream->Write(stop));
-  ASSERT_TRUE(stream->Read(&response));
+  v1::ExecuteResponse response;
+  ASSERT_TRUE(session.Exchange(stop, response));
   EXPECT_EQ(response.status(), v1::SESSION_STATUS_CANCELLED);
   EXPECT_EQ(response.reason(), "operator pressed stop");
-  EXPECT_TRUE(stream->Finish().ok());
+  EXPECT_TRUE(session.stream->Finish().ok());
 }
 
 TEST_F(ExecutionServiceTest, CancelledStreamLeavesNoSession) {
   OwnExecutionServer own(*services_, server::ExecutionServiceOptions());
   const double active_before = CounterValue("symbolizer_execution_sessions_active");
-  grpc::ClientContext context;
-  std::unique_ptr<Stream> stream = own.stub().Execute(&context);
-  ASSERT_TRUE(stream->Write(Start(Blocks("problem1.pddl"))));
-  v1::ExecuteResponse response;
-  ASSERT_TRUE(stream->Read(&response));
+  OpenSession session(own.stub(), Start(Blocks("problem1.pddl")));
   EXPECT_EQ(own.service().active_sessions(), 1);
-  context.TryCancel();
-  EXPECT_FALSE(stream->Read(&response));
-  EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  session.context.TryCancel();
+  v1::ExecuteResponse response;
+  EXPECT_FALSE(session.stream->Read(&response));
+  EXPECT_EQ(session.stream->Finish().error_code(), grpc::StatusCode::CANCELLED);
   EXPECT_TRUE(own.Drained());
   EXPECT_EQ(CounterValue("symbolizer_execution_sessions_active"), active_before);
 }
@@ -420,15 +414,12 @@ TEST_F(ExecutionServiceTest, IdleSessionIsReaped) {
   server::ExecutionServiceOptions options;
   options.idle_timeout = absl::Milliseconds(300);
   OwnExecutionServer own(*services_, options);
-  grpc::ClientContext context;
-  std::unique_ptr<Stream> stream = own.stub().Execute(&context);
-  ASSERT_TRUE(stream->Write(Start(Blocks("problem1.pddl"))));
-  v1::ExecuteResponse response;
-  ASSERT_TRUE(stream->Read(&response));
+  OpenSession session(own.stub(), Start(Blocks("problem1.pddl")));
   const auto waited = std::chrono::steady_clock::now();
-  EXPECT_FALSE(stream->Read(&response));  // the controller goes quiet
+  v1::ExecuteResponse response;
+  EXPECT_FALSE(session.stream->Read(&response));  // the controller goes quiet
   EXPECT_GE(std::chrono::steady_clock::now() - waited, std::chrono::milliseconds(250));
-  const grpc::Status status = stream->Finish();
+  const grpc::Status status = session.stream->Finish();
   EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << status.error_message();
   EXPECT_TRUE(own.Drained());
 }
