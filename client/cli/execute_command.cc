@@ -31,6 +31,8 @@ ABSL_FLAG(uint64_t, seed, 0, "execute: seed of the disturbance model and of the 
 ABSL_FLAG(std::string, compare, "relevant",
           "execute: atoms compared with the prediction: all or relevant");
 ABSL_FLAG(int, max_replans, 10, "execute: most replans in the session");
+ABSL_FLAG(bool, open_loop, false,
+          "execute: run the first plan blindly (no reports, no replans), for comparison");
 ABSL_DECLARE_FLAG(std::string, gif);
 ABSL_DECLARE_FLAG(int, gif_delay_ms);
 
@@ -40,7 +42,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: symbolizer execute --world W --problem FILE [--domain FILE]\n"
     "           [--disturbances slip=R,knock=R,noise=R] [--grounding oracle|noisy:RATE|vlm]\n"
-    "           [--seed S] [--compare all|relevant] [--max_replans N] [--gif FILE.gif]\n"
+    "           [--seed S] [--compare all|relevant] [--max_replans N] [--open_loop]\n"
+    "           [--gif FILE.gif]\n"
     "           [--engine E] [--max_expansions N] [--time_limit S] [--planner ADDR [--sim ADDR]]\n";
 
 absl::StatusOr<GrounderConfig> GrounderFromFlags() {
@@ -70,6 +73,15 @@ std::string Atoms(const google::protobuf::RepeatedPtrField<v1::Atom>& atoms) {
   std::vector<std::string> text;
   for (const v1::Atom& a : atoms) text.push_back(convert::FromProto(a).ToString());
   return absl::StrJoin(text, " ");
+}
+
+void PrintStep(size_t step, const GroundAction& action,
+               const client::SimulatedRobot::Executed& done, const std::string& noise) {
+  std::cout << "step " << step << ": " << action.ToString()
+            << (done.applied || !done.disturbance.empty() ? "" : " (not applicable)");
+  if (!done.disturbance.empty()) std::cout << "  [" << done.disturbance << "]";
+  if (!noise.empty()) std::cout << "  [" << noise << "]";
+  std::cout << "\n";
 }
 
 // The true trajectory's frames; a replanned step gets a red border.
@@ -160,21 +172,29 @@ absl::StatusOr<int> Execute() {
   std::cout << "planner: " << (absl::GetFlag(FLAGS_planner).empty() ? "embedded" : planner)
             << "\nplan: " << response.plan().actions_size() << " actions ("
             << convert::OutcomeName(response.initial().outcome()) << ", "
-            << response.initial().stats().expanded() << " expanded)\n";
+            << response.initial().stats().expanded() << " expanded, "
+            << response.initial().stats().search_seconds() * 1e3 << " ms search)\n";
   SYM_ASSIGN_OR_RETURN(Observation first, robot->Observe(deadline, nullptr));
   SYM_RETURN_IF_ERROR(film.Add(first, false));
   int executed = 0;
+  if (absl::GetFlag(FLAGS_open_loop) && response.status() == v1::SESSION_STATUS_RUNNING) {
+    // The first plan, executed blindly: what a controller without monitoring does.
+    for (const v1::Action& wire : response.plan().actions()) {
+      const GroundAction action = convert::FromProto(wire);
+      SYM_ASSIGN_OR_RETURN(client::SimulatedRobot::Executed done, robot->Execute(action, deadline));
+      PrintStep(executed++, action, done, "");
+      SYM_ASSIGN_OR_RETURN(Observation seen, robot->Observe(deadline, nullptr));
+      SYM_RETURN_IF_ERROR(film.Add(seen, false));
+    }
+    SYM_ASSIGN_OR_RETURN(response, session.Stop("open loop: the plan was executed blindly"));
+  }
   while (response.status() == v1::SESSION_STATUS_RUNNING) {
     const GroundAction action = convert::FromProto(response.next_action());
     SYM_ASSIGN_OR_RETURN(client::SimulatedRobot::Executed done, robot->Execute(action, deadline));
     ++executed;
     std::string noise;
     SYM_ASSIGN_OR_RETURN(Observation seen, robot->Observe(deadline, &noise));
-    std::cout << "step " << response.step() << ": " << action.ToString()
-              << (done.applied || !done.disturbance.empty() ? "" : " (not applicable)");
-    if (!done.disturbance.empty()) std::cout << "  [" << done.disturbance << "]";
-    if (!noise.empty()) std::cout << "  [" << noise << "]";
-    std::cout << "\n";
+    PrintStep(response.step(), action, done, noise);
     v1::StepReport report;
     report.set_step(response.step());
     convert::ToProto(seen, report.mutable_observation());
