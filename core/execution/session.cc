@@ -208,12 +208,16 @@ absl::Status Session::Replan(const Deadline &deadline, const CancellationFlag *c
       return absl::OkStatus();
     case SearchOutcome::kUnsolvable:
     case SearchOutcome::kIncomplete:
+      if (++unreachable_streak_ < options_.unreachable_confirmations) {
+        return absl::OkStatus();  // the caller keeps the prediction
+      }
       Finish(SessionStatus::kFailed,
              absl::StrCat("the goal is unreachable from the observed state (",
                           SearchOutcomeName(search.outcome), ")"),
              update);
       return absl::OkStatus();
   }
+  unreachable_streak_ = 0;
   plan_ = std::move(search.plan);
   SYM_ASSIGN_OR_RETURN(bool valid, Revalidate(believed_, deadline));
   if (!valid) {
@@ -309,9 +313,25 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const De
   if (replayable) {
     SYM_ASSIGN_OR_RETURN(still_valid, Revalidate(believed_, deadline));
   }
-  if (!still_valid) {
+  if (still_valid) {
+    unreachable_streak_ = 0;
+  } else {
+    // Kept in case the observation is taken for a misreading (see Replan).
+    const TaskSpec spec = spec_;
+    const TaskInfo info = info_;
+    const std::vector<ActionId> plan = plan_;
+    const std::vector<State> predicted = predicted_;
     SYM_RETURN_IF_ERROR(Replan(deadline, cancel, update));
     if (update.replan) update.replan->recompiled = recompiled;
+    if (status_ == SessionStatus::kRunning && unreachable_streak_ > 0) {
+      spec_ = spec;
+      info_ = info;
+      plan_ = plan;
+      predicted_ = predicted;
+      believed_ = predicted_state;
+      update.replanned = false;
+      update.reason = "the goal looked unreachable from the observed state; kept the prediction";
+    }
   }
   update.replans = replans_;
   if (status_ == SessionStatus::kRunning) Describe(update, /*plan_changed=*/true);

@@ -39,6 +39,9 @@ struct MonitorOptions {
   AtomScope compare = AtomScope::kRelevant;
   int max_replans = 10;
   Budget replan_budget;  // per replan
+  // Observations in a row from which the goal is unreachable before the session fails; until
+  // then the observation is taken for a misreading and the prediction is kept.
+  int unreachable_confirmations = 2;
 };
 
 enum class SessionStatus { kRunning, kGoalReached, kFailed, kCancelled };
@@ -156,6 +159,7 @@ class Session {
   std::vector<State> predicted_;  // after each action of plan_
   size_t step_ = 0;
   int replans_ = 0;
+  int unreachable_streak_ = 0;  // reports in a row from which the goal was unreachable
   SessionStatus status_ = SessionStatus::kRunning;
 };
 

@@ -39,6 +39,12 @@ absl::StatusOr<execution::MonitorOptions> FromProto(const v1::MonitorOptions &in
     out.max_replans = in.max_replans().value();
   }
   out.replan_budget = FromProto(in.replan_budget());
+  if (in.has_unreachable_confirmations()) {
+    if (in.unreachable_confirmations().value() < 1) {
+      return absl::InvalidArgumentError("MonitorOptions.unreachable_confirmations must be >= 1");
+    }
+    out.unreachable_confirmations = in.unreachable_confirmations().value();
+  }
   return out;
 }
 
@@ -47,6 +53,7 @@ void ToProto(const execution::MonitorOptions &in, v1::MonitorOptions *out) {
                                                             : v1::ATOM_SCOPE_RELEVANT);
   out->mutable_max_replans()->set_value(in.max_replans);
   ToProto(in.replan_budget, out->mutable_replan_budget());
+  out->mutable_unreachable_confirmations()->set_value(in.unreachable_confirmations);
 }
 
 absl::StatusOr<execution::StepReport> FromProto(const v1::StepReport &in) {

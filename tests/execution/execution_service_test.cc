@@ -358,8 +358,17 @@ TEST_F(ExecutionServiceTest, UnsolvableObservedStateFailsWithAReason) {
   OpenSession session(*PlannerStub(), Start(spec));
   // The hand is seen neither empty nor full: no action applies any more.
   std::vector<Atom> seen = convert::AtomsFromProto(session.first.initial().problem().init());
-  v1::ExecuteResponse second;
-  ASSERT_TRUE(session.Exchange(ReportAtoms(0, Without(seen, A("(handempty robot)"))), second));
+  seen = Without(seen, A("(handempty robot)"));
+  // The first such observation is taken for a misreading: the prediction is kept.
+  v1::ExecuteResponse first, second;
+  ASSERT_TRUE(session.Exchange(ReportAtoms(0, seen), first));
+  EXPECT_EQ(first.status(), v1::SESSION_STATUS_RUNNING);
+  EXPECT_EQ(first.replan().outcome(), v1::OUTCOME_UNSOLVABLE);
+  EXPECT_FALSE(first.replanned());
+  EXPECT_NE(first.reason().find("kept the prediction"), std::string::npos) << first.reason();
+  EXPECT_EQ(first.next_action().name(), session.first.plan().actions(1).name());
+  // The second in a row confirms it.
+  ASSERT_TRUE(session.Exchange(ReportAtoms(1, seen), second));
   EXPECT_EQ(second.status(), v1::SESSION_STATUS_FAILED);
   EXPECT_TRUE(second.replanned());
   EXPECT_EQ(second.replan().outcome(), v1::OUTCOME_UNSOLVABLE);
