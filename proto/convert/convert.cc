@@ -503,6 +503,9 @@ void ToProto(const PlanResult& in, v1::PlanResponse* out) {
     o->set_expanded(p.expanded);
     o->set_seconds(p.seconds);
   }
+  for (const std::vector<Atom>& state : in.trajectory) {
+    ToProtoList(state, out->add_trajectory()->mutable_atoms());
+  }
 }
 
 absl::StatusOr<PlanResult> FromProto(const v1::PlanResponse& in) {
@@ -521,6 +524,9 @@ absl::StatusOr<PlanResult> FromProto(const v1::PlanResponse& in) {
   out.proven_optimal = in.proven_optimal();
   for (const v1::PlanImprovement& p : in.improvements()) {
     out.improvements.push_back({p.length(), p.expanded(), p.seconds()});
+  }
+  for (const v1::StateAtoms& state : in.trajectory()) {
+    out.trajectory.push_back(AtomsFromProto(state.atoms()));
   }
   return out;
 }

@@ -57,8 +57,13 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
 
   s->planner_service_ =
       std::make_unique<PlannerServiceImpl>(*simulator, *grounder, options.planner);
+  s->execution_service_ =
+      std::make_unique<ExecutionServiceImpl>(*simulator, *grounder, options.execution);
+  s->grounding_proxy_ = std::make_unique<GroundingServiceImpl>(*grounder);
   s->planner_runner_ = std::make_unique<ServerRunner>(server_options);
   s->planner_runner_->AddService(s->planner_service_.get(), kPlannerServiceName);
+  s->planner_runner_->AddService(s->execution_service_.get(), kExecutionServiceName);
+  s->planner_runner_->AddService(s->grounding_proxy_.get(), kGroundingServiceName);
   SYM_RETURN_IF_ERROR(s->planner_runner_->Start());
   return s;
 }

@@ -16,6 +16,8 @@
 #include "client/remote_simulator.h"
 #include "core/util/build_info.h"
 #include "server/common/main_util.h"
+#include "server/execution/execution_service.h"
+#include "server/grounding/grounding_service.h"
 #include "server/planner/planner_service.h"
 #include "server/planner/upstream_health.h"
 #include "sim/simulator.h"
@@ -32,6 +34,9 @@ ABSL_FLAG(double, upstream_wait_seconds, 30,
           "long (within its deadline) for them before it fails UNAVAILABLE");
 ABSL_FLAG(int, max_concurrent_plans, 4, "plans that run at once");
 ABSL_FLAG(int, max_queued_plans, 16, "plans that may wait; more get RESOURCE_EXHAUSTED");
+ABSL_FLAG(int, max_sessions, 64, "execution sessions open at once; more get RESOURCE_EXHAUSTED");
+ABSL_FLAG(double, session_idle_timeout, 300,
+          "seconds an execution session may wait for the controller before it is reaped");
 ABSL_FLAG(int, expand_batch, 64, "states a search expands per step (split over the replicas)");
 ABSL_FLAG(int, expand_in_flight, 4, "sub-batches of one Expand step in flight at once");
 ABSL_FLAG(double, sim_attempt_timeout, 0,
@@ -127,7 +132,16 @@ int main(int argc, char** argv) {
     return upstreams.AwaitReady(deadline, cancel);
   };
   server::PlannerServiceImpl service(*simulator, grounder, options);
+  server::ExecutionServiceOptions execution;
+  execution.max_sessions = absl::GetFlag(FLAGS_max_sessions);
+  execution.idle_timeout = absl::Seconds(absl::GetFlag(FLAGS_session_idle_timeout));
+  execution.max_concurrent_steps = options.max_concurrent_plans;
+  server::ExecutionServiceImpl execution_service(*simulator, grounder, execution);
+  // The grounding service proxied, so a controller needs only this address.
+  server::GroundingServiceImpl grounding_proxy(grounder);
   runner.AddService(&service, server::kPlannerServiceName);
+  runner.AddService(&execution_service, server::kExecutionServiceName);
+  runner.AddService(&grounding_proxy, server::kGroundingServiceName);
   return server::ServeUntilSignal(runner, "symbolizer-planner",
                                   [&] { runner.SetServing(upstreams.ready()); });
 }
