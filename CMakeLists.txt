@@ -14,6 +14,7 @@ option(SYMBOLIZER_WERROR "Treat warnings as errors" ON)
 option(SYMBOLIZER_WITH_GRPC "Build protos, services, clients and CLI" ON)
 option(SYMBOLIZER_WITH_BULLET "Build the Bullet physics worlds" ON)
 option(SYMBOLIZER_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SYMBOLIZER_FUZZ "Link tests/fuzz/ targets with libFuzzer (clang; scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(SYMBOLIZER_WERROR)

@@ -22,16 +22,17 @@ int64_t SteadyNanos() {
 }
 
 // Failures another replica may not share: the replica is gone or going (UNAVAILABLE, CANCELLED
-// by a server shutting down, ABORTED), or this attempt ran out of its own time while the
-// caller's deadline still holds.
-bool WorthRetrying(const absl::Status& status, const Deadline& deadline) {
+// by a server shutting down, ABORTED), or this attempt ran out of its own time (`attempt`, earlier
+// than the caller's `deadline`). Never once the caller's deadline has passed: that work is moot.
+bool WorthRetrying(const absl::Status& status, const Deadline& deadline, const Deadline& attempt) {
+  if (deadline.Expired()) return false;
   switch (status.code()) {
     case absl::StatusCode::kUnavailable:
     case absl::StatusCode::kAborted:
     case absl::StatusCode::kCancelled:
       return true;
     case absl::StatusCode::kDeadlineExceeded:
-      return !deadline.Expired();
+      return attempt.time_point() < deadline.time_point();
     default:
       return false;
   }
@@ -128,23 +129,24 @@ void RemoteSimulator::MarkHealthy(size_t replica) {
   failed_until_[replica].store(0, std::memory_order_relaxed);
 }
 
-Deadline RemoteSimulator::AttemptDeadline(const Deadline& deadline) const {
-  if (options_.attempt_timeout == absl::InfiniteDuration()) return deadline;
-  return deadline.Min(Deadline::In(options_.attempt_timeout));
+Deadline RemoteSimulator::AttemptDeadline(const Deadline& deadline, absl::Duration timeout) {
+  if (timeout == absl::InfiniteDuration()) return deadline;
+  return deadline.Min(Deadline::In(timeout));
 }
 
 template <typename Call>
-auto RemoteSimulator::WithFailover(const Deadline& deadline, Call call) {
+auto RemoteSimulator::WithFailover(const Deadline& deadline, absl::Duration timeout, Call call) {
   const size_t attempts = clients_.size() + 1;
   size_t replica = Pick(next_.fetch_add(1, std::memory_order_relaxed));
   for (size_t attempt = 1;; ++attempt) {
-    auto result = call(*clients_[replica], AttemptDeadline(deadline));
+    const Deadline attempt_deadline = AttemptDeadline(deadline, timeout);
+    auto result = call(*clients_[replica], attempt_deadline);
     const absl::Status& status = StatusOf(result);
     if (status.ok()) {
       MarkHealthy(replica);
       return result;
     }
-    if (!WorthRetrying(status, deadline)) return result;
+    if (!WorthRetrying(status, deadline, attempt_deadline)) return result;
     MarkFailed(replica);
     if (attempt >= attempts) {
       decltype(result) failed = AllFailed(attempt, status);
@@ -176,9 +178,10 @@ absl::StatusOr<RemoteSimulator::TaskShape> RemoteSimulator::ShapeOf(const TaskSp
 absl::StatusOr<ResetResult> RemoteSimulator::Reset(const TaskSpec& spec, bool render,
                                                    const Deadline& deadline) {
   SYM_ASSIGN_OR_RETURN(ResetResult result,
-                       WithFailover(deadline, [&](SimulatorClient& client, const Deadline& d) {
-                         return client.Reset(spec, render, d);
-                       }));
+                       WithFailover(deadline, options_.reset_attempt_timeout,
+                                    [&](SimulatorClient& client, const Deadline& d) {
+                                      return client.Reset(spec, render, d);
+                                    }));
   Remember(spec, result.info);
   return result;
 }
@@ -194,16 +197,18 @@ absl::StatusOr<std::optional<State>> RemoteSimulator::Step(const TaskSpec& spec,
                                                            const State& state, ActionId action,
                                                            const Deadline& deadline) {
   const std::string key = convert::TaskKey(spec);
-  return WithFailover(deadline, [&](SimulatorClient& client, const Deadline& d) {
-    return client.Step(spec, state, action, d, key);
-  });
+  return WithFailover(deadline, options_.attempt_timeout,
+                      [&](SimulatorClient& client, const Deadline& d) {
+                        return client.Step(spec, state, action, d, key);
+                      });
 }
 
 absl::StatusOr<Observation> RemoteSimulator::Render(const TaskSpec& spec, const State& state,
                                                     const Deadline& deadline) {
-  return WithFailover(deadline, [&](SimulatorClient& client, const Deadline& d) {
-    return client.Render(spec, state, RenderSettings{}, d);
-  });
+  return WithFailover(deadline, options_.attempt_timeout,
+                      [&](SimulatorClient& client, const Deadline& d) {
+                        return client.Render(spec, state, RenderSettings{}, d);
+                      });
 }
 
 namespace {
@@ -219,6 +224,7 @@ struct SubBatch {
   std::unique_ptr<grpc::ClientContext> context;
   std::unique_ptr<grpc::ClientAsyncResponseReaderInterface<v1::ExpandResponse>> reader;
   grpc::Status status;
+  Deadline attempt_deadline = Deadline::Infinite();
   bool in_flight = false;
 };
 
@@ -253,7 +259,8 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task,
   size_t in_flight = 0;
   auto launch = [&](SubBatch& sub) {
     sub.context = std::make_unique<grpc::ClientContext>();
-    SetDeadline(*sub.context, AttemptDeadline(deadline));
+    sub.attempt_deadline = AttemptDeadline(deadline, options_.attempt_timeout);
+    SetDeadline(*sub.context, sub.attempt_deadline);
     sub.response.Clear();
     sub.in_flight = true;
     ++in_flight;
@@ -293,12 +300,14 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task,
     if (status.ok()) {
       MarkHealthy(sub->replica);
       ++succeeded;
+    } else if (deadline.Expired()) {
+      return abandon(absl::DeadlineExceededError("expand: deadline passed"));
     } else if (status.code() == absl::StatusCode::kFailedPrecondition &&
                !sub->request.has_spec()) {
       // This replica has not compiled the task yet: send it the spec, once.
       convert::ToProto(task.spec, sub->request.mutable_spec());
       launch(*sub);
-    } else if (WorthRetrying(status, deadline)) {
+    } else if (WorthRetrying(status, deadline, sub->attempt_deadline)) {
       // Like WithFailover: every replica once, plus one more try (a dns:/// channel balances
       // over several servers by itself).
       MarkFailed(sub->replica);

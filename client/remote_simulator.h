@@ -7,9 +7,10 @@
 //  - Task keys: calls name the task by its content key (convert::TaskKey); the spec is resent
 //    only to a replica that answers FAILED_PRECONDITION (it has not compiled the task yet).
 //  - Fail-over: a call (or sub-batch) that fails with UNAVAILABLE, ABORTED, CANCELLED by the
-//    server, or DEADLINE_EXCEEDED of its own attempt is retried on the next replica, and the
-//    failed replica is passed over for `replica_backoff`; only when every replica has failed does
-//    the call fail.
+//    server, or DEADLINE_EXCEEDED of its own attempt (capped by `attempt_timeout`) is retried on
+//    the next replica, and the failed replica is passed over for `replica_backoff`; only when
+//    every replica has failed does the call fail. Nothing is re-sent once the caller's deadline
+//    has passed.
 //  - Deadlines and cancellation: every attempt gets the caller's remaining deadline (capped by
 //    `attempt_timeout`); a search's CancellationFlag is polled while sub-batches are in flight,
 //    which are then cancelled, so a cancelled search stops within ~10 ms.
@@ -37,9 +38,11 @@ struct RemoteSimulatorOptions {
   size_t max_in_flight = 4;
   // Fewest states worth a sub-batch of their own: smaller batches are not split further.
   size_t min_sub_batch = 16;
-  // Longest one attempt may take before it is retried elsewhere; infinite: only the caller's
-  // deadline bounds it.
-  absl::Duration attempt_timeout = absl::InfiniteDuration();
+  // Longest one Expand, Step or Render attempt may take before it is retried elsewhere, so a
+  // stalled replica costs seconds, not the plan; infinite: only the caller's deadline bounds it.
+  absl::Duration attempt_timeout = absl::Seconds(5);
+  // The same for Reset, which compiles the task (the simulator's --max_compile_seconds is 60).
+  absl::Duration reset_attempt_timeout = absl::Seconds(65);
   // How long a replica that failed is passed over (unless every replica is).
   absl::Duration replica_backoff = absl::Seconds(1);
   // Compiled-task descriptions kept (atom/action counts for checking replies).
@@ -94,11 +97,12 @@ class RemoteSimulator : public SimulatorPort {
   size_t Pick(size_t preferred) const;
   void MarkFailed(size_t replica);
   void MarkHealthy(size_t replica);
-  Deadline AttemptDeadline(const Deadline& deadline) const;
+  // The caller's deadline capped by `timeout`.
+  static Deadline AttemptDeadline(const Deadline& deadline, absl::Duration timeout);
   // Runs `call(client, attempt_deadline)` on one replica after another until it succeeds, fails
-  // with an error worth no retry, or every replica has failed.
+  // with an error worth no retry, or every replica has failed. Each attempt gets `timeout`.
   template <typename Call>
-  auto WithFailover(const Deadline& deadline, Call call);
+  auto WithFailover(const Deadline& deadline, absl::Duration timeout, Call call);
 
   RemoteSimulatorOptions options_;
   std::vector<std::unique_ptr<SimulatorClient>> clients_;

@@ -93,31 +93,54 @@ class Simulator::Cache {
   absl::flat_hash_map<uint64_t, std::vector<EntryList::iterator>> index_;
 };
 
-Simulator::Simulator(const WorldRegistry& registry, size_t cache_capacity)
-    : registry_(registry), cache_(std::make_unique<Cache>(cache_capacity)) {}
+Simulator::Simulator(const WorldRegistry& registry, size_t cache_capacity, TaskLimits limits,
+                     absl::Duration max_compile_time)
+    : registry_(registry),
+      limits_(limits),
+      max_compile_time_(max_compile_time),
+      cache_(std::make_unique<Cache>(cache_capacity)) {}
 
 Simulator::~Simulator() = default;
 
-absl::StatusOr<std::shared_ptr<const WorldTask>> Simulator::Task(const TaskSpec& spec) {
+absl::StatusOr<std::shared_ptr<const WorldTask>> Simulator::Task(const TaskSpec& spec,
+                                                                 const StopToken& stop) {
   const uint64_t key = spec.Fingerprint();
   if (std::shared_ptr<const WorldTask> hit = cache_->Find(spec, key)) return hit;
   SYM_ASSIGN_OR_RETURN(const World* world, registry_.Find(spec.world));
-  // Compile outside the lock: compiling can take a while and must not block other tasks.
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, world->Compile(spec));
-  if (task == nullptr) {
+  SYM_RETURN_IF_ERROR(stop.Check("waiting to compile the task"));
+  // Compile outside the lock: compiling can take a while and must not block other tasks. It
+  // stops at the caller's deadline or at the compile-time limit, whichever comes first.
+  const Deadline limit = Deadline::In(max_compile_time_);
+  CompileBudget budget{stop, limits_};
+  budget.stop.deadline = stop.deadline.Min(limit);
+  absl::StatusOr<std::shared_ptr<const WorldTask>> task = world->Compile(spec, budget);
+  if (!task.ok()) {
+    if (task.status().code() == absl::StatusCode::kDeadlineExceeded && !stop.deadline.Expired()) {
+      return absl::ResourceExhaustedError(
+          absl::StrCat("compiling the task takes longer than the limit of ",
+                       absl::FormatDuration(max_compile_time_), " (--max_compile_seconds)"));
+    }
+    return task.status();
+  }
+  if (*task == nullptr) {
     return absl::InternalError(absl::StrCat("world '", spec.world, "' compiled a null task"));
   }
-  return cache_->Insert(spec, key, std::move(task));
+  return cache_->Insert(spec, key, *std::move(task));
 }
 
 absl::StatusOr<ResetResult> Simulator::Reset(const TaskSpec& spec, bool render,
                                              const Deadline& deadline) {
-  SYM_RETURN_IF_ERROR(CheckDeadline(deadline, "reset"));
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec));
+  return Reset(spec, render, StopToken{deadline, nullptr});
+}
+
+absl::StatusOr<ResetResult> Simulator::Reset(const TaskSpec& spec, bool render,
+                                             const StopToken& stop) {
+  SYM_RETURN_IF_ERROR(CheckDeadline(stop.deadline, "reset"));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec, stop));
   ResetResult result;
   result.info = task->info();
   if (render) {
-    SYM_RETURN_IF_ERROR(CheckDeadline(deadline, "rendering the initial state"));
+    SYM_RETURN_IF_ERROR(CheckDeadline(stop.deadline, "rendering the initial state"));
     SYM_ASSIGN_OR_RETURN(Observation observation,
                          task->Render(result.info.initial.view(), RenderOptions{}));
     result.observation = std::move(observation);
@@ -127,7 +150,8 @@ absl::StatusOr<ResetResult> Simulator::Reset(const TaskSpec& spec, bool render,
 
 absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Simulator::Successors(
     const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) {
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task,
+                       Task(spec, StopToken::Of(deadline, cancel)));
   return std::unique_ptr<SuccessorGenerator>(
       std::make_unique<LocalSuccessorGenerator>(std::move(task), deadline, cancel));
 }
@@ -135,7 +159,7 @@ absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Simulator::Successors(
 absl::StatusOr<std::optional<State>> Simulator::Step(const TaskSpec& spec, const State& state,
                                                      ActionId action, const Deadline& deadline) {
   SYM_RETURN_IF_ERROR(CheckDeadline(deadline, "step"));
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec, StopToken{deadline, nullptr}));
   const TaskInfo& info = task->info();
   if (state.bits.size() != info.words_per_state()) {
     return absl::InvalidArgumentError(absl::StrCat("state has ", state.bits.size(),
@@ -152,7 +176,7 @@ absl::StatusOr<std::optional<State>> Simulator::Step(const TaskSpec& spec, const
 absl::StatusOr<Observation> Simulator::Render(const TaskSpec& spec, const State& state,
                                               const Deadline& deadline) {
   SYM_RETURN_IF_ERROR(CheckDeadline(deadline, "render"));
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec, StopToken{deadline, nullptr}));
   if (state.bits.size() != task->info().words_per_state()) {
     return absl::InvalidArgumentError(absl::StrCat("state has ", state.bits.size(),
                                                    " words; the task's states have ",

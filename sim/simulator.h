@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "absl/status/statusor.h"
+#include "absl/time/time.h"
 #include "core/planner/simulator_port.h"
 #include "sim/world/world.h"
 
@@ -15,13 +16,20 @@ namespace symbolizer::sim {
 class Simulator : public SimulatorPort {
  public:
   // Borrows `registry`. Keeps up to `cache_capacity` compiled tasks (least recently used out).
-  explicit Simulator(const WorldRegistry& registry, size_t cache_capacity = 64);
+  // Compiling one task may take `max_compile_time` and yield a task within `limits`.
+  explicit Simulator(const WorldRegistry& registry, size_t cache_capacity = 64,
+                     TaskLimits limits = {}, absl::Duration max_compile_time = absl::Seconds(60));
   ~Simulator() override;
 
   const WorldRegistry& registry() const { return registry_; }
   // The compiled task for `spec`, from the cache or freshly compiled. NOT_FOUND for an unknown
-  // world, INVALID_ARGUMENT for a spec the world rejects.
-  absl::StatusOr<std::shared_ptr<const WorldTask>> Task(const TaskSpec& spec);
+  // world, INVALID_ARGUMENT for a spec the world rejects, RESOURCE_EXHAUSTED for a task beyond
+  // the limits or one that takes longer than `max_compile_time` to compile, DEADLINE_EXCEEDED or
+  // CANCELLED when `stop` says so while compiling.
+  absl::StatusOr<std::shared_ptr<const WorldTask>> Task(const TaskSpec& spec,
+                                                        const StopToken& stop = {});
+  // Reset with a stop token (the simulator service passes the RPC's cancellation too).
+  absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render, const StopToken& stop);
 
   // SimulatorPort.
   absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render,
@@ -36,6 +44,8 @@ class Simulator : public SimulatorPort {
  private:
   class Cache;
   const WorldRegistry& registry_;
+  const TaskLimits limits_;
+  const absl::Duration max_compile_time_;
   std::unique_ptr<Cache> cache_;
 };
 

@@ -41,7 +41,7 @@ absl::StatusOr<GroundResult> RunGround(const GroundRequest& request, const Deadl
   if (request.image_path.empty() == request.text_path.empty()) {
     return absl::InvalidArgumentError("give exactly one of --image and --text");
   }
-  SYM_ASSIGN_OR_RETURN(std::string domain_text, ReadFile(request.domain_path, "domain"));
+  SYM_ASSIGN_OR_RETURN(std::string domain_text, ReadTextFile(request.domain_path, "domain"));
   SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, request.domain_path));
   Vocabulary vocabulary = domain.vocabulary();
   Observation observation;

@@ -90,11 +90,11 @@ absl::StatusOr<v1::PlanRequest> BuildRequest() {
   request.set_world(absl::GetFlag(FLAGS_world));
   request.set_world_options_json(absl::GetFlag(FLAGS_world_options));
   if (!domain_path.empty()) {
-    SYM_ASSIGN_OR_RETURN(*request.mutable_domain_pddl(), ReadFile(domain_path, "domain"));
+    SYM_ASSIGN_OR_RETURN(*request.mutable_domain_pddl(), ReadTextFile(domain_path, "domain"));
   } else if (request.world() == "pddl") {
     return absl::InvalidArgumentError("--domain FILE is required for the pddl world");
   }
-  SYM_ASSIGN_OR_RETURN(*request.mutable_problem_pddl(), ReadFile(problem_path, "problem"));
+  SYM_ASSIGN_OR_RETURN(*request.mutable_problem_pddl(), ReadTextFile(problem_path, "problem"));
   request.mutable_ground_observation()->set_value(absl::GetFlag(FLAGS_ground_observation));
   if (const std::string goal = absl::GetFlag(FLAGS_goal); !goal.empty()) request.set_goal_text(goal);
   request.set_engine(absl::GetFlag(FLAGS_engine));

@@ -66,9 +66,9 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
   TaskSpec spec;
   spec.world = request.world;
   if (!request.domain_path.empty()) {
-    SYM_ASSIGN_OR_RETURN(spec.domain_pddl, ReadFile(request.domain_path, "domain"));
+    SYM_ASSIGN_OR_RETURN(spec.domain_pddl, ReadTextFile(request.domain_path, "domain"));
   }
-  SYM_ASSIGN_OR_RETURN(spec.problem_pddl, ReadFile(request.problem_path, "problem"));
+  SYM_ASSIGN_OR_RETURN(spec.problem_pddl, ReadTextFile(request.problem_path, "problem"));
   spec.options_json = request.options_json;
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const sim::WorldTask> task, world->Compile(spec));
 

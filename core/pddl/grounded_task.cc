@@ -97,12 +97,17 @@ class Grounder {
 
   // Counts one unit of grounding work (a binding); fails once the budget is spent, so that a
   // combinatorial domain is an error instead of a hang.
+  // Every kStopPoll units it also asks the stop token, so grounding honours the call's deadline.
   absl::Status Spend() {
-    if (++work_ <= options_.max_bindings) return absl::OkStatus();
-    return absl::InvalidArgumentError(absl::StrCat(
-        "task too large to ground: more than ", options_.max_bindings,
-        " bindings of action parameters and quantified variables"));
+    if (++work_ > options_.max_bindings) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "task too large to ground: more than ", options_.max_bindings,
+          " bindings of action parameters and quantified variables"));
+    }
+    if (work_ % kStopPoll == 0) return options_.stop.Check("grounding the task");
+    return absl::OkStatus();
   }
+  static constexpr uint64_t kStopPoll = 4096;
 
   uint32_t Intern(uint32_t pred, const std::vector<uint32_t>& args) {
     std::vector<uint32_t> key;
@@ -146,6 +151,21 @@ class Grounder {
     return Intern(p->second, ids);
   }
 
+  // For a static predicate: whether the atom is in init; nullopt for a fluent predicate.
+  absl::StatusOr<std::optional<bool>> StaticHolds(const std::string& predicate,
+                                                  const std::vector<std::string>& args,
+                                                  const Binding& b) {
+    auto p = pred_index_.find(predicate);
+    if (p == pred_index_.end() || !is_static_[p->second]) return std::optional<bool>();
+    std::vector<uint32_t> key{p->second};
+    for (const std::string& t : args) {
+      SYM_ASSIGN_OR_RETURN(uint32_t id, ObjectId(t, b));
+      key.push_back(id);
+    }
+    auto it = temp_index_.find(key);
+    return std::optional<bool>(it != temp_index_.end() && init_true_[it->second] != 0);
+  }
+
   const std::vector<uint32_t>& ObjectsOfType(const std::string& type) {
     auto it = objects_of_type_.find(type);
     if (it != objects_of_type_.end()) return it->second;
@@ -180,10 +200,13 @@ class Grounder {
     switch (f.kind) {
       case FormulaKind::kTrue: return Const(!negate);
       case FormulaKind::kAtom: {
-        SYM_ASSIGN_OR_RETURN(uint32_t atom, AtomOf(f.predicate, f.args, b));
-        if (fold_static && is_static_[temp_atoms_[atom][0]]) {
-          return Const((init_true_[atom] != 0) != negate);
+        if (fold_static) {
+          // A static atom is true iff init has it: look it up, never intern it (interning every
+          // binding a static precondition rules out grew memory by gigabytes).
+          SYM_ASSIGN_OR_RETURN(std::optional<bool> holds, StaticHolds(f.predicate, f.args, b));
+          if (holds.has_value()) return Const(*holds != negate);
         }
+        SYM_ASSIGN_OR_RETURN(uint32_t atom, AtomOf(f.predicate, f.args, b));
         if (collect_atoms_ != nullptr) collect_atoms_->push_back(atom);
         return Lit(atom, negate);
       }
@@ -311,6 +334,8 @@ class Grounder {
   absl::Status Enumerate(uint32_t schema, const std::vector<std::vector<const Formula*>>& filters,
                          size_t k, Binding& b, std::vector<uint32_t>& args) {
     const ActionSchema& a = domain_.actions[schema];
+    // Bindings pruned by static preconditions spend nothing, but still take time.
+    if (++visited_ % kStopPoll == 0) SYM_RETURN_IF_ERROR(options_.stop.Check("grounding the task"));
     for (const Formula* f : filters[k]) {
       SYM_ASSIGN_OR_RETURN(GroundCondition g, GroundFormula(*f, b, false, true));
       if (g.kind == Kind::kFalse) return absl::OkStatus();
@@ -438,9 +463,23 @@ class Grounder {
   std::vector<Candidate> candidates_;
   std::vector<uint32_t>* collect_atoms_ = nullptr;
   uint64_t work_ = 0;
+  uint64_t visited_ = 0;  // partial bindings Enumerate looked at
 };
 
+namespace {
+
+// RESOURCE_EXHAUSTED when `count` exceeds a nonzero `limit`.
+absl::Status WithinLimit(size_t count, size_t limit, absl::string_view what) {
+  if (limit == 0 || count <= limit) return absl::OkStatus();
+  return absl::ResourceExhaustedError(
+      absl::StrCat("the task has ", count, " ", what, ", more than the limit of ", limit));
+}
+
+}  // namespace
+
 absl::StatusOr<GroundedTask> Grounder::Run() {
+  SYM_RETURN_IF_ERROR(WithinLimit(problem_.objects.size(), options_.limits.max_objects, "objects"));
+  SYM_RETURN_IF_ERROR(options_.stop.Check("grounding the task"));
   GroundedTask t;
   t.objects_ = problem_.objects;
   for (uint32_t i = 0; i < problem_.objects.size(); ++i) {
@@ -466,8 +505,9 @@ absl::StatusOr<GroundedTask> Grounder::Run() {
   Binding empty;
   std::vector<uint32_t> init_atoms;
   const Vocabulary vocabulary = domain_.vocabulary();
+  const ObjectTable objects(problem_.objects, vocabulary.constants);
   for (const Atom& a : problem_.init) {
-    if (absl::Status s = vocabulary.CheckAtom(a, problem_.objects); !s.ok()) {
+    if (absl::Status s = vocabulary.CheckAtom(a, objects); !s.ok()) {
       return absl::InvalidArgumentError(absl::StrCat("init: ", s.message()));
     }
     SYM_ASSIGN_OR_RETURN(uint32_t id, AtomOf(a.predicate, a.args, empty));
@@ -496,6 +536,7 @@ absl::StatusOr<GroundedTask> Grounder::Run() {
   for (uint32_t id : init_atoms) reached_[id] = 1;
   for (bool changed = true; changed;) {
     changed = false;
+    SYM_RETURN_IF_ERROR(options_.stop.Check("computing the reachable atoms"));
     for (Candidate& c : candidates_) {
       if (!c.reachable) {
         if (!Relaxed(c.pre)) continue;
@@ -540,6 +581,7 @@ absl::StatusOr<GroundedTask> Grounder::Run() {
   std::sort(space.begin(), space.end(),
             [this](uint32_t x, uint32_t y) { return temp_atoms_[x] < temp_atoms_[y]; });
   space.erase(std::unique(space.begin(), space.end()), space.end());
+  SYM_RETURN_IF_ERROR(WithinLimit(space.size(), options_.limits.max_atoms, "atoms"));
   final_id_.assign(temp_atoms_.size(), -1);
   for (size_t i = 0; i < space.size(); ++i) {
     final_id_[space[i]] = static_cast<int64_t>(i);
@@ -647,6 +689,7 @@ absl::StatusOr<GroundedTask> Grounder::Run() {
     t.actions_.push_back(std::move(ga));
   }
 
+  SYM_RETURN_IF_ERROR(WithinLimit(t.actions_.size(), options_.limits.max_actions, "actions"));
   for (AtomId i = 0; i < t.atoms_.size(); ++i) t.atom_index_.emplace(t.atoms_[i], i);
   for (ActionId i = 0; i < t.actions_.size(); ++i) t.action_index_.emplace(t.actions_[i], i);
   t.BuildTriggers();

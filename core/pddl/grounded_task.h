@@ -19,6 +19,7 @@
 #include "core/pddl/pddl.h"
 #include "core/task/state.h"
 #include "core/task/task.h"
+#include "core/util/deadline.h"
 
 namespace symbolizer::pddl {
 
@@ -40,6 +41,10 @@ struct GroundOptions {
   // Grounding fails (INVALID_ARGUMENT) after this many bindings of action parameters and
   // quantified variables, instead of exhausting time and memory.
   uint64_t max_bindings = 2'000'000;
+  // Objects, atoms and actions of the task.
+  TaskLimits limits;
+  // Grounding stops with DEADLINE_EXCEEDED or CANCELLED when this says so.
+  StopToken stop;
 };
 
 class GroundedTask {

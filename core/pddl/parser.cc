@@ -114,7 +114,8 @@ bool IsSupportedRequirement(absl::string_view r) {
 // Shared state of one parse: the source name and the symbol tables built so far.
 class Parser {
  public:
-  explicit Parser(absl::string_view source) : source_(source) {}
+  explicit Parser(absl::string_view source, const StopToken* stop = nullptr)
+      : source_(source), stop_(stop) {}
 
   absl::Status Error(Position pos, absl::string_view message) const {
     return ErrorAt(source_, pos, message);
@@ -151,7 +152,7 @@ class Parser {
       } else if (head == ":constants") {
         SYM_ASSIGN_OR_RETURN(std::vector<TypedName> names, ParseTypedList(sec, 1, false));
         for (const TypedName& n : names) {
-          if (FindConstant(d, n.name) != nullptr) {
+          if (!constants_.emplace(n.name, d.constants.size()).second) {
             return Error(n.pos, absl::StrCat("duplicate constant '", n.name, "'"));
           }
           d.constants.push_back(Object{n.name, n.type});
@@ -204,6 +205,8 @@ class Parser {
     }
     p.name = top.items[1].items[1].word;
     p.objects = d.constants;
+    IndexConstants(d);
+    for (size_t i = 0; i < p.objects.size(); ++i) objects_.emplace(p.objects[i].name, i);
     bool seen_goal = false, seen_init = false, seen_objects = false;
     const SExpr* init_sec = nullptr;
     const SExpr* goal_sec = nullptr;
@@ -217,7 +220,11 @@ class Parser {
         if (sec.items.size() != 2 || sec.items[1].is_list) {
           return Error(sec.pos, "expected '(:domain <name>)'");
         }
-        p.domain_name = sec.items[1].word;  // a different name is accepted (warning level)
+        p.domain_name = sec.items[1].word;
+        if (p.domain_name != d.name) {
+          return Error(sec.items[1].pos, absl::StrCat("the problem is for domain '", p.domain_name,
+                                                      "', but the domain is '", d.name, "'"));
+        }
       } else if (head == ":requirements") {
         for (size_t j = 1; j < sec.items.size(); ++j) {
           const SExpr& r = sec.items[j];
@@ -231,12 +238,13 @@ class Parser {
         seen_objects = true;
         SYM_ASSIGN_OR_RETURN(std::vector<TypedName> names, ParseTypedList(sec, 1, false));
         for (const TypedName& n : names) {
-          const Object* existing = p.FindObject(n.name);
-          if (existing != nullptr) {
-            bool is_constant = FindConstant(d, n.name) != nullptr;
+          SYM_RETURN_IF_ERROR(Poll(p.objects.size()));
+          if (const Object* existing = FindObject(n.name)) {
+            const bool is_constant = FindConstant(n.name) != nullptr;
             if (is_constant && existing->type == n.type) continue;  // re-declared constant
             return Error(n.pos, absl::StrCat("duplicate object '", n.name, "'"));
           }
+          objects_.emplace(n.name, p.objects.size());
           p.objects.push_back(Object{n.name, n.type});
         }
       } else if (head == ":init") {
@@ -260,6 +268,7 @@ class Parser {
     if (init_sec != nullptr) {
       absl::flat_hash_set<Atom> seen;
       for (size_t j = 1; j < init_sec->items.size(); ++j) {
+        SYM_RETURN_IF_ERROR(Poll(j));
         const SExpr& e = init_sec->items[j];
         if (e.HeadIs("=")) continue;  // (= (total-cost) 0)
         bool negated = false;
@@ -292,11 +301,18 @@ class Parser {
   };
   using Scope = std::vector<Parameter>;
 
-  static const Object* FindConstant(const Domain& d, absl::string_view n) {
-    for (const Object& o : d.constants) {
-      if (o.name == n) return &o;
-    }
-    return nullptr;
+  // Hash lookups: a problem may have hundreds of thousands of objects, each named many times.
+  void IndexConstants(const Domain& d) {
+    constants_.clear();
+    for (size_t i = 0; i < d.constants.size(); ++i) constants_.emplace(d.constants[i].name, i);
+  }
+  const Object* FindConstant(absl::string_view n) const {
+    auto it = constants_.find(n);
+    return it == constants_.end() ? nullptr : &domain_->constants[it->second];
+  }
+  const Object* FindObject(absl::string_view n) const {
+    auto it = objects_.find(n);
+    return it == objects_.end() ? nullptr : &problem_->objects[it->second];
   }
 
   bool TypeKnown(absl::string_view t) const {
@@ -478,8 +494,8 @@ class Parser {
       }
       return Error(t.pos, absl::StrCat("unknown variable '", t.word, "'"));
     }
-    if (FindConstant(*domain_, t.word) != nullptr) return absl::OkStatus();
-    if (problem_ != nullptr && problem_->FindObject(t.word) != nullptr) return absl::OkStatus();
+    if (FindConstant(t.word) != nullptr) return absl::OkStatus();
+    if (problem_ != nullptr && FindObject(t.word) != nullptr) return absl::OkStatus();
     return Error(t.pos, absl::StrCat(problem_ != nullptr ? "unknown object '" : "unknown constant '",
                                      t.word, "'"));
   }
@@ -490,9 +506,9 @@ class Parser {
         if (p.name == term) return p.type;
       }
     }
-    if (const Object* c = FindConstant(*domain_, term)) return c->type;
+    if (const Object* c = FindConstant(term)) return c->type;
     if (problem_ != nullptr) {
-      if (const Object* o = problem_->FindObject(term)) return o->type;
+      if (const Object* o = FindObject(term)) return o->type;
     }
     return std::string(kRootType);
   }
@@ -647,9 +663,20 @@ class Parser {
     return eff;
   }
 
+  // Every kStopPoll items of a long list, asks `stop_` whether to go on.
+  absl::Status Poll(size_t item) const {
+    if (stop_ == nullptr || item % kStopPoll != 0) return absl::OkStatus();
+    return stop_->Check(absl::StrCat("parsing ", source_));
+  }
+  static constexpr size_t kStopPoll = 4096;
+
   absl::string_view source_;
+  const StopToken* stop_ = nullptr;
   const Domain* domain_ = nullptr;
   const Problem* problem_ = nullptr;
+  // Name -> index into domain_->constants and problem_->objects.
+  absl::flat_hash_map<std::string, size_t> constants_;
+  absl::flat_hash_map<std::string, size_t> objects_;
 };
 
 }  // namespace
@@ -661,9 +688,10 @@ absl::StatusOr<Domain> ParseDomain(absl::string_view text, absl::string_view sou
 }
 
 absl::StatusOr<Problem> ParseProblem(absl::string_view text, const Domain& domain,
-                                     absl::string_view source) {
+                                     absl::string_view source, const StopToken& stop) {
+  SYM_RETURN_IF_ERROR(stop.Check("reading the problem"));
   SYM_ASSIGN_OR_RETURN(SExpr top, ReadSExpr(text, source));
-  Parser parser(source);
+  Parser parser(source, &stop);
   return parser.ParseProblem(top, domain);
 }
 

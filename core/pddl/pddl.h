@@ -15,6 +15,7 @@
 #include "core/pddl/sexpr.h"
 #include "core/task/atom.h"
 #include "core/task/vocabulary.h"
+#include "core/util/deadline.h"
 
 namespace symbolizer::pddl {
 
@@ -80,8 +81,10 @@ struct Problem {
 };
 
 absl::StatusOr<Domain> ParseDomain(absl::string_view text, absl::string_view source = "domain");
+// Polls `stop` while reading objects and init atoms (a problem may have 100,000s of them).
 absl::StatusOr<Problem> ParseProblem(absl::string_view text, const Domain& domain,
-                                     absl::string_view source = "problem");
+                                     absl::string_view source = "problem",
+                                     const StopToken& stop = {});
 
 // "(on ?x b)" style rendering of a lifted formula, for messages.
 std::string FormulaToString(const Formula& f);

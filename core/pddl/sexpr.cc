@@ -2,6 +2,7 @@
 
 #include <cctype>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 
 namespace symbolizer::pddl {
@@ -30,6 +31,8 @@ class Reader {
   Reader(absl::string_view text, absl::string_view source) : text_(text), source_(source) {}
 
   absl::StatusOr<SExpr> ReadTop() {
+    // Editors on Windows may start a file with a UTF-8 byte order mark.
+    if (absl::StartsWith(text_, "\xEF\xBB\xBF")) i_ = 3;
     SkipSpace();
     if (AtEnd()) return ErrorAt(source_, pos_, "empty input: expected '(define ...)'");
     if (Peek() != '(') return ErrorAt(source_, pos_, "expected '('");
@@ -44,8 +47,11 @@ class Reader {
  private:
   bool AtEnd() const { return i_ >= text_.size(); }
   char Peek() const { return text_[i_]; }
+  // "\n", "\r\n" and a lone "\r" (old Mac files) each end a line.
+  bool AtLineEnd() const { return Peek() == '\n' || Peek() == '\r'; }
   void Advance() {
-    if (text_[i_] == '\n') {
+    const bool crlf = text_[i_] == '\r' && i_ + 1 < text_.size() && text_[i_ + 1] == '\n';
+    if ((text_[i_] == '\n' || text_[i_] == '\r') && !crlf) {
       ++pos_.line;
       pos_.col = 1;
     } else {
@@ -57,7 +63,7 @@ class Reader {
     while (!AtEnd()) {
       char c = Peek();
       if (c == ';') {
-        while (!AtEnd() && Peek() != '\n') Advance();
+        while (!AtEnd() && !AtLineEnd()) Advance();
       } else if (std::isspace(static_cast<unsigned char>(c))) {
         Advance();
       } else {

@@ -31,6 +31,18 @@ struct TaskSpec {
   friend bool operator==(const TaskSpec&, const TaskSpec&) = default;
 };
 
+// Default bound on a task spec's text (domain + problem + options): far above any real problem
+// (200,000 objects take about 5 MB), far below what ties a worker up for a minute.
+inline constexpr size_t kMaxSpecBytes = size_t{16} << 20;
+
+// Upper bounds on one compiled task, checked while it compiles, so an oversized problem fails
+// with RESOURCE_EXHAUSTED naming the limit instead of exhausting memory. 0: no bound.
+struct TaskLimits {
+  size_t max_objects = 100'000;
+  size_t max_atoms = 2'000'000;
+  size_t max_actions = 2'000'000;
+};
+
 // A goal literal over the atom space.
 struct GoalLiteral {
   AtomId atom;

@@ -6,10 +6,11 @@
 #define SYMBOLIZER_CORE_TASK_VOCABULARY_H_
 
 #include <string>
-#include "absl/strings/string_view.h"
 #include <vector>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
+#include "absl/strings/string_view.h"
 #include "core/task/atom.h"
 
 namespace symbolizer {
@@ -40,6 +41,18 @@ struct ActionDef {
   friend bool operator==(const ActionDef&, const ActionDef&) = default;
 };
 
+// Objects by name, for checks that look many names up (a task may have 100,000s of objects).
+// Borrows the vectors it is built from.
+class ObjectTable {
+ public:
+  // `objects` first, then `constants` not already among them.
+  ObjectTable(const std::vector<Object>& objects, const std::vector<Object>& constants);
+  const Object* Find(absl::string_view name) const;
+
+ private:
+  absl::flat_hash_map<absl::string_view, const Object*> by_name_;
+};
+
 struct Vocabulary {
   std::string domain_name;
   std::vector<TypeDef> types;  // `object` is implicit and need not be listed
@@ -61,6 +74,17 @@ struct Vocabulary {
   // `objects` (or a constant) whose type fits the parameter. INVALID_ARGUMENT naming the problem
   // otherwise.
   absl::Status CheckAtom(const Atom& atom, const std::vector<Object>& objects) const;
+  // The same with a table built once (ObjectTable(objects, constants)) for many atoms.
+  absl::Status CheckAtom(const Atom& atom, const ObjectTable& objects) const;
+
+  // What the PDDL parser guarantees of a domain, for vocabularies that arrive by other paths
+  // (grounding RPCs): declared types only (parents, parameters, constants), no cyclic type
+  // hierarchy, no duplicate type, predicate, action, parameter or constant. INVALID_ARGUMENT
+  // naming the first problem.
+  absl::Status Validate() const;
+  // What the parser guarantees of a problem's objects: names non-empty and unique (also against
+  // the constants, unless re-declared with the same type), types declared.
+  absl::Status ValidateObjects(const std::vector<Object>& objects) const;
 
   friend bool operator==(const Vocabulary&, const Vocabulary&) = default;
 };

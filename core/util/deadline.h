@@ -5,7 +5,11 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 
 namespace symbolizer {
@@ -47,6 +51,28 @@ class CancellationFlag {
 
  private:
   std::atomic<bool> cancelled_{false};
+};
+
+// What long work (parsing, grounding, expanding) polls to know it must stop: the call's deadline
+// and, optionally, a test for cancellation (a CancellationFlag, an RPC that was cancelled). Cheap
+// to copy; the default never stops. Poll it every few thousand units of work, not per unit.
+struct StopToken {
+  Deadline deadline = Deadline::Infinite();
+  std::function<bool()> cancelled;
+
+  static StopToken Of(const Deadline& deadline, const CancellationFlag* flag) {
+    StopToken stop{deadline, nullptr};
+    if (flag != nullptr) stop.cancelled = [flag] { return flag->cancelled(); };
+    return stop;
+  }
+  // OK while work may go on; else CANCELLED or DEADLINE_EXCEEDED "... while <what>".
+  absl::Status Check(absl::string_view what) const {
+    if (cancelled && cancelled()) return absl::CancelledError(absl::StrCat("cancelled while ", what));
+    if (deadline.Expired()) {
+      return absl::DeadlineExceededError(absl::StrCat("deadline passed while ", what));
+    }
+    return absl::OkStatus();
+  }
 };
 
 }  // namespace symbolizer

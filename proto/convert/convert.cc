@@ -262,12 +262,24 @@ absl::StatusOr<TaskInfo> FromProto(const v1::TaskInfo& in) {
 }
 
 void ToProto(const ExpandResult& in, v1::ExpandResponse* out) {
+  out->Clear();
+  AppendToProto(in, out);
+}
+
+void AppendToProto(const ExpandResult& in, v1::ExpandResponse* out) {
   out->set_words_per_state(static_cast<uint32_t>(in.words_per_state));
-  out->mutable_begin()->Assign(in.begin.begin(), in.begin.end());
-  out->mutable_action()->Assign(in.action.begin(), in.action.end());
-  out->clear_bits();
+  const uint32_t shift = static_cast<uint32_t>(out->action_size());
+  if (out->begin_size() == 0) out->add_begin(0);
+  for (size_t i = 1; i < in.begin.size(); ++i) out->add_begin(shift + in.begin[i]);
+  out->mutable_action()->Add(in.action.begin(), in.action.end());
   AppendBits(in.bits, out->mutable_bits());
-  out->mutable_snapshots()->Assign(in.snapshots.begin(), in.snapshots.end());
+  // All successors have a snapshot or none does.
+  if (!in.snapshots.empty()) {
+    while (out->snapshots_size() < static_cast<int>(shift)) out->add_snapshots();
+    for (const std::string& s : in.snapshots) out->add_snapshots(s);
+  } else if (out->snapshots_size() != 0) {
+    while (out->snapshots_size() < out->action_size()) out->add_snapshots();
+  }
 }
 
 absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, size_t words_per_state,
@@ -440,6 +452,12 @@ void ToProto(const PlanRequest& in, const Budget& budget, v1::PlanRequest* out) 
 }
 
 absl::StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in) {
+  const size_t spec_bytes =
+      in.domain_pddl().size() + in.problem_pddl().size() + in.world_options_json().size();
+  if (spec_bytes > kMaxSpecBytes) {
+    return absl::ResourceExhaustedError(absl::StrCat("the request's PDDL and options of ", spec_bytes,
+                                                     " bytes exceed the limit of ", kMaxSpecBytes));
+  }
   PlanRequest out;
   out.world = in.world().empty() ? "pddl" : in.world();
   out.world_options_json = in.world_options_json();

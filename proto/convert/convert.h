@@ -81,6 +81,9 @@ absl::StatusOr<TaskInfo> FromProto(const v1::TaskInfo& in);
 
 // --- Successors. ---
 void ToProto(const ExpandResult& in, v1::ExpandResponse* out);
+// Appends `in`'s parents after those already in `out` (whose words_per_state must match): how
+// the simulator builds a reply chunk by chunk, checking its size as it grows.
+void AppendToProto(const ExpandResult& in, v1::ExpandResponse* out);
 // Checks that offsets, action ids (< num_actions), bits and snapshots are consistent with
 // `num_parents` parents of `words_per_state` words. Clears `out` first.
 absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, size_t words_per_state,
@@ -109,7 +112,8 @@ GroundingUsage FromProto(const v1::GroundingUsage& in);
 // --- Planning. ---
 // The request's budget is not part of core's PlanRequest (it goes into SearchControl).
 void ToProto(const PlanRequest& in, const Budget& budget, v1::PlanRequest* out);
-// INVALID_ARGUMENT for a request without a start.
+// INVALID_ARGUMENT for a request without a start; RESOURCE_EXHAUSTED for PDDL and options over
+// kMaxSpecBytes together.
 absl::StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in);
 void ToProto(const PlanResult& in, v1::PlanResponse* out);
 absl::StatusOr<PlanResult> FromProto(const v1::PlanResponse& in);

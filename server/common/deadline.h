@@ -1,5 +1,6 @@
 // The bridge from a call's gRPC deadline (system clock) to core's Deadline (steady clock), so
-// child calls and searches see the time the client left them.
+// child calls and searches see the time the client left them; and from the call's cancellation
+// to core's StopToken.
 #ifndef SYMBOLIZER_SERVER_COMMON_DEADLINE_H_
 #define SYMBOLIZER_SERVER_COMMON_DEADLINE_H_
 
@@ -7,6 +8,7 @@
 
 #include "core/util/deadline.h"
 #include "grpcpp/server_context.h"
+#include "server/common/rpc_observer.h"
 
 namespace symbolizer::server {
 
@@ -16,6 +18,14 @@ inline Deadline DeadlineFromContext(const grpc::ServerContextBase& context) {
   const auto left = at - std::chrono::system_clock::now();
   return Deadline::At(Deadline::Clock::now() +
                       std::chrono::duration_cast<Deadline::Clock::duration>(left));
+}
+
+// The call's stop token: its deadline, and cancellation once the client cancels, the deadline
+// passes, or a shutdown drains the calls its grace period did not let finish (shutdown.h).
+inline StopToken StopTokenFromContext(const grpc::ServerContextBase& context) {
+  return StopToken{DeadlineFromContext(context), [&context] {
+                     return context.IsCancelled() || LiveCalls::Draining(context);
+                   }};
 }
 
 }  // namespace symbolizer::server

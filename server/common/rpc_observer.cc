@@ -1,5 +1,6 @@
 #include "server/common/rpc_observer.h"
 
+#include <chrono>
 #include <cstdio>
 #include <utility>
 
@@ -7,9 +8,11 @@
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "google/protobuf/descriptor.h"
 #include "nlohmann/json.hpp"
 #include "server/common/metrics.h"
 
@@ -31,14 +34,24 @@ std::pair<absl::string_view, absl::string_view> SplitMethod(absl::string_view fu
   return {full.substr(0, slash), full.substr(slash + 1)};
 }
 
+// gRPC answers a request it cannot parse with an empty message: INTERNAL from synchronous
+// handlers, UNIMPLEMENTED from callback ones. Our handlers always say why they fail.
+bool IsUnparsedRequest(const grpc::Status& status) {
+  return status.error_message().empty() &&
+         (status.error_code() == grpc::StatusCode::INTERNAL ||
+          status.error_code() == grpc::StatusCode::UNIMPLEMENTED);
+}
+
 class RpcObserver final : public grpc::experimental::Interceptor {
  public:
-  RpcObserver(grpc::experimental::ServerRpcInfo* info, const RpcLogSink* log)
-      : info_(info), full_method_(info->method()), log_(log), start_(absl::Now()) {}
+  RpcObserver(grpc::experimental::ServerRpcInfo* info, const RpcLogSink* log, LiveCalls* live)
+      : info_(info), full_method_(info->method()), log_(log), live_(live), start_(absl::Now()) {
+    if (live_ != nullptr) live_->Add(info_->server_context());
+  }
 
   // A call that ends without sending a status of its own was cancelled (client gone, deadline).
   ~RpcObserver() override {
-    if (!finished_) Finish(grpc::StatusCode::CANCELLED, "");
+    if (!finished_) Finish(CancelledCode(), "");
   }
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
@@ -62,26 +75,50 @@ class RpcObserver final : public grpc::experimental::Interceptor {
     }
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)) {
       // Recorded before the status leaves, so a client that has its reply sees it counted.
-      const grpc::Status status = methods->GetSendStatus();
+      grpc::Status status = methods->GetSendStatus();
+      if (IsUnparsedRequest(status) && MethodLabels(full_method_).first != "unknown") {
+        status = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                              absl::StrCat("the request is not a valid ", full_method_,
+                                           " message (malformed protobuf, or a string field that "
+                                           "is not UTF-8)"));
+        methods->ModifySendStatus(status);
+      }
+      if (info_->server_context()->IsCancelled()) {
+        // Cancelled first (by the client, its deadline or a shutdown): the client got
+        // DEADLINE_EXCEEDED or CANCELLED, never the handler's status.
+        status = grpc::Status(CancelledCode(),
+                              absl::StrCat("cancelled before the handler answered ",
+                                           absl::StatusCodeToString(static_cast<absl::StatusCode>(
+                                               status.error_code()))));
+      }
       Finish(status.error_code(), status.error_message());
     }
     methods->Proceed();
   }
 
  private:
+  // What the client of a cancelled call saw.
+  grpc::StatusCode CancelledCode() const {
+    return info_->server_context()->deadline() <= std::chrono::system_clock::now()
+               ? grpc::StatusCode::DEADLINE_EXCEEDED
+               : grpc::StatusCode::CANCELLED;
+  }
+
   void Finish(grpc::StatusCode status_code, const std::string& message) {
     finished_ = true;
+    if (live_ != nullptr) live_->Remove(info_->server_context());
     const double seconds = absl::ToDoubleSeconds(absl::Now() - start_);
     const std::string code = absl::StatusCodeToString(static_cast<absl::StatusCode>(status_code));
+    const auto [label_service, label_method] = MethodLabels(full_method_);
+    Metrics::Get().RecordRpc(label_service, label_method, code, seconds);
     const auto [service, method] = SplitMethod(full_method_);
-    Metrics::Get().RecordRpc(service, method, code, seconds);
     if (log_ == nullptr || !*log_) return;
     // Probes poll the health service every few seconds; only their failures are news.
     if (service == "grpc.health.v1.Health" && status_code == grpc::StatusCode::OK) return;
     nlohmann::json line = {
         {"time", absl::FormatTime("%Y-%m-%dT%H:%M:%E6SZ", start_, absl::UTCTimeZone())},
-        {"service", std::string(service)},
-        {"method", std::string(method)},
+        {"service", std::string(service.substr(0, 128))},
+        {"method", std::string(method.substr(0, 128))},
         {"request_id", request_id_},
         {"peer", peer_},
         {"code", code},
@@ -94,6 +131,7 @@ class RpcObserver final : public grpc::experimental::Interceptor {
   grpc::experimental::ServerRpcInfo* info_;
   const std::string full_method_;  // "/package.Service/Method"
   const RpcLogSink* log_;
+  LiveCalls* const live_;
   const absl::Time start_;
   std::string id_key_;
   std::string request_id_;
@@ -103,14 +141,16 @@ class RpcObserver final : public grpc::experimental::Interceptor {
 
 class RpcObserverFactory final : public grpc::experimental::ServerInterceptorFactoryInterface {
  public:
-  explicit RpcObserverFactory(RpcLogSink log) : log_(std::move(log)) {}
+  RpcObserverFactory(RpcLogSink log, std::shared_ptr<LiveCalls> live)
+      : log_(std::move(log)), live_(std::move(live)) {}
   grpc::experimental::Interceptor* CreateServerInterceptor(
       grpc::experimental::ServerRpcInfo* info) override {
-    return new RpcObserver(info, &log_);
+    return new RpcObserver(info, &log_, live_.get());
   }
 
  private:
   const RpcLogSink log_;
+  const std::shared_ptr<LiveCalls> live_;
 };
 
 }  // namespace
@@ -124,8 +164,67 @@ RpcLogSink StderrRpcLog() {
 }
 
 std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeRpcObserverFactory(
-    RpcLogSink log) {
-  return std::make_unique<RpcObserverFactory>(std::move(log));
+    RpcLogSink log, std::shared_ptr<LiveCalls> live) {
+  return std::make_unique<RpcObserverFactory>(std::move(log), std::move(live));
+}
+
+namespace {
+
+// The calls some server's shutdown has drained, over every server of the process.
+struct DrainedCalls {
+  absl::Mutex mu;
+  absl::flat_hash_set<const grpc::ServerContextBase*> calls ABSL_GUARDED_BY(mu);
+};
+DrainedCalls& Drained() {
+  static DrainedCalls* drained = new DrainedCalls;
+  return *drained;
+}
+
+}  // namespace
+
+void LiveCalls::Add(grpc::ServerContextBase* call) {
+  absl::MutexLock lock(&mu_);
+  calls_.insert(call);
+}
+
+void LiveCalls::Remove(grpc::ServerContextBase* call) {
+  {
+    absl::MutexLock lock(&mu_);
+    calls_.erase(call);
+  }
+  absl::MutexLock lock(&Drained().mu);
+  Drained().calls.erase(call);
+}
+
+size_t LiveCalls::Drain() {
+  absl::MutexLock lock(&mu_);
+  absl::MutexLock drained_lock(&Drained().mu);
+  Drained().calls.insert(calls_.begin(), calls_.end());
+  return calls_.size();
+}
+
+size_t LiveCalls::CancelAll() {
+  absl::MutexLock lock(&mu_);
+  for (grpc::ServerContextBase* call : calls_) call->TryCancel();
+  return calls_.size();
+}
+
+bool LiveCalls::Draining(const grpc::ServerContextBase& call) {
+  absl::MutexLock lock(&Drained().mu);
+  return Drained().calls.contains(&call);
+}
+
+std::pair<std::string, std::string> MethodLabels(absl::string_view full_method) {
+  const auto [service, method] = SplitMethod(full_method);
+  const bool health = service == "grpc.health.v1.Health" && (method == "Check" || method == "Watch");
+  const google::protobuf::ServiceDescriptor* descriptor =
+      health ? nullptr
+             : google::protobuf::DescriptorPool::generated_pool()->FindServiceByName(
+                   std::string(service));
+  if (health || (descriptor != nullptr && descriptor->FindMethodByName(std::string(method)))) {
+    return {std::string(service), std::string(method)};
+  }
+  return {"unknown", "unknown"};
 }
 
 std::string RequestIdOf(const grpc::ServerContextBase& context) {

@@ -11,6 +11,7 @@
 #include "grpcpp/health_check_service_interface.h"
 #include "prometheus/exposer.h"
 #include "server/common/metrics.h"
+#include "server/common/shutdown.h"
 
 namespace symbolizer::server {
 
@@ -55,7 +56,7 @@ absl::Status ServerRunner::Start() {
   for (auto& [service, name] : services_) builder.RegisterService(service);
   if (options_.observe_rpcs) {
     std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> observers;
-    observers.push_back(MakeRpcObserverFactory(options_.rpc_log));
+    observers.push_back(MakeRpcObserverFactory(options_.rpc_log, live_calls_));
     builder.experimental().SetInterceptorCreators(std::move(observers));
   }
   server_ = builder.BuildAndStart();
@@ -89,8 +90,7 @@ void ServerRunner::Shutdown() {
   if (server_ == nullptr || shut_down_) return;
   shut_down_ = true;
   SetServing(false);
-  auto grace = std::chrono::system_clock::now() + absl::ToChronoNanoseconds(options_.shutdown_grace);
-  server_->Shutdown(grace);
+  ShutdownWithinGrace(*server_, live_calls_.get(), options_.shutdown_grace);
 }
 
 void ServerRunner::Wait() {

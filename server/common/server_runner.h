@@ -83,6 +83,8 @@ class ServerRunner {
   std::unique_ptr<prometheus::Exposer> exposer_;
   int metrics_port_ = 0;
   std::unique_ptr<grpc::Server> server_;
+  // Calls in flight, which a shutdown cancels when its grace is nearly over (shutdown.h).
+  std::shared_ptr<LiveCalls> live_calls_ = std::make_shared<LiveCalls>();
   int port_ = 0;
   bool shut_down_ = false;
 };

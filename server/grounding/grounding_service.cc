@@ -1,5 +1,6 @@
 #include "server/grounding/grounding_service.h"
 
+#include "absl/strings/str_cat.h"
 #include "proto/convert/convert.h"
 #include "server/common/deadline.h"
 #include "server/common/metrics.h"
@@ -16,6 +17,25 @@ absl::Status CheckObservation(const v1::Observation& observation) {
     return absl::InvalidArgumentError("observation image has no MIME type");
   }
   return absl::OkStatus();
+}
+
+// One validation for every input path: what the PDDL parser rejects in a domain or a problem's
+// objects (cyclic or unknown types, duplicates), a grounding request is rejected for too.
+absl::StatusOr<Vocabulary> VocabularyOf(const v1::Vocabulary& wire) {
+  Vocabulary vocabulary = convert::FromProto(wire);
+  if (absl::Status ok = vocabulary.Validate(); !ok.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("vocabulary: ", ok.message()));
+  }
+  return vocabulary;
+}
+
+absl::StatusOr<std::vector<Object>> ObjectsOf(
+    const Vocabulary& vocabulary, const google::protobuf::RepeatedPtrField<v1::Object>& wire) {
+  std::vector<Object> objects = convert::ObjectsFromProto(wire);
+  if (absl::Status ok = vocabulary.ValidateObjects(objects); !ok.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("objects: ", ok.message()));
+  }
+  return objects;
 }
 
 // What every RPC does with the backend's answer: the error as a gRPC status, or the usage
@@ -37,8 +57,9 @@ grpc::Status GroundingServiceImpl::GroundObjects(grpc::ServerContext* context,
                                                  const v1::GroundObjectsRequest* request,
                                                  v1::GroundObjectsResponse* response) {
   if (absl::Status ok = CheckObservation(request->observation()); !ok.ok()) return ToGrpcStatus(ok);
-  return Answer(grounder_.GroundObjects(convert::FromProto(request->vocabulary()),
-                                        convert::FromProto(request->observation()),
+  absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
+  if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
+  return Answer(grounder_.GroundObjects(*vocabulary, convert::FromProto(request->observation()),
                                         DeadlineFromContext(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.objects, response->mutable_objects());
@@ -49,10 +70,12 @@ grpc::Status GroundingServiceImpl::GroundPredicates(grpc::ServerContext* context
                                                     const v1::GroundPredicatesRequest* request,
                                                     v1::GroundPredicatesResponse* response) {
   if (absl::Status ok = CheckObservation(request->observation()); !ok.ok()) return ToGrpcStatus(ok);
-  return Answer(grounder_.GroundAtoms(convert::FromProto(request->vocabulary()),
-                                      convert::FromProto(request->observation()),
-                                      convert::ObjectsFromProto(request->objects()),
-                                      DeadlineFromContext(*context)),
+  absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
+  if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
+  absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
+  if (!objects.ok()) return ToGrpcStatus(objects.status());
+  return Answer(grounder_.GroundAtoms(*vocabulary, convert::FromProto(request->observation()),
+                                      *objects, DeadlineFromContext(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.atoms, response->mutable_atoms());
                 });
@@ -62,8 +85,9 @@ grpc::Status GroundingServiceImpl::GroundState(grpc::ServerContext* context,
                                                const v1::GroundStateRequest* request,
                                                v1::GroundStateResponse* response) {
   if (absl::Status ok = CheckObservation(request->observation()); !ok.ok()) return ToGrpcStatus(ok);
-  return Answer(grounder_.GroundState(convert::FromProto(request->vocabulary()),
-                                      convert::FromProto(request->observation()),
+  absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
+  if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
+  return Answer(grounder_.GroundState(*vocabulary, convert::FromProto(request->observation()),
                                       DeadlineFromContext(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.objects, response->mutable_objects());
@@ -74,10 +98,13 @@ grpc::Status GroundingServiceImpl::GroundState(grpc::ServerContext* context,
 grpc::Status GroundingServiceImpl::GroundGoal(grpc::ServerContext* context,
                                               const v1::GroundGoalRequest* request,
                                               v1::GroundGoalResponse* response) {
-  return Answer(grounder_.GroundGoal(
-                    convert::FromProto(request->vocabulary()),
-                    convert::ObjectsFromProto(request->objects()), request->goal_text(),
-                    convert::FromProto(request->observation()), DeadlineFromContext(*context)),
+  absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
+  if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
+  absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
+  if (!objects.ok()) return ToGrpcStatus(objects.status());
+  return Answer(grounder_.GroundGoal(*vocabulary, *objects, request->goal_text(),
+                                     convert::FromProto(request->observation()),
+                                     DeadlineFromContext(*context)),
                 response, [response](const GroundedGoal& goal) {
                   convert::ToProtoList(goal.literals, response->mutable_literals());
                 });
@@ -89,8 +116,11 @@ grpc::Status GroundingServiceImpl::PredictSuccessor(grpc::ServerContext* context
   if (request->action().name().empty()) {
     return ToGrpcStatus(absl::InvalidArgumentError("predict-successor request has no action"));
   }
-  return Answer(grounder_.PredictSuccessor(convert::FromProto(request->vocabulary()),
-                                           convert::ObjectsFromProto(request->objects()),
+  absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
+  if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
+  absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
+  if (!objects.ok()) return ToGrpcStatus(objects.status());
+  return Answer(grounder_.PredictSuccessor(*vocabulary, *objects,
                                            convert::AtomsFromProto(request->atoms()),
                                            convert::FromProto(request->action()),
                                            DeadlineFromContext(*context)),

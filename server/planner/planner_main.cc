@@ -23,9 +23,9 @@ ABSL_FLAG(int, max_concurrent_plans, 4, "plans that run at once");
 ABSL_FLAG(int, max_queued_plans, 16, "plans that may wait; more get RESOURCE_EXHAUSTED");
 ABSL_FLAG(int, expand_batch, 64, "states a search expands per step (split over the replicas)");
 ABSL_FLAG(int, expand_in_flight, 4, "sub-batches of one Expand step in flight at once");
-ABSL_FLAG(double, sim_attempt_timeout, 0,
-          "seconds one simulator call may take before it is retried on another replica; 0: only "
-          "the plan's deadline");
+ABSL_FLAG(double, sim_attempt_timeout, 5,
+          "seconds one simulator call (Expand, Step, Render) may take before it is retried on "
+          "another replica; 0: only the plan's deadline");
 // How the planner connects to the grounder and the simulators (its own --tls_* flags are about
 // the port it serves).
 ABSL_FLAG(std::string, upstream_tls_ca, "",
@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
   client::RemoteSimulatorOptions remote;
   remote.batch_size = static_cast<size_t>(std::max(1, absl::GetFlag(FLAGS_expand_batch)));
   remote.max_in_flight = static_cast<size_t>(std::max(1, absl::GetFlag(FLAGS_expand_in_flight)));
-  if (const double t = absl::GetFlag(FLAGS_sim_attempt_timeout); t > 0) {
-    remote.attempt_timeout = absl::Seconds(t);
-  }
+  const double attempt_seconds = absl::GetFlag(FLAGS_sim_attempt_timeout);
+  remote.attempt_timeout =
+      attempt_seconds > 0 ? absl::Seconds(attempt_seconds) : absl::InfiniteDuration();
   absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> simulator =
       client::RemoteSimulator::Connect(absl::GetFlag(FLAGS_sim), remote);
   if (!simulator.ok()) {

@@ -1,5 +1,6 @@
 #include "server/simulator/simulator_service.h"
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -13,31 +14,39 @@
 namespace symbolizer::server {
 namespace {
 
-// More parents than any sane batch; guards the allocation below against a hostile count.
-constexpr uint32_t kMaxExpandStates = 1u << 20;
+// States are expanded this many at a time: between chunks the reply's size and the call's
+// deadline are checked, so an oversized or abandoned batch stops early.
+constexpr size_t kExpandChunk = 64;
 
-absl::StatusOr<std::shared_ptr<const sim::WorldTask>> TaskOf(sim::Simulator& simulator,
-                                                             const v1::TaskSpec& spec) {
-  if (spec.world().empty()) return absl::InvalidArgumentError("task spec has no world");
-  return simulator.Task(convert::FromProto(spec));
+absl::Status OverLimit(absl::string_view what, size_t limit, absl::string_view flag) {
+  return absl::ResourceExhaustedError(
+      absl::StrCat(what, " exceeds the limit of ", limit, " (--", flag, ")"));
 }
 
-absl::Status DoReset(sim::Simulator& simulator, const Deadline& deadline,
-                     const v1::ResetRequest& request, v1::ResetResponse& response) {
-  if (request.spec().world().empty()) return absl::InvalidArgumentError("task spec has no world");
-  SYM_ASSIGN_OR_RETURN(ResetResult result,
-                       simulator.Reset(convert::FromProto(request.spec()), request.render(),
-                                       deadline));
-  convert::ToProto(result.info, response.mutable_info());
-  if (result.observation) convert::ToProto(*result.observation, response.mutable_observation());
+// Bits beyond the last atom (the last word's padding) must be zero: a state with them set is not
+// a state of this task, and it would hash and compare unlike the same state without them.
+absl::Status CheckPadding(absl::Span<const uint64_t> bits, size_t num_atoms,
+                          absl::string_view what) {
+  if (num_atoms % 64 == 0 || bits.empty()) return absl::OkStatus();
+  const uint64_t padding = ~uint64_t{0} << (num_atoms % 64);
+  if ((bits.back() & padding) != 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        what, " sets bits beyond the task's ", num_atoms, " atoms (the last word's padding)"));
+  }
   return absl::OkStatus();
+}
+
+// A state of `info`'s task from the wire: size and padding checked.
+absl::StatusOr<State> StateOf(const v1::State& wire, const TaskInfo& info) {
+  SYM_ASSIGN_OR_RETURN(State state, convert::FromProto(wire, info.words_per_state(), &info));
+  SYM_RETURN_IF_ERROR(CheckPadding(state.bits, info.atoms.size(), "state"));
+  return state;
 }
 
 absl::Status DoStep(const sim::WorldTask& task, const v1::StepRequest& request,
                     v1::StepResponse& response) {
   const TaskInfo& info = task.info();
-  SYM_ASSIGN_OR_RETURN(State state,
-                       convert::FromProto(request.state(), info.words_per_state(), &info));
+  SYM_ASSIGN_OR_RETURN(State state, StateOf(request.state(), info));
   ActionId action = 0;
   switch (request.action_ref_case()) {
     case v1::StepRequest::kActionId:
@@ -66,13 +75,21 @@ absl::Status DoStep(const sim::WorldTask& task, const v1::StepRequest& request,
   return absl::OkStatus();
 }
 
+// Bytes the reply has so far: bits and snapshots, plus at most 5 bytes per varint.
+size_t ReplyBytes(const v1::ExpandResponse& response, size_t snapshot_bytes) {
+  return response.bits().size() + snapshot_bytes +
+         5 * static_cast<size_t>(response.action_size() + response.begin_size());
+}
+
 absl::Status DoExpand(const sim::WorldTask& task, const v1::ExpandRequest& request,
+                      const SimulatorLimits& limits, const StopToken& stop,
                       v1::ExpandResponse& response) {
-  const size_t words = task.info().words_per_state();
+  const TaskInfo& info = task.info();
+  const size_t words = info.words_per_state();
   const uint32_t n = request.num_states();
-  if (n > kMaxExpandStates) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("expand batch of ", n, " states exceeds the limit of ", kMaxExpandStates));
+  if (n > limits.max_expand_states) {
+    return OverLimit(absl::StrCat("an expand batch of ", n, " states"), limits.max_expand_states,
+                     "max_expand_states");
   }
   if (request.snapshots_size() != 0 && static_cast<uint32_t>(request.snapshots_size()) != n) {
     return absl::InvalidArgumentError(absl::StrCat("expand request has ", request.snapshots_size(),
@@ -83,25 +100,43 @@ absl::Status DoExpand(const sim::WorldTask& task, const v1::ExpandRequest& reque
   std::vector<StateView> views;
   views.reserve(n);
   for (uint32_t i = 0; i < n; ++i) {
-    views.push_back(StateView{
-        absl::Span<const uint64_t>(bits.data() + size_t{i} * words, words),
-        request.snapshots_size() == 0 ? absl::string_view() : absl::string_view(request.snapshots(i))});
+    const absl::Span<const uint64_t> state(bits.data() + size_t{i} * words, words);
+    SYM_RETURN_IF_ERROR(CheckPadding(state, info.atoms.size(), absl::StrCat("expand state ", i)));
+    views.push_back(StateView{state, request.snapshots_size() == 0
+                                         ? absl::string_view()
+                                         : absl::string_view(request.snapshots(i))});
   }
-  ExpandResult result;
-  result.Clear(words);
-  SYM_RETURN_IF_ERROR(task.Expand(views, result));
-  Metrics::Get().RecordExpand(n, static_cast<int64_t>(result.num_successors()));
-  convert::ToProto(result, &response);
+  response.Clear();
+  response.set_words_per_state(static_cast<uint32_t>(words));
+  response.add_begin(0);
+  ExpandResult chunk;
+  size_t snapshot_bytes = 0;
+  for (size_t first = 0; first < n; first += kExpandChunk) {
+    SYM_RETURN_IF_ERROR(stop.Check("expanding"));
+    const size_t count = std::min<size_t>(kExpandChunk, n - first);
+    chunk.Clear(words);
+    SYM_RETURN_IF_ERROR(task.Expand(absl::MakeConstSpan(views).subspan(first, count), chunk));
+    convert::AppendToProto(chunk, &response);
+    for (const std::string& snapshot : chunk.snapshots) snapshot_bytes += snapshot.size();
+    const size_t successors = static_cast<size_t>(response.action_size());
+    const std::string so_far = absl::StrCat(" (after ", first + count, " of ", n, " states)");
+    if (successors > limits.max_expand_successors) {
+      return OverLimit(absl::StrCat("the reply's ", successors, " successors", so_far),
+                       limits.max_expand_successors, "max_expand_successors");
+    }
+    if (const size_t bytes = ReplyBytes(response, snapshot_bytes);
+        bytes > limits.max_expand_reply_bytes) {
+      return OverLimit(absl::StrCat("the reply's ", bytes, " bytes", so_far),
+                       limits.max_expand_reply_bytes, "max_expand_reply_bytes");
+    }
+  }
+  Metrics::Get().RecordExpand(n, response.action_size());
   return absl::OkStatus();
 }
 
-absl::Status DoRender(sim::Simulator& simulator, const v1::RenderRequest& request,
+absl::Status DoRender(const sim::WorldTask& task, const v1::RenderRequest& request,
                       v1::RenderResponse& response) {
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const sim::WorldTask> task,
-                       TaskOf(simulator, request.spec()));
-  const TaskInfo& info = task->info();
-  SYM_ASSIGN_OR_RETURN(State state,
-                       convert::FromProto(request.state(), info.words_per_state(), &info));
+  SYM_ASSIGN_OR_RETURN(State state, StateOf(request.state(), task.info()));
   sim::RenderOptions options;
   options.width = request.options().width();
   options.height = request.options().height();
@@ -113,20 +148,16 @@ absl::Status DoRender(sim::Simulator& simulator, const v1::RenderRequest& reques
     return absl::InvalidArgumentError(
         absl::StrCat("render format '", options.format, "' is not png or jpeg"));
   }
-  SYM_ASSIGN_OR_RETURN(Observation observation, task->Render(state.view(), options));
+  SYM_ASSIGN_OR_RETURN(Observation observation, task.Render(state.view(), options));
   convert::ToProto(observation, response.mutable_observation());
   return absl::OkStatus();
 }
 
-absl::Status DoGroundTruth(sim::Simulator& simulator, const v1::GroundTruthRequest& request,
+absl::Status DoGroundTruth(const sim::WorldTask& task, const v1::GroundTruthRequest& request,
                            v1::GroundTruthResponse& response) {
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const sim::WorldTask> task,
-                       TaskOf(simulator, request.spec()));
-  const TaskInfo& info = task->info();
-  SYM_ASSIGN_OR_RETURN(State state,
-                       convert::FromProto(request.state(), info.words_per_state(), &info));
-  convert::ToProtoList(info.objects, response.mutable_objects());
-  convert::ToProtoList(task->GroundTruth(state.view()), response.mutable_atoms());
+  SYM_ASSIGN_OR_RETURN(State state, StateOf(request.state(), task.info()));
+  convert::ToProtoList(task.info().objects, response.mutable_objects());
+  convert::ToProtoList(task.GroundTruth(state.view()), response.mutable_atoms());
   return absl::OkStatus();
 }
 
@@ -145,13 +176,20 @@ grpc::Status SimulatorServiceImpl::ListWorlds(grpc::ServerContext*, const v1::Li
 grpc::Status SimulatorServiceImpl::Reset(grpc::ServerContext* context,
                                          const v1::ResetRequest* request,
                                          v1::ResetResponse* response) {
-  return ToGrpcStatus(DoReset(simulator_, DeadlineFromContext(*context), *request, *response));
+  if (absl::Status ok = CheckSpec(request->spec()); !ok.ok()) return ToGrpcStatus(ok);
+  absl::StatusOr<ResetResult> result = simulator_.Reset(
+      convert::FromProto(request->spec()), request->render(), StopTokenFromContext(*context));
+  if (!result.ok()) return ToGrpcStatus(result.status());
+  convert::ToProto(result->info, response->mutable_info());
+  if (result->observation) convert::ToProto(*result->observation, response->mutable_observation());
+  return grpc::Status::OK;
 }
 
-grpc::Status SimulatorServiceImpl::Step(grpc::ServerContext*, const v1::StepRequest* request,
+grpc::Status SimulatorServiceImpl::Step(grpc::ServerContext* context,
+                                        const v1::StepRequest* request,
                                         v1::StepResponse* response) {
   absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
-      TaskFor(request->spec(), request->task_key());
+      TaskFor(request->spec(), request->task_key(), StopTokenFromContext(*context));
   if (!task.ok()) return ToGrpcStatus(task.status());
   return ToGrpcStatus(DoStep(**task, *request, *response));
 }
@@ -161,25 +199,43 @@ grpc::Status SimulatorServiceImpl::Expand(grpc::ServerContext* context,
                                           v1::ExpandResponse* response) {
   // A sub-batch whose caller has gone (cancelled, or failed over elsewhere) is not worth computing.
   if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "expand cancelled");
+  const StopToken stop = StopTokenFromContext(*context);
   absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
-      TaskFor(request->spec(), request->task_key());
+      TaskFor(request->spec(), request->task_key(), stop);
   if (!task.ok()) return ToGrpcStatus(task.status());
-  return ToGrpcStatus(DoExpand(**task, *request, *response));
+  return ToGrpcStatus(DoExpand(**task, *request, limits_, stop, *response));
+}
+
+absl::Status SimulatorServiceImpl::CheckSpec(const v1::TaskSpec& spec) const {
+  if (spec.world().empty()) return absl::InvalidArgumentError("task spec has no world");
+  const size_t bytes = spec.domain_pddl().size() + spec.problem_pddl().size() +
+                       spec.options_json().size();
+  if (bytes > limits_.max_spec_bytes) {
+    return OverLimit(absl::StrCat("a task spec of ", bytes, " bytes"), limits_.max_spec_bytes,
+                     "max_spec_bytes");
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::shared_ptr<const sim::WorldTask>> SimulatorServiceImpl::TaskOf(
+    const v1::TaskSpec& spec, const StopToken& stop) {
+  SYM_RETURN_IF_ERROR(CheckSpec(spec));
+  return simulator_.Task(convert::FromProto(spec), stop);
 }
 
 absl::StatusOr<std::shared_ptr<const sim::WorldTask>> SimulatorServiceImpl::TaskFor(
-    const v1::TaskSpec& spec, const std::string& task_key) {
+    const v1::TaskSpec& spec, const std::string& task_key, const StopToken& stop) {
   if (spec.world().empty()) {
     if (task_key.empty()) return absl::InvalidArgumentError("task spec has no world");
     if (std::shared_ptr<const sim::WorldTask> task = FindKey(task_key)) return task;
     return absl::FailedPreconditionError(
         "this simulator replica does not know the task key; resend the call with its spec");
   }
-  if (task_key.empty()) return TaskOf(simulator_, spec);
+  if (task_key.empty()) return TaskOf(spec, stop);
   if (convert::TaskKey(spec) != task_key) {
     return absl::InvalidArgumentError("task_key does not match the task spec");
   }
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const sim::WorldTask> task, TaskOf(simulator_, spec));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const sim::WorldTask> task, TaskOf(spec, stop));
   RememberKey(task_key, task);
   return task;
 }
@@ -209,15 +265,22 @@ void SimulatorServiceImpl::RememberKey(const std::string& key,
   }
 }
 
-grpc::Status SimulatorServiceImpl::Render(grpc::ServerContext*, const v1::RenderRequest* request,
+grpc::Status SimulatorServiceImpl::Render(grpc::ServerContext* context,
+                                          const v1::RenderRequest* request,
                                           v1::RenderResponse* response) {
-  return ToGrpcStatus(DoRender(simulator_, *request, *response));
+  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
+      TaskOf(request->spec(), StopTokenFromContext(*context));
+  if (!task.ok()) return ToGrpcStatus(task.status());
+  return ToGrpcStatus(DoRender(**task, *request, *response));
 }
 
-grpc::Status SimulatorServiceImpl::GroundTruth(grpc::ServerContext*,
+grpc::Status SimulatorServiceImpl::GroundTruth(grpc::ServerContext* context,
                                                const v1::GroundTruthRequest* request,
                                                v1::GroundTruthResponse* response) {
-  return ToGrpcStatus(DoGroundTruth(simulator_, *request, *response));
+  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
+      TaskOf(request->spec(), StopTokenFromContext(*context));
+  if (!task.ok()) return ToGrpcStatus(task.status());
+  return ToGrpcStatus(DoGroundTruth(**task, *request, *response));
 }
 
 }  // namespace symbolizer::server

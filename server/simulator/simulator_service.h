@@ -19,12 +19,29 @@ namespace symbolizer::server {
 
 inline constexpr char kSimulatorServiceName[] = "symbolizer.v1.SimulatorService";
 
+// What one call may ask of the service, checked before (or, for successors, while) the work is
+// done; a call beyond a limit fails with RESOURCE_EXHAUSTED naming the limit's flag. The task's
+// own size and compile time are bounded by sim::Simulator (TaskLimits, max_compile_time).
+struct SimulatorLimits {
+  // Parent states of one Expand call (--max_expand_states).
+  uint32_t max_expand_states = 65'536;
+  // Successors one Expand reply may carry (--max_expand_successors).
+  size_t max_expand_successors = 1'000'000;
+  // Bytes one Expand reply may have (--max_expand_reply_bytes).
+  size_t max_expand_reply_bytes = size_t{64} << 20;
+  // Bytes of a task spec's domain, problem and options together (--max_spec_bytes).
+  size_t max_spec_bytes = kMaxSpecBytes;
+};
+
 class SimulatorServiceImpl final : public v1::SimulatorService::Service {
  public:
   // Borrows `simulator`, which must outlive the service. Remembers the compiled tasks of up to
   // `key_capacity` task keys (least recently used out).
-  explicit SimulatorServiceImpl(sim::Simulator& simulator, size_t key_capacity = 64)
-      : simulator_(simulator), key_capacity_(key_capacity < 1 ? 1 : key_capacity) {}
+  explicit SimulatorServiceImpl(sim::Simulator& simulator, size_t key_capacity = 64,
+                                SimulatorLimits limits = {})
+      : simulator_(simulator),
+        key_capacity_(key_capacity < 1 ? 1 : key_capacity),
+        limits_(limits) {}
 
   grpc::Status ListWorlds(grpc::ServerContext* context, const v1::ListWorldsRequest* request,
                           v1::ListWorldsResponse* response) override;
@@ -43,14 +60,22 @@ class SimulatorServiceImpl final : public v1::SimulatorService::Service {
   // FAILED_PRECONDITION for a key this replica does not know and no spec, INVALID_ARGUMENT for a
   // key that does not match the spec or a request that names no task.
   absl::StatusOr<std::shared_ptr<const sim::WorldTask>> TaskFor(const v1::TaskSpec& spec,
-                                                               const std::string& task_key);
+                                                               const std::string& task_key,
+                                                               const StopToken& stop = {});
 
  private:
+  // INVALID_ARGUMENT without a world, RESOURCE_EXHAUSTED beyond max_spec_bytes.
+  absl::Status CheckSpec(const v1::TaskSpec& spec) const;
+  // The compiled task of `spec` (checked, compiled under `stop`).
+  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> TaskOf(const v1::TaskSpec& spec,
+                                                              const StopToken& stop);
+
   std::shared_ptr<const sim::WorldTask> FindKey(const std::string& key);
   void RememberKey(const std::string& key, std::shared_ptr<const sim::WorldTask> task);
 
   sim::Simulator& simulator_;
   const size_t key_capacity_;
+  const SimulatorLimits limits_;
   absl::Mutex mu_;
   // Most recently used first.
   std::list<std::pair<std::string, std::shared_ptr<const sim::WorldTask>>> keys_lru_

@@ -21,7 +21,9 @@ std::string BlockName(int i) {
 class BulletWorld final : public World {
  public:
   explicit BulletWorld(bool hanoi) : hanoi_(hanoi) {}
-  absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec) const override {
+  // Physics scenes are small and fixed in shape; the budget's deadline is checked by the caller.
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
+                                                             const CompileBudget&) const override {
     SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task,
                          hanoi_ ? CompileBulletHanoi(spec) : CompileBulletBlocks(spec));
     return std::shared_ptr<const WorldTask>(std::move(task));

@@ -661,7 +661,9 @@ std::string Problem(const std::string& name, const std::string& init, const std:
 
 class KitchenWorld final : public World {
  public:
-  absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec) const override {
+  // Physics scenes are small and fixed in shape; the budget's deadline is checked by the caller.
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
+                                                             const CompileBudget&) const override {
     SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task, CompileKitchen(spec));
     return std::shared_ptr<const WorldTask>(std::move(task));
   }

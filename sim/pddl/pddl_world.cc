@@ -31,12 +31,14 @@ absl::StatusOr<PddlWorldOptions> ParsePddlWorldOptions(absl::string_view options
   return options;
 }
 
-absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(const TaskSpec& spec) {
-  return Compile(spec, "domain", "problem");
+absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(const TaskSpec& spec,
+                                                                  const CompileBudget& budget) {
+  return Compile(spec, "domain", "problem", budget);
 }
 
 absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(
-    const TaskSpec& spec, absl::string_view domain_source, absl::string_view problem_source) {
+    const TaskSpec& spec, absl::string_view domain_source, absl::string_view problem_source,
+    const CompileBudget& budget) {
   if (spec.domain_pddl.empty()) {
     return absl::InvalidArgumentError("the pddl world needs a domain (domain_pddl is empty)");
   }
@@ -45,15 +47,18 @@ absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(
   }
   SYM_ASSIGN_OR_RETURN(PddlWorldOptions options, ParsePddlWorldOptions(spec.options_json));
   SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(spec.domain_pddl, domain_source));
-  SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
-                       pddl::ParseProblem(spec.problem_pddl, domain, problem_source));
-  return FromParsed(std::move(domain), std::move(problem), options);
+  SYM_ASSIGN_OR_RETURN(pddl::Problem problem, pddl::ParseProblem(spec.problem_pddl, domain,
+                                                                 problem_source, budget.stop));
+  return FromParsed(std::move(domain), std::move(problem), options, budget);
 }
 
 absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::FromParsed(
-    pddl::Domain domain, pddl::Problem problem, const PddlWorldOptions& options) {
+    pddl::Domain domain, pddl::Problem problem, const PddlWorldOptions& options,
+    const CompileBudget& budget) {
   pddl::GroundOptions ground_options;
   ground_options.all_type_consistent_atoms = options.all_atoms;
+  ground_options.limits = budget.limits;
+  ground_options.stop = budget.stop;
   SYM_ASSIGN_OR_RETURN(pddl::GroundedTask grounded, pddl::Ground(domain, problem, ground_options));
   absl::StatusOr<TaskInfo> info = pddl::MakeTaskInfo(domain, problem, grounded);
   if (!info.ok()) return absl::InvalidArgumentError(info.status().message());
@@ -145,8 +150,9 @@ absl::StatusOr<Observation> PddlTask::Render(StateView state, const RenderOption
   return obs;
 }
 
-absl::StatusOr<std::shared_ptr<const WorldTask>> PddlWorld::Compile(const TaskSpec& spec) const {
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> task, PddlTask::Compile(spec));
+absl::StatusOr<std::shared_ptr<const WorldTask>> PddlWorld::DoCompile(
+    const TaskSpec& spec, const CompileBudget& budget) const {
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> task, PddlTask::Compile(spec, budget));
   return std::shared_ptr<const WorldTask>(std::move(task));
 }
 

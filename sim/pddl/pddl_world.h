@@ -31,12 +31,16 @@ class PddlTask final : public WorldTask {  // immutable, thread-safe
  public:
   // Parses and grounds spec.domain_pddl / spec.problem_pddl. Errors name the sources "domain"
   // and "problem" (or the given ones, e.g. file paths) with line and column.
-  static absl::StatusOr<std::shared_ptr<const PddlTask>> Compile(const TaskSpec& spec);
+  // Parsing and grounding poll `budget.stop` and respect `budget.limits` (see World::Compile).
+  static absl::StatusOr<std::shared_ptr<const PddlTask>> Compile(const TaskSpec& spec,
+                                                                 const CompileBudget& budget = {});
   static absl::StatusOr<std::shared_ptr<const PddlTask>> Compile(
-      const TaskSpec& spec, absl::string_view domain_source, absl::string_view problem_source);
+      const TaskSpec& spec, absl::string_view domain_source, absl::string_view problem_source,
+      const CompileBudget& budget = {});
   // From an already parsed domain and problem (wrapping worlds that edit the problem first).
   static absl::StatusOr<std::shared_ptr<const PddlTask>> FromParsed(
-      pddl::Domain domain, pddl::Problem problem, const PddlWorldOptions& options = {});
+      pddl::Domain domain, pddl::Problem problem, const PddlWorldOptions& options = {},
+      const CompileBudget& budget = {});
 
   const pddl::Domain& domain() const { return domain_; }
   const pddl::Problem& problem() const { return problem_; }
@@ -85,8 +89,9 @@ class PddlTask final : public WorldTask {  // immutable, thread-safe
 
 // The "pddl" world: compiles any spec with a domain and a problem.
 class PddlWorld final : public World {
- public:
-  absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec) const override;
+ private:
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
+      const TaskSpec& spec, const CompileBudget& budget) const override;
 };
 
 // Small inline example tasks: a 4-block blocksworld, a 3-disk hanoi, a 3-block ViPlan-style

@@ -118,14 +118,15 @@ TaskSpec Spec(SpriteKind kind, std::string problem) {
 
 }  // namespace
 
-absl::StatusOr<std::shared_ptr<const WorldTask>> SpriteWorld::Compile(const TaskSpec& spec) const {
+absl::StatusOr<std::shared_ptr<const WorldTask>> SpriteWorld::DoCompile(
+    const TaskSpec& spec, const CompileBudget& budget) const {
   TaskSpec pddl_spec = spec;
   if (pddl_spec.domain_pddl.empty()) {
     pddl_spec.domain_pddl =
         std::string(kind_ == SpriteKind::kBlocks ? sprite::PddlgymBlocksDomain()
                                                  : sprite::PddlgymHanoiDomain());
   }
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl, PddlTask::Compile(pddl_spec));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl, PddlTask::Compile(pddl_spec, budget));
   SYM_RETURN_IF_ERROR(CheckRenderable(kind_, pddl->info().vocabulary));
   return std::make_shared<const SpriteTask>(kind_, std::move(pddl));
 }

@@ -18,7 +18,8 @@ enum class SpriteKind { kBlocks, kHanoi, kHanoiColor };
 class SpriteWorld final : public World {
  public:
   explicit SpriteWorld(SpriteKind kind) : kind_(kind) {}
-  absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec) const override;
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
+      const TaskSpec& spec, const CompileBudget& budget) const override;
 
  private:
   SpriteKind kind_;

@@ -109,12 +109,12 @@ absl::Status NeedPredicate(const Vocabulary& v, absl::string_view world, absl::s
 
 }  // namespace
 
-absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanBlocksWorld::Compile(
-    const TaskSpec& spec) const {
+absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanBlocksWorld::DoCompile(
+    const TaskSpec& spec, const CompileBudget& budget) const {
   TaskSpec pddl_spec = spec;
   if (pddl_spec.domain_pddl.empty())
     pddl_spec.domain_pddl = std::string(viplan::ViplanBlocksDomain());
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl, PddlTask::Compile(pddl_spec));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl, PddlTask::Compile(pddl_spec, budget));
   const Vocabulary& v = pddl->info().vocabulary;
   SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-blocks", "on", 2));
   SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-blocks", "incolumn", 2));
@@ -124,8 +124,8 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanBlocksWorld::Compile(
   return std::make_shared<const ColumnsTask>(std::move(pddl));
 }
 
-absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanHouseholdWorld::Compile(
-    const TaskSpec& spec) const {
+absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanHouseholdWorld::DoCompile(
+    const TaskSpec& spec, const CompileBudget& budget) const {
   uint64_t seed = 0;
   PddlWorldOptions options;
   if (!spec.options_json.empty()) {
@@ -149,7 +149,7 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanHouseholdWorld::Compile(
       spec.domain_pddl.empty() ? std::string(viplan::ViplanHouseholdDomain()) : spec.domain_pddl;
   SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
   SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
-                       pddl::ParseProblem(spec.problem_pddl, domain, "problem"));
+                       pddl::ParseProblem(spec.problem_pddl, domain, "problem", budget.stop));
   const Vocabulary v = domain.vocabulary();
   for (const auto& [name, arity] : std::vector<std::pair<const char*, size_t>>{
            {"reachable", 1}, {"holding", 1}, {"open", 1}, {"inside", 2}, {"ontop", 2}}) {
@@ -157,7 +157,7 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanHouseholdWorld::Compile(
   }
   viplan::CompleteHouseholdInit(domain, seed, problem);
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl,
-                       PddlTask::FromParsed(std::move(domain), std::move(problem), options));
+                       PddlTask::FromParsed(std::move(domain), std::move(problem), options, budget));
   return std::make_shared<const HouseholdTask>(std::move(pddl));
 }
 

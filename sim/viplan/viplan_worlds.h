@@ -17,14 +17,16 @@ namespace symbolizer::sim {
 
 class ViplanBlocksWorld final : public World {
  public:
-  absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec) const override;
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
+      const TaskSpec& spec, const CompileBudget& budget) const override;
 };
 
 // Options (TaskSpec::options_json): {"seed": <unsigned>, default 0, for the scene generator;
 // "all_atoms": <bool>, as for world "pddl"}.
 class ViplanHouseholdWorld final : public World {
  public:
-  absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec) const override;
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
+      const TaskSpec& spec, const CompileBudget& budget) const override;
 };
 
 // The simple splits: ViPlan Blocksworld simple_problem_0..24 and the 5 household tasks.

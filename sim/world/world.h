@@ -16,6 +16,7 @@
 #include "core/successor/successor_generator.h"
 #include "core/task/observation.h"
 #include "core/task/task.h"
+#include "core/util/deadline.h"
 
 namespace symbolizer::sim {
 
@@ -42,12 +43,27 @@ class WorldTask {
   virtual absl::StatusOr<Observation> Render(StateView state, const RenderOptions& options) const = 0;
 };
 
+// What one compilation may cost: the call's stop token (deadline, cancellation), polled while
+// parsing and grounding, and the size limits of the compiled task.
+struct CompileBudget {
+  StopToken stop;
+  TaskLimits limits;
+};
+
 class World {
  public:
   virtual ~World() = default;
   // INVALID_ARGUMENT (with file, line and column for PDDL errors) for specs the world cannot
-  // realise.
-  virtual absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec) const = 0;
+  // realise; RESOURCE_EXHAUSTED for a task beyond `budget.limits`; DEADLINE_EXCEEDED or
+  // CANCELLED when `budget.stop` says so mid-way.
+  absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec,
+                                                           const CompileBudget& budget = {}) const {
+    return DoCompile(spec, budget);
+  }
+
+ private:
+  virtual absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
+      const TaskSpec& spec, const CompileBudget& budget) const = 0;
 };
 
 struct WorldEntry {

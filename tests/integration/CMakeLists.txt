@@ -27,3 +27,8 @@ add_dependencies(integration_failover_test symbolizer-sim symbolizer-grounder sy
 symbolizer_test(NAME integration_cancel_test SRCS cancel_test.cc
   DEPS sym_planner_service sym_client LABELS integration)
 add_dependencies(integration_cancel_test symbolizer-sim)
+
+# Issue 14: bad files through the CLI, limit flags and SIGTERM of symbolizer-sim, a stalled replica.
+symbolizer_test(NAME integration_hardening_test SRCS hardening_test.cc
+  DEPS sym_client sym_proto_convert LABELS integration)
+add_dependencies(integration_hardening_test symbolizer-sim symbolizer_cli)

@@ -211,13 +211,18 @@ TEST(PddlParserTest, DeepNestingIsAnErrorNotACrash) {
   EXPECT_THAT(std::string(p.status().message()), HasSubstr("nested too deeply"));
 }
 
-TEST(PddlParserTest, ProblemMayNameAnotherDomain) {
+TEST(PddlParserTest, ProblemNamingAnotherDomainIsRejected) {
   absl::StatusOr<Domain> d = ParseDomain(std::string(kTinyHead) + ")");
   ASSERT_TRUE(d.ok());
   absl::StatusOr<Problem> p =
       ParseProblem("(define (problem p) (:domain other) (:objects a - block) (:goal (clear a)))", *d);
-  ASSERT_TRUE(p.ok()) << p.status();
-  EXPECT_EQ(p->domain_name, "other");
+  EXPECT_EQ(p.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(p.status().message()),
+              HasSubstr("problem:1:30: the problem is for domain 'other', but the domain is 't'"));
+  absl::StatusOr<Problem> same =
+      ParseProblem("(define (problem p) (:domain t) (:objects a - block) (:goal (clear a)))", *d);
+  ASSERT_TRUE(same.ok()) << same.status();
+  EXPECT_EQ(same->domain_name, "t");
 }
 
 }  // namespace

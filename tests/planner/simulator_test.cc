@@ -78,7 +78,8 @@ class LineTask : public WorldTask {
 class LineWorld : public World {
  public:
   explicit LineWorld(std::atomic<int>* compiles) : compiles_(compiles) {}
-  absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec) const override {
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
+                                                             const CompileBudget&) const override {
     ++*compiles_;
     int n = 0;
     if (!absl::SimpleAtoi(spec.problem_pddl, &n) || n < 2 || n > 1000) {

@@ -25,3 +25,7 @@ if(TARGET sym_fake_vlm_server)
   symbolizer_test(NAME server_grounder_metrics_test SRCS grounder_metrics_test.cc
     DEPS sym_grounding_service sym_client sym_fake_vlm_server sym_pddl LABELS unit)
 endif()
+
+# Issue 14: limits, statuses the client receives, metric label bound, validation, shutdown.
+symbolizer_test(NAME server_hardening_test SRCS hardening_test.cc
+  DEPS sym_simulator_service sym_grounding_service sym_client LABELS unit)
