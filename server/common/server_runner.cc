@@ -15,6 +15,7 @@
 #include "grpcpp/health_check_service_interface.h"
 #include "prometheus/exposer.h"
 #include "server/common/metrics.h"
+#include "server/common/shutdown.h"
 
 namespace symbolizer::server {
 
@@ -77,7 +78,7 @@ absl::Status ServerRunner::Start() {
   for (auto& [service, name] : services_) builder.RegisterService(service);
   if (options_.observe_rpcs) {
     std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> observers;
-    observers.push_back(MakeRpcObserverFactory(options_.rpc_log));
+    observers.push_back(MakeRpcObserverFactory(options_.rpc_log, live_calls_));
     builder.experimental().SetInterceptorCreators(std::move(observers));
   }
   server_ = builder.BuildAndStart();
@@ -112,8 +113,7 @@ void ServerRunner::Shutdown() {
   SetServing(false);
   // And no later SetServing(true) from another thread can undo it.
   if (grpc::HealthCheckServiceInterface* health = health_.load()) health->Shutdown();
-  auto grace = std::chrono::system_clock::now() + absl::ToChronoNanoseconds(options_.shutdown_grace);
-  server_->Shutdown(grace);
+  ShutdownWithinGrace(*server_, live_calls_.get(), options_.shutdown_grace);
 }
 
 void ServerRunner::Wait() {

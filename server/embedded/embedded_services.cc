@@ -23,6 +23,7 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
     sim::RegisterBuiltinWorlds(s->registry_);
     // The remote batch size, so that a plan expands exactly as it would over remote replicas.
     s->simulator_ = std::make_unique<sim::Simulator>(s->registry_, /*cache_capacity=*/64,
+                                                     TaskLimits{}, absl::Seconds(60),
                                                      std::max<size_t>(1, options.expand_batch));
     s->sim_service_ = std::make_unique<SimulatorServiceImpl>(*s->simulator_);
     s->sim_runner_ = std::make_unique<ServerRunner>(server_options);
