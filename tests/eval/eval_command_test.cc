@@ -205,6 +205,8 @@ TEST(EvalCommandTest, ViplanSuitesRunTheProblemsOfTheDataFolder) {
   EXPECT_EQ(builtin.code, 0) << builtin.out;
   EXPECT_THAT(builtin.out, ::testing::HasSubstr("\"ViPlan Household (simple)\""));
   fs::remove_all(dir);
+}
+
 // Per-file counts {tp, fp, fn} of objects, init and goal.
 struct Counts {
   int64_t tp, fp, fn;
