@@ -337,6 +337,8 @@ TEST(VlmGrounderTest, BadRepliesAndSettingsAreClearErrors) {
   bad = config;
   bad.api_key_file.clear();
   bad.api_key_env = "SYMBOLIZER_E2E_NO_SUCH_KEY";
+  bad.provider = "openai";
+  bad.base_url = "https://api.openai.com/v1";  // a hosted endpoint without a key
   EXPECT_EQ(MakeVlmGrounder(bad).status().code(), absl::StatusCode::kFailedPrecondition);
   bad = config;
   bad.cache_mode = "replay";

@@ -235,6 +235,9 @@ TEST(MakeVlmClientTest, RejectsBadSettings) {
   VlmConfig no_key = c;
   no_key.api_key_file.clear();
   no_key.api_key_env = "SYMBOLIZER_TEST_SURELY_UNSET_KEY";
+  EXPECT_TRUE(MakeVlmClient(no_key).ok());  // a local server needs no key
+  no_key.provider = "openai";
+  no_key.base_url = "https://api.openai.com/v1";  // the hosted endpoint does
   EXPECT_EQ(MakeVlmClient(no_key).status().code(), absl::StatusCode::kFailedPrecondition);
 }
 

@@ -171,6 +171,8 @@ TEST_F(PlannerTest, ClientObservationWithGoalTextUsesTheOracleTruth) {
   request.observation = reset->observation;
   request.goal_text = ReadTestFile(DataPath(c.instruction));
   ASSERT_FALSE(request.goal_text.empty());
+  // The truth says which instruction its goal means (as the evaluation harness attaches it).
+  request.observation->truth->goal_text = request.goal_text;
   auto result = planner_.Plan(request, Control());
   ASSERT_TRUE(result.ok()) << result.status();
   EXPECT_EQ(result->outcome, SearchOutcome::kSolved);
@@ -182,16 +184,16 @@ TEST_F(PlannerTest, ClientObservationWithGoalTextUsesTheOracleTruth) {
   EXPECT_EQ(planner_.Plan(request, Control()).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
-TEST_F(PlannerTest, SceneWithGoalText) {
+TEST_F(PlannerTest, SceneWithGoalTextTheOracleCannotReadIsInvalid) {
+  // A rendered scene's truth knows its own goal, not what some text means: the oracle refuses the
+  // text rather than plan the scene's goal in its place.
   const Case c{"prodg/hanoi/domain.pddl", "prodg/hanoi/problems/problem2.pddl",
                "prodg/hanoi/instructions/problem2.txt"};
   PlanRequest request = Request(c);
   request.goal_text = ReadTestFile(DataPath(c.instruction));
   auto result = planner_.Plan(request, Control());
-  ASSERT_TRUE(result.ok()) << result.status();
-  EXPECT_EQ(result->outcome, SearchOutcome::kSolved);
-  EXPECT_TRUE(result->validated);
-  EXPECT_EQ(Sorted(result->goal), Sorted(*Parsed(request).GoalLiterals()));
+  EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(result.status().message().find("vlm backend"), absl::string_view::npos);
 }
 
 TEST_F(PlannerTest, NoisyGroundingIsDeterministic) {
