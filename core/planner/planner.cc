@@ -285,7 +285,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
         continue;
       }
       state = std::move(*next);
-      result.trajectory.push_back(info.AtomsOf(state.view()));
+      if (request.include_trajectory) result.trajectory.push_back(info.AtomsOf(state.view()));
     }
     result.validated = valid && info.IsGoal(state.view());
   }

@@ -39,6 +39,8 @@ struct PlanRequest {
 
   std::string engine = kDefaultEngine;
   EngineOptions engine_options;
+  // Fill PlanResult::trajectory (large for long plans).
+  bool include_trajectory = false;
 };
 
 struct PlanResult {
@@ -55,7 +57,7 @@ struct PlanResult {
   std::string problem_pddl;
   // True when the plan was replayed step by step in the simulator and reached the goal.
   bool validated = false;
-  // The atoms after each step of the validation replay (the predicted trajectory).
+  // With include_trajectory: the atoms after each step of the validation replay.
   std::vector<std::vector<Atom>> trajectory;
   GroundingUsage grounding;
   double total_seconds = 0;

@@ -450,6 +450,7 @@ void ToProto(const PlanRequest& in, const Budget& budget, v1::PlanRequest* out) 
   out->set_engine(in.engine);
   for (const auto& [key, value] : in.engine_options) (*out->mutable_engine_options())[key] = value;
   ToProto(budget, out->mutable_budget());
+  out->set_include_trajectory(in.include_trajectory);
 }
 
 absl::StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in) {
@@ -480,6 +481,7 @@ absl::StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in) {
   }
   out.engine = in.engine().empty() ? std::string(kDefaultEngine) : in.engine();
   out.engine_options = EngineOptions(in.engine_options().begin(), in.engine_options().end());
+  out.include_trajectory = in.include_trajectory();
   return out;
 }
 

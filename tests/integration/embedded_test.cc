@@ -2,6 +2,7 @@
 // gRPC: remote Expand is byte-identical to in-process Expand, a plan through the in-process
 // simulator sends no Expand RPC and equals the plan through remote replicas, symbolic starts and
 // goal atoms plan, budgets end as outcomes, and engines are listed.
+#include <algorithm>
 #include <string>
 
 #include "client/channel.h"
@@ -167,6 +168,18 @@ TEST_F(EmbeddedTest, PlansFromASymbolicStartWithGoalAtoms) {
   EXPECT_TRUE(result->validated);
   EXPECT_FALSE(result->plan.empty());
   EXPECT_EQ(result->goal.size(), request.goal.size());
+  EXPECT_TRUE(result->trajectory.empty());  // only on request: it grows with the plan
+
+  // The predicted state after every step, on request; the goal holds in the last one.
+  request.include_trajectory = true;
+  absl::StatusOr<PlanResult> with = planner.Plan(request, Budget(), Deadline::In(absl::Seconds(120)));
+  ASSERT_TRUE(with.ok()) << with.status();
+  ASSERT_EQ(with->trajectory.size(), with->plan.size());
+  for (const Atom& literal : request.goal) {
+    const bool holds = std::find(with->trajectory.back().begin(), with->trajectory.back().end(),
+                                 literal.Positive()) != with->trajectory.back().end();
+    EXPECT_EQ(holds, !literal.negated) << literal.ToString();
+  }
 }
 
 TEST_F(EmbeddedTest, ExpansionBudgetIsAnOutcomeNotAnError) {
