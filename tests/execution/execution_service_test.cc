@@ -258,7 +258,8 @@ TEST_F(ExecutionServiceTest, ReachesTheGoalWithoutDisturbance) {
   EXPECT_EQ(first.initial().outcome(), v1::OUTCOME_SOLVED);
   ASSERT_GT(first.plan().actions_size(), 0);
   EXPECT_EQ(first.predicted_size(), first.plan().actions_size());
-  EXPECT_EQ(first.initial().trajectory_size(), first.plan().actions_size());
+  // The prediction travels once, in `predicted`, not again in the plan response.
+  EXPECT_EQ(first.initial().trajectory_size(), 0);
   EXPECT_EQ(run.last().status(), v1::SESSION_STATUS_GOAL_REACHED) << run.last().reason();
   EXPECT_EQ(run.responses.size(), first.plan().actions_size() + 1u);
   for (const auto &r : run.responses) {
