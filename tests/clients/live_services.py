@@ -2,6 +2,7 @@
 (run_node_client.py, run_python_client.py): start them, wait for a caller-given readiness
 probe, and stop them with SIGTERM, expecting exit 0."""
 
+import argparse
 import signal
 import sys
 import subprocess
@@ -99,3 +100,11 @@ def run_checks(bin_dir, check, label):
         print("FAIL:", f, file=sys.stderr)
     print("%s: %d failure(s)" % (label, len(failures)))
     return 1 if failures else 0
+
+
+def python_client_args():
+    """The flags of the Python client drivers (run_python_client.py, run_python_controller.py)."""
+    parser = argparse.ArgumentParser()
+    for flag in ("--bin-dir", "--stubs", "--client", "--data"):
+        parser.add_argument(flag, required=True)
+    return parser.parse_args()

@@ -5,12 +5,11 @@ gRPC server reflection, runs client/python/plan_client.py against the planner (u
 health check, then streaming, then a bad request), checks what it prints, and stops the servers
 with SIGTERM (expecting exit 0)."""
 
-import argparse
 import json
 import subprocess
 import sys
 
-from live_services import run_checks
+from live_services import python_client_args, run_checks
 
 
 def reflected_services(address, stubs):
@@ -36,12 +35,7 @@ def reflected_services(address, stubs):
 
 
 def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--bin-dir", required=True)
-    parser.add_argument("--stubs", required=True)
-    parser.add_argument("--client", required=True)
-    parser.add_argument("--data", required=True)
-    args = parser.parse_args()
+    args = python_client_args()
 
     return run_checks(args.bin_dir, lambda services: check(services, args), "python client")
 

@@ -5,22 +5,16 @@ offers the ExecutionService and the proxied GroundingService (reflection), runs 
 without a disturbance and with a slipped grasp, checks the JSON it prints (goal truly reached,
 replans), and stops the servers with SIGTERM (expecting exit 0)."""
 
-import argparse
 import json
 import subprocess
 import sys
 
-from live_services import run_checks
+from live_services import python_client_args, run_checks
 from run_python_client import reflected_services
 
 
 def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--bin-dir", required=True)
-    parser.add_argument("--stubs", required=True)
-    parser.add_argument("--client", required=True)
-    parser.add_argument("--data", required=True)
-    args = parser.parse_args()
+    args = python_client_args()
 
     return run_checks(args.bin_dir, lambda services: check(services, args),
                       "python robot controller")
