@@ -10,13 +10,12 @@ namespace symbolizer::server {
 namespace {
 
 // Empty when `channel`'s server answers SERVING within `timeout`, else what it said instead.
-std::string CheckHealth(grpc::Channel& channel, absl::Duration timeout) {
-  auto stub = grpc::health::v1::Health::NewStub(
-      std::shared_ptr<grpc::Channel>(&channel, [](grpc::Channel*) {}));
+std::string CheckHealth(const std::shared_ptr<grpc::Channel>& channel, absl::Duration timeout) {
+  auto stub = grpc::health::v1::Health::NewStub(channel);
   // An upstream that was down has pushed the channel into exponential reconnect backoff (up to
   // minutes): start afresh, and give the connection the whole timeout to come up, so readiness
   // follows an upstream's return within one check.
-  grpc::experimental::ChannelResetConnectionBackoff(&channel);
+  grpc::experimental::ChannelResetConnectionBackoff(channel.get());
   grpc::ClientContext context;
   context.set_wait_for_ready(true);
   context.set_deadline(std::chrono::system_clock::now() + absl::ToChronoMilliseconds(timeout));
@@ -112,7 +111,7 @@ void UpstreamHealth::Run() {
   for (;;) {
     std::vector<std::string> problems;
     for (const Upstream& upstream : upstreams_) {
-      problems.push_back(CheckHealth(*upstream.channel, options_.check_timeout));
+      problems.push_back(CheckHealth(upstream.channel, options_.check_timeout));
     }
     bool ready = false;
     std::string text;
