@@ -117,6 +117,11 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
   render::ImageFormat format = render::ImageFormat::kPng;
   if (image) {
     SYM_ASSIGN_OR_RETURN(format, render::FormatForPath(request.out_path));
+  } else if (render::FormatForPath(request.out_path).ok()) {
+    // Text in a file named .png would be a file no image viewer opens.
+    return absl::InvalidArgumentError(absl::StrCat(
+        "world '", request.world, "' renders text, not images: write it to a .txt file, not ",
+        request.out_path));
   }
   // Observation bytes are PNG; re-encode only when the file asks for JPEG.
   auto bytes_for = [&](const Observation& obs) -> absl::StatusOr<std::string> {

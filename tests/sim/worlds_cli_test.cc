@@ -4,6 +4,7 @@
 // --format pddl, Reset's completed_problem_pddl) that a plan can be checked on.
 #include <unistd.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -132,6 +133,16 @@ TEST(WorldsCliTest, SceneWorldsOfADomainRefuseTheSameInitWithTheSameMessage) {
                                 problem, " --out ", TempPath("bad.txt")));
     EXPECT_EQ(pddl.exit_code, 0) << pddl.err;
   }
+}
+
+TEST(WorldsCliTest, TextWorldIntoAnImageFileIsRefused) {
+  const std::string out = TempPath("text-world.png");
+  CommandRun run = Symbolizer(absl::StrCat("render --world pddl --domain ", kData,
+                                           "pddlgym/blocks.pddl --problem ", kData,
+                                           "pddlgym/blocks/problem1.pddl --out ", out));
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_THAT(run.err, HasSubstr("renders text, not images"));
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(WorldsCliTest, HouseholdCompletedInitialStateAsPddl) {
