@@ -18,6 +18,7 @@
 #include "client/eval/replay.h"
 #include "core/pddl/pddl.h"
 #include "core/pddl/sexpr.h"
+#include "core/util/text.h"
 #include "core/pddl/validate.h"
 #include "core/util/file_io.h"
 #include "core/util/status_macros.h"
@@ -106,18 +107,6 @@ struct Truth {
 };
 
 // ---- ViLaIn's section reading (see ExtractVilainSections) ----
-
-std::string CollapseWhitespace(absl::string_view text) {
-  std::string out;
-  for (char c : text) {
-    if (!absl::ascii_isspace(static_cast<unsigned char>(c))) {
-      out.push_back(c);
-    } else if (out.empty() || out.back() != ' ') {
-      out.push_back(' ');
-    }
-  }
-  return out;
-}
 
 std::string EraseAll(std::string text, absl::string_view marker) {
   absl::StrReplaceAll({{marker, ""}}, &text);

@@ -6,17 +6,13 @@
 #include <utility>
 
 #include "absl/container/flat_hash_set.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
-#include "absl/strings/str_split.h"
 #include "core/util/status_macros.h"
+#include "core/util/text.h"
 
 namespace symbolizer {
 namespace {
-
-std::string CollapseWhitespace(absl::string_view text) {
-  return absl::StrJoin(absl::StrSplit(text, absl::ByAnyChar(" \t\r\n"), absl::SkipEmpty()), " ");
-}
 
 // FNV-1a, 64 bit: stable across processes and builds (absl::Hash is salted per process).
 class StableHasher {
@@ -263,8 +259,10 @@ absl::StatusOr<GroundedGoal> OracleGrounder::GroundGoal(const Vocabulary& vocabu
   // The oracle reads no language: it knows the meaning of the one instruction that came with the
   // ground truth, and nothing else. Any other text would be silently replaced by the scene's
   // own goal.
-  const std::string known = CollapseWhitespace(observation.truth->goal_text);
-  if (const std::string asked = CollapseWhitespace(goal_text); !asked.empty() && asked != known) {
+  const std::string known(
+      absl::StripAsciiWhitespace(CollapseWhitespace(observation.truth->goal_text)));
+  const std::string asked(absl::StripAsciiWhitespace(CollapseWhitespace(goal_text)));
+  if (!asked.empty() && asked != known) {
     return absl::InvalidArgumentError(absl::StrCat(
         "the oracle grounder cannot ground goal text (\"", goal_text,
         "\"): it knows only the scene's own goal. Ground goal text with the vlm backend, or give "
