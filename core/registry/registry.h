@@ -28,19 +28,24 @@ namespace symbolizer {
 std::string DescribeComponent(absl::string_view name, absl::string_view doc,
                               const OptionSchema& options);
 
+// What every registered component has. A kind with more to say per entry (a world's example
+// tasks, a provider's API key variable) derives its entry type from this one.
 template <typename Product, typename... Args>
-class Registry {
- public:
+struct Component {
   using Factory = std::function<absl::StatusOr<std::unique_ptr<Product>>(const Options&, Args...)>;
-  struct Entry {
-    std::string name;
-    std::string doc;  // one line, shown by listings
-    OptionSchema options;
-    Factory make;
-  };
+  std::string name;
+  std::string doc;  // one line, shown by listings
+  OptionSchema options;
+  Factory make;
+};
+
+template <typename EntryType>
+class RegistryOf {
+ public:
+  using Entry = EntryType;
 
   // `kind` names the entries in messages ("engine", "world").
-  explicit Registry(std::string kind) : kind_(std::move(kind)) {}
+  explicit RegistryOf(std::string kind) : kind_(std::move(kind)) {}
 
   // A second entry of the same name is a programming error and aborts.
   void Add(Entry entry) {
@@ -76,9 +81,9 @@ class Registry {
   const std::string& kind() const { return kind_; }
 
   // Looks `name` up, reads `options` against its schema and calls its factory.
-  absl::StatusOr<std::unique_ptr<Product>> Create(
-      absl::string_view name, const std::map<std::string, std::string>& options,
-      Args... args) const {
+  template <typename... Args>
+  auto Create(absl::string_view name, const std::map<std::string, std::string>& options,
+              Args&&... args) const -> decltype(std::declval<Entry>().make(Options(), args...)) {
     absl::StatusOr<const Entry*> entry = Get(name);
     if (!entry.ok()) return entry.status();
     absl::StatusOr<Options> read =
@@ -87,9 +92,9 @@ class Registry {
     return (*entry)->make(*read, std::forward<Args>(args)...);
   }
   // The same with options as a JSON object.
-  absl::StatusOr<std::unique_ptr<Product>> CreateFromJson(absl::string_view name,
-                                                          absl::string_view options_json,
-                                                          Args... args) const {
+  template <typename... Args>
+  auto CreateFromJson(absl::string_view name, absl::string_view options_json, Args&&... args) const
+      -> decltype(std::declval<Entry>().make(Options(), args...)) {
     absl::StatusOr<const Entry*> entry = Get(name);
     if (!entry.ok()) return entry.status();
     absl::StatusOr<Options> read =
@@ -102,6 +107,9 @@ class Registry {
   std::string kind_;
   std::vector<Entry> entries_;
 };
+
+template <typename Product, typename... Args>
+using Registry = RegistryOf<Component<Product, Args...>>;
 
 }  // namespace symbolizer
 
