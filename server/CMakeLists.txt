@@ -25,7 +25,7 @@ target_link_libraries(sym_grounding_service PUBLIC sym_server_common sym_proto s
 
 # --backend, --noise_*, --vlm_* (symbolizer-grounder and the CLI's embedded mode).
 add_library(sym_grounder_flags grounding/grounder_flags.cc)
-target_link_libraries(sym_grounder_flags PUBLIC sym_grounding absl::flags)
+target_link_libraries(sym_grounder_flags PUBLIC sym_grounders absl::flags)
 
 add_library(sym_planner_service planner/planner_service.cc planner/upstream_health.cc)
 target_link_libraries(sym_planner_service PUBLIC sym_server_common sym_proto sym_proto_convert
@@ -37,7 +37,7 @@ target_link_libraries(sym_execution_service PUBLIC sym_server_common sym_proto
 
 add_library(sym_embedded embedded/embedded_services.cc)
 target_link_libraries(sym_embedded PUBLIC sym_simulator_service sym_grounding_service
-  sym_planner_service sym_execution_service sym_client)
+  sym_planner_service sym_execution_service sym_client sym_grounders)
 
 add_executable(symbolizer-sim simulator/simulator_main.cc)
 target_link_libraries(symbolizer-sim PRIVATE sym_simulator_service sym_server_main absl::flags_parse)

@@ -21,7 +21,7 @@ add_library(sym_eval_harness
   metrics.cc replay.cc prodg_score.cc suites.cc runner.cc plot.cc report.cc
   grounding_eval.cc paper_tables.cc ${CMAKE_CURRENT_BINARY_DIR}/paper_tables_data.cc)
 target_link_libraries(sym_eval_harness PUBLIC sym_planner sym_worlds sym_pddl sym_search
-  sym_grounding sym_eval sym_task nlohmann_json::nlohmann_json absl::strings absl::str_format
+  sym_grounders sym_eval sym_task nlohmann_json::nlohmann_json absl::strings absl::str_format
   opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(sym_eval_harness PRIVATE
   SYMBOLIZER_VERSION="${PROJECT_VERSION}" SYMBOLIZER_GIT_COMMIT="${sym_eval_git}")

@@ -1,41 +1,32 @@
 #include "core/grounding/grounder_factory.h"
 
-#include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
 #include "core/grounding/oracle_grounder.h"
-#include "core/util/status_macros.h"
-
-#if HAVE_SYM_VLM
 #include "core/grounding/vlm/vlm_grounder.h"
-#endif
+#include "core/util/status_macros.h"
 
 namespace symbolizer {
 
-std::vector<std::string> GrounderBackends() {
-  std::vector<std::string> names{"noisy", "oracle"};
-#if HAVE_SYM_VLM
-  names.push_back("vlm");
-#endif
-  return names;
+const GrounderRegistry& GrounderBackends() {
+  static const GrounderRegistry* const registry = [] {
+    auto* r = new GrounderRegistry("grounding backend");
+    r->Add({"oracle", "exact ground truth of the simulator's state (offline, no model)", {},
+            [](const Options&, const GrounderConfig&) -> absl::StatusOr<std::unique_ptr<Grounder>> {
+              return std::make_unique<OracleGrounder>();
+            }});
+    r->Add({"noisy", "ground truth with seeded atom drops and spurious atoms (--noise_* flags)", {},
+            [](const Options&, const GrounderConfig& c) -> absl::StatusOr<std::unique_ptr<Grounder>> {
+              SYM_RETURN_IF_ERROR(OracleGrounder::Validate(c.noise));
+              return std::make_unique<OracleGrounder>(c.noise);
+            }});
+    r->Add({"vlm", "a vision-language model by structured output (--vlm_* flags; `symbolizer providers`)",
+            {}, [](const Options&, const GrounderConfig& c) { return MakeVlmGrounder(c.vlm); }});
+    return r;
+  }();
+  return *registry;
 }
 
 absl::StatusOr<std::unique_ptr<Grounder>> MakeGrounder(const GrounderConfig& config) {
-  if (config.backend == "oracle") {
-    return std::unique_ptr<Grounder>(std::make_unique<OracleGrounder>());
-  }
-  if (config.backend == "noisy") {
-    SYM_RETURN_IF_ERROR(OracleGrounder::Validate(config.noise));
-    return std::unique_ptr<Grounder>(std::make_unique<OracleGrounder>(config.noise));
-  }
-  if (config.backend == "vlm") {
-#if HAVE_SYM_VLM
-    return MakeVlmGrounder(config.vlm);
-#else
-    return absl::UnimplementedError("this build has no VLM grounding backend (core/grounding/vlm)");
-#endif
-  }
-  return absl::InvalidArgumentError(absl::StrCat("unknown grounding backend '", config.backend,
-                                                 "'; known: oracle, noisy, vlm"));
+  return GrounderBackends().Create(config.backend, {}, config);
 }
 
 }  // namespace symbolizer

@@ -225,15 +225,12 @@ TEST(GrounderFactoryTest, BuildsBackendsByName) {
   EXPECT_EQ(unknown.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(unknown.status().message()), HasSubstr("telepathy"));
 
-  // "vlm" is a known name: either built, or UNIMPLEMENTED in a build without the backend.
+  // "vlm" is a known name: its error is about the missing settings, not the name.
   config.backend = "vlm";
   auto vlm = MakeGrounder(config);
-  const std::vector<std::string> backends = GrounderBackends();
-  if (std::find(backends.begin(), backends.end(), "vlm") == backends.end()) {
-    EXPECT_EQ(vlm.status().code(), absl::StatusCode::kUnimplemented);
-  } else if (!vlm.ok()) {
-    EXPECT_THAT(std::string(vlm.status().message()), ::testing::Not(HasSubstr("unknown grounding backend")));
-  }
+  ASSERT_FALSE(vlm.ok());
+  EXPECT_THAT(std::string(vlm.status().message()), ::testing::Not(HasSubstr("unknown")));
+  EXPECT_EQ(GrounderBackends().Names(), (std::vector<std::string>{"noisy", "oracle", "vlm"}));
 }
 
 }  // namespace

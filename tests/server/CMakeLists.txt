@@ -18,12 +18,12 @@ if(OPENSSL_COMMAND)
 endif()
 
 symbolizer_test(NAME server_observability_test SRCS observability_test.cc
-  DEPS sym_simulator_service sym_grounding_service sym_planner_service sym_client LABELS unit)
+  DEPS sym_simulator_service sym_grounding_service sym_planner_service sym_client sym_grounders LABELS unit)
 
 # The grounder's VLM counters over a loopback fake VLM (the grounding tests' HTTP server).
 if(TARGET sym_fake_vlm_server)
   symbolizer_test(NAME server_grounder_metrics_test SRCS grounder_metrics_test.cc
-    DEPS sym_grounding_service sym_client sym_fake_vlm_server sym_pddl LABELS unit)
+    DEPS sym_grounding_service sym_client sym_fake_vlm_server sym_pddl sym_grounders LABELS unit)
 endif()
 
 # Issue 14: limits, statuses the client receives, metric label bound, validation, shutdown.

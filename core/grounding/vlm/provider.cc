@@ -380,19 +380,54 @@ CallOutcome ClassifyHttpError(absl::string_view provider, const HttpResponse& re
   return out;
 }
 
-std::vector<std::string> ProviderNames() {
-  return {"openai", "vllm", "llamacpp", "ollama", "mistral", "gemini", "gemini-openapi"};
+const RegistryOf<ProviderEntry>& ProviderRegistry() {
+  static const RegistryOf<ProviderEntry>* const registry = [] {
+    auto* r = new RegistryOf<ProviderEntry>("VLM provider");
+    auto openai_dialect = [](Dialect d) {
+      return [d](const Options&, const ProviderSettings& s)
+                 -> absl::StatusOr<std::unique_ptr<Provider>> {
+        return std::make_unique<OpenAiProvider>(s, d);
+      };
+    };
+    auto gemini = [](bool openapi_only) {
+      return [openapi_only](const Options&, const ProviderSettings& s)
+                 -> absl::StatusOr<std::unique_ptr<Provider>> {
+        return std::make_unique<GeminiProvider>(s, openapi_only);
+      };
+    };
+    r->Add({{"openai", "OpenAI Chat Completions, strict json_schema", {},
+             openai_dialect(Dialect::kOpenAiStrict)},
+            "OPENAI_API_KEY", "api.openai.com"});
+    r->Add({{"vllm", "vLLM's OpenAI-compatible server, guided decoding by json_schema", {},
+             openai_dialect(Dialect::kVllm)},
+            "OPENAI_API_KEY", ""});
+    r->Add({{"llamacpp", "llama.cpp server, grammar from an inlined json_schema", {},
+             openai_dialect(Dialect::kLlamaCpp)},
+            "OPENAI_API_KEY", ""});
+    r->Add({{"ollama", "Ollama's OpenAI-compatible endpoint, schema in response_format", {},
+             openai_dialect(Dialect::kOllama)},
+            "OPENAI_API_KEY", ""});
+    r->Add({{"mistral", "Mistral chat completions (random_seed, image_url as a string)", {},
+             openai_dialect(Dialect::kMistral)},
+            "MISTRAL_API_KEY", "api.mistral.ai"});
+    r->Add({{"gemini",
+             "Gemini generateContent with responseJsonSchema, falling back to responseSchema",
+             {}, gemini(false)},
+            "GEMINI_API_KEY", "googleapis.com"});
+    r->Add({{"gemini-openapi", "Gemini generateContent with the OpenAPI responseSchema only", {},
+             gemini(true)},
+            "GEMINI_API_KEY", "googleapis.com"});
+    return r;
+  }();
+  return *registry;
 }
 
 absl::StatusOr<std::string> ResolveProviderName(const VlmConfig& config) {
   std::string name = absl::AsciiStrToLower(config.provider);
   if (name == "openai" && absl::StrContains(config.base_url, "api.mistral.ai")) name = "mistral";
-  for (const std::string& known : ProviderNames()) {
-    if (name == known) return name;
-  }
-  return absl::InvalidArgumentError(absl::StrCat(
-      "unknown VLM provider '", config.provider,
-      "' (expected openai, vllm, llamacpp, ollama, mistral, gemini or gemini-openapi)"));
+  absl::StatusOr<const ProviderEntry*> entry = ProviderRegistry().Get(name);
+  if (!entry.ok()) return entry.status();
+  return name;
 }
 
 absl::StatusOr<std::string> ResolveApiKey(const VlmConfig& config) {
@@ -413,24 +448,19 @@ absl::StatusOr<std::string> ResolveApiKey(const VlmConfig& config) {
   }
   absl::StatusOr<std::string> name = ResolveProviderName(config);
   if (!name.ok()) return name.status();
-  std::string env = config.api_key_env;
-  if (env.empty()) {
-    env = *name == "mistral"                    ? "MISTRAL_API_KEY"
-          : absl::StartsWith(*name, "gemini") ? "GEMINI_API_KEY"
-                                                : "OPENAI_API_KEY";
-  }
+  const ProviderEntry& provider = *ProviderRegistry().Find(*name);
+  const std::string env = config.api_key_env.empty() ? provider.api_key_env : config.api_key_env;
   const char* value = std::getenv(env.c_str());
   std::string key = value == nullptr ? "" : std::string(absl::StripAsciiWhitespace(value));
   // A hosted provider's own endpoint needs a key; a server of the user's speaking its dialect
   // (vLLM, llama.cpp, Ollama behind --base-url) may run without one. Without a key no
   // Authorization header is sent, and a server that wants one answers 401 (UNAUTHENTICATED).
-  const bool hosted_dialect =
-      *name == "openai" || *name == "mistral" || absl::StartsWith(*name, "gemini");
-  const bool hosted_endpoint = config.base_url.empty() ||
-                               absl::StrContains(config.base_url, "api.openai.com") ||
-                               absl::StrContains(config.base_url, "api.mistral.ai") ||
-                               absl::StrContains(config.base_url, "googleapis.com");
-  if (key.empty() && hosted_dialect && hosted_endpoint) {
+  bool hosted_endpoint = config.base_url.empty();
+  for (const ProviderEntry& e : ProviderRegistry().entries()) {
+    hosted_endpoint = hosted_endpoint ||
+                      (!e.hosted_host.empty() && absl::StrContains(config.base_url, e.hosted_host));
+  }
+  if (key.empty() && !provider.hosted_host.empty() && hosted_endpoint) {
     return absl::FailedPreconditionError(absl::StrCat(
         "no API key for provider ", *name, ": set ", env, " or give a key file"));
   }
@@ -440,24 +470,7 @@ absl::StatusOr<std::string> ResolveApiKey(const VlmConfig& config) {
 absl::StatusOr<std::unique_ptr<Provider>> MakeProvider(const ProviderSettings& settings) {
   if (settings.base_url.empty()) return absl::InvalidArgumentError("VLM base URL is empty");
   if (settings.model.empty()) return absl::InvalidArgumentError("VLM model name is empty");
-  const std::string& p = settings.provider;
-  if (p == "gemini") return std::make_unique<GeminiProvider>(settings, false);
-  if (p == "gemini-openapi") return std::make_unique<GeminiProvider>(settings, true);
-  Dialect d;
-  if (p == "openai") {
-    d = Dialect::kOpenAiStrict;
-  } else if (p == "vllm") {
-    d = Dialect::kVllm;
-  } else if (p == "llamacpp") {
-    d = Dialect::kLlamaCpp;
-  } else if (p == "ollama") {
-    d = Dialect::kOllama;
-  } else if (p == "mistral") {
-    d = Dialect::kMistral;
-  } else {
-    return absl::InvalidArgumentError(absl::StrCat("unknown VLM provider '", p, "'"));
-  }
-  return std::make_unique<OpenAiProvider>(settings, d);
+  return ProviderRegistry().Create(settings.provider, {}, settings);
 }
 
 }  // namespace symbolizer::vlm

@@ -19,6 +19,7 @@
 #include "core/grounding/grounder_config.h"
 #include "core/grounding/vlm/http_transport.h"
 #include "core/grounding/vlm/schema.h"
+#include "core/registry/registry.h"
 
 namespace symbolizer::vlm {
 
@@ -83,7 +84,7 @@ class Provider {
 
 // Resolved settings of a provider; `api_key` may be empty for local servers.
 struct ProviderSettings {
-  std::string provider;  // openai | vllm | llamacpp | ollama | mistral | gemini | gemini-openapi
+  std::string provider;  // a name in ProviderRegistry()
   std::string base_url;
   std::string model;
   std::string api_key;
@@ -92,17 +93,25 @@ struct ProviderSettings {
   int max_tokens = 4096;
 };
 
-// The provider names MakeProvider accepts. "openai" against a base URL on api.mistral.ai is
-// treated as "mistral" (its seed field and image form differ).
-std::vector<std::string> ProviderNames();
+// One wire format. A new provider is one entry in provider.cc's registration list.
+struct ProviderEntry : Component<Provider, const ProviderSettings&> {
+  std::string api_key_env;  // the variable the key is read from by default
+  std::string hosted_host;  // the provider's own endpoint, which needs a key; "" for servers
+                            // users run themselves (vLLM, llama.cpp, Ollama)
+};
+const RegistryOf<ProviderEntry>& ProviderRegistry();
+
+// The provider named by settings.provider. INVALID_ARGUMENT for an unknown name, an empty base
+// URL or model.
 absl::StatusOr<std::unique_ptr<Provider>> MakeProvider(const ProviderSettings& settings);
 
 // The API key for `config`: api_key_file if set, else the env var api_key_env, else the
-// provider's default variable (OPENAI_API_KEY, GEMINI_API_KEY, MISTRAL_API_KEY). Hosted
-// providers (openai, gemini, mistral) require one: FAILED_PRECONDITION naming where it was looked
-// for (never the key itself). Local servers may have none.
+// provider's own variable (ProviderEntry::api_key_env). A hosted provider's own endpoint needs
+// one: FAILED_PRECONDITION naming where it was looked for (never the key itself). Local servers
+// may have none.
 absl::StatusOr<std::string> ResolveApiKey(const VlmConfig& config);
-// `config.provider` after the Mistral base-URL rule above, validated.
+// `config.provider`, lower-cased and validated; "openai" against a base URL on api.mistral.ai
+// is "mistral" (its seed field and image form differ).
 absl::StatusOr<std::string> ResolveProviderName(const VlmConfig& config);
 
 // Shared HTTP error classification: canonical code, retryability and Retry-After.
