@@ -3,13 +3,15 @@
 #include <cctype>
 
 #include <algorithm>
+#include <iostream>
 #include <optional>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/reflection.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/time/time.h"
-#include "server/common/server_runner.h"
+#include "core/util/command_line.h"
 
 ABSL_FLAG(std::string, domain, "", "PDDL domain file");
 ABSL_FLAG(std::string, problem, "", "PDDL problem file");
@@ -100,7 +102,7 @@ std::string WithFilePaths(std::string message, const std::string& domain_path,
 
 absl::StatusOr<std::vector<std::string>> ParseCommandFlags(int argc, char** argv, bool* help) {
   std::vector<std::string> args =
-      server::MergeRepeatedFlag(std::vector<std::string>(argv + std::min(argc, 1), argv + argc),
+      MergeRepeatedFlag(std::vector<std::string>(argv + std::min(argc, 1), argv + argc),
                                 "sim");
   std::vector<std::string> positional;
   *help = false;
@@ -151,6 +153,33 @@ absl::StatusOr<std::vector<std::string>> ParseCommandFlags(int argc, char** argv
     }
   }
   return positional;
+}
+
+int ParseCommandOrExit(int argc, char** argv, absl::string_view command, absl::string_view usage,
+                       const std::vector<std::string>& formats) {
+  bool help = false;
+  absl::StatusOr<std::vector<std::string>> positional = ParseCommandFlags(argc, argv, &help);
+  if (help) {
+    std::cout << usage;
+    return 0;
+  }
+  std::string error;
+  if (!positional.ok()) {
+    error = std::string(positional.status().message());
+  } else if (!positional->empty()) {
+    error = absl::StrCat("unexpected argument '", positional->front(), "'");
+  } else if (const std::string format = absl::GetFlag(FLAGS_format);
+             std::find(formats.begin(), formats.end(), format) == formats.end()) {
+    error = absl::StrCat("--format must be ", absl::StrJoin(formats, " or "), ", not '", format,
+                         "'");
+  }
+  if (error.empty()) return -1;
+  std::cerr << "symbolizer " << command << ": " << error << "\n" << usage;
+  return 2;
+}
+
+std::string Alternatives(const std::vector<std::string>& names) {
+  return absl::StrJoin(names, "|");
 }
 
 }  // namespace symbolizer::cli

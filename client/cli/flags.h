@@ -10,6 +10,7 @@
 
 #include "absl/flags/declare.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "core/search/search.h"
 #include "core/util/deadline.h"
 
@@ -50,6 +51,13 @@ std::string WithFilePaths(std::string message, const std::string& domain_path,
 // Unlike absl::ParseCommandLine it never exits: INVALID_ARGUMENT for an unknown flag or a bad
 // value, so commands can exit with code 2. `--help` sets *help (and stops parsing).
 absl::StatusOr<std::vector<std::string>> ParseCommandFlags(int argc, char** argv, bool* help);
+// ParseCommandFlags plus what every command checks: --help prints `usage` (exit code 0); a
+// parse error, a stray positional argument or a --format outside `formats` prints the reason
+// and the usage on stderr (2). -1: go on.
+int ParseCommandOrExit(int argc, char** argv, absl::string_view command, absl::string_view usage,
+                       const std::vector<std::string>& formats = {"text", "json"});
+// "a|b|c": the names a registry holds, for usage lines.
+std::string Alternatives(const std::vector<std::string>& names);
 
 }  // namespace symbolizer::cli
 

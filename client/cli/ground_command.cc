@@ -15,6 +15,7 @@
 #ifndef SYMBOLIZER_GROUND_COMMAND_LOGIC_ONLY
 #include "absl/flags/flag.h"
 #include "client/cli/flags.h"
+#include "core/grounding/vlm/provider.h"
 #include "server/grounding/grounder_flags.h"
 
 ABSL_FLAG(std::string, ground_image, "", "ground: observation image file (PNG or JPEG)");
@@ -147,13 +148,16 @@ std::vector<std::string> CanonicalGroundArgs(const std::vector<std::string>& arg
 #ifndef SYMBOLIZER_GROUND_COMMAND_LOGIC_ONLY
 namespace {
 
-constexpr char kUsage[] =
+std::string Usage() {
+  return absl::StrCat(
     "usage: symbolizer ground --domain FILE (--image FILE | --text FILE) [--instruction TEXT]\n"
-    "         --provider openai|gemini|vllm|llamacpp|ollama|mistral --base-url URL --model NAME\n"
+    "         --provider ", Alternatives(vlm::ProviderRegistry().Names()),
+    "\n         --base-url URL --model NAME\n"
     "         [--examples DIR --num-examples K] [--format text|json] [--deadline SECONDS]\n"
     "         [--temperature T --seed S --timeout SECONDS --max-tokens N --max-retries N]\n"
     "         [--api-key-env VAR | --api-key-file FILE] [--cache-dir DIR --cache-mode record|replay]\n"
-    "The API key comes from OPENAI_API_KEY / GEMINI_API_KEY / MISTRAL_API_KEY by default.\n";
+    "The API key comes from the provider's variable by default (`symbolizer providers`).\n");
+}
 
 }  // namespace
 
@@ -161,26 +165,11 @@ int RunGroundCommand(int argc, char** argv) {
   std::vector<std::string> args = CanonicalGroundArgs(std::vector<std::string>(argv, argv + argc));
   std::vector<char*> raw;
   for (std::string& a : args) raw.push_back(a.data());
-  bool help = false;
-  absl::StatusOr<std::vector<std::string>> positional =
-      ParseCommandFlags(static_cast<int>(raw.size()), raw.data(), &help);
-  if (help) {
-    std::cout << kUsage;
-    return 0;
+  if (int code = ParseCommandOrExit(static_cast<int>(raw.size()), raw.data(), "ground", Usage());
+      code >= 0) {
+    return code;
   }
-  if (!positional.ok()) {
-    std::cerr << "symbolizer ground: " << positional.status().message() << "\n" << kUsage;
-    return 2;
-  }
-  if (!positional->empty()) {
-    std::cerr << "symbolizer ground: unexpected argument '" << (*positional)[0] << "'\n" << kUsage;
-    return 2;
-  }
-  std::string format = absl::GetFlag(FLAGS_format);
-  if (format != "text" && format != "json") {
-    std::cerr << "symbolizer ground: --format must be text or json\n";
-    return 2;
-  }
+  const std::string format = absl::GetFlag(FLAGS_format);
   GroundRequest request;
   request.domain_path = absl::GetFlag(FLAGS_domain);
   request.image_path = absl::GetFlag(FLAGS_ground_image);

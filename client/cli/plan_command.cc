@@ -19,6 +19,7 @@
 #include "client/cli/plan_picture.h"
 #include "client/cli/progress.h"
 #include "client/planner_client.h"
+#include "core/grounding/grounder_factory.h"
 #include "client/simulator_client.h"
 #include "core/util/file_io.h"
 #include "core/util/status_macros.h"
@@ -42,17 +43,21 @@ ABSL_FLAG(int, frame_height, 0, "plan: height of each picture frame; 0: keep the
 namespace symbolizer::cli {
 namespace {
 
-constexpr char kUsage[] =
+std::string Usage() {
+  return absl::StrCat(
     "usage: symbolizer plan --domain FILE --problem FILE [--engine NAME] [--planner ADDR]\n"
     "                       [--format text|json] [--world NAME] [--goal TEXT]\n"
     "                       [--max_expansions N] [--max_generated N] [--time_limit S]\n"
-    "                       [--engine_options k=v,...] [--backend oracle|noisy|vlm]\n"
+    "                       [--engine_options k=v,...] [--backend ",
+    Alternatives(GrounderBackends().Names()), "]\n"
     "                       [--quiet | --progress] [--progress_interval S]\n"
     "                       [--picture_strip FILE.png [--strip_columns N] [--strip_gap PX]]\n"
     "                       [--gif FILE.gif [--gif_delay_ms MS]] [--frame_width PX]\n"
     "                       [--sim ADDR ... --grounder ADDR]  (without --planner)\n"
     "Progress goes to stderr: one updating line on a terminal, a line every\n"
-    "--progress_interval seconds otherwise, every event with --progress, none with --quiet.\n";
+    "--progress_interval seconds otherwise, every event with --progress, none with --quiet.\n"
+    "Engines and their options: `symbolizer engines`; worlds: `symbolizer worlds`.\n");
+}
 
 struct Reply {
   v1::PlanResponse response;
@@ -245,25 +250,8 @@ void PrintText(const Reply& reply) {
 }  // namespace
 
 int RunPlanCommand(int argc, char** argv) {
-  bool help = false;
-  absl::StatusOr<std::vector<std::string>> positional = ParseCommandFlags(argc, argv, &help);
-  if (help) {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (!positional.ok()) {
-    std::cerr << "symbolizer plan: " << positional.status().message() << "\n" << kUsage;
-    return 2;
-  }
-  if (!positional->empty()) {
-    std::cerr << "symbolizer plan: unexpected argument '" << positional->front() << "'\n" << kUsage;
-    return 2;
-  }
+  if (int code = ParseCommandOrExit(argc, argv, "plan", Usage()); code >= 0) return code;
   const std::string format = absl::GetFlag(FLAGS_format);
-  if (format != "text" && format != "json") {
-    std::cerr << "symbolizer plan: --format must be text or json, not '" << format << "'\n";
-    return 2;
-  }
   if (absl::Status s = CheckPlanPictureOptions(PictureOptionsFromFlags()); !s.ok()) {
     std::cerr << "symbolizer plan: " << s.message() << "\n";
     return 2;

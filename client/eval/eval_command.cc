@@ -23,6 +23,7 @@
 #include "client/eval/suites.h"
 #include "core/grounding/grounder_factory.h"
 #include "core/util/file_io.h"
+#include "core/grounding/vlm/provider.h"
 #include "server/grounding/grounder_flags.h"
 #include "sim/simulator.h"
 
@@ -62,23 +63,27 @@ ABSL_FLAG(std::vector<std::string>, eval_domains, {},
 namespace symbolizer::cli {
 namespace {
 
-constexpr char kUsage[] =
-    "usage: symbolizer eval prodg (--domain FILE --pairs FILE | --outputs DIR [--data DIR])\n"
-    "                  [--protocol strict|vilain] [--format text|json] [--engine E]\n"
-    "       symbolizer eval planning [--suite NAME[,NAME...]|dev] [--engine E]\n"
-    "                  [--grounding oracle|noisy|vlm] [--noise-rates 0,0.05,0.1] [--seed S]\n"
-    "                  [--baseline symbolizer,vlm-plan,vlm-heuristic]\n"
-    "                  [--out DIR] [--instances N] [--data DIR] [--format text|json]\n"
-    "                  [--max_expansions N] [--time_limit S] [--engine_options k=v,...]\n"
-    "       symbolizer eval grounding [--data DIR] [--domains a,b] [--grounding oracle|noisy|vlm]\n"
-    "                  [--noise_drop R --noise_spurious R --seed S] [--instances N]\n"
-    "                  [--out DIR] [--format text|json]\n"
-    "VLM (--grounding vlm, --baseline vlm-*): --provider openai|gemini|vllm|llamacpp|ollama|mistral\n"
-    "       --base-url URL --model NAME [--examples DIR] [--num-examples K] [--temperature T]\n"
-    "       [--vlm-seed S] [--timeout S] [--max-tokens N] [--max-retries N] [--api-key-env VAR]\n"
-    "       [--api-key-file FILE] [--cache-dir DIR --cache-mode off|record|replay]\n"
-    "suites: dev (all), prodg, sprite-blocks, sprite-hanoi, sprite-hanoi-color, bullet-blocks,\n"
-    "        bullet-hanoi, kitchen, viplan-blocks, viplan-household\n";
+std::string Usage() {
+  const std::string grounders = Alternatives(GrounderBackends().Names());
+  return absl::StrCat(
+      "usage: symbolizer eval prodg (--domain FILE --pairs FILE | --outputs DIR [--data DIR])\n"
+      "                  [--protocol strict|vilain] [--format text|json] [--engine E]\n"
+      "       symbolizer eval planning [--suite NAME[,NAME...]|dev] [--engine E]\n"
+      "                  [--grounding ", grounders, "] [--noise-rates 0,0.05,0.1] [--seed S]\n"
+      "                  [--baseline symbolizer,vlm-plan,vlm-heuristic]\n"
+      "                  [--out DIR] [--instances N] [--data DIR] [--format text|json]\n"
+      "                  [--max_expansions N] [--time_limit S] [--engine_options k=v,...]\n"
+      "       symbolizer eval grounding [--data DIR] [--domains a,b] [--grounding ", grounders,
+      "]\n"
+      "                  [--noise_drop R --noise_spurious R --seed S] [--instances N]\n"
+      "                  [--out DIR] [--format text|json]\n"
+      "VLM (--grounding vlm, --baseline vlm-*): --provider ",
+      Alternatives(vlm::ProviderRegistry().Names()), "\n"
+      "       --base-url URL --model NAME [--examples DIR] [--num-examples K] [--temperature T]\n"
+      "       [--vlm-seed S] [--timeout S] [--max-tokens N] [--max-retries N] [--api-key-env VAR]\n"
+      "       [--api-key-file FILE] [--cache-dir DIR --cache-mode off|record|replay]\n"
+      "suites: dev (all), ", absl::StrJoin(eval::SuiteNames(), ", "), "\n");
+}
 
 // User spelling -> registered flag name.
 std::string FlagAlias(std::string name) {
@@ -212,7 +217,7 @@ int RunProdg(const std::vector<std::string>& given) {
   if (domain_path.empty() || pairs_path.empty()) {
     std::cerr << "symbolizer eval prodg: --domain FILE and --pairs FILE (or --outputs DIR) are "
                  "required\n"
-              << kUsage;
+              << Usage();
     return 2;
   }
   absl::StatusOr<std::string> domain = ReadFile(domain_path);
@@ -480,7 +485,7 @@ int RunPlanning(const std::vector<std::string>& given, const std::string& comman
 
 int RunEvalCommand(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help") {
-    (argc < 2 ? std::cerr : std::cout) << kUsage;
+    (argc < 2 ? std::cerr : std::cout) << Usage();
     return argc < 2 ? 2 : 0;
   }
   const std::string sub = argv[1];
@@ -488,33 +493,17 @@ int RunEvalCommand(int argc, char** argv) {
   std::vector<std::string> args = RewriteFlags(argc - 1, argv + 1, &given);
   std::vector<char*> raw;
   for (std::string& a : args) raw.push_back(a.data());
-  bool help = false;
-  absl::StatusOr<std::vector<std::string>> positional =
-      ParseCommandFlags(static_cast<int>(raw.size()), raw.data(), &help);
-  if (help) {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (!positional.ok()) {
-    std::cerr << "symbolizer eval " << sub << ": " << positional.status().message() << "\n" << kUsage;
-    return 2;
-  }
-  if (!positional->empty()) {
-    std::cerr << "symbolizer eval " << sub << ": unexpected argument '" << positional->front()
-              << "'\n" << kUsage;
-    return 2;
-  }
-  const std::string format = absl::GetFlag(FLAGS_format);
-  if (format != "text" && format != "json") {
-    std::cerr << "symbolizer eval: --format must be text or json, not '" << format << "'\n";
-    return 2;
+  if (int code = ParseCommandOrExit(static_cast<int>(raw.size()), raw.data(),
+                                    absl::StrCat("eval ", sub), Usage());
+      code >= 0) {
+    return code;
   }
   std::string command_line = "symbolizer eval";
   for (int i = 1; i < argc; ++i) absl::StrAppend(&command_line, " ", argv[i]);
   if (sub == "prodg") return RunProdg(given);
   if (sub == "planning") return RunPlanning(given, command_line);
   if (sub == "grounding") return RunGrounding(given, command_line);
-  std::cerr << "symbolizer eval: unknown subcommand '" << sub << "'\n" << kUsage;
+  std::cerr << "symbolizer eval: unknown subcommand '" << sub << "'\n" << Usage();
   return 2;
 }
 

@@ -15,7 +15,7 @@ struct NoiseConfig {
 };
 
 struct VlmConfig {
-  std::string provider = "openai";  // "openai" (and any OpenAI-compatible server) or "gemini"
+  std::string provider = "openai";  // a name in vlm::ProviderRegistry()
   std::string base_url;             // openai: root ending in /v1; gemini: API root
   std::string model;
   std::string api_key_env;          // env var holding the key; empty: provider default
@@ -32,7 +32,7 @@ struct VlmConfig {
 };
 
 struct GrounderConfig {
-  std::string backend = "oracle";  // "oracle", "noisy", or "vlm"
+  std::string backend = "oracle";  // a name in GrounderBackends()
   NoiseConfig noise;               // for "noisy"
   VlmConfig vlm;                   // for "vlm"
 };

@@ -104,13 +104,6 @@ class ServerRunner {
   std::atomic<bool> shut_down_{false};
 };
 
-// Parses "--listen HOST:PORT"-style flags into options (flags live in each main).
-// `args` with every occurrence of `--name VALUE` / `--name=VALUE` merged into one
-// `--name=V1,V2,...` (first position kept), so a repeatable flag can be an absl list flag.
-std::vector<std::string> MergeRepeatedFlag(std::vector<std::string> args, absl::string_view name);
-
-// argv-style pointers into `args` (which must outlive them).
-std::vector<char*> ArgvOf(std::vector<std::string>& args);
 
 }  // namespace symbolizer::server
 

@@ -4,11 +4,12 @@
 
 #include "absl/flags/flag.h"
 
-ABSL_FLAG(std::string, backend, "oracle", "grounding backend: oracle, noisy or vlm");
+ABSL_FLAG(std::string, backend, "oracle", "grounding backend (`symbolizer grounders` lists them)");
 ABSL_FLAG(double, noise_drop, 0, "noisy backend: probability that a true atom is dropped");
 ABSL_FLAG(double, noise_spurious, 0, "noisy backend: expected spurious atoms per true atom");
 ABSL_FLAG(uint64_t, noise_seed, 0, "noisy backend: seed of the noise");
-ABSL_FLAG(std::string, vlm_provider, "openai", "vlm backend: openai (or compatible) or gemini");
+ABSL_FLAG(std::string, vlm_provider, "openai",
+          "vlm backend: wire format (`symbolizer providers` lists them)");
 ABSL_FLAG(std::string, vlm_base_url, "", "vlm backend: API root (openai: ending in /v1)");
 ABSL_FLAG(std::string, vlm_model, "", "vlm backend: model name");
 ABSL_FLAG(std::string, vlm_api_key_env, "", "vlm backend: env var holding the API key");

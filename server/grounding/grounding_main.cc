@@ -1,10 +1,12 @@
-// symbolizer-grounder: the GroundingService over one backend (--backend oracle|noisy|vlm).
+// symbolizer-grounder: the GroundingService over one backend (--backend NAME).
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "core/grounding/grounder_factory.h"
 #include "core/util/build_info.h"
 #include "server/common/main_util.h"
@@ -15,8 +17,9 @@ int main(int argc, char** argv) {
   using namespace symbolizer;
   server::ServerRunner::BlockShutdownSignals();
   SetVersionFlagText("symbolizer-grounder");
-  absl::SetProgramUsageMessage(
-      "symbolizer-grounder --listen HOST:PORT [--backend oracle|noisy|vlm]: the grounding service");
+  absl::SetProgramUsageMessage(absl::StrCat("symbolizer-grounder --listen HOST:PORT [--backend ",
+                                            absl::StrJoin(GrounderBackends().Names(), "|"),
+                                            "]: the grounding service"));
   absl::ParseCommandLine(argc, argv);
   absl::StatusOr<std::unique_ptr<Grounder>> grounder =
       MakeGrounder(server::GrounderConfigFromFlags());

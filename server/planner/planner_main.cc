@@ -15,6 +15,7 @@
 #include "client/remote_grounder.h"
 #include "client/remote_simulator.h"
 #include "core/util/build_info.h"
+#include "core/util/command_line.h"
 #include "server/common/main_util.h"
 #include "server/execution/execution_service.h"
 #include "server/grounding/grounding_service.h"
@@ -62,8 +63,8 @@ int main(int argc, char** argv) {
       "symbolizer-planner --listen HOST:PORT --grounder ADDR (--sim ADDR [--sim ADDR ...] | "
       "--sim_in_process)");
   std::vector<std::string> args(argv, argv + argc);
-  args = server::MergeRepeatedFlag(std::move(args), "sim");
-  std::vector<char*> merged = server::ArgvOf(args);
+  args = MergeRepeatedFlag(std::move(args), "sim");
+  std::vector<char*> merged = ArgvOf(args);
   absl::ParseCommandLine(static_cast<int>(args.size()), merged.data());
 
   client::ChannelSecurityFiles upstream;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "gmock/gmock.h"
 #include "core/util/build_info.h"
@@ -192,6 +193,33 @@ TEST(CliTest, ListsEnginesAndWorlds) {
   bool has_pddl = false;
   for (const auto& w : j) has_pddl |= w.value("name", "") == "pddl";
   EXPECT_TRUE(has_pddl);
+}
+
+// The listings and the usages come from the registries: every provider the registry holds is
+// listed and offered by `ground --help`, every grounding backend by `plan --help`.
+TEST(CliTest, ListingsAndUsagesNameWhatTheRegistriesHold) {
+  CliRun providers = Symbolizer("providers --format json");
+  ASSERT_EQ(providers.exit_code, 0) << providers.err;
+  nlohmann::json p = nlohmann::json::parse(providers.out, nullptr, false);
+  ASSERT_TRUE(p.is_array()) << providers.out;
+  std::vector<std::string> names;
+  for (const auto& e : p) names.push_back(e.value("name", ""));
+  EXPECT_THAT(names, ::testing::IsSupersetOf({"openai", "gemini", "gemini-openapi", "vllm",
+                                              "llamacpp", "ollama", "mistral"}));
+  CliRun ground = Symbolizer("ground --help");
+  ASSERT_EQ(ground.exit_code, 0) << ground.err;
+  EXPECT_THAT(ground.out, HasSubstr(absl::StrJoin(names, "|")));
+
+  CliRun grounders = Symbolizer("grounders");
+  ASSERT_EQ(grounders.exit_code, 0) << grounders.err;
+  for (const char* backend : {"oracle", "noisy", "vlm"}) {
+    EXPECT_THAT(grounders.out, HasSubstr(backend));
+  }
+  CliRun plan = Symbolizer("plan --help");
+  EXPECT_THAT(plan.out, HasSubstr("--backend noisy|oracle|vlm"));
+  CliRun bad = Symbolizer("providers --format xml");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--format must be text or json, not 'xml'"));
 }
 
 std::vector<std::string> ProgressLines(const std::string& err) {

@@ -6,6 +6,7 @@
 
 #include "absl/synchronization/notification.h"
 #include "client/cli/flags.h"
+#include "core/util/command_line.h"
 #include "gtest/gtest.h"
 #include "server/common/server_runner.h"
 #include "server/common/status.h"
@@ -29,10 +30,10 @@ TEST(ToGrpcStatusTest, KeepsCodeAndMessageAndTruncates) {
 TEST(MergeRepeatedFlagTest, JoinsEveryOccurrenceIntoTheFirst) {
   std::vector<std::string> args = {"bin", "--sim", "a:1", "--listen", "x:2", "--sim=b:2",
                                    "--sim", "c:3"};
-  std::vector<std::string> merged = server::MergeRepeatedFlag(args, "sim");
+  std::vector<std::string> merged = MergeRepeatedFlag(args, "sim");
   EXPECT_EQ(merged, (std::vector<std::string>{"bin", "--sim=a:1,b:2,c:3", "--listen", "x:2"}));
   std::vector<std::string> none = {"bin", "--similar=1"};
-  EXPECT_EQ(server::MergeRepeatedFlag(none, "sim"), none);
+  EXPECT_EQ(MergeRepeatedFlag(none, "sim"), none);
 }
 
 int accepted_ = 0;
