@@ -75,7 +75,8 @@ int main(int argc, char** argv) {
   sim::WorldRegistry registry;
   sim::RegisterBuiltinWorlds(registry);
   sim::Simulator simulator(registry);
-  server::SimulatorServiceImpl service(simulator);
+  server::Metrics service_metrics;
+  server::SimulatorServiceImpl service(simulator, service_metrics);
   std::FILE* devnull = std::fopen("/dev/null", "w");
 
   std::vector<Config> configs(3);
@@ -153,14 +154,16 @@ int main(int argc, char** argv) {
                 n / c.expand_seconds, 100.0 * configs[0].expand_seconds / c.expand_seconds,
                 1e6 * c.expand_cpu / n);
   }
-  // The metrics part alone: what one RecordRpc (two labelled series looked up, a counter and a
-  // histogram updated) costs, without gRPC.
+  // The metrics part alone: what one call's metrics (three labelled series looked up; a counter,
+  // a gauge twice and a histogram updated) cost, without gRPC.
   const int records = 200000;
+  server::Metrics metrics;
   const absl::Time start = absl::Now();
   for (int i = 0; i < records; ++i) {
-    server::Metrics::Get().RecordRpc("symbolizer.v1.SimulatorService", "Expand", "OK", 1e-3);
+    metrics.RpcStarted("symbolizer.v1.SimulatorService/Expand");
+    metrics.RpcFinished("symbolizer.v1.SimulatorService/Expand", "OK", 1e-3);
   }
-  std::printf("Metrics::RecordRpc alone: %.2f us/call\n",
+  std::printf("Metrics of one call alone: %.2f us/call\n",
               1e6 * absl::ToDoubleSeconds(absl::Now() - start) / records);
   std::fclose(devnull);
   return 0;

@@ -79,13 +79,15 @@ struct Instance {
 
 // A simulator service on a loopback port, as a replica.
 struct Replica {
-  explicit Replica(const sim::WorldRegistry& registry) : simulator(registry), service(simulator) {
+  explicit Replica(const sim::WorldRegistry& registry)
+      : simulator(registry), service(simulator, metrics) {
     server::ServerOptions options;
     options.listen = "127.0.0.1:0";
     runner = std::make_unique<server::ServerRunner>(options);
     runner->AddService(&service, server::kSimulatorServiceName);
   }
   sim::Simulator simulator;
+  server::Metrics metrics;
   server::SimulatorServiceImpl service;
   std::unique_ptr<server::ServerRunner> runner;
 };

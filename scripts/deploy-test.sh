@@ -137,11 +137,10 @@ metrics_of() {  # metrics_of CONTAINER SERVICE: its /metrics text, fetched insid
 print(urllib.request.urlopen(sys.argv[1], timeout=5).read().decode())' \
     "http://127.0.0.1:${metrics_port[$2]}/metrics"
 }
-expand_calls() {  # Expand calls a simulator container has served (gRPC's or our RPC counter)
+expand_calls() {  # Expand calls a simulator container has served
   metrics_of "$1" sim | awk '
-    /^grpc_server_handled_total\{/ && /grpc_method="Expand"/ { g += $NF; seen = 1 }
-    /^symbolizer_rpc_total\{/ && /[{,]method="Expand"/ { s += $NF }
-    END { printf "%d\n", seen ? g : s }'
+    /^grpc_server_call_started_total\{/ && /grpc_method="symbolizer.v1.SimulatorService\/Expand"/ { s += $NF }
+    END { printf "%d\n", s }'
 }
 
 for svc in planner grounder sim; do

@@ -20,7 +20,7 @@ bool ConstantTimeEquals(absl::string_view a, absl::string_view b) {
 }  // namespace
 
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
-    const ServerSecurity& security) {
+    const ServerSecurity& security, Metrics& metrics) {
   const bool tls = !security.tls_cert_file.empty() || !security.tls_key_file.empty();
   if (!tls) {
     if (!security.tls_client_ca_file.empty()) {
@@ -56,7 +56,8 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
     absl::StatusOr<std::string> token = ReadNonEmptyFile(security.auth_token_file, "auth token");
     if (!token.ok()) return token.status();
     credentials->SetAuthMetadataProcessor(
-        std::make_shared<BearerTokenProcessor>(std::string(absl::StripAsciiWhitespace(*token))));
+        std::make_shared<BearerTokenProcessor>(std::string(absl::StripAsciiWhitespace(*token)),
+                                               metrics));
   }
   return credentials;
 }
@@ -76,7 +77,7 @@ grpc::Status BearerTokenProcessor::Process(const InputMetadata& auth_metadata, g
       return grpc::Status::OK;
     }
   }
-  Metrics::Get().RecordAuthFailure();
+  metrics_.RecordAuthFailure();
   return grpc::Status(
       grpc::StatusCode::UNAUTHENTICATED,
       begin == end ? "missing bearer token (authorization metadata)" : "wrong bearer token");

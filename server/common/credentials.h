@@ -10,6 +10,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "grpcpp/security/auth_metadata_processor.h"
+#include "server/common/metrics.h"
 #include "grpcpp/security/server_credentials.h"
 
 namespace symbolizer::server {
@@ -23,15 +24,17 @@ struct ServerSecurity {
 
 // INVALID_ARGUMENT for an incomplete combination (a key without a certificate, a client CA or a
 // token without TLS: a bearer token must not cross the network in plaintext) or a file that
-// cannot be read or is empty.
+// cannot be read or is empty. Refused tokens are counted in `metrics` (which must outlive the
+// credentials).
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
-    const ServerSecurity& security);
+    const ServerSecurity& security, Metrics& metrics);
 
 // The bearer-token check. Health checks (grpc.health.v1.Health) pass without a token so
 // orchestrator probes need no secret; they reveal only SERVING / NOT_SERVING.
 class BearerTokenProcessor final : public grpc::AuthMetadataProcessor {
  public:
-  explicit BearerTokenProcessor(std::string token) : expected_("Bearer " + std::move(token)) {}
+  BearerTokenProcessor(std::string token, Metrics& metrics)
+      : expected_("Bearer " + std::move(token)), metrics_(metrics) {}
   bool IsBlocking() const override { return false; }
   grpc::Status Process(const InputMetadata& auth_metadata, grpc::AuthContext* context,
                        OutputMetadata* consumed_auth_metadata,
@@ -39,6 +42,7 @@ class BearerTokenProcessor final : public grpc::AuthMetadataProcessor {
 
  private:
   const std::string expected_;
+  Metrics& metrics_;
 };
 
 }  // namespace symbolizer::server

@@ -34,6 +34,13 @@ std::pair<absl::string_view, absl::string_view> SplitMethod(absl::string_view fu
   return {full.substr(0, slash), full.substr(slash + 1)};
 }
 
+// The grpc_method label: "package.Service/Method" for a method this binary knows, else "other"
+// (gRPC's convention), so callers cannot grow /metrics by inventing names.
+std::string MetricMethod(absl::string_view full_method) {
+  const auto [service, method] = MethodLabels(full_method);
+  return service == "unknown" ? std::string("other") : absl::StrCat(service, "/", method);
+}
+
 // gRPC answers a request it cannot parse with an empty message: INTERNAL from synchronous
 // handlers, UNIMPLEMENTED from callback ones. Our handlers always say why they fail.
 bool IsUnparsedRequest(const grpc::Status& status) {
@@ -44,9 +51,17 @@ bool IsUnparsedRequest(const grpc::Status& status) {
 
 class RpcObserver final : public grpc::experimental::Interceptor {
  public:
-  RpcObserver(grpc::experimental::ServerRpcInfo* info, const RpcLogSink* log, LiveCalls* live)
-      : info_(info), full_method_(info->method()), log_(log), live_(live), start_(absl::Now()) {
+  RpcObserver(grpc::experimental::ServerRpcInfo* info, const RpcLogSink* log, LiveCalls* live,
+              Metrics& metrics)
+      : info_(info),
+        full_method_(info->method()),
+        log_(log),
+        live_(live),
+        metrics_(metrics),
+        metric_method_(MetricMethod(full_method_)),
+        start_(absl::Now()) {
     if (live_ != nullptr) live_->Add(info_->server_context());
+    metrics_.RpcStarted(metric_method_);
   }
 
   // A call that ends without sending a status of its own was cancelled (client gone, deadline).
@@ -109,8 +124,7 @@ class RpcObserver final : public grpc::experimental::Interceptor {
     if (live_ != nullptr) live_->Remove(info_->server_context());
     const double seconds = absl::ToDoubleSeconds(absl::Now() - start_);
     const std::string code = absl::StatusCodeToString(static_cast<absl::StatusCode>(status_code));
-    const auto [label_service, label_method] = MethodLabels(full_method_);
-    Metrics::Get().RecordRpc(label_service, label_method, code, seconds);
+    metrics_.RpcFinished(metric_method_, code, seconds);
     const auto [service, method] = SplitMethod(full_method_);
     if (log_ == nullptr || !*log_) return;
     // Probes poll the health service every few seconds; only their failures are news.
@@ -132,6 +146,8 @@ class RpcObserver final : public grpc::experimental::Interceptor {
   const std::string full_method_;  // "/package.Service/Method"
   const RpcLogSink* log_;
   LiveCalls* const live_;
+  Metrics& metrics_;
+  const std::string metric_method_;
   const absl::Time start_;
   std::string id_key_;
   std::string request_id_;
@@ -141,16 +157,17 @@ class RpcObserver final : public grpc::experimental::Interceptor {
 
 class RpcObserverFactory final : public grpc::experimental::ServerInterceptorFactoryInterface {
  public:
-  RpcObserverFactory(RpcLogSink log, std::shared_ptr<LiveCalls> live)
-      : log_(std::move(log)), live_(std::move(live)) {}
+  RpcObserverFactory(RpcLogSink log, std::shared_ptr<LiveCalls> live, Metrics& metrics)
+      : log_(std::move(log)), live_(std::move(live)), metrics_(metrics) {}
   grpc::experimental::Interceptor* CreateServerInterceptor(
       grpc::experimental::ServerRpcInfo* info) override {
-    return new RpcObserver(info, &log_, live_.get());
+    return new RpcObserver(info, &log_, live_.get(), metrics_);
   }
 
  private:
   const RpcLogSink log_;
   const std::shared_ptr<LiveCalls> live_;
+  Metrics& metrics_;
 };
 
 }  // namespace
@@ -164,8 +181,8 @@ RpcLogSink StderrRpcLog() {
 }
 
 std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeRpcObserverFactory(
-    RpcLogSink log, std::shared_ptr<LiveCalls> live) {
-  return std::make_unique<RpcObserverFactory>(std::move(log), std::move(live));
+    RpcLogSink log, std::shared_ptr<LiveCalls> live, Metrics& metrics) {
+  return std::make_unique<RpcObserverFactory>(std::move(log), std::move(live), metrics);
 }
 
 namespace {

@@ -15,6 +15,7 @@
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/string_view.h"
 #include "absl/synchronization/mutex.h"
+#include "server/common/metrics.h"
 #include "grpcpp/server_context.h"
 #include "grpcpp/support/server_interceptor.h"
 
@@ -48,8 +49,9 @@ class LiveCalls {
 };
 
 // `log` may be empty: metrics and request ids only. `live` (optional) tracks the calls in flight.
+// The calls are counted in `metrics`, which must outlive the server.
 std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeRpcObserverFactory(
-    RpcLogSink log, std::shared_ptr<LiveCalls> live = nullptr);
+    RpcLogSink log, std::shared_ptr<LiveCalls> live, Metrics& metrics);
 
 // The metric labels of a method: itself when this binary knows it (its descriptor is linked in, or
 // it is the health service), else {"unknown", "unknown"}, so that callers cannot grow /metrics

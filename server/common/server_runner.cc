@@ -19,7 +19,9 @@
 
 namespace symbolizer::server {
 
-ServerRunner::ServerRunner(ServerOptions options) : options_(std::move(options)) {}
+ServerRunner::ServerRunner(ServerOptions options) : options_(std::move(options)) {
+  if (options_.metrics == nullptr) options_.metrics = std::make_shared<Metrics>();
+}
 
 ServerRunner::~ServerRunner() {
   Shutdown();
@@ -36,7 +38,7 @@ absl::Status ServerRunner::Start() {
   // detection on every lock even in our release builds (3 % of a loaded planner's CPU).
   absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials =
-      MakeServerCredentials(options_.security);
+      MakeServerCredentials(options_.security, *options_.metrics);
   if (!credentials.ok()) return credentials.status();
   if (!options_.metrics_listen.empty() && exposer_ == nullptr) {
     // prometheus-cpp (civetweb) reports a port it cannot bind by throwing.
@@ -46,7 +48,7 @@ absl::Status ServerRunner::Start() {
       return absl::UnavailableError(
           absl::StrCat("cannot serve metrics on ", options_.metrics_listen, ": ", e.what()));
     }
-    exposer_->RegisterCollectable(Metrics::Get().registry());
+    exposer_->RegisterCollectable(options_.metrics->registry());
     const std::vector<int> ports = exposer_->GetListeningPorts();
     metrics_port_ = ports.empty() ? 0 : ports.front();
   }
@@ -78,7 +80,7 @@ absl::Status ServerRunner::Start() {
   for (auto& [service, name] : services_) builder.RegisterService(service);
   if (options_.observe_rpcs) {
     std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> observers;
-    observers.push_back(MakeRpcObserverFactory(options_.rpc_log, live_calls_));
+    observers.push_back(MakeRpcObserverFactory(options_.rpc_log, live_calls_, *options_.metrics));
     builder.experimental().SetInterceptorCreators(std::move(observers));
   }
   server_ = builder.BuildAndStart();

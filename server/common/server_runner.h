@@ -50,6 +50,9 @@ struct ServerOptions {
   // The RPC observer (request ids, RPC metrics, rpc_log). Off only to measure what it costs
   // (bench_observer).
   bool observe_rpcs = true;
+  // Where the RPCs are counted and what /metrics serves: the process's one Metrics, shared with
+  // its services. Null: the runner makes its own.
+  std::shared_ptr<Metrics> metrics;
 };
 
 class ServerRunner {
@@ -71,6 +74,8 @@ class ServerRunner {
   int port() const { return port_; }
   // The bound metrics port, after Start() with metrics_listen (else 0).
   int metrics_port() const { return metrics_port_; }
+  // The metrics this server counts its calls in (ServerOptions::metrics, or its own).
+  Metrics& metrics() const { return *options_.metrics; }
   // "127.0.0.1:<port>" for a wildcard or loopback listen address, else host:port as given.
   std::string address() const;
 

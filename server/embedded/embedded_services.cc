@@ -14,6 +14,7 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
   auto s = std::make_unique<EmbeddedServices>();
   ServerOptions server_options;
   server_options.listen = absl::StrCat(options.host, ":0");
+  server_options.metrics = s->metrics_;
 
   // Local services are also served over gRPC (for the CLI's render and replay calls and for
   // other clients), but the planner calls them in-process: no RPC where none is needed.
@@ -25,7 +26,7 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
     s->simulator_ = std::make_unique<sim::Simulator>(s->registry_, /*cache_capacity=*/64,
                                                      TaskLimits{}, absl::Seconds(60),
                                                      std::max<size_t>(1, options.expand_batch));
-    s->sim_service_ = std::make_unique<SimulatorServiceImpl>(*s->simulator_);
+    s->sim_service_ = std::make_unique<SimulatorServiceImpl>(*s->simulator_, *s->metrics_);
     s->sim_runner_ = std::make_unique<ServerRunner>(server_options);
     s->sim_runner_->AddService(s->sim_service_.get(), kSimulatorServiceName);
     SYM_RETURN_IF_ERROR(s->sim_runner_->Start());
@@ -44,7 +45,7 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
   s->grounder_address_ = options.grounder_address;
   if (s->grounder_address_.empty()) {
     SYM_ASSIGN_OR_RETURN(s->grounder_, MakeGrounder(options.grounder));
-    s->grounder_service_ = std::make_unique<GroundingServiceImpl>(*s->grounder_);
+    s->grounder_service_ = std::make_unique<GroundingServiceImpl>(*s->grounder_, *s->metrics_);
     s->grounder_runner_ = std::make_unique<ServerRunner>(server_options);
     s->grounder_runner_->AddService(s->grounder_service_.get(), kGroundingServiceName);
     SYM_RETURN_IF_ERROR(s->grounder_runner_->Start());
@@ -57,10 +58,10 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
   }
 
   s->planner_service_ =
-      std::make_unique<PlannerServiceImpl>(*simulator, *grounder, options.planner);
-  s->execution_service_ =
-      std::make_unique<ExecutionServiceImpl>(*simulator, *grounder, options.execution);
-  s->grounding_proxy_ = std::make_unique<GroundingServiceImpl>(*grounder);
+      std::make_unique<PlannerServiceImpl>(*simulator, *grounder, *s->metrics_, options.planner);
+  s->execution_service_ = std::make_unique<ExecutionServiceImpl>(*simulator, *grounder,
+                                                                 *s->metrics_, options.execution);
+  s->grounding_proxy_ = std::make_unique<GroundingServiceImpl>(*grounder, *s->metrics_);
   s->planner_runner_ = std::make_unique<ServerRunner>(server_options);
   s->planner_runner_->AddService(s->planner_service_.get(), kPlannerServiceName);
   s->planner_runner_->AddService(s->execution_service_.get(), kExecutionServiceName);

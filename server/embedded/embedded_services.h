@@ -48,6 +48,8 @@ class EmbeddedServices {
   // The first simulator the planner uses (local or given).
   std::string simulator_address() const { return sim_addresses_.front(); }
   std::string grounder_address() const { return grounder_address_; }
+  // The process's metrics, which its three servers count in.
+  const Metrics& metrics() const { return *metrics_; }
 
   EmbeddedServices() = default;
 
@@ -55,6 +57,8 @@ class EmbeddedServices {
   std::vector<std::string> sim_addresses_;
   std::string grounder_address_;
   // Members are destroyed in reverse order: each server stops before the service it serves.
+  // One process, one set of metrics, shared by its three servers and their services.
+  std::shared_ptr<Metrics> metrics_ = std::make_shared<Metrics>();
   sim::WorldRegistry registry_;
   std::unique_ptr<sim::Simulator> simulator_;
   std::unique_ptr<SimulatorServiceImpl> sim_service_;

@@ -26,38 +26,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// The execution counters, registered once in the process's metrics registry.
-struct ExecutionMetrics {
-  static ExecutionMetrics &Get() {
-    static ExecutionMetrics *metrics = new ExecutionMetrics(*Metrics::Get().registry());
-    return *metrics;
-  }
-  explicit ExecutionMetrics(prometheus::Registry &registry)
-      : active(prometheus::BuildGauge()
-                   .Name("symbolizer_execution_sessions_active")
-                   .Help("Execution sessions open now")
-                   .Register(registry)
-                   .Add({})),
-        sessions(prometheus::BuildCounter()
-                     .Name("symbolizer_execution_sessions_total")
-                     .Help("Execution sessions ended, by final status")
-                     .Register(registry)),
-        divergences(prometheus::BuildCounter()
-                        .Name("symbolizer_execution_divergences_total")
-                        .Help("Reports whose observed state diverged from the prediction")
-                        .Register(registry)
-                        .Add({})),
-        replans(prometheus::BuildCounter()
-                    .Name("symbolizer_execution_replans_total")
-                    .Help("Replans from an observed state")
-                    .Register(registry)
-                    .Add({})) {}
-
-  prometheus::Gauge &active;
-  prometheus::Family<prometheus::Counter> &sessions;
-  prometheus::Counter &divergences;
-  prometheus::Counter &replans;
-};
 
 }  // namespace
 
@@ -73,7 +41,7 @@ class ExecuteReactor final
   // Accepted: counts as a session and waits for the first request.
   void Begin() {
     counted_ = true;
-    ExecutionMetrics::Get().active.Increment();
+    service_.metrics_.active.Increment();
     ReadNext();
   }
   void Reject(const grpc::Status &status) { End(status); }
@@ -157,14 +125,13 @@ class ExecuteReactor final
       if (finished_) return;
       finished_ = true;
     }
-    ExecutionMetrics::Get()
-        .sessions.Add({{"status", execution::SessionStatusName(update.status)}})
+    service_.metrics_.ended.Add({{"status", execution::SessionStatusName(update.status)}})
         .Increment();
     StartWriteAndFinish(&response_, grpc::WriteOptions(), grpc::Status::OK);
   }
 
   void Count(const execution::SessionUpdate &update) {
-    ExecutionMetrics &metrics = ExecutionMetrics::Get();
+    ExecutionMetrics &metrics = service_.metrics_;
     if (!update.divergence.empty()) metrics.divergences.Increment();
     if (update.replanned) metrics.replans.Increment();
   }
@@ -214,8 +181,9 @@ class ExecuteReactor final
                              execution::Session::Open(service_.simulator_, service_.grounder_, plan,
                                                       monitor, control));
         session_ = std::move(opened.session);
-        Metrics::Get().RecordPlan(SearchOutcomeName(opened.plan.outcome),
-                                  opened.plan.stats.expanded, opened.plan.stats.successor_calls);
+        service_.plan_metrics_.RecordPlan(SearchOutcomeName(opened.plan.outcome),
+                                          opened.plan.stats.expanded,
+                                          opened.plan.stats.successor_calls);
         convert::ToProto(opened.update, &response);
         convert::ToProto(opened.plan, response.mutable_initial());
         return std::make_pair(std::move(opened.update), std::move(response));
@@ -260,12 +228,13 @@ class ExecuteReactor final
 };
 
 ExecutionServiceImpl::ExecutionServiceImpl(SimulatorPort &simulator, Grounder &grounder,
-                                           ExecutionServiceOptions options)
+                                           Metrics &metrics, ExecutionServiceOptions options)
     : simulator_(simulator),
       grounder_(grounder),
+      metrics_(metrics),
+      plan_metrics_(metrics),
       options_(options),
       pool_(std::max(1, options.max_concurrent_steps), std::max(0, options.max_queued_steps)) {
-  ExecutionMetrics::Get();  // the families exist before the first scrape
   reaper_ = std::thread([this] { ReapIdle(); });
 }
 
@@ -315,7 +284,7 @@ void ExecutionServiceImpl::Release(ExecuteReactor *reactor, bool counted) {
     calls_.erase(it);
     if (counted) --active_;
   }
-  if (counted) ExecutionMetrics::Get().active.Decrement();
+  if (counted) metrics_.active.Decrement();
   // `owned` (and the session) is destroyed here, outside the lock, unless the
   // reaper still holds it for a moment.
 }

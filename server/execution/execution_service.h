@@ -17,6 +17,7 @@
 #include "absl/time/time.h"
 #include "core/grounding/grounder.h"
 #include "core/planner/simulator_port.h"
+#include "server/common/metrics.h"
 #include "server/common/worker_pool.h"
 #include "symbolizer/v1/execution.grpc.pb.h"
 
@@ -38,8 +39,9 @@ class ExecuteReactor;
 
 class ExecutionServiceImpl final : public v1::ExecutionService::CallbackService {
  public:
-  // Borrows both; they must outlive the service and be thread-safe.
-  ExecutionServiceImpl(SimulatorPort &simulator, Grounder &grounder,
+  // Borrows the simulator and grounder, which must outlive the service and be thread-safe, and
+  // counts sessions and their plans in `metrics`.
+  ExecutionServiceImpl(SimulatorPort &simulator, Grounder &grounder, Metrics &metrics,
                        ExecutionServiceOptions options = {});
   // Destroy only after the server has shut down (every call finished).
   ~ExecutionServiceImpl() override;
@@ -57,6 +59,8 @@ class ExecutionServiceImpl final : public v1::ExecutionService::CallbackService 
 
   SimulatorPort &simulator_;
   Grounder &grounder_;
+  ExecutionMetrics metrics_;
+  PlannerMetrics plan_metrics_;
   const ExecutionServiceOptions options_;
   absl::Mutex mu_;
   absl::flat_hash_map<ExecuteReactor *, std::shared_ptr<ExecuteReactor>> calls_

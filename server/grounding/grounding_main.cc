@@ -28,8 +28,8 @@ int main(int argc, char** argv) {
                  std::string(grounder.status().message()).c_str());
     return 2;
   }
-  server::GroundingServiceImpl service(**grounder);
   server::ServerRunner runner(server::ServerOptionsFromFlags("0.0.0.0:50053"));
+  server::GroundingServiceImpl service(**grounder, runner.metrics());
   runner.AddService(&service, server::kGroundingServiceName);
   return server::ServeUntilSignal(runner, "symbolizer-grounder");
 }

@@ -41,11 +41,12 @@ absl::StatusOr<std::vector<Object>> ObjectsOf(
 // What every RPC does with the backend's answer: the error as a gRPC status, or the usage
 // counted in the metrics and written to the reply along with what `fill` copies.
 template <typename Grounded, typename Response, typename Fill>
-grpc::Status Answer(const absl::StatusOr<Grounded>& grounded, Response* response, Fill fill) {
+grpc::Status Answer(GrounderMetrics& metrics, const absl::StatusOr<Grounded>& grounded,
+                    Response* response, Fill fill) {
   if (!grounded.ok()) return ToGrpcStatus(grounded.status());
   const GroundingUsage& usage = grounded->usage;
-  Metrics::Get().RecordGrounding(usage.vlm_calls, usage.cache_hits, usage.prompt_tokens,
-                                 usage.completion_tokens);
+  metrics.RecordGrounding(usage.vlm_calls, usage.cache_hits, usage.prompt_tokens,
+                          usage.completion_tokens);
   fill(*grounded);
   convert::ToProto(usage, response->mutable_usage());
   return grpc::Status::OK;
@@ -59,7 +60,7 @@ grpc::Status GroundingServiceImpl::GroundObjects(grpc::ServerContext* context,
   if (absl::Status ok = CheckObservation(request->observation()); !ok.ok()) return ToGrpcStatus(ok);
   absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
-  return Answer(grounder_.GroundObjects(*vocabulary, convert::FromProto(request->observation()),
+  return Answer(metrics_, grounder_.GroundObjects(*vocabulary, convert::FromProto(request->observation()),
                                         DeadlineFromContext(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.objects, response->mutable_objects());
@@ -74,7 +75,7 @@ grpc::Status GroundingServiceImpl::GroundPredicates(grpc::ServerContext* context
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
   absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
   if (!objects.ok()) return ToGrpcStatus(objects.status());
-  return Answer(grounder_.GroundAtoms(*vocabulary, convert::FromProto(request->observation()),
+  return Answer(metrics_, grounder_.GroundAtoms(*vocabulary, convert::FromProto(request->observation()),
                                       *objects, DeadlineFromContext(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.atoms, response->mutable_atoms());
@@ -87,7 +88,7 @@ grpc::Status GroundingServiceImpl::GroundState(grpc::ServerContext* context,
   if (absl::Status ok = CheckObservation(request->observation()); !ok.ok()) return ToGrpcStatus(ok);
   absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
-  return Answer(grounder_.GroundState(*vocabulary, convert::FromProto(request->observation()),
+  return Answer(metrics_, grounder_.GroundState(*vocabulary, convert::FromProto(request->observation()),
                                       DeadlineFromContext(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.objects, response->mutable_objects());
@@ -102,7 +103,7 @@ grpc::Status GroundingServiceImpl::GroundGoal(grpc::ServerContext* context,
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
   absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
   if (!objects.ok()) return ToGrpcStatus(objects.status());
-  return Answer(grounder_.GroundGoal(*vocabulary, *objects, request->goal_text(),
+  return Answer(metrics_, grounder_.GroundGoal(*vocabulary, *objects, request->goal_text(),
                                      convert::FromProto(request->observation()),
                                      DeadlineFromContext(*context)),
                 response, [response](const GroundedGoal& goal) {
@@ -120,7 +121,7 @@ grpc::Status GroundingServiceImpl::PredictSuccessor(grpc::ServerContext* context
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
   absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
   if (!objects.ok()) return ToGrpcStatus(objects.status());
-  return Answer(grounder_.PredictSuccessor(*vocabulary, *objects,
+  return Answer(metrics_, grounder_.PredictSuccessor(*vocabulary, *objects,
                                            convert::AtomsFromProto(request->atoms()),
                                            convert::FromProto(request->action()),
                                            DeadlineFromContext(*context)),

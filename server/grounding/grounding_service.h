@@ -5,6 +5,7 @@
 #define SYMBOLIZER_SERVER_GROUNDING_GROUNDING_SERVICE_H_
 
 #include "core/grounding/grounder.h"
+#include "server/common/metrics.h"
 #include "symbolizer/v1/grounding.grpc.pb.h"
 
 namespace symbolizer::server {
@@ -13,8 +14,9 @@ inline constexpr char kGroundingServiceName[] = "symbolizer.v1.GroundingService"
 
 class GroundingServiceImpl final : public v1::GroundingService::Service {
  public:
-  // Borrows `grounder`, which must outlive the service.
-  explicit GroundingServiceImpl(Grounder& grounder) : grounder_(grounder) {}
+  // Borrows `grounder`, which must outlive the service. Counts VLM usage in `metrics`.
+  GroundingServiceImpl(Grounder& grounder, Metrics& metrics)
+      : grounder_(grounder), metrics_(metrics) {}
 
   grpc::Status GroundObjects(grpc::ServerContext* context, const v1::GroundObjectsRequest* request,
                              v1::GroundObjectsResponse* response) override;
@@ -31,6 +33,7 @@ class GroundingServiceImpl final : public v1::GroundingService::Service {
 
  private:
   Grounder& grounder_;
+  GrounderMetrics metrics_;
 };
 
 }  // namespace symbolizer::server

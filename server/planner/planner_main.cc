@@ -133,14 +133,14 @@ int main(int argc, char** argv) {
                                          const CancellationFlag* cancel) {
     return upstreams.AwaitReady(deadline, cancel);
   };
-  server::PlannerServiceImpl service(*simulator, grounder, options);
+  server::PlannerServiceImpl service(*simulator, grounder, runner.metrics(), options);
   server::ExecutionServiceOptions execution;
   execution.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   execution.idle_timeout = absl::Seconds(absl::GetFlag(FLAGS_session_idle_timeout));
   execution.max_concurrent_steps = options.max_concurrent_plans;
-  server::ExecutionServiceImpl execution_service(*simulator, grounder, execution);
+  server::ExecutionServiceImpl execution_service(*simulator, grounder, runner.metrics(), execution);
   // The grounding service proxied, so a controller needs only this address.
-  server::GroundingServiceImpl grounding_proxy(grounder);
+  server::GroundingServiceImpl grounding_proxy(grounder, runner.metrics());
   runner.AddService(&service, server::kPlannerServiceName);
   runner.AddService(&execution_service, server::kExecutionServiceName);
   runner.AddService(&grounding_proxy, server::kGroundingServiceName);

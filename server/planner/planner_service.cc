@@ -27,7 +27,7 @@ absl::Status AsArgumentError(absl::Status status) {
 
 // The whole pipeline for one request. Runs on a worker thread.
 absl::StatusOr<PlanResult> RunPlan(
-    SimulatorPort& simulator, Grounder& grounder,
+    SimulatorPort& simulator, Grounder& grounder, PlannerMetrics& metrics,
     const std::function<absl::Status(const Deadline&, const CancellationFlag*)>& await_upstreams,
     const v1::PlanRequest& wire, const Deadline& deadline, const CancellationFlag* cancel,
     std::function<void(const SearchProgress&)> on_progress) {
@@ -41,8 +41,8 @@ absl::StatusOr<PlanResult> RunPlan(
   Planner planner(simulator, grounder);
   absl::StatusOr<PlanResult> result = planner.Plan(request, control);
   if (result.ok()) {
-    Metrics::Get().RecordPlan(SearchOutcomeName(result->outcome), result->stats.expanded,
-                              result->stats.successor_calls);
+    metrics.RecordPlan(SearchOutcomeName(result->outcome), result->stats.expanded,
+                       result->stats.successor_calls);
   }
   if (!result.ok()) return AsArgumentError(result.status());
   return result;
@@ -163,9 +163,10 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanStreamRe
 }  // namespace
 
 PlannerServiceImpl::PlannerServiceImpl(SimulatorPort& simulator, Grounder& grounder,
-                                       PlannerServiceOptions options)
+                                       Metrics& metrics, PlannerServiceOptions options)
     : simulator_(simulator),
       grounder_(grounder),
+      metrics_(metrics),
       await_upstreams_(std::move(options.await_upstreams)),
       pool_(options.max_concurrent_plans, options.max_queued_plans) {}
 
@@ -200,8 +201,8 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* 
                                        id = RequestIdOf(*context)] {
     const client::RequestIdScope request_id(id);  // child calls carry this call's id
     absl::StatusOr<PlanResult> result =
-        RunPlan(simulator_, grounder_, await_upstreams_, *request, deadline, &reactor->cancel(),
-                nullptr);
+        RunPlan(simulator_, grounder_, metrics_, await_upstreams_, *request, deadline,
+                &reactor->cancel(), nullptr);
     if (result.ok()) convert::ToProto(*result, response);
     reactor->Finish(ToGrpcStatus(result.status()));
   });
@@ -216,7 +217,7 @@ grpc::ServerWriteReactor<v1::PlanStreamResponse>* PlannerServiceImpl::PlanStream
   const bool queued = pool_.TrySubmit([this, reactor, request, deadline,
                                        id = RequestIdOf(*context)] {
     const client::RequestIdScope request_id(id);  // child calls carry this call's id
-    reactor->Complete(RunPlan(simulator_, grounder_, await_upstreams_, *request, deadline,
+    reactor->Complete(RunPlan(simulator_, grounder_, metrics_, await_upstreams_, *request, deadline,
                               &reactor->cancel(),
                               [reactor](const SearchProgress& p) { reactor->Progress(p); }));
   });

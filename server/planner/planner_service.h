@@ -14,6 +14,7 @@
 #include "absl/synchronization/mutex.h"
 #include "core/grounding/grounder.h"
 #include "core/planner/simulator_port.h"
+#include "server/common/metrics.h"
 #include "server/common/worker_pool.h"
 #include "symbolizer/v1/planner.grpc.pb.h"
 
@@ -33,8 +34,9 @@ struct PlannerServiceOptions {
 
 class PlannerServiceImpl final : public v1::PlannerService::CallbackService {
  public:
-  // Borrows both; they must outlive the service and be thread-safe.
-  PlannerServiceImpl(SimulatorPort& simulator, Grounder& grounder,
+  // Borrows the simulator and grounder, which must outlive the service and be thread-safe, and
+  // counts plans in `metrics`.
+  PlannerServiceImpl(SimulatorPort& simulator, Grounder& grounder, Metrics& metrics,
                      PlannerServiceOptions options = {});
   // Destroy only after the server has shut down (every call finished).
   ~PlannerServiceImpl() override;
@@ -65,6 +67,7 @@ class PlannerServiceImpl final : public v1::PlannerService::CallbackService {
 
   SimulatorPort& simulator_;
   Grounder& grounder_;
+  PlannerMetrics metrics_;
   const std::function<absl::Status(const Deadline&, const CancellationFlag*)> await_upstreams_;
   absl::Mutex mu_;
   absl::flat_hash_map<Call*, std::unique_ptr<Call>> calls_ ABSL_GUARDED_BY(mu_);

@@ -52,8 +52,8 @@ int main(int argc, char** argv) {
   limits.max_expand_successors = absl::GetFlag(FLAGS_max_expand_successors);
   limits.max_expand_reply_bytes = absl::GetFlag(FLAGS_max_expand_reply_bytes);
   limits.max_spec_bytes = absl::GetFlag(FLAGS_max_spec_bytes);
-  server::SimulatorServiceImpl service(simulator, cache, limits);
   server::ServerRunner runner(server::ServerOptionsFromFlags("0.0.0.0:50052"));
+  server::SimulatorServiceImpl service(simulator, runner.metrics(), cache, limits);
   runner.AddService(&service, server::kSimulatorServiceName);
   return server::ServeUntilSignal(runner, "symbolizer-sim");
 }

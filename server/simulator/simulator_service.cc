@@ -81,7 +81,8 @@ size_t ReplyBytes(const v1::ExpandResponse& response, size_t snapshot_bytes) {
          5 * static_cast<size_t>(response.action_size() + response.begin_size());
 }
 
-absl::Status DoExpand(const sim::WorldTask& task, const v1::ExpandRequest& request,
+absl::Status DoExpand(SimulatorMetrics& metrics, const sim::WorldTask& task,
+                      const v1::ExpandRequest& request,
                       const SimulatorLimits& limits, const StopToken& stop,
                       v1::ExpandResponse& response) {
   const TaskInfo& info = task.info();
@@ -130,7 +131,7 @@ absl::Status DoExpand(const sim::WorldTask& task, const v1::ExpandRequest& reque
                        limits.max_expand_reply_bytes, "max_expand_reply_bytes");
     }
   }
-  Metrics::Get().RecordExpand(n, response.action_size());
+  metrics.RecordExpand(n, response.action_size());
   return absl::OkStatus();
 }
 
@@ -204,7 +205,7 @@ grpc::Status SimulatorServiceImpl::Expand(grpc::ServerContext* context,
   absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
       TaskFor(request->spec(), request->task_key(), stop);
   if (!task.ok()) return ToGrpcStatus(task.status());
-  return ToGrpcStatus(DoExpand(**task, *request, limits_, stop, *response));
+  return ToGrpcStatus(DoExpand(metrics_, **task, *request, limits_, stop, *response));
 }
 
 absl::Status SimulatorServiceImpl::CheckSpec(const v1::TaskSpec& spec) const {

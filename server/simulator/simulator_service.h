@@ -12,6 +12,7 @@
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/synchronization/mutex.h"
+#include "server/common/metrics.h"
 #include "sim/simulator.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 
@@ -36,10 +37,11 @@ struct SimulatorLimits {
 class SimulatorServiceImpl final : public v1::SimulatorService::Service {
  public:
   // Borrows `simulator`, which must outlive the service. Remembers the compiled tasks of up to
-  // `key_capacity` task keys (least recently used out).
-  explicit SimulatorServiceImpl(sim::Simulator& simulator, size_t key_capacity = 64,
-                                SimulatorLimits limits = {})
+  // `key_capacity` task keys (least recently used out). Counts Expand batches in `metrics`.
+  SimulatorServiceImpl(sim::Simulator& simulator, Metrics& metrics, size_t key_capacity = 64,
+                       SimulatorLimits limits = {})
       : simulator_(simulator),
+        metrics_(metrics),
         key_capacity_(key_capacity < 1 ? 1 : key_capacity),
         limits_(limits) {}
 
@@ -74,6 +76,7 @@ class SimulatorServiceImpl final : public v1::SimulatorService::Service {
   void RememberKey(const std::string& key, std::shared_ptr<const sim::WorldTask> task);
 
   sim::Simulator& simulator_;
+  SimulatorMetrics metrics_;
   const size_t key_capacity_;
   const SimulatorLimits limits_;
   absl::Mutex mu_;

@@ -554,8 +554,9 @@ def check_live(bin_dir, tool, health_names, errors):
                 errors.append(f"{name}: --metrics_listen given, no 'metrics on port' line")
                 continue
             text = scrape(mport)
-            checks = re.findall(r'^symbolizer_rpc_total\{[^}]*service="grpc.health.v1.Health"'
-                                r'[^}]*\} (\S+)$', text, re.MULTILINE)
+            checks = re.findall(r'^grpc_server_call_started_total\{'
+                                r'[^}]*grpc_method="grpc.health.v1.Health/[^}]*\} (\S+)$',
+                                text, re.MULTILINE)
             if not checks or sum(float(v) for v in checks) < 3:
                 errors.append(f"{name}: /metrics does not count the health checks: {checks}")
             if not re.search(r"^" + DOMAIN_SERIES[name] + r" ", text, re.MULTILINE):

@@ -27,6 +27,7 @@
 #include "symbolizer/v1/execution.grpc.pb.h"
 #include "symbolizer/v1/grounding.grpc.pb.h"
 #include "symbolizer/v1/planner.grpc.pb.h"
+#include "tests/testing/metrics.h"
 #include "tests/testing/test_files.h"
 
 namespace symbolizer {
@@ -178,16 +179,6 @@ struct OpenSession {
 
 void Faithfully(uint32_t, const v1::Action &action, TrueWorld &world) { world.Execute(action); }
 
-double CounterValue(const std::string &name) {
-  double total = 0;
-  for (const prometheus::MetricFamily &family : server::Metrics::Get().registry()->Collect()) {
-    if (family.name != name) continue;
-    for (const prometheus::ClientMetric &m : family.metric) {
-      total += family.type == prometheus::MetricType::Gauge ? m.gauge.value : m.counter.value;
-    }
-  }
-  return total;
-}
 
 // An execution service of the test's own (other limits), over the embedded
 // upstreams.
@@ -198,8 +189,9 @@ class OwnExecutionServer {
     simulator_ = *client::RemoteSimulator::Connect({upstream.simulator_address()});
     grounder_ =
         std::make_unique<client::RemoteGrounder>(client::MakeChannel(upstream.grounder_address()));
-    service_ = std::make_unique<server::ExecutionServiceImpl>(*simulator_, *grounder_, options);
     runner_ = std::make_unique<server::ServerRunner>(server::ServerOptions());
+    service_ = std::make_unique<server::ExecutionServiceImpl>(*simulator_, *grounder_,
+                                                              runner_->metrics(), options);
     runner_->AddService(service_.get(), server::kExecutionServiceName);
     EXPECT_TRUE(runner_->Start().ok());
     stub_ = v1::ExecutionService::NewStub(client::MakeChannel(runner_->address()));
@@ -207,6 +199,7 @@ class OwnExecutionServer {
   ~OwnExecutionServer() { runner_->Shutdown(); }
   v1::ExecutionService::Stub &stub() { return *stub_; }
   server::ExecutionServiceImpl &service() { return *service_; }
+  const server::Metrics &metrics() const { return runner_->metrics(); }
   // Waits until no session is open (sessions end asynchronously after the
   // call).
   bool Drained() {
@@ -220,8 +213,8 @@ class OwnExecutionServer {
  private:
   std::unique_ptr<client::RemoteSimulator> simulator_;
   std::unique_ptr<client::RemoteGrounder> grounder_;
-  std::unique_ptr<server::ExecutionServiceImpl> service_;
   std::unique_ptr<server::ServerRunner> runner_;
+  std::unique_ptr<server::ExecutionServiceImpl> service_;
   std::unique_ptr<v1::ExecutionService::Stub> stub_;
 };
 
@@ -272,8 +265,8 @@ TEST_F(ExecutionServiceTest, ReachesTheGoalWithoutDisturbance) {
 TEST_F(ExecutionServiceTest, SlippedGraspForcesAReplan) {
   const TaskSpec spec = Blocks("problem1.pddl");
   TrueWorld world(spec);
-  const double replans_before = CounterValue("symbolizer_execution_replans_total");
-  const double divergences_before = CounterValue("symbolizer_execution_divergences_total");
+  const double replans_before = testing::MetricValue(services_->metrics(), "symbolizer_execution_replans_total");
+  const double divergences_before = testing::MetricValue(services_->metrics(), "symbolizer_execution_divergences_total");
   SessionRun run = Execute(*PlannerStub(), Start(spec), world,
                            [](uint32_t step, const v1::Action &action, TrueWorld &w) {
                              w.Execute(action, /*slip=*/step == 0);
@@ -289,8 +282,8 @@ TEST_F(ExecutionServiceTest, SlippedGraspForcesAReplan) {
   EXPECT_EQ(run.last().status(), v1::SESSION_STATUS_GOAL_REACHED) << run.last().reason();
   EXPECT_EQ(run.last().replans(), 1);
   EXPECT_TRUE(world.GoalHolds());
-  EXPECT_GE(CounterValue("symbolizer_execution_replans_total"), replans_before + 1);
-  EXPECT_GE(CounterValue("symbolizer_execution_divergences_total"), divergences_before + 1);
+  EXPECT_GE(testing::MetricValue(services_->metrics(), "symbolizer_execution_replans_total"), replans_before + 1);
+  EXPECT_GE(testing::MetricValue(services_->metrics(), "symbolizer_execution_divergences_total"), divergences_before + 1);
 }
 
 TEST_F(ExecutionServiceTest, KnockedBlockInBulletBlocksIsReplannedAround) {
@@ -409,7 +402,7 @@ TEST_F(ExecutionServiceTest, StopEndsTheSessionAsCancelled) {
 
 TEST_F(ExecutionServiceTest, CancelledStreamLeavesNoSession) {
   OwnExecutionServer own(*services_, server::ExecutionServiceOptions());
-  const double active_before = CounterValue("symbolizer_execution_sessions_active");
+  const double active_before = testing::MetricValue(own.metrics(), "symbolizer_execution_sessions_active");
   OpenSession session(own.stub(), Start(Blocks("problem1.pddl")));
   EXPECT_EQ(own.service().active_sessions(), 1);
   session.context.TryCancel();
@@ -417,7 +410,7 @@ TEST_F(ExecutionServiceTest, CancelledStreamLeavesNoSession) {
   EXPECT_FALSE(session.stream->Read(&response));
   EXPECT_EQ(session.stream->Finish().error_code(), grpc::StatusCode::CANCELLED);
   EXPECT_TRUE(own.Drained());
-  EXPECT_EQ(CounterValue("symbolizer_execution_sessions_active"), active_before);
+  EXPECT_EQ(testing::MetricValue(own.metrics(), "symbolizer_execution_sessions_active"), active_before);
 }
 
 TEST_F(ExecutionServiceTest, IdleSessionIsReaped) {

@@ -126,10 +126,11 @@ class CancelTest : public ::testing::Test {
     ASSERT_TRUE(remote.ok()) << remote.status();
     remote_ = std::move(*remote);
     observed_ = std::make_unique<ObservedSimulator>(*remote_);
-    service_ = std::make_unique<server::PlannerServiceImpl>(*observed_, grounder_);
     server::ServerOptions options;
     options.listen = "127.0.0.1:0";
     runner_ = std::make_unique<server::ServerRunner>(options);
+    service_ =
+        std::make_unique<server::PlannerServiceImpl>(*observed_, grounder_, runner_->metrics());
     runner_->AddService(service_.get(), server::kPlannerServiceName);
     ASSERT_TRUE(runner_->Start().ok());
     stub_ = v1::PlannerService::NewStub(client::MakeChannel(runner_->address()));

@@ -38,8 +38,9 @@ def expand_calls(metrics_address):
         return 0
     total = 0.0
     for line in text.decode().splitlines():
-        if line.startswith("symbolizer_rpc_total{") and 'method="Expand"' in line \
-                and 'code="OK"' in line:
+        if line.startswith("grpc_server_call_duration_seconds_count{") \
+                and 'grpc_method="symbolizer.v1.SimulatorService/Expand"' in line \
+                and 'grpc_status="OK"' in line:
             total += float(line.rsplit(" ", 1)[1])
     return total
 

@@ -15,6 +15,7 @@
 #include "server/common/metrics.h"
 #include "server/embedded/embedded_services.h"
 #include "sim/simulator.h"
+#include "tests/testing/metrics.h"
 #include "tests/testing/test_files.h"
 
 namespace symbolizer {
@@ -75,18 +76,10 @@ TEST_F(EmbeddedTest, RemoteExpandMatchesInProcessExpand) {
   EXPECT_EQ(got.snapshots, expected.snapshots);
 }
 
-// Expand RPCs this process's simulator services have answered.
-double ExpandRpcs() {
-  double n = 0;
-  for (const prometheus::MetricFamily& family : server::Metrics::Get().registry()->Collect()) {
-    if (family.name != "symbolizer_rpc_total") continue;
-    for (const prometheus::ClientMetric& metric : family.metric) {
-      for (const prometheus::ClientMetric::Label& label : metric.label) {
-        if (label.name == "method" && label.value == "Expand") n += metric.counter.value;
-      }
-    }
-  }
-  return n;
+// Expand RPCs the simulator service of `services` has answered.
+double ExpandRpcs(const server::EmbeddedServices& services) {
+  return testing::MetricValue(services.metrics(), "grpc_server_call_duration_seconds",
+                              {{"grpc_method", "symbolizer.v1.SimulatorService/Expand"}});
 }
 
 TEST_F(EmbeddedTest, InProcessSimulatorPlansLikeRemoteReplicasWithoutExpandRpcs) {
@@ -108,14 +101,14 @@ TEST_F(EmbeddedTest, InProcessSimulatorPlansLikeRemoteReplicasWithoutExpandRpcs)
     client::PlannerClient in_process(client::MakeChannel(services_->planner_address()));
     client::PlannerClient fanned_out(client::MakeChannel((*remote)->planner_address()));
 
-    const double expand_rpcs_before = ExpandRpcs();
+    const double expand_rpcs_before = ExpandRpcs(*services_);
     absl::StatusOr<PlanResult> a = in_process.Plan(request, Budget(), Deadline::In(absl::Seconds(60)));
     ASSERT_TRUE(a.ok()) << a.status();
-    EXPECT_EQ(ExpandRpcs(), expand_rpcs_before) << "the in-process path sent Expand RPCs";
+    EXPECT_EQ(ExpandRpcs(*services_), expand_rpcs_before) << "the in-process path sent Expand RPCs";
 
     absl::StatusOr<PlanResult> b = fanned_out.Plan(request, Budget(), Deadline::In(absl::Seconds(60)));
     ASSERT_TRUE(b.ok()) << b.status();
-    EXPECT_GT(ExpandRpcs(), expand_rpcs_before) << "the remote path sent no Expand RPC";
+    EXPECT_GT(ExpandRpcs(*services_), expand_rpcs_before) << "the remote path sent no Expand RPC";
 
     EXPECT_EQ(a->outcome, SearchOutcome::kSolved);
     EXPECT_TRUE(a->validated);

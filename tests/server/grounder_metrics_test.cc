@@ -20,6 +20,7 @@
 #include "server/grounding/grounding_service.h"
 #include "tests/grounding/fake_vlm_server.h"
 #include "tests/grounding/grounding_test_util.h"
+#include "tests/testing/metrics.h"
 
 namespace symbolizer {
 namespace {
@@ -28,19 +29,6 @@ using nlohmann::json;
 using testing::FakeResponse;
 using testing::FakeVlmServer;
 using testing::ReceivedRequest;
-
-// The current value of a counter series (labels as given), read as a scrape would.
-double CounterValue(const std::string& name, const std::string& kind = "") {
-  for (const auto& family : server::Metrics::Get().registry()->Collect()) {
-    if (family.name != name) continue;
-    for (const auto& metric : family.metric) {
-      bool match = kind.empty();
-      for (const auto& label : metric.label) match |= label.name == "kind" && label.value == kind;
-      if (match) return metric.counter.value;
-    }
-  }
-  return -1;
-}
 
 TEST(GrounderMetricsTest, VlmCallsTokensAndCacheHitsAreCounted) {
   FakeVlmServer vlm([](const ReceivedRequest&) {
@@ -72,8 +60,13 @@ TEST(GrounderMetricsTest, VlmCallsTokensAndCacheHitsAreCounted) {
   config.vlm.cache_mode = "record";
   absl::StatusOr<std::unique_ptr<Grounder>> grounder = MakeGrounder(config);
   ASSERT_TRUE(grounder.ok()) << grounder.status();
-  server::GroundingServiceImpl service(**grounder);
   server::ServerRunner runner(server::ServerOptions{});
+  server::GroundingServiceImpl service(**grounder, runner.metrics());
+  auto CounterValue = [&](const std::string& name, const std::string& kind = "") {
+    return testing::MetricValue(runner.metrics(), name,
+                                kind.empty() ? std::map<std::string, std::string>{}
+                                             : std::map<std::string, std::string>{{"kind", kind}});
+  };
   runner.AddService(&service, server::kGroundingServiceName);
   ASSERT_TRUE(runner.Start().ok());
 

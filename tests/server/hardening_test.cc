@@ -44,8 +44,9 @@ protected:
     server::SimulatorLimits limits;
     limits.max_expand_successors = 1000;
     sim_service_ =
-        std::make_unique<server::SimulatorServiceImpl>(*simulator_, 8, limits);
+        std::make_unique<server::SimulatorServiceImpl>(*simulator_, *metrics_, 8, limits);
     server::ServerOptions options;
+    options.metrics = metrics_;
     options.shutdown_grace = absl::Seconds(2);
     options.rpc_log = [this](absl::string_view line) {
       absl::MutexLock lock(&mu_);
@@ -115,9 +116,10 @@ protected:
 
   sim::WorldRegistry registry_;
   std::unique_ptr<sim::Simulator> simulator_;
+  std::shared_ptr<server::Metrics> metrics_ = std::make_shared<server::Metrics>();
   std::unique_ptr<server::SimulatorServiceImpl> sim_service_;
   OracleGrounder oracle_;
-  server::GroundingServiceImpl grounding_service_{oracle_};
+  server::GroundingServiceImpl grounding_service_{oracle_, *metrics_};
   std::unique_ptr<server::ServerRunner> runner_;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::SimulatorService::Stub> sim_;
@@ -188,15 +190,14 @@ TEST_F(HardeningTest, InventedMethodNamesShareOneMetricLabel) {
   }
   size_t series = 0;
   bool unknown = false;
-  for (const prometheus::MetricFamily &family :
-       server::Metrics::Get().registry()->Collect()) {
-    if (family.name != "symbolizer_rpc_total")
+  for (const prometheus::MetricFamily &family : metrics_->registry()->Collect()) {
+    if (family.name != "grpc_server_call_duration_seconds")
       continue;
     for (const prometheus::ClientMetric &metric : family.metric) {
       ++series;
       for (const prometheus::ClientMetric::Label &label : metric.label) {
         EXPECT_THAT(label.value, ::testing::Not(HasSubstr("evil")));
-        unknown |= label.name == "method" && label.value == "unknown";
+        unknown |= label.name == "grpc_method" && label.value == "other";
       }
     }
   }

@@ -115,14 +115,17 @@ class ObservabilityTest : public ::testing::Test {
   void SetUp() override {
     sim::RegisterBuiltinWorlds(registry_);
     simulator_ = std::make_unique<sim::Simulator>(registry_);
-    sim_service_ = std::make_unique<server::SimulatorServiceImpl>(*simulator_);
-    sim_runner_ = Runner(sim_service_.get(), server::kSimulatorServiceName, false);
+    // Three processes' worth of servers, each with its own metrics, as deployed.
+    sim_service_ = std::make_unique<server::SimulatorServiceImpl>(*simulator_, *sim_metrics_);
+    sim_runner_ = Runner(sim_service_.get(), server::kSimulatorServiceName, sim_metrics_);
 
     absl::StatusOr<std::unique_ptr<Grounder>> grounder = MakeGrounder(GrounderConfig());
     ASSERT_TRUE(grounder.ok()) << grounder.status();
     grounder_ = *std::move(grounder);
-    grounder_service_ = std::make_unique<server::GroundingServiceImpl>(*grounder_);
-    grounder_runner_ = Runner(grounder_service_.get(), server::kGroundingServiceName, false);
+    grounder_service_ =
+        std::make_unique<server::GroundingServiceImpl>(*grounder_, *grounder_metrics_);
+    grounder_runner_ =
+        Runner(grounder_service_.get(), server::kGroundingServiceName, grounder_metrics_);
 
     absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> remote =
         client::RemoteSimulator::Connect({sim_runner_->address()});
@@ -130,17 +133,19 @@ class ObservabilityTest : public ::testing::Test {
     remote_simulator_ = *std::move(remote);
     remote_grounder_ =
         std::make_unique<client::RemoteGrounder>(client::MakeChannel(grounder_runner_->address()));
-    planner_service_ =
-        std::make_unique<server::PlannerServiceImpl>(*remote_simulator_, *remote_grounder_);
-    planner_runner_ = Runner(planner_service_.get(), server::kPlannerServiceName, true);
+    planner_service_ = std::make_unique<server::PlannerServiceImpl>(
+        *remote_simulator_, *remote_grounder_, *planner_metrics_);
+    planner_runner_ = Runner(planner_service_.get(), server::kPlannerServiceName, planner_metrics_);
     ASSERT_NE(planner_runner_->metrics_port(), 0);
+    ASSERT_NE(sim_runner_->metrics_port(), 0);
   }
 
   std::unique_ptr<server::ServerRunner> Runner(grpc::Service* service, const char* name,
-                                               bool metrics) {
+                                               std::shared_ptr<server::Metrics> metrics) {
     server::ServerOptions options;
     options.rpc_log = logs_.Sink();
-    if (metrics) options.metrics_listen = "127.0.0.1:0";
+    options.metrics_listen = "127.0.0.1:0";
+    options.metrics = std::move(metrics);
     auto runner = std::make_unique<server::ServerRunner>(options);
     runner->AddService(service, name);
     absl::Status started = runner->Start();
@@ -156,6 +161,9 @@ class ObservabilityTest : public ::testing::Test {
   }
 
   LogLines logs_;
+  std::shared_ptr<server::Metrics> sim_metrics_ = std::make_shared<server::Metrics>();
+  std::shared_ptr<server::Metrics> grounder_metrics_ = std::make_shared<server::Metrics>();
+  std::shared_ptr<server::Metrics> planner_metrics_ = std::make_shared<server::Metrics>();
   sim::WorldRegistry registry_;
   std::unique_ptr<sim::Simulator> simulator_;
   std::unique_ptr<server::SimulatorServiceImpl> sim_service_;
@@ -180,43 +188,55 @@ TEST_F(ObservabilityTest, MetricsEndpointServesTheNamedSeries) {
   EXPECT_EQ(planner.Plan(bad, Budget(), Deadline::In(absl::Seconds(60))).status().code(),
             absl::StatusCode::kInvalidArgument);
 
+  // gRPC's metric conventions: calls started, in flight, and their durations by method and
+  // status.
   const std::string text = HttpGet(planner_runner_->metrics_port(), "/metrics");
   ASSERT_FALSE(text.empty());
-  const std::string planner_service = R"(service="symbolizer.v1.PlannerService")";
-  const std::string sim_service = R"(service="symbolizer.v1.SimulatorService")";
-  EXPECT_GE(SeriesValue(text, "symbolizer_rpc_total",
-                        {planner_service, R"(method="Plan")", R"(code="OK")"}),
-            1)
-      << text;
-  EXPECT_GE(SeriesValue(text, "symbolizer_rpc_total",
-                        {planner_service, R"(method="Plan")", R"(code="INVALID_ARGUMENT")"}),
+  const std::string plan = R"(grpc_method="symbolizer.v1.PlannerService/Plan")";
+  EXPECT_GE(SeriesValue(text, "grpc_server_call_started_total", {plan}), 2) << text;
+  EXPECT_EQ(SeriesValue(text, "grpc_server_calls_in_flight", {plan}), 0);
+  EXPECT_GE(SeriesValue(text, "grpc_server_call_duration_seconds_count",
+                        {plan, R"(grpc_status="OK")"}),
             1);
-  EXPECT_GE(SeriesValue(text, "symbolizer_rpc_duration_seconds_count",
-                        {planner_service, R"(method="Plan")"}),
-            2);
-  EXPECT_GT(SeriesValue(text, "symbolizer_rpc_duration_seconds_sum",
-                        {planner_service, R"(method="Plan")"}),
-            0);
-  EXPECT_GE(SeriesValue(text, "symbolizer_rpc_total", {sim_service, R"(method="Expand")"}), 1);
+  EXPECT_GE(SeriesValue(text, "grpc_server_call_duration_seconds_count",
+                        {plan, R"(grpc_status="INVALID_ARGUMENT")"}),
+            1);
+  EXPECT_GT(SeriesValue(text, "grpc_server_call_duration_seconds_sum", {plan}), 0);
   EXPECT_EQ(SeriesValue(text, "symbolizer_build_info",
                         {absl::StrCat(R"(build_type=")", kBuildType, R"(")"),
                          absl::StrCat(R"(version=")", kVersion, R"(")")}),
-            1);
-  EXPECT_GE(SeriesValue(text, "symbolizer_rpc_total",
-                        {R"(service="symbolizer.v1.GroundingService")", R"(code="OK")"}),
             1);
   EXPECT_GE(SeriesValue(text, "symbolizer_planner_plans_total", {R"(outcome="SOLVED")"}), 1);
   EXPECT_GE(SeriesValue(text, "symbolizer_planner_expansions_total"), solved->stats.expanded);
   EXPECT_GT(solved->stats.expanded, 0);
   EXPECT_GE(SeriesValue(text, "symbolizer_planner_successor_calls_total"),
             solved->stats.successor_calls);
-  EXPECT_GT(SeriesValue(text, "symbolizer_sim_expanded_states_total"), 0);
-  EXPECT_GT(SeriesValue(text, "symbolizer_sim_successors_total"), 0);
-  // Present from the start, so dashboards and alerts see them before the first VLM call.
-  EXPECT_GE(SeriesValue(text, "symbolizer_grounder_vlm_calls_total"), 0);
-  EXPECT_GE(SeriesValue(text, "symbolizer_grounder_cache_hits_total"), 0);
-  EXPECT_GE(SeriesValue(text, "symbolizer_grounder_tokens_total", {R"(kind="prompt")"}), 0);
   EXPECT_GE(SeriesValue(text, "symbolizer_auth_failures_total"), 0);
+  // Each process exports its own series only: the planner's has no simulator or grounder
+  // families and no calls it did not serve.
+  EXPECT_EQ(SeriesValue(text, "symbolizer_sim_expanded_states_total"), -1);
+  EXPECT_EQ(SeriesValue(text, "symbolizer_grounder_vlm_calls_total"), -1);
+  EXPECT_EQ(SeriesValue(text, "grpc_server_call_started_total",
+                        {R"(grpc_method="symbolizer.v1.SimulatorService/Expand")"}),
+            -1);
+
+  const std::string sim = HttpGet(sim_runner_->metrics_port(), "/metrics");
+  EXPECT_GE(SeriesValue(sim, "grpc_server_call_started_total",
+                        {R"(grpc_method="symbolizer.v1.SimulatorService/Expand")"}),
+            1)
+      << sim;
+  EXPECT_GT(SeriesValue(sim, "symbolizer_sim_expanded_states_total"), 0);
+  EXPECT_GT(SeriesValue(sim, "symbolizer_sim_successors_total"), 0);
+  EXPECT_EQ(SeriesValue(sim, "symbolizer_planner_plans_total"), -1);
+
+  const std::string grounding = HttpGet(grounder_runner_->metrics_port(), "/metrics");
+  EXPECT_GE(SeriesValue(grounding, "grpc_server_call_duration_seconds_count",
+                        {R"(grpc_status="OK")"}),
+            1);
+  // Present from the start, so dashboards and alerts see them before the first VLM call.
+  EXPECT_GE(SeriesValue(grounding, "symbolizer_grounder_vlm_calls_total"), 0);
+  EXPECT_GE(SeriesValue(grounding, "symbolizer_grounder_cache_hits_total"), 0);
+  EXPECT_GE(SeriesValue(grounding, "symbolizer_grounder_tokens_total", {R"(kind="prompt")"}), 0);
   EXPECT_EQ(HttpGet(planner_runner_->metrics_port(), "/nothing-here"), "");
 }
 

@@ -15,6 +15,7 @@
 #include "server/common/server_runner.h"
 #include "server/simulator/simulator_service.h"
 #include "sim/simulator.h"
+#include "tests/testing/metrics.h"
 
 namespace symbolizer {
 namespace {
@@ -26,21 +27,22 @@ class SecureServer {
   explicit SecureServer(server::ServerSecurity security) {
     sim::RegisterBuiltinWorlds(registry_);
     simulator_ = std::make_unique<sim::Simulator>(registry_);
-    service_ = std::make_unique<server::SimulatorServiceImpl>(*simulator_);
     server::ServerOptions options;
     options.security = std::move(security);
     runner_ = std::make_unique<server::ServerRunner>(options);
+    service_ = std::make_unique<server::SimulatorServiceImpl>(*simulator_, runner_->metrics());
     runner_->AddService(service_.get(), server::kSimulatorServiceName);
     status_ = runner_->Start();
   }
   const absl::Status& status() const { return status_; }
   std::string address() const { return runner_->address(); }
+  const server::Metrics& metrics() const { return runner_->metrics(); }
 
  private:
   sim::WorldRegistry registry_;
   std::unique_ptr<sim::Simulator> simulator_;
-  std::unique_ptr<server::SimulatorServiceImpl> service_;
   std::unique_ptr<server::ServerRunner> runner_;
+  std::unique_ptr<server::SimulatorServiceImpl> service_;
   absl::Status status_;
 };
 
@@ -116,13 +118,7 @@ TEST(TokenTest, MissingOrWrongTokenIsUnauthenticated) {
   security.auth_token_file = Tls("token.txt");
   SecureServer server(security);
   ASSERT_TRUE(server.status().ok()) << server.status();
-  const double failures_before = [] {
-    // No accessor on purpose: read the counter the way Prometheus would.
-    for (const auto& family : server::Metrics::Get().registry()->Collect()) {
-      if (family.name == "symbolizer_auth_failures_total") return family.metric[0].counter.value;
-    }
-    return -1.0;
-  }();
+  ASSERT_EQ(testing::MetricValue(server.metrics(), "symbolizer_auth_failures_total"), 0);
 
   EXPECT_EQ(ListWorldsCode(server.address(), ClientSecurity(TrustingCa())),
             absl::StatusCode::kUnauthenticated);
@@ -146,11 +142,7 @@ TEST(TokenTest, MissingOrWrongTokenIsUnauthenticated) {
   EXPECT_TRUE(status.ok()) << status.error_message();
   EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
 
-  for (const auto& family : server::Metrics::Get().registry()->Collect()) {
-    if (family.name == "symbolizer_auth_failures_total") {
-      EXPECT_EQ(family.metric[0].counter.value, failures_before + 2);
-    }
-  }
+  EXPECT_EQ(testing::MetricValue(server.metrics(), "symbolizer_auth_failures_total"), 2);
 }
 
 TEST(SecurityConfigTest, IncompleteOrUnreadableSettingsAreRefused) {
