@@ -7,7 +7,6 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "absl/synchronization/mutex.h"
 #include "core/util/file_io.h"
 #include "grpcpp/support/client_interceptor.h"
 
@@ -15,9 +14,6 @@ namespace symbolizer::client {
 namespace {
 
 thread_local std::string current_request_id;
-
-absl::Mutex default_mu(absl::kConstInit);
-ChannelSecurity* default_security ABSL_GUARDED_BY(default_mu) = nullptr;
 
 // Adds the thread's request id to every outgoing call.
 class RequestIdInterceptor final : public grpc::experimental::Interceptor {
@@ -92,21 +88,6 @@ absl::StatusOr<ChannelSecurity> LoadChannelSecurity(const ChannelSecurityFiles& 
     security.bearer_token = std::string(absl::StripAsciiWhitespace(*token));
   }
   return security;
-}
-
-void SetDefaultChannelSecurity(ChannelSecurity security) {
-  absl::MutexLock lock(&default_mu);
-  delete default_security;
-  default_security = new ChannelSecurity(std::move(security));
-}
-
-ChannelSecurity DefaultChannelSecurity() {
-  absl::MutexLock lock(&default_mu);
-  return default_security == nullptr ? ChannelSecurity() : *default_security;
-}
-
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target, int max_message_bytes) {
-  return MakeChannel(target, DefaultChannelSecurity(), max_message_bytes);
 }
 
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,

@@ -42,16 +42,10 @@ struct ChannelSecurityFiles {
 // way round), or a token without TLS (it must not cross the network in plaintext).
 absl::StatusOr<ChannelSecurity> LoadChannelSecurity(const ChannelSecurityFiles& files);
 
-// The security MakeChannel(target) uses; plaintext until a main sets it from its flags.
-void SetDefaultChannelSecurity(ChannelSecurity security);
-ChannelSecurity DefaultChannelSecurity();
-
-// A channel to HOST:PORT (or any gRPC target URI such as dns:///name:port) with the default
-// security.
+// A channel to HOST:PORT (or any gRPC target URI such as dns:///name:port), secured as
+// `security` says (there is no process-wide default: whoever opens a channel says how).
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
-                                           int max_message_bytes = kDefaultMaxMessageBytes);
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
-                                           const ChannelSecurity& security,
+                                           const ChannelSecurity& security = {},
                                            int max_message_bytes = kDefaultMaxMessageBytes);
 
 // While one lives, calls made on this thread through MakeChannel channels send `request_id` as

@@ -97,7 +97,7 @@ absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Connect(
   std::vector<std::shared_ptr<grpc::Channel>> channels;
   for (const std::string& a : addresses) {
     if (a.empty()) return absl::InvalidArgumentError("empty simulator address");
-    channels.push_back(MakeChannel(a));
+    channels.push_back(MakeChannel(a, options.security));
   }
   return Create(std::move(channels), options);
 }

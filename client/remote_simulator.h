@@ -26,6 +26,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
+#include "client/channel.h"
 #include "client/simulator_client.h"
 #include "core/planner/simulator_port.h"
 
@@ -47,6 +48,8 @@ struct RemoteSimulatorOptions {
   absl::Duration replica_backoff = absl::Seconds(1);
   // Compiled-task descriptions kept (atom/action counts for checking replies).
   size_t info_cache_capacity = 256;
+  // How Connect's channels are secured (plaintext by default).
+  ChannelSecurity security;
 };
 
 class RemoteSimulator : public SimulatorPort {

@@ -1,6 +1,6 @@
 # The `symbolizer` command-line client (output: <build>/client/symbolizer).
 add_library(sym_cli_flags flags.cc)
-target_link_libraries(sym_cli_flags PUBLIC sym_search absl::flags
+target_link_libraries(sym_cli_flags PUBLIC sym_search sym_client absl::flags
   absl::flags_reflection absl::time absl::strings)
 
 add_executable(symbolizer_cli main.cc plan_command.cc plan_picture.cc progress.cc list_commands.cc

@@ -167,7 +167,7 @@ absl::StatusOr<int> Execute() {
 
   const std::string gif_path = absl::GetFlag(FLAGS_gif);
   Film film(!gif_path.empty());
-  client::ExecutionClient session(client::MakeChannel(planner), deadline);
+  client::ExecutionClient session(ChannelTo(planner), deadline);
   SYM_ASSIGN_OR_RETURN(v1::ExecuteResponse response, session.Open(start));
   std::cout << "planner: " << (absl::GetFlag(FLAGS_planner).empty() ? "embedded" : planner)
             << "\nplan: " << response.plan().actions_size() << " actions ("

@@ -39,6 +39,14 @@ ABSL_FLAG(bool, progress, false,
           "plan: a progress line for every event the planner streams (default: see --help)");
 ABSL_FLAG(std::string, out, "", "output file (render: FILE.png; other commands: see their help)");
 
+// How every channel to a running service (--planner, --sim, --grounder) is secured.
+ABSL_FLAG(std::string, tls_ca, "", "PEM CA bundle trusted for the services' certificates: TLS");
+ABSL_FLAG(bool, tls, false, "TLS with the system's trusted CAs (when --tls_ca is not given)");
+ABSL_FLAG(std::string, tls_cert, "", "PEM client certificate for servers that demand mutual TLS");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
+ABSL_FLAG(std::string, tls_server_name, "", "name expected in the server certificate");
+ABSL_FLAG(std::string, auth_token_file, "", "file with the bearer token to send (needs TLS)");
+
 namespace symbolizer::cli {
 
 Budget BudgetFromFlags() {
@@ -180,6 +188,26 @@ int ParseCommandOrExit(int argc, char** argv, absl::string_view command, absl::s
 
 std::string Alternatives(const std::vector<std::string>& names) {
   return absl::StrJoin(names, "|");
+}
+
+absl::StatusOr<client::ChannelSecurity> ChannelSecurityFromFlags() {
+  client::ChannelSecurityFiles files;
+  files.ca_file = absl::GetFlag(FLAGS_tls_ca);
+  files.tls = absl::GetFlag(FLAGS_tls);
+  files.cert_file = absl::GetFlag(FLAGS_tls_cert);
+  files.key_file = absl::GetFlag(FLAGS_tls_key);
+  files.server_name = absl::GetFlag(FLAGS_tls_server_name);
+  files.token_file = absl::GetFlag(FLAGS_auth_token_file);
+  return client::LoadChannelSecurity(files);
+}
+
+std::shared_ptr<grpc::Channel> ChannelTo(const std::string& address) {
+  absl::StatusOr<client::ChannelSecurity> security = ChannelSecurityFromFlags();
+  // main checked the flags; should a file have gone since, fail closed: TLS with the system
+  // roots, which a plaintext or differently certified server refuses.
+  client::ChannelSecurity tls;
+  tls.tls = true;
+  return client::MakeChannel(address, security.ok() ? *security : tls);
 }
 
 }  // namespace symbolizer::cli

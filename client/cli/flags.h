@@ -5,12 +5,14 @@
 #define SYMBOLIZER_CLIENT_CLI_FLAGS_H_
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "absl/flags/declare.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "client/channel.h"
 #include "core/search/search.h"
 #include "core/util/deadline.h"
 
@@ -46,6 +48,11 @@ absl::StatusOr<EngineOptions> EngineOptionsFromFlags();
 // real file paths, so errors point at the user's files.
 std::string WithFilePaths(std::string message, const std::string& domain_path,
                           const std::string& problem_path);
+// The TLS / token flags (--tls, --tls_ca, --tls_cert, --tls_key, --tls_server_name,
+// --auth_token_file) as a channel security; INVALID_ARGUMENT as client::LoadChannelSecurity.
+absl::StatusOr<client::ChannelSecurity> ChannelSecurityFromFlags();
+// A channel to a running service, secured as those flags say.
+std::shared_ptr<grpc::Channel> ChannelTo(const std::string& address);
 // Parses `--name=value`, `--name value`, `--flag`/`--noflag` (bools) into the registered absl
 // flags and returns the positional arguments (argv[0] excluded). A repeated --sim accumulates.
 // Unlike absl::ParseCommandLine it never exits: INVALID_ARGUMENT for an unknown flag or a bad

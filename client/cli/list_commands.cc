@@ -63,7 +63,7 @@ std::vector<Entry> EntriesOf(const RegistryType& registry) {
 template <typename Remote, typename Local>
 int List(const char* command, const std::string& address, Remote remote, Local local) {
   if (address.empty()) return Print(local());
-  absl::StatusOr<std::vector<Entry>> entries = remote(client::MakeChannel(address));
+  absl::StatusOr<std::vector<Entry>> entries = remote(ChannelTo(address));
   if (!entries.ok()) {
     std::cerr << "symbolizer " << command << ": " << entries.status().message() << "\n";
     return 2;

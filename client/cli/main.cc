@@ -18,28 +18,13 @@
 #include "client/eval/eval_command.h"
 #include "core/util/build_info.h"
 
-// How every channel to a running service (--planner, --sim, --grounder) is secured.
-ABSL_FLAG(std::string, tls_ca, "", "PEM CA bundle trusted for the services' certificates: TLS");
-ABSL_FLAG(bool, tls, false, "TLS with the system's trusted CAs (when --tls_ca is not given)");
-ABSL_FLAG(std::string, tls_cert, "", "PEM client certificate for servers that demand mutual TLS");
-ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
-ABSL_FLAG(std::string, tls_server_name, "", "name expected in the server certificate");
-ABSL_FLAG(std::string, auth_token_file, "", "file with the bearer token to send (needs TLS)");
-
 namespace {
 
-// Sets the default channel security from the flags above; false (reason on stderr) when they
-// do not add up.
+// Checks the channel-security flags once, up front; false (reason on stderr) when they do not
+// add up. Every channel a command opens is then secured by them (cli::ChannelTo).
 bool ConfigureChannelSecurity(const char* command) {
-  symbolizer::client::ChannelSecurityFiles files;
-  files.ca_file = absl::GetFlag(FLAGS_tls_ca);
-  files.tls = absl::GetFlag(FLAGS_tls);
-  files.cert_file = absl::GetFlag(FLAGS_tls_cert);
-  files.key_file = absl::GetFlag(FLAGS_tls_key);
-  files.server_name = absl::GetFlag(FLAGS_tls_server_name);
-  files.token_file = absl::GetFlag(FLAGS_auth_token_file);
   absl::StatusOr<symbolizer::client::ChannelSecurity> security =
-      symbolizer::client::LoadChannelSecurity(files);
+      symbolizer::cli::ChannelSecurityFromFlags();
   if (!security.ok()) {
     std::cerr << "symbolizer " << command << ": " << security.status().message() << "\n";
     return false;
@@ -52,7 +37,6 @@ bool ConfigureChannelSecurity(const char* command) {
                  "--grounder\n";
     return false;
   }
-  symbolizer::client::SetDefaultChannelSecurity(*std::move(security));
   return true;
 }
 

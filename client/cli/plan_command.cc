@@ -137,7 +137,7 @@ absl::Status WritePictures(const std::string& sim_address, const v1::PlanRequest
                       r.problem().problem_pddl(), request.world_options_json()};
   std::vector<GroundAction> plan;
   for (const v1::Action& a : r.plan().actions()) plan.push_back(convert::FromProto(a));
-  client::SimulatorClient simulator(client::MakeChannel(sim_address));
+  client::SimulatorClient simulator(ChannelTo(sim_address));
   SYM_ASSIGN_OR_RETURN(reply.picture_frames,
                        WritePlanPictures(simulator, spec, plan, options, DeadlineFromFlags()));
   return absl::OkStatus();
@@ -148,7 +148,7 @@ absl::StatusOr<Reply> Plan(const v1::PlanRequest& request) {
   const std::string address = absl::GetFlag(FLAGS_planner);
   const std::vector<std::string> sims = absl::GetFlag(FLAGS_sim);
   if (!address.empty()) {
-    client::PlannerClient planner(client::MakeChannel(address));
+    client::PlannerClient planner(ChannelTo(address));
     SYM_ASSIGN_OR_RETURN(reply.response, Call(planner, request));
     reply.planner = address;
     if (!sims.empty()) {
@@ -169,7 +169,7 @@ absl::StatusOr<Reply> Plan(const v1::PlanRequest& request) {
   options.grounder_address = absl::GetFlag(FLAGS_grounder);
   SYM_ASSIGN_OR_RETURN(std::unique_ptr<server::EmbeddedServices> services,
                        server::EmbeddedServices::Start(options));
-  client::PlannerClient planner(client::MakeChannel(services->planner_address()));
+  client::PlannerClient planner(ChannelTo(services->planner_address()));
   SYM_ASSIGN_OR_RETURN(reply.response, Call(planner, request));
   reply.planner = "embedded";
   SYM_RETURN_IF_ERROR(WritePictures(services->simulator_address(), request, reply));

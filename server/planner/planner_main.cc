@@ -79,8 +79,6 @@ int main(int argc, char** argv) {
                  std::string(security.status().message()).c_str());
     return 2;
   }
-  // Every channel this process opens (simulators, grounder) uses it.
-  client::SetDefaultChannelSecurity(*std::move(security));
 
   client::RemoteSimulatorOptions remote;
   remote.batch_size = static_cast<size_t>(std::max(1, absl::GetFlag(FLAGS_expand_batch)));
@@ -88,6 +86,7 @@ int main(int argc, char** argv) {
   const double attempt_seconds = absl::GetFlag(FLAGS_sim_attempt_timeout);
   remote.attempt_timeout =
       attempt_seconds > 0 ? absl::Seconds(attempt_seconds) : absl::InfiniteDuration();
+  remote.security = *security;  // every channel this process opens (simulators, grounder)
   sim::WorldRegistry registry;
   std::unique_ptr<SimulatorPort> simulator;
   if (absl::GetFlag(FLAGS_sim_in_process)) {
@@ -104,7 +103,7 @@ int main(int argc, char** argv) {
     }
     simulator = *std::move(remote_simulator);
   }
-  client::RemoteGrounder grounder(client::MakeChannel(absl::GetFlag(FLAGS_grounder)));
+  client::RemoteGrounder grounder(client::MakeChannel(absl::GetFlag(FLAGS_grounder), *security));
 
   // Health tells the truth: NOT_SERVING until the grounder and a simulator are.
   server::ServerOptions server_options = server::ServerOptionsFromFlags("0.0.0.0:50051");
@@ -116,7 +115,9 @@ int main(int argc, char** argv) {
   watch.max_wait = absl::Seconds(std::max(0.0, absl::GetFlag(FLAGS_upstream_wait_seconds)));
   std::string last_problems = "?";  // only the watcher thread touches it
   server::UpstreamHealth upstreams(
-      watch, [](const std::string& address) { return client::MakeChannel(address); },
+      watch, [&security](const std::string& address) {
+        return client::MakeChannel(address, *security);
+      },
       [&runner, &last_problems](bool ready, const std::string& problems) {
         runner.SetServing(ready);
         if (problems == last_problems) return;
