@@ -28,7 +28,7 @@
 #include "absl/time/time.h"
 #include "client/channel.h"
 #include "client/simulator_client.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 
 namespace symbolizer::client {
 

@@ -17,7 +17,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 
 namespace symbolizer::client {
 

@@ -12,7 +12,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 
 namespace symbolizer::client {

@@ -8,7 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 #include "sim/world/world.h"
 
 namespace symbolizer::sim {

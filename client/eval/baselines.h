@@ -19,7 +19,7 @@
 #include "client/eval/suites.h"
 #include "core/grounding/grounder.h"
 #include "core/grounding/vlm/vlm_client.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 
 namespace symbolizer::eval {
 

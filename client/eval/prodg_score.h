@@ -22,7 +22,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "client/eval/metrics.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 #include "core/search/search.h"
 #include "core/task/atom.h"
 #include "nlohmann/json.hpp"

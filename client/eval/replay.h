@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 #include "core/search/search.h"
 #include "core/task/task.h"
 

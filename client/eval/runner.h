@@ -14,7 +14,7 @@
 #include "client/eval/suites.h"
 #include "core/grounding/grounder.h"
 #include "core/grounding/grounder_config.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 #include "core/search/search.h"
 
 namespace symbolizer::eval {

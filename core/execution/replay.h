@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 #include "core/task/atom.h"
 #include "core/task/task.h"
 

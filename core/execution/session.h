@@ -24,7 +24,7 @@
 #include "absl/status/statusor.h"
 #include "core/grounding/grounder.h"
 #include "core/planner/planner.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 #include "core/search/search.h"
 
 namespace symbolizer::execution {

@@ -16,7 +16,7 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "core/grounding/grounder.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 #include "server/common/metrics.h"
 #include "server/common/worker_pool.h"
 #include "symbolizer/v1/execution.grpc.pb.h"

@@ -13,7 +13,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/synchronization/mutex.h"
 #include "core/grounding/grounder.h"
-#include "core/planner/simulator_port.h"
+#include "core/successor/simulator_port.h"
 #include "server/common/metrics.h"
 #include "server/common/worker_pool.h"
 #include "symbolizer/v1/planner.grpc.pb.h"

@@ -1,8 +1,8 @@
 // The planner's view of a simulator: compile a task, expand states, step one action, render.
 // Implemented in-process by sim::Simulator and remotely by client::RemoteSimulator (gRPC, fanned
 // out over replicas). The planner never sees an action model, only this port.
-#ifndef SYMBOLIZER_CORE_PLANNER_SIMULATOR_PORT_H_
-#define SYMBOLIZER_CORE_PLANNER_SIMULATOR_PORT_H_
+#ifndef SYMBOLIZER_CORE_SUCCESSOR_SIMULATOR_PORT_H_
+#define SYMBOLIZER_CORE_SUCCESSOR_SIMULATOR_PORT_H_
 
 #include <memory>
 #include <optional>
@@ -43,4 +43,4 @@ class SimulatorPort {
 
 }  // namespace symbolizer
 
-#endif  // SYMBOLIZER_CORE_PLANNER_SIMULATOR_PORT_H_
+#endif  // SYMBOLIZER_CORE_SUCCESSOR_SIMULATOR_PORT_H_
