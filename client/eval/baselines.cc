@@ -86,13 +86,8 @@ std::vector<std::string> PlanningMethods() {
 InstanceResult RunVlmPlanInstance(const Instance& instance, vlm::VlmClient& client,
                                   SimulatorPort& simulator, const RunConfig& config) {
   const auto started = std::chrono::steady_clock::now();
-  InstanceResult r;
-  r.suite = instance.suite;
-  r.group = instance.group;
-  r.name = instance.name;
-  r.world = instance.spec.world;
+  InstanceResult r = ResultFor(instance, kMethodVlmPlan);
   r.engine = "none";
-  r.method = kMethodVlmPlan;
   const Deadline deadline = InstanceDeadline(config);
   auto finish = [&]() {
     r.total_seconds =

@@ -68,14 +68,20 @@ void JudgeByReplay(SimulatorPort& simulator, const TaskSpec& truth,
   }
 }
 
-InstanceResult RunInstance(const Instance& instance, Grounder& grounder, SimulatorPort& simulator,
-                           const RunConfig& config) {
-  const auto started = std::chrono::steady_clock::now();
+InstanceResult ResultFor(const Instance& instance, const std::string& method) {
   InstanceResult r;
   r.suite = instance.suite;
   r.group = instance.group;
   r.name = instance.name;
   r.world = instance.spec.world;
+  r.method = method;
+  return r;
+}
+
+InstanceResult RunInstance(const Instance& instance, Grounder& grounder, SimulatorPort& simulator,
+                           const RunConfig& config) {
+  const auto started = std::chrono::steady_clock::now();
+  InstanceResult r = ResultFor(instance, "symbolizer");
   r.engine = instance.engine.empty() ? config.engine : instance.engine;
   r.noise_rate = config.noise_rate;
   r.method = config.method;

@@ -49,6 +49,9 @@ struct InstanceResult {
   MatchCounts objects, atoms, goal;  // grounded vs true
 };
 
+// A result naming `instance` (suite, group, name, world), for `method`; the rest to be filled.
+InstanceResult ResultFor(const Instance& instance, const std::string& method);
+
 // The time one instance may take (config.instance_deadline_seconds; <= 0: unbounded).
 Deadline InstanceDeadline(const RunConfig& config);
 

@@ -23,9 +23,7 @@ namespace symbolizer::eval {
 namespace {
 
 using ::nlohmann::json;
-using ::symbolizer::testing::FakeResponse;
-using ::symbolizer::testing::FakeVlmServer;
-using ::symbolizer::testing::ReceivedRequest;
+using namespace ::symbolizer::testing;  // the fake VLM server
 using ::testing::HasSubstr;
 
 const std::string kProdg = std::string(SYMBOLIZER_SHARED_DIR) + "/data/prodg";

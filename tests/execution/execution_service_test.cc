@@ -29,6 +29,7 @@
 #include "symbolizer/v1/planner.grpc.pb.h"
 #include "tests/testing/metrics.h"
 #include "tests/testing/test_files.h"
+#include "tests/testing/embedded.h"
 
 namespace symbolizer {
 namespace {
@@ -221,10 +222,8 @@ class OwnExecutionServer {
 class ExecutionServiceTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
-        server::EmbeddedServices::Start(server::EmbeddedOptions());
-    ASSERT_TRUE(services.ok()) << services.status();
-    services_ = services->release();
+    services_ = testing::StartEmbedded().release();
+    ASSERT_NE(services_, nullptr);
   }
   static void TearDownTestSuite() { delete services_; }
 

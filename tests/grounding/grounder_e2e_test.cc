@@ -28,13 +28,7 @@ namespace symbolizer {
 namespace {
 
 using ::nlohmann::json;
-using ::symbolizer::testing::FakeResponse;
-using ::symbolizer::testing::FakeVlmServer;
-using ::symbolizer::testing::LoadCase;
-using ::symbolizer::testing::LoadDomain;
-using ::symbolizer::testing::ProdgCase;
-using ::symbolizer::testing::ProdgDir;
-using ::symbolizer::testing::ReceivedRequest;
+using namespace ::symbolizer::testing;  // the fake VLM server, ProDG fixtures
 using ::testing::HasSubstr;
 using ::testing::UnorderedElementsAreArray;
 

@@ -26,9 +26,7 @@
 namespace symbolizer::vlm {
 namespace {
 
-using ::symbolizer::testing::FakeResponse;
-using ::symbolizer::testing::FakeVlmServer;
-using ::symbolizer::testing::ReceivedRequest;
+using namespace ::symbolizer::testing;  // the fake VLM server
 using ::testing::HasSubstr;
 
 constexpr char kKey[] = "sk-test-key-123";

@@ -17,6 +17,7 @@
 #include "sim/simulator.h"
 #include "tests/testing/metrics.h"
 #include "tests/testing/test_files.h"
+#include "tests/testing/embedded.h"
 
 namespace symbolizer {
 namespace {
@@ -30,10 +31,8 @@ TaskSpec BlocksSpec(const std::string& problem) {
 class EmbeddedTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
-        server::EmbeddedServices::Start(server::EmbeddedOptions());
-    ASSERT_TRUE(services.ok()) << services.status();
-    services_ = std::move(*services);
+    services_ = testing::StartEmbedded();
+    ASSERT_NE(services_, nullptr);
   }
   std::unique_ptr<server::EmbeddedServices> services_;
 };

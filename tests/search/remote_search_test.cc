@@ -13,6 +13,7 @@
 #include "sim/generators/instance_generators.h"
 #include "sim/simulator.h"
 #include "tests/testing/test_files.h"
+#include "tests/testing/embedded.h"
 
 namespace symbolizer {
 namespace {
@@ -55,10 +56,8 @@ class SameBatch : public SuccessorGenerator {
 class RemoteSearchTest : public ::testing::TestWithParam<size_t> {
  protected:
   void SetUp() override {
-    absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
-        server::EmbeddedServices::Start(server::EmbeddedOptions());
-    ASSERT_TRUE(services.ok()) << services.status();
-    services_ = std::move(*services);
+    services_ = testing::StartEmbedded();
+    ASSERT_NE(services_, nullptr);
     sim::RegisterBuiltinWorlds(registry_);
     local_ = std::make_unique<sim::Simulator>(registry_);
   }
