@@ -40,6 +40,9 @@ if(SYMBOLIZER_BUILD_TESTS)
   enable_testing()
 endif()
 
+# symbolizer_embed_files(...): data files built into a library (cmake/Embed.cmake).
+include(${PROJECT_SOURCE_DIR}/cmake/Embed.cmake)
+
 # Every target sees the repository root, so includes name their module: "core/task/atom.h".
 include_directories(${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 

@@ -1,6 +1,7 @@
 // Successors per second per core of PddlTask::Expand on generated N-block Blocksworld states
-// (4 operators, and ViPlan's single conditional-effect operator over columns), and the time to
-// compile (parse + ground) each task. States come from a seeded random walk from init.
+// (sim/data/pddl/blocks.pddl: 4 operators, and ViPlan's single conditional-effect operator over
+// columns), and the time to compile (parse + ground) each task. States come from a seeded random
+// walk from init.
 //
 // Times are this thread's CPU time, so the figures are per core even on a busy machine.
 //
@@ -15,6 +16,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "sim/pddl/pddl_world.h"
+#include "sim/sym_sim_data.h"
 
 namespace symbolizer::sim {
 namespace {
@@ -25,41 +27,6 @@ double CpuSeconds() {
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
-
-constexpr char kBlocksDomain[] = R"((define (domain blocks)
-  (:requirements :strips :typing)
-  (:types block)
-  (:predicates (on ?x - block ?y - block) (ontable ?x - block) (clear ?x - block)
-               (handempty) (holding ?x - block))
-  (:action pick-up :parameters (?x - block)
-    :precondition (and (clear ?x) (ontable ?x) (handempty))
-    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
-  (:action put-down :parameters (?x - block)
-    :precondition (holding ?x)
-    :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
-  (:action stack :parameters (?x - block ?y - block)
-    :precondition (and (holding ?x) (clear ?y))
-    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
-  (:action unstack :parameters (?x - block ?y - block)
-    :precondition (and (on ?x ?y) (clear ?x) (handempty))
-    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y)))))
-)";
-
-constexpr char kColumnsDomain[] = R"((define (domain blocksworld)
-  (:requirements :strips :typing :negative-preconditions :conditional-effects :equality)
-  (:types block column)
-  (:predicates (on ?b1 - block ?b2 - block) (incolumn ?b - block ?c - column)
-               (clear ?b - block) (rightof ?c1 - column ?c2 - column))
-  (:action moveblock :parameters (?b1 - block ?c1 - column)
-    :precondition (and (clear ?b1) (not (incolumn ?b1 ?c1)))
-    :effect (and
-      (forall (?b2 - block)
-        (and (when (on ?b1 ?b2) (and (not (on ?b1 ?b2)) (clear ?b2)))
-             (when (and (incolumn ?b2 ?c1) (clear ?b2) (not (= ?b2 ?b1)))
-                   (and (on ?b1 ?b2) (not (clear ?b2))))))
-      (forall (?c2 - column) (when (incolumn ?b1 ?c2) (not (incolumn ?b1 ?c2))))
-      (incolumn ?b1 ?c1) (clear ?b1))))
-)";
 
 // Blocks b0..b{n-1} in random towers (seeded); the goal is one tower.
 std::string BlocksProblem(int n, std::mt19937& rng) {
@@ -193,11 +160,11 @@ int main(int argc, char** argv) {
   std::vector<symbolizer::sim::Row> rows;
   for (int n : {10, 20, 40}) {
     std::string problem = symbolizer::sim::BlocksProblem(n, rng);
-    rows.push_back(Measure(absl::StrCat("blocksworld-4op-", n), symbolizer::sim::kBlocksDomain,
+    rows.push_back(Measure(absl::StrCat("blocksworld-4op-", n), std::string(symbolizer::sim::data::EmbeddedFile("pddl/blocks.pddl")),
                            problem, seconds, rng));
   }
   for (int n : {10, 20, 40}) {
-    rows.push_back(Measure(absl::StrCat("viplan-columns-", n), symbolizer::sim::kColumnsDomain,
+    rows.push_back(Measure(absl::StrCat("viplan-columns-", n), std::string(symbolizer::sim::data::EmbeddedFile("viplan/blocksworld/domain.pddl")),
                            symbolizer::sim::ColumnsProblem(n), seconds, rng));
   }
   std::printf("%-22s %7s %8s %11s %9s %16s\n", "task", "atoms", "actions", "compile_ms",

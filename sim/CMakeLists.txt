@@ -1,4 +1,10 @@
 # sim/: worlds. Depends on core only (plus Bullet and OpenCV); never on protobuf or gRPC.
+# Built-in PDDL (sim/data/: the worlds' domains and example problems, one copy of each),
+# embedded so the binaries read no data files at run time.
+file(GLOB_RECURSE sim_data_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/data
+     ${CMAKE_CURRENT_SOURCE_DIR}/data/*.pddl)
+symbolizer_embed_files(TARGET sym_sim_data NAMESPACE symbolizer::sim::data BASE_DIR data
+                       FILES ${sim_data_files})
 foreach(module world render pddl sprite render3d bullet kitchen viplan generators)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

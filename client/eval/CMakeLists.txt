@@ -10,17 +10,14 @@ if(NOT sym_eval_git)
   set(sym_eval_git unknown)
 endif()
 
-# The paper's figures: the data file is embedded at configure time (edit it and the build
-# re-configures), so the build tree and an installed binary need no data path.
-set(sym_paper_tables ${CMAKE_CURRENT_SOURCE_DIR}/data/paper_tables.tsv)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${sym_paper_tables})
-file(READ ${sym_paper_tables} SYM_PAPER_TABLES_TSV)
-configure_file(paper_tables_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/paper_tables_data.cc @ONLY)
+# The paper's figures, embedded (cmake/Embed.cmake), so an installed binary needs no data path.
+symbolizer_embed_files(TARGET sym_eval_data NAMESPACE symbolizer::eval::data BASE_DIR data
+                       FILES paper_tables.tsv)
 
 add_library(sym_eval_harness
   metrics.cc replay.cc prodg_score.cc suites.cc runner.cc plot.cc report.cc
-  grounding_eval.cc paper_tables.cc ${CMAKE_CURRENT_BINARY_DIR}/paper_tables_data.cc)
-target_link_libraries(sym_eval_harness PUBLIC sym_planner sym_worlds sym_pddl sym_search
+  grounding_eval.cc paper_tables.cc)
+target_link_libraries(sym_eval_harness PUBLIC sym_eval_data sym_planner sym_worlds sym_pddl sym_search
   sym_grounding sym_eval sym_task nlohmann_json::nlohmann_json absl::strings absl::str_format
   opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(sym_eval_harness PRIVATE

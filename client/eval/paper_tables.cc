@@ -9,14 +9,13 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "client/eval/sym_eval_data.h"
 
 namespace symbolizer::eval {
 
-extern const char kPaperTablesTsv[];  // paper_tables_data.cc, generated from the data file
-
 const PaperTables& PaperTables::Embedded() {
   static const PaperTables* const tables = [] {
-    absl::StatusOr<PaperTables> parsed = Parse(kPaperTablesTsv);
+    absl::StatusOr<PaperTables> parsed = Parse(data::EmbeddedFile("paper_tables.tsv"));
     if (!parsed.ok()) {
       std::cerr << "client/eval/data/paper_tables.tsv: " << parsed.status().message() << "\n";
       std::abort();

@@ -1,7 +1,7 @@
 // The paper's reported figures (SYMBOLIZER, Tables 1-6), so every paper-shaped table the harness
 // writes prints the paper's figure beside ours. The figures live in one data file,
 // client/eval/data/paper_tables.tsv (one cell per line: table, row, column, figure, and whether
-// the cell can be reproduced here), which CMake embeds into the build (paper_tables_data.cc), so
+// the cell can be reproduced here), which CMake embeds into the build (sym_eval_data), so
 // the build tree and an installed binary print the same figures without locating a file.
 #ifndef SYMBOLIZER_CLIENT_EVAL_PAPER_TABLES_H_
 #define SYMBOLIZER_CLIENT_EVAL_PAPER_TABLES_H_

@@ -15,60 +15,6 @@
 
 namespace symbolizer::sim::bullet {
 
-const char kBlocksDomain[] = R"((define (domain blocks)
-  (:requirements :strips :typing)
-  (:types block)
-  (:predicates (on ?x - block ?y - block) (ontable ?x - block) (clear ?x - block)
-               (handempty) (handfull) (holding ?x - block))
-  (:action pick-up
-    :parameters (?x - block)
-    :precondition (and (clear ?x) (ontable ?x) (handempty))
-    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (handfull) (holding ?x)))
-  (:action put-down
-    :parameters (?x - block)
-    :precondition (and (holding ?x) (handfull))
-    :effect (and (not (holding ?x)) (clear ?x) (handempty) (not (handfull)) (ontable ?x)))
-  (:action stack
-    :parameters (?x - block ?y - block)
-    :precondition (and (holding ?x) (clear ?y) (handfull))
-    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (not (handfull))
-                 (on ?x ?y)))
-  (:action unstack
-    :parameters (?x - block ?y - block)
-    :precondition (and (on ?x ?y) (clear ?x) (handempty))
-    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (handfull)
-                 (not (on ?x ?y)))))
-)";
-
-const char kBlocksRobotDomain[] = R"((define (domain blocks)
-  (:requirements :strips :typing)
-  (:types block robot)
-  (:predicates (on ?x - block ?y - block) (ontable ?x - block) (clear ?x - block)
-               (handempty ?x - robot) (handfull ?x - robot) (holding ?x - block)
-               (pickup ?x - block) (putdown ?x - block) (stack ?x - block ?y - block)
-               (unstack ?x - block))
-  (:action pick-up
-    :parameters (?x - block ?robot - robot)
-    :precondition (and (pickup ?x) (clear ?x) (ontable ?x) (handempty ?robot))
-    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty ?robot)) (handfull ?robot)
-                 (holding ?x)))
-  (:action put-down
-    :parameters (?x - block ?robot - robot)
-    :precondition (and (putdown ?x) (holding ?x) (handfull ?robot))
-    :effect (and (not (holding ?x)) (clear ?x) (handempty ?robot) (not (handfull ?robot))
-                 (ontable ?x)))
-  (:action stack
-    :parameters (?x - block ?y - block ?robot - robot)
-    :precondition (and (stack ?x ?y) (holding ?x) (clear ?y) (handfull ?robot))
-    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty ?robot)
-                 (not (handfull ?robot)) (on ?x ?y)))
-  (:action unstack
-    :parameters (?x - block ?y - block ?robot - robot)
-    :precondition (and (unstack ?x) (on ?x ?y) (clear ?x) (handempty ?robot))
-    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty ?robot))
-                 (handfull ?robot) (not (on ?x ?y)))))
-)";
-
 namespace {
 
 constexpr float kHalf = 0.025f;      // 5 cm cubes
@@ -149,7 +95,7 @@ class BlocksTask final : public PhysicsTask {
     TaskSpec symbolic_spec = spec;
     if (symbolic_spec.domain_pddl.empty()) {
       symbolic_spec.domain_pddl =
-          DeclaresRobot(spec.problem_pddl) ? kBlocksRobotDomain : kBlocksDomain;
+          std::string(DeclaresRobot(spec.problem_pddl) ? BlocksRobotDomain() : BlocksDomain());
     }
     SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(symbolic_spec.domain_pddl, "domain"));
     SYM_ASSIGN_OR_RETURN(pddl::Problem problem,

@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/util/status_macros.h"
+#include "sim/sym_sim_data.h"
 
 namespace symbolizer::sim::bullet {
 namespace {
@@ -34,6 +35,10 @@ class BulletWorld final : public World {
 };
 
 }  // namespace
+
+absl::string_view BlocksDomain() { return data::EmbeddedFile("bullet/blocks.pddl"); }
+absl::string_view BlocksRobotDomain() { return data::EmbeddedFile("pddlgym/blocks.pddl"); }
+absl::string_view HanoiDomain() { return data::EmbeddedFile("pddl/hanoi.pddl"); }
 
 std::string BlocksProblem(int num_blocks, int num_towers) {
   num_blocks = std::max(num_blocks, 1);
@@ -97,14 +102,14 @@ std::string HanoiProblem(int num_disks, int num_pegs) {
 std::vector<TaskSpec> BulletBlocksExamples() {
   std::vector<TaskSpec> out;
   for (auto [n, towers] : {std::pair{3, 2}, std::pair{4, 2}, std::pair{5, 3}}) {
-    out.push_back(TaskSpec{"bullet-blocks", kBlocksDomain, BlocksProblem(n, towers), "{}"});
+    out.push_back(TaskSpec{"bullet-blocks", std::string(BlocksDomain()), BlocksProblem(n, towers), "{}"});
   }
   return out;
 }
 
 std::vector<TaskSpec> BulletHanoiExamples() {
   std::vector<TaskSpec> out;
-  for (int n : {3, 4}) out.push_back(TaskSpec{"bullet-hanoi", kHanoiDomain, HanoiProblem(n), "{}"});
+  for (int n : {3, 4}) out.push_back(TaskSpec{"bullet-hanoi", std::string(HanoiDomain()), HanoiProblem(n), "{}"});
   return out;
 }
 

@@ -21,9 +21,10 @@ namespace symbolizer::sim::bullet {
 // blocks_operator_actions style), the same with a robot argument and action-literal
 // preconditions (PDDLGym's blocks.pddl style, chosen when the problem declares a `robot`), and
 // hanoi (PDDLGym's hanoi_operator_actions style: `(smaller ?x ?y)` means y is smaller than x).
-extern const char kBlocksDomain[];
-extern const char kBlocksRobotDomain[];
-extern const char kHanoiDomain[];
+// They live in sim/data/bullet/, sim/data/pddlgym/ and sim/data/pddl/.
+absl::string_view BlocksDomain();
+absl::string_view BlocksRobotDomain();
+absl::string_view HanoiDomain();
 
 // Options (TaskSpec::options_json), beyond the view options of physics_task.h:
 //   bullet-blocks: "place_offset": metres a stacked block lands off its support's centre along

@@ -12,31 +12,11 @@
 #include "core/util/status_macros.h"
 #include "sim/bullet/bullet_worlds.h"
 #include "sim/pddl/scene_rules.h"
+#include "sim/sym_sim_data.h"
 
 namespace symbolizer::sim::bullet {
 
-const char kHanoiDomain[] = R"((define (domain hanoi)
-  (:requirements :strips)
-  (:predicates (clear ?x) (on ?x ?y) (smaller ?x ?y))
-  (:action move
-    :parameters (?disc ?from ?to)
-    :precondition (and (smaller ?to ?disc) (on ?disc ?from) (clear ?disc) (clear ?to))
-    :effect (and (clear ?from) (on ?disc ?to) (not (on ?disc ?from)) (not (clear ?to)))))
-)";
-
 namespace {
-
-// PDDLGym's hanoi.pddl: the same dynamics, plus "action literals" (move ?disc ?to) listed in
-// :init that gate every move. Chosen when the problem's :init has such literals.
-const char kHanoiMoveLiteralsDomain[] = R"((define (domain hanoi)
-  (:requirements :strips)
-  (:predicates (clear ?x) (on ?x ?y) (smaller ?x ?y) (move ?disc ?to))
-  (:action move
-    :parameters (?disc ?from ?to)
-    :precondition (and (move ?disc ?to) (smaller ?to ?disc) (on ?disc ?from) (clear ?disc)
-                       (clear ?to))
-    :effect (and (clear ?from) (on ?disc ?to) (not (on ?disc ?from)) (not (clear ?to)))))
-)";
 
 bool HasMoveLiterals(absl::string_view problem) {
   absl::StatusOr<pddl::SExpr> e = pddl::ReadSExpr(problem, "problem");
@@ -65,10 +45,12 @@ class HanoiTask final : public PhysicsTask {
     nlohmann::json extra;
     SYM_ASSIGN_OR_RETURN(ViewOptions view,
                          ParseViewOptions(spec.options_json, {"max_settle_steps"}, &extra));
+    // PDDLGym's hanoi.pddl (the same dynamics, plus "action literals" (move ?disc ?to) in :init
+    // that gate every move) when the problem lists such literals.
     const std::string domain_text =
-        !spec.domain_pddl.empty()               ? spec.domain_pddl
-        : HasMoveLiterals(spec.problem_pddl) ? kHanoiMoveLiteralsDomain
-                                             : kHanoiDomain;
+        !spec.domain_pddl.empty()            ? spec.domain_pddl
+        : HasMoveLiterals(spec.problem_pddl) ? std::string(data::EmbeddedFile("pddlgym/hanoi.pddl"))
+                                             : std::string(HanoiDomain());
     SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
     SYM_ASSIGN_OR_RETURN(pddl::Problem problem, pddl::ParseProblem(spec.problem_pddl, domain, "problem"));
     SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,

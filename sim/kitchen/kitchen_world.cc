@@ -12,39 +12,11 @@
 #include "absl/strings/str_join.h"
 #include "btBulletDynamicsCommon.h"
 #include "core/util/status_macros.h"
+#include "sim/sym_sim_data.h"
 
 namespace symbolizer::sim::kitchen {
 
-const char kKitchenDomain[] = R"((define (domain kitchen)
-  (:requirements :strips :typing)
-  (:types surface vessel - place food lid - item)
-  (:predicates (on ?i - item ?s - surface) (in ?i - item ?v - vessel) (holding ?i - item)
-               (handempty) (open ?v - vessel) (closed ?v - vessel) (lidof ?l - lid ?v - vessel))
-  (:action pick
-    :parameters (?i - item ?s - surface)
-    :precondition (and (on ?i ?s) (handempty))
-    :effect (and (holding ?i) (not (on ?i ?s)) (not (handempty))))
-  (:action pick-from
-    :parameters (?f - food ?v - vessel)
-    :precondition (and (in ?f ?v) (open ?v) (handempty))
-    :effect (and (holding ?f) (not (in ?f ?v)) (not (handempty))))
-  (:action place
-    :parameters (?i - item ?s - surface)
-    :precondition (holding ?i)
-    :effect (and (on ?i ?s) (handempty) (not (holding ?i))))
-  (:action place-in
-    :parameters (?f - food ?v - vessel)
-    :precondition (and (holding ?f) (open ?v))
-    :effect (and (in ?f ?v) (handempty) (not (holding ?f))))
-  (:action open
-    :parameters (?l - lid ?v - vessel)
-    :precondition (and (lidof ?l ?v) (closed ?v) (handempty))
-    :effect (and (open ?v) (not (closed ?v)) (holding ?l) (not (handempty))))
-  (:action close
-    :parameters (?l - lid ?v - vessel)
-    :precondition (and (lidof ?l ?v) (open ?v) (holding ?l))
-    :effect (and (closed ?v) (not (open ?v)) (handempty) (not (holding ?l)))))
-)";
+absl::string_view KitchenDomain() { return data::EmbeddedFile("kitchen/kitchen.pddl"); }
 
 namespace {
 
@@ -124,7 +96,8 @@ class KitchenTask final : public PhysicsTask {
   static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec) {
     nlohmann::json extra;
     SYM_ASSIGN_OR_RETURN(ViewOptions view, bullet::ParseViewOptions(spec.options_json, {}, &extra));
-    const std::string& domain_text = spec.domain_pddl.empty() ? kKitchenDomain : spec.domain_pddl;
+    const std::string domain_text =
+        spec.domain_pddl.empty() ? std::string(KitchenDomain()) : spec.domain_pddl;
     SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
     SYM_ASSIGN_OR_RETURN(pddl::Problem problem, pddl::ParseProblem(spec.problem_pddl, domain, "problem"));
     SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,
@@ -386,7 +359,7 @@ class KitchenTask final : public PhysicsTask {
     for (const char* t : {"surface", "vessel", "food", "lid"}) {
       if (!domain.vocabulary().HasType(t)) {
         return absl::InvalidArgumentError(
-            absl::StrCat("kitchen: the domain must declare the type '", t, "' (see kKitchenDomain)"));
+            absl::StrCat("kitchen: the domain must declare the type '", t, "' (see the built-in domain, sim/data/kitchen/kitchen.pddl)"));
       }
     }
     for (const Object& o : info.objects) {
@@ -679,9 +652,9 @@ std::vector<TaskSpec> KitchenExamples() {
   const std::string init =
       "(closed braiser) (open pot) (on carrot counter) (on tomato counter) (in potato braiser)";
   return {
-      TaskSpec{"kitchen", kKitchenDomain, Problem("pick-braiser-lid", init, "(holding braiserlid)"), "{}"},
-      TaskSpec{"kitchen", kKitchenDomain, Problem("carrot-in-pot", init, "(in carrot pot)"), "{}"},
-      TaskSpec{"kitchen", kKitchenDomain,
+      TaskSpec{"kitchen", std::string(KitchenDomain()), Problem("pick-braiser-lid", init, "(holding braiserlid)"), "{}"},
+      TaskSpec{"kitchen", std::string(KitchenDomain()), Problem("carrot-in-pot", init, "(in carrot pot)"), "{}"},
+      TaskSpec{"kitchen", std::string(KitchenDomain()),
                Problem("tomato-in-braiser", init,
                        "(and (in tomato braiser) (closed braiser) (on potato stove))"),
                "{}"},

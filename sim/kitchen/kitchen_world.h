@@ -16,8 +16,8 @@
 namespace symbolizer::sim::kitchen {
 
 // The built-in domain (used when the spec's domain is empty). Types: surface and vessel are
-// places; food and lid are items. (lidof ?l ?v) is static.
-extern const char kKitchenDomain[];
+// places; food and lid are items. (lidof ?l ?v) is static. sim/data/kitchen/kitchen.pddl.
+absl::string_view KitchenDomain();
 
 // Compiles a kitchen problem. Options: the view options of sim/bullet/physics_task.h.
 // INVALID_ARGUMENT for atoms the kitchen cannot realise (an item in two places, a closed vessel

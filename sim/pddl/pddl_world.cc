@@ -7,6 +7,7 @@
 #include "absl/strings/str_join.h"
 #include "core/util/status_macros.h"
 #include "nlohmann/json.hpp"
+#include "sim/sym_sim_data.h"
 
 namespace symbolizer::sim {
 
@@ -156,91 +157,14 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> PddlWorld::DoCompile(
   return std::shared_ptr<const WorldTask>(std::move(task));
 }
 
-namespace {
-
-constexpr char kBlocksDomain[] = R"((define (domain blocks)
-  (:requirements :strips :typing)
-  (:types block)
-  (:predicates (on ?x - block ?y - block) (ontable ?x - block) (clear ?x - block)
-               (handempty) (holding ?x - block))
-  (:action pick-up
-    :parameters (?x - block)
-    :precondition (and (clear ?x) (ontable ?x) (handempty))
-    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
-  (:action put-down
-    :parameters (?x - block)
-    :precondition (holding ?x)
-    :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
-  (:action stack
-    :parameters (?x - block ?y - block)
-    :precondition (and (holding ?x) (clear ?y))
-    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
-  (:action unstack
-    :parameters (?x - block ?y - block)
-    :precondition (and (on ?x ?y) (clear ?x) (handempty))
-    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y)))))
-)";
-
-constexpr char kBlocksProblem[] = R"((define (problem blocks-4)
-  (:domain blocks)
-  (:objects a b c d - block)
-  (:init (clear a) (on a b) (on b c) (ontable c) (clear d) (ontable d) (handempty))
-  (:goal (and (on d c) (on c b) (on b a))))
-)";
-
-constexpr char kHanoiDomain[] = R"((define (domain hanoi)
-  (:requirements :strips)
-  (:predicates (clear ?x) (on ?x ?y) (smaller ?x ?y))
-  (:action move
-    :parameters (?disc ?from ?to)
-    :precondition (and (smaller ?to ?disc) (on ?disc ?from) (clear ?disc) (clear ?to))
-    :effect (and (clear ?from) (on ?disc ?to) (not (on ?disc ?from)) (not (clear ?to)))))
-)";
-
-constexpr char kHanoiProblem[] = R"((define (problem hanoi-3)
-  (:domain hanoi)
-  (:objects peg1 peg2 peg3 d1 d2 d3)
-  (:init (smaller peg1 d1) (smaller peg1 d2) (smaller peg1 d3)
-         (smaller peg2 d1) (smaller peg2 d2) (smaller peg2 d3)
-         (smaller peg3 d1) (smaller peg3 d2) (smaller peg3 d3)
-         (smaller d2 d1) (smaller d3 d1) (smaller d3 d2)
-         (clear peg2) (clear peg3) (clear d1)
-         (on d3 peg1) (on d2 d3) (on d1 d2))
-  (:goal (and (on d3 peg3) (on d2 d3) (on d1 d2))))
-)";
-
-constexpr char kColumnsDomain[] = R"((define (domain columns)
-  (:requirements :strips :typing :negative-preconditions :conditional-effects :equality)
-  (:types block column)
-  (:predicates (on ?b1 - block ?b2 - block) (incolumn ?b - block ?c - column)
-               (clear ?b - block))
-  (:action moveblock
-    :parameters (?b1 - block ?c1 - column)
-    :precondition (and (clear ?b1) (not (incolumn ?b1 ?c1)))
-    :effect (and
-      (forall (?b2 - block)
-        (and (when (on ?b1 ?b2) (and (not (on ?b1 ?b2)) (clear ?b2)))
-             (when (and (incolumn ?b2 ?c1) (clear ?b2) (not (= ?b2 ?b1)))
-                   (and (on ?b1 ?b2) (not (clear ?b2))))))
-      (forall (?c2 - column) (when (incolumn ?b1 ?c2) (not (incolumn ?b1 ?c2))))
-      (incolumn ?b1 ?c1) (clear ?b1))))
-)";
-
-constexpr char kColumnsProblem[] = R"((define (problem columns-3)
-  (:domain columns)
-  (:objects r g b - block c1 c2 c3 - column)
-  (:init (incolumn r c1) (incolumn g c1) (on g r) (clear g) (incolumn b c2) (clear b))
-  (:goal (and (on r b) (on b g) (incolumn g c3))))
-)";
-
-}  // namespace
-
 std::vector<TaskSpec> PddlWorldExamples() {
-  return {
-      TaskSpec{"pddl", kBlocksDomain, kBlocksProblem, "{}"},
-      TaskSpec{"pddl", kHanoiDomain, kHanoiProblem, "{}"},
-      TaskSpec{"pddl", kColumnsDomain, kColumnsProblem, "{}"},
-  };
+  std::vector<TaskSpec> out;
+  for (const auto& [domain, problem] : std::vector<std::pair<const char*, const char*>>{
+           {"blocks", "blocks-4"}, {"hanoi", "hanoi-3"}, {"columns", "columns-3"}}) {
+    out.push_back(TaskSpec{"pddl", std::string(data::EmbeddedFile(absl::StrCat("pddl/", domain, ".pddl"))),
+                           std::string(data::EmbeddedFile(absl::StrCat("pddl/", problem, ".pddl"))), "{}"});
+  }
+  return out;
 }
 
 void RegisterPddlWorlds(WorldRegistry& registry) {

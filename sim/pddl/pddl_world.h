@@ -94,8 +94,8 @@ class PddlWorld final : public World {
       const TaskSpec& spec, const CompileBudget& budget) const override;
 };
 
-// Small inline example tasks: a 4-block blocksworld, a 3-disk hanoi, a 3-block ViPlan-style
-// column world with conditional effects.
+// Small example tasks (sim/data/pddl/): a 4-block blocksworld, a 3-disk hanoi, a 3-block
+// ViPlan-style column world with conditional effects.
 std::vector<TaskSpec> PddlWorldExamples();
 
 // Registers world "pddl".

@@ -1,0 +1,5 @@
+(define (problem blocks-4)
+  (:domain blocks)
+  (:objects a b c d - block)
+  (:init (clear a) (on a b) (on b c) (ontable c) (clear d) (ontable d) (handempty))
+  (:goal (and (on d c) (on c b) (on b a))))

@@ -1,0 +1,5 @@
+(define (problem columns-3)
+  (:domain columns)
+  (:objects r g b - block c1 c2 c3 - column)
+  (:init (incolumn r c1) (incolumn g c1) (on g r) (clear g) (incolumn b c2) (clear b))
+  (:goal (and (on r b) (on b g) (incolumn g c3))))

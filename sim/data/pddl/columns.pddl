@@ -1,0 +1,15 @@
+(define (domain columns)
+  (:requirements :strips :typing :negative-preconditions :conditional-effects :equality)
+  (:types block column)
+  (:predicates (on ?b1 - block ?b2 - block) (incolumn ?b - block ?c - column)
+               (clear ?b - block))
+  (:action moveblock
+    :parameters (?b1 - block ?c1 - column)
+    :precondition (and (clear ?b1) (not (incolumn ?b1 ?c1)))
+    :effect (and
+      (forall (?b2 - block)
+        (and (when (on ?b1 ?b2) (and (not (on ?b1 ?b2)) (clear ?b2)))
+             (when (and (incolumn ?b2 ?c1) (clear ?b2) (not (= ?b2 ?b1)))
+                   (and (on ?b1 ?b2) (not (clear ?b2))))))
+      (forall (?c2 - column) (when (incolumn ?b1 ?c2) (not (incolumn ?b1 ?c2))))
+      (incolumn ?b1 ?c1) (clear ?b1))))
