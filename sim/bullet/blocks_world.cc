@@ -87,36 +87,16 @@ bool DeclaresRobot(absl::string_view problem) {
 
 class BlocksTask final : public PhysicsTask {
  public:
-  static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec) {
-    nlohmann::json extra;
-    SYM_ASSIGN_OR_RETURN(ViewOptions view,
-                         ParseViewOptions(spec.options_json, {"place_offset", "max_settle_steps"},
-                                          &extra));
-    TaskSpec symbolic_spec = spec;
-    if (symbolic_spec.domain_pddl.empty()) {
-      symbolic_spec.domain_pddl =
-          std::string(DeclaresRobot(spec.problem_pddl) ? BlocksRobotDomain() : BlocksDomain());
-    }
-    SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(symbolic_spec.domain_pddl, "domain"));
-    SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
-                         pddl::ParseProblem(symbolic_spec.problem_pddl, domain, "problem"));
-    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,
-                         PddlTask::FromParsed(std::move(domain), std::move(problem)));
+  // `options` read against BulletBlocksOptions().
+  static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec,
+                                                                  const Options& options) {
+    SYM_ASSIGN_OR_RETURN(ViewOptions view, ViewOptions::From(options, "bullet-blocks"));
+    SYM_ASSIGN_OR_RETURN(
+        std::shared_ptr<const PddlTask> symbolic,
+        CompileSymbolic(spec, DeclaresRobot(spec.problem_pddl) ? BlocksRobotDomain() : BlocksDomain()));
     auto task = std::shared_ptr<BlocksTask>(new BlocksTask());
-    if (extra.contains("place_offset")) {
-      const auto& v = extra["place_offset"];
-      if (!v.is_number() || std::fabs(v.get<float>()) > 0.05f) {
-        return absl::InvalidArgumentError("option place_offset: expected metres in [-0.05, 0.05]");
-      }
-      task->place_offset_ = v.get<float>();
-    }
-    if (extra.contains("max_settle_steps")) {
-      const auto& v = extra["max_settle_steps"];
-      if (!v.is_number_integer() || v.get<int>() < 10 || v.get<int>() > 10000) {
-        return absl::InvalidArgumentError("option max_settle_steps: expected an integer in 10..10000");
-      }
-      task->settle_.max_steps = v.get<int>();
-    }
+    task->place_offset_ = static_cast<float>(options.Double("place_offset"));
+    task->settle_.max_steps = static_cast<int>(options.Int("max_settle_steps"));
     SYM_RETURN_IF_ERROR(task->Setup(std::move(symbolic), view));
     return std::shared_ptr<const PhysicsTask>(std::move(task));
   }
@@ -454,8 +434,9 @@ class BlocksTask final : public PhysicsTask {
 
 }  // namespace
 
-absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec) {
-  return BlocksTask::Create(spec);
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec,
+                                                                       const Options& options) {
+  return BlocksTask::Create(spec, options);
 }
 
 }  // namespace symbolizer::sim::bullet

@@ -22,19 +22,58 @@ std::string BlockName(int i) {
 class BulletWorld final : public World {
  public:
   explicit BulletWorld(bool hanoi) : hanoi_(hanoi) {}
-  // Physics scenes are small and fixed in shape; the budget's deadline is checked by the caller.
-  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
-                                                             const CompileBudget&) const override {
-    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task,
-                         hanoi_ ? CompileBulletHanoi(spec) : CompileBulletBlocks(spec));
-    return std::shared_ptr<const WorldTask>(std::move(task));
+  OptionSchema options() const override {
+    return hanoi_ ? BulletHanoiOptions() : BulletBlocksOptions();
   }
 
  private:
+  // Physics scenes are small and fixed in shape; the budget's deadline is checked by the caller.
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
+                                                             const Options& options,
+                                                             const CompileBudget&) const override {
+    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task,
+                         hanoi_ ? CompileBulletHanoi(spec, options)
+                                : CompileBulletBlocks(spec, options));
+    return std::shared_ptr<const WorldTask>(std::move(task));
+  }
+
   bool hanoi_;
 };
 
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileAs(const BulletWorld& world,
+                                                             const TaskSpec& spec) {
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, world.Compile(spec));
+  return std::static_pointer_cast<const PhysicsTask>(std::move(task));
+}
+
+OptionSpec MaxSettleSteps() {
+  return IntOption("max_settle_steps", SettleParams{}.max_steps, 10, 10000,
+                   "simulation steps one action may take to settle before it counts as unstable");
+}
+
 }  // namespace
+
+OptionSchema BulletBlocksOptions() {
+  OptionSchema schema = ViewOptions::Schema();
+  schema.push_back(MaxSettleSteps());
+  schema.push_back(DoubleOption("place_offset", 0, -0.05, 0.05,
+                                "metres a stacked block lands off its support's centre along +x"));
+  return schema;
+}
+
+OptionSchema BulletHanoiOptions() {
+  OptionSchema schema = ViewOptions::Schema();
+  schema.push_back(MaxSettleSteps());
+  return schema;
+}
+
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec) {
+  return CompileAs(BulletWorld(false), spec);
+}
+
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletHanoi(const TaskSpec& spec) {
+  return CompileAs(BulletWorld(true), spec);
+}
 
 absl::string_view BlocksDomain() { return data::EmbeddedFile("bullet/blocks.pddl"); }
 absl::string_view BlocksRobotDomain() { return data::EmbeddedFile("pddlgym/blocks.pddl"); }

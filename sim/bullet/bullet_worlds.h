@@ -26,12 +26,19 @@ absl::string_view BlocksDomain();
 absl::string_view BlocksRobotDomain();
 absl::string_view HanoiDomain();
 
-// Options (TaskSpec::options_json), beyond the view options of physics_task.h:
-//   bullet-blocks: "place_offset": metres a stacked block lands off its support's centre along
-//                  +x (a sloppy gripper; default 0). Used to provoke instability.
-//   both:          "max_settle_steps": settle budget per action (default 240).
+// Options (TaskSpec::options_json): the view options of physics_task.h, plus max_settle_steps,
+// and for bullet-blocks place_offset (a sloppy gripper, to provoke instability).
+OptionSchema BulletBlocksOptions();
+OptionSchema BulletHanoiOptions();
+
+// Compile as the worlds do (options read from spec.options_json), ...
 absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec);
 absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletHanoi(const TaskSpec& spec);
+// ... or with options already read against the schemas above.
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec,
+                                                                       const Options& options);
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletHanoi(const TaskSpec& spec,
+                                                                      const Options& options);
 
 // Generated problems (deterministic): `num_blocks` blocks named by colour where possible, spread
 // over `num_towers` towers, goal a single tower in the reverse name order; and `num_disks` disks

@@ -41,28 +41,18 @@ constexpr size_t kMaxDisks = 24;     // the largest disk's radius is then 20.4 c
 
 class HanoiTask final : public PhysicsTask {
  public:
-  static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec) {
-    nlohmann::json extra;
-    SYM_ASSIGN_OR_RETURN(ViewOptions view,
-                         ParseViewOptions(spec.options_json, {"max_settle_steps"}, &extra));
+  // `options` read against BulletHanoiOptions().
+  static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec,
+                                                                  const Options& options) {
+    SYM_ASSIGN_OR_RETURN(ViewOptions view, ViewOptions::From(options, "bullet-hanoi"));
     // PDDLGym's hanoi.pddl (the same dynamics, plus "action literals" (move ?disc ?to) in :init
     // that gate every move) when the problem lists such literals.
-    const std::string domain_text =
-        !spec.domain_pddl.empty()            ? spec.domain_pddl
-        : HasMoveLiterals(spec.problem_pddl) ? std::string(data::EmbeddedFile("pddlgym/hanoi.pddl"))
-                                             : std::string(HanoiDomain());
-    SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
-    SYM_ASSIGN_OR_RETURN(pddl::Problem problem, pddl::ParseProblem(spec.problem_pddl, domain, "problem"));
     SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,
-                         PddlTask::FromParsed(std::move(domain), std::move(problem)));
+                         CompileSymbolic(spec, HasMoveLiterals(spec.problem_pddl)
+                                                   ? data::EmbeddedFile("pddlgym/hanoi.pddl")
+                                                   : HanoiDomain()));
     auto task = std::shared_ptr<HanoiTask>(new HanoiTask());
-    if (extra.contains("max_settle_steps")) {
-      const auto& v = extra["max_settle_steps"];
-      if (!v.is_number_integer() || v.get<int>() < 10 || v.get<int>() > 10000) {
-        return absl::InvalidArgumentError("option max_settle_steps: expected an integer in 10..10000");
-      }
-      task->settle_.max_steps = v.get<int>();
-    }
+    task->settle_.max_steps = static_cast<int>(options.Int("max_settle_steps"));
     SYM_RETURN_IF_ERROR(task->Setup(std::move(symbolic), view));
     return std::shared_ptr<const PhysicsTask>(std::move(task));
   }
@@ -285,8 +275,9 @@ class HanoiTask final : public PhysicsTask {
 
 }  // namespace
 
-absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletHanoi(const TaskSpec& spec) {
-  return HanoiTask::Create(spec);
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletHanoi(const TaskSpec& spec,
+                                                                      const Options& options) {
+  return HanoiTask::Create(spec, options);
 }
 
 }  // namespace symbolizer::sim::bullet

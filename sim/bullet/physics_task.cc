@@ -7,33 +7,24 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/util/status_macros.h"
+#include "nlohmann/json.hpp"
 #include "sim/render/colors.h"
 
 namespace symbolizer::sim::bullet {
 namespace {
 
-absl::StatusOr<render3d::Vec3> ParseVec3(const nlohmann::json& j, absl::string_view key) {
-  if (!j.is_array() || j.size() != 3) {
-    return absl::InvalidArgumentError(absl::StrCat("option camera.", key, ": expected [x, y, z]"));
+absl::StatusOr<render3d::Vec3> ParseVec3(const nlohmann::json& j, absl::string_view world,
+                                         absl::string_view key) {
+  const bool ok = j.is_array() && j.size() == 3 &&
+                  std::all_of(j.begin(), j.end(), [](const nlohmann::json& v) {
+                    return v.is_number() && std::isfinite(v.get<float>()) &&
+                           std::fabs(v.get<float>()) <= 1000;
+                  });
+  if (!ok) {
+    return absl::InvalidArgumentError(absl::StrCat("world ", world, ": option camera.", key,
+                                                   " must be [x, y, z] with |x|, |y|, |z| <= 1000"));
   }
-  float v[3];
-  for (int i = 0; i < 3; ++i) {
-    if (!j[i].is_number()) {
-      return absl::InvalidArgumentError(absl::StrCat("option camera.", key, ": expected numbers"));
-    }
-    v[i] = j[i].get<float>();
-    if (!std::isfinite(v[i]) || std::fabs(v[i]) > 1000) {
-      return absl::InvalidArgumentError(absl::StrCat("option camera.", key, ": out of range"));
-    }
-  }
-  return render3d::Vec3{v[0], v[1], v[2]};
-}
-
-absl::StatusOr<int> ParseSize(const nlohmann::json& j, absl::string_view key) {
-  if (!j.is_number_integer() || j.get<int64_t>() < 16 || j.get<int64_t>() > 4096) {
-    return absl::InvalidArgumentError(absl::StrCat("option ", key, ": expected an integer in 16..4096"));
-  }
-  return static_cast<int>(j.get<int64_t>());
+  return render3d::Vec3{j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
 }
 
 }  // namespace
@@ -46,56 +37,53 @@ render3d::Camera ViewOptions::Apply(render3d::Camera camera) const {
   return camera;
 }
 
-absl::StatusOr<ViewOptions> ParseViewOptions(absl::string_view options_json,
-                                             const std::vector<std::string>& extra_keys,
-                                             nlohmann::json* parsed) {
+OptionSchema ViewOptions::Schema() {
+  const ViewOptions defaults;
+  return {IntOption("width", defaults.width, 16, 4096, "default image width in pixels"),
+          IntOption("height", defaults.height, 16, 4096, "default image height in pixels"),
+          BoolOption("supersample", defaults.supersample, "2x2 anti-aliasing"),
+          ObjectOption("camera",
+                       "replaces the world's default framing; any of eye, target, up ([x, y, z], "
+                       "metres) and fov (degrees in (1, 170))")};
+}
+
+absl::StatusOr<ViewOptions> ViewOptions::From(const Options& options, absl::string_view world) {
   ViewOptions view;
-  *parsed = nlohmann::json::object();
-  if (options_json.empty()) return view;
-  nlohmann::json j = nlohmann::json::parse(options_json.begin(), options_json.end(), nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
-    return absl::InvalidArgumentError("world options: expected a JSON object");
-  }
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string& key = it.key();
-    const nlohmann::json& v = it.value();
-    if (key == "width") {
-      SYM_ASSIGN_OR_RETURN(view.width, ParseSize(v, key));
-    } else if (key == "height") {
-      SYM_ASSIGN_OR_RETURN(view.height, ParseSize(v, key));
-    } else if (key == "supersample") {
-      if (!v.is_boolean()) return absl::InvalidArgumentError("option supersample: expected a boolean");
-      view.supersample = v.get<bool>();
-    } else if (key == "camera") {
-      if (!v.is_object()) return absl::InvalidArgumentError("option camera: expected an object");
-      for (auto c = v.begin(); c != v.end(); ++c) {
-        if (c.key() == "eye") {
-          SYM_ASSIGN_OR_RETURN(view.eye, ParseVec3(c.value(), c.key()));
-        } else if (c.key() == "target") {
-          SYM_ASSIGN_OR_RETURN(view.target, ParseVec3(c.value(), c.key()));
-        } else if (c.key() == "up") {
-          SYM_ASSIGN_OR_RETURN(view.up, ParseVec3(c.value(), c.key()));
-        } else if (c.key() == "fov") {
-          if (!c.value().is_number() || !(c.value().get<float>() > 1) ||
-              !(c.value().get<float>() < 170)) {
-            return absl::InvalidArgumentError("option camera.fov: expected degrees in (1, 170)");
-          }
-          view.fov = c.value().get<float>();
-        } else {
-          return absl::InvalidArgumentError(absl::StrCat(
-              "option camera: unknown key '", c.key(), "' (known: eye, target, up, fov)"));
-        }
+  view.width = static_cast<int>(options.Int("width"));
+  view.height = static_cast<int>(options.Int("height"));
+  view.supersample = options.Bool("supersample");
+  if (!options.Given("camera")) return view;
+  // The option reader checked that the camera is a JSON object; its keys are read here.
+  const nlohmann::json camera = nlohmann::json::parse(options.String("camera"));
+  for (const auto& [key, value] : camera.items()) {
+    if (key == "eye") {
+      SYM_ASSIGN_OR_RETURN(view.eye, ParseVec3(value, world, key));
+    } else if (key == "target") {
+      SYM_ASSIGN_OR_RETURN(view.target, ParseVec3(value, world, key));
+    } else if (key == "up") {
+      SYM_ASSIGN_OR_RETURN(view.up, ParseVec3(value, world, key));
+    } else if (key == "fov") {
+      if (!value.is_number() || !(value.get<float>() > 1) || !(value.get<float>() < 170)) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("world ", world, ": option camera.fov must be degrees in (1, 170)"));
       }
-    } else if (std::find(extra_keys.begin(), extra_keys.end(), key) != extra_keys.end()) {
-      (*parsed)[key] = v;
+      view.fov = value.get<float>();
     } else {
-      std::vector<std::string> known = {"width", "height", "supersample", "camera"};
-      known.insert(known.end(), extra_keys.begin(), extra_keys.end());
-      return absl::InvalidArgumentError(absl::StrCat("world options: unknown key '", key,
-                                                     "' (known: ", absl::StrJoin(known, ", "), ")"));
+      return absl::InvalidArgumentError(absl::StrCat("world ", world, ": option camera has no key '",
+                                                     key, "' (keys: eye, target, up, fov)"));
     }
   }
   return view;
+}
+
+absl::StatusOr<std::shared_ptr<const PddlTask>> CompileSymbolic(const TaskSpec& spec,
+                                                                absl::string_view builtin_domain) {
+  SYM_ASSIGN_OR_RETURN(
+      pddl::Domain domain,
+      pddl::ParseDomain(spec.domain_pddl.empty() ? builtin_domain : spec.domain_pddl, "domain"));
+  SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
+                       pddl::ParseProblem(spec.problem_pddl, domain, "problem"));
+  return PddlTask::FromParsed(std::move(domain), std::move(problem));
 }
 
 render3d::Rgb ObjectColour(absl::string_view name, size_t index) {

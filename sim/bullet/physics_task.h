@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "nlohmann/json.hpp"
 #include "sim/bullet/physics.h"
 #include "sim/pddl/pddl_world.h"
 #include "sim/render3d/render3d.h"
@@ -23,11 +22,7 @@
 
 namespace symbolizer::sim::bullet {
 
-// View options shared by the physics worlds, from TaskSpec::options_json:
-//   "width", "height"    default image size (480 x 480)
-//   "supersample"        2x2 anti-aliasing (default false)
-//   "camera": {"eye": [x,y,z], "target": [x,y,z], "up": [x,y,z], "fov": degrees}
-//                        replaces the world's default framing (any subset of keys)
+// View options shared by the physics worlds (TaskSpec::options_json; see Schema()).
 struct ViewOptions {
   int width = 480;
   int height = 480;
@@ -35,15 +30,20 @@ struct ViewOptions {
   std::optional<render3d::Vec3> eye, target, up;
   std::optional<float> fov;
 
+  // width, height, supersample and camera.
+  static OptionSchema Schema();
+  // From options read against a schema that includes Schema(). INVALID_ARGUMENT naming `world`
+  // for a camera key or value it does not accept.
+  static absl::StatusOr<ViewOptions> From(const Options& options, absl::string_view world);
+
   // Applies the overrides to a world's default camera.
   render3d::Camera Apply(render3d::Camera camera) const;
 };
 
-// Parses `options_json` ("" or "{}": defaults). `extra_keys` are world-specific keys the caller
-// reads itself from `*parsed`. INVALID_ARGUMENT for bad JSON, an unknown key or a bad value.
-absl::StatusOr<ViewOptions> ParseViewOptions(absl::string_view options_json,
-                                             const std::vector<std::string>& extra_keys,
-                                             nlohmann::json* parsed);
+// The symbolic core of a physics task: the spec's problem over the spec's domain, or over
+// `builtin_domain` when the spec has none.
+absl::StatusOr<std::shared_ptr<const PddlTask>> CompileSymbolic(const TaskSpec& spec,
+                                                                absl::string_view builtin_domain);
 
 // What happened to one action (tests and diagnostics).
 enum class Outcome { kApplied, kNotApplicable, kUnstable, kMismatch };

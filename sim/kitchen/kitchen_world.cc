@@ -93,15 +93,12 @@ struct SkillCall {
 
 class KitchenTask final : public PhysicsTask {
  public:
-  static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec) {
-    nlohmann::json extra;
-    SYM_ASSIGN_OR_RETURN(ViewOptions view, bullet::ParseViewOptions(spec.options_json, {}, &extra));
-    const std::string domain_text =
-        spec.domain_pddl.empty() ? std::string(KitchenDomain()) : spec.domain_pddl;
-    SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
-    SYM_ASSIGN_OR_RETURN(pddl::Problem problem, pddl::ParseProblem(spec.problem_pddl, domain, "problem"));
+  // `options` read against ViewOptions::Schema().
+  static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec,
+                                                                  const Options& options) {
+    SYM_ASSIGN_OR_RETURN(ViewOptions view, ViewOptions::From(options, "kitchen"));
     SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,
-                         PddlTask::FromParsed(std::move(domain), std::move(problem)));
+                         bullet::CompileSymbolic(spec, KitchenDomain()));
     auto task = std::shared_ptr<KitchenTask>(new KitchenTask());
     SYM_RETURN_IF_ERROR(task->Setup(std::move(symbolic), view));
     return std::shared_ptr<const PhysicsTask>(std::move(task));
@@ -634,10 +631,14 @@ std::string Problem(const std::string& name, const std::string& init, const std:
 
 class KitchenWorld final : public World {
  public:
+  OptionSchema options() const override { return ViewOptions::Schema(); }
+
+ private:
   // Physics scenes are small and fixed in shape; the budget's deadline is checked by the caller.
   absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
+                                                             const Options& options,
                                                              const CompileBudget&) const override {
-    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task, CompileKitchen(spec));
+    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task, KitchenTask::Create(spec, options));
     return std::shared_ptr<const WorldTask>(std::move(task));
   }
 };
@@ -645,7 +646,8 @@ class KitchenWorld final : public World {
 }  // namespace
 
 absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileKitchen(const TaskSpec& spec) {
-  return KitchenTask::Create(spec);
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, KitchenWorld().Compile(spec));
+  return std::static_pointer_cast<const PhysicsTask>(std::move(task));
 }
 
 std::vector<TaskSpec> KitchenExamples() {

@@ -6,47 +6,37 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/util/status_macros.h"
-#include "nlohmann/json.hpp"
 #include "sim/sym_sim_data.h"
 
 namespace symbolizer::sim {
 
-absl::StatusOr<PddlWorldOptions> ParsePddlWorldOptions(absl::string_view options_json) {
-  PddlWorldOptions options;
-  if (options_json.empty()) return options;
-  nlohmann::json j = nlohmann::json::parse(options_json.begin(), options_json.end(), nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
-    return absl::InvalidArgumentError("pddl world options: expected a JSON object");
-  }
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    if (it.key() == "all_atoms") {
-      if (!it.value().is_boolean()) {
-        return absl::InvalidArgumentError("pddl world options: 'all_atoms' must be a boolean");
-      }
-      options.all_atoms = it.value().get<bool>();
-    } else {
-      return absl::InvalidArgumentError(
-          absl::StrCat("pddl world options: unknown key '", it.key(), "' (known: all_atoms)"));
-    }
-  }
-  return options;
+OptionSchema PddlWorldOptions::Schema() {
+  return {BoolOption("all_atoms", false,
+                     "atom space: every type-consistent atom of the fluent predicates, not only "
+                     "the reachable ones")};
+}
+
+PddlWorldOptions PddlWorldOptions::From(const Options& options) {
+  PddlWorldOptions out;
+  out.all_atoms = options.Bool("all_atoms");
+  return out;
 }
 
 absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(const TaskSpec& spec,
                                                                   const CompileBudget& budget) {
-  return Compile(spec, "domain", "problem", budget);
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, PddlWorld().Compile(spec, budget));
+  return std::static_pointer_cast<const PddlTask>(std::move(task));
 }
 
 absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(
     const TaskSpec& spec, absl::string_view domain_source, absl::string_view problem_source,
-    const CompileBudget& budget) {
+    const PddlWorldOptions& options, const CompileBudget& budget) {
   if (spec.domain_pddl.empty()) {
     return absl::InvalidArgumentError("the pddl world needs a domain (domain_pddl is empty)");
   }
   if (spec.problem_pddl.empty()) {
     return absl::InvalidArgumentError("the pddl world needs a problem (problem_pddl is empty)");
   }
-  SYM_ASSIGN_OR_RETURN(PddlWorldOptions options, ParsePddlWorldOptions(spec.options_json));
   SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(spec.domain_pddl, domain_source));
   SYM_ASSIGN_OR_RETURN(pddl::Problem problem, pddl::ParseProblem(spec.problem_pddl, domain,
                                                                  problem_source, budget.stop));
@@ -151,9 +141,19 @@ absl::StatusOr<Observation> PddlTask::Render(StateView state, const RenderOption
   return obs;
 }
 
+symbolizer::GroundTruth WrappedPddlTask::Truth(StateView state) const {
+  symbolizer::GroundTruth truth;
+  truth.objects = info().objects;
+  truth.atoms = pddl_->GroundTruth(state);
+  truth.goal = info().GoalAtoms();
+  return truth;
+}
+
 absl::StatusOr<std::shared_ptr<const WorldTask>> PddlWorld::DoCompile(
-    const TaskSpec& spec, const CompileBudget& budget) const {
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> task, PddlTask::Compile(spec, budget));
+    const TaskSpec& spec, const Options& options, const CompileBudget& budget) const {
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> task,
+                       PddlTask::Compile(spec, "domain", "problem",
+                                         PddlWorldOptions::From(options), budget));
   return std::shared_ptr<const WorldTask>(std::move(task));
 }
 

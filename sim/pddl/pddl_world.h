@@ -17,26 +17,28 @@
 
 namespace symbolizer::sim {
 
-// Options of the "pddl" world, from TaskSpec::options_json.
+// Options of the "pddl" world (and of the worlds built on it), read from TaskSpec::options_json
+// against PddlWorldOptionSchema() by World::Compile.
 struct PddlWorldOptions {
   // Atom space = every type-consistent atom of the fluent predicates, not only reachable ones.
   bool all_atoms = false;
-};
 
-// Parses `options_json` ("" and "{}" give the defaults). INVALID_ARGUMENT for bad JSON or an
-// unknown key.
-absl::StatusOr<PddlWorldOptions> ParsePddlWorldOptions(absl::string_view options_json);
+  static OptionSchema Schema();
+  static PddlWorldOptions From(const Options& options);
+};
 
 class PddlTask final : public WorldTask {  // immutable, thread-safe
  public:
-  // Parses and grounds spec.domain_pddl / spec.problem_pddl. Errors name the sources "domain"
-  // and "problem" (or the given ones, e.g. file paths) with line and column.
-  // Parsing and grounding poll `budget.stop` and respect `budget.limits` (see World::Compile).
+  // Compiles `spec` as world "pddl" does (options from spec.options_json). Errors name the
+  // sources "domain" and "problem" with line and column. Parsing and grounding poll
+  // `budget.stop` and respect `budget.limits` (see World::Compile).
   static absl::StatusOr<std::shared_ptr<const PddlTask>> Compile(const TaskSpec& spec,
                                                                  const CompileBudget& budget = {});
+  // The same with options already read (spec.options_json is not looked at), and the sources
+  // named as given (e.g. file paths).
   static absl::StatusOr<std::shared_ptr<const PddlTask>> Compile(
       const TaskSpec& spec, absl::string_view domain_source, absl::string_view problem_source,
-      const CompileBudget& budget = {});
+      const PddlWorldOptions& options = {}, const CompileBudget& budget = {});
   // From an already parsed domain and problem (wrapping worlds that edit the problem first).
   static absl::StatusOr<std::shared_ptr<const PddlTask>> FromParsed(
       pddl::Domain domain, pddl::Problem problem, const PddlWorldOptions& options = {},
@@ -87,11 +89,37 @@ class PddlTask final : public WorldTask {  // immutable, thread-safe
   TaskInfo info_;
 };
 
+// Base of the worlds that wrap a PddlTask for their dynamics (sprite, ViPlan): legal actions,
+// successors and ground truth come from the PDDL model unchanged; subclasses add Render.
+class WrappedPddlTask : public WorldTask {
+ public:
+  explicit WrappedPddlTask(std::shared_ptr<const PddlTask> pddl) : pddl_(std::move(pddl)) {}
+  const TaskInfo& info() const override { return pddl_->info(); }
+  absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) const override {
+    return pddl_->Expand(states, out);
+  }
+  absl::StatusOr<std::optional<State>> Step(StateView state, ActionId action) const override {
+    return pddl_->Step(state, action);
+  }
+  std::vector<Atom> GroundTruth(StateView state) const override {
+    return pddl_->GroundTruth(state);
+  }
+
+ protected:
+  // {objects, atoms that hold, goal literals} for an observation of `state`.
+  symbolizer::GroundTruth Truth(StateView state) const;
+
+  std::shared_ptr<const PddlTask> pddl_;
+};
+
 // The "pddl" world: compiles any spec with a domain and a problem.
 class PddlWorld final : public World {
+ public:
+  OptionSchema options() const override { return PddlWorldOptions::Schema(); }
+
  private:
   absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
-      const TaskSpec& spec, const CompileBudget& budget) const override;
+      const TaskSpec& spec, const Options& options, const CompileBudget& budget) const override;
 };
 
 // Small example tasks (sim/data/pddl/): a 4-block blocksworld, a 3-disk hanoi, a 3-block

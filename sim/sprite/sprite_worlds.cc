@@ -59,10 +59,10 @@ absl::Status CheckScene(SpriteKind kind, const PddlTask& pddl) {
   return rules.Read(info.initial.bits).status();
 }
 
-class SpriteTask final : public WorldTask {
+class SpriteTask final : public WrappedPddlTask {
  public:
   SpriteTask(SpriteKind kind, std::shared_ptr<const PddlTask> pddl)
-      : kind_(kind), pddl_(std::move(pddl)) {
+      : WrappedPddlTask(std::move(pddl)), kind_(kind) {
     const pddl::Problem& problem = pddl_->problem();
     if (kind_ == SpriteKind::kBlocks) {
       blocks_ = sprite::MakeBlocksStyle(pddl_->info().vocabulary, problem.objects, problem.init);
@@ -72,17 +72,6 @@ class SpriteTask final : public WorldTask {
     }
   }
 
-  const TaskInfo& info() const override { return pddl_->info(); }
-  absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) const override {
-    return pddl_->Expand(states, out);
-  }
-  absl::StatusOr<std::optional<State>> Step(StateView state, ActionId action) const override {
-    return pddl_->Step(state, action);
-  }
-  std::vector<Atom> GroundTruth(StateView state) const override {
-    return pddl_->GroundTruth(state);
-  }
-
   absl::StatusOr<Observation> Render(StateView state, const RenderOptions& options) const override {
     SYM_RETURN_IF_ERROR(pddl_->CheckState(state));
     SYM_ASSIGN_OR_RETURN(const render::ImageFormat format,
@@ -90,10 +79,7 @@ class SpriteTask final : public WorldTask {
     if (options.width < 0 || options.height < 0 || options.width > 8192 || options.height > 8192) {
       return absl::InvalidArgumentError("render size must be between 0 and 8192 pixels");
     }
-    symbolizer::GroundTruth truth;
-    truth.objects = info().objects;
-    truth.atoms = pddl_->GroundTruth(state);
-    truth.goal = info().GoalAtoms();
+    symbolizer::GroundTruth truth = Truth(state);
     cv::Mat image;
     if (kind_ == SpriteKind::kBlocks) {
       image = sprite::RenderBlocks(
@@ -115,7 +101,6 @@ class SpriteTask final : public WorldTask {
 
  private:
   SpriteKind kind_;
-  std::shared_ptr<const PddlTask> pddl_;
   sprite::BlocksStyle blocks_;
   sprite::HanoiStyle hanoi_;
 };
@@ -132,14 +117,16 @@ TaskSpec Spec(SpriteKind kind, std::string problem) {
 }  // namespace
 
 absl::StatusOr<std::shared_ptr<const WorldTask>> SpriteWorld::DoCompile(
-    const TaskSpec& spec, const CompileBudget& budget) const {
+    const TaskSpec& spec, const Options& options, const CompileBudget& budget) const {
   TaskSpec pddl_spec = spec;
   if (pddl_spec.domain_pddl.empty()) {
     pddl_spec.domain_pddl =
         std::string(kind_ == SpriteKind::kBlocks ? sprite::PddlgymBlocksDomain()
                                                  : sprite::PddlgymHanoiDomain());
   }
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl, PddlTask::Compile(pddl_spec, budget));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl,
+                       PddlTask::Compile(pddl_spec, "domain", "problem",
+                                         PddlWorldOptions::From(options), budget));
   SYM_RETURN_IF_ERROR(CheckRenderable(kind_, pddl->info().vocabulary));
   SYM_RETURN_IF_ERROR(CheckScene(kind_, *pddl));
   return std::make_shared<const SpriteTask>(kind_, std::move(pddl));

@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "sim/pddl/pddl_world.h"
 #include "sim/world/world.h"
 
 namespace symbolizer::sim {
@@ -18,10 +19,13 @@ enum class SpriteKind { kBlocks, kHanoi, kHanoiColor };
 class SpriteWorld final : public World {
  public:
   explicit SpriteWorld(SpriteKind kind) : kind_(kind) {}
-  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
-      const TaskSpec& spec, const CompileBudget& budget) const override;
+  // all_atoms, as for world "pddl".
+  OptionSchema options() const override { return PddlWorldOptions::Schema(); }
 
  private:
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
+      const TaskSpec& spec, const Options& options, const CompileBudget& budget) const override;
+
   SpriteKind kind_;
 };
 

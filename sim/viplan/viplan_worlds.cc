@@ -1,6 +1,6 @@
 #include "sim/viplan/viplan_worlds.h"
 
-#include <nlohmann/json.hpp>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -30,36 +30,10 @@ cv::Size Resolve(const RenderOptions& options, cv::Size default_size) {
   return cv::Size(w, h);
 }
 
-// Wraps a PddlTask; subclasses add Render.
-class WrappedTask : public WorldTask {
- public:
-  explicit WrappedTask(std::shared_ptr<const PddlTask> pddl) : pddl_(std::move(pddl)) {}
-  const TaskInfo& info() const override { return pddl_->info(); }
-  absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) const override {
-    return pddl_->Expand(states, out);
-  }
-  absl::StatusOr<std::optional<State>> Step(StateView state, ActionId action) const override {
-    return pddl_->Step(state, action);
-  }
-  std::vector<Atom> GroundTruth(StateView state) const override {
-    return pddl_->GroundTruth(state);
-  }
-
- protected:
-  symbolizer::GroundTruth Truth(StateView state) const {
-    symbolizer::GroundTruth truth;
-    truth.objects = info().objects;
-    truth.atoms = pddl_->GroundTruth(state);
-    truth.goal = info().GoalAtoms();
-    return truth;
-  }
-  std::shared_ptr<const PddlTask> pddl_;
-};
-
-class ColumnsTask final : public WrappedTask {
+class ColumnsTask final : public WrappedPddlTask {
  public:
   explicit ColumnsTask(std::shared_ptr<const PddlTask> pddl)
-      : WrappedTask(std::move(pddl)),
+      : WrappedPddlTask(std::move(pddl)),
         style_(viplan::MakeColumnsStyle(pddl_->info().vocabulary, pddl_->problem().objects,
                                         pddl_->problem().init)) {}
 
@@ -82,10 +56,10 @@ class ColumnsTask final : public WrappedTask {
   viplan::ColumnsStyle style_;
 };
 
-class HouseholdTask final : public WrappedTask {
+class HouseholdTask final : public WrappedPddlTask {
  public:
   explicit HouseholdTask(std::shared_ptr<const PddlTask> pddl)
-      : WrappedTask(std::move(pddl)),
+      : WrappedPddlTask(std::move(pddl)),
         completed_(viplan::WriteHouseholdProblem(pddl_->domain(), pddl_->problem())) {}
   std::string CompletedProblemPddl() const override { return completed_; }
 
@@ -116,11 +90,13 @@ absl::Status NeedPredicate(const Vocabulary& v, absl::string_view world, absl::s
 }  // namespace
 
 absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanBlocksWorld::DoCompile(
-    const TaskSpec& spec, const CompileBudget& budget) const {
+    const TaskSpec& spec, const Options& options, const CompileBudget& budget) const {
   TaskSpec pddl_spec = spec;
   if (pddl_spec.domain_pddl.empty())
     pddl_spec.domain_pddl = std::string(viplan::ViplanBlocksDomain());
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl, PddlTask::Compile(pddl_spec, budget));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl,
+                       PddlTask::Compile(pddl_spec, "domain", "problem",
+                                         PddlWorldOptions::From(options), budget));
   const Vocabulary& v = pddl->info().vocabulary;
   SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-blocks", "on", 2));
   SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-blocks", "incolumn", 2));
@@ -130,27 +106,15 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanBlocksWorld::DoCompile(
   return std::make_shared<const ColumnsTask>(std::move(pddl));
 }
 
+OptionSchema ViplanHouseholdWorld::options() const {
+  OptionSchema schema = PddlWorldOptions::Schema();
+  schema.push_back(IntOption("seed", 0, 0, std::numeric_limits<uint32_t>::max(),
+                             "seed of the scene completion (where the unplaced objects go)"));
+  return schema;
+}
+
 absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanHouseholdWorld::DoCompile(
-    const TaskSpec& spec, const CompileBudget& budget) const {
-  uint64_t seed = 0;
-  PddlWorldOptions options;
-  if (!spec.options_json.empty()) {
-    const nlohmann::json json = nlohmann::json::parse(spec.options_json, nullptr, false);
-    if (json.is_discarded() || !json.is_object()) {
-      return absl::InvalidArgumentError("viplan-household options must be a JSON object");
-    }
-    for (const auto& [key, value] : json.items()) {
-      if (key == "seed" && value.is_number_unsigned()) {
-        seed = value.get<uint64_t>();
-      } else if (key == "all_atoms" && value.is_boolean()) {
-        options.all_atoms = value.get<bool>();
-      } else {
-        return absl::InvalidArgumentError(
-            absl::StrCat("viplan-household: bad option '", key,
-                         "' (known: seed, a non-negative integer; all_atoms, a boolean)"));
-      }
-    }
-  }
+    const TaskSpec& spec, const Options& options, const CompileBudget& budget) const {
   const std::string domain_text =
       spec.domain_pddl.empty() ? std::string(viplan::ViplanHouseholdDomain()) : spec.domain_pddl;
   SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
@@ -161,9 +125,10 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanHouseholdWorld::DoCompile
            {"reachable", 1}, {"holding", 1}, {"open", 1}, {"inside", 2}, {"ontop", 2}}) {
     SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-household", name, arity));
   }
-  viplan::CompleteHouseholdInit(domain, seed, problem);
+  viplan::CompleteHouseholdInit(domain, static_cast<uint64_t>(options.Int("seed")), problem);
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl,
-                       PddlTask::FromParsed(std::move(domain), std::move(problem), options, budget));
+                       PddlTask::FromParsed(std::move(domain), std::move(problem),
+                                            PddlWorldOptions::From(options), budget));
   return std::make_shared<const HouseholdTask>(std::move(pddl));
 }
 

@@ -11,22 +11,29 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "sim/pddl/pddl_world.h"
 #include "sim/world/world.h"
 
 namespace symbolizer::sim {
 
 class ViplanBlocksWorld final : public World {
  public:
+  // all_atoms, as for world "pddl".
+  OptionSchema options() const override { return PddlWorldOptions::Schema(); }
+
+ private:
   absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
-      const TaskSpec& spec, const CompileBudget& budget) const override;
+      const TaskSpec& spec, const Options& options, const CompileBudget& budget) const override;
 };
 
-// Options (TaskSpec::options_json): {"seed": <unsigned>, default 0, for the scene generator;
-// "all_atoms": <bool>, as for world "pddl"}.
 class ViplanHouseholdWorld final : public World {
  public:
+  // all_atoms, and the seed of the scene completion.
+  OptionSchema options() const override;
+
+ private:
   absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
-      const TaskSpec& spec, const CompileBudget& budget) const override;
+      const TaskSpec& spec, const Options& options, const CompileBudget& budget) const override;
 };
 
 // The simple splits: ViPlan Blocksworld simple_problem_0..24 and the 5 household tasks.

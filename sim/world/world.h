@@ -1,18 +1,20 @@
 // The World interface and its registry. A World compiles a TaskSpec (a PDDL problem as scene
-// description) into an immutable WorldTask. A WorldTask is pure and reentrant: a state travels
+// description, plus options in TaskSpec::options_json that the world declares as an
+// OptionSchema) into an immutable WorldTask. A WorldTask is pure and reentrant: a state travels
 // with every call, so any thread or any simulator replica can serve any request, and the same
 // input always gives the same bytes.
 #ifndef SYMBOLIZER_SIM_WORLD_WORLD_H_
 #define SYMBOLIZER_SIM_WORLD_WORLD_H_
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
+#include "core/registry/registry.h"
 #include "core/successor/successor_generator.h"
 #include "core/task/observation.h"
 #include "core/task/task.h"
@@ -56,40 +58,54 @@ struct CompileBudget {
 class World {
  public:
   virtual ~World() = default;
-  // INVALID_ARGUMENT (with file, line and column for PDDL errors) for specs the world cannot
-  // realise; RESOURCE_EXHAUSTED for a task beyond `budget.limits`; DEADLINE_EXCEEDED or
-  // CANCELLED when `budget.stop` says so mid-way.
+  // Reads spec.options_json against options() (the one reader of world options), then compiles.
+  // INVALID_ARGUMENT for an option the world does not declare or a value it does not accept
+  // (naming the world, the option and what it accepts), and (with file, line and column for PDDL
+  // errors) for specs the world cannot realise; RESOURCE_EXHAUSTED for a task beyond
+  // `budget.limits`; DEADLINE_EXCEEDED or CANCELLED when `budget.stop` says so mid-way.
   absl::StatusOr<std::shared_ptr<const WorldTask>> Compile(const TaskSpec& spec,
-                                                           const CompileBudget& budget = {}) const {
-    return DoCompile(spec, budget);
-  }
+                                                           const CompileBudget& budget = {}) const;
+  // What TaskSpec::options_json may set (listed by `symbolizer worlds` and ListWorlds).
+  virtual OptionSchema options() const { return {}; }
 
  private:
+  // `options` holds every option of options(), read from the spec (or defaulted).
   virtual absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
-      const TaskSpec& spec, const CompileBudget& budget) const = 0;
+      const TaskSpec& spec, const Options& options, const CompileBudget& budget) const = 0;
 };
 
 struct WorldEntry {
   std::string name;
-  std::string description;  // one line, shown by `symbolizer worlds`
+  std::string description;  // one line, shown by `symbolizer worlds`; options are listed apart
   std::function<std::unique_ptr<World>()> make;
   // Small example tasks this world can compile (used by the conformance suite, bench_sim,
   // `symbolizer worlds` and the evaluation). Domain and problem texts are filled in.
   std::function<std::vector<TaskSpec>()> examples;
+  // The world's options (World::options()); filled in by WorldRegistry::Register.
+  OptionSchema options = {};
 };
 
-// Name -> world factory. Filled by explicit registration calls, never by static initialisers.
+// Name -> world, on the component registry (Registry<World>). Filled by explicit registration
+// calls, never by static initialisers.
 class WorldRegistry {
  public:
+  WorldRegistry();
+  // A second world of the same name is a programming error and aborts.
   void Register(WorldEntry entry);
   // NOT_FOUND naming the known worlds.
   absl::StatusOr<const World*> Find(absl::string_view name) const;
   // Sorted by name.
   std::vector<const WorldEntry*> List() const;
+  // The same worlds as registry entries (name, doc, option schema, factory).
+  const Registry<World>& components() const { return components_; }
 
  private:
-  std::vector<WorldEntry> entries_;
-  absl::flat_hash_map<std::string, std::unique_ptr<World>> worlds_;
+  struct Registered {
+    WorldEntry entry;
+    std::unique_ptr<World> world;  // the one instance Find hands out
+  };
+  Registry<World> components_;
+  std::map<std::string, Registered, std::less<>> worlds_;
 };
 
 // Registers every world this build has (sim/worlds.cc).

@@ -1,31 +1,44 @@
-#include "sim/world/world.h"
-
-#include <algorithm>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
+#include "core/util/status_macros.h"
+#include "sim/world/world.h"
 
 namespace symbolizer::sim {
 
+absl::StatusOr<std::shared_ptr<const WorldTask>> World::Compile(
+    const TaskSpec& spec, const CompileBudget& budget) const {
+  SYM_ASSIGN_OR_RETURN(
+      Options options,
+      Options::FromJson(this->options(), spec.options_json,
+                        spec.world.empty() ? "world" : absl::StrCat("world ", spec.world)));
+  return DoCompile(spec, options, budget);
+}
+
+WorldRegistry::WorldRegistry() : components_("world") {}
+
 void WorldRegistry::Register(WorldEntry entry) {
-  worlds_[entry.name] = entry.make();
-  entries_.push_back(std::move(entry));
+  std::unique_ptr<World> world = entry.make();
+  entry.options = world->options();
+  components_.Add({entry.name, entry.description, entry.options,
+                   [make = entry.make](const Options&) -> absl::StatusOr<std::unique_ptr<World>> {
+                     return make();
+                   }});
+  std::string name = entry.name;
+  worlds_.emplace(std::move(name), Registered{std::move(entry), std::move(world)});
 }
 
 absl::StatusOr<const World*> WorldRegistry::Find(absl::string_view name) const {
   auto it = worlds_.find(name);
-  if (it != worlds_.end()) return it->second.get();
-  std::vector<std::string> names;
-  for (const WorldEntry* e : List()) names.push_back(e->name);
-  return absl::NotFoundError(
-      absl::StrCat("unknown world '", name, "'; known worlds: ", absl::StrJoin(names, ", ")));
+  if (it != worlds_.end()) return it->second.world.get();
+  // The registry's message ("unknown world 'x'; known worlds: ..."), as NOT_FOUND: a world is
+  // looked up like a resource.
+  return absl::NotFoundError(components_.Get(name).status().message());
 }
 
 std::vector<const WorldEntry*> WorldRegistry::List() const {
   std::vector<const WorldEntry*> out;
-  for (const WorldEntry& e : entries_) out.push_back(&e);
-  std::sort(out.begin(), out.end(),
-            [](const WorldEntry* a, const WorldEntry* b) { return a->name < b->name; });
+  for (const auto& [name, registered] : worlds_) out.push_back(&registered.entry);
   return out;
 }
 

@@ -78,7 +78,7 @@ class LineTask : public WorldTask {
 class LineWorld : public World {
  public:
   explicit LineWorld(std::atomic<int>* compiles) : compiles_(compiles) {}
-  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec, const Options&,
                                                              const CompileBudget&) const override {
     ++*compiles_;
     int n = 0;

@@ -13,7 +13,9 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_replace.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "sim/render/image.h"
 #include "sim/world/world.h"
@@ -300,6 +302,96 @@ INSTANTIATE_TEST_SUITE_P(AllWorlds, WorldConformanceTest, ::testing::ValuesIn(Al
                            }
                            return name;
                          });
+
+// Every option of a world's schema, written out with its default value (camera: {}).
+std::string DefaultsJson(const OptionSchema& schema) {
+  std::vector<std::string> fields;
+  for (const OptionSpec& o : schema) {
+    const bool text = o.type == OptionSpec::Type::kString || o.type == OptionSpec::Type::kChoice;
+    const std::string value = o.type == OptionSpec::Type::kObject ? "{}"
+                              : text ? absl::StrCat("\"", o.default_text, "\"")
+                                     : o.default_text;
+    fields.push_back(absl::StrCat("\"", o.name, "\": ", value));
+  }
+  return absl::StrCat("{", absl::StrJoin(fields, ", "), "}");
+}
+
+TEST(WorldOptionsTest, EveryWorldReadsItsSchemaAndNamesWhatItRefuses) {
+  WorldRegistry registry;
+  RegisterBuiltinWorlds(registry);
+  for (const WorldEntry* entry : registry.List()) {
+    SCOPED_TRACE(entry->name);
+    const World* world = *registry.Find(entry->name);
+    std::vector<std::string> names;
+    for (const OptionSpec& o : entry->options) names.push_back(o.name);
+    std::vector<std::string> declared;
+    for (const OptionSpec& o : world->options()) declared.push_back(o.name);
+    EXPECT_EQ(names, declared) << "the entry lists the world's own schema";
+    EXPECT_EQ(registry.components().Find(entry->name)->options.size(), names.size());
+    std::vector<TaskSpec> examples = entry->examples();
+    ASSERT_FALSE(examples.empty());
+    TaskSpec spec = examples[0];
+    auto plain = world->Compile(spec);
+    ASSERT_TRUE(plain.ok()) << plain.status();
+
+    // The defaults, given explicitly, compile to the same task.
+    spec.options_json = DefaultsJson(entry->options);
+    auto explicit_defaults = world->Compile(spec);
+    ASSERT_TRUE(explicit_defaults.ok()) << spec.options_json << ": " << explicit_defaults.status();
+    EXPECT_EQ((*explicit_defaults)->info().initial.bits, (*plain)->info().initial.bits);
+    EXPECT_EQ((*explicit_defaults)->info().atoms.size(), (*plain)->info().atoms.size());
+
+    spec.options_json = R"({"no_such_option": 1})";
+    auto unknown = world->Compile(spec);
+    EXPECT_EQ(unknown.status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_THAT(std::string(unknown.status().message()),
+                ::testing::HasSubstr(absl::StrCat("world ", entry->name,
+                                                  " has no option 'no_such_option'")));
+    spec.options_json = "[1]";
+    EXPECT_EQ(world->Compile(spec).status().code(), absl::StatusCode::kInvalidArgument);
+  }
+}
+
+TEST(WorldOptionsTest, BadValuesNameTheWorldTheOptionAndWhatItAccepts) {
+  WorldRegistry registry;
+  RegisterBuiltinWorlds(registry);
+  struct Bad {
+    std::string world, options, expected;
+  };
+  for (const Bad& bad : std::vector<Bad>{
+           {"pddl", R"({"all_atoms": 3})", "world pddl: option all_atoms=3 must be true or false"},
+           {"sprite-blocks", R"({"all_atoms": "maybe"})", "option all_atoms=maybe must be true or false"},
+           {"viplan-household", R"({"seed": -1})",
+            "world viplan-household: option seed=-1 must be an integer in [0, 4294967295], default 0"},
+           {"viplan-household", R"({"seed": 1.5})", "option seed=1.5 must be an integer"},
+           {"bullet-blocks", R"({"max_settle_steps": 5})",
+            "world bullet-blocks: option max_settle_steps=5 must be an integer in [10, 10000], "
+            "default 480"},
+           {"bullet-blocks", R"({"place_offset": 0.1})",
+            "option place_offset=0.1 must be a number in [-0.05, 0.05]"},
+           {"bullet-hanoi", R"({"place_offset": 0})", "world bullet-hanoi has no option 'place_offset'"},
+           {"bullet-hanoi", R"({"camera": [1, 2]})", "option camera=[1,2] must be a JSON object"},
+           {"bullet-hanoi", R"({"camera": {"fov": 200}})",
+            "world bullet-hanoi: option camera.fov must be degrees in (1, 170)"},
+           {"kitchen", R"({"camera": {"eye": [0, 1]}})",
+            "world kitchen: option camera.eye must be [x, y, z]"},
+           {"kitchen", R"({"camera": {"zoom": 2}})",
+            "world kitchen: option camera has no key 'zoom' (keys: eye, target, up, fov)"},
+           {"kitchen", R"({"width": 8})", "world kitchen: option width=8 must be an integer in [16, 4096]"},
+       }) {
+    SCOPED_TRACE(bad.world + " " + bad.options);
+    auto world = registry.Find(bad.world);
+    if (!world.ok()) continue;  // a build without that world
+    TaskSpec spec = registry.List()[0]->examples()[0];
+    for (const WorldEntry* e : registry.List()) {
+      if (e->name == bad.world) spec = e->examples()[0];
+    }
+    spec.options_json = bad.options;
+    auto task = (*world)->Compile(spec);
+    EXPECT_EQ(task.status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_THAT(std::string(task.status().message()), ::testing::HasSubstr(bad.expected));
+  }
+}
 
 }  // namespace
 }  // namespace symbolizer::sim
