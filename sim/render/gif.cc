@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "gif_lib.h"
 
 namespace symbolizer::sim::render {
 namespace {
@@ -212,94 +213,14 @@ std::vector<uint8_t> Indexed(const cv::Mat& frame, const Palette& palette) {
   return out;
 }
 
-void PutU16(std::string& out, int v) {
-  out.push_back(static_cast<char>(v & 255));
-  out.push_back(static_cast<char>((v >> 8) & 255));
+int WriteToString(GifFileType* gif, const GifByteType* bytes, int n) {
+  static_cast<std::string*>(gif->UserData)->append(reinterpret_cast<const char*>(bytes), n);
+  return n;
 }
 
-// GIF's variable-width LZW (codes LSB first, at most 12 bits), packed into sub-blocks of at
-// most 255 bytes. The table is an open-addressing hash of (prefix code, next index).
-class LzwWriter {
- public:
-  LzwWriter(std::string& out, int min_code_size)
-      : out_(out), min_code_size_(min_code_size), clear_(1 << min_code_size), eoi_(clear_ + 1) {}
-
-  void Encode(const uint8_t* pixels, size_t n) {
-    out_.push_back(static_cast<char>(min_code_size_));
-    Reset();
-    Write(clear_);
-    int current = pixels[0];
-    for (size_t i = 1; i < n; ++i) {
-      const int next = pixels[i];
-      const uint32_t key = static_cast<uint32_t>(current) << 8 | static_cast<uint32_t>(next);
-      size_t slot = Slot(key);
-      if (codes_[slot] >= 0) {
-        current = codes_[slot];
-        continue;
-      }
-      Write(current);
-      codes_[slot] = static_cast<int16_t>(++max_code_);
-      keys_[slot] = key;
-      if (max_code_ >= (1 << code_size_)) ++code_size_;
-      if (max_code_ == 4095) {  // table full: start over
-        Write(clear_);
-        Reset();
-      }
-      current = next;
-    }
-    Write(current);
-    Write(eoi_);
-    if (bit_count_ > 0) PutByte(static_cast<uint8_t>(bits_));
-    FlushBlock();
-    out_.push_back('\0');  // block terminator
-  }
-
- private:
-  static constexpr size_t kSlots = 8192;  // power of two above 4096 codes
-
-  void Reset() {
-    std::fill(codes_.begin(), codes_.end(), static_cast<int16_t>(-1));
-    code_size_ = min_code_size_ + 1;
-    max_code_ = eoi_;
-  }
-  size_t Slot(uint32_t key) const {
-    size_t slot = (key * 2654435761u) >> 19 & (kSlots - 1);
-    while (codes_[slot] >= 0 && keys_[slot] != key) slot = (slot + 1) & (kSlots - 1);
-    return slot;
-  }
-  void Write(int code) {
-    bits_ |= static_cast<uint32_t>(code) << bit_count_;
-    bit_count_ += code_size_;
-    while (bit_count_ >= 8) {
-      PutByte(static_cast<uint8_t>(bits_ & 255));
-      bits_ >>= 8;
-      bit_count_ -= 8;
-    }
-  }
-  void PutByte(uint8_t b) {
-    block_[block_size_++] = b;
-    if (block_size_ == 255) FlushBlock();
-  }
-  void FlushBlock() {
-    if (block_size_ == 0) return;
-    out_.push_back(static_cast<char>(block_size_));
-    out_.append(reinterpret_cast<const char*>(block_.data()), block_size_);
-    block_size_ = 0;
-  }
-
-  std::string& out_;
-  const int min_code_size_;
-  const int clear_;
-  const int eoi_;
-  int code_size_ = 0;
-  int max_code_ = 0;  // the last code assigned
-  std::array<int16_t, kSlots> codes_{};
-  std::array<uint32_t, kSlots> keys_{};
-  uint32_t bits_ = 0;
-  int bit_count_ = 0;
-  std::array<uint8_t, 255> block_{};
-  size_t block_size_ = 0;
-};
+absl::Status GifError(absl::string_view what, int error) {
+  return absl::InternalError(absl::StrCat("giflib: ", what, ": ", GifErrorString(error)));
+}
 
 // The smallest rectangle where `a` and `b` differ; a 1x1 rectangle when they are equal (a GIF
 // frame needs at least one pixel).
@@ -355,58 +276,72 @@ absl::StatusOr<std::string> EncodeGif(absl::Span<const cv::Mat> frames,
   const Palette palette = ChoosePalette(bgr);
   int table_bits = 1;  // the colour table holds 2^table_bits entries
   while ((1 << table_bits) < static_cast<int>(palette.colors.size())) ++table_bits;
-
-  std::string out("GIF89a");
-  PutU16(out, size.width);
-  PutU16(out, size.height);
-  // Global colour table present, 8 bits per primary, table size 2^(n + 1).
-  out.push_back(static_cast<char>(0x80 | 0x70 | (table_bits - 1)));
-  out.push_back('\0');  // background colour index
-  out.push_back('\0');  // square pixels
-  for (int i = 0; i < (1 << table_bits); ++i) {
-    const uint32_t rgb = i < static_cast<int>(palette.colors.size())
-                             ? palette.colors[static_cast<size_t>(i)]
-                             : 0;
-    out.push_back(static_cast<char>(rgb >> 16));
-    out.push_back(static_cast<char>((rgb >> 8) & 255));
-    out.push_back(static_cast<char>(rgb & 255));
+  std::vector<GifColorType> table(size_t{1} << table_bits, GifColorType{0, 0, 0});
+  for (size_t i = 0; i < palette.colors.size(); ++i) {
+    const uint32_t rgb = palette.colors[i];
+    table[i] = GifColorType{static_cast<GifByteType>(rgb >> 16),
+                            static_cast<GifByteType>((rgb >> 8) & 255),
+                            static_cast<GifByteType>(rgb & 255)};
   }
-  // NETSCAPE2.0 application extension: the loop count.
-  out.append("\x21\xFF\x0BNETSCAPE2.0\x03\x01", 16);
-  PutU16(out, std::clamp(options.loop_count, 0, 65535));
-  out.push_back('\0');
 
-  const int delay_cs = std::clamp((std::max(options.delay_ms, 0) + 5) / 10, 0, 65535);
+  std::string out;
+  int error = 0;
+  GifFileType* gif = EGifOpen(&out, WriteToString, &error);
+  if (gif == nullptr) return GifError("open", error);
+  // Closes `gif` on every path; the error of a failed step wins over the close's.
+  auto finish = [&](absl::Status status) -> absl::StatusOr<std::string> {
+    int close_error = 0;
+    if (EGifCloseFile(gif, &close_error) != GIF_OK && status.ok()) {
+      status = GifError("close", close_error);
+    }
+    if (!status.ok()) return status;
+    return std::move(out);
+  };
+  EGifSetGifVersion(gif, true);
+  ColorMapObject* map = GifMakeMapObject(static_cast<int>(table.size()), table.data());
+  const bool screen_ok = EGifPutScreenDesc(gif, size.width, size.height, 8, 0, map) == GIF_OK;
+  GifFreeMapObject(map);
+  if (!screen_ok) return finish(GifError("screen", gif->Error));
+  // NETSCAPE2.0 application extension: the loop count.
+  const int loops = std::clamp(options.loop_count, 0, 65535);
+  const GifByteType loop_block[3] = {1, static_cast<GifByteType>(loops & 255),
+                                     static_cast<GifByteType>(loops >> 8)};
+  if (EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE) != GIF_OK ||
+      EGifPutExtensionBlock(gif, 11, "NETSCAPE2.0") != GIF_OK ||
+      EGifPutExtensionBlock(gif, 3, loop_block) != GIF_OK ||
+      EGifPutExtensionTrailer(gif) != GIF_OK) {
+    return finish(GifError("loop extension", gif->Error));
+  }
+
+  // "Do not dispose": each frame paints over the one before, so after the first frame only
+  // the rectangle that changed is stored.
+  GraphicsControlBlock control;
+  control.DisposalMode = DISPOSE_DO_NOT;
+  control.UserInputFlag = false;
+  control.DelayTime = std::clamp((std::max(options.delay_ms, 0) + 5) / 10, 0, 65535);
+  control.TransparentColor = NO_TRANSPARENT_COLOR;
+  GifByteType control_bytes[4];
+  const size_t control_size = EGifGCBToExtension(&control, control_bytes);
   std::vector<uint8_t> previous;
-  std::vector<uint8_t> rect_pixels;
   for (const cv::Mat& frame : bgr) {
     std::vector<uint8_t> indexed = Indexed(frame, palette);
     const cv::Rect rect = previous.empty() ? cv::Rect(0, 0, size.width, size.height)
                                            : ChangedRect(previous, indexed, size.width,
                                                          size.height);
-    // Graphic control: "do not dispose", so each frame paints over the one before.
-    out.append("\x21\xF9\x04", 3);
-    out.push_back(static_cast<char>(1 << 2));
-    PutU16(out, delay_cs);
-    out.push_back('\0');  // transparent index (unused)
-    out.push_back('\0');
-    // Image descriptor, no local colour table, not interlaced.
-    out.push_back('\x2C');
-    PutU16(out, rect.x);
-    PutU16(out, rect.y);
-    PutU16(out, rect.width);
-    PutU16(out, rect.height);
-    out.push_back('\0');
-    rect_pixels.clear();
-    for (int y = rect.y; y < rect.y + rect.height; ++y) {
-      const uint8_t* row = indexed.data() + static_cast<size_t>(y) * size.width;
-      rect_pixels.insert(rect_pixels.end(), row + rect.x, row + rect.x + rect.width);
+    if (EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, static_cast<int>(control_size),
+                         control_bytes) != GIF_OK ||
+        EGifPutImageDesc(gif, rect.x, rect.y, rect.width, rect.height, false, nullptr) != GIF_OK) {
+      return finish(GifError("frame", gif->Error));
     }
-    LzwWriter(out, std::max(2, table_bits)).Encode(rect_pixels.data(), rect_pixels.size());
+    for (int y = rect.y; y < rect.y + rect.height; ++y) {
+      uint8_t* row = indexed.data() + static_cast<size_t>(y) * static_cast<size_t>(size.width);
+      if (EGifPutLine(gif, row + rect.x, rect.width) != GIF_OK) {
+        return finish(GifError("pixels", gif->Error));
+      }
+    }
     previous = std::move(indexed);
   }
-  out.push_back('\x3B');  // trailer
-  return out;
+  return finish(absl::OkStatus());
 }
 
 }  // namespace symbolizer::sim::render

@@ -1,5 +1,5 @@
-// Animated GIF (GIF89a) encoding of rendered frames: plan animations one frame per step. Our own
-// encoder (LZW, one global palette for all frames, NETSCAPE2.0 looping), pure C++ over cv::Mat.
+// Animated GIF (GIF89a) encoding of rendered frames: plan animations one frame per step, written
+// by giflib (one global palette for all frames, NETSCAPE2.0 looping).
 // Deterministic: the same frames and options always give the same bytes.
 #ifndef SYMBOLIZER_SIM_RENDER_GIF_H_
 #define SYMBOLIZER_SIM_RENDER_GIF_H_
@@ -24,7 +24,7 @@ struct GifOptions {
 // Palette: when all frames together use at most 256 colours (flat sprite scenes usually do)
 // those colours are the palette and the GIF is lossless; otherwise median cut over all frames
 // picks 256 colours and each pixel takes the nearest (no dithering: it would speckle the flat
-// areas that rendered scenes are made of). After the first frame only the rectangle that
+// areas that rendered scenes are made of). giflib writes the file (LZW, blocks, extensions). After the first frame only the rectangle that
 // changed is stored, so a plan where one block moves per step stays small.
 //
 // INVALID_ARGUMENT for no frames, an empty, non-8-bit or differently sized frame, or a size
