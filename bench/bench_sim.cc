@@ -18,6 +18,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "core/util/rng.h"
 #include "sim/render/image.h"
 #include "sim/sprite/pddlgym_problems.h"
 #include "sim/sprite/sprite_renderers.h"
@@ -46,13 +47,6 @@ double TimePerCall(double min_time, const std::function<void()>& fn) {
     elapsed = CpuSeconds() - start;
   } while (elapsed < min_time || calls < 3);
   return elapsed / calls;
-}
-
-uint64_t SplitMix(uint64_t& s) {
-  uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
 }
 
 std::string BlocksProblemText(int n) {
@@ -146,14 +140,14 @@ int main(int argc, char** argv) {
     const WorldTask& task = **compiled;
     // States of a seeded random walk (restarting from the initial state at dead ends).
     std::vector<State> states{task.info().initial};
-    uint64_t rng = 7;
+    SplitMix64 rng(7);
     ExpandResult out;
     while (states.size() < 64) {
       const StateView v = states.back().view();
       if (!task.Expand(absl::MakeConstSpan(&v, 1), out).ok()) break;
       states.push_back(out.num_successors() == 0
                            ? task.info().initial
-                           : State(out.successor(SplitMix(rng) % out.num_successors())));
+                           : State(out.successor(rng.Below(out.num_successors()))));
     }
     std::vector<StateView> views;
     for (const State& s : states) views.push_back(s.view());

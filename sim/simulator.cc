@@ -1,12 +1,10 @@
 #include "sim/simulator.h"
 
-#include <list>
 #include <mutex>
 #include <utility>
-#include <vector>
 
-#include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
+#include "core/util/lru_cache.h"
 #include "core/util/status_macros.h"
 #include "sim/local_successor_generator.h"
 
@@ -22,75 +20,33 @@ absl::Status CheckDeadline(const Deadline& deadline, absl::string_view what) {
 
 }  // namespace
 
-// LRU cache of compiled tasks. The fingerprint only narrows the search: a hit also compares the
-// full spec, so two specs that collide never share a task.
+// Compiled tasks by spec, least recently used out. The fingerprint is only the hash: a hit also
+// compares the full spec, so two specs that collide never share a task.
 class Simulator::Cache {
  public:
-  explicit Cache(size_t capacity) : capacity_(capacity) {}
+  explicit Cache(size_t capacity) : tasks_(capacity) {}
 
-  std::shared_ptr<const WorldTask> Find(const TaskSpec& spec, uint64_t key) {
+  std::shared_ptr<const WorldTask> Find(const TaskSpec& spec) {
     std::lock_guard<std::mutex> lock(mu_);
-    auto it = index_.find(key);
-    if (it == index_.end()) return nullptr;
-    for (EntryList::iterator e : it->second) {
-      if (e->spec == spec) {
-        lru_.splice(lru_.begin(), lru_, e);  // most recently used first
-        return e->task;
-      }
-    }
-    return nullptr;
+    const std::shared_ptr<const WorldTask>* task = tasks_.Find(spec);
+    return task != nullptr ? *task : nullptr;
   }
 
   // Inserts `task` unless another thread compiled the same spec meanwhile; returns the cached
   // one, so all callers share a single compiled task.
-  std::shared_ptr<const WorldTask> Insert(const TaskSpec& spec, uint64_t key,
+  std::shared_ptr<const WorldTask> Insert(const TaskSpec& spec,
                                           std::shared_ptr<const WorldTask> task) {
     std::lock_guard<std::mutex> lock(mu_);
-    std::vector<EntryList::iterator>& bucket = index_[key];
-    for (EntryList::iterator e : bucket) {
-      if (e->spec == spec) {
-        lru_.splice(lru_.begin(), lru_, e);
-        return e->task;
-      }
-    }
-    if (capacity_ == 0) {
-      if (bucket.empty()) index_.erase(key);
-      return task;
-    }
-    lru_.push_front(Entry{spec, key, task});
-    bucket.push_back(lru_.begin());
-    while (lru_.size() > capacity_) EvictLast();
-    return task;
+    const std::shared_ptr<const WorldTask>* cached = tasks_.FindOrInsert(spec, task);
+    return cached != nullptr ? *cached : task;
   }
 
  private:
-  struct Entry {
-    TaskSpec spec;
-    uint64_t key;
-    std::shared_ptr<const WorldTask> task;
+  struct Fingerprint {
+    size_t operator()(const TaskSpec& spec) const { return spec.Fingerprint(); }
   };
-  using EntryList = std::list<Entry>;
-
-  void EvictLast() {
-    EntryList::iterator last = std::prev(lru_.end());
-    auto it = index_.find(last->key);
-    if (it != index_.end()) {
-      std::vector<EntryList::iterator>& bucket = it->second;
-      for (size_t i = 0; i < bucket.size(); ++i) {
-        if (bucket[i] == last) {
-          bucket.erase(bucket.begin() + static_cast<std::ptrdiff_t>(i));
-          break;
-        }
-      }
-      if (bucket.empty()) index_.erase(it);
-    }
-    lru_.erase(last);
-  }
-
-  const size_t capacity_;
   std::mutex mu_;
-  EntryList lru_;
-  absl::flat_hash_map<uint64_t, std::vector<EntryList::iterator>> index_;
+  LruCache<TaskSpec, std::shared_ptr<const WorldTask>, Fingerprint> tasks_;
 };
 
 Simulator::Simulator(const WorldRegistry& registry, size_t cache_capacity, TaskLimits limits,
@@ -105,8 +61,7 @@ Simulator::~Simulator() = default;
 
 absl::StatusOr<std::shared_ptr<const WorldTask>> Simulator::Task(const TaskSpec& spec,
                                                                  const StopToken& stop) {
-  const uint64_t key = spec.Fingerprint();
-  if (std::shared_ptr<const WorldTask> hit = cache_->Find(spec, key)) return hit;
+  if (std::shared_ptr<const WorldTask> hit = cache_->Find(spec)) return hit;
   SYM_ASSIGN_OR_RETURN(const World* world, registry_.Find(spec.world));
   SYM_RETURN_IF_ERROR(stop.Check("waiting to compile the task"));
   // Compile outside the lock: compiling can take a while and must not block other tasks. It
@@ -126,7 +81,7 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> Simulator::Task(const TaskSpec&
   if (*task == nullptr) {
     return absl::InternalError(absl::StrCat("world '", spec.world, "' compiled a null task"));
   }
-  return cache_->Insert(spec, key, *std::move(task));
+  return cache_->Insert(spec, *std::move(task));
 }
 
 absl::StatusOr<ResetResult> Simulator::Reset(const TaskSpec& spec, bool render,

@@ -32,21 +32,20 @@ class Simulator : public SimulatorPort {
   // CANCELLED when `stop` says so while compiling.
   absl::StatusOr<std::shared_ptr<const WorldTask>> Task(const TaskSpec& spec,
                                                         const StopToken& stop = {});
-  // Reset with a stop token (the simulator service passes the RPC's cancellation too).
+  // SimulatorPort, served in process from the cached task. Reset also with a stop token (the
+  // simulator service passes the RPC's cancellation too).
   absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render, const StopToken& stop);
-
-  // SimulatorPort, served in process from the cached task.
   absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render,
                                     const Deadline& deadline) override;
   // A LocalSuccessorGenerator over the task that asks for `expand_batch` states a call.
   absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Successors(
       const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) override;
-  // INVALID_ARGUMENT for a state of the wrong size or an action outside the action space.
-  absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
-                                            ActionId action, const Deadline& deadline) override;
   // With the world's default RenderOptions.
   absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
                                      const Deadline& deadline) override;
+  // INVALID_ARGUMENT for a state of the wrong size or an action outside the action space.
+  absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
+                                            ActionId action, const Deadline& deadline) override;
 
  private:
   class Cache;

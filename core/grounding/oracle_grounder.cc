@@ -8,6 +8,7 @@
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "core/util/rng.h"
 #include "core/util/status_macros.h"
 #include "core/util/text.h"
 
@@ -43,26 +44,6 @@ class StableHasher {
 
  private:
   uint64_t h_ = 0xcbf29ce484222325ULL;
-};
-
-// SplitMix64: a tiny, fully specified generator, so noise does not depend on the standard
-// library's distribution implementations.
-class SplitMix64 {
- public:
-  explicit SplitMix64(uint64_t seed) : x_(seed) {}
-  uint64_t Next() {
-    uint64_t z = (x_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  // Uniform in [0, 1).
-  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-  // Uniform in [0, n), n > 0.
-  size_t Below(size_t n) { return static_cast<size_t>(Uniform() * static_cast<double>(n)) % n; }
-
- private:
-  uint64_t x_;
 };
 
 uint64_t StreamSeed(uint64_t seed, uint64_t content_key, uint64_t stream) {
@@ -174,7 +155,8 @@ std::vector<Atom> ApplyAtomNoise(const NoiseConfig& noise, uint64_t content_key,
     Atom atom;
     atom.predicate = pick->predicate->name;
     for (const std::vector<const Object*>& fitting : pick->args) {
-      atom.args.push_back(fitting[add_rng.Below(fitting.size())]->name);
+      atom.args.push_back(fitting[static_cast<size_t>(add_rng.Uniform() * static_cast<double>(fitting.size())) %
+                                        fitting.size()]->name);
     }
     if (!taken.insert(atom).second) continue;
     out.push_back(std::move(atom));

@@ -243,26 +243,17 @@ absl::StatusOr<std::shared_ptr<const sim::WorldTask>> SimulatorServiceImpl::Task
 
 std::shared_ptr<const sim::WorldTask> SimulatorServiceImpl::FindKey(const std::string& key) {
   absl::MutexLock lock(&mu_);
-  auto it = keys_.find(key);
-  if (it == keys_.end()) return nullptr;
-  keys_lru_.splice(keys_lru_.begin(), keys_lru_, it->second);
-  return it->second->second;
+  const std::shared_ptr<const sim::WorldTask>* task = keys_.Find(key);
+  return task != nullptr ? *task : nullptr;
 }
 
 void SimulatorServiceImpl::RememberKey(const std::string& key,
                                        std::shared_ptr<const sim::WorldTask> task) {
   absl::MutexLock lock(&mu_);
-  auto it = keys_.find(key);
-  if (it != keys_.end()) {
-    it->second->second = std::move(task);
-    keys_lru_.splice(keys_lru_.begin(), keys_lru_, it->second);
-    return;
-  }
-  keys_lru_.emplace_front(key, std::move(task));
-  keys_[key] = keys_lru_.begin();
-  while (keys_lru_.size() > key_capacity_) {
-    keys_.erase(keys_lru_.back().first);
-    keys_lru_.pop_back();
+  // A key seen again takes the task just compiled (the simulator's cache may have dropped the
+  // old one).
+  if (std::shared_ptr<const sim::WorldTask>* entry = keys_.FindOrInsert(key, task)) {
+    *entry = std::move(task);
   }
 }
 

@@ -6,12 +6,11 @@
 #ifndef SYMBOLIZER_SERVER_SIMULATOR_SIMULATOR_SERVICE_H_
 #define SYMBOLIZER_SERVER_SIMULATOR_SIMULATOR_SERVICE_H_
 
-#include <list>
 #include <memory>
 #include <string>
 
-#include "absl/container/flat_hash_map.h"
 #include "absl/synchronization/mutex.h"
+#include "core/util/lru_cache.h"
 #include "sim/simulator.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 
@@ -39,9 +38,7 @@ class SimulatorServiceImpl final : public v1::SimulatorService::Service {
   // `key_capacity` task keys (least recently used out).
   explicit SimulatorServiceImpl(sim::Simulator& simulator, size_t key_capacity = 64,
                                 SimulatorLimits limits = {})
-      : simulator_(simulator),
-        key_capacity_(key_capacity < 1 ? 1 : key_capacity),
-        limits_(limits) {}
+      : simulator_(simulator), limits_(limits), keys_(key_capacity < 1 ? 1 : key_capacity) {}
 
   grpc::Status ListWorlds(grpc::ServerContext* context, const v1::ListWorldsRequest* request,
                           v1::ListWorldsResponse* response) override;
@@ -74,13 +71,9 @@ class SimulatorServiceImpl final : public v1::SimulatorService::Service {
   void RememberKey(const std::string& key, std::shared_ptr<const sim::WorldTask> task);
 
   sim::Simulator& simulator_;
-  const size_t key_capacity_;
   const SimulatorLimits limits_;
   absl::Mutex mu_;
-  // Most recently used first.
-  std::list<std::pair<std::string, std::shared_ptr<const sim::WorldTask>>> keys_lru_
-      ABSL_GUARDED_BY(mu_);
-  absl::flat_hash_map<std::string, decltype(keys_lru_)::iterator> keys_ ABSL_GUARDED_BY(mu_);
+  LruCache<std::string, std::shared_ptr<const sim::WorldTask>> keys_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace symbolizer::server

@@ -1,26 +1,10 @@
 #include "sim/generators/instance_generators.h"
 
 #include "absl/strings/str_cat.h"
+#include "core/util/rng.h"
 
 namespace symbolizer::sim {
 namespace {
-
-// splitmix64: tiny, portable and fully specified, so instances match across compilers.
-class SplitMix {
- public:
-  explicit SplitMix(uint64_t seed) : state_(seed) {}
-  uint64_t Next() {
-    uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  // Uniform in [0, n) (n small, so the modulo bias is negligible and deterministic anyway).
-  uint64_t Below(uint64_t n) { return Next() % n; }
-
- private:
-  uint64_t state_;
-};
 
 // A gap between two neighbours of the shuffled order starts a new tower with this chance.
 constexpr uint64_t kCutPercent = 30;
@@ -28,7 +12,7 @@ constexpr uint64_t kCutPercent = 30;
 }  // namespace
 
 Towers RandomTowers(int num_blocks, uint64_t seed) {
-  SplitMix rng(seed);
+  SplitMix64 rng(seed);
   std::vector<std::string> order;
   for (int i = 0; i < num_blocks; ++i) order.push_back(absl::StrCat("b", i));
   for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.Below(i)]);

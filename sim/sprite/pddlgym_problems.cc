@@ -3,26 +3,20 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/util/rng.h"
 
 namespace symbolizer::sim::sprite {
 namespace {
 
-uint64_t SplitMix(uint64_t& s) {
-  uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
 // Random towers: a shuffled order, each block starting a new tower or going on top of the
 // previous one with probability 1/2. Towers are listed bottom first.
 std::vector<std::vector<std::string>> RandomTowers(const std::vector<std::string>& blocks,
-                                                   uint64_t& rng) {
+                                                   SplitMix64& rng) {
   std::vector<std::string> order = blocks;
-  for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[SplitMix(rng) % i]);
+  for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.Below(i)]);
   std::vector<std::vector<std::string>> towers;
   for (const std::string& b : order) {
-    if (towers.empty() || SplitMix(rng) % 2 == 0) {
+    if (towers.empty() || rng.Below(2) == 0) {
       towers.push_back({b});
     } else {
       towers.back().push_back(b);
@@ -43,7 +37,7 @@ std::vector<std::string> LetterNames(int n) {
 
 std::string BlocksProblem(const std::vector<std::string>& blocks, uint64_t seed,
                           absl::string_view problem_name) {
-  uint64_t rng = seed;
+  SplitMix64 rng(seed);
   const auto init_towers = RandomTowers(blocks, rng);
   auto goal_towers = RandomTowers(blocks, rng);
   std::string out =

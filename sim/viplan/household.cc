@@ -6,16 +6,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/pddl/writer.h"
+#include "core/util/rng.h"
 
 namespace symbolizer::sim::viplan {
 namespace {
-
-uint64_t SplitMix(uint64_t& s) {
-  uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 bool Has(const std::set<Atom>& atoms, absl::string_view predicate,
          const std::vector<std::string>& args) {
@@ -25,7 +19,7 @@ bool Has(const std::set<Atom>& atoms, absl::string_view predicate,
 }  // namespace
 
 void CompleteHouseholdInit(const pddl::Domain& domain, uint64_t seed, pddl::Problem& problem) {
-  uint64_t rng = seed;
+  SplitMix64 rng(seed);
   std::set<Atom> init(problem.init.begin(), problem.init.end());
   std::set<Atom> goal;
   if (auto literals = problem.GoalLiterals()) {
@@ -63,7 +57,7 @@ void CompleteHouseholdInit(const pddl::Domain& domain, uint64_t seed, pddl::Prob
       if (s != o.name && !goal.count(Atom{"ontop", {o.name, s}, false})) admissible.push_back(s);
     }
     if (admissible.empty()) continue;
-    add(Atom{"ontop", {o.name, admissible[SplitMix(rng) % admissible.size()]}, false});
+    add(Atom{"ontop", {o.name, admissible[rng.Below(admissible.size())]}, false});
   }
 
   // 2. Where the agent starts.
@@ -84,7 +78,7 @@ void CompleteHouseholdInit(const pddl::Domain& domain, uint64_t seed, pddl::Prob
     if (!hidden(o.name) && !Has(init, "holding", {o.name})) candidates.push_back(&o);
   }
   if (candidates.empty()) return;
-  const Object& start = *candidates[SplitMix(rng) % candidates.size()];
+  const Object& start = *candidates[rng.Below(candidates.size())];
   add(Atom{"reachable", {start.name}, false});
   if (is_container(start) && Has(init, "open", {start.name})) {
     const std::set<Atom> snapshot = init;

@@ -6,8 +6,8 @@
 
 namespace symbolizer::sim {
 
-absl::StatusOr<std::shared_ptr<const WorldTask>> World::Compile(
-    const TaskSpec& spec, const CompileBudget& budget) const {
+absl::StatusOr<std::shared_ptr<const WorldTask>> World::Compile(const TaskSpec& spec,
+                                                                const CompileBudget& budget) const {
   SYM_ASSIGN_OR_RETURN(
       Options options,
       Options::FromJson(this->options(), spec.options_json,

@@ -15,6 +15,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_replace.h"
+#include "core/util/rng.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "sim/render/image.h"
@@ -48,13 +49,6 @@ std::vector<Case> AllCases() {
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.world << " example " << c.index; }
 
-uint64_t SplitMix(uint64_t& s) {
-  uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
 bool SameResult(const ExpandResult& a, const ExpandResult& b) {
   return a.words_per_state == b.words_per_state && a.begin == b.begin && a.action == b.action &&
          a.bits == b.bits && a.snapshots == b.snapshots;
@@ -78,12 +72,13 @@ class WorldConformanceTest : public ::testing::TestWithParam<Case> {
 
   // States of a seeded random walk from the initial state (the initial state first).
   std::vector<State> RandomWalk(uint64_t seed) const {
+    SplitMix64 rng(seed);
     std::vector<State> states{task_->info().initial};
     ExpandResult out;
     for (int i = 0; i < kWalkLength; ++i) {
       const StateView v = states.back().view();
       if (!task_->Expand(absl::MakeConstSpan(&v, 1), out).ok() || out.num_successors() == 0) break;
-      states.push_back(SuccessorState(out, SplitMix(seed) % out.num_successors()));
+      states.push_back(SuccessorState(out, rng.Below(out.num_successors())));
     }
     return states;
   }
