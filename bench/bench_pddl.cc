@@ -160,12 +160,15 @@ int main(int argc, char** argv) {
   std::vector<symbolizer::sim::Row> rows;
   for (int n : {10, 20, 40}) {
     std::string problem = symbolizer::sim::BlocksProblem(n, rng);
-    rows.push_back(Measure(absl::StrCat("blocksworld-4op-", n), std::string(symbolizer::sim::data::EmbeddedFile("pddl/blocks.pddl")),
+    rows.push_back(Measure(absl::StrCat("blocksworld-4op-", n),
+                           std::string(symbolizer::sim::data::EmbeddedFile("pddl/blocks.pddl")),
                            problem, seconds, rng));
   }
   for (int n : {10, 20, 40}) {
-    rows.push_back(Measure(absl::StrCat("viplan-columns-", n), std::string(symbolizer::sim::data::EmbeddedFile("viplan/blocksworld/domain.pddl")),
-                           symbolizer::sim::ColumnsProblem(n), seconds, rng));
+    rows.push_back(
+        Measure(absl::StrCat("viplan-columns-", n),
+                std::string(symbolizer::sim::data::EmbeddedFile("viplan/blocksworld/domain.pddl")),
+                symbolizer::sim::ColumnsProblem(n), seconds, rng));
   }
   std::printf("%-22s %7s %8s %11s %9s %16s\n", "task", "atoms", "actions", "compile_ms",
               "branch", "successors/s/core");

@@ -155,8 +155,9 @@ std::vector<Atom> ApplyAtomNoise(const NoiseConfig& noise, uint64_t content_key,
     Atom atom;
     atom.predicate = pick->predicate->name;
     for (const std::vector<const Object*>& fitting : pick->args) {
-      atom.args.push_back(fitting[static_cast<size_t>(add_rng.Uniform() * static_cast<double>(fitting.size())) %
-                                        fitting.size()]->name);
+      // Scaled, not Below (modulo): the noise streams stay what they were.
+      const double scaled = add_rng.Uniform() * static_cast<double>(fitting.size());
+      atom.args.push_back(fitting[static_cast<size_t>(scaled) % fitting.size()]->name);
     }
     if (!taken.insert(atom).second) continue;
     out.push_back(std::move(atom));

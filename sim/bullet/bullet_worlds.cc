@@ -31,9 +31,9 @@ class BulletWorld final : public World {
   absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
                                                              const Options& options,
                                                              const CompileBudget&) const override {
-    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task,
-                         hanoi_ ? CompileBulletHanoi(spec, options)
-                                : CompileBulletBlocks(spec, options));
+    SYM_ASSIGN_OR_RETURN(
+        std::shared_ptr<const PhysicsTask> task,
+        hanoi_ ? CompileBulletHanoi(spec, options) : CompileBulletBlocks(spec, options));
     return std::shared_ptr<const WorldTask>(std::move(task));
   }
 
@@ -141,14 +141,16 @@ std::string HanoiProblem(int num_disks, int num_pegs) {
 std::vector<TaskSpec> BulletBlocksExamples() {
   std::vector<TaskSpec> out;
   for (auto [n, towers] : {std::pair{3, 2}, std::pair{4, 2}, std::pair{5, 3}}) {
-    out.push_back(TaskSpec{"bullet-blocks", std::string(BlocksDomain()), BlocksProblem(n, towers), "{}"});
+    out.push_back(
+        TaskSpec{"bullet-blocks", std::string(BlocksDomain()), BlocksProblem(n, towers), "{}"});
   }
   return out;
 }
 
 std::vector<TaskSpec> BulletHanoiExamples() {
   std::vector<TaskSpec> out;
-  for (int n : {3, 4}) out.push_back(TaskSpec{"bullet-hanoi", std::string(HanoiDomain()), HanoiProblem(n), "{}"});
+  for (int n : {3, 4})
+    out.push_back(TaskSpec{"bullet-hanoi", std::string(HanoiDomain()), HanoiProblem(n), "{}"});
   return out;
 }
 

@@ -43,7 +43,7 @@ class HanoiTask final : public PhysicsTask {
  public:
   // `options` read against BulletHanoiOptions().
   static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec,
-                                                                  const Options& options) {
+                                                                   const Options& options) {
     SYM_ASSIGN_OR_RETURN(ViewOptions view, ViewOptions::From(options, "bullet-hanoi"));
     // PDDLGym's hanoi.pddl (the same dynamics, plus "action literals" (move ?disc ?to) in :init
     // that gate every move) when the problem lists such literals.

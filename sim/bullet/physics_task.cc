@@ -15,14 +15,13 @@ namespace {
 
 absl::StatusOr<render3d::Vec3> ParseVec3(const nlohmann::json& j, absl::string_view world,
                                          absl::string_view key) {
-  const bool ok = j.is_array() && j.size() == 3 &&
-                  std::all_of(j.begin(), j.end(), [](const nlohmann::json& v) {
-                    return v.is_number() && std::isfinite(v.get<float>()) &&
-                           std::fabs(v.get<float>()) <= 1000;
-                  });
+  const bool ok =
+      j.is_array() && j.size() == 3 && std::all_of(j.begin(), j.end(), [](const nlohmann::json& v) {
+        return v.is_number() && std::isfinite(v.get<float>()) && std::fabs(v.get<float>()) <= 1000;
+      });
   if (!ok) {
-    return absl::InvalidArgumentError(absl::StrCat("world ", world, ": option camera.", key,
-                                                   " must be [x, y, z] with |x|, |y|, |z| <= 1000"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "world ", world, ": option camera.", key, " must be [x, y, z] with |x|, |y|, |z| <= 1000"));
   }
   return render3d::Vec3{j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
 }
@@ -69,8 +68,8 @@ absl::StatusOr<ViewOptions> ViewOptions::From(const Options& options, absl::stri
       }
       view.fov = value.get<float>();
     } else {
-      return absl::InvalidArgumentError(absl::StrCat("world ", world, ": option camera has no key '",
-                                                     key, "' (keys: eye, target, up, fov)"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "world ", world, ": option camera has no key '", key, "' (keys: eye, target, up, fov)"));
     }
   }
   return view;

@@ -3,7 +3,8 @@
 // in the style of PDDLGym's blocks.pddl (robot object, "action literal" facts in :init) or of
 // blocks_operator_actions.pddl (0-ary hand predicates), and Towers of Hanoi from peg1 to peg3
 // in the style of hanoi.pddl (with (move ?disc ?to) literals) or hanoi_operator_actions.pddl.
-// The same arguments always give the same text (SplitMix64 of core/util/rng.h, no std distributions).
+// The same arguments always give the same text (SplitMix64 of core/util/rng.h, no std
+// distributions).
 #ifndef SYMBOLIZER_SIM_GENERATORS_INSTANCE_GENERATORS_H_
 #define SYMBOLIZER_SIM_GENERATORS_INSTANCE_GENERATORS_H_
 

@@ -95,7 +95,7 @@ class KitchenTask final : public PhysicsTask {
  public:
   // `options` read against ViewOptions::Schema().
   static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec,
-                                                                  const Options& options) {
+                                                                   const Options& options) {
     SYM_ASSIGN_OR_RETURN(ViewOptions view, ViewOptions::From(options, "kitchen"));
     SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,
                          bullet::CompileSymbolic(spec, KitchenDomain()));
@@ -356,7 +356,8 @@ class KitchenTask final : public PhysicsTask {
     for (const char* t : {"surface", "vessel", "food", "lid"}) {
       if (!domain.vocabulary().HasType(t)) {
         return absl::InvalidArgumentError(
-            absl::StrCat("kitchen: the domain must declare the type '", t, "' (see the built-in domain, sim/data/kitchen/kitchen.pddl)"));
+            absl::StrCat("kitchen: the domain must declare the type '", t,
+                         "' (see the built-in domain, sim/data/kitchen/kitchen.pddl)"));
       }
     }
     for (const Object& o : info.objects) {
@@ -638,7 +639,8 @@ class KitchenWorld final : public World {
   absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
                                                              const Options& options,
                                                              const CompileBudget&) const override {
-    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task, KitchenTask::Create(spec, options));
+    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task,
+                         KitchenTask::Create(spec, options));
     return std::shared_ptr<const WorldTask>(std::move(task));
   }
 };
@@ -654,8 +656,10 @@ std::vector<TaskSpec> KitchenExamples() {
   const std::string init =
       "(closed braiser) (open pot) (on carrot counter) (on tomato counter) (in potato braiser)";
   return {
-      TaskSpec{"kitchen", std::string(KitchenDomain()), Problem("pick-braiser-lid", init, "(holding braiserlid)"), "{}"},
-      TaskSpec{"kitchen", std::string(KitchenDomain()), Problem("carrot-in-pot", init, "(in carrot pot)"), "{}"},
+      TaskSpec{"kitchen", std::string(KitchenDomain()),
+               Problem("pick-braiser-lid", init, "(holding braiserlid)"), "{}"},
+      TaskSpec{"kitchen", std::string(KitchenDomain()),
+               Problem("carrot-in-pot", init, "(in carrot pot)"), "{}"},
       TaskSpec{"kitchen", std::string(KitchenDomain()),
                Problem("tomato-in-braiser", init,
                        "(and (in tomato braiser) (closed braiser) (on potato stove))"),

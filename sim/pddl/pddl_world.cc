@@ -28,9 +28,11 @@ absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(const TaskSpec
   return std::static_pointer_cast<const PddlTask>(std::move(task));
 }
 
-absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(
-    const TaskSpec& spec, absl::string_view domain_source, absl::string_view problem_source,
-    const PddlWorldOptions& options, const CompileBudget& budget) {
+absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(const TaskSpec& spec,
+                                                                  absl::string_view domain_source,
+                                                                  absl::string_view problem_source,
+                                                                  const PddlWorldOptions& options,
+                                                                  const CompileBudget& budget) {
   if (spec.domain_pddl.empty()) {
     return absl::InvalidArgumentError("the pddl world needs a domain (domain_pddl is empty)");
   }
@@ -151,9 +153,9 @@ symbolizer::GroundTruth WrappedPddlTask::Truth(StateView state) const {
 
 absl::StatusOr<std::shared_ptr<const WorldTask>> PddlWorld::DoCompile(
     const TaskSpec& spec, const Options& options, const CompileBudget& budget) const {
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> task,
-                       PddlTask::Compile(spec, "domain", "problem",
-                                         PddlWorldOptions::From(options), budget));
+  SYM_ASSIGN_OR_RETURN(
+      std::shared_ptr<const PddlTask> task,
+      PddlTask::Compile(spec, "domain", "problem", PddlWorldOptions::From(options), budget));
   return std::shared_ptr<const WorldTask>(std::move(task));
 }
 
@@ -161,8 +163,9 @@ std::vector<TaskSpec> PddlWorldExamples() {
   std::vector<TaskSpec> out;
   for (const auto& [domain, problem] : std::vector<std::pair<const char*, const char*>>{
            {"blocks", "blocks-4"}, {"hanoi", "hanoi-3"}, {"columns", "columns-3"}}) {
-    out.push_back(TaskSpec{"pddl", std::string(data::EmbeddedFile(absl::StrCat("pddl/", domain, ".pddl"))),
-                           std::string(data::EmbeddedFile(absl::StrCat("pddl/", problem, ".pddl"))), "{}"});
+    out.push_back(
+        TaskSpec{"pddl", std::string(data::EmbeddedFile(absl::StrCat("pddl/", domain, ".pddl"))),
+                 std::string(data::EmbeddedFile(absl::StrCat("pddl/", problem, ".pddl"))), "{}"});
   }
   return out;
 }

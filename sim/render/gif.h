@@ -24,8 +24,9 @@ struct GifOptions {
 // Palette: when all frames together use at most 256 colours (flat sprite scenes usually do)
 // those colours are the palette and the GIF is lossless; otherwise median cut over all frames
 // picks 256 colours and each pixel takes the nearest (no dithering: it would speckle the flat
-// areas that rendered scenes are made of). giflib writes the file (LZW, blocks, extensions). After the first frame only the rectangle that
-// changed is stored, so a plan where one block moves per step stays small.
+// areas that rendered scenes are made of). giflib writes the file (LZW, blocks, extensions). After
+// the first frame only the rectangle that changed is stored, so a plan where one block moves per
+// step stays small.
 //
 // INVALID_ARGUMENT for no frames, an empty, non-8-bit or differently sized frame, or a size
 // GIF cannot store (over 65535 pixels a side).

@@ -124,9 +124,9 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> SpriteWorld::DoCompile(
         std::string(kind_ == SpriteKind::kBlocks ? sprite::PddlgymBlocksDomain()
                                                  : sprite::PddlgymHanoiDomain());
   }
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl,
-                       PddlTask::Compile(pddl_spec, "domain", "problem",
-                                         PddlWorldOptions::From(options), budget));
+  SYM_ASSIGN_OR_RETURN(
+      std::shared_ptr<const PddlTask> pddl,
+      PddlTask::Compile(pddl_spec, "domain", "problem", PddlWorldOptions::From(options), budget));
   SYM_RETURN_IF_ERROR(CheckRenderable(kind_, pddl->info().vocabulary));
   SYM_RETURN_IF_ERROR(CheckScene(kind_, *pddl));
   return std::make_shared<const SpriteTask>(kind_, std::move(pddl));

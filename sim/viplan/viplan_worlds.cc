@@ -94,9 +94,9 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanBlocksWorld::DoCompile(
   TaskSpec pddl_spec = spec;
   if (pddl_spec.domain_pddl.empty())
     pddl_spec.domain_pddl = std::string(viplan::ViplanBlocksDomain());
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl,
-                       PddlTask::Compile(pddl_spec, "domain", "problem",
-                                         PddlWorldOptions::From(options), budget));
+  SYM_ASSIGN_OR_RETURN(
+      std::shared_ptr<const PddlTask> pddl,
+      PddlTask::Compile(pddl_spec, "domain", "problem", PddlWorldOptions::From(options), budget));
   const Vocabulary& v = pddl->info().vocabulary;
   SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-blocks", "on", 2));
   SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-blocks", "incolumn", 2));

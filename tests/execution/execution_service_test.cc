@@ -295,8 +295,8 @@ TEST_F(ExecutionServiceTest, SlippedGraspForcesAReplan) {
 
 TEST_F(ExecutionServiceTest, KnockedBlockInBulletBlocksIsReplannedAround) {
   // red on the table, blue on red, green on blue; the goal reverses the tower.
-  const TaskSpec spec{"bullet-blocks", std::string(sim::bullet::BlocksDomain()), sim::bullet::BlocksProblem(3, 1),
-                      "{\"width\": 96, \"height\": 96}"};
+  const TaskSpec spec{"bullet-blocks", std::string(sim::bullet::BlocksDomain()),
+                      sim::bullet::BlocksProblem(3, 1), "{\"width\": 96, \"height\": 96}"};
   TrueWorld world(spec);
   // After the first action (green lifted off blue), blue is knocked off red
   // onto the table.

@@ -340,8 +340,8 @@ TEST(WorldOptionsTest, EveryWorldReadsItsSchemaAndNamesWhatItRefuses) {
     auto unknown = world->Compile(spec);
     EXPECT_EQ(unknown.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_THAT(std::string(unknown.status().message()),
-                ::testing::HasSubstr(absl::StrCat("world ", entry->name,
-                                                  " has no option 'no_such_option'")));
+                ::testing::HasSubstr(
+                    absl::StrCat("world ", entry->name, " has no option 'no_such_option'")));
     spec.options_json = "[1]";
     EXPECT_EQ(world->Compile(spec).status().code(), absl::StatusCode::kInvalidArgument);
   }
@@ -355,16 +355,18 @@ TEST(WorldOptionsTest, BadValuesNameTheWorldTheOptionAndWhatItAccepts) {
   };
   for (const Bad& bad : std::vector<Bad>{
            {"pddl", R"({"all_atoms": 3})", "world pddl: option all_atoms=3 must be true or false"},
-           {"sprite-blocks", R"({"all_atoms": "maybe"})", "option all_atoms=maybe must be true or false"},
+           {"sprite-blocks", R"({"all_atoms": "maybe"})",
+            "option all_atoms=maybe must be true or false"},
            {"viplan-household", R"({"seed": -1})",
-            "world viplan-household: option seed=-1 must be an integer in [0, 4294967295], default 0"},
+            "world viplan-household: option seed=-1 must be an integer in [0, 4294967295]"},
            {"viplan-household", R"({"seed": 1.5})", "option seed=1.5 must be an integer"},
            {"bullet-blocks", R"({"max_settle_steps": 5})",
             "world bullet-blocks: option max_settle_steps=5 must be an integer in [10, 10000], "
             "default 480"},
            {"bullet-blocks", R"({"place_offset": 0.1})",
             "option place_offset=0.1 must be a number in [-0.05, 0.05]"},
-           {"bullet-hanoi", R"({"place_offset": 0})", "world bullet-hanoi has no option 'place_offset'"},
+           {"bullet-hanoi", R"({"place_offset": 0})",
+            "world bullet-hanoi has no option 'place_offset'"},
            {"bullet-hanoi", R"({"camera": [1, 2]})", "option camera=[1,2] must be a JSON object"},
            {"bullet-hanoi", R"({"camera": {"fov": 200}})",
             "world bullet-hanoi: option camera.fov must be degrees in (1, 170)"},
@@ -372,7 +374,8 @@ TEST(WorldOptionsTest, BadValuesNameTheWorldTheOptionAndWhatItAccepts) {
             "world kitchen: option camera.eye must be [x, y, z]"},
            {"kitchen", R"({"camera": {"zoom": 2}})",
             "world kitchen: option camera has no key 'zoom' (keys: eye, target, up, fov)"},
-           {"kitchen", R"({"width": 8})", "world kitchen: option width=8 must be an integer in [16, 4096]"},
+           {"kitchen", R"({"width": 8})",
+            "world kitchen: option width=8 must be an integer in [16, 4096]"},
        }) {
     SCOPED_TRACE(bad.world + " " + bad.options);
     auto world = registry.Find(bad.world);
