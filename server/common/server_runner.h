@@ -50,6 +50,9 @@ struct ServerOptions {
   // The RPC observer (request ids, RPC metrics, rpc_log). Off only to measure what it costs
   // (bench_observer).
   bool observe_rpcs = true;
+  // Where the RPCs are counted and what /metrics serves: the process's one Metrics, shared with
+  // its services. Null: the runner makes its own.
+  std::shared_ptr<Metrics> metrics;
 };
 
 class ServerRunner {
@@ -71,6 +74,8 @@ class ServerRunner {
   int port() const { return port_; }
   // The bound metrics port, after Start() with metrics_listen (else 0).
   int metrics_port() const { return metrics_port_; }
+  // The metrics this server counts its calls in (ServerOptions::metrics, or its own).
+  Metrics& metrics() const { return *options_.metrics; }
   // "127.0.0.1:<port>" for a wildcard or loopback listen address, else host:port as given.
   std::string address() const;
 
@@ -104,13 +109,6 @@ class ServerRunner {
   std::atomic<bool> shut_down_{false};
 };
 
-// Parses "--listen HOST:PORT"-style flags into options (flags live in each main).
-// `args` with every occurrence of `--name VALUE` / `--name=VALUE` merged into one
-// `--name=V1,V2,...` (first position kept), so a repeatable flag can be an absl list flag.
-std::vector<std::string> MergeRepeatedFlag(std::vector<std::string> args, absl::string_view name);
-
-// argv-style pointers into `args` (which must outlive them).
-std::vector<char*> ArgvOf(std::vector<std::string>& args);
 
 }  // namespace symbolizer::server
 

@@ -15,6 +15,7 @@
 #include "client/remote_grounder.h"
 #include "client/remote_simulator.h"
 #include "core/util/build_info.h"
+#include "core/util/command_line.h"
 #include "server/common/main_util.h"
 #include "server/execution/execution_service.h"
 #include "server/grounding/grounding_service.h"
@@ -62,8 +63,8 @@ int main(int argc, char** argv) {
       "symbolizer-planner --listen HOST:PORT --grounder ADDR (--sim ADDR [--sim ADDR ...] | "
       "--sim_in_process)");
   std::vector<std::string> args(argv, argv + argc);
-  args = server::MergeRepeatedFlag(std::move(args), "sim");
-  std::vector<char*> merged = server::ArgvOf(args);
+  args = MergeRepeatedFlag(std::move(args), "sim");
+  std::vector<char*> merged = ArgvOf(args);
   absl::ParseCommandLine(static_cast<int>(args.size()), merged.data());
 
   client::ChannelSecurityFiles upstream;
@@ -132,14 +133,14 @@ int main(int argc, char** argv) {
                                          const CancellationFlag* cancel) {
     return upstreams.AwaitReady(deadline, cancel);
   };
-  server::PlannerServiceImpl service(*simulator, grounder, options);
+  server::PlannerServiceImpl service(*simulator, grounder, runner.metrics(), options);
   server::ExecutionServiceOptions execution;
   execution.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   execution.idle_timeout = absl::Seconds(absl::GetFlag(FLAGS_session_idle_timeout));
   execution.max_concurrent_steps = options.max_concurrent_plans;
-  server::ExecutionServiceImpl execution_service(*simulator, grounder, execution);
+  server::ExecutionServiceImpl execution_service(*simulator, grounder, runner.metrics(), execution);
   // The grounding service proxied, so a controller needs only this address.
-  server::GroundingServiceImpl grounding_proxy(grounder);
+  server::GroundingServiceImpl grounding_proxy(grounder, runner.metrics());
   runner.AddService(&service, server::kPlannerServiceName);
   runner.AddService(&execution_service, server::kExecutionServiceName);
   runner.AddService(&grounding_proxy, server::kGroundingServiceName);

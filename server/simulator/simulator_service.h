@@ -11,6 +11,7 @@
 
 #include "absl/synchronization/mutex.h"
 #include "core/util/lru_cache.h"
+#include "server/common/metrics.h"
 #include "sim/simulator.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 
@@ -35,10 +36,13 @@ struct SimulatorLimits {
 class SimulatorServiceImpl final : public v1::SimulatorService::Service {
  public:
   // Borrows `simulator`, which must outlive the service. Remembers the compiled tasks of up to
-  // `key_capacity` task keys (least recently used out).
-  explicit SimulatorServiceImpl(sim::Simulator& simulator, size_t key_capacity = 64,
-                                SimulatorLimits limits = {})
-      : simulator_(simulator), limits_(limits), keys_(key_capacity < 1 ? 1 : key_capacity) {}
+  // `key_capacity` task keys (least recently used out). Counts Expand batches in `metrics`.
+  SimulatorServiceImpl(sim::Simulator& simulator, Metrics& metrics, size_t key_capacity = 64,
+                       SimulatorLimits limits = {})
+      : simulator_(simulator),
+        metrics_(metrics),
+        limits_(limits),
+        keys_(key_capacity < 1 ? 1 : key_capacity) {}
 
   grpc::Status ListWorlds(grpc::ServerContext* context, const v1::ListWorldsRequest* request,
                           v1::ListWorldsResponse* response) override;
@@ -71,6 +75,7 @@ class SimulatorServiceImpl final : public v1::SimulatorService::Service {
   void RememberKey(const std::string& key, std::shared_ptr<const sim::WorldTask> task);
 
   sim::Simulator& simulator_;
+  SimulatorMetrics metrics_;
   const SimulatorLimits limits_;
   absl::Mutex mu_;
   LruCache<std::string, std::shared_ptr<const sim::WorldTask>> keys_ ABSL_GUARDED_BY(mu_);
