@@ -6,12 +6,11 @@
 #ifndef SYMBOLIZER_SERVER_SIMULATOR_SIMULATOR_SERVICE_H_
 #define SYMBOLIZER_SERVER_SIMULATOR_SIMULATOR_SERVICE_H_
 
-#include <list>
 #include <memory>
 #include <string>
 
-#include "absl/container/flat_hash_map.h"
 #include "absl/synchronization/mutex.h"
+#include "core/util/lru_cache.h"
 #include "server/common/metrics.h"
 #include "sim/simulator.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
@@ -42,8 +41,8 @@ class SimulatorServiceImpl final : public v1::SimulatorService::Service {
                        SimulatorLimits limits = {})
       : simulator_(simulator),
         metrics_(metrics),
-        key_capacity_(key_capacity < 1 ? 1 : key_capacity),
-        limits_(limits) {}
+        limits_(limits),
+        keys_(key_capacity < 1 ? 1 : key_capacity) {}
 
   grpc::Status ListWorlds(grpc::ServerContext* context, const v1::ListWorldsRequest* request,
                           v1::ListWorldsResponse* response) override;
@@ -77,13 +76,9 @@ class SimulatorServiceImpl final : public v1::SimulatorService::Service {
 
   sim::Simulator& simulator_;
   SimulatorMetrics metrics_;
-  const size_t key_capacity_;
   const SimulatorLimits limits_;
   absl::Mutex mu_;
-  // Most recently used first.
-  std::list<std::pair<std::string, std::shared_ptr<const sim::WorldTask>>> keys_lru_
-      ABSL_GUARDED_BY(mu_);
-  absl::flat_hash_map<std::string, decltype(keys_lru_)::iterator> keys_ ABSL_GUARDED_BY(mu_);
+  LruCache<std::string, std::shared_ptr<const sim::WorldTask>> keys_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace symbolizer::server

@@ -15,60 +15,6 @@
 
 namespace symbolizer::sim::bullet {
 
-const char kBlocksDomain[] = R"((define (domain blocks)
-  (:requirements :strips :typing)
-  (:types block)
-  (:predicates (on ?x - block ?y - block) (ontable ?x - block) (clear ?x - block)
-               (handempty) (handfull) (holding ?x - block))
-  (:action pick-up
-    :parameters (?x - block)
-    :precondition (and (clear ?x) (ontable ?x) (handempty))
-    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (handfull) (holding ?x)))
-  (:action put-down
-    :parameters (?x - block)
-    :precondition (and (holding ?x) (handfull))
-    :effect (and (not (holding ?x)) (clear ?x) (handempty) (not (handfull)) (ontable ?x)))
-  (:action stack
-    :parameters (?x - block ?y - block)
-    :precondition (and (holding ?x) (clear ?y) (handfull))
-    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (not (handfull))
-                 (on ?x ?y)))
-  (:action unstack
-    :parameters (?x - block ?y - block)
-    :precondition (and (on ?x ?y) (clear ?x) (handempty))
-    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (handfull)
-                 (not (on ?x ?y)))))
-)";
-
-const char kBlocksRobotDomain[] = R"((define (domain blocks)
-  (:requirements :strips :typing)
-  (:types block robot)
-  (:predicates (on ?x - block ?y - block) (ontable ?x - block) (clear ?x - block)
-               (handempty ?x - robot) (handfull ?x - robot) (holding ?x - block)
-               (pickup ?x - block) (putdown ?x - block) (stack ?x - block ?y - block)
-               (unstack ?x - block))
-  (:action pick-up
-    :parameters (?x - block ?robot - robot)
-    :precondition (and (pickup ?x) (clear ?x) (ontable ?x) (handempty ?robot))
-    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty ?robot)) (handfull ?robot)
-                 (holding ?x)))
-  (:action put-down
-    :parameters (?x - block ?robot - robot)
-    :precondition (and (putdown ?x) (holding ?x) (handfull ?robot))
-    :effect (and (not (holding ?x)) (clear ?x) (handempty ?robot) (not (handfull ?robot))
-                 (ontable ?x)))
-  (:action stack
-    :parameters (?x - block ?y - block ?robot - robot)
-    :precondition (and (stack ?x ?y) (holding ?x) (clear ?y) (handfull ?robot))
-    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty ?robot)
-                 (not (handfull ?robot)) (on ?x ?y)))
-  (:action unstack
-    :parameters (?x - block ?y - block ?robot - robot)
-    :precondition (and (unstack ?x) (on ?x ?y) (clear ?x) (handempty ?robot))
-    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty ?robot))
-                 (handfull ?robot) (not (on ?x ?y)))))
-)";
-
 namespace {
 
 constexpr float kHalf = 0.025f;      // 5 cm cubes
@@ -141,36 +87,17 @@ bool DeclaresRobot(absl::string_view problem) {
 
 class BlocksTask final : public PhysicsTask {
  public:
-  static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec) {
-    nlohmann::json extra;
-    SYM_ASSIGN_OR_RETURN(ViewOptions view,
-                         ParseViewOptions(spec.options_json, {"place_offset", "max_settle_steps"},
-                                          &extra));
-    TaskSpec symbolic_spec = spec;
-    if (symbolic_spec.domain_pddl.empty()) {
-      symbolic_spec.domain_pddl =
-          DeclaresRobot(spec.problem_pddl) ? kBlocksRobotDomain : kBlocksDomain;
-    }
-    SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(symbolic_spec.domain_pddl, "domain"));
-    SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
-                         pddl::ParseProblem(symbolic_spec.problem_pddl, domain, "problem"));
-    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,
-                         PddlTask::FromParsed(std::move(domain), std::move(problem)));
+  // `options` read against BulletBlocksOptions().
+  static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec,
+                                                                   const Options& options) {
+    SYM_ASSIGN_OR_RETURN(ViewOptions view, ViewOptions::From(options, "bullet-blocks"));
+    SYM_ASSIGN_OR_RETURN(
+        std::shared_ptr<const PddlTask> symbolic,
+        CompileSymbolic(spec,
+                        DeclaresRobot(spec.problem_pddl) ? BlocksRobotDomain() : BlocksDomain()));
     auto task = std::shared_ptr<BlocksTask>(new BlocksTask());
-    if (extra.contains("place_offset")) {
-      const auto& v = extra["place_offset"];
-      if (!v.is_number() || std::fabs(v.get<float>()) > 0.05f) {
-        return absl::InvalidArgumentError("option place_offset: expected metres in [-0.05, 0.05]");
-      }
-      task->place_offset_ = v.get<float>();
-    }
-    if (extra.contains("max_settle_steps")) {
-      const auto& v = extra["max_settle_steps"];
-      if (!v.is_number_integer() || v.get<int>() < 10 || v.get<int>() > 10000) {
-        return absl::InvalidArgumentError("option max_settle_steps: expected an integer in 10..10000");
-      }
-      task->settle_.max_steps = v.get<int>();
-    }
+    task->place_offset_ = static_cast<float>(options.Double("place_offset"));
+    task->settle_.max_steps = static_cast<int>(options.Int("max_settle_steps"));
     SYM_RETURN_IF_ERROR(task->Setup(std::move(symbolic), view));
     return std::shared_ptr<const PhysicsTask>(std::move(task));
   }
@@ -508,8 +435,9 @@ class BlocksTask final : public PhysicsTask {
 
 }  // namespace
 
-absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec) {
-  return BlocksTask::Create(spec);
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec,
+                                                                       const Options& options) {
+  return BlocksTask::Create(spec, options);
 }
 
 }  // namespace symbolizer::sim::bullet

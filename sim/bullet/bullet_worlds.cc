@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/util/status_macros.h"
+#include "sim/sym_sim_data.h"
 
 namespace symbolizer::sim::bullet {
 namespace {
@@ -21,19 +22,62 @@ std::string BlockName(int i) {
 class BulletWorld final : public World {
  public:
   explicit BulletWorld(bool hanoi) : hanoi_(hanoi) {}
-  // Physics scenes are small and fixed in shape; the budget's deadline is checked by the caller.
-  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
-                                                             const CompileBudget&) const override {
-    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task,
-                         hanoi_ ? CompileBulletHanoi(spec) : CompileBulletBlocks(spec));
-    return std::shared_ptr<const WorldTask>(std::move(task));
+  OptionSchema options() const override {
+    return hanoi_ ? BulletHanoiOptions() : BulletBlocksOptions();
   }
 
  private:
+  // Physics scenes are small and fixed in shape; the budget's deadline is checked by the caller.
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
+                                                             const Options& options,
+                                                             const CompileBudget&) const override {
+    SYM_ASSIGN_OR_RETURN(
+        std::shared_ptr<const PhysicsTask> task,
+        hanoi_ ? CompileBulletHanoi(spec, options) : CompileBulletBlocks(spec, options));
+    return std::shared_ptr<const WorldTask>(std::move(task));
+  }
+
   bool hanoi_;
 };
 
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileAs(const BulletWorld& world,
+                                                             const TaskSpec& spec) {
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, world.Compile(spec));
+  return std::static_pointer_cast<const PhysicsTask>(std::move(task));
+}
+
+OptionSpec MaxSettleSteps() {
+  return IntOption("max_settle_steps", SettleParams{}.max_steps, 10, 10000,
+                   "simulation steps one action may take to settle before it counts as unstable");
+}
+
 }  // namespace
+
+OptionSchema BulletBlocksOptions() {
+  OptionSchema schema = ViewOptions::Schema();
+  schema.push_back(MaxSettleSteps());
+  schema.push_back(DoubleOption("place_offset", 0, -0.05, 0.05,
+                                "metres a stacked block lands off its support's centre along +x"));
+  return schema;
+}
+
+OptionSchema BulletHanoiOptions() {
+  OptionSchema schema = ViewOptions::Schema();
+  schema.push_back(MaxSettleSteps());
+  return schema;
+}
+
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec) {
+  return CompileAs(BulletWorld(false), spec);
+}
+
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletHanoi(const TaskSpec& spec) {
+  return CompileAs(BulletWorld(true), spec);
+}
+
+absl::string_view BlocksDomain() { return data::EmbeddedFile("bullet/blocks.pddl"); }
+absl::string_view BlocksRobotDomain() { return data::EmbeddedFile("pddlgym/blocks.pddl"); }
+absl::string_view HanoiDomain() { return data::EmbeddedFile("pddl/hanoi.pddl"); }
 
 std::string BlocksProblem(int num_blocks, int num_towers) {
   num_blocks = std::max(num_blocks, 1);
@@ -97,14 +141,16 @@ std::string HanoiProblem(int num_disks, int num_pegs) {
 std::vector<TaskSpec> BulletBlocksExamples() {
   std::vector<TaskSpec> out;
   for (auto [n, towers] : {std::pair{3, 2}, std::pair{4, 2}, std::pair{5, 3}}) {
-    out.push_back(TaskSpec{"bullet-blocks", kBlocksDomain, BlocksProblem(n, towers), "{}"});
+    out.push_back(
+        TaskSpec{"bullet-blocks", std::string(BlocksDomain()), BlocksProblem(n, towers), "{}"});
   }
   return out;
 }
 
 std::vector<TaskSpec> BulletHanoiExamples() {
   std::vector<TaskSpec> out;
-  for (int n : {3, 4}) out.push_back(TaskSpec{"bullet-hanoi", kHanoiDomain, HanoiProblem(n), "{}"});
+  for (int n : {3, 4})
+    out.push_back(TaskSpec{"bullet-hanoi", std::string(HanoiDomain()), HanoiProblem(n), "{}"});
   return out;
 }
 
