@@ -11,6 +11,9 @@ if(TARGET sym_pddl_world AND TARGET sym_generators)
     DEPS sym_search sym_generators sym_pddl_world LABELS search)
   symbolizer_test(NAME search_anytime_test SRCS anytime_test.cc
     DEPS sym_search sym_generators sym_pddl_world LABELS search)
+  # Every engine against the runs recorded in tests/data/search_golden.tsv.
+  symbolizer_test(NAME search_golden_test SRCS golden_test.cc
+    DEPS sym_search sym_generators sym_pddl_world LABELS search)
 endif()
 # The same searches through a real simulator service on loopback (needs the gRPC build).
 if(TARGET sym_embedded AND TARGET sym_generators)
