@@ -4,9 +4,7 @@
 #include <chrono>
 #include <map>
 
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
 
 namespace symbolizer::search {
 
@@ -224,47 +222,18 @@ absl::StatusOr<SearchResult> RunEngine(Engine& engine, const EngineEnv& env) {
   return finish(engine.outcome());
 }
 
-OptionReader::OptionReader(const EngineOptions& options, absl::string_view engine)
-    : options_(options), engine_(engine) {}
-
-absl::StatusOr<int64_t> OptionReader::Int(const std::string& key, int64_t default_value,
-                                          int64_t min, int64_t max) {
-  used_.push_back(key);
-  auto it = options_.find(key);
-  if (it == options_.end()) return default_value;
-  int64_t value = 0;
-  if (!absl::SimpleAtoi(it->second, &value) || value < min || value > max) {
-    return absl::InvalidArgumentError(absl::StrCat("engine ", engine_, ": option ", key, "=",
-                                                   it->second, " must be an integer in [", min,
-                                                   ", ", max, "]"));
-  }
-  return value;
+OptionSpec NoveltyMemoryOption() {
+  return IntOption("novelty_memory_mb", kDefaultNoveltyMemoryMb, 1, 1 << 20,
+                   "memory cap of the novelty tables, in MB");
 }
 
-absl::StatusOr<std::string> OptionReader::Choice(const std::string& key,
-                                                 const std::string& default_value,
-                                                 const std::vector<std::string>& allowed) {
-  used_.push_back(key);
-  auto it = options_.find(key);
-  if (it == options_.end()) return default_value;
-  if (std::find(allowed.begin(), allowed.end(), it->second) == allowed.end()) {
-    return absl::InvalidArgumentError(absl::StrCat("engine ", engine_, ": option ", key, "=",
-                                                   it->second, " must be one of ",
-                                                   absl::StrJoin(allowed, ", ")));
-  }
-  return it->second;
+size_t NoveltyBytes(const Options& options) {
+  return static_cast<size_t>(options.Int("novelty_memory_mb")) << 20;
 }
 
-absl::Status OptionReader::CheckAllUsed() const {
-  for (const auto& [key, value] : options_) {
-    if (std::find(used_.begin(), used_.end(), key) == used_.end()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("engine ", engine_, " has no option '", key, "'",
-                       used_.empty() ? std::string(" (it takes none)")
-                                     : absl::StrCat(" (options: ", absl::StrJoin(used_, ", "), ")")));
-    }
-  }
-  return absl::OkStatus();
+OptionSpec WithoutDefault(OptionSpec spec) {
+  spec.default_text.clear();
+  return spec;
 }
 
 }  // namespace symbolizer::search

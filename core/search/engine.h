@@ -13,6 +13,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "core/registry/registry.h"
 #include "core/search/search.h"
 #include "core/search/state_registry.h"
 
@@ -25,7 +26,6 @@ struct Node {
   uint32_t g = 0;
   uint32_t h : 24 = 0;
   uint32_t closed : 1 = 0;
-  uint32_t rank : 7 = 0;  // novelty rank, where the engine computes one
 };
 static_assert(sizeof(Node) == 16);
 
@@ -124,42 +124,18 @@ class Engine {
 // Runs `engine` to completion under env.control (budget, deadline, cancellation, progress).
 absl::StatusOr<SearchResult> RunEngine(Engine& engine, const EngineEnv& env);
 
-// Option parsing shared by the engines. Unknown keys are INVALID_ARGUMENT.
-class OptionReader {
- public:
-  OptionReader(const EngineOptions& options, absl::string_view engine);
-  absl::StatusOr<int64_t> Int(const std::string& key, int64_t default_value, int64_t min,
-                              int64_t max);
-  absl::StatusOr<std::string> Choice(const std::string& key, const std::string& default_value,
-                                     const std::vector<std::string>& allowed);
-  // INVALID_ARGUMENT naming any key no Int/Choice call asked for.
-  absl::Status CheckAllUsed() const;
+// The engines by name (search.cc lists them): each engine file registers its entries (name,
+// one-line doc, option schema, factory) from a Register function that list calls. Built once;
+// thread-safe.
+using Engines = Registry<Engine, const EngineEnv&>;
+const Engines& EngineRegistry();
 
- private:
-  const EngineOptions& options_;
-  std::string engine_;
-  std::vector<std::string> used_;
-};
-
-// Engine factories (engines_best_first.cc, engines_width.cc, engine_custom_heuristic.cc).
-absl::StatusOr<std::unique_ptr<Engine>> MakeBestFirstEngine(const std::string& name,
-                                                            const EngineOptions& options,
-                                                            const EngineEnv& env);
-absl::StatusOr<std::unique_ptr<Engine>> MakeWidthEngine(const std::string& name,
-                                                       const EngineOptions& options,
-                                                       const EngineEnv& env);
-// gbfs-custom (engine_custom_heuristic.cc): needs env.control.evaluator.
-absl::StatusOr<std::unique_ptr<Engine>> MakeCustomHeuristicEngine(const std::string& name,
-                                                                  const EngineOptions& options,
-                                                                  const EngineEnv& env);
-
-// anytime (engine_anytime.cc): a first plan with bfws, then bounded weighted-A* restarts.
-absl::StatusOr<std::unique_ptr<Engine>> MakeAnytimeEngine(const std::string& name,
-                                                          const EngineOptions& options,
-                                                          const EngineEnv& env);
-
-// Default cap on the novelty tables' memory, overridable with option novelty_memory_mb.
+// novelty_memory_mb: the cap on an engine's novelty tables, and its value in bytes.
 inline constexpr int64_t kDefaultNoveltyMemoryMb = 512;
+OptionSpec NoveltyMemoryOption();
+size_t NoveltyBytes(const Options& options);
+// `spec` without a default: Int reads 0 unless the option is given (see Options::Given).
+OptionSpec WithoutDefault(OptionSpec spec);
 
 }  // namespace symbolizer::search
 

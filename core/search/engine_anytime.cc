@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "core/search/engine.h"
+#include "core/search/best_first.h"
 #include "core/util/status_macros.h"
 
 namespace symbolizer::search {
@@ -34,12 +34,13 @@ void AddStats(SearchStats& total, const SearchStats& phase) {
 
 class Anytime : public Engine {
  public:
-  Anytime(const EngineEnv& env, EngineOptions first_options, size_t batch,
+  Anytime(const EngineEnv& env, int width, size_t novelty_bytes, size_t batch,
           absl::Duration improve_time)
       : Engine(env),
         phase_control_(env.control),
         phase_env_{env.task, env.successors, phase_control_},
-        first_options_(std::move(first_options)),
+        width_(width),
+        novelty_bytes_(novelty_bytes),
         batch_(batch),
         improve_time_(improve_time) {
     phase_control_.on_progress = nullptr;  // phases run under this engine's loop
@@ -138,20 +139,18 @@ class Anytime : public Engine {
     return absl::OkStatus();
   }
 
-  // The next phase's options: bfws first, then weighted A* under the best plan's length.
-  EngineOptions PhaseOptions(std::string& name) {
-    EngineOptions options;
+  // The next phase: bfws first, then weighted A* on goal count under the best plan's length.
+  BestFirstConfig PhaseConfig() {
+    BestFirstConfig c;
     if (phase_index_ == 0) {
-      name = "bfws";
-      options = first_options_;
+      c = BfwsConfig(task(), width_, novelty_bytes_, false);
     } else {
-      name = "astar";
       const size_t i = std::min<size_t>(phase_index_ - 1, std::size(kWeights) - 1);
-      options["weight"] = absl::StrCat(kWeights[i]);
-      options["bound"] = absl::StrCat(plan().size() - 1);
+      c = AstarConfig(GoalCountEvaluator(), kWeights[i], false);
+      c.bound = static_cast<uint32_t>(plan().size() - 1);
     }
-    if (batch_ > 0) options["batch"] = absl::StrCat(batch_);
-    return options;
+    c.batch = batch_;
+    return c;
   }
 
   absl::Status StartPhase() {
@@ -160,9 +159,7 @@ class Anytime : public Engine {
     const int64_t max_exp = env_.control.budget.max_expansions;
     if (max_exp > 0)
       phase_control_.budget.max_expansions = std::max<int64_t>(1, max_exp - stats_.expanded);
-    std::string name;
-    const EngineOptions options = PhaseOptions(name);
-    SYM_ASSIGN_OR_RETURN(phase_, MakeBestFirstEngine(name, options, phase_env_));
+    phase_ = MakeBestFirst(phase_env_, PhaseConfig());
     SYM_RETURN_IF_ERROR(phase_->Initialize());
     NoteGoalCount(phase_->best_goal_count());
     return phase_->done() ? EndPhase() : absl::OkStatus();
@@ -203,7 +200,8 @@ class Anytime : public Engine {
 
   SearchControl phase_control_;
   EngineEnv phase_env_;
-  EngineOptions first_options_;
+  int width_;  // of phase 0's novelty
+  size_t novelty_bytes_;
   size_t batch_;
   absl::Duration improve_time_;
   std::unique_ptr<Engine> phase_;
@@ -224,30 +222,30 @@ class Anytime : public Engine {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<Engine>> MakeAnytimeEngine(const std::string& name,
-                                                          const EngineOptions& options,
-                                                          const EngineEnv& env) {
-  OptionReader opts(options, name);
-  EngineOptions first;
-  SYM_ASSIGN_OR_RETURN(int64_t width, opts.Int("width", 2, 1, 2));
-  SYM_ASSIGN_OR_RETURN(int64_t mb,
-                       opts.Int("novelty_memory_mb", kDefaultNoveltyMemoryMb, 1, 1 << 20));
-  first["width"] = absl::StrCat(width);
-  first["novelty_memory_mb"] = absl::StrCat(mb);
-  SYM_ASSIGN_OR_RETURN(int64_t batch, opts.Int("batch", 0, 1, 1 << 20));
-  SYM_ASSIGN_OR_RETURN(int64_t improve, opts.Int("improve_seconds", 10, 0, 1 << 30));
-  SYM_RETURN_IF_ERROR(opts.CheckAllUsed());
-  // Unless set explicitly, the caller's time budget or deadline, when there is one, bounds the
-  // improving instead.
-  const absl::Duration max_time = env.control.budget.max_time;
-  const bool caller_limits_time =
-      (max_time > absl::ZeroDuration() && max_time != absl::InfiniteDuration()) ||
-      !env.control.deadline.infinite();
-  const absl::Duration improve_time = caller_limits_time && !options.contains("improve_seconds")
-                                          ? absl::InfiniteDuration()
-                                          : absl::Seconds(improve);
-  return std::unique_ptr<Engine>(
-      std::make_unique<Anytime>(env, std::move(first), static_cast<size_t>(batch), improve_time));
+void RegisterAnytimeEngine(Engines& engines) {
+  engines.Add(
+      {"anytime",
+       "the default: a first plan with bfws, then weighted A* restarts (w = 5, 3, 2, 1) bounded "
+       "by the best plan's length until the budget ends or one proves it optimal",
+       {IntOption("width", 2, 1, 2, "novelty width of the first phase (bfws)"),
+        NoveltyMemoryOption(),
+        BatchOption(),
+        IntOption("improve_seconds", 10, 0, 1 << 30,
+                  "improving time after the first plan, when the caller sets no time limit")},
+       [](const Options& o, const EngineEnv& env) -> absl::StatusOr<std::unique_ptr<Engine>> {
+         // Unless set explicitly, the caller's time budget or deadline, when there is one,
+         // bounds the improving instead.
+         const absl::Duration max_time = env.control.budget.max_time;
+         const bool caller_limits_time =
+             (max_time > absl::ZeroDuration() && max_time != absl::InfiniteDuration()) ||
+             !env.control.deadline.infinite();
+         const absl::Duration improve_time = caller_limits_time && !o.Given("improve_seconds")
+                                                 ? absl::InfiniteDuration()
+                                                 : absl::Seconds(o.Int("improve_seconds"));
+         return std::unique_ptr<Engine>(
+             std::make_unique<Anytime>(env, static_cast<int>(o.Int("width")), NoveltyBytes(o),
+                                       static_cast<size_t>(o.Int("batch")), improve_time));
+       }});
 }
 
 }  // namespace symbolizer::search

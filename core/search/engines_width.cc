@@ -1,12 +1,14 @@
-// The breadth-first family: bfs, iw1, iw2 and siw. States are expanded in the order they were
-// stored, so the registry itself is the FIFO queue (no separate open list). IW(k) drops a
-// generated state whose novelty rank exceeds k; SIW chains IW searches, each ending at the
-// first state with fewer unsatisfied goal literals than its root (IW(1), then IW(2) when IW(1)
-// fails), so it needs no domain-specific goal ordering.
+// The breadth-first family: bfs, iw1, iw2 and siw, one engine configured by its novelty
+// widths. States are expanded in the order they were stored, so the registry itself is the
+// FIFO queue (no separate open list). IW(k) drops a generated state whose novelty rank exceeds
+// k; SIW chains IW searches, each ending at the first state with fewer unsatisfied goal
+// literals than its root (IW(1), then IW(2) when IW(1) fails), so it needs no domain-specific
+// goal ordering.
 #include <algorithm>
+#include <functional>
 #include <memory>
-#include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "core/search/engine.h"
@@ -16,16 +18,20 @@
 namespace symbolizer::search {
 namespace {
 
-enum class WidthMode { kBfs, kIw, kSiw };
+struct WidthConfig {
+  // Novelty widths tried on each (sub)problem, from first_width up to max_width; 0: no
+  // pruning (bfs: complete, its plans shortest).
+  int first_width = 0;
+  int max_width = 0;
+  // SIW: each subsearch ends at the first state with fewer unsatisfied goals than its root.
+  bool serialized = false;
+  size_t novelty_bytes = 0;
+};
 
 class BreadthFirst : public Engine {
  public:
-  BreadthFirst(const EngineEnv& env, WidthMode mode, int width, size_t novelty_bytes)
-      : Engine(env),
-        mode_(mode),
-        max_width_(width),
-        novelty_bytes_(novelty_bytes),
-        fresh_(words()) {}
+  BreadthFirst(const EngineEnv& env, const WidthConfig& config)
+      : Engine(env), c_(config), fresh_(words()) {}
 
   absl::Status Initialize() override {
     const int h = GoalCount(task().initial.bits.data());
@@ -34,8 +40,7 @@ class BreadthFirst : public Engine {
       Finish(SearchOutcome::kSolved);
       return absl::OkStatus();
     }
-    Restart(task().initial.bits.data(), task().initial.snapshot, h,
-            mode_ == WidthMode::kSiw ? 1 : max_width_);
+    Restart(task().initial.bits.data(), task().initial.snapshot, h, c_.first_width);
     return absl::OkStatus();
   }
 
@@ -119,7 +124,7 @@ class BreadthFirst : public Engine {
     root_snapshot_ = snapshot;
     root_h_ = h;
     width_ = width;
-    target_ = mode_ == WidthMode::kSiw ? h : 1;
+    target_ = c_.serialized ? h : 1;
     registry_ = std::make_unique<StateRegistry>(words(), StateRegistry::StorageFor(words()));
     registry_->Insert(root_bits_.data(), HashBits(root_bits_.data(), words()));
     nodes_.clear();
@@ -128,8 +133,8 @@ class BreadthFirst : public Engine {
     if (!snapshot.empty()) snapshots_.push_back(snapshot);
     next_ = 0;
     table_.reset();
-    if (mode_ != WidthMode::kBfs) {
-      table_ = std::make_unique<NoveltyTable>(task().atoms.size(), width, novelty_bytes_);
+    if (width > 0) {
+      table_ = std::make_unique<NoveltyTable>(task().atoms.size(), width, c_.novelty_bytes);
       table_->Record(root_bits_.data(), nullptr);
     }
   }
@@ -139,7 +144,7 @@ class BreadthFirst : public Engine {
     prefix_.insert(prefix_.end(), sub.begin(), sub.end());
     if (h == 0) {
       plan() = prefix_;
-      if (mode_ == WidthMode::kBfs) set_proven_optimal();  // breadth-first: a shortest plan
+      if (c_.max_width == 0) set_proven_optimal();  // breadth-first: a shortest plan
       Finish(SearchOutcome::kSolved);
       return;
     }
@@ -147,33 +152,22 @@ class BreadthFirst : public Engine {
     std::vector<uint64_t> bits(words());
     registry_->Unpack(id, bits.data());
     std::string snapshot = snapshots_.empty() ? std::string() : snapshots_[id];
-    Restart(bits.data(), snapshot, h, 1);
+    Restart(bits.data(), snapshot, h, c_.first_width);
   }
 
   void SubsearchExhausted() {
-    switch (mode_) {
-      case WidthMode::kBfs:
-        Finish(SearchOutcome::kUnsolvable);
-        return;
-      case WidthMode::kIw:
-        Finish(SearchOutcome::kIncomplete);
-        return;
-      case WidthMode::kSiw:
-        if (width_ < max_width_) {
-          // IW(1) failed on this subproblem: retry it with the next width.
-          std::vector<uint64_t> bits = root_bits_;
-          std::string snapshot = root_snapshot_;
-          Restart(bits.data(), snapshot, root_h_, width_ + 1);
-          return;
-        }
-        Finish(SearchOutcome::kIncomplete);
-        return;
+    if (width_ < c_.max_width) {
+      // IW(1) failed on this subproblem: retry it with the next width.
+      std::vector<uint64_t> bits = root_bits_;
+      std::string snapshot = root_snapshot_;
+      Restart(bits.data(), snapshot, root_h_, width_ + 1);
+      return;
     }
+    // bfs saw every reachable state; a pruning search may have missed the goal.
+    Finish(c_.max_width == 0 ? SearchOutcome::kUnsolvable : SearchOutcome::kIncomplete);
   }
 
-  WidthMode mode_;
-  int max_width_;
-  size_t novelty_bytes_;
+  WidthConfig c_;
   int width_ = 0;
   int target_ = 1;
   int root_h_ = 0;
@@ -193,32 +187,33 @@ class BreadthFirst : public Engine {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<Engine>> MakeWidthEngine(const std::string& name,
-                                                        const EngineOptions& options,
-                                                        const EngineEnv& env) {
-  OptionReader opts(options, name);
-  WidthMode mode;
-  int width = 0;
-  if (name == "bfs") {
-    mode = WidthMode::kBfs;
-  } else if (name == "iw1" || name == "iw2") {
-    mode = WidthMode::kIw;
-    width = name == "iw1" ? 1 : 2;
-  } else if (name == "siw") {
-    mode = WidthMode::kSiw;
-    SYM_ASSIGN_OR_RETURN(int64_t w, opts.Int("max_width", 2, 1, 2));
-    width = static_cast<int>(w);
-  } else {
-    return absl::InvalidArgumentError(absl::StrCat("not a breadth-first engine: ", name));
+void RegisterWidthEngines(Engines& engines) {
+  using Made = absl::StatusOr<std::unique_ptr<Engine>>;
+  auto add = [&engines](std::string name, std::string doc, OptionSchema options,
+                        std::function<WidthConfig(const Options&)> config) {
+    engines.Add({std::move(name), std::move(doc), std::move(options),
+                 [config](const Options& o, const EngineEnv& env) -> Made {
+                   return std::unique_ptr<Engine>(std::make_unique<BreadthFirst>(env, config(o)));
+                 }});
+  };
+  add("bfs", "breadth-first search; optimal in plan length", {},
+      [](const Options&) { return WidthConfig{}; });
+  for (int k : {1, 2}) {
+    add(absl::StrCat("iw", k),
+        absl::StrCat("iterated width ", k, ": breadth-first, pruning states with no new atom",
+                     k == 2 ? " pair" : "", " (incomplete)"),
+        {NoveltyMemoryOption()}, [k](const Options& o) {
+          return WidthConfig{k, k, false, NoveltyBytes(o)};
+        });
   }
-  size_t novelty_bytes = 0;
-  if (mode != WidthMode::kBfs) {
-    SYM_ASSIGN_OR_RETURN(int64_t mb,
-                         opts.Int("novelty_memory_mb", kDefaultNoveltyMemoryMb, 1, 1 << 20));
-    novelty_bytes = static_cast<size_t>(mb) << 20;
-  }
-  SYM_RETURN_IF_ERROR(opts.CheckAllUsed());
-  return std::unique_ptr<Engine>(std::make_unique<BreadthFirst>(env, mode, width, novelty_bytes));
+  add("siw",
+      "serialized IW: IW(1), then IW(2), to each state with fewer unsatisfied goals "
+      "(domain-independent)",
+      {IntOption("max_width", 2, 1, 2, "the widest IW tried on a subproblem"),
+       NoveltyMemoryOption()},
+      [](const Options& o) {
+        return WidthConfig{1, static_cast<int>(o.Int("max_width")), true, NoveltyBytes(o)};
+      });
 }
 
 }  // namespace symbolizer::search

@@ -14,6 +14,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "absl/types/span.h"
+#include "core/registry/options.h"
 #include "core/successor/successor_generator.h"
 #include "core/task/task.h"
 #include "core/util/deadline.h"
@@ -113,6 +114,7 @@ using EngineOptions = std::map<std::string, std::string>;
 struct EngineInfo {
   std::string name;
   std::string description;  // one line, shown by `symbolizer engines`
+  OptionSchema options = {};  // what the engine accepts (DescribeComponent prints it)
 };
 
 // The engine used when none is named: `anytime` (a first plan fast, then shorter ones). The

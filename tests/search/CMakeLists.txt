@@ -2,6 +2,7 @@
 # (once that world is in the build).
 symbolizer_test(NAME search_engines_test SRCS engines_test.cc DEPS sym_search LABELS search)
 symbolizer_test(NAME search_structures_test SRCS structures_test.cc DEPS sym_search LABELS search)
+symbolizer_test(NAME search_evaluators_test SRCS evaluators_test.cc DEPS sym_search LABELS search)
 symbolizer_test(NAME search_custom_heuristic_test SRCS custom_heuristic_test.cc DEPS sym_search
   LABELS search)
 if(TARGET sym_pddl_world AND TARGET sym_generators)

@@ -1,11 +1,15 @@
 // Every engine on explicit fixtures: optimal lengths where the engine is optimal, validated
 // plans, unsolvable instances, budgets, deadline, cancellation, batching, determinism and bad
 // input.
+#include <algorithm>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
+#include "core/search/engine.h"
+#include "core/search/evaluator.h"
 #include "core/search/search.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -19,9 +23,8 @@ using testing_search::Grid;
 using testing_search::Maze;
 using testing_search::Switches;
 
-const std::vector<std::string> kAllEngines = {"anytime", "astar",        "bfs", "bfws",
-                                              "gbfs",    "gbfs-custom",  "gbfs-novelty",
-                                              "iw1",     "iw2",          "siw", "symbolizer"};
+// Every registered engine: a new one is run by every test here without being named.
+const std::vector<std::string> kAllEngines = search::EngineRegistry().Names();
 
 SearchResult Search(const std::string& engine, const TaskInfo& task, FnSuccessors& succ,
                  const SearchControl& control = {}, const EngineOptions& options = {}) {
@@ -30,16 +33,77 @@ SearchResult Search(const std::string& engine, const TaskInfo& task, FnSuccessor
   return r.ok() ? *r : SearchResult{};
 }
 
-TEST(EngineRegistry, ListsEveryEngineSortedWithDescriptions) {
+TEST(EngineRegistry, ListsEveryEngineSortedWithDescriptionsAndOptions) {
   std::vector<EngineInfo> engines = ListEngines();
   std::vector<std::string> names;
   for (const EngineInfo& e : engines) {
     names.push_back(e.name);
     EXPECT_FALSE(e.description.empty()) << e.name;
     EXPECT_EQ(e.description.find('\n'), std::string::npos) << e.name;
+    // The schema says the options; a description listing them by hand would drift.
+    EXPECT_EQ(e.description.find("option"), std::string::npos) << e.name;
+    EXPECT_EQ(e.options.size(), search::EngineRegistry().Find(e.name)->options.size()) << e.name;
+    for (const OptionSpec& o : e.options) EXPECT_FALSE(o.doc.empty()) << e.name << " " << o.name;
   }
+  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
   EXPECT_EQ(names, kAllEngines);
+  EXPECT_GE(names.size(), 11u);
   EXPECT_NE(std::find(names.begin(), names.end(), kDefaultEngine), names.end());
+  // The engines the paper and the docs name are there.
+  for (const char* name : {"anytime", "astar", "bfs", "bfws", "gbfs", "gbfs-custom", "gbfs-novelty",
+                           "iw1", "iw2", "siw", "symbolizer"}) {
+    EXPECT_NE(search::EngineRegistry().Find(name), nullptr) << name;
+  }
+}
+
+TEST(EngineRegistry, EveryOptionAtItsDefaultRunsAsNoOptionAndUnknownOnesNameTheSchema) {
+  Grid g = Maze();
+  TaskInfo task = g.Task();
+  for (const search::Engines::Entry& e : search::EngineRegistry().entries()) {
+    EngineOptions defaults;
+    for (const OptionSpec& o : e.options) {
+      if (!o.default_text.empty()) defaults[o.name] = o.default_text;
+    }
+    FnSuccessors a(g.Fn()), b(g.Fn());
+    SearchControl control;
+    control.budget.max_expansions = 500;  // anytime: ends on the budget, not on the clock
+    SearchResult plain = Search(e.name, task, a, control);
+    SearchResult given = Search(e.name, task, b, control, defaults);
+    EXPECT_EQ(plain.plan, given.plan) << e.name;
+    EXPECT_EQ(plain.stats.expanded, given.stats.expanded) << e.name;
+    auto bad = RunSearch(e.name, {{"no_such_option", "1"}}, task, a, {});
+    EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument) << e.name;
+    EXPECT_THAT(std::string(bad.status().message()),
+                ::testing::HasSubstr(absl::StrCat("engine ", e.name, " has no option")));
+    for (const OptionSpec& o : e.options) {
+      EXPECT_THAT(std::string(bad.status().message()), ::testing::HasSubstr(o.name)) << e.name;
+    }
+  }
+}
+
+TEST(EngineRegistry, EveryHeuristicRunsInEveryEngineThatTakesOne) {
+  Grid g = Maze();
+  TaskInfo task = g.Task();
+  const std::vector<std::string> heuristics = search::HeuristicRegistry().Names();
+  EXPECT_EQ(heuristics, (std::vector<std::string>{"blind", "goalcount"}));
+  int engines_with_heuristic = 0;
+  for (const search::Engines::Entry& e : search::EngineRegistry().entries()) {
+    const bool takes = std::any_of(e.options.begin(), e.options.end(),
+                                   [](const OptionSpec& o) { return o.name == "heuristic"; });
+    if (!takes) continue;
+    ++engines_with_heuristic;
+    for (const std::string& h : heuristics) {
+      FnSuccessors succ(g.Fn());
+      SearchResult r = Search(e.name, task, succ, {}, {{"heuristic", h}});
+      EXPECT_EQ(r.outcome, SearchOutcome::kSolved) << e.name << " " << h;
+      EXPECT_TRUE(succ.Validates(task, r.plan)) << e.name << " " << h;
+    }
+  }
+  EXPECT_GE(engines_with_heuristic, 4);
+  // Greedy search on a blind heuristic is one FIFO bucket: breadth-first, so a shortest plan.
+  FnSuccessors succ(g.Fn());
+  SearchResult r = Search("gbfs", task, succ, {}, {{"heuristic", "blind"}});
+  EXPECT_EQ(static_cast<int>(r.plan.size()), g.Distance());
 }
 
 TEST(EngineRegistry, UnknownEngineAndBadOptionsAreInvalidArgument) {
@@ -55,6 +119,8 @@ TEST(EngineRegistry, UnknownEngineAndBadOptionsAreInvalidArgument) {
   EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
   r = RunSearch("bfws", {{"width", "3"}}, task, succ, {});
   EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(r.status().message(),
+            "engine bfws: option width=3 must be an integer in [1, 2], default 2");
   r = RunSearch("symbolizer", {{"weight", "x"}}, task, succ, {});
   EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
   r = RunSearch("anytime", {{"weight", "2"}}, task, succ, {});

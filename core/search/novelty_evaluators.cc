@@ -1,0 +1,120 @@
+// Novelty ranks as evaluators: w.r.t. one table, recorded when states are generated or when
+// they are expanded, or w.r.t. one table per value of another evaluator (BFWS). A child's
+// tuples without an atom its parent lacks were all in the parent; when the parent was
+// recorded in the same table, only the child's fresh atoms are looked at (see novelty.h).
+#include <memory>
+#include <vector>
+
+#include "core/search/evaluator.h"
+#include "core/search/novelty.h"
+
+namespace symbolizer::search {
+namespace {
+
+// Ranks of the states generated so far, by id, for a reopened state that keeps its rank.
+class RankMemory {
+ public:
+  explicit RankMemory(bool on) : on_(on) {}
+  uint64_t Keep(StateId id, int rank) {
+    if (on_) {
+      if (ranks_.size() <= id) ranks_.resize(size_t{id} + 1);
+      ranks_[id] = static_cast<uint8_t>(rank);
+    }
+    return static_cast<uint64_t>(rank);
+  }
+  uint64_t Get(StateId id) const { return ranks_[id]; }
+  size_t MemoryBytes() const { return ranks_.capacity(); }
+
+ private:
+  bool on_;
+  std::vector<uint8_t> ranks_;
+};
+
+class Novelty : public Evaluator {
+ public:
+  explicit Novelty(const NoveltyParams& p)
+      : record_(p.record),
+        table_(p.num_atoms, p.width, p.memory_bytes),
+        ranks_(p.remember_ranks && p.record == NoveltyRecord::kOnGeneration),
+        words_((p.num_atoms + 63) / 64),
+        fresh_(words_),
+        parent_bits_(words_) {}
+
+  uint64_t Evaluate(const EvalState& s) override {
+    const uint64_t* fresh = Fresh(s);
+    if (record_ == NoveltyRecord::kOnExpansion) return table_.Evaluate(s.bits, fresh);
+    return ranks_.Keep(s.id, table_.EvaluateAndRecord(s.bits, fresh));
+  }
+  uint64_t Reevaluate(const EvalState& s) override {
+    if (record_ == NoveltyRecord::kOnExpansion) return Evaluate(s);
+    return ranks_.Get(s.id);
+  }
+  bool observes_expansions() const override { return record_ == NoveltyRecord::kOnExpansion; }
+  // An expanded state's parent was expanded, hence recorded, before it.
+  void Expanded(const uint64_t* bits, StateId parent, const StateRegistry& states) override {
+    if (parent == kNoState) {
+      table_.Record(bits, nullptr);
+      return;
+    }
+    states.Unpack(parent, parent_bits_.data());
+    FreshBits(bits, parent_bits_.data(), words_, fresh_.data());
+    table_.Record(bits, fresh_.data());
+  }
+  size_t MemoryBytes() const override { return table_.MemoryBytes() + ranks_.MemoryBytes(); }
+
+ private:
+  const uint64_t* Fresh(const EvalState& s) {
+    if (s.parent == nullptr) return nullptr;
+    FreshBits(s.bits, s.parent->bits, words_, fresh_.data());
+    return fresh_.data();
+  }
+
+  NoveltyRecord record_;
+  NoveltyTable table_;
+  RankMemory ranks_;
+  size_t words_;
+  std::vector<uint64_t> fresh_;
+  std::vector<uint64_t> parent_bits_;
+};
+
+class PartitionedNoveltyRank : public Evaluator {
+ public:
+  PartitionedNoveltyRank(const NoveltyParams& p, EvaluatorPtr partition, size_t num_partitions)
+      : partition_(std::move(partition)),
+        tables_(p.num_atoms, p.width, num_partitions, p.memory_bytes),
+        ranks_(p.remember_ranks),
+        words_((p.num_atoms + 63) / 64),
+        fresh_(words_) {}
+
+  uint64_t Evaluate(const EvalState& s) override {
+    const uint64_t part = partition_->Evaluate(s);
+    // The parent's tuples are in the child's table only when their partitions agree.
+    const bool same = s.parent != nullptr && partition_->Evaluate(*s.parent) == part;
+    if (same) FreshBits(s.bits, s.parent->bits, words_, fresh_.data());
+    return ranks_.Keep(
+        s.id, tables_.table(part).EvaluateAndRecord(s.bits, same ? fresh_.data() : nullptr));
+  }
+  uint64_t Reevaluate(const EvalState& s) override { return ranks_.Get(s.id); }
+  size_t MemoryBytes() const override { return tables_.MemoryBytes() + ranks_.MemoryBytes(); }
+
+ private:
+  EvaluatorPtr partition_;
+  PartitionedNovelty tables_;
+  RankMemory ranks_;
+  size_t words_;
+  std::vector<uint64_t> fresh_;
+};
+
+}  // namespace
+
+std::unique_ptr<Evaluator> NoveltyEvaluator(const NoveltyParams& params) {
+  return std::make_unique<Novelty>(params);
+}
+
+std::unique_ptr<Evaluator> PartitionedNoveltyEvaluator(const NoveltyParams& params,
+                                                       EvaluatorPtr partition,
+                                                       size_t num_partitions) {
+  return std::make_unique<PartitionedNoveltyRank>(params, std::move(partition), num_partitions);
+}
+
+}  // namespace symbolizer::search
