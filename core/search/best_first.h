@@ -38,7 +38,9 @@ std::unique_ptr<Engine> MakeBestFirst(const EngineEnv& env, BestFirstConfig conf
 OptionSpec BoundOption();
 OptionSpec BatchOption();
 
-// The configurations anytime chains (engines_best_first.cc): BFWS, and weighted A* on `h`.
+// The configurations anytime chains (engines_best_first.cc): BFWS (`reopen`: the run will
+// have a bound, so a reopened state keeps its first novelty rank), and weighted A* on `h`
+// (`blind`: h is 0, so the first goal expanded is a shortest plan).
 BestFirstConfig BfwsConfig(const TaskInfo& task, int width, size_t novelty_bytes, bool reopen);
 BestFirstConfig AstarConfig(EvaluatorPtr h, uint64_t weight, bool blind);
 

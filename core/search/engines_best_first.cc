@@ -40,7 +40,7 @@ absl::StatusOr<EvaluatorPtr> Heuristic(const Options& o, const EngineEnv& env) {
 
 OptionSpec HeuristicOption() {
   return ChoiceOption("heuristic", "goalcount", HeuristicRegistry().Names(),
-                      "the estimate h (see heuristics)");
+                      "the estimate h: a registered heuristic");
 }
 OptionSpec WeightOption() { return IntOption("weight", 1, 1, 1000, "f = g + weight * h"); }
 OptionSpec WidthOption() { return IntOption("width", 2, 1, 2, "novelty width"); }

@@ -75,8 +75,9 @@ struct NoveltyParams {
   int width = 2;
   size_t memory_bytes = 0;
   NoveltyRecord record = NoveltyRecord::kOnGeneration;
-  // A reopened state keeps its first rank (kOnGeneration) or is ranked again (kOnExpansion);
-  // keeping it needs a byte per state, so only engines that reopen ask for it.
+  // kOnGeneration: a reopened state keeps its first rank (a byte per state, so only engines
+  // that reopen ask for it). Otherwise, and always with kOnExpansion, a reopened state is
+  // ranked again against the table, without being recorded.
   bool remember_ranks = false;
 };
 std::unique_ptr<Evaluator> NoveltyEvaluator(const NoveltyParams& params);

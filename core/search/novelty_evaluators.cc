@@ -22,6 +22,7 @@ class RankMemory {
     }
     return static_cast<uint64_t>(rank);
   }
+  bool on() const { return on_; }
   uint64_t Get(StateId id) const { return ranks_[id]; }
   size_t MemoryBytes() const { return ranks_.capacity(); }
 
@@ -46,8 +47,8 @@ class Novelty : public Evaluator {
     return ranks_.Keep(s.id, table_.EvaluateAndRecord(s.bits, fresh));
   }
   uint64_t Reevaluate(const EvalState& s) override {
-    if (record_ == NoveltyRecord::kOnExpansion) return Evaluate(s);
-    return ranks_.Get(s.id);
+    if (ranks_.on()) return ranks_.Get(s.id);
+    return table_.Evaluate(s.bits, Fresh(s));
   }
   bool observes_expansions() const override { return record_ == NoveltyRecord::kOnExpansion; }
   // An expanded state's parent was expanded, hence recorded, before it.
@@ -88,16 +89,23 @@ class PartitionedNoveltyRank : public Evaluator {
 
   uint64_t Evaluate(const EvalState& s) override {
     const uint64_t part = partition_->Evaluate(s);
-    // The parent's tuples are in the child's table only when their partitions agree.
-    const bool same = s.parent != nullptr && partition_->Evaluate(*s.parent) == part;
-    if (same) FreshBits(s.bits, s.parent->bits, words_, fresh_.data());
-    return ranks_.Keep(
-        s.id, tables_.table(part).EvaluateAndRecord(s.bits, same ? fresh_.data() : nullptr));
+    return ranks_.Keep(s.id, tables_.table(part).EvaluateAndRecord(s.bits, Fresh(s, part)));
   }
-  uint64_t Reevaluate(const EvalState& s) override { return ranks_.Get(s.id); }
+  uint64_t Reevaluate(const EvalState& s) override {
+    if (ranks_.on()) return ranks_.Get(s.id);
+    const uint64_t part = partition_->Evaluate(s);
+    return tables_.table(part).Evaluate(s.bits, Fresh(s, part));
+  }
   size_t MemoryBytes() const override { return tables_.MemoryBytes() + ranks_.MemoryBytes(); }
 
  private:
+  // The parent's tuples are in the child's table only when their partitions agree.
+  const uint64_t* Fresh(const EvalState& s, uint64_t part) {
+    if (s.parent == nullptr || partition_->Evaluate(*s.parent) != part) return nullptr;
+    FreshBits(s.bits, s.parent->bits, words_, fresh_.data());
+    return fresh_.data();
+  }
+
   EvaluatorPtr partition_;
   PartitionedNovelty tables_;
   RankMemory ranks_;
