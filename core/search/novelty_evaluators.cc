@@ -11,44 +11,50 @@
 namespace symbolizer::search {
 namespace {
 
-// Ranks of the states generated so far, by id, for a reopened state that keeps its rank.
-class RankMemory {
- public:
-  explicit RankMemory(bool on) : on_(on) {}
+// What both novelty evaluators keep: scratch for a child's fresh atoms, and the ranks of the
+// states generated so far (by id) when a reopened state keeps its first rank.
+class NoveltyRank : public Evaluator {
+ protected:
+  NoveltyRank(const NoveltyParams& p, bool remember)
+      : remember_(remember), words_((p.num_atoms + 63) / 64), fresh_(words_) {}
+
   uint64_t Keep(StateId id, int rank) {
-    if (on_) {
+    if (remember_) {
       if (ranks_.size() <= id) ranks_.resize(size_t{id} + 1);
       ranks_[id] = static_cast<uint8_t>(rank);
     }
     return static_cast<uint64_t>(rank);
   }
-  bool on() const { return on_; }
-  uint64_t Get(StateId id) const { return ranks_[id]; }
-  size_t MemoryBytes() const { return ranks_.capacity(); }
+  // child & ~parent; null (every atom) for the root.
+  const uint64_t* FreshFromParent(const EvalState& s) {
+    if (s.parent == nullptr) return nullptr;
+    FreshBits(s.bits, s.parent->bits, words_, fresh_.data());
+    return fresh_.data();
+  }
+  size_t RanksBytes() const { return ranks_.capacity(); }
 
- private:
-  bool on_;
+  const bool remember_;
   std::vector<uint8_t> ranks_;
+  const size_t words_;
+  std::vector<uint64_t> fresh_;
 };
 
-class Novelty : public Evaluator {
+class Novelty : public NoveltyRank {
  public:
   explicit Novelty(const NoveltyParams& p)
-      : record_(p.record),
+      : NoveltyRank(p, p.remember_ranks && p.record == NoveltyRecord::kOnGeneration),
+        record_(p.record),
         table_(p.num_atoms, p.width, p.memory_bytes),
-        ranks_(p.remember_ranks && p.record == NoveltyRecord::kOnGeneration),
-        words_((p.num_atoms + 63) / 64),
-        fresh_(words_),
         parent_bits_(words_) {}
 
   uint64_t Evaluate(const EvalState& s) override {
-    const uint64_t* fresh = Fresh(s);
+    const uint64_t* fresh = FreshFromParent(s);
     if (record_ == NoveltyRecord::kOnExpansion) return table_.Evaluate(s.bits, fresh);
-    return ranks_.Keep(s.id, table_.EvaluateAndRecord(s.bits, fresh));
+    return Keep(s.id, table_.EvaluateAndRecord(s.bits, fresh));
   }
   uint64_t Reevaluate(const EvalState& s) override {
-    if (ranks_.on()) return ranks_.Get(s.id);
-    return table_.Evaluate(s.bits, Fresh(s));
+    if (remember_) return ranks_[s.id];
+    return table_.Evaluate(s.bits, FreshFromParent(s));
   }
   bool observes_expansions() const override { return record_ == NoveltyRecord::kOnExpansion; }
   // An expanded state's parent was expanded, hence recorded, before it.
@@ -61,56 +67,41 @@ class Novelty : public Evaluator {
     FreshBits(bits, parent_bits_.data(), words_, fresh_.data());
     table_.Record(bits, fresh_.data());
   }
-  size_t MemoryBytes() const override { return table_.MemoryBytes() + ranks_.MemoryBytes(); }
+  size_t MemoryBytes() const override { return table_.MemoryBytes() + RanksBytes(); }
 
  private:
-  const uint64_t* Fresh(const EvalState& s) {
-    if (s.parent == nullptr) return nullptr;
-    FreshBits(s.bits, s.parent->bits, words_, fresh_.data());
-    return fresh_.data();
-  }
-
   NoveltyRecord record_;
   NoveltyTable table_;
-  RankMemory ranks_;
-  size_t words_;
-  std::vector<uint64_t> fresh_;
   std::vector<uint64_t> parent_bits_;
 };
 
-class PartitionedNoveltyRank : public Evaluator {
+class PartitionedNoveltyRank : public NoveltyRank {
  public:
   PartitionedNoveltyRank(const NoveltyParams& p, EvaluatorPtr partition, size_t num_partitions)
-      : partition_(std::move(partition)),
-        tables_(p.num_atoms, p.width, num_partitions, p.memory_bytes),
-        ranks_(p.remember_ranks),
-        words_((p.num_atoms + 63) / 64),
-        fresh_(words_) {}
+      : NoveltyRank(p, p.remember_ranks),
+        partition_(std::move(partition)),
+        tables_(p.num_atoms, p.width, num_partitions, p.memory_bytes) {}
 
   uint64_t Evaluate(const EvalState& s) override {
     const uint64_t part = partition_->Evaluate(s);
-    return ranks_.Keep(s.id, tables_.table(part).EvaluateAndRecord(s.bits, Fresh(s, part)));
+    return Keep(s.id, tables_.table(part).EvaluateAndRecord(s.bits, Fresh(s, part)));
   }
   uint64_t Reevaluate(const EvalState& s) override {
-    if (ranks_.on()) return ranks_.Get(s.id);
+    if (remember_) return ranks_[s.id];
     const uint64_t part = partition_->Evaluate(s);
     return tables_.table(part).Evaluate(s.bits, Fresh(s, part));
   }
-  size_t MemoryBytes() const override { return tables_.MemoryBytes() + ranks_.MemoryBytes(); }
+  size_t MemoryBytes() const override { return tables_.MemoryBytes() + RanksBytes(); }
 
  private:
   // The parent's tuples are in the child's table only when their partitions agree.
   const uint64_t* Fresh(const EvalState& s, uint64_t part) {
     if (s.parent == nullptr || partition_->Evaluate(*s.parent) != part) return nullptr;
-    FreshBits(s.bits, s.parent->bits, words_, fresh_.data());
-    return fresh_.data();
+    return FreshFromParent(s);
   }
 
   EvaluatorPtr partition_;
   PartitionedNovelty tables_;
-  RankMemory ranks_;
-  size_t words_;
-  std::vector<uint64_t> fresh_;
 };
 
 }  // namespace
