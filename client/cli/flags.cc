@@ -3,13 +3,15 @@
 #include <cctype>
 
 #include <algorithm>
+#include <iostream>
 #include <optional>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/reflection.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/time/time.h"
-#include "server/common/server_runner.h"
+#include "core/util/command_line.h"
 
 ABSL_FLAG(std::string, domain, "", "PDDL domain file");
 ABSL_FLAG(std::string, problem, "", "PDDL problem file");
@@ -36,6 +38,14 @@ ABSL_FLAG(double, deadline, 0, "deadline of the whole call in seconds; 0: none")
 ABSL_FLAG(bool, progress, false,
           "plan: a progress line for every event the planner streams (default: see --help)");
 ABSL_FLAG(std::string, out, "", "output file (render: FILE.png; other commands: see their help)");
+
+// How every channel to a running service (--planner, --sim, --grounder) is secured.
+ABSL_FLAG(std::string, tls_ca, "", "PEM CA bundle trusted for the services' certificates: TLS");
+ABSL_FLAG(bool, tls, false, "TLS with the system's trusted CAs (when --tls_ca is not given)");
+ABSL_FLAG(std::string, tls_cert, "", "PEM client certificate for servers that demand mutual TLS");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
+ABSL_FLAG(std::string, tls_server_name, "", "name expected in the server certificate");
+ABSL_FLAG(std::string, auth_token_file, "", "file with the bearer token to send (needs TLS)");
 
 namespace symbolizer::cli {
 
@@ -100,7 +110,7 @@ std::string WithFilePaths(std::string message, const std::string& domain_path,
 
 absl::StatusOr<std::vector<std::string>> ParseCommandFlags(int argc, char** argv, bool* help) {
   std::vector<std::string> args =
-      server::MergeRepeatedFlag(std::vector<std::string>(argv + std::min(argc, 1), argv + argc),
+      MergeRepeatedFlag(std::vector<std::string>(argv + std::min(argc, 1), argv + argc),
                                 "sim");
   std::vector<std::string> positional;
   *help = false;
@@ -151,6 +161,53 @@ absl::StatusOr<std::vector<std::string>> ParseCommandFlags(int argc, char** argv
     }
   }
   return positional;
+}
+
+int ParseCommandOrExit(int argc, char** argv, absl::string_view command, absl::string_view usage,
+                       const std::vector<std::string>& formats) {
+  bool help = false;
+  absl::StatusOr<std::vector<std::string>> positional = ParseCommandFlags(argc, argv, &help);
+  if (help) {
+    std::cout << usage;
+    return 0;
+  }
+  std::string error;
+  if (!positional.ok()) {
+    error = std::string(positional.status().message());
+  } else if (!positional->empty()) {
+    error = absl::StrCat("unexpected argument '", positional->front(), "'");
+  } else if (const std::string format = absl::GetFlag(FLAGS_format);
+             std::find(formats.begin(), formats.end(), format) == formats.end()) {
+    error = absl::StrCat("--format must be ", absl::StrJoin(formats, " or "), ", not '", format,
+                         "'");
+  }
+  if (error.empty()) return -1;
+  std::cerr << "symbolizer " << command << ": " << error << "\n" << usage;
+  return 2;
+}
+
+std::string Alternatives(const std::vector<std::string>& names) {
+  return absl::StrJoin(names, "|");
+}
+
+absl::StatusOr<client::ChannelSecurity> ChannelSecurityFromFlags() {
+  client::ChannelSecurityFiles files;
+  files.ca_file = absl::GetFlag(FLAGS_tls_ca);
+  files.tls = absl::GetFlag(FLAGS_tls);
+  files.cert_file = absl::GetFlag(FLAGS_tls_cert);
+  files.key_file = absl::GetFlag(FLAGS_tls_key);
+  files.server_name = absl::GetFlag(FLAGS_tls_server_name);
+  files.token_file = absl::GetFlag(FLAGS_auth_token_file);
+  return client::LoadChannelSecurity(files);
+}
+
+std::shared_ptr<grpc::Channel> ChannelTo(const std::string& address) {
+  absl::StatusOr<client::ChannelSecurity> security = ChannelSecurityFromFlags();
+  // main checked the flags; should a file have gone since, fail closed: TLS with the system
+  // roots, which a plaintext or differently certified server refuses.
+  client::ChannelSecurity tls;
+  tls.tls = true;
+  return client::MakeChannel(address, security.ok() ? *security : tls);
 }
 
 }  // namespace symbolizer::cli

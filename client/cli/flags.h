@@ -5,11 +5,14 @@
 #define SYMBOLIZER_CLIENT_CLI_FLAGS_H_
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "absl/flags/declare.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "client/channel.h"
 #include "core/search/search.h"
 #include "core/util/deadline.h"
 
@@ -45,11 +48,23 @@ absl::StatusOr<EngineOptions> EngineOptionsFromFlags();
 // real file paths, so errors point at the user's files.
 std::string WithFilePaths(std::string message, const std::string& domain_path,
                           const std::string& problem_path);
+// The TLS / token flags (--tls, --tls_ca, --tls_cert, --tls_key, --tls_server_name,
+// --auth_token_file) as a channel security; INVALID_ARGUMENT as client::LoadChannelSecurity.
+absl::StatusOr<client::ChannelSecurity> ChannelSecurityFromFlags();
+// A channel to a running service, secured as those flags say.
+std::shared_ptr<grpc::Channel> ChannelTo(const std::string& address);
 // Parses `--name=value`, `--name value`, `--flag`/`--noflag` (bools) into the registered absl
 // flags and returns the positional arguments (argv[0] excluded). A repeated --sim accumulates.
 // Unlike absl::ParseCommandLine it never exits: INVALID_ARGUMENT for an unknown flag or a bad
 // value, so commands can exit with code 2. `--help` sets *help (and stops parsing).
 absl::StatusOr<std::vector<std::string>> ParseCommandFlags(int argc, char** argv, bool* help);
+// ParseCommandFlags plus what every command checks: --help prints `usage` (exit code 0); a
+// parse error, a stray positional argument or a --format outside `formats` prints the reason
+// and the usage on stderr (2). -1: go on.
+int ParseCommandOrExit(int argc, char** argv, absl::string_view command, absl::string_view usage,
+                       const std::vector<std::string>& formats = {"text", "json"});
+// "a|b|c": the names a registry holds, for usage lines.
+std::string Alternatives(const std::vector<std::string>& names);
 
 }  // namespace symbolizer::cli
 

@@ -19,6 +19,7 @@
 #include "client/cli/plan_picture.h"
 #include "client/cli/progress.h"
 #include "client/planner_client.h"
+#include "core/grounding/grounder_factory.h"
 #include "client/simulator_client.h"
 #include "core/util/file_io.h"
 #include "core/util/status_macros.h"
@@ -42,17 +43,21 @@ ABSL_FLAG(int, frame_height, 0, "plan: height of each picture frame; 0: keep the
 namespace symbolizer::cli {
 namespace {
 
-constexpr char kUsage[] =
+std::string Usage() {
+  return absl::StrCat(
     "usage: symbolizer plan --domain FILE --problem FILE [--engine NAME] [--planner ADDR]\n"
     "                       [--format text|json] [--world NAME] [--goal TEXT]\n"
     "                       [--max_expansions N] [--max_generated N] [--time_limit S]\n"
-    "                       [--engine_options k=v,...] [--backend oracle|noisy|vlm]\n"
+    "                       [--engine_options k=v,...] [--backend ",
+    Alternatives(GrounderBackends().Names()), "]\n"
     "                       [--quiet | --progress] [--progress_interval S]\n"
     "                       [--picture_strip FILE.png [--strip_columns N] [--strip_gap PX]]\n"
     "                       [--gif FILE.gif [--gif_delay_ms MS]] [--frame_width PX]\n"
     "                       [--sim ADDR ... --grounder ADDR]  (without --planner)\n"
     "Progress goes to stderr: one updating line on a terminal, a line every\n"
-    "--progress_interval seconds otherwise, every event with --progress, none with --quiet.\n";
+    "--progress_interval seconds otherwise, every event with --progress, none with --quiet.\n"
+    "Engines and their options: `symbolizer engines`; worlds: `symbolizer worlds`.\n");
+}
 
 struct Reply {
   v1::PlanResponse response;
@@ -132,7 +137,7 @@ absl::Status WritePictures(const std::string& sim_address, const v1::PlanRequest
                       r.problem().problem_pddl(), request.world_options_json()};
   std::vector<GroundAction> plan;
   for (const v1::Action& a : r.plan().actions()) plan.push_back(convert::FromProto(a));
-  client::SimulatorClient simulator(client::MakeChannel(sim_address));
+  client::SimulatorClient simulator(ChannelTo(sim_address));
   SYM_ASSIGN_OR_RETURN(reply.picture_frames,
                        WritePlanPictures(simulator, spec, plan, options, DeadlineFromFlags()));
   return absl::OkStatus();
@@ -143,7 +148,7 @@ absl::StatusOr<Reply> Plan(const v1::PlanRequest& request) {
   const std::string address = absl::GetFlag(FLAGS_planner);
   const std::vector<std::string> sims = absl::GetFlag(FLAGS_sim);
   if (!address.empty()) {
-    client::PlannerClient planner(client::MakeChannel(address));
+    client::PlannerClient planner(ChannelTo(address));
     SYM_ASSIGN_OR_RETURN(reply.response, Call(planner, request));
     reply.planner = address;
     if (!sims.empty()) {
@@ -164,7 +169,7 @@ absl::StatusOr<Reply> Plan(const v1::PlanRequest& request) {
   options.grounder_address = absl::GetFlag(FLAGS_grounder);
   SYM_ASSIGN_OR_RETURN(std::unique_ptr<server::EmbeddedServices> services,
                        server::EmbeddedServices::Start(options));
-  client::PlannerClient planner(client::MakeChannel(services->planner_address()));
+  client::PlannerClient planner(ChannelTo(services->planner_address()));
   SYM_ASSIGN_OR_RETURN(reply.response, Call(planner, request));
   reply.planner = "embedded";
   SYM_RETURN_IF_ERROR(WritePictures(services->simulator_address(), request, reply));
@@ -245,25 +250,8 @@ void PrintText(const Reply& reply) {
 }  // namespace
 
 int RunPlanCommand(int argc, char** argv) {
-  bool help = false;
-  absl::StatusOr<std::vector<std::string>> positional = ParseCommandFlags(argc, argv, &help);
-  if (help) {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (!positional.ok()) {
-    std::cerr << "symbolizer plan: " << positional.status().message() << "\n" << kUsage;
-    return 2;
-  }
-  if (!positional->empty()) {
-    std::cerr << "symbolizer plan: unexpected argument '" << positional->front() << "'\n" << kUsage;
-    return 2;
-  }
+  if (int code = ParseCommandOrExit(argc, argv, "plan", Usage()); code >= 0) return code;
   const std::string format = absl::GetFlag(FLAGS_format);
-  if (format != "text" && format != "json") {
-    std::cerr << "symbolizer plan: --format must be text or json, not '" << format << "'\n";
-    return 2;
-  }
   if (absl::Status s = CheckPlanPictureOptions(PictureOptionsFromFlags()); !s.ok()) {
     std::cerr << "symbolizer plan: " << s.message() << "\n";
     return 2;

@@ -54,7 +54,7 @@ Made Configured(const Options& o, const EngineEnv& env, BestFirstConfig config) 
 
 // An entry whose schema is `options` plus bound and batch, which every configuration takes.
 void Add(Engines& engines, std::string name, std::string doc, OptionSchema options,
-         Engines::Factory make) {
+         Engines::Entry::Factory make) {
   options.push_back(BoundOption());
   options.push_back(BatchOption());
   engines.Add({std::move(name), std::move(doc), std::move(options), std::move(make)});

@@ -15,6 +15,7 @@
 #include "client/remote_grounder.h"
 #include "client/remote_simulator.h"
 #include "core/util/build_info.h"
+#include "core/util/command_line.h"
 #include "server/common/main_util.h"
 #include "server/execution/execution_service.h"
 #include "server/grounding/grounding_service.h"
@@ -62,8 +63,8 @@ int main(int argc, char** argv) {
       "symbolizer-planner --listen HOST:PORT --grounder ADDR (--sim ADDR [--sim ADDR ...] | "
       "--sim_in_process)");
   std::vector<std::string> args(argv, argv + argc);
-  args = server::MergeRepeatedFlag(std::move(args), "sim");
-  std::vector<char*> merged = server::ArgvOf(args);
+  args = MergeRepeatedFlag(std::move(args), "sim");
+  std::vector<char*> merged = ArgvOf(args);
   absl::ParseCommandLine(static_cast<int>(args.size()), merged.data());
 
   client::ChannelSecurityFiles upstream;
@@ -78,8 +79,6 @@ int main(int argc, char** argv) {
                  std::string(security.status().message()).c_str());
     return 2;
   }
-  // Every channel this process opens (simulators, grounder) uses it.
-  client::SetDefaultChannelSecurity(*std::move(security));
 
   client::RemoteSimulatorOptions remote;
   remote.batch_size = static_cast<size_t>(std::max(1, absl::GetFlag(FLAGS_expand_batch)));
@@ -87,6 +86,7 @@ int main(int argc, char** argv) {
   const double attempt_seconds = absl::GetFlag(FLAGS_sim_attempt_timeout);
   remote.attempt_timeout =
       attempt_seconds > 0 ? absl::Seconds(attempt_seconds) : absl::InfiniteDuration();
+  remote.security = *security;  // every channel this process opens (simulators, grounder)
   sim::WorldRegistry registry;
   std::unique_ptr<SimulatorPort> simulator;
   if (absl::GetFlag(FLAGS_sim_in_process)) {
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
     }
     simulator = *std::move(remote_simulator);
   }
-  client::RemoteGrounder grounder(client::MakeChannel(absl::GetFlag(FLAGS_grounder)));
+  client::RemoteGrounder grounder(client::MakeChannel(absl::GetFlag(FLAGS_grounder), *security));
 
   // Health tells the truth: NOT_SERVING until the grounder and a simulator are.
   server::ServerOptions server_options = server::ServerOptionsFromFlags("0.0.0.0:50051");
@@ -115,7 +115,9 @@ int main(int argc, char** argv) {
   watch.max_wait = absl::Seconds(std::max(0.0, absl::GetFlag(FLAGS_upstream_wait_seconds)));
   std::string last_problems = "?";  // only the watcher thread touches it
   server::UpstreamHealth upstreams(
-      watch, [](const std::string& address) { return client::MakeChannel(address); },
+      watch, [&security](const std::string& address) {
+        return client::MakeChannel(address, *security);
+      },
       [&runner, &last_problems](bool ready, const std::string& problems) {
         runner.SetServing(ready);
         if (problems == last_problems) return;
@@ -132,14 +134,14 @@ int main(int argc, char** argv) {
                                          const CancellationFlag* cancel) {
     return upstreams.AwaitReady(deadline, cancel);
   };
-  server::PlannerServiceImpl service(*simulator, grounder, options);
+  server::PlannerServiceImpl service(*simulator, grounder, runner.metrics(), options);
   server::ExecutionServiceOptions execution;
   execution.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   execution.idle_timeout = absl::Seconds(absl::GetFlag(FLAGS_session_idle_timeout));
   execution.max_concurrent_steps = options.max_concurrent_plans;
-  server::ExecutionServiceImpl execution_service(*simulator, grounder, execution);
+  server::ExecutionServiceImpl execution_service(*simulator, grounder, runner.metrics(), execution);
   // The grounding service proxied, so a controller needs only this address.
-  server::GroundingServiceImpl grounding_proxy(grounder);
+  server::GroundingServiceImpl grounding_proxy(grounder, runner.metrics());
   runner.AddService(&service, server::kPlannerServiceName);
   runner.AddService(&execution_service, server::kExecutionServiceName);
   runner.AddService(&grounding_proxy, server::kGroundingServiceName);
