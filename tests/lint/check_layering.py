@@ -36,7 +36,9 @@ LAYERS = [
     ("search and grounding", ["core/search", "core/grounding"]),
     ("planner", ["core/planner"]),
     ("execution", ["core/execution"]),
-    ("world interface", ["sim/world", "sim/render", "sim/render3d"]),
+    # With the worlds' data files (sim/data/), built in as sim/sym_sim_data.h.
+    ("world interface", ["sim/world", "sim/render", "sim/render3d", "sim/data",
+                         "sim/sym_sim_data.h"]),
     ("pddl worlds", ["sim/pddl", "sim/generators"]),
     ("worlds", ["sim/bullet", "sim/sprite", "sim/viplan"]),
     ("composite worlds", ["sim/kitchen"]),
