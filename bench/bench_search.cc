@@ -56,6 +56,7 @@
 #include "nlohmann/json.hpp"
 #include "sim/generators/instance_generators.h"
 #include "sim/pddl/pddl_world.h"
+#include "sim/world/local_successor_generator.h"
 #ifdef SYMBOLIZER_BENCH_REMOTE
 #include "client/remote_simulator.h"
 #include "server/embedded/embedded_services.h"
@@ -75,20 +76,6 @@ struct Instance {
 using SuccessorSource = std::function<absl::StatusOr<std::unique_ptr<SuccessorGenerator>>(
     const TaskSpec&, const std::shared_ptr<const sim::WorldTask>&, const CancellationFlag*)>;
 
-// The in-process generator: straight to the compiled world.
-class InProcessSuccessors : public SuccessorGenerator {
- public:
-  InProcessSuccessors(std::shared_ptr<const sim::WorldTask> task, size_t batch)
-      : task_(std::move(task)), batch_(batch) {}
-  absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) override {
-    return task_->Expand(states, out);
-  }
-  size_t preferred_batch() const override { return batch_; }
-
- private:
-  std::shared_ptr<const sim::WorldTask> task_;
-  size_t batch_;
-};
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -241,15 +228,6 @@ double CpuSeconds(clockid_t clock = CLOCK_THREAD_CPUTIME_ID) {
 // The whole process: in remote mode the server's threads do the successor work.
 double ProcessCpuSeconds() { return CpuSeconds(CLOCK_PROCESS_CPUTIME_ID); }
 
-bool Replays(const sim::WorldTask& task, const std::vector<ActionId>& plan) {
-  State s = task.info().initial;
-  for (ActionId a : plan) {
-    absl::StatusOr<std::optional<State>> next = task.Step(s.view(), a);
-    if (!next.ok() || !next->has_value()) return false;
-    s = std::move(**next);
-  }
-  return task.info().IsGoal(s.view());
-}
 
 struct Flags {
   std::vector<std::string> engines;
@@ -359,7 +337,7 @@ nlohmann::json RunOne(const Instance& inst, const TaskSpec& spec,
       r->outcome == SearchOutcome::kSolved || (cpu_limit && !r->improvements.empty());
   const std::string outcome =
       solved ? "SOLVED" : cpu_limit ? "CPU_LIMIT" : SearchOutcomeName(r->outcome);
-  const bool valid = solved && Replays(*task, r->plan);
+  const bool valid = solved && sim::PlanReachesGoal(*task, r->plan);
   const SearchStats& st = r->stats;
   const double rate = st.search_seconds > 0 ? st.expanded / st.search_seconds : 0;
   const double cpu_rate = cpu > 0 ? st.expanded / cpu : 0;
@@ -553,7 +531,8 @@ int Main(int argc, char** argv) {
   sources["local"] =
       [batch](const TaskSpec&, const std::shared_ptr<const sim::WorldTask>& task,
               const CancellationFlag*) -> absl::StatusOr<std::unique_ptr<SuccessorGenerator>> {
-    return std::unique_ptr<SuccessorGenerator>(std::make_unique<InProcessSuccessors>(task, batch));
+    return std::unique_ptr<SuccessorGenerator>(std::make_unique<sim::LocalSuccessorGenerator>(
+        task, Deadline::Infinite(), nullptr, batch));
   };
 #ifdef SYMBOLIZER_BENCH_REMOTE
   // A real simulator server on a loopback port of this process (the planner and grounder that

@@ -12,7 +12,7 @@ foreach(module world render pddl sprite render3d bullet kitchen viplan generator
 endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/simulator.cc)
   # Every world this build has, and the in-process simulator over them.
-  add_library(sym_worlds worlds.cc simulator.cc local_successor_generator.cc)
+  add_library(sym_worlds worlds.cc simulator.cc)
   target_link_libraries(sym_worlds PUBLIC sym_world)
   foreach(lib sym_pddl_world sym_sprite_worlds sym_bullet_worlds sym_kitchen_world sym_viplan_worlds)
     if(TARGET ${lib})

@@ -6,7 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/util/lru_cache.h"
 #include "core/util/status_macros.h"
-#include "sim/local_successor_generator.h"
+#include "sim/world/local_successor_generator.h"
 
 namespace symbolizer::sim {
 namespace {

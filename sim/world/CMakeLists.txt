@@ -1,2 +1,2 @@
-add_library(sym_world world_registry.cc)
+add_library(sym_world world_registry.cc local_successor_generator.cc)
 target_link_libraries(sym_world PUBLIC sym_task sym_registry)

@@ -48,6 +48,17 @@ class WorldTask {
   virtual std::string CompletedProblemPddl() const { return ""; }
 };
 
+// Whether `plan` replays from the task's initial state with Step and ends in a goal state.
+inline bool PlanReachesGoal(const WorldTask& task, const std::vector<ActionId>& plan) {
+  State s = task.info().initial;
+  for (ActionId a : plan) {
+    absl::StatusOr<std::optional<State>> next = task.Step(s.view(), a);
+    if (!next.ok() || !next->has_value()) return false;
+    s = std::move(**next);
+  }
+  return task.info().IsGoal(s.view());
+}
+
 // What one compilation may cost: the call's stop token (deadline, cancellation), polled while
 // parsing and grounding, and the size limits of the compiled task.
 struct CompileBudget {

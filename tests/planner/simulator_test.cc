@@ -11,7 +11,7 @@
 #include "absl/strings/numbers.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "sim/local_successor_generator.h"
+#include "sim/world/local_successor_generator.h"
 
 namespace symbolizer::sim {
 namespace {

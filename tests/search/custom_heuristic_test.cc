@@ -77,19 +77,26 @@ TEST(CustomHeuristic, PerfectEvaluatorGivesAnOptimalPlanWithFewExpansions) {
   }
 }
 
+// Runs gbfs-custom on `grid` with `eval` (none: null) and expects a plan the grid validates.
+SearchResult ExpectSolved(Grid& grid, GridEvaluator* eval, size_t batch = 1) {
+  TaskInfo task = grid.Task();
+  FnSuccessors succ(grid.Fn(), batch);
+  SearchControl control;
+  control.evaluator = eval;
+  absl::StatusOr<SearchResult> r = RunSearch("gbfs-custom", {}, task, succ, control);
+  EXPECT_TRUE(r.ok()) << r.status();
+  if (!r.ok()) return {};
+  EXPECT_EQ(r->outcome, SearchOutcome::kSolved);
+  EXPECT_TRUE(succ.Validates(task, r->plan));
+  return *std::move(r);
+}
+
 TEST(CustomHeuristic, NewChildrenOfABatchAreEvaluatedTogether) {
   Grid open;
   open.rows = std::vector<std::string>(6, "......");
   open.sx = 0, open.sy = 0, open.gx = 5, open.gy = 5;
-  TaskInfo task = open.Task();
-  FnSuccessors succ(open.Fn(), 4);
   GridEvaluator eval(open, [](int, int) { return 0; });  // no information at all
-  SearchControl control;
-  control.evaluator = &eval;
-  absl::StatusOr<SearchResult> r = RunSearch("gbfs-custom", {}, task, succ, control);
-  ASSERT_TRUE(r.ok()) << r.status();
-  ASSERT_EQ(r->outcome, SearchOutcome::kSolved);
-  EXPECT_TRUE(succ.Validates(task, r->plan));
+  ExpectSolved(open, &eval, 4);
   size_t largest = 0;
   for (size_t b : eval.batches_) largest = std::max(largest, b);
   EXPECT_GT(largest, 2u);  // several parents' children in one call
@@ -98,26 +105,14 @@ TEST(CustomHeuristic, NewChildrenOfABatchAreEvaluatedTogether) {
 
 TEST(CustomHeuristic, MisleadingEvaluatorStillFindsAValidPlan) {
   Grid maze = Maze();
-  TaskInfo task = maze.Task();
-  FnSuccessors succ(maze.Fn());
   // Prefers cells far from the goal: the search is exhaustive but complete.
   GridEvaluator eval(maze, [](int x, int y) { return static_cast<int64_t>(20 - x - y); });
-  SearchControl control;
-  control.evaluator = &eval;
-  absl::StatusOr<SearchResult> r = RunSearch("gbfs-custom", {}, task, succ, control);
-  ASSERT_TRUE(r.ok()) << r.status();
-  ASSERT_EQ(r->outcome, SearchOutcome::kSolved);
-  EXPECT_TRUE(succ.Validates(task, r->plan));
+  ExpectSolved(maze, &eval);
 }
 
 TEST(CustomHeuristic, WithoutAnEvaluatorItIsGreedyOnGoalCount) {
   Grid maze = Maze();
-  TaskInfo task = maze.Task();
-  FnSuccessors succ(maze.Fn());
-  absl::StatusOr<SearchResult> r = RunSearch("gbfs-custom", {}, task, succ, {});
-  ASSERT_TRUE(r.ok()) << r.status();
-  ASSERT_EQ(r->outcome, SearchOutcome::kSolved);
-  EXPECT_TRUE(succ.Validates(task, r->plan));
+  ExpectSolved(maze, nullptr);
 }
 
 TEST(CustomHeuristic, EvaluatorFailuresAndBadAnswersAreErrors) {

@@ -10,6 +10,7 @@
 
 #include "core/successor/successor_generator.h"
 #include "sim/pddl/pddl_world.h"
+#include "sim/world/local_successor_generator.h"
 #include "tests/testing/test_files.h"
 
 namespace symbolizer::testing_search {
@@ -27,31 +28,16 @@ inline absl::StatusOr<std::shared_ptr<const sim::PddlTask>> CompileText(const st
   return sim::PddlTask::Compile(spec);
 }
 
-// Straight to the world, no transport (the test's own adapter, so this suite links only the
-// PDDL world).
-class WorldSuccessors : public SuccessorGenerator {
+// Straight to the world, no transport, no deadline.
+class WorldSuccessors : public sim::LocalSuccessorGenerator {
  public:
   explicit WorldSuccessors(std::shared_ptr<const sim::WorldTask> task, size_t batch = 1)
-      : task_(std::move(task)), batch_(batch) {}
-  absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) override {
-    return task_->Expand(states, out);
-  }
-  size_t preferred_batch() const override { return batch_; }
-
- private:
-  std::shared_ptr<const sim::WorldTask> task_;
-  size_t batch_;
+      : LocalSuccessorGenerator(std::move(task), Deadline::Infinite(), nullptr, batch) {}
 };
 
 // True when `plan` replays from the initial state with Step and ends in a goal state.
 inline bool ValidatesByReplay(const sim::WorldTask& task, const std::vector<ActionId>& plan) {
-  State s = task.info().initial;
-  for (ActionId a : plan) {
-    absl::StatusOr<std::optional<State>> next = task.Step(s.view(), a);
-    if (!next.ok() || !next->has_value()) return false;
-    s = std::move(**next);
-  }
-  return task.info().IsGoal(s.view());
+  return sim::PlanReachesGoal(task, plan);
 }
 
 }  // namespace symbolizer::testing_search

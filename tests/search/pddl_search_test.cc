@@ -12,10 +12,7 @@
 namespace symbolizer {
 namespace {
 
-using testing_search::CompileText;
-using testing_search::Pddlgym;
-using testing_search::ValidatesByReplay;
-using testing_search::WorldSuccessors;
+using namespace testing_search;  // PDDLGym tasks, the in-process generator, replay checks
 
 struct Problem {
   std::string name;

@@ -2,8 +2,8 @@
 // transport in between. It shares ownership of the task, so it stays valid even if the
 // simulator's cache evicts that task mid-search; it honours a deadline and a cancellation flag,
 // checked on every call, so a search over it stops like one over the remote generator.
-#ifndef SYMBOLIZER_SIM_LOCAL_SUCCESSOR_GENERATOR_H_
-#define SYMBOLIZER_SIM_LOCAL_SUCCESSOR_GENERATOR_H_
+#ifndef SYMBOLIZER_SIM_WORLD_LOCAL_SUCCESSOR_GENERATOR_H_
+#define SYMBOLIZER_SIM_WORLD_LOCAL_SUCCESSOR_GENERATOR_H_
 
 #include <cstddef>
 #include <memory>
@@ -39,4 +39,4 @@ class LocalSuccessorGenerator : public SuccessorGenerator {
 
 }  // namespace symbolizer::sim
 
-#endif  // SYMBOLIZER_SIM_LOCAL_SUCCESSOR_GENERATOR_H_
+#endif  // SYMBOLIZER_SIM_WORLD_LOCAL_SUCCESSOR_GENERATOR_H_

@@ -1,4 +1,4 @@
-#include "sim/local_successor_generator.h"
+#include "sim/world/local_successor_generator.h"
 
 #include <utility>
 
