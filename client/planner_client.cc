@@ -57,7 +57,9 @@ absl::StatusOr<std::vector<EngineInfo>> PlannerClient::ListEngines(const Deadlin
   SYM_RETURN_IF_ERROR(FromGrpcStatus(
       stub_->ListEngines(&context, v1::ListEnginesRequest(), &response), "ListEngines"));
   std::vector<EngineInfo> out;
-  for (const v1::EngineInfo& e : response.engines()) out.push_back({e.name(), e.description()});
+  for (const v1::EngineInfo& e : response.engines()) {
+    out.push_back({e.name(), e.description(), convert::FromProtoList<OptionSpec>(e.options())});
+  }
   return out;
 }
 

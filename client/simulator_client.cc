@@ -20,7 +20,9 @@ absl::StatusOr<std::vector<WorldDescription>> SimulatorClient::ListWorlds(
   SYM_RETURN_IF_ERROR(
       FromGrpcStatus(stub_->ListWorlds(&context, v1::ListWorldsRequest(), &response), "ListWorlds"));
   std::vector<WorldDescription> out;
-  for (const v1::WorldInfo& w : response.worlds()) out.push_back({w.name(), w.description()});
+  for (const v1::WorldInfo& w : response.worlds()) {
+    out.push_back({w.name(), w.description(), convert::FromProtoList<OptionSpec>(w.options())});
+  }
   return out;
 }
 

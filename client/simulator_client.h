@@ -12,6 +12,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
+#include "core/registry/options.h"
 #include "core/successor/simulator_port.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 
@@ -20,6 +21,7 @@ namespace symbolizer::client {
 struct WorldDescription {
   std::string name;
   std::string description;
+  OptionSchema options;
 };
 
 struct RenderSettings {

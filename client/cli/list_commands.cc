@@ -81,7 +81,7 @@ int RunEnginesCommand(int argc, char** argv) {
   }
   auto to_entries = [](const std::vector<EngineInfo>& engines) {
     std::vector<Entry> entries;
-    for (const EngineInfo& e : engines) entries.push_back({e.name, e.description, {}});
+    for (const EngineInfo& e : engines) entries.push_back({e.name, e.description, e.options});
     return entries;
   };
   return List(
@@ -110,7 +110,7 @@ int RunWorldsCommand(int argc, char** argv) {
             simulator.ListWorlds(DeadlineFromFlags());
         if (!worlds.ok()) return worlds.status();
         std::vector<Entry> entries;
-        for (const auto& w : *worlds) entries.push_back({w.name, w.description, {}});
+        for (const auto& w : *worlds) entries.push_back({w.name, w.description, w.options});
         return entries;
       },
       [] {
@@ -118,7 +118,7 @@ int RunWorldsCommand(int argc, char** argv) {
         sim::RegisterBuiltinWorlds(registry);
         std::vector<Entry> entries;
         for (const sim::WorldEntry* w : registry.List()) {
-          entries.push_back({w->name, w->description, {}});
+          entries.push_back({w->name, w->description, w->options});
         }
         return entries;
       });

@@ -34,6 +34,39 @@ std::vector<std::string> Strings(const google::protobuf::RepeatedPtrField<std::s
 
 }  // namespace
 
+namespace {
+constexpr std::pair<OptionSpec::Type, const char*> kOptionTypes[] = {
+    {OptionSpec::Type::kInt, "int"},       {OptionSpec::Type::kDouble, "double"},
+    {OptionSpec::Type::kBool, "bool"},     {OptionSpec::Type::kString, "string"},
+    {OptionSpec::Type::kChoice, "choice"}, {OptionSpec::Type::kObject, "object"}};
+}  // namespace
+
+void ToProto(const OptionSpec& in, v1::OptionInfo* out) {
+  for (const auto& [type, name] : kOptionTypes) {
+    if (type == in.type) out->set_type(name);
+  }
+  out->set_name(in.name);
+  out->set_doc(in.doc);
+  out->set_default_value(in.default_text);
+  out->set_min(in.min);
+  out->set_max(in.max);
+  for (const std::string& c : in.choices) out->add_choices(c);
+}
+
+OptionSpec FromProto(const v1::OptionInfo& in) {
+  OptionSpec out;
+  for (const auto& [type, name] : kOptionTypes) {
+    if (in.type() == name) out.type = type;
+  }
+  out.name = in.name();
+  out.doc = in.doc();
+  out.default_text = in.default_value();
+  out.min = in.min();
+  out.max = in.max();
+  out.choices.assign(in.choices().begin(), in.choices().end());
+  return out;
+}
+
 void ToProto(const Object& in, v1::Object* out) {
   out->set_name(in.name);
   out->set_type(in.type);

@@ -13,6 +13,7 @@
 #include "absl/types/span.h"
 #include "core/grounding/grounder.h"
 #include "core/planner/planner.h"
+#include "core/registry/options.h"
 #include "core/search/search.h"
 #include "core/successor/successor_generator.h"
 #include "core/task/atom.h"
@@ -27,6 +28,9 @@
 namespace symbolizer::convert {
 
 // --- Names and vocabulary (cannot fail; empty type names read as "object"). ---
+// A registered component's option schema (EngineInfo.options, WorldInfo.options).
+void ToProto(const OptionSpec& in, v1::OptionInfo* out);
+OptionSpec FromProto(const v1::OptionInfo& in);
 void ToProto(const Object& in, v1::Object* out);
 Object FromProto(const v1::Object& in);
 void ToProto(const Atom& in, v1::Atom* out);
@@ -41,6 +45,13 @@ template <typename Core, typename Proto>
 void ToProtoList(const std::vector<Core>& in, google::protobuf::RepeatedPtrField<Proto>* out) {
   out->Reserve(out->size() + static_cast<int>(in.size()));
   for (const Core& c : in) ToProto(c, out->Add());
+}
+template <typename Core, typename Proto>
+std::vector<Core> FromProtoList(const google::protobuf::RepeatedPtrField<Proto>& in) {
+  std::vector<Core> out;
+  out.reserve(static_cast<size_t>(in.size()));
+  for (const Proto& p : in) out.push_back(FromProto(p));
+  return out;
 }
 std::vector<Object> ObjectsFromProto(const google::protobuf::RepeatedPtrField<v1::Object>& in);
 std::vector<Atom> AtomsFromProto(const google::protobuf::RepeatedPtrField<v1::Atom>& in);

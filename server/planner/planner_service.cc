@@ -232,6 +232,7 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::ListEngines(grpc::CallbackServerCo
     v1::EngineInfo* e = response->add_engines();
     e->set_name(engine.name);
     e->set_description(engine.description);
+    convert::ToProtoList(engine.options, e->mutable_options());
   }
   grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(grpc::Status::OK);

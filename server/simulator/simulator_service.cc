@@ -170,6 +170,7 @@ grpc::Status SimulatorServiceImpl::ListWorlds(grpc::ServerContext*, const v1::Li
     v1::WorldInfo* world = response->add_worlds();
     world->set_name(entry->name);
     world->set_description(entry->description);
+    convert::ToProtoList(entry->options, world->mutable_options());
   }
   return grpc::Status::OK;
 }

@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "absl/strings/match.h"
@@ -217,6 +218,32 @@ TEST(CliTest, ListingsAndUsagesNameWhatTheRegistriesHold) {
   }
   CliRun plan = Symbolizer("plan --help");
   EXPECT_THAT(plan.out, HasSubstr("--backend noisy|oracle|vlm"));
+  // Engines and worlds list the options their schemas declare, the same from this binary and
+  // over ListEngines / ListWorlds from running services.
+  absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
+      server::EmbeddedServices::Start(server::EmbeddedOptions());
+  ASSERT_TRUE(services.ok()) << services.status();
+  for (const auto& [local, remote, name, option] :
+       std::vector<std::tuple<std::string, std::string, std::string, std::string>>{
+           {"engines --format json", "engines --format json --planner " +
+                                         (*services)->planner_address(),
+            "bfws", "width"},
+           {"worlds --format json",
+            "worlds --format json --sim " + (*services)->simulator_address(), "bullet-blocks",
+            "camera"}}) {
+    CliRun here = Symbolizer(local);
+    CliRun there = Symbolizer(remote);
+    ASSERT_EQ(here.exit_code, 0) << here.err;
+    ASSERT_EQ(there.exit_code, 0) << there.err;
+    EXPECT_EQ(here.out, there.out);
+    nlohmann::json listed = nlohmann::json::parse(here.out, nullptr, false);
+    bool found = false;
+    for (const auto& e : listed) {
+      if (e.value("name", "") != name) continue;
+      for (const auto& o : e["options"]) found |= o.value("name", "") == option;
+    }
+    EXPECT_TRUE(found) << name << " lists no option " << option << ": " << here.out;
+  }
   CliRun bad = Symbolizer("providers --format xml");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("--format must be text or json, not 'xml'"));
