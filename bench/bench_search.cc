@@ -37,8 +37,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -75,7 +75,6 @@ struct Instance {
 // search (which polls `cancel`).
 using SuccessorSource = std::function<absl::StatusOr<std::unique_ptr<SuccessorGenerator>>(
     const TaskSpec&, const std::shared_ptr<const sim::WorldTask>&, const CancellationFlag*)>;
-
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -227,7 +226,6 @@ double CpuSeconds(clockid_t clock = CLOCK_THREAD_CPUTIME_ID) {
 }
 // The whole process: in remote mode the server's threads do the successor work.
 double ProcessCpuSeconds() { return CpuSeconds(CLOCK_PROCESS_CPUTIME_ID); }
-
 
 struct Flags {
   std::vector<std::string> engines;
@@ -531,8 +529,8 @@ int Main(int argc, char** argv) {
   sources["local"] =
       [batch](const TaskSpec&, const std::shared_ptr<const sim::WorldTask>& task,
               const CancellationFlag*) -> absl::StatusOr<std::unique_ptr<SuccessorGenerator>> {
-    return std::unique_ptr<SuccessorGenerator>(std::make_unique<sim::LocalSuccessorGenerator>(
-        task, Deadline::Infinite(), nullptr, batch));
+    return std::unique_ptr<SuccessorGenerator>(
+        std::make_unique<sim::LocalSuccessorGenerator>(task, Deadline::Infinite(), nullptr, batch));
   };
 #ifdef SYMBOLIZER_BENCH_REMOTE
   // A real simulator server on a loopback port of this process (the planner and grounder that

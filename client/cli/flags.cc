@@ -1,8 +1,7 @@
 #include "client/cli/flags.h"
 
-#include <cctype>
-
 #include <algorithm>
+#include <cctype>
 #include <iostream>
 #include <optional>
 
@@ -110,8 +109,7 @@ std::string WithFilePaths(std::string message, const std::string& domain_path,
 
 absl::StatusOr<std::vector<std::string>> ParseCommandFlags(int argc, char** argv, bool* help) {
   std::vector<std::string> args =
-      MergeRepeatedFlag(std::vector<std::string>(argv + std::min(argc, 1), argv + argc),
-                                "sim");
+      MergeRepeatedFlag(std::vector<std::string>(argv + std::min(argc, 1), argv + argc), "sim");
   std::vector<std::string> positional;
   *help = false;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -178,8 +176,8 @@ int ParseCommandOrExit(int argc, char** argv, absl::string_view command, absl::s
     error = absl::StrCat("unexpected argument '", positional->front(), "'");
   } else if (const std::string format = absl::GetFlag(FLAGS_format);
              std::find(formats.begin(), formats.end(), format) == formats.end()) {
-    error = absl::StrCat("--format must be ", absl::StrJoin(formats, " or "), ", not '", format,
-                         "'");
+    error =
+        absl::StrCat("--format must be ", absl::StrJoin(formats, " or "), ", not '", format, "'");
   }
   if (error.empty()) return -1;
   std::cerr << "symbolizer " << command << ": " << error << "\n" << usage;

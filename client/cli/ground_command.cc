@@ -150,13 +150,15 @@ namespace {
 
 std::string Usage() {
   return absl::StrCat(
-    "usage: symbolizer ground --domain FILE (--image FILE | --text FILE) [--instruction TEXT]\n"
-    "         --provider ", Alternatives(vlm::ProviderRegistry().Names()),
-    "\n         --base-url URL --model NAME\n"
-    "         [--examples DIR --num-examples K] [--format text|json] [--deadline SECONDS]\n"
-    "         [--temperature T --seed S --timeout SECONDS --max-tokens N --max-retries N]\n"
-    "         [--api-key-env VAR | --api-key-file FILE] [--cache-dir DIR --cache-mode record|replay]\n"
-    "The API key comes from the provider's variable by default (`symbolizer providers`).\n");
+      "usage: symbolizer ground --domain FILE (--image FILE | --text FILE) [--instruction TEXT]\n"
+      "         --provider ",
+      Alternatives(vlm::ProviderRegistry().Names()),
+      "\n         --base-url URL --model NAME\n"
+      "         [--examples DIR --num-examples K] [--format text|json] [--deadline SECONDS]\n"
+      "         [--temperature T --seed S --timeout SECONDS --max-tokens N --max-retries N]\n"
+      "         [--api-key-env VAR | --api-key-file FILE] [--cache-dir DIR --cache-mode "
+      "record|replay]\n"
+      "The API key comes from the provider's variable by default (`symbolizer providers`).\n");
 }
 
 }  // namespace

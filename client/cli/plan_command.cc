@@ -19,8 +19,8 @@
 #include "client/cli/plan_picture.h"
 #include "client/cli/progress.h"
 #include "client/planner_client.h"
-#include "core/grounding/grounder_factory.h"
 #include "client/simulator_client.h"
+#include "core/grounding/grounder_factory.h"
 #include "core/util/file_io.h"
 #include "core/util/status_macros.h"
 #include "nlohmann/json.hpp"
@@ -45,18 +45,19 @@ namespace {
 
 std::string Usage() {
   return absl::StrCat(
-    "usage: symbolizer plan --domain FILE --problem FILE [--engine NAME] [--planner ADDR]\n"
-    "                       [--format text|json] [--world NAME] [--goal TEXT]\n"
-    "                       [--max_expansions N] [--max_generated N] [--time_limit S]\n"
-    "                       [--engine_options k=v,...] [--backend ",
-    Alternatives(GrounderBackends().Names()), "]\n"
-    "                       [--quiet | --progress] [--progress_interval S]\n"
-    "                       [--picture_strip FILE.png [--strip_columns N] [--strip_gap PX]]\n"
-    "                       [--gif FILE.gif [--gif_delay_ms MS]] [--frame_width PX]\n"
-    "                       [--sim ADDR ... --grounder ADDR]  (without --planner)\n"
-    "Progress goes to stderr: one updating line on a terminal, a line every\n"
-    "--progress_interval seconds otherwise, every event with --progress, none with --quiet.\n"
-    "Engines and their options: `symbolizer engines`; worlds: `symbolizer worlds`.\n");
+      "usage: symbolizer plan --domain FILE --problem FILE [--engine NAME] [--planner ADDR]\n"
+      "                       [--format text|json] [--world NAME] [--goal TEXT]\n"
+      "                       [--max_expansions N] [--max_generated N] [--time_limit S]\n"
+      "                       [--engine_options k=v,...] [--backend ",
+      Alternatives(GrounderBackends().Names()),
+      "]\n"
+      "                       [--quiet | --progress] [--progress_interval S]\n"
+      "                       [--picture_strip FILE.png [--strip_columns N] [--strip_gap PX]]\n"
+      "                       [--gif FILE.gif [--gif_delay_ms MS]] [--frame_width PX]\n"
+      "                       [--sim ADDR ... --grounder ADDR]  (without --planner)\n"
+      "Progress goes to stderr: one updating line on a terminal, a line every\n"
+      "--progress_interval seconds otherwise, every event with --progress, none with --quiet.\n"
+      "Engines and their options: `symbolizer engines`; worlds: `symbolizer worlds`.\n");
 }
 
 struct Reply {

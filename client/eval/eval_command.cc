@@ -22,8 +22,8 @@
 #include "client/eval/runner.h"
 #include "client/eval/suites.h"
 #include "core/grounding/grounder_factory.h"
-#include "core/util/file_io.h"
 #include "core/grounding/vlm/provider.h"
+#include "core/util/file_io.h"
 #include "server/grounding/grounder_flags.h"
 #include "sim/simulator.h"
 
@@ -69,20 +69,25 @@ std::string Usage() {
       "usage: symbolizer eval prodg (--domain FILE --pairs FILE | --outputs DIR [--data DIR])\n"
       "                  [--protocol strict|vilain] [--format text|json] [--engine E]\n"
       "       symbolizer eval planning [--suite NAME[,NAME...]|dev] [--engine E]\n"
-      "                  [--grounding ", grounders, "] [--noise-rates 0,0.05,0.1] [--seed S]\n"
+      "                  [--grounding ",
+      grounders,
+      "] [--noise-rates 0,0.05,0.1] [--seed S]\n"
       "                  [--baseline symbolizer,vlm-plan,vlm-heuristic]\n"
       "                  [--out DIR] [--instances N] [--data DIR] [--format text|json]\n"
       "                  [--max_expansions N] [--time_limit S] [--engine_options k=v,...]\n"
-      "       symbolizer eval grounding [--data DIR] [--domains a,b] [--grounding ", grounders,
+      "       symbolizer eval grounding [--data DIR] [--domains a,b] [--grounding ",
+      grounders,
       "]\n"
       "                  [--noise_drop R --noise_spurious R --seed S] [--instances N]\n"
       "                  [--out DIR] [--format text|json]\n"
       "VLM (--grounding vlm, --baseline vlm-*): --provider ",
-      Alternatives(vlm::ProviderRegistry().Names()), "\n"
+      Alternatives(vlm::ProviderRegistry().Names()),
+      "\n"
       "       --base-url URL --model NAME [--examples DIR] [--num-examples K] [--temperature T]\n"
       "       [--vlm-seed S] [--timeout S] [--max-tokens N] [--max-retries N] [--api-key-env VAR]\n"
       "       [--api-key-file FILE] [--cache-dir DIR --cache-mode off|record|replay]\n"
-      "suites: dev (all), ", absl::StrJoin(eval::SuiteNames(), ", "), "\n");
+      "suites: dev (all), ",
+      absl::StrJoin(eval::SuiteNames(), ", "), "\n");
 }
 
 // User spelling -> registered flag name.

@@ -22,8 +22,8 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "client/eval/metrics.h"
-#include "core/successor/simulator_port.h"
 #include "core/search/search.h"
+#include "core/successor/simulator_port.h"
 #include "core/task/atom.h"
 #include "nlohmann/json.hpp"
 

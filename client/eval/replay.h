@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "core/successor/simulator_port.h"
 #include "core/search/search.h"
+#include "core/successor/simulator_port.h"
 #include "core/task/task.h"
 
 namespace symbolizer::eval {

@@ -14,8 +14,8 @@
 #include "client/eval/suites.h"
 #include "core/grounding/grounder.h"
 #include "core/grounding/grounder_config.h"
-#include "core/successor/simulator_port.h"
 #include "core/search/search.h"
+#include "core/successor/simulator_port.h"
 
 namespace symbolizer::eval {
 

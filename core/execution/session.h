@@ -24,8 +24,8 @@
 #include "absl/status/statusor.h"
 #include "core/grounding/grounder.h"
 #include "core/planner/planner.h"
-#include "core/successor/simulator_port.h"
 #include "core/search/search.h"
+#include "core/successor/simulator_port.h"
 
 namespace symbolizer::execution {
 

@@ -9,17 +9,24 @@ namespace symbolizer {
 const GrounderRegistry& GrounderBackends() {
   static const GrounderRegistry* const registry = [] {
     auto* r = new GrounderRegistry("grounding backend");
-    r->Add({"oracle", "exact ground truth of the simulator's state (offline, no model)", {},
+    r->Add({"oracle",
+            "exact ground truth of the simulator's state (offline, no model)",
+            {},
             [](const Options&, const GrounderConfig&) -> absl::StatusOr<std::unique_ptr<Grounder>> {
               return std::make_unique<OracleGrounder>();
             }});
-    r->Add({"noisy", "ground truth with seeded atom drops and spurious atoms (--noise_* flags)", {},
-            [](const Options&, const GrounderConfig& c) -> absl::StatusOr<std::unique_ptr<Grounder>> {
-              SYM_RETURN_IF_ERROR(OracleGrounder::Validate(c.noise));
-              return std::make_unique<OracleGrounder>(c.noise);
-            }});
-    r->Add({"vlm", "a vision-language model by structured output (--vlm_* flags; `symbolizer providers`)",
-            {}, [](const Options&, const GrounderConfig& c) { return MakeVlmGrounder(c.vlm); }});
+    r->Add(
+        {"noisy",
+         "ground truth with seeded atom drops and spurious atoms (--noise_* flags)",
+         {},
+         [](const Options&, const GrounderConfig& c) -> absl::StatusOr<std::unique_ptr<Grounder>> {
+           SYM_RETURN_IF_ERROR(OracleGrounder::Validate(c.noise));
+           return std::make_unique<OracleGrounder>(c.noise);
+         }});
+    r->Add({"vlm",
+            "a vision-language model by structured output (--vlm_* flags; `symbolizer providers`)",
+            {},
+            [](const Options&, const GrounderConfig& c) { return MakeVlmGrounder(c.vlm); }});
     return r;
   }();
   return *registry;

@@ -11,8 +11,8 @@
 
 #include "absl/status/statusor.h"
 #include "core/grounding/grounder.h"
-#include "core/successor/simulator_port.h"
 #include "core/search/search.h"
+#include "core/successor/simulator_port.h"
 
 namespace symbolizer {
 

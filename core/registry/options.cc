@@ -86,8 +86,13 @@ absl::Status ReadValue(const OptionSpec& spec, const std::string& text, double& 
 
 OptionSpec IntOption(std::string name, int64_t default_value, int64_t min, int64_t max,
                      std::string doc) {
-  return {std::move(name), Type::kInt, std::move(doc), absl::StrCat(default_value),
-          static_cast<double>(min), static_cast<double>(max), {}};
+  return {std::move(name),
+          Type::kInt,
+          std::move(doc),
+          absl::StrCat(default_value),
+          static_cast<double>(min),
+          static_cast<double>(max),
+          {}};
 }
 OptionSpec DoubleOption(std::string name, double default_value, double min, double max,
                         std::string doc) {
@@ -101,7 +106,7 @@ OptionSpec StringOption(std::string name, std::string default_value, std::string
 }
 OptionSpec ChoiceOption(std::string name, std::string default_value,
                         std::vector<std::string> choices, std::string doc) {
-  return {std::move(name), Type::kChoice, std::move(doc), std::move(default_value), 0, 0,
+  return {std::move(name),   Type::kChoice, std::move(doc), std::move(default_value), 0, 0,
           std::move(choices)};
 }
 OptionSpec ObjectOption(std::string name, std::string doc) {
@@ -132,8 +137,7 @@ absl::StatusOr<Options> Options::FromText(const OptionSchema& schema,
   Options out;
   for (const OptionSpec& spec : schema) {
     Value v{spec.type, spec.default_text};
-    if (!v.text.empty() && spec.type != Type::kString &&
-        !ReadValue(spec, v.text, v.number).ok()) {
+    if (!v.text.empty() && spec.type != Type::kString && !ReadValue(spec, v.text, v.number).ok()) {
       std::fprintf(stderr, "%s: default of option %s does not fit its type\n",
                    std::string(component).c_str(), spec.name.c_str());
       std::abort();
@@ -150,8 +154,8 @@ absl::StatusOr<Options> Options::FromText(const OptionSchema& schema,
           names.empty() ? std::string(" (it takes none)")
                         : absl::StrCat(" (options: ", absl::StrJoin(names, ", "), ")")));
     }
-    const OptionSpec& spec =
-        *std::find_if(schema.begin(), schema.end(), [&](const OptionSpec& s) { return s.name == name; });
+    const OptionSpec& spec = *std::find_if(schema.begin(), schema.end(),
+                                           [&](const OptionSpec& s) { return s.name == name; });
     Value& v = it->second;
     if (absl::Status s = ReadValue(spec, text, v.number); !s.ok()) {
       return absl::InvalidArgumentError(
@@ -170,8 +174,8 @@ absl::StatusOr<Options> Options::FromJson(const OptionSchema& schema, absl::stri
     nlohmann::json j = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
     if (!j.is_object()) {
       return absl::InvalidArgumentError(
-          absl::StrCat(component, ": options must be a JSON object, got '",
-                       json.substr(0, 80), json.size() > 80 ? "...'" : "'"));
+          absl::StrCat(component, ": options must be a JSON object, got '", json.substr(0, 80),
+                       json.size() > 80 ? "...'" : "'"));
     }
     for (const auto& [name, value] : j.items()) {
       // Strings as they are; numbers, bools and objects as JSON text (which the reader
@@ -186,8 +190,8 @@ const Options::Value& Options::Get(absl::string_view name, Type type) const {
   auto it = values_.find(name);
   const bool same_kind =
       it != values_.end() &&
-      (it->second.type == type ||
-       (type == Type::kString && (it->second.type == Type::kChoice || it->second.type == Type::kObject)));
+      (it->second.type == type || (type == Type::kString && (it->second.type == Type::kChoice ||
+                                                             it->second.type == Type::kObject)));
   if (!same_kind) {
     std::fprintf(stderr, "option %s read as %s: not in the component's schema\n",
                  std::string(name).c_str(), TypeName(type));

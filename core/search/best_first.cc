@@ -217,7 +217,8 @@ class BestFirst : public Engine {
 }  // namespace
 
 OptionSpec BoundOption() {
-  return WithoutDefault(IntOption("bound", 0, 0, kNoBound - 1, "only plans of at most this length"));
+  return WithoutDefault(
+      IntOption("bound", 0, 0, kNoBound - 1, "only plans of at most this length"));
 }
 
 OptionSpec BatchOption() {

@@ -228,8 +228,7 @@ void RegisterAnytimeEngine(Engines& engines) {
        "the default: a first plan with bfws, then weighted A* restarts (w = 5, 3, 2, 1) bounded "
        "by the best plan's length until the budget ends or one proves it optimal",
        {IntOption("width", 2, 1, 2, "novelty width of the first phase (bfws)"),
-        NoveltyMemoryOption(),
-        BatchOption(),
+        NoveltyMemoryOption(), BatchOption(),
         IntOption("improve_seconds", 10, 0, 1 << 30,
                   "improving time after the first plan, when the caller sets no time limit")},
        [](const Options& o, const EngineEnv& env) -> absl::StatusOr<std::unique_ptr<Engine>> {

@@ -1,7 +1,8 @@
 // The one successor interface every search engine uses: a batch of states in, their legal
 // actions and successor states out. The planner knows the world only through it (no action
-// model). Implementations: in-process (sim/world/local_successor_generator.h, straight to a compiled
-// world task) and remote (client/, the simulator service's Expand RPC, fanned out to replicas).
+// model). Implementations: in-process (sim/world/local_successor_generator.h, straight to a
+// compiled world task) and remote (client/, the simulator service's Expand RPC, fanned out to
+// replicas).
 #ifndef SYMBOLIZER_CORE_SUCCESSOR_SUCCESSOR_GENERATOR_H_
 #define SYMBOLIZER_CORE_SUCCESSOR_SUCCESSOR_GENERATOR_H_
 

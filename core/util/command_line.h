@@ -13,7 +13,8 @@ namespace symbolizer {
 
 // `args` with every occurrence of `--name VALUE` / `--name=VALUE` merged into one
 // `--name=V1,V2,...` (first position kept), so a repeatable flag can be an absl list flag.
-inline std::vector<std::string> MergeRepeatedFlag(std::vector<std::string> args, absl::string_view name) {
+inline std::vector<std::string> MergeRepeatedFlag(std::vector<std::string> args,
+                                                  absl::string_view name) {
   const std::string bare = absl::StrCat("--", name);
   const std::string with_eq = absl::StrCat(bare, "=");
   std::vector<std::string> values;

@@ -55,9 +55,8 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
   if (!security.auth_token_file.empty()) {
     absl::StatusOr<std::string> token = ReadNonEmptyFile(security.auth_token_file, "auth token");
     if (!token.ok()) return token.status();
-    credentials->SetAuthMetadataProcessor(
-        std::make_shared<BearerTokenProcessor>(std::string(absl::StripAsciiWhitespace(*token)),
-                                               metrics));
+    credentials->SetAuthMetadataProcessor(std::make_shared<BearerTokenProcessor>(
+        std::string(absl::StripAsciiWhitespace(*token)), metrics));
   }
   return credentials;
 }

@@ -10,8 +10,8 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "grpcpp/security/auth_metadata_processor.h"
-#include "server/common/metrics.h"
 #include "grpcpp/security/server_credentials.h"
+#include "server/common/metrics.h"
 
 namespace symbolizer::server {
 

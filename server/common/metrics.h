@@ -85,7 +85,7 @@ class SimulatorMetrics {
 class ExecutionMetrics {
  public:
   explicit ExecutionMetrics(Metrics& metrics);
-  prometheus::Gauge& active;                     // sessions open now
+  prometheus::Gauge& active;                       // sessions open now
   prometheus::Family<prometheus::Counter>& ended;  // by final status
   prometheus::Counter& divergences;
   prometheus::Counter& replans;

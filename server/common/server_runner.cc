@@ -143,5 +143,4 @@ int ServerRunner::WaitForShutdownSignalAndShutdown() {
   return signal_number;
 }
 
-
 }  // namespace symbolizer::server

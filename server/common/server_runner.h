@@ -109,7 +109,6 @@ class ServerRunner {
   std::atomic<bool> shut_down_{false};
 };
 
-
 }  // namespace symbolizer::server
 
 #endif  // SYMBOLIZER_SERVER_COMMON_SERVER_RUNNER_H_

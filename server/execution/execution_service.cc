@@ -26,7 +26,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-
 }  // namespace
 
 // One stream. A read, the handling of the message on a worker, and the write of
@@ -131,7 +130,7 @@ class ExecuteReactor final
   }
 
   void Count(const execution::SessionUpdate &update) {
-    ExecutionMetrics &metrics = service_.metrics_;
+    ExecutionMetrics& metrics = service_.metrics_;
     if (!update.divergence.empty()) metrics.divergences.Increment();
     if (update.replanned) metrics.replans.Increment();
   }
@@ -227,8 +226,8 @@ class ExecuteReactor final
   Clock::time_point idle_since_ ABSL_GUARDED_BY(mu_);
 };
 
-ExecutionServiceImpl::ExecutionServiceImpl(SimulatorPort &simulator, Grounder &grounder,
-                                           Metrics &metrics, ExecutionServiceOptions options)
+ExecutionServiceImpl::ExecutionServiceImpl(SimulatorPort& simulator, Grounder& grounder,
+                                           Metrics& metrics, ExecutionServiceOptions options)
     : simulator_(simulator),
       grounder_(grounder),
       metrics_(metrics),

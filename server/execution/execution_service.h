@@ -41,7 +41,7 @@ class ExecutionServiceImpl final : public v1::ExecutionService::CallbackService 
  public:
   // Borrows the simulator and grounder, which must outlive the service and be thread-safe, and
   // counts sessions and their plans in `metrics`.
-  ExecutionServiceImpl(SimulatorPort &simulator, Grounder &grounder, Metrics &metrics,
+  ExecutionServiceImpl(SimulatorPort& simulator, Grounder& grounder, Metrics& metrics,
                        ExecutionServiceOptions options = {});
   // Destroy only after the server has shut down (every call finished).
   ~ExecutionServiceImpl() override;

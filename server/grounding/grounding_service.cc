@@ -60,7 +60,8 @@ grpc::Status GroundingServiceImpl::GroundObjects(grpc::ServerContext* context,
   if (absl::Status ok = CheckObservation(request->observation()); !ok.ok()) return ToGrpcStatus(ok);
   absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
-  return Answer(metrics_, grounder_.GroundObjects(*vocabulary, convert::FromProto(request->observation()),
+  return Answer(metrics_,
+                grounder_.GroundObjects(*vocabulary, convert::FromProto(request->observation()),
                                         DeadlineFromContext(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.objects, response->mutable_objects());
@@ -75,7 +76,8 @@ grpc::Status GroundingServiceImpl::GroundPredicates(grpc::ServerContext* context
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
   absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
   if (!objects.ok()) return ToGrpcStatus(objects.status());
-  return Answer(metrics_, grounder_.GroundAtoms(*vocabulary, convert::FromProto(request->observation()),
+  return Answer(metrics_,
+                grounder_.GroundAtoms(*vocabulary, convert::FromProto(request->observation()),
                                       *objects, DeadlineFromContext(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.atoms, response->mutable_atoms());
@@ -88,7 +90,8 @@ grpc::Status GroundingServiceImpl::GroundState(grpc::ServerContext* context,
   if (absl::Status ok = CheckObservation(request->observation()); !ok.ok()) return ToGrpcStatus(ok);
   absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
-  return Answer(metrics_, grounder_.GroundState(*vocabulary, convert::FromProto(request->observation()),
+  return Answer(metrics_,
+                grounder_.GroundState(*vocabulary, convert::FromProto(request->observation()),
                                       DeadlineFromContext(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.objects, response->mutable_objects());
@@ -103,7 +106,8 @@ grpc::Status GroundingServiceImpl::GroundGoal(grpc::ServerContext* context,
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
   absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
   if (!objects.ok()) return ToGrpcStatus(objects.status());
-  return Answer(metrics_, grounder_.GroundGoal(*vocabulary, *objects, request->goal_text(),
+  return Answer(metrics_,
+                grounder_.GroundGoal(*vocabulary, *objects, request->goal_text(),
                                      convert::FromProto(request->observation()),
                                      DeadlineFromContext(*context)),
                 response, [response](const GroundedGoal& goal) {
@@ -121,10 +125,10 @@ grpc::Status GroundingServiceImpl::PredictSuccessor(grpc::ServerContext* context
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
   absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
   if (!objects.ok()) return ToGrpcStatus(objects.status());
-  return Answer(metrics_, grounder_.PredictSuccessor(*vocabulary, *objects,
-                                           convert::AtomsFromProto(request->atoms()),
-                                           convert::FromProto(request->action()),
-                                           DeadlineFromContext(*context)),
+  return Answer(metrics_,
+                grounder_.PredictSuccessor(
+                    *vocabulary, *objects, convert::AtomsFromProto(request->atoms()),
+                    convert::FromProto(request->action()), DeadlineFromContext(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.objects, response->mutable_objects());
                   convert::ToProtoList(state.atoms, response->mutable_atoms());

@@ -115,9 +115,8 @@ int main(int argc, char** argv) {
   watch.max_wait = absl::Seconds(std::max(0.0, absl::GetFlag(FLAGS_upstream_wait_seconds)));
   std::string last_problems = "?";  // only the watcher thread touches it
   server::UpstreamHealth upstreams(
-      watch, [&security](const std::string& address) {
-        return client::MakeChannel(address, *security);
-      },
+      watch,
+      [&security](const std::string& address) { return client::MakeChannel(address, *security); },
       [&runner, &last_problems](bool ready, const std::string& problems) {
         runner.SetServing(ready);
         if (problems == last_problems) return;

@@ -200,9 +200,8 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* 
   const bool queued = pool_.TrySubmit([this, reactor, request, response, deadline,
                                        id = RequestIdOf(*context)] {
     const client::RequestIdScope request_id(id);  // child calls carry this call's id
-    absl::StatusOr<PlanResult> result =
-        RunPlan(simulator_, grounder_, metrics_, await_upstreams_, *request, deadline,
-                &reactor->cancel(), nullptr);
+    absl::StatusOr<PlanResult> result = RunPlan(simulator_, grounder_, metrics_, await_upstreams_,
+                                                *request, deadline, &reactor->cancel(), nullptr);
     if (result.ok()) convert::ToProto(*result, response);
     reactor->Finish(ToGrpcStatus(result.status()));
   });

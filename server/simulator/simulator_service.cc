@@ -82,9 +82,8 @@ size_t ReplyBytes(const v1::ExpandResponse& response, size_t snapshot_bytes) {
 }
 
 absl::Status DoExpand(SimulatorMetrics& metrics, const sim::WorldTask& task,
-                      const v1::ExpandRequest& request,
-                      const SimulatorLimits& limits, const StopToken& stop,
-                      v1::ExpandResponse& response) {
+                      const v1::ExpandRequest& request, const SimulatorLimits& limits,
+                      const StopToken& stop, v1::ExpandResponse& response) {
   const TaskInfo& info = task.info();
   const size_t words = info.words_per_state();
   const uint32_t n = request.num_states();

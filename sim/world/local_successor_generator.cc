@@ -7,8 +7,7 @@
 namespace symbolizer::sim {
 
 LocalSuccessorGenerator::LocalSuccessorGenerator(std::shared_ptr<const WorldTask> task,
-                                                 Deadline deadline,
-                                                 const CancellationFlag* cancel,
+                                                 Deadline deadline, const CancellationFlag* cancel,
                                                  size_t preferred_batch)
     : task_(std::move(task)),
       deadline_(deadline),

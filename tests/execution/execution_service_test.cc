@@ -27,9 +27,9 @@
 #include "symbolizer/v1/execution.grpc.pb.h"
 #include "symbolizer/v1/grounding.grpc.pb.h"
 #include "symbolizer/v1/planner.grpc.pb.h"
+#include "tests/testing/embedded.h"
 #include "tests/testing/metrics.h"
 #include "tests/testing/test_files.h"
-#include "tests/testing/embedded.h"
 
 namespace symbolizer {
 namespace {
@@ -180,7 +180,6 @@ struct OpenSession {
 
 void Faithfully(uint32_t, const v1::Action &action, TrueWorld &world) { world.Execute(action); }
 
-
 // An execution service of the test's own (other limits), over the embedded
 // upstreams.
 class OwnExecutionServer {
@@ -200,7 +199,7 @@ class OwnExecutionServer {
   ~OwnExecutionServer() { runner_->Shutdown(); }
   v1::ExecutionService::Stub &stub() { return *stub_; }
   server::ExecutionServiceImpl &service() { return *service_; }
-  const server::Metrics &metrics() const { return runner_->metrics(); }
+  const server::Metrics& metrics() const { return runner_->metrics(); }
   // Waits until no session is open (sessions end asynchronously after the
   // call).
   bool Drained() {
@@ -264,8 +263,10 @@ TEST_F(ExecutionServiceTest, ReachesTheGoalWithoutDisturbance) {
 TEST_F(ExecutionServiceTest, SlippedGraspForcesAReplan) {
   const TaskSpec spec = Blocks("problem1.pddl");
   TrueWorld world(spec);
-  const double replans_before = testing::MetricValue(services_->metrics(), "symbolizer_execution_replans_total");
-  const double divergences_before = testing::MetricValue(services_->metrics(), "symbolizer_execution_divergences_total");
+  const double replans_before =
+      testing::MetricValue(services_->metrics(), "symbolizer_execution_replans_total");
+  const double divergences_before =
+      testing::MetricValue(services_->metrics(), "symbolizer_execution_divergences_total");
   SessionRun run = Execute(*PlannerStub(), Start(spec), world,
                            [](uint32_t step, const v1::Action &action, TrueWorld &w) {
                              w.Execute(action, /*slip=*/step == 0);
@@ -281,8 +282,10 @@ TEST_F(ExecutionServiceTest, SlippedGraspForcesAReplan) {
   EXPECT_EQ(run.last().status(), v1::SESSION_STATUS_GOAL_REACHED) << run.last().reason();
   EXPECT_EQ(run.last().replans(), 1);
   EXPECT_TRUE(world.GoalHolds());
-  EXPECT_GE(testing::MetricValue(services_->metrics(), "symbolizer_execution_replans_total"), replans_before + 1);
-  EXPECT_GE(testing::MetricValue(services_->metrics(), "symbolizer_execution_divergences_total"), divergences_before + 1);
+  EXPECT_GE(testing::MetricValue(services_->metrics(), "symbolizer_execution_replans_total"),
+            replans_before + 1);
+  EXPECT_GE(testing::MetricValue(services_->metrics(), "symbolizer_execution_divergences_total"),
+            divergences_before + 1);
 }
 
 TEST_F(ExecutionServiceTest, KnockedBlockInBulletBlocksIsReplannedAround) {
@@ -401,7 +404,8 @@ TEST_F(ExecutionServiceTest, StopEndsTheSessionAsCancelled) {
 
 TEST_F(ExecutionServiceTest, CancelledStreamLeavesNoSession) {
   OwnExecutionServer own(*services_, server::ExecutionServiceOptions());
-  const double active_before = testing::MetricValue(own.metrics(), "symbolizer_execution_sessions_active");
+  const double active_before =
+      testing::MetricValue(own.metrics(), "symbolizer_execution_sessions_active");
   OpenSession session(own.stub(), Start(Blocks("problem1.pddl")));
   EXPECT_EQ(own.service().active_sessions(), 1);
   session.context.TryCancel();
@@ -409,7 +413,8 @@ TEST_F(ExecutionServiceTest, CancelledStreamLeavesNoSession) {
   EXPECT_FALSE(session.stream->Read(&response));
   EXPECT_EQ(session.stream->Finish().error_code(), grpc::StatusCode::CANCELLED);
   EXPECT_TRUE(own.Drained());
-  EXPECT_EQ(testing::MetricValue(own.metrics(), "symbolizer_execution_sessions_active"), active_before);
+  EXPECT_EQ(testing::MetricValue(own.metrics(), "symbolizer_execution_sessions_active"),
+            active_before);
 }
 
 TEST_F(ExecutionServiceTest, IdleSessionIsReaped) {

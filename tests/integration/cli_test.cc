@@ -1,9 +1,8 @@
 // The `symbolizer` binary as a user runs it: `plan --format json` (embedded and against a
 // planner address), text output, exit codes 0 / 1 / 2, PDDL errors naming the real file,
 // progress lines on stderr, and plan pictures (PNG strip, animated GIF decoded by giflib).
-#include <sys/wait.h>
-
 #include <gif_lib.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -17,8 +16,8 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
-#include "gmock/gmock.h"
 #include "core/util/build_info.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "server/embedded/embedded_services.h"
@@ -225,9 +224,8 @@ TEST(CliTest, ListingsAndUsagesNameWhatTheRegistriesHold) {
   ASSERT_TRUE(services.ok()) << services.status();
   for (const auto& [local, remote, name, option] :
        std::vector<std::tuple<std::string, std::string, std::string, std::string>>{
-           {"engines --format json", "engines --format json --planner " +
-                                         (*services)->planner_address(),
-            "bfws", "width"},
+           {"engines --format json",
+            "engines --format json --planner " + (*services)->planner_address(), "bfws", "width"},
            {"worlds --format json",
             "worlds --format json --sim " + (*services)->simulator_address(), "bullet-blocks",
             "camera"}}) {

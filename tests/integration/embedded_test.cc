@@ -2,6 +2,8 @@
 // gRPC: remote Expand is byte-identical to in-process Expand, a plan through the in-process
 // simulator sends no Expand RPC and equals the plan through remote replicas, symbolic starts and
 // goal atoms plan, budgets end as outcomes, and engines are listed.
+#include "tests/testing/embedded.h"
+
 #include <algorithm>
 #include <string>
 
@@ -17,7 +19,6 @@
 #include "sim/simulator.h"
 #include "tests/testing/metrics.h"
 #include "tests/testing/test_files.h"
-#include "tests/testing/embedded.h"
 
 namespace symbolizer {
 namespace {

@@ -38,10 +38,10 @@ TEST(Options, DefaultsApplyAndGivenValuesAreTyped) {
 }
 
 TEST(Options, TextAndJsonAreOneDialect) {
-  absl::StatusOr<Options> json = Options::FromJson(
-      Schema(), R"({"width": 1, "scale": 0.25, "verbose": true, "ties": "high",
+  absl::StatusOr<Options> json =
+      Options::FromJson(Schema(), R"({"width": 1, "scale": 0.25, "verbose": true, "ties": "high",
                     "camera": {"eye": [1, 2, 3]}})",
-      "world w");
+                        "world w");
   ASSERT_TRUE(json.ok()) << json.status();
   EXPECT_EQ(json->Int("width"), 1);
   EXPECT_DOUBLE_EQ(json->Double("scale"), 0.25);
@@ -85,14 +85,16 @@ struct Widget {
 
 TEST(Registry, CreatesByNameSortedAndNamesTheKnownOnUnknown) {
   Registry<Widget, int> registry("widget");
-  registry.Add({"small", "a small one", {IntOption("size", 1, 1, 9, "how big")},
+  registry.Add({"small",
+                "a small one",
+                {IntOption("size", 1, 1, 9, "how big")},
                 [](const Options& o, int extra) -> absl::StatusOr<std::unique_ptr<Widget>> {
                   return std::make_unique<Widget>(Widget{static_cast<int>(o.Int("size")) + extra});
                 }});
-  registry.Add({"big", "a big one", {},
-                [](const Options&, int) -> absl::StatusOr<std::unique_ptr<Widget>> {
-                  return std::make_unique<Widget>(Widget{100});
-                }});
+  registry.Add(
+      {"big", "a big one", {}, [](const Options&, int) -> absl::StatusOr<std::unique_ptr<Widget>> {
+         return std::make_unique<Widget>(Widget{100});
+       }});
   EXPECT_EQ(registry.Names(), (std::vector<std::string>{"big", "small"}));
   absl::StatusOr<std::unique_ptr<Widget>> w = registry.Create("small", {{"size", "3"}}, 10);
   ASSERT_TRUE(w.ok()) << w.status();

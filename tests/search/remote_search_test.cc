@@ -12,8 +12,8 @@
 #include "server/embedded/embedded_services.h"
 #include "sim/generators/instance_generators.h"
 #include "sim/simulator.h"
-#include "tests/testing/test_files.h"
 #include "tests/testing/embedded.h"
+#include "tests/testing/test_files.h"
 
 namespace symbolizer {
 namespace {

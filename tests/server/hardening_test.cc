@@ -190,9 +190,8 @@ TEST_F(HardeningTest, InventedMethodNamesShareOneMetricLabel) {
   }
   size_t series = 0;
   bool unknown = false;
-  for (const prometheus::MetricFamily &family : metrics_->registry()->Collect()) {
-    if (family.name != "grpc_server_call_duration_seconds")
-      continue;
+  for (const prometheus::MetricFamily& family : metrics_->registry()->Collect()) {
+    if (family.name != "grpc_server_call_duration_seconds") continue;
     for (const prometheus::ClientMetric &metric : family.metric) {
       ++series;
       for (const prometheus::ClientMetric::Label &label : metric.label) {

@@ -195,9 +195,9 @@ TEST_F(ObservabilityTest, MetricsEndpointServesTheNamedSeries) {
   const std::string plan = R"(grpc_method="symbolizer.v1.PlannerService/Plan")";
   EXPECT_GE(SeriesValue(text, "grpc_server_call_started_total", {plan}), 2) << text;
   EXPECT_EQ(SeriesValue(text, "grpc_server_calls_in_flight", {plan}), 0);
-  EXPECT_GE(SeriesValue(text, "grpc_server_call_duration_seconds_count",
-                        {plan, R"(grpc_status="OK")"}),
-            1);
+  EXPECT_GE(
+      SeriesValue(text, "grpc_server_call_duration_seconds_count", {plan, R"(grpc_status="OK")"}),
+      1);
   EXPECT_GE(SeriesValue(text, "grpc_server_call_duration_seconds_count",
                         {plan, R"(grpc_status="INVALID_ARGUMENT")"}),
             1);
@@ -230,9 +230,9 @@ TEST_F(ObservabilityTest, MetricsEndpointServesTheNamedSeries) {
   EXPECT_EQ(SeriesValue(sim, "symbolizer_planner_plans_total"), -1);
 
   const std::string grounding = HttpGet(grounder_runner_->metrics_port(), "/metrics");
-  EXPECT_GE(SeriesValue(grounding, "grpc_server_call_duration_seconds_count",
-                        {R"(grpc_status="OK")"}),
-            1);
+  EXPECT_GE(
+      SeriesValue(grounding, "grpc_server_call_duration_seconds_count", {R"(grpc_status="OK")"}),
+      1);
   // Present from the start, so dashboards and alerts see them before the first VLM call.
   EXPECT_GE(SeriesValue(grounding, "symbolizer_grounder_vlm_calls_total"), 0);
   EXPECT_GE(SeriesValue(grounding, "symbolizer_grounder_cache_hits_total"), 0);

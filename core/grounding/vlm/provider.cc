@@ -384,39 +384,60 @@ const RegistryOf<ProviderEntry>& ProviderRegistry() {
   static const RegistryOf<ProviderEntry>* const registry = [] {
     auto* r = new RegistryOf<ProviderEntry>("VLM provider");
     auto openai_dialect = [](Dialect d) {
-      return [d](const Options&, const ProviderSettings& s)
-                 -> absl::StatusOr<std::unique_ptr<Provider>> {
+      return [d](const Options&,
+                 const ProviderSettings& s) -> absl::StatusOr<std::unique_ptr<Provider>> {
         return std::make_unique<OpenAiProvider>(s, d);
       };
     };
     auto gemini = [](bool openapi_only) {
-      return [openapi_only](const Options&, const ProviderSettings& s)
-                 -> absl::StatusOr<std::unique_ptr<Provider>> {
-        return std::make_unique<GeminiProvider>(s, openapi_only);
-      };
+      return
+          [openapi_only](const Options&,
+                         const ProviderSettings& s) -> absl::StatusOr<std::unique_ptr<Provider>> {
+            return std::make_unique<GeminiProvider>(s, openapi_only);
+          };
     };
-    r->Add({{"openai", "OpenAI Chat Completions, strict json_schema", {},
+    r->Add({{"openai",
+             "OpenAI Chat Completions, strict json_schema",
+             {},
              openai_dialect(Dialect::kOpenAiStrict)},
-            "OPENAI_API_KEY", "api.openai.com"});
-    r->Add({{"vllm", "vLLM's OpenAI-compatible server, guided decoding by json_schema", {},
+            "OPENAI_API_KEY",
+            "api.openai.com"});
+    r->Add({{"vllm",
+             "vLLM's OpenAI-compatible server, guided decoding by json_schema",
+             {},
              openai_dialect(Dialect::kVllm)},
-            "OPENAI_API_KEY", ""});
-    r->Add({{"llamacpp", "llama.cpp server, grammar from an inlined json_schema", {},
+            "OPENAI_API_KEY",
+            ""});
+    r->Add({{"llamacpp",
+             "llama.cpp server, grammar from an inlined json_schema",
+             {},
              openai_dialect(Dialect::kLlamaCpp)},
-            "OPENAI_API_KEY", ""});
-    r->Add({{"ollama", "Ollama's OpenAI-compatible endpoint, schema in response_format", {},
+            "OPENAI_API_KEY",
+            ""});
+    r->Add({{"ollama",
+             "Ollama's OpenAI-compatible endpoint, schema in response_format",
+             {},
              openai_dialect(Dialect::kOllama)},
-            "OPENAI_API_KEY", ""});
-    r->Add({{"mistral", "Mistral chat completions (random_seed, image_url as a string)", {},
+            "OPENAI_API_KEY",
+            ""});
+    r->Add({{"mistral",
+             "Mistral chat completions (random_seed, image_url as a string)",
+             {},
              openai_dialect(Dialect::kMistral)},
-            "MISTRAL_API_KEY", "api.mistral.ai"});
+            "MISTRAL_API_KEY",
+            "api.mistral.ai"});
     r->Add({{"gemini",
              "Gemini generateContent with responseJsonSchema, falling back to responseSchema",
-             {}, gemini(false)},
-            "GEMINI_API_KEY", "googleapis.com"});
-    r->Add({{"gemini-openapi", "Gemini generateContent with the OpenAPI responseSchema only", {},
+             {},
+             gemini(false)},
+            "GEMINI_API_KEY",
+            "googleapis.com"});
+    r->Add({{"gemini-openapi",
+             "Gemini generateContent with the OpenAPI responseSchema only",
+             {},
              gemini(true)},
-            "GEMINI_API_KEY", "googleapis.com"});
+            "GEMINI_API_KEY",
+            "googleapis.com"});
     return r;
   }();
   return *registry;
