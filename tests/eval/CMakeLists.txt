@@ -7,17 +7,15 @@ symbolizer_test(NAME eval_prodg_test SRCS prodg_score_test.cc
   DEPS sym_eval_harness LABELS unit eval)
 symbolizer_test(NAME eval_runner_test SRCS runner_test.cc
   DEPS sym_eval_harness LABELS unit eval)
-# The loopback VLM fake of tests/grounding (that folder is configured after this one).
-set(fake_vlm_src ${PROJECT_SOURCE_DIR}/tests/grounding/fake_vlm_server.cc)
 if(TARGET sym_vlm)
   # Grounding F1 and the Table 5 baselines over a real HTTP VLM fake.
-  symbolizer_test(NAME eval_grounding_test SRCS grounding_eval_test.cc ${fake_vlm_src}
-    DEPS sym_eval_harness Threads::Threads LABELS unit eval)
-  symbolizer_test(NAME eval_baselines_test SRCS baselines_test.cc ${fake_vlm_src}
-    DEPS sym_eval_harness Threads::Threads LABELS unit eval)
+  symbolizer_test(NAME eval_grounding_test SRCS grounding_eval_test.cc
+    DEPS sym_eval_harness sym_fake_vlm_server LABELS unit eval)
+  symbolizer_test(NAME eval_baselines_test SRCS baselines_test.cc
+    DEPS sym_eval_harness sym_fake_vlm_server LABELS unit eval)
 endif()
 if(TARGET symbolizer-eval)
-  symbolizer_test(NAME eval_command_test SRCS eval_command_test.cc ${fake_vlm_src}
-    DEPS sym_eval_harness Threads::Threads LABELS unit eval)
+  symbolizer_test(NAME eval_command_test SRCS eval_command_test.cc
+    DEPS sym_eval_harness sym_fake_vlm_server LABELS unit eval)
   add_dependencies(eval_command_test symbolizer-eval)
 endif()

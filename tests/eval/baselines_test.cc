@@ -20,7 +20,7 @@
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "sim/simulator.h"
-#include "tests/grounding/fake_vlm_server.h"
+#include "tests/testing/fake_vlm_server.h"
 
 namespace symbolizer::eval {
 namespace {

@@ -15,7 +15,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
-#include "tests/grounding/fake_vlm_server.h"
+#include "tests/testing/fake_vlm_server.h"
 
 namespace symbolizer::eval {
 namespace {

@@ -2,8 +2,6 @@
 if(NOT TARGET sym_vlm)
   return()
 endif()
-add_library(sym_fake_vlm_server STATIC fake_vlm_server.cc)
-target_link_libraries(sym_fake_vlm_server PUBLIC absl::strings absl::time Threads::Threads)
 
 symbolizer_test(NAME vlm_schema_test
   SRCS schema_test.cc reply_parser_test.cc image_test.cc

@@ -19,7 +19,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
-#include "tests/grounding/fake_vlm_server.h"
+#include "tests/testing/fake_vlm_server.h"
 #include "tests/grounding/grounding_test_util.h"
 
 #ifdef SYMBOLIZER_GROUND_COMMAND_LOGIC_ONLY

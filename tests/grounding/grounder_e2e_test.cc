@@ -21,7 +21,7 @@
 #include "core/grounding/vlm/vlm_grounder.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "tests/grounding/fake_vlm_server.h"
+#include "tests/testing/fake_vlm_server.h"
 #include "tests/grounding/grounding_test_util.h"
 
 namespace symbolizer {

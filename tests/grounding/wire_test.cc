@@ -20,7 +20,7 @@
 #include "core/grounding/vlm/vlm_client.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "tests/grounding/fake_vlm_server.h"
+#include "tests/testing/fake_vlm_server.h"
 #include "tests/grounding/grounding_test_util.h"
 
 namespace symbolizer::vlm {

@@ -1,6 +1,6 @@
 // The grounder's Prometheus counters fed by a real VLM backend: a grounding service with the
 // vlm backend talks to a loopback HTTP server speaking the OpenAI Chat Completions wire format
-// (tests/grounding/fake_vlm_server.h); after GroundObjects calls through gRPC, the VLM-call,
+// (tests/testing/fake_vlm_server.h); after GroundObjects calls through gRPC, the VLM-call,
 // token and cache-hit counters have grown by what the replies reported.
 #include <unistd.h>
 
@@ -18,7 +18,7 @@
 #include "server/common/metrics.h"
 #include "server/common/server_runner.h"
 #include "server/grounding/grounding_service.h"
-#include "tests/grounding/fake_vlm_server.h"
+#include "tests/testing/fake_vlm_server.h"
 #include "tests/grounding/grounding_test_util.h"
 #include "tests/testing/metrics.h"
 

@@ -1,4 +1,4 @@
-#include "tests/grounding/fake_vlm_server.h"
+#include "tests/testing/fake_vlm_server.h"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>

@@ -2,8 +2,8 @@
 // request and answers with whatever the test's handler returns (status, headers, body, delay), so
 // the libcurl transport, the providers' wire formats, retries and deadlines are exercised over
 // real sockets.
-#ifndef SYMBOLIZER_TESTS_GROUNDING_FAKE_VLM_SERVER_H_
-#define SYMBOLIZER_TESTS_GROUNDING_FAKE_VLM_SERVER_H_
+#ifndef SYMBOLIZER_TESTS_TESTING_FAKE_VLM_SERVER_H_
+#define SYMBOLIZER_TESTS_TESTING_FAKE_VLM_SERVER_H_
 
 #include <atomic>
 #include <condition_variable>
@@ -66,4 +66,4 @@ class FakeVlmServer {
 
 }  // namespace symbolizer::testing
 
-#endif  // SYMBOLIZER_TESTS_GROUNDING_FAKE_VLM_SERVER_H_
+#endif  // SYMBOLIZER_TESTS_TESTING_FAKE_VLM_SERVER_H_
