@@ -91,7 +91,7 @@ class RpcObserver final : public grpc::experimental::Interceptor {
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)) {
       // Recorded before the status leaves, so a client that has its reply sees it counted.
       grpc::Status status = methods->GetSendStatus();
-      if (IsUnparsedRequest(status) && MethodLabels(full_method_).first != "unknown") {
+      if (IsUnparsedRequest(status) && metric_method_ != "other") {
         status = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                               absl::StrCat("the request is not a valid ", full_method_,
                                            " message (malformed protobuf, or a string field that "
