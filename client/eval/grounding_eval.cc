@@ -280,6 +280,7 @@ absl::Status WriteGroundingReport(const std::string& out_dir, const GroundingEva
                                   const RunInfo& info) {
   nlohmann::json doc = GroundingEvalJson(result, info);
   doc["versions"] = Versions();
+  SYM_RETURN_IF_ERROR(MakeOutputFolder(out_dir));
   SYM_RETURN_IF_ERROR(WriteFile(out_dir + "/results.json", doc.dump(2) + "\n"));
   return WriteFile(out_dir + "/report.md", GroundingEvalMarkdown(result, info));
 }

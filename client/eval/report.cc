@@ -283,6 +283,7 @@ absl::Status WriteReport(const std::string& out_dir, const std::vector<InstanceR
                         {"versions", Versions()},
                         {"wall_seconds", info.wall_seconds},
                         {"results", rows}};
+  SYM_RETURN_IF_ERROR(MakeOutputFolder(out_dir));
   SYM_RETURN_IF_ERROR(WriteFile(out_dir + "/results.json", doc.dump(2) + "\n"));
   SYM_RETURN_IF_ERROR(WriteFile(
       out_dir + "/report.md", sweep ? SweepMarkdown(results, info) : PlanningMarkdown(results, info)));

@@ -76,15 +76,41 @@ inline absl::StatusOr<std::string> ReadNonEmptyFile(const std::string& path,
   return contents;
 }
 
-// Writes `bytes` to `path`, creating its folder; INVALID_ARGUMENT when that is not possible.
+// Writes `bytes` to `path`, replacing the file. The folder must exist: an output path with a
+// typo must not leave a tree of new folders behind (as root, anywhere). INVALID_ARGUMENT naming
+// the path and the missing folder.
 inline absl::Status WriteFile(const std::string& path, absl::string_view bytes) {
   const std::filesystem::path p(path);
   std::error_code ec;
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path(), ec);
+  if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec)) {
+    return absl::InvalidArgumentError(absl::StrCat("cannot write '", path, "': folder '",
+                                                   p.parent_path().string(), "' does not exist"));
+  }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   out.close();
-  if (ec || !out) return absl::InvalidArgumentError(absl::StrCat("cannot write '", path, "'"));
+  if (!out) return absl::InvalidArgumentError(absl::StrCat("cannot write '", path, "'"));
+  return absl::OkStatus();
+}
+
+// An output folder such as `--out DIR`: made when missing, as `mkdir` would (its parent must
+// exist), so a mistyped path fails instead of growing a tree.
+inline absl::Status MakeOutputFolder(const std::string& dir) {
+  const std::filesystem::path p(dir);
+  std::error_code ec;
+  if (std::filesystem::is_directory(p, ec)) return absl::OkStatus();
+  if (std::filesystem::exists(p, ec)) {
+    return absl::InvalidArgumentError(absl::StrCat("output folder '", dir, "' is a file"));
+  }
+  const std::filesystem::path parent = p.has_parent_path() ? p.parent_path() : ".";
+  if (!std::filesystem::is_directory(parent, ec)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "cannot make output folder '", dir, "': folder '", parent.string(), "' does not exist"));
+  }
+  if (!std::filesystem::create_directory(p, ec) && ec) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("cannot make output folder '", dir, "': ", ec.message()));
+  }
   return absl::OkStatus();
 }
 

@@ -46,6 +46,7 @@ const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data";
 TEST(EvalCommandTest, ProdgJsonHasTheIssueKeys) {
   const fs::path dir = fs::temp_directory_path() /
                        absl::StrCat("eval_command_test_", ::testing::UnitTest::GetInstance()->random_seed());
+  fs::create_directories(dir);
   const std::string truth = kData + "/prodg/hanoi/problems/problem2.pddl";
   ASSERT_TRUE(WriteFile((dir / "pairs.tsv").string(), absl::StrCat(truth, "\t", truth, "\n")).ok());
   ExecResult run = Exec(absl::StrCat("prodg --domain ", kData, "/prodg/hanoi/domain.pddl --pairs ",
@@ -93,6 +94,7 @@ TEST(EvalCommandTest, ProdgJsonHasTheIssueKeys) {
 TEST(EvalCommandTest, GroundingPrintsPerDomainF1AsJsonAndWritesTheReport) {
   const fs::path dir = fs::temp_directory_path() /
                        absl::StrCat("eval_grounding_cmd_", ::testing::UnitTest::GetInstance()->random_seed());
+  fs::create_directories(dir);
   ExecResult run = Exec(absl::StrCat("grounding --data ", kData, "/prodg --grounding oracle --format json --out ",
                                      (dir / "out").string()));
   ASSERT_EQ(run.code, 0) << run.out;

@@ -145,6 +145,17 @@ TEST(WorldsCliTest, TextWorldIntoAnImageFileIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+TEST(WorldsCliTest, AnOutputPathInAMissingFolderIsRefusedAndNoFolderIsMade) {
+  // Before: a mistyped --out silently made every missing folder on the way (at / as root).
+  const std::string missing = TempPath("no-such-folder");
+  CommandRun run = Symbolizer(absl::StrCat("render --world sprite-blocks --problem ", kData,
+                                           "pddlgym/blocks/problem1.pddl --out ", missing,
+                                           "/deeper/initial.png"));
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_THAT(run.err, HasSubstr("folder '" + missing + "/deeper' does not exist"));
+  EXPECT_FALSE(std::filesystem::exists(missing));
+}
+
 TEST(WorldsCliTest, HouseholdCompletedInitialStateAsPddl) {
   const std::string domain = kData + "viplan/household/domain.pddl";
   const std::string task = kData + "viplan/household/simple/cleaning_out_drawers_simple.pddl";
