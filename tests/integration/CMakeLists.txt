@@ -42,5 +42,5 @@ set_tests_properties(integration_dns_fleet_test PROPERTIES
   LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
 # Issue 14: bad files through the CLI, limit flags and SIGTERM of symbolizer-sim, a stalled replica.
 symbolizer_test(NAME integration_hardening_test SRCS hardening_test.cc
-  DEPS sym_client sym_proto_convert LABELS integration)
+  DEPS sym_client sym_proto_convert sym_simulator_service sym_worlds LABELS integration)
 add_dependencies(integration_hardening_test symbolizer-sim symbolizer_cli)

@@ -16,13 +16,17 @@
 #include "absl/strings/str_cat.h"
 #include "client/channel.h"
 #include "client/remote_simulator.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
 #include "proto/convert/convert.h"
+#include "server/common/server_runner.h"
+#include "server/simulator/simulator_service.h"
+#include "sim/simulator.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 #include "tests/integration/server_process.h"
 #include "tests/server/hardening_tasks.h"
+#include "tests/testing/metrics.h"
 #include "tests/testing/test_files.h"
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 
 namespace symbolizer {
 namespace {
@@ -160,6 +164,75 @@ TEST_F(HardeningSimTest, AStalledReplicaCostsOneAttemptTimeoutNotThePlan) {
   }
   EXPECT_LT(SecondsSince(start), 12.0);
   kill(stalled.pid(), SIGCONT);
+}
+
+// A real simulator service in this process, so its call counters can be read directly.
+class InProcessSimulator {
+ public:
+  InProcessSimulator() {
+    sim::RegisterBuiltinWorlds(registry_);
+    simulator_ = std::make_unique<sim::Simulator>(registry_);
+    runner_ = std::make_unique<server::ServerRunner>(server::ServerOptions{});
+    service_ = std::make_unique<server::SimulatorServiceImpl>(*simulator_, runner_->metrics());
+    runner_->AddService(service_.get(), server::kSimulatorServiceName);
+    status_ = runner_->Start();
+  }
+  const absl::Status& status() const { return status_; }
+  std::string address() const { return runner_->address(); }
+  double Calls(const std::string& method) const {
+    return testing::MetricValue(runner_->metrics(), "grpc_server_call_started_total",
+                                {{"grpc_method", "symbolizer.v1.SimulatorService/" + method}});
+  }
+
+ private:
+  sim::WorldRegistry registry_;
+  std::unique_ptr<sim::Simulator> simulator_;
+  std::unique_ptr<server::ServerRunner> runner_;
+  std::unique_ptr<server::SimulatorServiceImpl> service_;
+  absl::Status status_;
+};
+
+TEST_F(HardeningSimTest, FailOverNeverResendsACallWhoseDeadlinePassed) {
+  // Before: fail-over re-sent an expired Reset to the other replica, which then worked for
+  // minutes on a call nobody waited for. A call whose deadline passes on a stalled replica must
+  // end there, DEADLINE_EXCEEDED, without reaching the healthy one.
+  testing::ServerProcess stalled;
+  ASSERT_TRUE(stalled.Start(kBin + "/server/symbolizer-sim", {})) << stalled.log();
+  InProcessSimulator healthy;
+  ASSERT_TRUE(healthy.status().ok()) << healthy.status();
+  auto remote = client::RemoteSimulator::Connect({stalled.address(), healthy.address()}, {});
+  ASSERT_TRUE(remote.ok()) << remote.status();
+  const TaskSpec spec = testing::StackTask(3);
+  absl::StatusOr<ResetResult> reset;
+  for (int i = 0; i < 2; ++i) {  // round robin: both replicas compile the task
+    reset = (*remote)->Reset(spec, false, Deadline::In(absl::Seconds(30)));
+    ASSERT_TRUE(reset.ok()) << reset.status();
+  }
+  ASSERT_EQ(healthy.Calls("Reset"), 1);
+  // One Step on each replica first: the first Step a replica sees by task key misses and is
+  // sent again with the spec; later ones are a single call.
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(
+        (*remote)->Step(spec, reset->info.initial, 0, Deadline::In(absl::Seconds(30))).ok());
+  }
+  kill(stalled.pid(), SIGSTOP);
+  const double steps_before = healthy.Calls("Step");
+  int expired = 0;
+  for (int i = 0; i < 2; ++i) {  // round robin: one of the two starts on the stalled replica
+    const auto start = std::chrono::steady_clock::now();
+    // Shorter than the attempt timeout (5 s): the caller's deadline ends the first attempt.
+    absl::StatusOr<std::optional<State>> next =
+        (*remote)->Step(spec, reset->info.initial, 0, Deadline::In(absl::Milliseconds(800)));
+    if (!next.ok()) {
+      EXPECT_EQ(next.status().code(), absl::StatusCode::kDeadlineExceeded) << next.status();
+      EXPECT_LT(SecondsSince(start), 2.0);
+      ++expired;
+    }
+  }
+  kill(stalled.pid(), SIGCONT);
+  EXPECT_EQ(expired, 1);
+  // Only the call that started on the healthy replica reached it.
+  EXPECT_EQ(healthy.Calls("Step") - steps_before, 1);
 }
 
 } // namespace
