@@ -18,8 +18,8 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "core/image/image_codec.h"
 #include "core/util/rng.h"
-#include "sim/render/image.h"
 #include "sim/sprite/pddlgym_problems.h"
 #include "sim/sprite/sprite_renderers.h"
 #include "sim/world/world.h"
@@ -204,13 +204,13 @@ int main(int argc, char** argv) {
           TimePerCall(0.3, [&] { image = sprite::RenderBlocks(style, atoms, cv::Size(480, 480)); });
       size_t png1_bytes = 0, png3_bytes = 0, jpeg_bytes = 0;
       const double png1 = TimePerCall(0.3, [&] {
-        png1_bytes = render::EncodeImage(image, render::ImageFormat::kPng, {1, 92})->size();
+        png1_bytes = image::EncodeImage(image, image::ImageFormat::kPng, {1, 92})->size();
       });
       const double png3 = TimePerCall(0.3, [&] {
-        png3_bytes = render::EncodeImage(image, render::ImageFormat::kPng, {3, 92})->size();
+        png3_bytes = image::EncodeImage(image, image::ImageFormat::kPng, {3, 92})->size();
       });
       const double jpeg = TimePerCall(0.3, [&] {
-        jpeg_bytes = render::EncodeImage(image, render::ImageFormat::kJpeg, {1, 92})->size();
+        jpeg_bytes = image::EncodeImage(image, image::ImageFormat::kJpeg, {1, 92})->size();
       });
       std::printf(
           "\nsprite-blocks 480x480 (10 blocks): draw %.3f ms, PNG level 1 %.3f ms (%zu B), "

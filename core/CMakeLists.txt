@@ -9,7 +9,7 @@ endif()
 configure_file(util/build_info.h.in ${PROJECT_BINARY_DIR}/core/util/build_info.h @ONLY)
 target_link_libraries(sym_util INTERFACE absl::status absl::statusor absl::time absl::strings)
 
-foreach(module registry task pddl search grounding planner execution eval)
+foreach(module registry image task pddl search grounding planner execution eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

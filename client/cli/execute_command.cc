@@ -14,6 +14,7 @@
 #include "client/execution_client.h"
 #include "client/remote_simulator.h"
 #include "client/simulated_robot.h"
+#include "core/image/image_codec.h"
 #include "core/util/file_io.h"
 #include "core/util/status_macros.h"
 #include "opencv2/imgproc.hpp"
@@ -21,7 +22,6 @@
 #include "server/embedded/embedded_services.h"
 #include "server/grounding/grounder_flags.h"
 #include "sim/render/gif.h"
-#include "sim/render/image.h"
 
 ABSL_FLAG(std::string, disturbances, "",
           "execute: disturbance rates per step, e.g. slip=0.1,knock=0.05,noise=0.02");
@@ -93,7 +93,7 @@ class Film {
     if (!seen.has_image()) {
       return absl::InvalidArgumentError("--gif needs a world that renders images");
     }
-    SYM_ASSIGN_OR_RETURN(cv::Mat frame, sim::render::DecodeImage(seen.image));
+    SYM_ASSIGN_OR_RETURN(cv::Mat frame, image::DecodeImage(seen.image));
     if (replanned) {
       cv::rectangle(frame, cv::Rect(0, 0, frame.cols, frame.rows), cv::Scalar(0, 0, 255),
                     std::max(3, frame.cols / 40));

@@ -5,10 +5,10 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "core/image/image_codec.h"
 #include "core/util/file_io.h"
 #include "core/util/status_macros.h"
 #include "sim/render/gif.h"
-#include "sim/render/image.h"
 #include "sim/render/strip.h"
 
 namespace symbolizer::cli {
@@ -20,7 +20,7 @@ namespace render = ::symbolizer::sim::render;
 
 absl::Status CheckPlanPictureOptions(const PlanPictureOptions& options) {
   if (!options.strip_path.empty()) {
-    absl::StatusOr<render::ImageFormat> format = render::FormatForPath(options.strip_path);
+    absl::StatusOr<image::ImageFormat> format = image::FormatForPath(options.strip_path);
     if (!format.ok()) {
       return absl::InvalidArgumentError(absl::StrCat("--picture_strip: ", format.status().message()));
     }
@@ -75,7 +75,7 @@ absl::StatusOr<int> WritePlanPictures(client::SimulatorClient& simulator, const 
           "world '", spec.world,
           "' renders text, not images: pictures need an image world (e.g. sprite-blocks)"));
     }
-    SYM_ASSIGN_OR_RETURN(cv::Mat frame, render::DecodeImage(observation.image));
+    SYM_ASSIGN_OR_RETURN(cv::Mat frame, image::DecodeImage(observation.image));
     frames.push_back(std::move(frame));
   }
 
@@ -84,9 +84,9 @@ absl::StatusOr<int> WritePlanPictures(client::SimulatorClient& simulator, const 
     strip.columns = options.strip_columns;
     strip.gap = options.strip_gap;
     strip.background = cv::Scalar(200, 200, 200);  // grey tells white frames apart
-    SYM_ASSIGN_OR_RETURN(render::ImageFormat format, render::FormatForPath(options.strip_path));
+    SYM_ASSIGN_OR_RETURN(image::ImageFormat format, image::FormatForPath(options.strip_path));
     SYM_ASSIGN_OR_RETURN(const std::string bytes,
-                         render::EncodeImage(render::FrameStrip(frames, strip), format));
+                         image::EncodeImage(render::FrameStrip(frames, strip), format));
     SYM_RETURN_IF_ERROR(WriteFile(options.strip_path, bytes));
   }
   if (!options.gif_path.empty()) {

@@ -8,9 +8,10 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "core/image/image_codec.h"
 #include "core/util/file_io.h"
 #include "core/util/status_macros.h"
-#include "sim/render/image.h"
+#include "sim/render/strip.h"
 
 #ifndef SYMBOLIZER_RENDER_COMMAND_LOGIC_ONLY
 #include "absl/flags/flag.h"
@@ -114,10 +115,10 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
     observations.push_back(std::move(obs));
   }
   const bool image = observations.front().has_image();
-  render::ImageFormat format = render::ImageFormat::kPng;
+  image::ImageFormat format = image::ImageFormat::kPng;
   if (image) {
-    SYM_ASSIGN_OR_RETURN(format, render::FormatForPath(request.out_path));
-  } else if (render::FormatForPath(request.out_path).ok()) {
+    SYM_ASSIGN_OR_RETURN(format, image::FormatForPath(request.out_path));
+  } else if (image::FormatForPath(request.out_path).ok()) {
     // Text in a file named .png would be a file no image viewer opens.
     return absl::InvalidArgumentError(absl::StrCat(
         "world '", request.world, "' renders text, not images: write it to a .txt file, not ",
@@ -125,9 +126,9 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
   }
   // Observation bytes are PNG; re-encode only when the file asks for JPEG.
   auto bytes_for = [&](const Observation& obs) -> absl::StatusOr<std::string> {
-    if (format == render::ImageFormat::kPng && obs.mime_type == "image/png") return obs.image;
-    SYM_ASSIGN_OR_RETURN(cv::Mat m, render::DecodeImage(obs.image));
-    return render::EncodeImage(m, format);
+    if (format == image::ImageFormat::kPng && obs.mime_type == "image/png") return obs.image;
+    SYM_ASSIGN_OR_RETURN(cv::Mat m, image::DecodeImage(obs.image));
+    return image::EncodeImage(m, format);
   };
 
   std::vector<std::string> written;
@@ -148,7 +149,7 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
     if (image) {
       SYM_ASSIGN_OR_RETURN(const std::string bytes, bytes_for(observations[i]));
       SYM_RETURN_IF_ERROR(WriteFile(path, bytes));
-      SYM_ASSIGN_OR_RETURN(cv::Mat frame, render::DecodeImage(observations[i].image));
+      SYM_ASSIGN_OR_RETURN(cv::Mat frame, image::DecodeImage(observations[i].image));
       frames.push_back(std::move(frame));
     } else {
       SYM_RETURN_IF_ERROR(WriteFile(path, observations[i].text));
@@ -160,8 +161,10 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
   }
   if (image) {
     // A grey gap tells the frames apart on white backgrounds.
-    const cv::Mat strip_image = render::HorizontalStrip(frames, 8, cv::Scalar(200, 200, 200));
-    SYM_ASSIGN_OR_RETURN(const std::string strip, render::EncodeImage(strip_image, format));
+    render::StripOptions strip_options;
+    strip_options.background = cv::Scalar(200, 200, 200);
+    const cv::Mat strip_image = render::FrameStrip(frames, strip_options);
+    SYM_ASSIGN_OR_RETURN(const std::string strip, image::EncodeImage(strip_image, format));
     SYM_RETURN_IF_ERROR(WriteFile(request.out_path, strip));
   } else {
     SYM_RETURN_IF_ERROR(WriteFile(request.out_path, all_text));

@@ -19,7 +19,7 @@ add_library(sym_eval_harness
   grounding_eval.cc paper_tables.cc)
 target_link_libraries(sym_eval_harness PUBLIC sym_eval_data sym_planner sym_worlds sym_pddl sym_search
   sym_grounders sym_eval sym_task nlohmann_json::nlohmann_json absl::strings absl::str_format
-  opencv_core opencv_imgproc opencv_imgcodecs)
+  sym_image opencv_core opencv_imgproc)
 target_compile_definitions(sym_eval_harness PRIVATE
   SYMBOLIZER_VERSION="${PROJECT_VERSION}" SYMBOLIZER_GIT_COMMIT="${sym_eval_git}")
 # The VLM baselines (and VLM grounding in `eval grounding`) need the VLM backend.

@@ -5,8 +5,8 @@
 #include <limits>
 
 #include "absl/strings/str_format.h"
+#include "core/image/image_codec.h"
 #include "opencv2/core.hpp"
-#include "opencv2/imgcodecs.hpp"
 #include "opencv2/imgproc.hpp"
 
 namespace symbolizer::eval {
@@ -112,9 +112,7 @@ absl::StatusOr<std::string> DrawChartPng(const Chart& chart) {
     cv::putText(img, s.name, {lx + 32, legend_y + 5}, font, 0.45, ink, 1, cv::LINE_AA);
     legend_y += 22;
   }
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", img, png)) return absl::InternalError("PNG encoding failed");
-  return std::string(png.begin(), png.end());
+  return image::EncodeImage(img, image::ImageFormat::kPng, {6, 90});
 }
 
 }  // namespace symbolizer::eval

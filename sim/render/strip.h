@@ -1,6 +1,5 @@
 // Frames of a plan laid out as one picture: left to right, optionally wrapped into rows, with a
-// gap of background colour between and around them. HorizontalStrip (image.h) is the one-row
-// case of this.
+// gap of background colour between and around them.
 #ifndef SYMBOLIZER_SIM_RENDER_STRIP_H_
 #define SYMBOLIZER_SIM_RENDER_STRIP_H_
 

@@ -6,8 +6,9 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "core/image/image_codec.h"
+#include "core/util/status_macros.h"
 #include "opencv2/core.hpp"
-#include "opencv2/imgcodecs.hpp"
 #include "opencv2/imgproc.hpp"
 
 namespace symbolizer::sim::render3d {
@@ -314,24 +315,8 @@ absl::StatusOr<EncodedImage> Encode(const Image& image, absl::string_view format
       image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3) {
     return absl::InvalidArgumentError("image buffer does not match its size");
   }
-  std::string fmt = absl::AsciiStrToLower(format);
-  std::string ext;
-  EncodedImage out;
-  std::vector<int> params;
-  if (fmt.empty() || fmt == "png") {
-    ext = ".png";
-    out.mime_type = "image/png";
-    // No explicit level: OpenCV then picks its fastest settings (SUB filter, zlib level 1, RLE).
-    params = {};
-  } else if (fmt == "jpeg" || fmt == "jpg") {
-    ext = ".jpg";
-    out.mime_type = "image/jpeg";
-    params = {cv::IMWRITE_JPEG_QUALITY, 90};
-  } else {
-    return absl::InvalidArgumentError(
-        absl::StrCat("unknown image format '", format, "'; use \"png\" or \"jpeg\""));
-  }
-  // OpenCV wants BGR. Swapped by hand: cvtColor may fan out to OpenCV's thread pool.
+  SYM_ASSIGN_OR_RETURN(const image::ImageFormat encoding, image::ParseImageFormat(format));
+  // The codec wants BGR. Swapped by hand: cvtColor may fan out to OpenCV's thread pool.
   cv::Mat bgr(image.height, image.width, CV_8UC3);
   const uint8_t* src = image.rgb.data();
   uint8_t* dst = bgr.ptr<uint8_t>(0);
@@ -340,11 +325,9 @@ absl::StatusOr<EncodedImage> Encode(const Image& image, absl::string_view format
     dst[i + 1] = src[i + 1];
     dst[i + 2] = src[i];
   }
-  std::vector<uint8_t> buf;
-  if (!cv::imencode(ext, bgr, buf, params)) {
-    return absl::InternalError(absl::StrCat("OpenCV failed to encode ", ext));
-  }
-  out.bytes.assign(buf.begin(), buf.end());
+  EncodedImage out;
+  SYM_ASSIGN_OR_RETURN(out.bytes, image::EncodeImage(bgr, encoding, {1, 90}));
+  out.mime_type = std::string(image::MimeType(encoding));
   return out;
 }
 

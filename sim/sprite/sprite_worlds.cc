@@ -4,10 +4,10 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/image/image_codec.h"
 #include "core/util/status_macros.h"
 #include "sim/pddl/pddl_world.h"
 #include "sim/pddl/scene_rules.h"
-#include "sim/render/image.h"
 #include "sim/sprite/pddlgym_problems.h"
 #include "sim/sprite/sprite_renderers.h"
 
@@ -74,8 +74,7 @@ class SpriteTask final : public WrappedPddlTask {
 
   absl::StatusOr<Observation> Render(StateView state, const RenderOptions& options) const override {
     SYM_RETURN_IF_ERROR(pddl_->CheckState(state));
-    SYM_ASSIGN_OR_RETURN(const render::ImageFormat format,
-                         render::ParseImageFormat(options.format));
+    SYM_ASSIGN_OR_RETURN(const image::ImageFormat format, image::ParseImageFormat(options.format));
     if (options.width < 0 || options.height < 0 || options.width > 8192 || options.height > 8192) {
       return absl::InvalidArgumentError("render size must be between 0 and 8192 pixels");
     }
@@ -93,8 +92,8 @@ class SpriteTask final : public WrappedPddlTask {
                               cv::Size(sprite::kHanoiWidth, sprite::kHanoiHeight)));
     }
     Observation obs;
-    SYM_ASSIGN_OR_RETURN(obs.image, render::EncodeImage(image, format));
-    obs.mime_type = std::string(render::MimeType(format));
+    SYM_ASSIGN_OR_RETURN(obs.image, image::EncodeImage(image, format));
+    obs.mime_type = std::string(image::MimeType(format));
     obs.truth = std::move(truth);
     return obs;
   }

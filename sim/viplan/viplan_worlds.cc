@@ -5,9 +5,9 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/image/image_codec.h"
 #include "core/util/status_macros.h"
 #include "sim/pddl/pddl_world.h"
-#include "sim/render/image.h"
 #include "sim/viplan/household.h"
 #include "sim/viplan/viplan_data.h"
 #include "sim/viplan/viplan_render.h"
@@ -40,15 +40,14 @@ class ColumnsTask final : public WrappedPddlTask {
   absl::StatusOr<Observation> Render(StateView state, const RenderOptions& options) const override {
     SYM_RETURN_IF_ERROR(pddl_->CheckState(state));
     SYM_RETURN_IF_ERROR(CheckSize(options));
-    SYM_ASSIGN_OR_RETURN(const render::ImageFormat format,
-                         render::ParseImageFormat(options.format));
+    SYM_ASSIGN_OR_RETURN(const image::ImageFormat format, image::ParseImageFormat(options.format));
     Observation obs;
     obs.truth = Truth(state);
     const cv::Mat image = viplan::RenderColumns(
         style_, obs.truth->atoms,
         Resolve(options, cv::Size(viplan::kBlocksWidth, viplan::kBlocksHeight)));
-    SYM_ASSIGN_OR_RETURN(obs.image, render::EncodeImage(image, format));
-    obs.mime_type = std::string(render::MimeType(format));
+    SYM_ASSIGN_OR_RETURN(obs.image, image::EncodeImage(image, format));
+    obs.mime_type = std::string(image::MimeType(format));
     return obs;
   }
 

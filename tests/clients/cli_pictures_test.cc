@@ -9,10 +9,10 @@
 #include "client/cli/plan_picture.h"
 #include "client/cli/progress.h"
 #include "client/simulator_client.h"
+#include "core/image/image_codec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "server/embedded/embedded_services.h"
-#include "sim/render/image.h"
 #include "tests/testing/test_files.h"
 
 namespace symbolizer::cli {
@@ -113,7 +113,7 @@ TEST_F(PlanPicturesTest, OneFramePerStateAlongThePlan) {
       WritePlanPictures(*simulator_, spec_, Plan({pick, put}), options, Deadline::Infinite());
   ASSERT_TRUE(frames.ok()) << frames.status();
   EXPECT_EQ(*frames, 3);
-  absl::StatusOr<cv::Mat> strip = sim::render::DecodeImage(ReadTestFile(options.strip_path));
+  absl::StatusOr<cv::Mat> strip = image::DecodeImage(ReadTestFile(options.strip_path));
   ASSERT_TRUE(strip.ok()) << strip.status();
   EXPECT_EQ(strip->cols, 3 * 64);
   // Picking up and putting down again: the first and last frames are the same scene.

@@ -5,12 +5,12 @@ endif()
 
 symbolizer_test(NAME vlm_schema_test
   SRCS schema_test.cc reply_parser_test.cc image_test.cc
-  DEPS sym_vlm sym_pddl opencv_core opencv_imgcodecs
+  DEPS sym_vlm sym_pddl sym_image sym_render opencv_core
   LABELS unit grounding)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/wire_test.cc AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/grounder_e2e_test.cc)
   symbolizer_test(NAME vlm_wire_test
     SRCS wire_test.cc grounder_e2e_test.cc
-    DEPS sym_vlm sym_pddl sym_fake_vlm_server opencv_core opencv_imgcodecs
+    DEPS sym_vlm sym_pddl sym_fake_vlm_server opencv_core
     LABELS unit grounding)
 endif()
 symbolizer_test(NAME vlm_planning_test

@@ -1,33 +1,32 @@
-// Image preparation: MIME sniffing, resizing and re-encoding with OpenCV.
+// Image preparation: decoding, resizing and re-encoding for a VLM prompt.
 #include "core/grounding/vlm/image.h"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include <string>
 #include <vector>
 
+#include "core/image/image_codec.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "sim/render/gif.h"
 #include "tests/grounding/grounding_test_util.h"
 #include "tests/testing/test_files.h"
 
 namespace symbolizer::vlm {
 namespace {
 
-std::string Encode(const cv::Mat& m, const char* ext) {
-  std::vector<uchar> buf;
-  EXPECT_TRUE(cv::imencode(ext, m, buf));
-  return std::string(buf.begin(), buf.end());
-}
+using image::SniffMimeType;
+
+std::string EncodePng(const cv::Mat& m) { return *image::EncodeImage(m, image::ImageFormat::kPng); }
 
 TEST(ImageTest, ProdgJpegStaysJpegAtItsSize) {
   std::string raw = ReadTestFile(
       ::symbolizer::testing::ProdgDir("hanoi") + "/observations/problem1.jpg");
-  EXPECT_EQ(SniffImageMime(raw), "image/jpeg");
+  EXPECT_EQ(SniffMimeType(raw), "image/jpeg");
   auto prepared = PrepareImage(raw, 768);
   ASSERT_TRUE(prepared.ok()) << prepared.status();
   EXPECT_EQ(prepared->mime_type, "image/jpeg");
-  EXPECT_EQ(SniffImageMime(prepared->bytes), "image/jpeg");
+  EXPECT_EQ(SniffMimeType(prepared->bytes), "image/jpeg");
   EXPECT_EQ(prepared->width, 512);
   EXPECT_EQ(prepared->height, 512);
   EXPECT_EQ(prepared->bytes, raw);  // no resize needed: passed through, no second generation
@@ -40,24 +39,27 @@ TEST(ImageTest, ProdgJpegStaysJpegAtItsSize) {
 
 TEST(ImageTest, ResizesKeepingAspectAndPngStaysPng) {
   cv::Mat wide(200, 800, CV_8UC3, cv::Scalar(10, 200, 30));
-  auto prepared = PrepareImage(Encode(wide, ".png"), 400);
+  auto prepared = PrepareImage(EncodePng(wide), 400);
   ASSERT_TRUE(prepared.ok()) << prepared.status();
   EXPECT_EQ(prepared->mime_type, "image/png");
   EXPECT_EQ(prepared->width, 400);
   EXPECT_EQ(prepared->height, 100);
-  cv::Mat back = cv::imdecode(std::vector<uchar>(prepared->bytes.begin(), prepared->bytes.end()),
-                              cv::IMREAD_COLOR);
-  ASSERT_FALSE(back.empty());
+  cv::Mat back = *image::DecodeImage(prepared->bytes);
   EXPECT_EQ(back.cols, 400);
   EXPECT_EQ(back.at<cv::Vec3b>(50, 200), cv::Vec3b(10, 200, 30));
 }
 
-TEST(ImageTest, BmpBecomesPng) {
+TEST(ImageTest, GifBecomesPngAndBmpIsRefusedByName) {
   cv::Mat m(20, 30, CV_8UC3, cv::Scalar(1, 2, 3));
-  auto prepared = PrepareImage(Encode(m, ".bmp"), 0);
+  const std::string gif = *sim::render::EncodeGif({m});
+  auto prepared = PrepareImage(gif, 0);
   ASSERT_TRUE(prepared.ok()) << prepared.status();
   EXPECT_EQ(prepared->mime_type, "image/png");
-  EXPECT_EQ(SniffImageMime(prepared->bytes), "image/png");
+  EXPECT_EQ(SniffMimeType(prepared->bytes), "image/png");
+  auto bmp = PrepareImage(std::string("BM\x36\x00\x00\x00\x00\x00", 8), 0);
+  EXPECT_EQ(bmp.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(bmp.status().message(), ::testing::HasSubstr("image/bmp"));
+  EXPECT_THAT(bmp.status().message(), ::testing::HasSubstr("send PNG, JPEG, WebP or GIF"));
 }
 
 TEST(ImageTest, GarbageIsInvalidArgument) {

@@ -16,12 +16,12 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "core/image/image_codec.h"
 #include "core/util/build_info.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "server/embedded/embedded_services.h"
-#include "sim/render/image.h"
 #include "tests/testing/command.h"
 #include "tests/testing/test_files.h"
 
@@ -328,7 +328,7 @@ TEST(CliTest, PictureStripAndGifOfASpriteBlocksPlan) {
   ASSERT_GT(frames, 2);
   EXPECT_THAT(run.err, HasSubstr("wrote " + strip + " (" + std::to_string(frames) + " frames)"));
 
-  absl::StatusOr<cv::Mat> picture = sim::render::DecodeImage(ReadTestFile(strip));
+  absl::StatusOr<cv::Mat> picture = image::DecodeImage(ReadTestFile(strip));
   ASSERT_TRUE(picture.ok()) << picture.status();
   EXPECT_EQ(picture->cols, frames * 120);
   EXPECT_EQ(picture->rows, 120);  // sprite-blocks frames are square
@@ -349,7 +349,7 @@ TEST(CliTest, PictureStripAndGifOfASpriteBlocksPlan) {
                            "blocks/problem1.pddl --quiet --picture_strip " + strip +
                            " --strip_columns 2 --frame_width 120");
   ASSERT_EQ(rows.exit_code, 0) << rows.err;
-  picture = sim::render::DecodeImage(ReadTestFile(strip));
+  picture = image::DecodeImage(ReadTestFile(strip));
   ASSERT_TRUE(picture.ok()) << picture.status();
   const int row_count = (frames + 1) / 2;
   EXPECT_EQ(picture->cols, 2 * 120 + 3 * 8);

@@ -30,7 +30,7 @@ STD_STRING_VIEW = re.compile(r"\bstd::string_view\b")
 # most specific pattern names a file's layer (a folder, or a file-name pattern such as the
 # service mains). tests/ and bench/ sit above all of them and are not checked.
 LAYERS = [
-    ("util", ["core/util", "core/registry"]),
+    ("util", ["core/util", "core/registry", "core/image"]),
     ("task", ["core/task"]),
     ("ports and formats", ["core/successor", "core/pddl", "core/eval"]),
     ("search and grounding", ["core/search", "core/grounding"]),

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "core/image/image_codec.h"
 #include "gtest/gtest.h"
-#include "sim/render/image.h"
 #include "sim/render/strip.h"
 
 namespace symbolizer::sim::render {
@@ -218,15 +218,6 @@ TEST(StripTest, OneRowWithoutGapIsFramesTimesWidth) {
   options.columns = 10;
   EXPECT_EQ(FrameStrip(frames, options).size(), strip.size());
   EXPECT_TRUE(FrameStrip({}, options).empty());
-}
-
-TEST(StripTest, HorizontalStripIsTheOneRowStrip) {
-  std::vector<cv::Mat> frames = {cv::Mat(10, 10, CV_8UC3, cv::Scalar(5, 5, 5)),
-                                 cv::Mat(20, 12, CV_8UC3, cv::Scalar(7, 7, 7))};
-  const cv::Mat strip = HorizontalStrip(frames, 3, cv::Scalar(0, 0, 0));
-  // The first frame is scaled to 20 pixels tall (20 wide).
-  EXPECT_EQ(strip.cols, 3 + 20 + 3 + 12 + 3);
-  EXPECT_EQ(strip.rows, 20 + 6);
 }
 
 }  // namespace

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/image/image_codec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "sim/render/image.h"
 #include "sim/sprite/sprite_worlds.h"
 #include "tests/sim/world_test_util.h"
 #include "tests/testing/test_files.h"
@@ -45,7 +45,7 @@ TEST_F(RenderCommandTest, InitialStateImage) {
   auto written = RunRender(registry_, r);
   ASSERT_TRUE(written.ok()) << written.status();
   EXPECT_THAT(*written, testing::ElementsAre(r.out_path));
-  auto image = sim::render::DecodeImage(ReadTestFile(r.out_path));
+  auto image = image::DecodeImage(ReadTestFile(r.out_path));
   ASSERT_TRUE(image.ok());
   EXPECT_EQ(image->size(), cv::Size(480, 480));
   r.out_path = Path("init.jpg");
@@ -53,7 +53,7 @@ TEST_F(RenderCommandTest, InitialStateImage) {
   ASSERT_TRUE(RunRender(registry_, r).ok());
   const std::string jpeg = ReadTestFile(r.out_path);
   EXPECT_EQ(jpeg.substr(0, 2), std::string("\xff\xd8", 2));
-  EXPECT_EQ(sim::render::DecodeImage(jpeg)->size(), cv::Size(240, 240));
+  EXPECT_EQ(image::DecodeImage(jpeg)->size(), cv::Size(240, 240));
 }
 
 TEST_F(RenderCommandTest, PlanGivesOneImagePerStepAndAStrip) {
@@ -70,10 +70,10 @@ TEST_F(RenderCommandTest, PlanGivesOneImagePerStepAndAStrip) {
   EXPECT_EQ((*written)[0], Path("run_step000.png"));
   EXPECT_EQ((*written)[3], Path("run_step003.png"));
   for (size_t i = 0; i < 4; ++i) {
-    EXPECT_EQ(sim::render::DecodeImage(ReadTestFile((*written)[i]))->size(), cv::Size(600, 400));
+    EXPECT_EQ(image::DecodeImage(ReadTestFile((*written)[i]))->size(), cv::Size(600, 400));
   }
   EXPECT_NE(ReadTestFile((*written)[0]), ReadTestFile((*written)[1]));
-  auto strip = sim::render::DecodeImage(ReadTestFile(r.out_path));
+  auto strip = image::DecodeImage(ReadTestFile(r.out_path));
   ASSERT_TRUE(strip.ok());
   EXPECT_EQ(strip->cols, 4 * 600 + 5 * 8);
   EXPECT_EQ(strip->rows, 400 + 2 * 8);
@@ -111,13 +111,13 @@ TEST_F(RenderCommandTest, HanoiAndBlocksPlans) {
   r.out_path = Path("hanoi.png");
   auto written = RunRender(registry_, r);
   ASSERT_TRUE(written.ok()) << written.status();
-  EXPECT_EQ(sim::render::DecodeImage(ReadTestFile(r.out_path))->rows, 225 + 16);
+  EXPECT_EQ(image::DecodeImage(ReadTestFile(r.out_path))->rows, 225 + 16);
   r.world = "sprite-blocks";
   r.problem_path = SharedPath("data/pddlgym/blocks/problem3.pddl");
   r.plan_path = Write("blocks.txt", "");
   r.out_path = Path("blocks.png");
   ASSERT_TRUE(RunRender(registry_, r).ok());  // an empty plan renders the initial state only
-  EXPECT_EQ(sim::render::DecodeImage(ReadTestFile(r.out_path))->size(), cv::Size(480, 480));
+  EXPECT_EQ(image::DecodeImage(ReadTestFile(r.out_path))->size(), cv::Size(480, 480));
 }
 
 TEST_F(RenderCommandTest, TextWorldWritesDescriptions) {

@@ -1,5 +1,4 @@
 // Image utilities and the PDDLGym-style renderers, checked on real pixels and real encodings.
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
@@ -9,7 +8,7 @@
 #include "gtest/gtest.h"
 #include "sim/render/canvas.h"
 #include "sim/render/colors.h"
-#include "sim/render/image.h"
+#include "sim/render/strip.h"
 #include "sim/sprite/sprite_renderers.h"
 
 namespace symbolizer::sim {
@@ -28,62 +27,18 @@ cv::Vec3b Bgr(const cv::Scalar& s) {
   return cv::Vec3b(static_cast<uchar>(s[0]), static_cast<uchar>(s[1]), static_cast<uchar>(s[2]));
 }
 
-TEST(ImageTest, FormatsAndMimeTypes) {
-  EXPECT_EQ(*render::ParseImageFormat("PNG"), render::ImageFormat::kPng);
-  EXPECT_EQ(*render::ParseImageFormat(""), render::ImageFormat::kPng);
-  EXPECT_EQ(*render::ParseImageFormat("jpg"), render::ImageFormat::kJpeg);
-  EXPECT_EQ(render::ParseImageFormat("gif").status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(render::MimeType(render::ImageFormat::kPng), "image/png");
-  EXPECT_EQ(render::MimeType(render::ImageFormat::kJpeg), "image/jpeg");
-  EXPECT_EQ(*render::FormatForPath("a/b.JPEG"), render::ImageFormat::kJpeg);
-  EXPECT_FALSE(render::FormatForPath("a/b.bmp").ok());
-}
-
-TEST(ImageTest, EncodeDecodeRoundTripAndSignatures) {
-  cv::Mat m(40, 60, CV_8UC3, cv::Scalar(10, 200, 30));
-  m(cv::Rect(5, 5, 10, 10)).setTo(cv::Scalar(255, 0, 0));
-  auto png = render::EncodeImage(m, render::ImageFormat::kPng);
-  ASSERT_TRUE(png.ok()) << png.status();
-  EXPECT_EQ(png->substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  auto decoded = render::DecodeImage(*png);
-  ASSERT_TRUE(decoded.ok());
-  EXPECT_EQ(cv::norm(*decoded, m, cv::NORM_INF), 0);  // PNG is lossless
-  auto jpeg = render::EncodeImage(m, render::ImageFormat::kJpeg);
-  ASSERT_TRUE(jpeg.ok());
-  EXPECT_EQ(jpeg->substr(0, 3), std::string("\xff\xd8\xff", 3));
-  EXPECT_EQ(*render::EncodeImage(m, render::ImageFormat::kPng), *png);  // deterministic
-  EXPECT_FALSE(render::EncodeImage(cv::Mat(), render::ImageFormat::kPng).ok());
-  // Our PNG writer, checked by OpenCV's decoder: odd sizes, grey, noise, every zlib level.
-  cv::Mat noise(37, 53, CV_8UC3);
-  cv::randu(noise, 0, 256);
-  for (int level : {0, 1, 9}) {
-    auto bytes = render::EncodeImage(noise, render::ImageFormat::kPng, {level, 90});
-    ASSERT_TRUE(bytes.ok());
-    EXPECT_EQ(cv::norm(*render::DecodeImage(*bytes), noise, cv::NORM_INF), 0) << level;
-  }
-  cv::Mat grey(31, 17, CV_8UC1);
-  cv::randu(grey, 0, 256);
-  auto grey_png = render::EncodeImage(grey, render::ImageFormat::kPng);
-  ASSERT_TRUE(grey_png.ok());
-  cv::Mat grey_back =
-      cv::imdecode(std::vector<uchar>(grey_png->begin(), grey_png->end()), cv::IMREAD_UNCHANGED);
-  ASSERT_EQ(grey_back.type(), CV_8UC1);
-  EXPECT_EQ(cv::norm(grey_back, grey, cv::NORM_INF), 0);
-  EXPECT_FALSE(render::EncodeImage(cv::Mat(4, 4, CV_32FC3), render::ImageFormat::kPng).ok());
-  EXPECT_FALSE(render::DecodeImage("not an image").ok());
-  EXPECT_FALSE(render::DecodeImage("").ok());
-}
-
-TEST(ImageTest, HorizontalStripScalesToTallest) {
+TEST(ImageTest, OneRowStripScalesToTallest) {
   std::vector<cv::Mat> frames{cv::Mat(100, 50, CV_8UC3, cv::Scalar(0, 0, 255)),
                               cv::Mat(50, 50, CV_8UC3, cv::Scalar(0, 255, 0))};
-  cv::Mat strip = render::HorizontalStrip(frames, 4);
+  render::StripOptions options;
+  options.gap = 4;
+  cv::Mat strip = render::FrameStrip(frames, options);
   EXPECT_EQ(strip.rows, 100 + 8);
   EXPECT_EQ(strip.cols, 4 + 50 + 4 + 100 + 4);
   EXPECT_EQ(At(strip, 4 + 25, 50), cv::Vec3b(0, 0, 255));
   EXPECT_EQ(At(strip, 4 + 50 + 4 + 50, 50), cv::Vec3b(0, 255, 0));
   EXPECT_EQ(At(strip, 1, 1), cv::Vec3b(255, 255, 255));
-  EXPECT_TRUE(render::HorizontalStrip({}).empty());
+  EXPECT_TRUE(render::FrameStrip({}).empty());
 }
 
 TEST(ColorsTest, NamesAndPalettes) {

@@ -15,10 +15,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_replace.h"
+#include "core/image/image_codec.h"
 #include "core/util/rng.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "sim/render/image.h"
 #include "sim/world/world.h"
 
 namespace symbolizer::sim {
@@ -222,7 +222,7 @@ TEST_P(WorldConformanceTest, RenderIsDeterministicAndWellFormed) {
     }
     EXPECT_EQ(obs->mime_type, "image/png");
     EXPECT_EQ(obs->image.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-    auto image = render::DecodeImage(obs->image);
+    auto image = image::DecodeImage(obs->image);
     ASSERT_TRUE(image.ok());
     EXPECT_GE(image->cols, 64);
     EXPECT_GE(image->rows, 64);
@@ -231,10 +231,10 @@ TEST_P(WorldConformanceTest, RenderIsDeterministicAndWellFormed) {
     ASSERT_TRUE(sized.ok()) << sized.status();
     EXPECT_EQ(sized->mime_type, "image/jpeg");
     EXPECT_EQ(sized->image.substr(0, 3), std::string("\xff\xd8\xff", 3));
-    EXPECT_EQ(render::DecodeImage(sized->image)->size(), cv::Size(320, 240));
+    EXPECT_EQ(image::DecodeImage(sized->image)->size(), cv::Size(320, 240));
     auto wide = task_->Render(s.view(), RenderOptions{2 * image->cols, 0, "png"});
     ASSERT_TRUE(wide.ok());
-    auto wide_image = render::DecodeImage(wide->image);
+    auto wide_image = image::DecodeImage(wide->image);
     EXPECT_EQ(wide_image->cols, 2 * image->cols);
     EXPECT_EQ(task_->Render(s.view(), RenderOptions{0, 0, "gif"}).status().code(),
               absl::StatusCode::kInvalidArgument);

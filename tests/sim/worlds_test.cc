@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/image/image_codec.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "sim/render/image.h"
 #include "sim/sprite/pddlgym_problems.h"
 #include "sim/sprite/sprite_worlds.h"
 #include "sim/viplan/household.h"
@@ -60,7 +60,7 @@ cv::Mat Image(const WorldTask& task, const State& s, RenderOptions options = {})
   EXPECT_TRUE(obs.ok()) << obs.status();
   if (!obs.ok()) return cv::Mat();
   EXPECT_TRUE(obs->truth.has_value());
-  auto image = render::DecodeImage(obs->image);
+  auto image = image::DecodeImage(obs->image);
   EXPECT_TRUE(image.ok());
   return image.ok() ? *image : cv::Mat();
 }
@@ -161,7 +161,7 @@ TEST(SpriteWorldsTest, RenderOptionsAndRejections) {
   auto jpeg = task->Render(s.view(), RenderOptions{1260, 0, "jpeg"});
   ASSERT_TRUE(jpeg.ok());
   EXPECT_EQ(jpeg->mime_type, "image/jpeg");
-  EXPECT_EQ(render::DecodeImage(jpeg->image)->size(), cv::Size(1260, 450));
+  EXPECT_EQ(image::DecodeImage(jpeg->image)->size(), cv::Size(1260, 450));
   auto png = task->Render(s.view(), RenderOptions{});
   ASSERT_TRUE(png.ok());
   EXPECT_EQ(png->mime_type, "image/png");
@@ -174,7 +174,7 @@ TEST(SpriteWorldsTest, RenderOptionsAndRejections) {
   bad.bits.push_back(0);
   EXPECT_EQ(task->Render(bad.view(), {}).status().code(), absl::StatusCode::kInvalidArgument);
   // Discs coloured by name: the bottom (red, largest) disc on the left peg.
-  cv::Mat image = *render::DecodeImage(png->image);
+  cv::Mat image = *image::DecodeImage(png->image);
   const double sc = 140.625, off = (630 - 4.3 * sc) / 2;
   EXPECT_EQ(image.at<cv::Vec3b>(int(225 - (0.15 + 0.05) * sc), int(off + (0.7 - 0.4 + 0.05) * sc)),
             cv::Vec3b(0, 0, 255));

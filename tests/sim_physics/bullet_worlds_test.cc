@@ -8,8 +8,9 @@
 #include <thread>
 
 #include "absl/container/flat_hash_map.h"
+#include "core/image/image_codec.h"
+#include "core/util/file_io.h"
 #include "gtest/gtest.h"
-#include "opencv2/imgcodecs.hpp"
 #include "tests/testing/test_files.h"
 
 namespace symbolizer::sim::bullet {
@@ -347,8 +348,7 @@ TEST(BulletBlocksTest, RendersPngAndJpegWithGroundTruth) {
   ASSERT_TRUE(png->truth.has_value());
   EXPECT_EQ(png->truth->atoms, t->info().AtomsOf(s.view()));
   EXPECT_EQ(png->truth->goal, t->info().GoalAtoms());
-  std::vector<uint8_t> buf(png->image.begin(), png->image.end());
-  cv::Mat img = cv::imdecode(buf, cv::IMREAD_COLOR);
+  cv::Mat img = *image::DecodeImage(png->image);
   ASSERT_EQ(img.cols, 480);
   ASSERT_EQ(img.rows, 480);
   // The red block (named "red") is visible: some strongly red pixels.
@@ -360,12 +360,13 @@ TEST(BulletBlocksTest, RendersPngAndJpegWithGroundTruth) {
     }
   }
   EXPECT_GT(red, 100);
-  cv::imwrite(std::string(SYMBOLIZER_BINARY_DIR) + "/bullet_blocks_initial.png", img);
+  ASSERT_TRUE(
+      WriteFile(std::string(SYMBOLIZER_BINARY_DIR) + "/bullet_blocks_initial.png", png->image)
+          .ok());
   absl::StatusOr<Observation> jpg = t->Render(s.view(), RenderOptions{320, 240, "jpeg"});
   ASSERT_TRUE(jpg.ok());
   EXPECT_EQ(jpg->mime_type, "image/jpeg");
-  buf.assign(jpg->image.begin(), jpg->image.end());
-  img = cv::imdecode(buf, cv::IMREAD_COLOR);
+  img = *image::DecodeImage(jpg->image);
   EXPECT_EQ(img.cols, 320);
   EXPECT_EQ(img.rows, 240);
   // Same state, same bytes.
@@ -482,10 +483,9 @@ TEST(BulletHanoiTest, SolvesThreeDisksAndRenders) {
   EXPECT_TRUE(t->info().IsGoal(s.view()));
   absl::StatusOr<Observation> obs = t->Render(s.view(), RenderOptions{});
   ASSERT_TRUE(obs.ok());
-  std::vector<uint8_t> buf(obs->image.begin(), obs->image.end());
-  cv::Mat img = cv::imdecode(buf, cv::IMREAD_COLOR);
-  EXPECT_EQ(img.cols, 480);
-  cv::imwrite(std::string(SYMBOLIZER_BINARY_DIR) + "/bullet_hanoi_goal.png", img);
+  EXPECT_EQ(image::DecodeImage(obs->image)->cols, 480);
+  ASSERT_TRUE(
+      WriteFile(std::string(SYMBOLIZER_BINARY_DIR) + "/bullet_hanoi_goal.png", obs->image).ok());
 }
 
 }  // namespace

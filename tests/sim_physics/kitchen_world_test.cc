@@ -6,8 +6,9 @@
 #include <random>
 
 #include "absl/container/flat_hash_set.h"
+#include "core/image/image_codec.h"
+#include "core/util/file_io.h"
 #include "gtest/gtest.h"
-#include "opencv2/imgcodecs.hpp"
 
 namespace symbolizer::sim::kitchen {
 namespace {
@@ -111,10 +112,9 @@ TEST(KitchenWorldTest, RendersTheKitchen) {
   ASSERT_TRUE(obs.ok()) << obs.status();
   EXPECT_EQ(obs->mime_type, "image/png");
   ASSERT_TRUE(obs->truth.has_value());
-  std::vector<uint8_t> buf(obs->image.begin(), obs->image.end());
-  cv::Mat img = cv::imdecode(buf, cv::IMREAD_COLOR);
-  ASSERT_EQ(img.cols, 480);
-  cv::imwrite(std::string(SYMBOLIZER_BINARY_DIR) + "/kitchen_initial.png", img);
+  ASSERT_EQ(image::DecodeImage(obs->image)->cols, 480);
+  ASSERT_TRUE(
+      WriteFile(std::string(SYMBOLIZER_BINARY_DIR) + "/kitchen_initial.png", obs->image).ok());
   // After opening the braiser the lid hangs under the gripper: the picture changes.
   auto open = t->info().FindAction(GroundAction{"open", {"braiserlid", "braiser"}});
   ASSERT_TRUE(open.has_value());
@@ -123,8 +123,8 @@ TEST(KitchenWorldTest, RendersTheKitchen) {
   auto obs2 = t->Render((*next)->view(), RenderOptions{});
   ASSERT_TRUE(obs2.ok());
   EXPECT_NE(obs2->image, obs->image);
-  buf.assign(obs2->image.begin(), obs2->image.end());
-  cv::imwrite(std::string(SYMBOLIZER_BINARY_DIR) + "/kitchen_open.png", cv::imdecode(buf, cv::IMREAD_COLOR));
+  ASSERT_TRUE(
+      WriteFile(std::string(SYMBOLIZER_BINARY_DIR) + "/kitchen_open.png", obs2->image).ok());
 }
 
 }  // namespace

@@ -3,8 +3,8 @@
 
 #include <set>
 
+#include "core/image/image_codec.h"
 #include "gtest/gtest.h"
-#include "opencv2/imgcodecs.hpp"
 
 namespace symbolizer::sim::render3d {
 namespace {
@@ -138,9 +138,9 @@ TEST(Render3dTest, EncodesPngAndJpegThatDecodeBack) {
     absl::StatusOr<EncodedImage> enc = Encode(*img, fmt);
     ASSERT_TRUE(enc.ok()) << enc.status();
     EXPECT_EQ(enc->mime_type, std::string("image/") + fmt);
-    std::vector<uint8_t> buf(enc->bytes.begin(), enc->bytes.end());
-    cv::Mat back = cv::imdecode(buf, cv::IMREAD_COLOR);
-    ASSERT_FALSE(back.empty());
+    absl::StatusOr<cv::Mat> decoded = image::DecodeImage(enc->bytes);
+    ASSERT_TRUE(decoded.ok()) << decoded.status();
+    const cv::Mat& back = *decoded;
     EXPECT_EQ(back.cols, 80);
     EXPECT_EQ(back.rows, 60);
     cv::Vec3b px = back.at<cv::Vec3b>(30, 40);  // BGR
@@ -149,8 +149,7 @@ TEST(Render3dTest, EncodesPngAndJpegThatDecodeBack) {
   }
   // PNG is lossless: the same pixels come back.
   auto png = Encode(*img, "png");
-  std::vector<uint8_t> buf(png->bytes.begin(), png->bytes.end());
-  cv::Mat back = cv::imdecode(buf, cv::IMREAD_COLOR);
+  cv::Mat back = *image::DecodeImage(png->bytes);
   EXPECT_EQ(back.at<cv::Vec3b>(0, 0)[2], rs.background.r);
   EXPECT_EQ(Encode(*img, "gif").status().code(), absl::StatusCode::kInvalidArgument);
 }

@@ -7,4 +7,4 @@ add_library(sym_vlm
 target_link_libraries(sym_vlm PUBLIC
   sym_grounding sym_registry sym_task sym_pddl nlohmann_json::nlohmann_json
   absl::status absl::statusor absl::strings absl::time
-  PRIVATE CURL::libcurl OpenSSL::Crypto opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE CURL::libcurl OpenSSL::Crypto sym_image opencv_core opencv_imgproc)

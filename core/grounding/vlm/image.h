@@ -1,6 +1,6 @@
 // Image preparation for VLM prompts: decode (which also validates), shrink to a maximum side and
-// re-encode with OpenCV when needed, labelled with the MIME type of the bytes actually sent (the reference
-// labelled JPEG frames as PNG; REFERENCE.md §1.4).
+// re-encode (core/image) when needed, labelled with the MIME type of the bytes actually sent (the
+// reference labelled JPEG frames as PNG; REFERENCE.md §1.4).
 #ifndef SYMBOLIZER_CORE_GROUNDING_VLM_IMAGE_H_
 #define SYMBOLIZER_CORE_GROUNDING_VLM_IMAGE_H_
 
@@ -18,14 +18,11 @@ struct PreparedImage {
   int height = 0;
 };
 
-// The MIME type the magic bytes say ("image/jpeg", "image/png", "image/webp", "image/gif",
-// "image/bmp"), or empty.
-std::string SniffImageMime(absl::string_view bytes);
-
-// Decodes `bytes` (which validates them), downscales (area interpolation) so that neither side
-// exceeds `max_side` (0: keep the size), and re-encodes: JPEG stays JPEG (quality 90), everything
-// else becomes PNG. A JPEG or PNG that needs no resizing is passed through unchanged (no second
-// lossy generation). INVALID_ARGUMENT when the bytes are not a decodable image.
+// Decodes `bytes` (PNG, JPEG, WebP or GIF; which validates them), downscales (area interpolation)
+// so that neither side exceeds `max_side` (0: keep the size), and re-encodes: JPEG stays JPEG
+// (quality 90), everything else becomes PNG. A JPEG or PNG that needs no resizing is passed through
+// unchanged (no second lossy generation). INVALID_ARGUMENT when the bytes are not a decodable
+// image.
 absl::StatusOr<PreparedImage> PrepareImage(absl::string_view bytes, int max_side);
 
 }  // namespace symbolizer::vlm
