@@ -110,4 +110,13 @@ absl::StatusOr<GroundedState> GroundingClient::PredictSuccessor(const Vocabulary
   return out;
 }
 
+absl::StatusOr<GrounderDescription> GroundingClient::Describe(const Deadline& deadline) {
+  grpc::ClientContext context;
+  SetDeadline(context, deadline);
+  v1::DescribeGrounderResponse response;
+  SYM_RETURN_IF_ERROR(FromGrpcStatus(
+      stub_->Describe(&context, v1::DescribeGrounderRequest(), &response), "Describe"));
+  return convert::FromProto(response);
+}
+
 }  // namespace symbolizer::client

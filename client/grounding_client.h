@@ -9,6 +9,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/grounding/grounder.h"
+#include "core/grounding/grounder_config.h"
 #include "symbolizer/v1/grounding.grpc.pb.h"
 
 namespace symbolizer::client {
@@ -38,6 +39,8 @@ class GroundingClient {
                                                  const std::vector<Atom>& atoms,
                                                  const GroundAction& action,
                                                  const Deadline& deadline);
+  // What the service grounds with (its Describe).
+  absl::StatusOr<GrounderDescription> Describe(const Deadline& deadline);
 
  private:
   std::unique_ptr<v1::GroundingService::StubInterface> stub_;

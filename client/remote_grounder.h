@@ -47,6 +47,10 @@ class RemoteGrounder : public Grounder {
                                                  const Deadline& deadline) override {
     return client_.PredictSuccessor(vocabulary, objects, atoms, action, deadline);
   }
+  // What the grounding service grounds with (its Describe RPC).
+  absl::StatusOr<GrounderDescription> Describe(const Deadline& deadline) {
+    return client_.Describe(deadline);
+  }
 
  private:
   GroundingClient client_;

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "client/channel.h"
 #include "core/util/status_macros.h"
 #include "proto/convert/convert.h"
@@ -79,8 +80,16 @@ class RemoteSuccessorGenerator : public SuccessorGenerator {
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Create(
-    std::vector<std::shared_ptr<grpc::Channel>> channels, RemoteSimulatorOptions options) {
+    std::vector<std::shared_ptr<grpc::Channel>> channels, RemoteSimulatorOptions options,
+    std::vector<std::string> names) {
   if (channels.empty()) return absl::InvalidArgumentError("no simulator address given");
+  if (names.empty()) {
+    for (size_t i = 0; i < channels.size(); ++i) names.push_back(absl::StrCat("replica-", i));
+  }
+  if (names.size() != channels.size()) {
+    return absl::InvalidArgumentError(absl::StrCat(names.size(), " replica names for ",
+                                                   channels.size(), " channels"));
+  }
   std::vector<std::unique_ptr<SimulatorClient>> clients;
   for (auto& channel : channels) {
     if (channel == nullptr) return absl::InvalidArgumentError("null simulator channel");
@@ -89,7 +98,7 @@ absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Create(
   options.batch_size = std::max<size_t>(1, options.batch_size);
   options.max_in_flight = std::max<size_t>(1, options.max_in_flight);
   options.min_sub_batch = std::max<size_t>(1, options.min_sub_batch);
-  return std::make_unique<RemoteSimulator>(std::move(clients), options);
+  return std::make_unique<RemoteSimulator>(std::move(clients), options, std::move(names));
 }
 
 absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Connect(
@@ -99,13 +108,14 @@ absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Connect(
     if (a.empty()) return absl::InvalidArgumentError("empty simulator address");
     channels.push_back(MakeChannel(a, options.security));
   }
-  return Create(std::move(channels), options);
+  return Create(std::move(channels), options, addresses);
 }
 
 RemoteSimulator::RemoteSimulator(std::vector<std::unique_ptr<SimulatorClient>> clients,
-                                 RemoteSimulatorOptions options)
+                                 RemoteSimulatorOptions options, std::vector<std::string> names)
     : options_(options),
       clients_(std::move(clients)),
+      names_(std::move(names)),
       failed_until_(std::make_unique<std::atomic<int64_t>[]>(clients_.size())) {
   for (size_t i = 0; i < clients_.size(); ++i) failed_until_[i].store(0);
 }
@@ -129,6 +139,14 @@ void RemoteSimulator::MarkHealthy(size_t replica) {
   failed_until_[replica].store(0, std::memory_order_relaxed);
 }
 
+void RemoteSimulator::ObserveAttempt(size_t replica, absl::StatusCode code) const {
+  if (options_.observer != nullptr) options_.observer->OnAttempt(names_[replica], code);
+}
+
+void RemoteSimulator::ObserveFailover(size_t from, size_t to) const {
+  if (options_.observer != nullptr) options_.observer->OnFailover(names_[from], names_[to]);
+}
+
 Deadline RemoteSimulator::AttemptDeadline(const Deadline& deadline, absl::Duration timeout) {
   if (timeout == absl::InfiniteDuration()) return deadline;
   return deadline.Min(Deadline::In(timeout));
@@ -142,6 +160,7 @@ auto RemoteSimulator::WithFailover(const Deadline& deadline, absl::Duration time
     const Deadline attempt_deadline = AttemptDeadline(deadline, timeout);
     auto result = call(*clients_[replica], attempt_deadline);
     const absl::Status& status = StatusOf(result);
+    ObserveAttempt(replica, status.code());
     if (status.ok()) {
       MarkHealthy(replica);
       return result;
@@ -152,7 +171,9 @@ auto RemoteSimulator::WithFailover(const Deadline& deadline, absl::Duration time
       decltype(result) failed = AllFailed(attempt, status);
       return failed;
     }
+    const size_t failed = replica;
     replica = Pick(replica + 1);
+    ObserveFailover(failed, replica);
   }
 }
 
@@ -209,6 +230,23 @@ absl::StatusOr<Observation> RemoteSimulator::Render(const TaskSpec& spec, const 
                       [&](SimulatorClient& client, const Deadline& d) {
                         return client.Render(spec, state, RenderSettings{}, d);
                       });
+}
+
+absl::StatusOr<std::string> RemoteSimulator::BuiltinDomain(const std::string& world,
+                                                           const Deadline& deadline) {
+  SYM_ASSIGN_OR_RETURN(std::vector<WorldDescription> worlds,
+                       WithFailover(deadline, options_.attempt_timeout,
+                                    [](SimulatorClient& client, const Deadline& d) {
+                                      return client.ListWorlds(d);
+                                    }));
+  const std::string name = world.empty() ? "pddl" : world;
+  std::vector<std::string> names;
+  for (WorldDescription& w : worlds) {
+    if (w.name == name) return std::move(w.domain_pddl);
+    names.push_back(w.name);
+  }
+  return absl::NotFoundError(absl::StrCat("unknown world '", name, "'; known worlds: ",
+                                          absl::StrJoin(names, ", ")));
 }
 
 namespace {
@@ -276,6 +314,7 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task,
     SubBatch* sub = static_cast<SubBatch*>(tag);
     sub->in_flight = false;
     --in_flight;
+    ObserveAttempt(sub->replica, static_cast<absl::StatusCode>(sub->status.error_code()));
     return sub;
   };
   // Stops every RPC still running and waits for them to end (their tags point into `subs`).
@@ -312,7 +351,9 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task,
       // over several servers by itself).
       MarkFailed(sub->replica);
       if (++sub->failures > clients_.size()) return abandon(AllFailed(sub->failures, status));
+      const size_t failed = sub->replica;
       sub->replica = Pick(sub->replica + 1);
+      ObserveFailover(failed, sub->replica);
       launch(*sub);
     } else {
       return abandon(status);

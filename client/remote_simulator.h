@@ -14,6 +14,8 @@
 //  - Deadlines and cancellation: every attempt gets the caller's remaining deadline (capped by
 //    `attempt_timeout`); a search's CancellationFlag is polled while sub-batches are in flight,
 //    which are then cancelled, so a cancelled search stops within ~10 ms.
+//  - Observation: every attempt's outcome and every fail-over is reported, per replica, to the
+//    options' ReplicaObserver (the planner counts them in its metrics).
 // Replicas are stateless, so any of them can serve any call. Thread-safe.
 #ifndef SYMBOLIZER_CLIENT_REMOTE_SIMULATOR_H_
 #define SYMBOLIZER_CLIENT_REMOTE_SIMULATOR_H_
@@ -31,6 +33,21 @@
 #include "core/successor/simulator_port.h"
 
 namespace symbolizer::client {
+
+// Told what happens on each replica, named by its address as configured (a bounded set, fit for
+// a metric label). Called from the threads making the calls, so it must be thread-safe, and
+// cheap: it runs on the search's path.
+class ReplicaObserver {
+ public:
+  virtual ~ReplicaObserver() = default;
+  // One attempt (of Reset, Step, Render, ListWorlds or one Expand sub-batch) on `replica` ended
+  // with `code`: OK, FAILED_PRECONDITION when the replica asked for the task's spec, or the
+  // failure that made the call move on (or fail).
+  virtual void OnAttempt(const std::string& replica, absl::StatusCode code) = 0;
+  // A call that failed on `from` worth retrying elsewhere is retried on `to` (which is `from`
+  // again when every other replica is being passed over).
+  virtual void OnFailover(const std::string& from, const std::string& to) = 0;
+};
 
 struct RemoteSimulatorOptions {
   // States per Expand call that searches are asked to send (SuccessorGenerator::preferred_batch).
@@ -50,14 +67,18 @@ struct RemoteSimulatorOptions {
   size_t info_cache_capacity = 256;
   // How Connect's channels are secured (plaintext by default).
   ChannelSecurity security;
+  // Told about every attempt and fail-over; may be null. Must outlive the simulator.
+  ReplicaObserver* observer = nullptr;
 };
 
 class RemoteSimulator : public SimulatorPort {
  public:
-  // INVALID_ARGUMENT without channels.
+  // INVALID_ARGUMENT without channels. `names` name the replicas for the observer (default:
+  // "replica-0", "replica-1", ...).
   static absl::StatusOr<std::unique_ptr<RemoteSimulator>> Create(
-      std::vector<std::shared_ptr<grpc::Channel>> channels, RemoteSimulatorOptions options = {});
-  // One channel per address (HOST:PORT or a gRPC target URI).
+      std::vector<std::shared_ptr<grpc::Channel>> channels, RemoteSimulatorOptions options = {},
+      std::vector<std::string> names = {});
+  // One channel per address (HOST:PORT or a gRPC target URI), each replica named by it.
   static absl::StatusOr<std::unique_ptr<RemoteSimulator>> Connect(
       const std::vector<std::string>& addresses, RemoteSimulatorOptions options = {});
 
@@ -69,10 +90,14 @@ class RemoteSimulator : public SimulatorPort {
                                             ActionId action, const Deadline& deadline) override;
   absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
                                      const Deadline& deadline) override;
+  // From a replica's ListWorlds.
+  absl::StatusOr<std::string> BuiltinDomain(const std::string& world,
+                                            const Deadline& deadline) override;
 
-  // Prefer Create/Connect, which check the arguments. `clients` must not be empty.
+  // Prefer Create/Connect, which check the arguments. `clients` must not be empty, and `names`
+  // has one name per client.
   RemoteSimulator(std::vector<std::unique_ptr<SimulatorClient>> clients,
-                  RemoteSimulatorOptions options);
+                  RemoteSimulatorOptions options, std::vector<std::string> names);
 
   size_t num_replicas() const { return clients_.size(); }
   const RemoteSimulatorOptions& options() const { return options_; }
@@ -100,6 +125,9 @@ class RemoteSimulator : public SimulatorPort {
   size_t Pick(size_t preferred) const;
   void MarkFailed(size_t replica);
   void MarkHealthy(size_t replica);
+  // Tell the observer, if there is one.
+  void ObserveAttempt(size_t replica, absl::StatusCode code) const;
+  void ObserveFailover(size_t from, size_t to) const;
   // The caller's deadline capped by `timeout`.
   static Deadline AttemptDeadline(const Deadline& deadline, absl::Duration timeout);
   // Runs `call(client, attempt_deadline)` on one replica after another until it succeeds, fails
@@ -109,6 +137,7 @@ class RemoteSimulator : public SimulatorPort {
 
   RemoteSimulatorOptions options_;
   std::vector<std::unique_ptr<SimulatorClient>> clients_;
+  const std::vector<std::string> names_;  // one per client
   // Per replica: steady-clock nanoseconds until which it is passed over (0: healthy).
   std::unique_ptr<std::atomic<int64_t>[]> failed_until_;
   std::atomic<size_t> next_{0};

@@ -21,7 +21,8 @@ absl::StatusOr<std::vector<WorldDescription>> SimulatorClient::ListWorlds(
       FromGrpcStatus(stub_->ListWorlds(&context, v1::ListWorldsRequest(), &response), "ListWorlds"));
   std::vector<WorldDescription> out;
   for (const v1::WorldInfo& w : response.worlds()) {
-    out.push_back({w.name(), w.description(), convert::FromProtoList<OptionSpec>(w.options())});
+    out.push_back({w.name(), w.description(), convert::FromProtoList<OptionSpec>(w.options()),
+                   w.domain_pddl()});
   }
   return out;
 }

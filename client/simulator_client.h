@@ -22,6 +22,7 @@ struct WorldDescription {
   std::string name;
   std::string description;
   OptionSchema options;
+  std::string domain_pddl;  // the built-in domain; empty when the world has none
 };
 
 struct RenderSettings {

@@ -142,4 +142,9 @@ absl::StatusOr<Observation> Simulator::Render(const TaskSpec& spec, const State&
   return task->Render(state.view(), RenderOptions{});
 }
 
+absl::StatusOr<std::string> Simulator::BuiltinDomain(const std::string& world, const Deadline&) {
+  SYM_ASSIGN_OR_RETURN(const World* found, registry_.Find(world.empty() ? "pddl" : world));
+  return std::string(found->BuiltinDomain());
+}
+
 }  // namespace symbolizer::sim

@@ -46,6 +46,9 @@ class Simulator : public SimulatorPort {
   // INVALID_ARGUMENT for a state of the wrong size or an action outside the action space.
   absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
                                             ActionId action, const Deadline& deadline) override;
+  // From the registry.
+  absl::StatusOr<std::string> BuiltinDomain(const std::string& world,
+                                            const Deadline& deadline) override;
 
  private:
   class Cache;

@@ -37,6 +37,15 @@ struct GrounderConfig {
   VlmConfig vlm;                   // for "vlm"
 };
 
+// What a grounder uses, as the grounding service's Describe answers: never a key.
+struct GrounderDescription {
+  std::string backend;
+  std::string provider;  // "vlm": the wire format, resolved (see vlm::ResolveProviderName)
+  std::string model;     // "vlm"
+  std::string base_url;  // "vlm"
+  NoiseConfig noise;     // "noisy"
+};
+
 }  // namespace symbolizer
 
 #endif  // SYMBOLIZER_CORE_GROUNDING_GROUNDER_CONFIG_H_

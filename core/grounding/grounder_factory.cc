@@ -1,6 +1,7 @@
 #include "core/grounding/grounder_factory.h"
 
 #include "core/grounding/oracle_grounder.h"
+#include "core/grounding/vlm/provider.h"
 #include "core/grounding/vlm/vlm_grounder.h"
 #include "core/util/status_macros.h"
 
@@ -34,6 +35,19 @@ const GrounderRegistry& GrounderBackends() {
 
 absl::StatusOr<std::unique_ptr<Grounder>> MakeGrounder(const GrounderConfig& config) {
   return GrounderBackends().Create(config.backend, {}, config);
+}
+
+absl::StatusOr<GrounderDescription> DescribeGrounder(const GrounderConfig& config) {
+  SYM_RETURN_IF_ERROR(GrounderBackends().Get(config.backend).status());
+  GrounderDescription out;
+  out.backend = config.backend;
+  if (config.backend == "noisy") out.noise = config.noise;
+  if (config.backend == "vlm") {
+    SYM_ASSIGN_OR_RETURN(out.provider, vlm::ResolveProviderName(config.vlm));
+    out.model = config.vlm.model;
+    out.base_url = config.vlm.base_url;
+  }
+  return out;
 }
 
 }  // namespace symbolizer

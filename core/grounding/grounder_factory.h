@@ -20,6 +20,10 @@ const GrounderRegistry& GrounderBackends();
 // The backend config.backend names. INVALID_ARGUMENT for an unknown backend or bad settings.
 absl::StatusOr<std::unique_ptr<Grounder>> MakeGrounder(const GrounderConfig& config);
 
+// What the grounder MakeGrounder(config) builds uses: the fields of its backend only.
+// INVALID_ARGUMENT where MakeGrounder would refuse the provider.
+absl::StatusOr<GrounderDescription> DescribeGrounder(const GrounderConfig& config);
+
 }  // namespace symbolizer
 
 #endif  // SYMBOLIZER_CORE_GROUNDING_GROUNDER_FACTORY_H_

@@ -128,7 +128,8 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
                     request.world_options_json};
 
   // a. The vocabulary: parsed from the domain, or (for worlds with a built-in domain) taken
-  // from the simulator's compiled problem.
+  // from the simulator's compiled problem, or, without a problem, from the built-in domain the
+  // simulator publishes.
   std::optional<pddl::Domain> domain;
   Vocabulary vocabulary;
   std::optional<ResetResult> reset;  // of the original problem, when one was needed
@@ -142,9 +143,14 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
     vocabulary = r.info.vocabulary;
     reset = std::move(r);
   } else {
-    return absl::InvalidArgumentError(
-        "domain_pddl is required unless the start is a problem_pddl for a world with a "
-        "built-in domain");
+    SYM_ASSIGN_OR_RETURN(std::string builtin, simulator_.BuiltinDomain(request.world, deadline));
+    if (builtin.empty()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "domain_pddl is required: world '", request.world,
+          "' has no built-in domain (ListWorlds shows which worlds have one)"));
+    }
+    SYM_ASSIGN_OR_RETURN(pddl::Domain parsed, pddl::ParseDomain(builtin, "built-in domain"));
+    vocabulary = parsed.vocabulary();
   }
 
   // b. The start.

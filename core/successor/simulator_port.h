@@ -39,6 +39,10 @@ class SimulatorPort {
                                                     ActionId action, const Deadline& deadline) = 0;
   virtual absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
                                              const Deadline& deadline) = 0;
+  // The domain `world` compiles when a spec's domain is empty (see ListWorlds); "" when it has
+  // none. NOT_FOUND for an unknown world.
+  virtual absl::StatusOr<std::string> BuiltinDomain(const std::string& world,
+                                                    const Deadline& deadline) = 0;
 };
 
 }  // namespace symbolizer

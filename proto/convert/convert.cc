@@ -474,6 +474,21 @@ GroundingUsage FromProto(const v1::GroundingUsage& in) {
                         in.completion_tokens()};
 }
 
+void ToProto(const GrounderDescription& in, v1::DescribeGrounderResponse* out) {
+  out->set_backend(in.backend);
+  out->set_provider(in.provider);
+  out->set_model(in.model);
+  out->set_base_url(in.base_url);
+  out->set_drop_atom_rate(in.noise.drop_atom_rate);
+  out->set_spurious_atom_rate(in.noise.spurious_atom_rate);
+  out->set_noise_seed(in.noise.seed);
+}
+GrounderDescription FromProto(const v1::DescribeGrounderResponse& in) {
+  return GrounderDescription{in.backend(), in.provider(), in.model(), in.base_url(),
+                             NoiseConfig{in.drop_atom_rate(), in.spurious_atom_rate(),
+                                         in.noise_seed()}};
+}
+
 void ToProto(const PlanRequest& in, const Budget& budget, v1::PlanRequest* out) {
   out->set_world(in.world);
   out->set_world_options_json(in.world_options_json);

@@ -12,6 +12,7 @@
 #include "absl/strings/string_view.h"
 #include "absl/types/span.h"
 #include "core/grounding/grounder.h"
+#include "core/grounding/grounder_config.h"
 #include "core/planner/planner.h"
 #include "core/registry/options.h"
 #include "core/search/search.h"
@@ -22,6 +23,7 @@
 #include "core/task/task.h"
 #include "core/task/vocabulary.h"
 #include "symbolizer/v1/common.pb.h"
+#include "symbolizer/v1/grounding.pb.h"
 #include "symbolizer/v1/planner.pb.h"
 #include "symbolizer/v1/simulator.pb.h"
 
@@ -119,6 +121,8 @@ void ToProto(const SearchProgress& in, v1::PlanProgress* out);
 SearchProgress FromProto(const v1::PlanProgress& in);
 void ToProto(const GroundingUsage& in, v1::GroundingUsage* out);
 GroundingUsage FromProto(const v1::GroundingUsage& in);
+void ToProto(const GrounderDescription& in, v1::DescribeGrounderResponse* out);
+GrounderDescription FromProto(const v1::DescribeGrounderResponse& in);
 
 // --- Planning. ---
 // The request's budget is not part of core's PlanRequest (it goes into SearchControl).

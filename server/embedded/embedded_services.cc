@@ -42,10 +42,14 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
   }
 
   Grounder* grounder = nullptr;
+  GrounderDescriber describe;  // for the planner's proxy of the grounding service
   s->grounder_address_ = options.grounder_address;
   if (s->grounder_address_.empty()) {
     SYM_ASSIGN_OR_RETURN(s->grounder_, MakeGrounder(options.grounder));
-    s->grounder_service_ = std::make_unique<GroundingServiceImpl>(*s->grounder_, *s->metrics_);
+    SYM_ASSIGN_OR_RETURN(GrounderDescription description, DescribeGrounder(options.grounder));
+    describe = DescribedAs(std::move(description));
+    s->grounder_service_ =
+        std::make_unique<GroundingServiceImpl>(*s->grounder_, *s->metrics_, describe);
     s->grounder_runner_ = std::make_unique<ServerRunner>(server_options);
     s->grounder_runner_->AddService(s->grounder_service_.get(), kGroundingServiceName);
     SYM_RETURN_IF_ERROR(s->grounder_runner_->Start());
@@ -55,13 +59,16 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
     s->remote_grounder_ =
         std::make_unique<client::RemoteGrounder>(client::MakeChannel(s->grounder_address_));
     grounder = s->remote_grounder_.get();
+    describe = [remote = s->remote_grounder_.get()](const Deadline& d) {
+      return remote->Describe(d);
+    };
   }
 
   s->planner_service_ =
       std::make_unique<PlannerServiceImpl>(*simulator, *grounder, *s->metrics_, options.planner);
   s->execution_service_ = std::make_unique<ExecutionServiceImpl>(*simulator, *grounder,
                                                                  *s->metrics_, options.execution);
-  s->grounding_proxy_ = std::make_unique<GroundingServiceImpl>(*grounder, *s->metrics_);
+  s->grounding_proxy_ = std::make_unique<GroundingServiceImpl>(*grounder, *s->metrics_, describe);
   s->planner_runner_ = std::make_unique<ServerRunner>(server_options);
   s->planner_runner_->AddService(s->planner_service_.get(), kPlannerServiceName);
   s->planner_runner_->AddService(s->execution_service_.get(), kExecutionServiceName);

@@ -21,15 +21,18 @@ int main(int argc, char** argv) {
                                             absl::StrJoin(GrounderBackends().Names(), "|"),
                                             "]: the grounding service"));
   absl::ParseCommandLine(argc, argv);
-  absl::StatusOr<std::unique_ptr<Grounder>> grounder =
-      MakeGrounder(server::GrounderConfigFromFlags());
-  if (!grounder.ok()) {
+  const GrounderConfig config = server::GrounderConfigFromFlags();
+  absl::StatusOr<std::unique_ptr<Grounder>> grounder = MakeGrounder(config);
+  absl::StatusOr<GrounderDescription> description =
+      grounder.ok() ? DescribeGrounder(config) : grounder.status();
+  if (!description.ok()) {
     std::fprintf(stderr, "symbolizer-grounder: %s\n",
-                 std::string(grounder.status().message()).c_str());
+                 std::string(description.status().message()).c_str());
     return 2;
   }
   server::ServerRunner runner(server::ServerOptionsFromFlags("0.0.0.0:50053"));
-  server::GroundingServiceImpl service(**grounder, runner.metrics());
+  server::GroundingServiceImpl service(**grounder, runner.metrics(),
+                                       server::DescribedAs(*std::move(description)));
   runner.AddService(&service, server::kGroundingServiceName);
   return server::ServeUntilSignal(runner, "symbolizer-grounder");
 }

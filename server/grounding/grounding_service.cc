@@ -135,4 +135,13 @@ grpc::Status GroundingServiceImpl::PredictSuccessor(grpc::ServerContext* context
                 });
 }
 
+grpc::Status GroundingServiceImpl::Describe(grpc::ServerContext* context,
+                                            const v1::DescribeGrounderRequest*,
+                                            v1::DescribeGrounderResponse* response) {
+  absl::StatusOr<GrounderDescription> description = describe_(DeadlineFromContext(*context));
+  if (!description.ok()) return ToGrpcStatus(description.status());
+  convert::ToProto(*description, response);
+  return grpc::Status::OK;
+}
+
 }  // namespace symbolizer::server

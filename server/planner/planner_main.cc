@@ -140,7 +140,8 @@ int main(int argc, char** argv) {
   execution.max_concurrent_steps = options.max_concurrent_plans;
   server::ExecutionServiceImpl execution_service(*simulator, grounder, runner.metrics(), execution);
   // The grounding service proxied, so a controller needs only this address.
-  server::GroundingServiceImpl grounding_proxy(grounder, runner.metrics());
+  server::GroundingServiceImpl grounding_proxy(
+      grounder, runner.metrics(), [&grounder](const Deadline& d) { return grounder.Describe(d); });
   runner.AddService(&service, server::kPlannerServiceName);
   runner.AddService(&execution_service, server::kExecutionServiceName);
   runner.AddService(&grounding_proxy, server::kGroundingServiceName);

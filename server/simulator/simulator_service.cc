@@ -170,6 +170,7 @@ grpc::Status SimulatorServiceImpl::ListWorlds(grpc::ServerContext*, const v1::Li
     world->set_name(entry->name);
     world->set_description(entry->description);
     convert::ToProtoList(entry->options, world->mutable_options());
+    world->set_domain_pddl(entry->domain_pddl);
   }
   return grpc::Status::OK;
 }

@@ -25,6 +25,10 @@ class BulletWorld final : public World {
   OptionSchema options() const override {
     return hanoi_ ? BulletHanoiOptions() : BulletBlocksOptions();
   }
+  // The default of the domains the world chooses from by the problem (see bullet_worlds.h).
+  absl::string_view BuiltinDomain() const override {
+    return hanoi_ ? HanoiDomain() : BlocksDomain();
+  }
 
  private:
   // Physics scenes are small and fixed in shape; the budget's deadline is checked by the caller.

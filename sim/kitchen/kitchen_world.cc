@@ -633,6 +633,7 @@ std::string Problem(const std::string& name, const std::string& init, const std:
 class KitchenWorld final : public World {
  public:
   OptionSchema options() const override { return ViewOptions::Schema(); }
+  absl::string_view BuiltinDomain() const override { return KitchenDomain(); }
 
  private:
   // Physics scenes are small and fixed in shape; the budget's deadline is checked by the caller.

@@ -116,14 +116,15 @@ TaskSpec Spec(SpriteKind kind, std::string problem) {
 
 }  // namespace
 
+absl::string_view SpriteWorld::BuiltinDomain() const {
+  return kind_ == SpriteKind::kBlocks ? sprite::PddlgymBlocksDomain()
+                                      : sprite::PddlgymHanoiDomain();
+}
+
 absl::StatusOr<std::shared_ptr<const WorldTask>> SpriteWorld::DoCompile(
     const TaskSpec& spec, const Options& options, const CompileBudget& budget) const {
   TaskSpec pddl_spec = spec;
-  if (pddl_spec.domain_pddl.empty()) {
-    pddl_spec.domain_pddl =
-        std::string(kind_ == SpriteKind::kBlocks ? sprite::PddlgymBlocksDomain()
-                                                 : sprite::PddlgymHanoiDomain());
-  }
+  if (pddl_spec.domain_pddl.empty()) pddl_spec.domain_pddl = std::string(BuiltinDomain());
   SYM_ASSIGN_OR_RETURN(
       std::shared_ptr<const PddlTask> pddl,
       PddlTask::Compile(pddl_spec, "domain", "problem", PddlWorldOptions::From(options), budget));

@@ -21,6 +21,8 @@ class SpriteWorld final : public World {
   explicit SpriteWorld(SpriteKind kind) : kind_(kind) {}
   // all_atoms, as for world "pddl".
   OptionSchema options() const override { return PddlWorldOptions::Schema(); }
+  // PDDLGym's blocks.pddl or hanoi.pddl.
+  absl::string_view BuiltinDomain() const override;
 
  private:
   absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(

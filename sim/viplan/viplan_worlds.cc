@@ -89,11 +89,12 @@ absl::Status NeedPredicate(const Vocabulary& v, absl::string_view world, absl::s
 
 }  // namespace
 
+absl::string_view ViplanBlocksWorld::BuiltinDomain() const { return viplan::ViplanBlocksDomain(); }
+
 absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanBlocksWorld::DoCompile(
     const TaskSpec& spec, const Options& options, const CompileBudget& budget) const {
   TaskSpec pddl_spec = spec;
-  if (pddl_spec.domain_pddl.empty())
-    pddl_spec.domain_pddl = std::string(viplan::ViplanBlocksDomain());
+  if (pddl_spec.domain_pddl.empty()) pddl_spec.domain_pddl = std::string(BuiltinDomain());
   SYM_ASSIGN_OR_RETURN(
       std::shared_ptr<const PddlTask> pddl,
       PddlTask::Compile(pddl_spec, "domain", "problem", PddlWorldOptions::From(options), budget));
@@ -113,10 +114,14 @@ OptionSchema ViplanHouseholdWorld::options() const {
   return schema;
 }
 
+absl::string_view ViplanHouseholdWorld::BuiltinDomain() const {
+  return viplan::ViplanHouseholdDomain();
+}
+
 absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanHouseholdWorld::DoCompile(
     const TaskSpec& spec, const Options& options, const CompileBudget& budget) const {
   const std::string domain_text =
-      spec.domain_pddl.empty() ? std::string(viplan::ViplanHouseholdDomain()) : spec.domain_pddl;
+      spec.domain_pddl.empty() ? std::string(BuiltinDomain()) : spec.domain_pddl;
   SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, "domain"));
   SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
                        pddl::ParseProblem(spec.problem_pddl, domain, "problem", budget.stop));

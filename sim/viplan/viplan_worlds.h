@@ -20,6 +20,8 @@ class ViplanBlocksWorld final : public World {
  public:
   // all_atoms, as for world "pddl".
   OptionSchema options() const override { return PddlWorldOptions::Schema(); }
+  // ViPlan's blocksworld/domain.pddl.
+  absl::string_view BuiltinDomain() const override;
 
  private:
   absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
@@ -30,6 +32,8 @@ class ViplanHouseholdWorld final : public World {
  public:
   // all_atoms, and the seed of the scene completion.
   OptionSchema options() const override;
+  // ViPlan's household/domain.pddl.
+  absl::string_view BuiltinDomain() const override;
 
  private:
   absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "core/registry/registry.h"
 #include "core/successor/successor_generator.h"
 #include "core/task/observation.h"
@@ -78,6 +79,10 @@ class World {
                                                            const CompileBudget& budget = {}) const;
   // What TaskSpec::options_json may set (listed by `symbolizer worlds` and ListWorlds).
   virtual OptionSchema options() const { return {}; }
+  // The PDDL domain compiled when the spec's domain is empty (published by ListWorlds, and what
+  // a planner grounds against when a request names the world but no domain); empty when the
+  // world has none and a spec must bring its own.
+  virtual absl::string_view BuiltinDomain() const { return {}; }
 
  private:
   // `options` holds every option of options(), read from the spec (or defaulted).
@@ -94,6 +99,8 @@ struct WorldEntry {
   std::function<std::vector<TaskSpec>()> examples;
   // The world's options (World::options()); filled in by WorldRegistry::Register.
   OptionSchema options = {};
+  // The world's built-in domain (World::BuiltinDomain()); filled in by WorldRegistry::Register.
+  std::string domain_pddl = {};
 };
 
 // Name -> world, on the component registry (Registry<World>). Filled by explicit registration

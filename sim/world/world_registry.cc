@@ -20,6 +20,7 @@ WorldRegistry::WorldRegistry() : components_("world") {}
 void WorldRegistry::Register(WorldEntry entry) {
   std::unique_ptr<World> world = entry.make();
   entry.options = world->options();
+  entry.domain_pddl = std::string(world->BuiltinDomain());
   components_.Add({entry.name, entry.description, entry.options,
                    [make = entry.make](const Options&) -> absl::StatusOr<std::unique_ptr<World>> {
                      return make();

@@ -64,6 +64,11 @@ class ObservedSimulator : public SimulatorPort {
     Record(deadline);
     return inner_.Render(spec, state, deadline);
   }
+  absl::StatusOr<std::string> BuiltinDomain(const std::string& world,
+                                            const Deadline& deadline) override {
+    Record(deadline);
+    return inner_.BuiltinDomain(world, deadline);
+  }
 
   // Waits until the search has expanded `n` batches.
   bool WaitSearching(int n) {

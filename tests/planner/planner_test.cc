@@ -243,6 +243,9 @@ class NoStepSimulator : public SimulatorPort {
                                      const Deadline& d) override {
     return inner_.Render(s, st, d);
   }
+  absl::StatusOr<std::string> BuiltinDomain(const std::string& w, const Deadline& d) override {
+    return inner_.BuiltinDomain(w, d);
+  }
 
  private:
   SimulatorPort& inner_;

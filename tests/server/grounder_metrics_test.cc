@@ -61,7 +61,8 @@ TEST(GrounderMetricsTest, VlmCallsTokensAndCacheHitsAreCounted) {
   absl::StatusOr<std::unique_ptr<Grounder>> grounder = MakeGrounder(config);
   ASSERT_TRUE(grounder.ok()) << grounder.status();
   server::ServerRunner runner(server::ServerOptions{});
-  server::GroundingServiceImpl service(**grounder, runner.metrics());
+  server::GroundingServiceImpl service(**grounder, runner.metrics(),
+                                       server::DescribedAs(*DescribeGrounder(config)));
   auto CounterValue = [&](const std::string& name, const std::string& kind = "") {
     return testing::MetricValue(runner.metrics(), name,
                                 kind.empty() ? std::map<std::string, std::string>{}

@@ -119,7 +119,8 @@ protected:
   std::shared_ptr<server::Metrics> metrics_ = std::make_shared<server::Metrics>();
   std::unique_ptr<server::SimulatorServiceImpl> sim_service_;
   OracleGrounder oracle_;
-  server::GroundingServiceImpl grounding_service_{oracle_, *metrics_};
+  server::GroundingServiceImpl grounding_service_{oracle_, *metrics_,
+                                                 server::DescribedAs({"oracle"})};
   std::unique_ptr<server::ServerRunner> runner_;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::SimulatorService::Stub> sim_;

@@ -123,7 +123,8 @@ class ObservabilityTest : public ::testing::Test {
     ASSERT_TRUE(grounder.ok()) << grounder.status();
     grounder_ = *std::move(grounder);
     grounder_service_ =
-        std::make_unique<server::GroundingServiceImpl>(*grounder_, *grounder_metrics_);
+        std::make_unique<server::GroundingServiceImpl>(*grounder_, *grounder_metrics_,
+                                                       server::DescribedAs({"oracle"}));
     grounder_runner_ =
         Runner(grounder_service_.get(), server::kGroundingServiceName, grounder_metrics_);
 
