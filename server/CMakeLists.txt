@@ -27,7 +27,8 @@ target_link_libraries(sym_grounding_service PUBLIC sym_server_common sym_proto s
 add_library(sym_grounder_flags grounding/grounder_flags.cc)
 target_link_libraries(sym_grounder_flags PUBLIC sym_grounders absl::flags)
 
-add_library(sym_planner_service planner/planner_service.cc planner/upstream_health.cc)
+add_library(sym_planner_service planner/planner_service.cc planner/upstream_health.cc
+  planner/replica_metrics.cc)
 target_link_libraries(sym_planner_service PUBLIC sym_server_common sym_proto sym_proto_convert
   sym_execution_convert sym_client sym_planner sym_health_proto absl::synchronization)
 

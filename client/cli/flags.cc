@@ -12,7 +12,8 @@
 #include "absl/time/time.h"
 #include "core/util/command_line.h"
 
-ABSL_FLAG(std::string, domain, "", "PDDL domain file");
+ABSL_FLAG(std::string, domain, "",
+          "PDDL domain file (worlds: the world whose built-in domain to print)");
 ABSL_FLAG(std::string, problem, "", "PDDL problem file");
 ABSL_FLAG(std::string, world, "pddl", "world name (see `symbolizer worlds`)");
 ABSL_FLAG(std::string, world_options, "", "world options as a JSON object");

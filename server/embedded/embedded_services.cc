@@ -36,6 +36,8 @@ absl::StatusOr<std::unique_ptr<EmbeddedServices>> EmbeddedServices::Start(
     client::RemoteSimulatorOptions remote;
     remote.batch_size = options.expand_batch;
     remote.max_in_flight = std::max<size_t>(1, options.expand_in_flight);
+    s->replica_metrics_ = std::make_unique<ReplicaMetrics>(*s->metrics_);
+    remote.observer = s->replica_metrics_.get();
     SYM_ASSIGN_OR_RETURN(s->remote_simulator_,
                          client::RemoteSimulator::Connect(s->sim_addresses_, remote));
     simulator = s->remote_simulator_.get();

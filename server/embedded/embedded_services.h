@@ -18,6 +18,7 @@
 #include "server/execution/execution_service.h"
 #include "server/grounding/grounding_service.h"
 #include "server/planner/planner_service.h"
+#include "server/planner/replica_metrics.h"
 #include "server/simulator/simulator_service.h"
 #include "sim/simulator.h"
 #include "sim/world/world.h"
@@ -68,6 +69,7 @@ class EmbeddedServices {
   std::unique_ptr<GroundingServiceImpl> grounder_service_;
   std::unique_ptr<ServerRunner> grounder_runner_;
 
+  std::unique_ptr<ReplicaMetrics> replica_metrics_;  // observes remote_simulator_
   std::unique_ptr<client::RemoteSimulator> remote_simulator_;
   std::unique_ptr<client::RemoteGrounder> remote_grounder_;
   std::unique_ptr<PlannerServiceImpl> planner_service_;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include "server/execution/execution_service.h"
 #include "server/grounding/grounding_service.h"
 #include "server/planner/planner_service.h"
+#include "server/planner/replica_metrics.h"
 #include "server/planner/upstream_health.h"
 #include "sim/simulator.h"
 #include "sim/world/world.h"
@@ -87,6 +89,13 @@ int main(int argc, char** argv) {
   remote.attempt_timeout =
       attempt_seconds > 0 ? absl::Seconds(attempt_seconds) : absl::InfiniteDuration();
   remote.security = *security;  // every channel this process opens (simulators, grounder)
+
+  // Health tells the truth: NOT_SERVING until the grounder and a simulator are.
+  server::ServerOptions server_options = server::ServerOptionsFromFlags("0.0.0.0:50051");
+  server_options.serving_at_start = false;
+  server::ServerRunner runner(server_options);
+  // Attempts and fail-overs per --sim replica, on this planner's /metrics.
+  std::optional<server::ReplicaMetrics> replica_metrics;
   sim::WorldRegistry registry;
   std::unique_ptr<SimulatorPort> simulator;
   if (absl::GetFlag(FLAGS_sim_in_process)) {
@@ -94,6 +103,7 @@ int main(int argc, char** argv) {
     simulator = std::make_unique<sim::Simulator>(registry, /*cache_capacity=*/64, TaskLimits{},
                                                absl::Seconds(60), remote.batch_size);
   } else {
+    remote.observer = &replica_metrics.emplace(runner.metrics());
     absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> remote_simulator =
         client::RemoteSimulator::Connect(absl::GetFlag(FLAGS_sim), remote);
     if (!remote_simulator.ok()) {
@@ -105,10 +115,6 @@ int main(int argc, char** argv) {
   }
   client::RemoteGrounder grounder(client::MakeChannel(absl::GetFlag(FLAGS_grounder), *security));
 
-  // Health tells the truth: NOT_SERVING until the grounder and a simulator are.
-  server::ServerOptions server_options = server::ServerOptionsFromFlags("0.0.0.0:50051");
-  server_options.serving_at_start = false;
-  server::ServerRunner runner(server_options);
   server::UpstreamHealthOptions watch;
   watch.grounder = absl::GetFlag(FLAGS_grounder);
   if (!absl::GetFlag(FLAGS_sim_in_process)) watch.simulators = absl::GetFlag(FLAGS_sim);
