@@ -3,10 +3,12 @@
 // replica as on two (sub-batches are merged in order); SIGKILL of one replica in the middle of
 // a search is survived (the plan completes, validates, and is still the same plan), and so is
 // one that hangs (SIGSTOP) once its attempts time out; killing every replica fails the plan with
-// UNAVAILABLE. Also the task-key contract of Expand.
+// UNAVAILABLE. The planner's /metrics counts the attempts and fail-overs per replica. Also the
+// task-key contract of Expand.
 #include <signal.h>
 
 #include <memory>
+#include <regex>
 #include <string>
 
 #include "client/channel.h"
@@ -15,6 +17,7 @@
 #include "proto/convert/convert.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 #include "tests/integration/server_process.h"
+#include "tests/testing/scrape.h"
 #include "tests/testing/test_files.h"
 
 namespace symbolizer {
@@ -87,10 +90,19 @@ TEST_F(FailoverTest, OneReplicaAndTwoReplicasGiveTheSamePlan) {
   EXPECT_EQ(b->stats().successor_calls(), a->stats().successor_calls());
 }
 
+// The port a binary started with --metrics_listen serves /metrics on (0 when it said none).
+int MetricsPort(const testing::ServerProcess& process) {
+  std::smatch m;
+  return std::regex_search(process.log(), m, std::regex("metrics on port (\\d+)"))
+             ? std::stoi(m[1])
+             : 0;
+}
+
 TEST_F(FailoverTest, ReplicaKilledMidPlanThePlanStillCompletesAndValidates) {
   testing::ServerProcess reference, planner;
   StartPlanner(reference, {sim_a_.address()});
-  StartPlanner(planner, {sim_a_.address(), sim_b_.address()});
+  StartPlanner(planner, {sim_a_.address(), sim_b_.address()},
+               {"--metrics_listen", "127.0.0.1:0"});
   const v1::PlanRequest request = SlowRequest();
   absl::StatusOr<v1::PlanResponse> expected =
       client::PlannerClient(client::MakeChannel(reference.address()))
@@ -117,6 +129,24 @@ TEST_F(FailoverTest, ReplicaKilledMidPlanThePlanStillCompletesAndValidates) {
   // Fail-over changes who computes, not what: the same plan and the same search.
   EXPECT_EQ(PlanNames(*response), PlanNames(*expected));
   EXPECT_EQ(response->stats().expanded(), expected->stats().expanded());
+
+  // The planner's metrics say what happened, per replica as configured: both served calls, B's
+  // calls failed UNAVAILABLE once it was gone and were failed over, A's never were.
+  const int port = MetricsPort(planner);
+  ASSERT_NE(port, 0) << planner.log();
+  const std::string text = testing::HttpGet(port, "/metrics");
+  const std::string a = "replica=\"" + sim_a_.address() + "\"";
+  const std::string b = "replica=\"" + sim_b_.address() + "\"";
+  const std::string attempts = "symbolizer_simulator_client_attempts_total";
+  const std::string failovers = "symbolizer_simulator_client_failovers_total";
+  EXPECT_GT(testing::SeriesValue(text, attempts, {a, "grpc_status=\"OK\""}), 0) << text;
+  EXPECT_GT(testing::SeriesValue(text, attempts, {b, "grpc_status=\"OK\""}), 0) << text;
+  EXPECT_GT(testing::SeriesValue(text, attempts, {b, "grpc_status=\"UNAVAILABLE\""}), 0)
+      << text;
+  EXPECT_EQ(testing::SeriesValue(text, attempts, {a, "grpc_status=\"UNAVAILABLE\""}), -1)
+      << text;
+  EXPECT_GT(testing::SeriesValue(text, failovers, {b}), 0) << text;
+  EXPECT_EQ(testing::SeriesValue(text, failovers, {a}), -1) << text;
 }
 
 // A replica that hangs (SIGSTOP: the connection stays up, nothing answers) is left behind by
