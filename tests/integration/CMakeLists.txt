@@ -44,3 +44,12 @@ set_tests_properties(integration_dns_fleet_test PROPERTIES
 symbolizer_test(NAME integration_hardening_test SRCS hardening_test.cc
   DEPS sym_client sym_proto_convert LABELS integration)
 add_dependencies(integration_hardening_test symbolizer-sim symbolizer_cli)
+# Discovery (issue #15 item 5): built-in domains from ListWorlds planned with an empty
+# domain_pddl, and the grounder's Describe directly and through the planner (fake VLM endpoint).
+if(TARGET sym_fake_vlm_server)
+  symbolizer_test(NAME integration_discovery_test SRCS discovery_test.cc
+    DEPS sym_client sym_proto_convert sym_pddl sym_fake_vlm_server nlohmann_json::nlohmann_json
+    LABELS integration)
+  add_dependencies(integration_discovery_test symbolizer-sim symbolizer-grounder
+    symbolizer-planner)
+endif()
