@@ -247,6 +247,63 @@ TEST(CliTest, ListingsAndUsagesNameWhatTheRegistriesHold) {
   EXPECT_THAT(bad.err, HasSubstr("--format must be text or json, not 'xml'"));
 }
 
+// `worlds --domain WORLD` prints the domain a world plans with when given none, the same from
+// this binary and from a running simulator, and the text is a domain `plan --domain` accepts;
+// `grounders --grounder ADDR` says what a running grounder uses, asked of it or of the planner
+// that proxies it.
+TEST(CliTest, BuiltInDomainsAndWhatARunningGrounderUses) {
+  server::EmbeddedOptions options;
+  options.grounder.backend = "noisy";
+  options.grounder.noise.drop_atom_rate = 0.25;
+  options.grounder.noise.seed = 9;
+  absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
+      server::EmbeddedServices::Start(options);
+  ASSERT_TRUE(services.ok()) << services.status();
+
+  CliRun here = Symbolizer("worlds --domain sprite-blocks");
+  CliRun there = Symbolizer("worlds --domain sprite-blocks --sim " +
+                            (*services)->simulator_address());
+  ASSERT_EQ(here.exit_code, 0) << here.err;
+  ASSERT_EQ(there.exit_code, 0) << there.err;
+  EXPECT_EQ(here.out, there.out);
+  EXPECT_EQ(here.out, ReadTestFile(kData + "blocks.pddl"));
+  const std::string domain = TempPath("sprite_blocks_domain.pddl");
+  std::ofstream(domain) << here.out;
+  ExpectSolvedJson(Symbolizer("plan --domain " + domain + " --problem " + kData +
+                              "blocks/problem1.pddl --format json"));
+  CliRun json = Symbolizer("worlds --domain kitchen --format json");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  nlohmann::json k = nlohmann::json::parse(json.out, nullptr, false);
+  EXPECT_EQ(k.value("name", ""), "kitchen");
+  EXPECT_THAT(k.value("domain_pddl", ""), HasSubstr("(define (domain kitchen)"));
+  CliRun none = Symbolizer("worlds --domain pddl");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_THAT(none.err, HasSubstr("world 'pddl' has no built-in domain"));
+  CliRun unknown = Symbolizer("worlds --domain nowhere");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("unknown world 'nowhere'; known worlds: "));
+
+  CliRun grounder = Symbolizer("grounders --grounder " + (*services)->grounder_address());
+  CliRun proxied = Symbolizer("grounders --grounder " + (*services)->planner_address());
+  ASSERT_EQ(grounder.exit_code, 0) << grounder.err;
+  ASSERT_EQ(proxied.exit_code, 0) << proxied.err;
+  EXPECT_EQ(grounder.out, proxied.out);
+  EXPECT_THAT(grounder.out, HasSubstr("backend             noisy\n"));
+  EXPECT_THAT(grounder.out, HasSubstr("drop_atom_rate      0.25\n"));
+  EXPECT_THAT(grounder.out, HasSubstr("noise_seed          9\n"));
+  CliRun described =
+      Symbolizer("grounders --format json --grounder " + (*services)->planner_address());
+  ASSERT_EQ(described.exit_code, 0) << described.err;
+  nlohmann::json g = nlohmann::json::parse(described.out, nullptr, false);
+  EXPECT_EQ(g.value("backend", ""), "noisy");
+  EXPECT_EQ(g.value("drop_atom_rate", 0.0), 0.25);
+  EXPECT_EQ(g.value("noise_seed", 0), 9);
+  EXPECT_EQ(g.value("model", "?"), "");
+  CliRun down = Symbolizer("grounders --deadline 5 --grounder 127.0.0.1:1");
+  EXPECT_EQ(down.exit_code, 2);
+  EXPECT_THAT(down.err, HasSubstr("symbolizer grounders: "));
+}
+
 std::vector<std::string> ProgressLines(const std::string& err) {
   std::vector<std::string> lines;
   for (absl::string_view line : absl::StrSplit(err, '\n')) {
