@@ -87,8 +87,8 @@ absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Create(
     for (size_t i = 0; i < channels.size(); ++i) names.push_back(absl::StrCat("replica-", i));
   }
   if (names.size() != channels.size()) {
-    return absl::InvalidArgumentError(absl::StrCat(names.size(), " replica names for ",
-                                                   channels.size(), " channels"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(names.size(), " replica names for ", channels.size(), " channels"));
   }
   std::vector<std::unique_ptr<SimulatorClient>> clients;
   for (auto& channel : channels) {
@@ -245,8 +245,8 @@ absl::StatusOr<std::string> RemoteSimulator::BuiltinDomain(const std::string& wo
     if (w.name == name) return std::move(w.domain_pddl);
     names.push_back(w.name);
   }
-  return absl::NotFoundError(absl::StrCat("unknown world '", name, "'; known worlds: ",
-                                          absl::StrJoin(names, ", ")));
+  return absl::NotFoundError(
+      absl::StrCat("unknown world '", name, "'; known worlds: ", absl::StrJoin(names, ", ")));
 }
 
 namespace {

@@ -125,8 +125,7 @@ int PrintBuiltinDomain(const std::vector<client::WorldDescription>& worlds,
       return 2;
     }
     if (absl::GetFlag(FLAGS_format) == "json") {
-      std::cout << nlohmann::json{{"name", w.name}, {"domain_pddl", w.domain_pddl}}.dump(2)
-                << "\n";
+      std::cout << nlohmann::json{{"name", w.name}, {"domain_pddl", w.domain_pddl}}.dump(2) << "\n";
     } else {
       std::cout << w.domain_pddl << (absl::EndsWith(w.domain_pddl, "\n") ? "" : "\n");
     }

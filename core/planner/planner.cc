@@ -145,9 +145,9 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
   } else {
     SYM_ASSIGN_OR_RETURN(std::string builtin, simulator_.BuiltinDomain(request.world, deadline));
     if (builtin.empty()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "domain_pddl is required: world '", request.world,
-          "' has no built-in domain (ListWorlds shows which worlds have one)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("domain_pddl is required: world '", request.world,
+                       "' has no built-in domain (ListWorlds shows which worlds have one)"));
     }
     SYM_ASSIGN_OR_RETURN(pddl::Domain parsed, pddl::ParseDomain(builtin, "built-in domain"));
     vocabulary = parsed.vocabulary();

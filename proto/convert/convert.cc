@@ -484,9 +484,9 @@ void ToProto(const GrounderDescription& in, v1::DescribeGrounderResponse* out) {
   out->set_noise_seed(in.noise.seed);
 }
 GrounderDescription FromProto(const v1::DescribeGrounderResponse& in) {
-  return GrounderDescription{in.backend(), in.provider(), in.model(), in.base_url(),
-                             NoiseConfig{in.drop_atom_rate(), in.spurious_atom_rate(),
-                                         in.noise_seed()}};
+  return GrounderDescription{
+      in.backend(), in.provider(), in.model(), in.base_url(),
+      NoiseConfig{in.drop_atom_rate(), in.spurious_atom_rate(), in.noise_seed()}};
 }
 
 void ToProto(const PlanRequest& in, const Budget& budget, v1::PlanRequest* out) {

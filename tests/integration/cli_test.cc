@@ -261,8 +261,8 @@ TEST(CliTest, BuiltInDomainsAndWhatARunningGrounderUses) {
   ASSERT_TRUE(services.ok()) << services.status();
 
   CliRun here = Symbolizer("worlds --domain sprite-blocks");
-  CliRun there = Symbolizer("worlds --domain sprite-blocks --sim " +
-                            (*services)->simulator_address());
+  CliRun there =
+      Symbolizer("worlds --domain sprite-blocks --sim " + (*services)->simulator_address());
   ASSERT_EQ(here.exit_code, 0) << here.err;
   ASSERT_EQ(there.exit_code, 0) << there.err;
   EXPECT_EQ(here.out, there.out);

@@ -44,9 +44,9 @@ class DiscoveryTest : public ::testing::Test {
     StartPlanner(planner_, oracle_.address());
   }
   void StartPlanner(testing::ServerProcess& planner, const std::string& grounder) {
-    ASSERT_TRUE(planner.Start(kBin + "symbolizer-planner",
-                              {"--grounder", grounder, "--sim", sim_.address(),
-                               "--upstream_wait_seconds", "0"}))
+    ASSERT_TRUE(planner.Start(
+        kBin + "symbolizer-planner",
+        {"--grounder", grounder, "--sim", sim_.address(), "--upstream_wait_seconds", "0"}))
         << planner.log();
   }
   // World `name` as the simulator publishes it.
@@ -154,8 +154,7 @@ TEST_F(DiscoveryTest, DescribeSaysWhatTheGrounderUsesDirectlyAndThroughThePlanne
   ASSERT_TRUE(grounder.Start(
       kBin + "symbolizer-grounder",
       {"--backend", "vlm", "--vlm_provider", "openai", "--vlm_base_url", vlm.url() + "/v1",
-       "--vlm_model", "fake-vlm-7b", "--vlm_api_key_file", dir + "/key", "--vlm_max_retries",
-       "0"}))
+       "--vlm_model", "fake-vlm-7b", "--vlm_api_key_file", dir + "/key", "--vlm_max_retries", "0"}))
       << grounder.log();
   StartPlanner(planner, grounder.address());
 
@@ -175,9 +174,9 @@ TEST_F(DiscoveryTest, DescribeSaysWhatTheGrounderUsesDirectlyAndThroughThePlanne
   absl::StatusOr<pddl::Domain> domain = pddl::ParseDomain(ReadTestFile(kData + "blocks.pddl"));
   ASSERT_TRUE(domain.ok()) << domain.status();
   client::GroundingClient through_planner(client::MakeChannel(planner.address()));
-  absl::StatusOr<GroundedGoal> goal = through_planner.GroundGoal(
-      domain->vocabulary(), {Object{"a", "block"}, Object{"b", "block"}}, "put a on b",
-      Observation{}, Soon());
+  absl::StatusOr<GroundedGoal> goal =
+      through_planner.GroundGoal(domain->vocabulary(), {Object{"a", "block"}, Object{"b", "block"}},
+                                 "put a on b", Observation{}, Soon());
   EXPECT_FALSE(goal.ok()) << "the fake endpoint refuses every request";
   ASSERT_EQ(vlm.request_count(), 1);
   const testing::ReceivedRequest sent = vlm.requests().front();

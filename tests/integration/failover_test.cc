@@ -93,16 +93,14 @@ TEST_F(FailoverTest, OneReplicaAndTwoReplicasGiveTheSamePlan) {
 // The port a binary started with --metrics_listen serves /metrics on (0 when it said none).
 int MetricsPort(const testing::ServerProcess& process) {
   std::smatch m;
-  return std::regex_search(process.log(), m, std::regex("metrics on port (\\d+)"))
-             ? std::stoi(m[1])
-             : 0;
+  return std::regex_search(process.log(), m, std::regex("metrics on port (\\d+)")) ? std::stoi(m[1])
+                                                                                   : 0;
 }
 
 TEST_F(FailoverTest, ReplicaKilledMidPlanThePlanStillCompletesAndValidates) {
   testing::ServerProcess reference, planner;
   StartPlanner(reference, {sim_a_.address()});
-  StartPlanner(planner, {sim_a_.address(), sim_b_.address()},
-               {"--metrics_listen", "127.0.0.1:0"});
+  StartPlanner(planner, {sim_a_.address(), sim_b_.address()}, {"--metrics_listen", "127.0.0.1:0"});
   const v1::PlanRequest request = SlowRequest();
   absl::StatusOr<v1::PlanResponse> expected =
       client::PlannerClient(client::MakeChannel(reference.address()))
@@ -141,10 +139,8 @@ TEST_F(FailoverTest, ReplicaKilledMidPlanThePlanStillCompletesAndValidates) {
   const std::string failovers = "symbolizer_simulator_client_failovers_total";
   EXPECT_GT(testing::SeriesValue(text, attempts, {a, "grpc_status=\"OK\""}), 0) << text;
   EXPECT_GT(testing::SeriesValue(text, attempts, {b, "grpc_status=\"OK\""}), 0) << text;
-  EXPECT_GT(testing::SeriesValue(text, attempts, {b, "grpc_status=\"UNAVAILABLE\""}), 0)
-      << text;
-  EXPECT_EQ(testing::SeriesValue(text, attempts, {a, "grpc_status=\"UNAVAILABLE\""}), -1)
-      << text;
+  EXPECT_GT(testing::SeriesValue(text, attempts, {b, "grpc_status=\"UNAVAILABLE\""}), 0) << text;
+  EXPECT_EQ(testing::SeriesValue(text, attempts, {a, "grpc_status=\"UNAVAILABLE\""}), -1) << text;
   EXPECT_GT(testing::SeriesValue(text, failovers, {b}), 0) << text;
   EXPECT_EQ(testing::SeriesValue(text, failovers, {a}), -1) << text;
 }

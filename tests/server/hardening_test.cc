@@ -120,7 +120,7 @@ protected:
   std::unique_ptr<server::SimulatorServiceImpl> sim_service_;
   OracleGrounder oracle_;
   server::GroundingServiceImpl grounding_service_{oracle_, *metrics_,
-                                                 server::DescribedAs({"oracle", "", "", "", {}})};
+                                                  server::DescribedAs({"oracle", "", "", "", {}})};
   std::unique_ptr<server::ServerRunner> runner_;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::SimulatorService::Stub> sim_;

@@ -71,9 +71,8 @@ class ObservabilityTest : public ::testing::Test {
     absl::StatusOr<std::unique_ptr<Grounder>> grounder = MakeGrounder(GrounderConfig());
     ASSERT_TRUE(grounder.ok()) << grounder.status();
     grounder_ = *std::move(grounder);
-    grounder_service_ =
-        std::make_unique<server::GroundingServiceImpl>(*grounder_, *grounder_metrics_,
-                                                       server::DescribedAs({"oracle", "", "", "", {}}));
+    grounder_service_ = std::make_unique<server::GroundingServiceImpl>(
+        *grounder_, *grounder_metrics_, server::DescribedAs({"oracle", "", "", "", {}}));
     grounder_runner_ =
         Runner(grounder_service_.get(), server::kGroundingServiceName, grounder_metrics_);
 

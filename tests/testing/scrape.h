@@ -49,7 +49,7 @@ inline std::string HttpGet(int port, const std::string& path) {
 // The value of the series `name` whose labels include every one of `labels` (each
 // `key="value"`), summed over matching series; -1 when none matches.
 inline double SeriesValue(const std::string& text, const std::string& name,
-                   const std::vector<std::string>& labels = {}) {
+                          const std::vector<std::string>& labels = {}) {
   double sum = 0;
   bool found = false;
   for (absl::string_view line : absl::StrSplit(text, '\n')) {
