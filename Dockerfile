@@ -11,8 +11,8 @@
 #   base     debian:bookworm-slim with python3-grpcio (for symbolizer-health) and the user.
 #   libs     the shared libraries the binaries load (ldd) that base does not already have.
 #            Copying the libraries, not installing their packages, keeps apt from pulling in
-#            what the binaries never load (libopencv-imgcodecs' package depends on GDAL and
-#            its database and science format libraries: 700 MB).
+#            what the binaries never load (libopencv-core's package alone brings TBB and
+#            friends; OpenCV's codec module, which would bring GDAL, is not linked at all).
 #   runtime  base + those libraries + the binaries; non-root.
 
 FROM debian:bookworm AS build
@@ -21,6 +21,7 @@ ENV DEBIAN_FRONTEND=noninteractive
 COPY scripts/install-deps.sh scripts/debian-packages.txt /src/scripts/
 RUN /src/scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY CMakeLists.txt /src/
+COPY cmake /src/cmake
 COPY core /src/core
 COPY sim /src/sim
 COPY proto /src/proto

@@ -447,7 +447,26 @@ def check_kustomization(k8s_dir, kustomization, errors):
 # ---------------------------------------------------------------------------------------------
 # Dockerfile.
 
-def check_dockerfile(text, errors):
+# Folders the image's build must copy: the layers of the services and the CLI, and every folder
+# the root CMakeLists.txt includes files from (cmake/Embed.cmake, ...).
+SERVICE_SOURCE_DIRS = ("core", "sim", "proto", "server", "client")
+
+
+def source_dirs_built(cmake_text):
+    included = re.findall(r"include\(\$\{PROJECT_SOURCE_DIR\}/([^/)]+)/", cmake_text)
+    return sorted(set(SERVICE_SOURCE_DIRS) | set(included))
+
+
+# The root CMakeLists.txt beside the Dockerfile, read with it.
+dockerfile_cmake = [""]
+
+
+def check_dockerfile(text, errors, cmake_text=""):
+    for folder in source_dirs_built(cmake_text):
+        if not re.search(rf"^COPY\s+{re.escape(folder)}/?\s+/src/{re.escape(folder)}/?\s*$", text,
+                         re.MULTILINE):
+            errors.append(f"Dockerfile: the build stage does not copy {folder}/, which the "
+                          "CMake build reads")
     stages = re.findall(r"^FROM\s+(\S+)(?:\s+AS\s+(\S+))?", text, re.MULTILINE | re.IGNORECASE)
     if len(stages) < 2:
         errors.append("Dockerfile: must be multi-stage")
@@ -708,6 +727,8 @@ def load(root):
             docs.extend(loaded)
     with open(os.path.join(root, "Dockerfile"), encoding="utf-8") as f:
         dockerfile = f.read()
+    with open(os.path.join(root, "CMakeLists.txt"), encoding="utf-8") as f:
+        dockerfile_cmake[0] = f.read()
     return compose, docs, kustomization, k8s_dir, dockerfile
 
 
@@ -716,7 +737,7 @@ def run_static(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
     check_compose(compose, flags, names, errors)
     check_k8s(docs, flags, names, errors)
     check_kustomization(k8s_dir, kustomization, errors)
-    check_dockerfile(dockerfile, errors)
+    check_dockerfile(dockerfile, errors, dockerfile_cmake[0])
     return errors
 
 
@@ -796,6 +817,10 @@ def self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
     bad_docker = dockerfile.replace("USER 10001:10001", "USER root")
     if not run_static(compose, docs, kustomization, k8s_dir, bad_docker, flags, names):
         missed.append("Dockerfile root user")
+    no_cmake = dockerfile.replace("COPY cmake /src/cmake\n", "")
+    if no_cmake == dockerfile or not run_static(compose, docs, kustomization, k8s_dir, no_cmake,
+                                                flags, names):
+        missed.append("Dockerfile without cmake/")
     whole = dockerfile.replace("COPY core /src/core", "COPY . /src")
     if whole == dockerfile or not run_static(compose, docs, kustomization, k8s_dir, whole,
                                              flags, names):
@@ -803,7 +828,7 @@ def self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
     if missed:
         print("self-check FAILED; mutations not caught:", ", ".join(missed))
         return 1
-    print(f"self-check ok: {len(mutations) + 2} mutations caught")
+    print(f"self-check ok: {len(mutations) + 3} mutations caught")
     return 0
 
 
