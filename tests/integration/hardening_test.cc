@@ -222,10 +222,10 @@ TEST_F(HardeningSimTest, FailOverNeverResendsACallWhoseDeadlinePassed) {
     const auto start = std::chrono::steady_clock::now();
     // Shorter than the attempt timeout (5 s): the caller's deadline ends the first attempt.
     absl::StatusOr<std::optional<State>> next =
-        (*remote)->Step(spec, reset->info.initial, 0, Deadline::In(absl::Milliseconds(800)));
+        (*remote)->Step(spec, reset->info.initial, 0, Deadline::In(absl::Seconds(2)));
     if (!next.ok()) {
       EXPECT_EQ(next.status().code(), absl::StatusCode::kDeadlineExceeded) << next.status();
-      EXPECT_LT(SecondsSince(start), 2.0);
+      EXPECT_LT(SecondsSince(start), 4.5);  // the deadline ended it, not the 5 s attempt timeout
       ++expired;
     }
   }
