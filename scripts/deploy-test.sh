@@ -165,14 +165,14 @@ plan_cli() {  # plan_cli PROBLEM: the CLI in the image, on the host network, to 
     --domain /data/blocks.pddl --problem "/data/blocks/$1.pddl" --format json
 }
 plan_ok() {  # plan_ok LABEL PROBLEM: one CLI plan that must be SOLVED
-  local out
-  if out="$(plan_cli "$2" 2>&1)" && grep -q '"SOLVED"' <<< "$out"; then
+  local out  # the JSON answer alone: progress lines ("plan 1: 6 steps ...") go to stderr
+  if out="$(plan_cli "$2" 2> "$work/plan.err")" && grep -q '"SOLVED"' <<< "$out"; then
     log "plan ($1, CLI): blocks/$2 $(/usr/bin/python3 -c 'import json, sys
 d = json.loads(sys.stdin.read())
 print("%s, %d steps, validated %s, %d successor calls" % (d["outcome"], d["plan_length"],
       d["validated"], d["stats"]["successor_calls"]))' <<< "$out")"
   else
-    fail "plan ($1, CLI): blocks/$2: $(head -c 400 <<< "$out")"
+    fail "plan ($1, CLI): blocks/$2: $(head -c 400 <<< "$out") $(head -c 400 "$work/plan.err")"
   fi
 }
 plan_ok "two simulators" problem1
