@@ -89,12 +89,13 @@ class BlocksTask final : public PhysicsTask {
  public:
   // `options` read against BulletBlocksOptions().
   static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec,
-                                                                   const Options& options) {
+                                                                   const Options& options,
+                                                                   const CompileBudget& budget) {
     SYM_ASSIGN_OR_RETURN(ViewOptions view, ViewOptions::From(options, "bullet-blocks"));
     SYM_ASSIGN_OR_RETURN(
         std::shared_ptr<const PddlTask> symbolic,
-        CompileSymbolic(spec,
-                        DeclaresRobot(spec.problem_pddl) ? BlocksRobotDomain() : BlocksDomain()));
+        CompileSymbolic(
+            spec, DeclaresRobot(spec.problem_pddl) ? BlocksRobotDomain() : BlocksDomain(), budget));
     auto task = std::shared_ptr<BlocksTask>(new BlocksTask());
     task->place_offset_ = static_cast<float>(options.Double("place_offset"));
     task->settle_.max_steps = static_cast<int>(options.Int("max_settle_steps"));
@@ -435,9 +436,9 @@ class BlocksTask final : public PhysicsTask {
 
 }  // namespace
 
-absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec,
-                                                                       const Options& options) {
-  return BlocksTask::Create(spec, options);
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(
+    const TaskSpec& spec, const Options& options, const CompileBudget& budget) {
+  return BlocksTask::Create(spec, options, budget);
 }
 
 }  // namespace symbolizer::sim::bullet

@@ -31,13 +31,11 @@ class BulletWorld final : public World {
   }
 
  private:
-  // Physics scenes are small and fixed in shape; the budget's deadline is checked by the caller.
-  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
-                                                             const Options& options,
-                                                             const CompileBudget&) const override {
-    SYM_ASSIGN_OR_RETURN(
-        std::shared_ptr<const PhysicsTask> task,
-        hanoi_ ? CompileBulletHanoi(spec, options) : CompileBulletBlocks(spec, options));
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
+      const TaskSpec& spec, const Options& options, const CompileBudget& budget) const override {
+    SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task,
+                         hanoi_ ? CompileBulletHanoi(spec, options, budget)
+                                : CompileBulletBlocks(spec, options, budget));
     return std::shared_ptr<const WorldTask>(std::move(task));
   }
 

@@ -34,11 +34,12 @@ OptionSchema BulletHanoiOptions();
 // Compile as the worlds do (options read from spec.options_json), ...
 absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec);
 absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletHanoi(const TaskSpec& spec);
-// ... or with options already read against the schemas above.
-absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(const TaskSpec& spec,
-                                                                       const Options& options);
-absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletHanoi(const TaskSpec& spec,
-                                                                      const Options& options);
+// ... or with options already read against the schemas above, within `budget` (the parse and
+// the grounding stop at its deadline and respect its task limits).
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletBlocks(
+    const TaskSpec& spec, const Options& options, const CompileBudget& budget = {});
+absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletHanoi(
+    const TaskSpec& spec, const Options& options, const CompileBudget& budget = {});
 
 // Generated problems (deterministic): `num_blocks` blocks named by colour where possible, spread
 // over `num_towers` towers, goal a single tower in the reverse name order; and `num_disks` disks

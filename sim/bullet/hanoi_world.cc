@@ -43,14 +43,17 @@ class HanoiTask final : public PhysicsTask {
  public:
   // `options` read against BulletHanoiOptions().
   static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec,
-                                                                   const Options& options) {
+                                                                   const Options& options,
+                                                                   const CompileBudget& budget) {
     SYM_ASSIGN_OR_RETURN(ViewOptions view, ViewOptions::From(options, "bullet-hanoi"));
     // PDDLGym's hanoi.pddl (the same dynamics, plus "action literals" (move ?disc ?to) in :init
     // that gate every move) when the problem lists such literals.
     SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,
-                         CompileSymbolic(spec, HasMoveLiterals(spec.problem_pddl)
-                                                   ? data::EmbeddedFile("pddlgym/hanoi.pddl")
-                                                   : HanoiDomain()));
+                         CompileSymbolic(spec,
+                                         HasMoveLiterals(spec.problem_pddl)
+                                             ? data::EmbeddedFile("pddlgym/hanoi.pddl")
+                                             : HanoiDomain(),
+                                         budget));
     auto task = std::shared_ptr<HanoiTask>(new HanoiTask());
     task->settle_.max_steps = static_cast<int>(options.Int("max_settle_steps"));
     SYM_RETURN_IF_ERROR(task->Setup(std::move(symbolic), view));
@@ -276,8 +279,9 @@ class HanoiTask final : public PhysicsTask {
 }  // namespace
 
 absl::StatusOr<std::shared_ptr<const PhysicsTask>> CompileBulletHanoi(const TaskSpec& spec,
-                                                                      const Options& options) {
-  return HanoiTask::Create(spec, options);
+                                                                      const Options& options,
+                                                                      const CompileBudget& budget) {
+  return HanoiTask::Create(spec, options, budget);
 }
 
 }  // namespace symbolizer::sim::bullet

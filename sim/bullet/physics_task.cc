@@ -76,13 +76,19 @@ absl::StatusOr<ViewOptions> ViewOptions::From(const Options& options, absl::stri
 }
 
 absl::StatusOr<std::shared_ptr<const PddlTask>> CompileSymbolic(const TaskSpec& spec,
-                                                                absl::string_view builtin_domain) {
+                                                                absl::string_view builtin_domain,
+                                                                const CompileBudget& budget) {
   SYM_ASSIGN_OR_RETURN(
       pddl::Domain domain,
       pddl::ParseDomain(spec.domain_pddl.empty() ? builtin_domain : spec.domain_pddl, "domain"));
   SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
-                       pddl::ParseProblem(spec.problem_pddl, domain, "problem"));
-  return PddlTask::FromParsed(std::move(domain), std::move(problem));
+                       pddl::ParseProblem(spec.problem_pddl, domain, "problem", budget.stop));
+  SYM_ASSIGN_OR_RETURN(
+      std::shared_ptr<const PddlTask> task,
+      PddlTask::FromParsed(std::move(domain), std::move(problem), PddlWorldOptions{}, budget));
+  // Building and settling the scene comes next: do not start it for a call that is over.
+  SYM_RETURN_IF_ERROR(budget.stop.Check("compiling the physics scene"));
+  return task;
 }
 
 render3d::Rgb ObjectColour(absl::string_view name, size_t index) {

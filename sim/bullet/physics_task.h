@@ -41,9 +41,11 @@ struct ViewOptions {
 };
 
 // The symbolic core of a physics task: the spec's problem over the spec's domain, or over
-// `builtin_domain` when the spec has none.
+// `builtin_domain` when the spec has none, parsed and grounded within `budget` (its stop token
+// and task limits, as the pddl world is).
 absl::StatusOr<std::shared_ptr<const PddlTask>> CompileSymbolic(const TaskSpec& spec,
-                                                                absl::string_view builtin_domain);
+                                                                absl::string_view builtin_domain,
+                                                                const CompileBudget& budget);
 
 // What happened to one action (tests and diagnostics).
 enum class Outcome { kApplied, kNotApplicable, kUnstable, kMismatch };

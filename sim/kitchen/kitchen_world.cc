@@ -95,10 +95,11 @@ class KitchenTask final : public PhysicsTask {
  public:
   // `options` read against ViewOptions::Schema().
   static absl::StatusOr<std::shared_ptr<const PhysicsTask>> Create(const TaskSpec& spec,
-                                                                   const Options& options) {
+                                                                   const Options& options,
+                                                                   const CompileBudget& budget) {
     SYM_ASSIGN_OR_RETURN(ViewOptions view, ViewOptions::From(options, "kitchen"));
     SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> symbolic,
-                         bullet::CompileSymbolic(spec, KitchenDomain()));
+                         bullet::CompileSymbolic(spec, KitchenDomain(), budget));
     auto task = std::shared_ptr<KitchenTask>(new KitchenTask());
     SYM_RETURN_IF_ERROR(task->Setup(std::move(symbolic), view));
     return std::shared_ptr<const PhysicsTask>(std::move(task));
@@ -636,12 +637,10 @@ class KitchenWorld final : public World {
   absl::string_view BuiltinDomain() const override { return KitchenDomain(); }
 
  private:
-  // Physics scenes are small and fixed in shape; the budget's deadline is checked by the caller.
-  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(const TaskSpec& spec,
-                                                             const Options& options,
-                                                             const CompileBudget&) const override {
+  absl::StatusOr<std::shared_ptr<const WorldTask>> DoCompile(
+      const TaskSpec& spec, const Options& options, const CompileBudget& budget) const override {
     SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PhysicsTask> task,
-                         KitchenTask::Create(spec, options));
+                         KitchenTask::Create(spec, options, budget));
     return std::shared_ptr<const WorldTask>(std::move(task));
   }
 };

@@ -8,6 +8,7 @@ namespace symbolizer::sim {
 
 absl::StatusOr<std::shared_ptr<const WorldTask>> World::Compile(const TaskSpec& spec,
                                                                 const CompileBudget& budget) const {
+  SYM_RETURN_IF_ERROR(budget.stop.Check("starting to compile"));  // a call that is already over
   SYM_ASSIGN_OR_RETURN(
       Options options,
       Options::FromJson(this->options(), spec.options_json,

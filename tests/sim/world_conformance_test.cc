@@ -111,6 +111,18 @@ TEST_P(WorldConformanceTest, CompileIsDeterministic) {
   EXPECT_FALSE(a.actions.empty());
 }
 
+TEST_P(WorldConformanceTest, CompileHonoursItsBudget) {
+  // Before: the Bullet and kitchen worlds ignored the call's budget (its deadline and limits).
+  CompileBudget over;
+  over.stop.deadline = Deadline::In(absl::ZeroDuration());
+  EXPECT_EQ(world_->Compile(GetParam().spec, over).status().code(),
+            absl::StatusCode::kDeadlineExceeded);
+  CompileBudget small;
+  small.limits.max_objects = task_->info().objects.size() - 1;
+  const absl::Status refused = world_->Compile(GetParam().spec, small).status();
+  EXPECT_EQ(refused.code(), absl::StatusCode::kResourceExhausted) << refused;
+}
+
 TEST_P(WorldConformanceTest, ExpandAgreesWithStepAndIsPure) {
   const TaskInfo& info = task_->info();
   for (const State& s : walk_) {
