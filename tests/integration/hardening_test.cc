@@ -59,6 +59,24 @@ std::pair<int, std::string> PlanWithProblem(const std::string &problem) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadTestFile(err)};
 }
 
+TEST(HardeningCliTest, ADeadlineEndsTheSearchWithItsOutcomeAndStatistics) {
+  // Before: `--deadline 2` on a search that needs longer printed only "PlanStream: Deadline
+  // Exceeded" (exit 2), where `--time_limit 2` answers TIME_LIMIT with the search's figures.
+  const std::string out = WriteTemp("deadline.json", "");
+  const std::string command = absl::StrCat(
+      kBin, "/client/symbolizer plan --quiet --engine symbolizer --deadline 2 --format json",
+      " --domain ", kData, "blocks_medium.pddl --problem ", kData, "blocks_medium/problem10.pddl >",
+      out, " 2>/dev/null");
+  const auto start = std::chrono::steady_clock::now();
+  const int status = std::system(command.c_str());
+  EXPECT_LT(SecondsSince(start), 4.0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);  // an outcome other than SOLVED, not an error (2)
+  const std::string json = ReadTestFile(out);
+  EXPECT_THAT(json, HasSubstr("\"outcome\": \"TIME_LIMIT\"")) << json.substr(0, 400);
+  EXPECT_THAT(json, ::testing::ContainsRegex("\"expanded\": [1-9]"));
+}
+
 TEST(HardeningCliTest, BadFilesGiveClearErrorsAndOddLineEndingsPlan) {
   // Before: /dev/zero grew until std::bad_alloc aborted the CLI (signal 6).
   auto [code, err] = PlanWithProblem("/dev/zero");
