@@ -8,39 +8,9 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "core/util/file_io.h"
-#include "grpcpp/support/client_interceptor.h"
 
 namespace symbolizer::client {
 namespace {
-
-thread_local std::string current_request_id;
-
-// Adds the thread's request id to every outgoing call.
-class RequestIdInterceptor final : public grpc::experimental::Interceptor {
- public:
-  // Taken when the call starts, on the calling thread.
-  RequestIdInterceptor() : id_(current_request_id) {}
-  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
-    if (!id_.empty() &&
-        methods->QueryInterceptionHookPoint(
-            grpc::experimental::InterceptionHookPoints::PRE_SEND_INITIAL_METADATA)) {
-      methods->GetSendInitialMetadata()->emplace("x-request-id", id_);
-    }
-    methods->Proceed();
-  }
-
- private:
-  const std::string id_;
-};
-
-class RequestIdInterceptorFactory final
-    : public grpc::experimental::ClientInterceptorFactoryInterface {
- public:
-  grpc::experimental::Interceptor* CreateClientInterceptor(
-      grpc::experimental::ClientRpcInfo*) override {
-    return new RequestIdInterceptor();
-  }
-};
 
 std::shared_ptr<grpc::ChannelCredentials> CredentialsOf(const ChannelSecurity& security) {
   if (!security.tls) return grpc::InsecureChannelCredentials();
@@ -106,22 +76,13 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
   if (security.tls && !security.server_name.empty()) {
     args.SetSslTargetNameOverride(security.server_name);
   }
-  std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> hooks;
-  hooks.push_back(std::make_unique<RequestIdInterceptorFactory>());
-  return grpc::experimental::CreateCustomChannelWithInterceptors(target, CredentialsOf(security),
-                                                                 args, std::move(hooks));
+  return grpc::CreateCustomChannel(target, CredentialsOf(security), args);
 }
 
-RequestIdScope::RequestIdScope(std::string request_id)
-    : previous_(std::exchange(current_request_id, std::move(request_id))) {}
-
-RequestIdScope::~RequestIdScope() { current_request_id = std::move(previous_); }
-
-const std::string& CurrentRequestId() { return current_request_id; }
-
-void SetDeadline(grpc::ClientContext& context, const Deadline& deadline) {
-  if (deadline.infinite()) return;
-  const auto left = deadline.time_point() - Deadline::Clock::now();
+void SetCallContext(grpc::ClientContext& context, const CallContext& call) {
+  if (!call.request_id.empty()) context.AddMetadata("x-request-id", call.request_id);
+  if (call.deadline.infinite()) return;
+  const auto left = call.deadline.time_point() - Deadline::Clock::now();
   context.set_deadline(std::chrono::system_clock::now() +
                        std::chrono::duration_cast<std::chrono::system_clock::duration>(left));
 }

@@ -1,7 +1,6 @@
 // Client-side plumbing shared by the typed clients: channels with our message-size limits and
-// the transport security the deployment uses (TLS, mTLS, a bearer token), the request id of the
-// call being served carried into child calls, the core Deadline as a call deadline, and
-// grpc::Status back to absl::Status.
+// the transport security the deployment uses (TLS, mTLS, a bearer token), the core CallContext
+// (deadline, request id) on each call, and grpc::Status back to absl::Status.
 #ifndef SYMBOLIZER_CLIENT_CHANNEL_H_
 #define SYMBOLIZER_CLIENT_CHANNEL_H_
 
@@ -11,7 +10,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "core/util/deadline.h"
+#include "core/util/call_context.h"
 #include "grpcpp/grpcpp.h"
 
 namespace symbolizer::client {
@@ -48,23 +47,9 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
                                            const ChannelSecurity& security = {},
                                            int max_message_bytes = kDefaultMaxMessageBytes);
 
-// While one lives, calls made on this thread through MakeChannel channels send `request_id` as
-// `x-request-id` metadata, so a server's child calls log the id of the call they serve.
-class RequestIdScope {
- public:
-  explicit RequestIdScope(std::string request_id);
-  ~RequestIdScope();
-  RequestIdScope(const RequestIdScope&) = delete;
-  RequestIdScope& operator=(const RequestIdScope&) = delete;
-
- private:
-  std::string previous_;
-};
-// The id of the innermost scope on this thread ("" outside any).
-const std::string& CurrentRequestId();
-
-// Gives `context` the deadline (nothing for an infinite one).
-void SetDeadline(grpc::ClientContext& context, const Deadline& deadline);
+// Gives `context` the call's deadline (nothing for an infinite one) and its request id as
+// `x-request-id` metadata (none when empty), so the server logs the id of the call it serves.
+void SetCallContext(grpc::ClientContext& context, const CallContext& call);
 
 // The same code and message; for transport failures (UNAVAILABLE, DEADLINE_EXCEEDED, ...) the
 // method name is prefixed to say which call failed.

@@ -4,9 +4,9 @@
 
 namespace symbolizer::client {
 
-ExecutionClient::ExecutionClient(std::shared_ptr<grpc::Channel> channel, const Deadline &deadline)
+ExecutionClient::ExecutionClient(std::shared_ptr<grpc::Channel> channel, const CallContext& call)
     : stub_(v1::ExecutionService::NewStub(std::move(channel))) {
-  SetDeadline(context_, deadline);
+  SetCallContext(context_, call);
   stream_ = stub_->Execute(&context_);
 }
 

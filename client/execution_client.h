@@ -10,15 +10,15 @@
 #include <memory>
 
 #include "absl/status/statusor.h"
-#include "core/util/deadline.h"
+#include "core/util/call_context.h"
 #include "symbolizer/v1/execution.grpc.pb.h"
 
 namespace symbolizer::client {
 
 class ExecutionClient {
  public:
-  // `deadline` bounds the whole session.
-  ExecutionClient(std::shared_ptr<grpc::Channel> channel, const Deadline &deadline);
+  // `call.deadline` bounds the whole session; `call.request_id` names it.
+  ExecutionClient(std::shared_ptr<grpc::Channel> channel, const CallContext& call);
   ~ExecutionClient();  // cancels a session still open
 
   absl::StatusOr<v1::ExecuteResponse> Open(const v1::StartSession &start);

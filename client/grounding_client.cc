@@ -14,9 +14,9 @@ GroundingClient::GroundingClient(std::unique_ptr<v1::GroundingService::StubInter
 
 absl::StatusOr<GroundedState> GroundingClient::GroundObjects(const Vocabulary& vocabulary,
                                                              const Observation& observation,
-                                                             const Deadline& deadline) {
+                                                             const CallContext& call) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   v1::GroundObjectsRequest request;
   convert::ToProto(vocabulary, request.mutable_vocabulary());
   convert::ToProto(observation, request.mutable_observation());
@@ -32,9 +32,9 @@ absl::StatusOr<GroundedState> GroundingClient::GroundObjects(const Vocabulary& v
 absl::StatusOr<GroundedState> GroundingClient::GroundPredicates(const Vocabulary& vocabulary,
                                                                 const Observation& observation,
                                                                 const std::vector<Object>& objects,
-                                                                const Deadline& deadline) {
+                                                                const CallContext& call) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   v1::GroundPredicatesRequest request;
   convert::ToProto(vocabulary, request.mutable_vocabulary());
   convert::ToProto(observation, request.mutable_observation());
@@ -51,9 +51,9 @@ absl::StatusOr<GroundedState> GroundingClient::GroundPredicates(const Vocabulary
 
 absl::StatusOr<GroundedState> GroundingClient::GroundState(const Vocabulary& vocabulary,
                                                            const Observation& observation,
-                                                           const Deadline& deadline) {
+                                                           const CallContext& call) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   v1::GroundStateRequest request;
   convert::ToProto(vocabulary, request.mutable_vocabulary());
   convert::ToProto(observation, request.mutable_observation());
@@ -71,9 +71,9 @@ absl::StatusOr<GroundedGoal> GroundingClient::GroundGoal(const Vocabulary& vocab
                                                          const std::vector<Object>& objects,
                                                          const std::string& goal_text,
                                                          const Observation& observation,
-                                                         const Deadline& deadline) {
+                                                         const CallContext& call) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   v1::GroundGoalRequest request;
   convert::ToProto(vocabulary, request.mutable_vocabulary());
   convert::ToProtoList(objects, request.mutable_objects());
@@ -92,9 +92,9 @@ absl::StatusOr<GroundedState> GroundingClient::PredictSuccessor(const Vocabulary
                                                                 const std::vector<Object>& objects,
                                                                 const std::vector<Atom>& atoms,
                                                                 const GroundAction& action,
-                                                                const Deadline& deadline) {
+                                                                const CallContext& call) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   v1::PredictSuccessorRequest request;
   convert::ToProto(vocabulary, request.mutable_vocabulary());
   convert::ToProtoList(objects, request.mutable_objects());

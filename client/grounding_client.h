@@ -20,24 +20,23 @@ class GroundingClient {
 
   absl::StatusOr<GroundedState> GroundObjects(const Vocabulary& vocabulary,
                                               const Observation& observation,
-                                              const Deadline& deadline);
+                                              const CallContext& call);
   absl::StatusOr<GroundedState> GroundPredicates(const Vocabulary& vocabulary,
                                                  const Observation& observation,
                                                  const std::vector<Object>& objects,
-                                                 const Deadline& deadline);
+                                                 const CallContext& call);
   absl::StatusOr<GroundedState> GroundState(const Vocabulary& vocabulary,
                                             const Observation& observation,
-                                            const Deadline& deadline);
+                                            const CallContext& call);
   absl::StatusOr<GroundedGoal> GroundGoal(const Vocabulary& vocabulary,
                                           const std::vector<Object>& objects,
                                           const std::string& goal_text,
-                                          const Observation& observation,
-                                          const Deadline& deadline);
+                                          const Observation& observation, const CallContext& call);
   absl::StatusOr<GroundedState> PredictSuccessor(const Vocabulary& vocabulary,
                                                  const std::vector<Object>& objects,
                                                  const std::vector<Atom>& atoms,
                                                  const GroundAction& action,
-                                                 const Deadline& deadline);
+                                                 const CallContext& call);
 
  private:
   std::unique_ptr<v1::GroundingService::StubInterface> stub_;

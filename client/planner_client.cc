@@ -13,19 +13,19 @@ PlannerClient::PlannerClient(std::unique_ptr<v1::PlannerService::StubInterface> 
     : stub_(std::move(stub)) {}
 
 absl::StatusOr<v1::PlanResponse> PlannerClient::Plan(const v1::PlanRequest& request,
-                                                     const Deadline& deadline) {
+                                                     const CallContext& call) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   v1::PlanResponse response;
   SYM_RETURN_IF_ERROR(FromGrpcStatus(stub_->Plan(&context, request, &response), "Plan"));
   return response;
 }
 
 absl::StatusOr<v1::PlanResponse> PlannerClient::PlanStream(
-    const v1::PlanRequest& request, const Deadline& deadline,
+    const v1::PlanRequest& request, const CallContext& call,
     const std::function<void(const SearchProgress&)>& on_progress) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   std::unique_ptr<grpc::ClientReaderInterface<v1::PlanStreamResponse>> reader =
       stub_->PlanStream(&context, request);
   v1::PlanStreamResponse event;
@@ -43,16 +43,16 @@ absl::StatusOr<v1::PlanResponse> PlannerClient::PlanStream(
 }
 
 absl::StatusOr<PlanResult> PlannerClient::Plan(const PlanRequest& request, const Budget& budget,
-                                               const Deadline& deadline) {
+                                               const CallContext& call) {
   v1::PlanRequest wire;
   convert::ToProto(request, budget, &wire);
-  SYM_ASSIGN_OR_RETURN(v1::PlanResponse response, Plan(wire, deadline));
+  SYM_ASSIGN_OR_RETURN(v1::PlanResponse response, Plan(wire, call));
   return convert::FromProto(response);
 }
 
-absl::StatusOr<std::vector<EngineInfo>> PlannerClient::ListEngines(const Deadline& deadline) {
+absl::StatusOr<std::vector<EngineInfo>> PlannerClient::ListEngines(const CallContext& call) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   v1::ListEnginesResponse response;
   SYM_RETURN_IF_ERROR(FromGrpcStatus(
       stub_->ListEngines(&context, v1::ListEnginesRequest(), &response), "ListEngines"));

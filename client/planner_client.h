@@ -20,16 +20,16 @@ class PlannerClient {
   explicit PlannerClient(std::unique_ptr<v1::PlannerService::StubInterface> stub);
 
   // Wire-level calls, for callers that build requests themselves.
-  absl::StatusOr<v1::PlanResponse> Plan(const v1::PlanRequest& request, const Deadline& deadline);
+  absl::StatusOr<v1::PlanResponse> Plan(const v1::PlanRequest& request, const CallContext& call);
   // `on_progress` (may be empty) runs on the calling thread for every progress event.
   absl::StatusOr<v1::PlanResponse> PlanStream(
-      const v1::PlanRequest& request, const Deadline& deadline,
+      const v1::PlanRequest& request, const CallContext& call,
       const std::function<void(const SearchProgress&)>& on_progress);
 
   // Core-typed calls.
   absl::StatusOr<PlanResult> Plan(const PlanRequest& request, const Budget& budget,
-                                  const Deadline& deadline);
-  absl::StatusOr<std::vector<EngineInfo>> ListEngines(const Deadline& deadline);
+                                  const CallContext& call);
+  absl::StatusOr<std::vector<EngineInfo>> ListEngines(const CallContext& call);
 
  private:
   std::unique_ptr<v1::PlannerService::StubInterface> stub_;

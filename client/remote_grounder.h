@@ -18,34 +18,34 @@ class RemoteGrounder : public Grounder {
 
   absl::StatusOr<GroundedState> GroundObjects(const Vocabulary& vocabulary,
                                               const Observation& observation,
-                                              const Deadline& deadline) override {
-    return client_.GroundObjects(vocabulary, observation, deadline);
+                                              const CallContext& call) override {
+    return client_.GroundObjects(vocabulary, observation, call);
   }
   absl::StatusOr<GroundedState> GroundAtoms(const Vocabulary& vocabulary,
                                             const Observation& observation,
                                             const std::vector<Object>& objects,
-                                            const Deadline& deadline) override {
-    return client_.GroundPredicates(vocabulary, observation, objects, deadline);
+                                            const CallContext& call) override {
+    return client_.GroundPredicates(vocabulary, observation, objects, call);
   }
   // One round trip for both stages.
   absl::StatusOr<GroundedState> GroundState(const Vocabulary& vocabulary,
                                             const Observation& observation,
-                                            const Deadline& deadline) override {
-    return client_.GroundState(vocabulary, observation, deadline);
+                                            const CallContext& call) override {
+    return client_.GroundState(vocabulary, observation, call);
   }
   absl::StatusOr<GroundedGoal> GroundGoal(const Vocabulary& vocabulary,
                                           const std::vector<Object>& objects,
                                           const std::string& goal_text,
                                           const Observation& observation,
-                                          const Deadline& deadline) override {
-    return client_.GroundGoal(vocabulary, objects, goal_text, observation, deadline);
+                                          const CallContext& call) override {
+    return client_.GroundGoal(vocabulary, objects, goal_text, observation, call);
   }
   absl::StatusOr<GroundedState> PredictSuccessor(const Vocabulary& vocabulary,
                                                  const std::vector<Object>& objects,
                                                  const std::vector<Atom>& atoms,
                                                  const GroundAction& action,
-                                                 const Deadline& deadline) override {
-    return client_.PredictSuccessor(vocabulary, objects, atoms, action, deadline);
+                                                 const CallContext& call) override {
+    return client_.PredictSuccessor(vocabulary, objects, atoms, action, call);
   }
 
  private:

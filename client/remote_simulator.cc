@@ -52,8 +52,8 @@ absl::Status AllFailed(size_t attempts, const absl::Status& last) {
 class RemoteSuccessorGenerator : public SuccessorGenerator {
  public:
   RemoteSuccessorGenerator(RemoteSimulator& simulator, RemoteSimulator::TaskShape task,
-                           Deadline deadline, const CancellationFlag* cancel)
-      : simulator_(simulator), task_(std::move(task)), deadline_(deadline), cancel_(cancel) {}
+                           CallContext call, const CancellationFlag* cancel)
+      : simulator_(simulator), task_(std::move(task)), call_(std::move(call)), cancel_(cancel) {}
   ~RemoteSuccessorGenerator() override {
     // Every RPC has ended (ExpandBatch waits for them); drain the queue's shutdown.
     cq_.Shutdown();
@@ -64,14 +64,14 @@ class RemoteSuccessorGenerator : public SuccessorGenerator {
   }
 
   absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) override {
-    return simulator_.ExpandBatch(task_, states, deadline_, cancel_, cq_, out);
+    return simulator_.ExpandBatch(task_, states, call_, cancel_, cq_, out);
   }
   size_t preferred_batch() const override { return simulator_.options().batch_size; }
 
  private:
   RemoteSimulator& simulator_;
   const RemoteSimulator::TaskShape task_;
-  const Deadline deadline_;
+  const CallContext call_;
   const CancellationFlag* const cancel_;
   grpc::CompletionQueue cq_;
 };
@@ -135,12 +135,13 @@ Deadline RemoteSimulator::AttemptDeadline(const Deadline& deadline, absl::Durati
 }
 
 template <typename Call>
-auto RemoteSimulator::WithFailover(const Deadline& deadline, absl::Duration timeout, Call call) {
+auto RemoteSimulator::WithFailover(const CallContext& caller, absl::Duration timeout, Call call) {
+  const Deadline& deadline = caller.deadline;
   const size_t attempts = clients_.size() + 1;
   size_t replica = Pick(next_.fetch_add(1, std::memory_order_relaxed));
   for (size_t attempt = 1;; ++attempt) {
     const Deadline attempt_deadline = AttemptDeadline(deadline, timeout);
-    auto result = call(*clients_[replica], attempt_deadline);
+    auto result = call(*clients_[replica], caller.Within(attempt_deadline));
     const absl::Status& status = StatusOf(result);
     if (status.ok()) {
       MarkHealthy(replica);
@@ -164,22 +165,22 @@ void RemoteSimulator::Remember(const TaskSpec& spec, const TaskInfo& info) {
 }
 
 absl::StatusOr<RemoteSimulator::TaskShape> RemoteSimulator::ShapeOf(const TaskSpec& spec,
-                                                                    const Deadline& deadline) {
+                                                                    const CallContext& call) {
   {
     absl::MutexLock lock(&mu_);
     auto it = shapes_.find(spec.Fingerprint());
     if (it != shapes_.end() && it->second.spec == spec) return it->second;
   }
-  SYM_ASSIGN_OR_RETURN(ResetResult reset, Reset(spec, false, deadline));
+  SYM_ASSIGN_OR_RETURN(ResetResult reset, Reset(spec, false, call));
   return TaskShape{spec, convert::TaskKey(spec), reset.info.words_per_state(),
                    reset.info.actions.size()};
 }
 
 absl::StatusOr<ResetResult> RemoteSimulator::Reset(const TaskSpec& spec, bool render,
-                                                   const Deadline& deadline) {
+                                                   const CallContext& call) {
   SYM_ASSIGN_OR_RETURN(ResetResult result,
-                       WithFailover(deadline, options_.reset_attempt_timeout,
-                                    [&](SimulatorClient& client, const Deadline& d) {
+                       WithFailover(call, options_.reset_attempt_timeout,
+                                    [&](SimulatorClient& client, const CallContext& d) {
                                       return client.Reset(spec, render, d);
                                     }));
   Remember(spec, result.info);
@@ -187,26 +188,26 @@ absl::StatusOr<ResetResult> RemoteSimulator::Reset(const TaskSpec& spec, bool re
 }
 
 absl::StatusOr<std::unique_ptr<SuccessorGenerator>> RemoteSimulator::Successors(
-    const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) {
-  SYM_ASSIGN_OR_RETURN(TaskShape shape, ShapeOf(spec, deadline));
+    const TaskSpec& spec, const CallContext& call, const CancellationFlag* cancel) {
+  SYM_ASSIGN_OR_RETURN(TaskShape shape, ShapeOf(spec, call));
   return std::unique_ptr<SuccessorGenerator>(
-      std::make_unique<RemoteSuccessorGenerator>(*this, std::move(shape), deadline, cancel));
+      std::make_unique<RemoteSuccessorGenerator>(*this, std::move(shape), call, cancel));
 }
 
 absl::StatusOr<std::optional<State>> RemoteSimulator::Step(const TaskSpec& spec,
                                                            const State& state, ActionId action,
-                                                           const Deadline& deadline) {
+                                                           const CallContext& call) {
   const std::string key = convert::TaskKey(spec);
-  return WithFailover(deadline, options_.attempt_timeout,
-                      [&](SimulatorClient& client, const Deadline& d) {
+  return WithFailover(call, options_.attempt_timeout,
+                      [&](SimulatorClient& client, const CallContext& d) {
                         return client.Step(spec, state, action, d, key);
                       });
 }
 
 absl::StatusOr<Observation> RemoteSimulator::Render(const TaskSpec& spec, const State& state,
-                                                    const Deadline& deadline) {
-  return WithFailover(deadline, options_.attempt_timeout,
-                      [&](SimulatorClient& client, const Deadline& d) {
+                                                    const CallContext& call) {
+  return WithFailover(call, options_.attempt_timeout,
+                      [&](SimulatorClient& client, const CallContext& d) {
                         return client.Render(spec, state, RenderSettings{}, d);
                       });
 }
@@ -232,9 +233,10 @@ struct SubBatch {
 
 absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task,
                                           absl::Span<const StateView> states,
-                                          const Deadline& deadline,
+                                          const CallContext& call,
                                           const CancellationFlag* cancel,
                                           grpc::CompletionQueue& cq, ExpandResult& out) {
+  const Deadline& deadline = call.deadline;
   auto cancelled = [cancel] { return cancel != nullptr && cancel->cancelled(); };
   if (cancelled()) return absl::CancelledError("expand: the search was cancelled");
   if (deadline.Expired()) return absl::DeadlineExceededError("expand: deadline passed");
@@ -260,7 +262,7 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task,
   auto launch = [&](SubBatch& sub) {
     sub.context = std::make_unique<grpc::ClientContext>();
     sub.attempt_deadline = AttemptDeadline(deadline, options_.attempt_timeout);
-    SetDeadline(*sub.context, sub.attempt_deadline);
+    SetCallContext(*sub.context, call.Within(sub.attempt_deadline));
     sub.response.Clear();
     sub.in_flight = true;
     ++in_flight;

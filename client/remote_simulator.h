@@ -62,13 +62,13 @@ class RemoteSimulator : public SimulatorPort {
       const std::vector<std::string>& addresses, RemoteSimulatorOptions options = {});
 
   absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render,
-                                    const Deadline& deadline) override;
+                                    const CallContext& call) override;
   absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Successors(
-      const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) override;
+      const TaskSpec& spec, const CallContext& call, const CancellationFlag* cancel) override;
   absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
-                                            ActionId action, const Deadline& deadline) override;
+                                            ActionId action, const CallContext& call) override;
   absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
-                                     const Deadline& deadline) override;
+                                     const CallContext& call) override;
 
   // Prefer Create/Connect, which check the arguments. `clients` must not be empty.
   RemoteSimulator(std::vector<std::unique_ptr<SimulatorClient>> clients,
@@ -87,12 +87,12 @@ class RemoteSimulator : public SimulatorPort {
   // The fan-out described above: fills `out` with the successors of `states`, in order. The
   // calling thread drives the RPCs on `cq` (one queue per search, used by one thread at a time).
   absl::Status ExpandBatch(const TaskShape& task, absl::Span<const StateView> states,
-                           const Deadline& deadline, const CancellationFlag* cancel,
+                           const CallContext& call, const CancellationFlag* cancel,
                            grpc::CompletionQueue& cq, ExpandResult& out);
 
  private:
   // The task's shape, from the cache or by a Reset.
-  absl::StatusOr<TaskShape> ShapeOf(const TaskSpec& spec, const Deadline& deadline);
+  absl::StatusOr<TaskShape> ShapeOf(const TaskSpec& spec, const CallContext& call);
   void Remember(const TaskSpec& spec, const TaskInfo& info);
 
   // The first replica from `preferred` on (cyclically) that is not being passed over, or
@@ -102,10 +102,11 @@ class RemoteSimulator : public SimulatorPort {
   void MarkHealthy(size_t replica);
   // The caller's deadline capped by `timeout`.
   static Deadline AttemptDeadline(const Deadline& deadline, absl::Duration timeout);
-  // Runs `call(client, attempt_deadline)` on one replica after another until it succeeds, fails
-  // with an error worth no retry, or every replica has failed. Each attempt gets `timeout`.
+  // Runs `call(client, attempt)` on one replica after another until it succeeds, fails with an
+  // error worth no retry, or every replica has failed. Each attempt is the caller's request with
+  // the caller's deadline capped by `timeout`.
   template <typename Call>
-  auto WithFailover(const Deadline& deadline, absl::Duration timeout, Call call);
+  auto WithFailover(const CallContext& caller, absl::Duration timeout, Call call);
 
   RemoteSimulatorOptions options_;
   std::vector<std::unique_ptr<SimulatorClient>> clients_;

@@ -12,10 +12,9 @@ SimulatorClient::SimulatorClient(std::shared_ptr<grpc::Channel> channel)
 SimulatorClient::SimulatorClient(std::unique_ptr<v1::SimulatorService::StubInterface> stub)
     : stub_(std::move(stub)) {}
 
-absl::StatusOr<std::vector<WorldDescription>> SimulatorClient::ListWorlds(
-    const Deadline& deadline) {
+absl::StatusOr<std::vector<WorldDescription>> SimulatorClient::ListWorlds(const CallContext& call) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   v1::ListWorldsResponse response;
   SYM_RETURN_IF_ERROR(
       FromGrpcStatus(stub_->ListWorlds(&context, v1::ListWorldsRequest(), &response), "ListWorlds"));
@@ -27,9 +26,9 @@ absl::StatusOr<std::vector<WorldDescription>> SimulatorClient::ListWorlds(
 }
 
 absl::StatusOr<ResetResult> SimulatorClient::Reset(const TaskSpec& spec, bool render,
-                                                   const Deadline& deadline) {
+                                                   const CallContext& call) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   v1::ResetRequest request;
   convert::ToProto(spec, request.mutable_spec());
   request.set_render(render);
@@ -47,7 +46,7 @@ namespace {
 // Sends `request` by task key alone when there is one, and once more with the spec if the server
 // does not know the key.
 template <typename Request, typename Response, typename Send>
-absl::Status SendByKey(const TaskSpec& spec, absl::string_view task_key, const Deadline& deadline,
+absl::Status SendByKey(const TaskSpec& spec, absl::string_view task_key, const CallContext& call,
                        Request& request, Response& response, const char* method, Send send) {
   if (task_key.empty()) {
     convert::ToProto(spec, request.mutable_spec());
@@ -56,7 +55,7 @@ absl::Status SendByKey(const TaskSpec& spec, absl::string_view task_key, const D
   }
   for (;;) {
     grpc::ClientContext context;
-    SetDeadline(context, deadline);
+    SetCallContext(context, call);
     absl::Status status = FromGrpcStatus(send(&context, request, &response), method);
     if (status.code() != absl::StatusCode::kFailedPrecondition || request.has_spec()) {
       return status;
@@ -68,15 +67,14 @@ absl::Status SendByKey(const TaskSpec& spec, absl::string_view task_key, const D
 
 }  // namespace
 
-absl::StatusOr<std::optional<State>> SimulatorClient::Step(const TaskSpec& spec,
-                                                           const State& state, ActionId action,
-                                                           const Deadline& deadline,
+absl::StatusOr<std::optional<State>> SimulatorClient::Step(const TaskSpec& spec, const State& state,
+                                                           ActionId action, const CallContext& call,
                                                            absl::string_view task_key) {
   v1::StepRequest request;
   convert::ToProto(state.view(), request.mutable_state());
   request.set_action_id(action);
   v1::StepResponse response;
-  SYM_RETURN_IF_ERROR(SendByKey(spec, task_key, deadline, request, response, "Step",
+  SYM_RETURN_IF_ERROR(SendByKey(spec, task_key, call, request, response, "Step",
                                 [this](grpc::ClientContext* c, const v1::StepRequest& q,
                                        v1::StepResponse* r) { return stub_->Step(c, q, r); }));
   if (!response.applicable()) return std::optional<State>();
@@ -108,12 +106,12 @@ absl::Status SimulatorClient::FillExpandStates(absl::Span<const StateView> state
 
 absl::Status SimulatorClient::Expand(const TaskSpec& spec, absl::Span<const StateView> states,
                                      size_t words_per_state, size_t num_actions,
-                                     const Deadline& deadline, ExpandResult& out,
+                                     const CallContext& call, ExpandResult& out,
                                      absl::string_view task_key) {
   v1::ExpandRequest request;
   SYM_RETURN_IF_ERROR(FillExpandStates(states, words_per_state, request));
   v1::ExpandResponse response;
-  SYM_RETURN_IF_ERROR(SendByKey(spec, task_key, deadline, request, response, "Expand",
+  SYM_RETURN_IF_ERROR(SendByKey(spec, task_key, call, request, response, "Expand",
                                 [this](grpc::ClientContext* c, const v1::ExpandRequest& q,
                                        v1::ExpandResponse* r) { return stub_->Expand(c, q, r); }));
   return convert::FromProto(response, states.size(), words_per_state, num_actions, out);
@@ -127,9 +125,9 @@ SimulatorClient::StartExpand(grpc::ClientContext* context, const v1::ExpandReque
 
 absl::StatusOr<Observation> SimulatorClient::Render(const TaskSpec& spec, const State& state,
                                                     const RenderSettings& settings,
-                                                    const Deadline& deadline) {
+                                                    const CallContext& call) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   v1::RenderRequest request;
   convert::ToProto(spec, request.mutable_spec());
   convert::ToProto(state.view(), request.mutable_state());
@@ -143,9 +141,9 @@ absl::StatusOr<Observation> SimulatorClient::Render(const TaskSpec& spec, const 
 
 absl::StatusOr<std::vector<Atom>> SimulatorClient::GroundTruth(const TaskSpec& spec,
                                                                const State& state,
-                                                               const Deadline& deadline) {
+                                                               const CallContext& call) {
   grpc::ClientContext context;
-  SetDeadline(context, deadline);
+  SetCallContext(context, call);
   v1::GroundTruthRequest request;
   convert::ToProto(spec, request.mutable_spec());
   convert::ToProto(state.view(), request.mutable_state());

@@ -36,17 +36,17 @@ class SimulatorClient {
   // For tests: any stub (e.g. a MockSimulatorServiceStub).
   explicit SimulatorClient(std::unique_ptr<v1::SimulatorService::StubInterface> stub);
 
-  absl::StatusOr<std::vector<WorldDescription>> ListWorlds(const Deadline& deadline);
-  absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render, const Deadline& deadline);
+  absl::StatusOr<std::vector<WorldDescription>> ListWorlds(const CallContext& call);
+  absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render, const CallContext& call);
   // nullopt when the action is not applicable. With a `task_key`, the spec is sent only if the
   // server asks for it.
   absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
-                                            ActionId action, const Deadline& deadline,
+                                            ActionId action, const CallContext& call,
                                             absl::string_view task_key = {});
   // One Expand RPC for all `states` (of `words_per_state` words each); `num_actions` bounds the
   // action ids the reply may name. Fills `out`. With a `task_key`, as for Step.
   absl::Status Expand(const TaskSpec& spec, absl::Span<const StateView> states,
-                      size_t words_per_state, size_t num_actions, const Deadline& deadline,
+                      size_t words_per_state, size_t num_actions, const CallContext& call,
                       ExpandResult& out, absl::string_view task_key = {});
   // The parents part of an Expand request: num_states, packed bits, snapshots (if any state has
   // one). INVALID_ARGUMENT for a state that is not `words_per_state` words.
@@ -57,9 +57,9 @@ class SimulatorClient {
   std::unique_ptr<grpc::ClientAsyncResponseReaderInterface<v1::ExpandResponse>> StartExpand(
       grpc::ClientContext* context, const v1::ExpandRequest& request, grpc::CompletionQueue* cq);
   absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
-                                     const RenderSettings& settings, const Deadline& deadline);
+                                     const RenderSettings& settings, const CallContext& call);
   absl::StatusOr<std::vector<Atom>> GroundTruth(const TaskSpec& spec, const State& state,
-                                                const Deadline& deadline);
+                                                const CallContext& call);
 
  private:
   std::unique_ptr<v1::SimulatorService::StubInterface> stub_;

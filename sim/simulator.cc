@@ -85,8 +85,8 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> Simulator::Task(const TaskSpec&
 }
 
 absl::StatusOr<ResetResult> Simulator::Reset(const TaskSpec& spec, bool render,
-                                             const Deadline& deadline) {
-  return Reset(spec, render, StopToken{deadline, nullptr});
+                                             const CallContext& call) {
+  return Reset(spec, render, StopToken{call.deadline, nullptr});
 }
 
 absl::StatusOr<ResetResult> Simulator::Reset(const TaskSpec& spec, bool render,
@@ -106,17 +106,18 @@ absl::StatusOr<ResetResult> Simulator::Reset(const TaskSpec& spec, bool render,
 }
 
 absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Simulator::Successors(
-    const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) {
+    const TaskSpec& spec, const CallContext& call, const CancellationFlag* cancel) {
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task,
-                       Task(spec, StopToken::Of(deadline, cancel)));
-  return std::unique_ptr<SuccessorGenerator>(
-      std::make_unique<LocalSuccessorGenerator>(std::move(task), deadline, cancel, expand_batch_));
+                       Task(spec, StopToken::Of(call.deadline, cancel)));
+  return std::unique_ptr<SuccessorGenerator>(std::make_unique<LocalSuccessorGenerator>(
+      std::move(task), call.deadline, cancel, expand_batch_));
 }
 
 absl::StatusOr<std::optional<State>> Simulator::Step(const TaskSpec& spec, const State& state,
-                                                     ActionId action, const Deadline& deadline) {
-  SYM_RETURN_IF_ERROR(CheckDeadline(deadline, "step"));
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec, StopToken{deadline, nullptr}));
+                                                     ActionId action, const CallContext& call) {
+  SYM_RETURN_IF_ERROR(CheckDeadline(call.deadline, "step"));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task,
+                       Task(spec, StopToken{call.deadline, nullptr}));
   const TaskInfo& info = task->info();
   if (state.bits.size() != info.words_per_state()) {
     return absl::InvalidArgumentError(absl::StrCat("state has ", state.bits.size(),
@@ -131,9 +132,10 @@ absl::StatusOr<std::optional<State>> Simulator::Step(const TaskSpec& spec, const
 }
 
 absl::StatusOr<Observation> Simulator::Render(const TaskSpec& spec, const State& state,
-                                              const Deadline& deadline) {
-  SYM_RETURN_IF_ERROR(CheckDeadline(deadline, "render"));
-  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task, Task(spec, StopToken{deadline, nullptr}));
+                                              const CallContext& call) {
+  SYM_RETURN_IF_ERROR(CheckDeadline(call.deadline, "render"));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const WorldTask> task,
+                       Task(spec, StopToken{call.deadline, nullptr}));
   if (state.bits.size() != task->info().words_per_state()) {
     return absl::InvalidArgumentError(absl::StrCat("state has ", state.bits.size(),
                                                    " words; the task's states have ",

@@ -36,16 +36,16 @@ class Simulator : public SimulatorPort {
   // simulator service passes the RPC's cancellation too).
   absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render, const StopToken& stop);
   absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render,
-                                    const Deadline& deadline) override;
+                                    const CallContext& call) override;
   // A LocalSuccessorGenerator over the task that asks for `expand_batch` states a call.
   absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Successors(
-      const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) override;
+      const TaskSpec& spec, const CallContext& call, const CancellationFlag* cancel) override;
   // With the world's default RenderOptions.
   absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
-                                     const Deadline& deadline) override;
+                                     const CallContext& call) override;
   // INVALID_ARGUMENT for a state of the wrong size or an action outside the action space.
   absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
-                                            ActionId action, const Deadline& deadline) override;
+                                            ActionId action, const CallContext& call) override;
 
  private:
   class Cache;

@@ -26,12 +26,12 @@ bool GoalHolds(const std::vector<Atom> &goal, const std::vector<Atom> &atoms) {
 
 absl::StatusOr<Replay> ReplayPlan(SimulatorPort &simulator, const TaskSpec &spec,
                                   const TaskInfo &info, const State &start,
-                                  const std::vector<ActionId> &plan, const Deadline &deadline) {
+                                  const std::vector<ActionId> &plan, const CallContext &call) {
   Replay replay;
   const State *state = &start;
   for (size_t i = 0; i < plan.size(); ++i) {
     SYM_ASSIGN_OR_RETURN(std::optional<State> next,
-                         simulator.Step(spec, *state, plan[i], deadline));
+                         simulator.Step(spec, *state, plan[i], call));
     if (!next) {
       replay.failed_step = i;
       return replay;
@@ -44,7 +44,7 @@ absl::StatusOr<Replay> ReplayPlan(SimulatorPort &simulator, const TaskSpec &spec
 }
 
 absl::StatusOr<Validation> Validate(SimulatorPort &simulator, const ValidateQuery &query,
-                                    const Deadline &deadline) {
+                                    const CallContext &call) {
   const bool symbolic = !query.objects.empty() || !query.init.empty();
   if (symbolic == !query.problem_pddl.empty()) {
     return absl::InvalidArgumentError("give exactly one start: problem_pddl or a symbolic state");
@@ -74,7 +74,7 @@ absl::StatusOr<Validation> Validate(SimulatorPort &simulator, const ValidateQuer
     spec.problem_pddl =
         pddl::WriteProblem(vocabulary.domain_name, "validate", objects, query.init, query.goal);
   }
-  SYM_ASSIGN_OR_RETURN(ResetResult compiled, simulator.Reset(spec, false, deadline));
+  SYM_ASSIGN_OR_RETURN(ResetResult compiled, simulator.Reset(spec, false, call));
   const TaskInfo &info = compiled.info;
   const std::vector<Atom> goal = query.goal.empty() ? info.GoalAtoms() : query.goal;
 
@@ -90,7 +90,7 @@ absl::StatusOr<Validation> Validate(SimulatorPort &simulator, const ValidateQuer
     ids.push_back(*id);
   }
   SYM_ASSIGN_OR_RETURN(Replay replay,
-                       ReplayPlan(simulator, spec, info, info.initial, ids, deadline));
+                       ReplayPlan(simulator, spec, info, info.initial, ids, call));
   for (const State &s : replay.states) out.trajectory.push_back(info.AtomsOf(s.view()));
   out.steps_applied = replay.states.size();
   out.unsatisfied_goal = UnsatisfiedGoal(

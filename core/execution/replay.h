@@ -33,7 +33,7 @@ struct Replay {
 // failures or malformed input.
 absl::StatusOr<Replay> ReplayPlan(SimulatorPort &simulator, const TaskSpec &spec,
                                   const TaskInfo &info, const State &start,
-                                  const std::vector<ActionId> &plan, const Deadline &deadline);
+                                  const std::vector<ActionId> &plan, const CallContext &call);
 
 // What the Validate RPC asks: a start (a PDDL problem's init, or objects +
 // atoms), an optional goal (default: the problem's), and a plan by name.
@@ -61,7 +61,7 @@ struct Validation {
 // for a query without a start, a symbolic start without domain or goal, bad
 // PDDL or atoms.
 absl::StatusOr<Validation> Validate(SimulatorPort &simulator, const ValidateQuery &query,
-                                    const Deadline &deadline);
+                                    const CallContext &call);
 
 }  // namespace symbolizer::execution
 

@@ -71,7 +71,7 @@ absl::StatusOr<Session::Opened> Session::Open(SimulatorPort &simulator, Grounder
   s.goal_ = first.goal;
   s.spec_ =
       TaskSpec{request.world, request.domain_pddl, first.problem_pddl, request.world_options_json};
-  SYM_ASSIGN_OR_RETURN(ResetResult compiled, simulator.Reset(s.spec_, false, control.deadline));
+  SYM_ASSIGN_OR_RETURN(ResetResult compiled, simulator.Reset(s.spec_, false, control.call()));
   s.info_ = std::move(compiled.info);
   s.vocabulary_ = s.info_.vocabulary;
   s.problem_name_ = s.info_.problem_name.empty() ? "observed" : s.info_.problem_name;
@@ -86,7 +86,7 @@ absl::StatusOr<Session::Opened> Session::Open(SimulatorPort &simulator, Grounder
     if (!id) return absl::InternalError(absl::StrCat(action.ToString(), " left the action space"));
     s.plan_.push_back(*id);
   }
-  SYM_ASSIGN_OR_RETURN(bool valid, s.Revalidate(s.believed_, control.deadline));
+  SYM_ASSIGN_OR_RETURN(bool valid, s.Revalidate(s.believed_, control.call()));
   if (!valid) {
     s.Finish(SessionStatus::kFailed, "the first plan does not reach the goal in the simulator",
              update);
@@ -97,11 +97,11 @@ absl::StatusOr<Session::Opened> Session::Open(SimulatorPort &simulator, Grounder
 }
 
 absl::StatusOr<std::vector<Atom>> Session::ObservedAtoms(const StepReport &report,
-                                                         const Deadline &deadline,
+                                                         const CallContext &call,
                                                          SessionUpdate &update) {
   if (report.observation) {
     absl::StatusOr<GroundedState> grounded =
-        grounder_.GroundAtoms(vocabulary_, *report.observation, objects_, deadline);
+        grounder_.GroundAtoms(vocabulary_, *report.observation, objects_, call);
     if (!grounded.ok()) return grounded.status();
     update.grounding += grounded->usage;
     return Sorted(std::move(grounded->atoms));
@@ -153,24 +153,24 @@ std::vector<Atom> Session::Relevant(const std::vector<Atom> &predicted) const {
   return Sorted(std::move(relevant));
 }
 
-absl::StatusOr<bool> Session::Revalidate(const State &state, const Deadline &deadline) {
-  SYM_ASSIGN_OR_RETURN(Replay replay, ReplayPlan(simulator_, spec_, info_, state, plan_, deadline));
+absl::StatusOr<bool> Session::Revalidate(const State &state, const CallContext &call) {
+  SYM_ASSIGN_OR_RETURN(Replay replay, ReplayPlan(simulator_, spec_, info_, state, plan_, call));
   if (!replay.reaches_goal) return false;
   predicted_ = std::move(replay.states);
   return true;
 }
 
-absl::Status Session::Compile(const std::vector<Atom> &init, const Deadline &deadline) {
+absl::Status Session::Compile(const std::vector<Atom> &init, const CallContext &call) {
   spec_.problem_pddl =
       pddl::WriteProblem(vocabulary_.domain_name, problem_name_, objects_, init, goal_);
-  SYM_ASSIGN_OR_RETURN(ResetResult compiled, simulator_.Reset(spec_, false, deadline));
+  SYM_ASSIGN_OR_RETURN(ResetResult compiled, simulator_.Reset(spec_, false, call));
   info_ = std::move(compiled.info);
   believed_ = info_.initial;
   statics_ = OutsideAtomSpace(init);
   return absl::OkStatus();
 }
 
-absl::Status Session::Replan(const Deadline &deadline, const CancellationFlag *cancel,
+absl::Status Session::Replan(const CallContext &call, const CancellationFlag *cancel,
                              SessionUpdate &update) {
   if (replans_ >= options_.max_replans) {
     Finish(SessionStatus::kFailed,
@@ -185,10 +185,11 @@ absl::Status Session::Replan(const Deadline &deadline, const CancellationFlag *c
   from_observed.initial = believed_;
   SearchControl control;
   control.budget = options_.replan_budget;
-  control.deadline = deadline;
+  control.deadline = call.deadline;
+  control.request_id = call.request_id;
   control.cancel = cancel;
   SYM_ASSIGN_OR_RETURN(std::unique_ptr<SuccessorGenerator> successors,
-                       simulator_.Successors(spec_, deadline, cancel));
+                       simulator_.Successors(spec_, call, cancel));
   SYM_ASSIGN_OR_RETURN(SearchResult search, RunSearch(request_.engine, request_.engine_options,
                                                       from_observed, *successors, control));
   ReplanInfo &info = update.replan.emplace();
@@ -219,14 +220,14 @@ absl::Status Session::Replan(const Deadline &deadline, const CancellationFlag *c
   }
   unreachable_streak_ = 0;
   plan_ = std::move(search.plan);
-  SYM_ASSIGN_OR_RETURN(bool valid, Revalidate(believed_, deadline));
+  SYM_ASSIGN_OR_RETURN(bool valid, Revalidate(believed_, call));
   if (!valid) {
     Finish(SessionStatus::kFailed, "the new plan does not reach the goal in the simulator", update);
   }
   return absl::OkStatus();
 }
 
-absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const Deadline &deadline,
+absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const CallContext &call,
                                               const CancellationFlag *cancel) {
   if (status_ != SessionStatus::kRunning) {
     return absl::InvalidArgumentError(
@@ -237,7 +238,7 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const De
         absl::StrCat("report for step ", report.step, ", but step ", step_, " was asked for"));
   }
   SessionUpdate update;
-  absl::StatusOr<std::vector<Atom>> observed = ObservedAtoms(report, deadline, update);
+  absl::StatusOr<std::vector<Atom>> observed = ObservedAtoms(report, call, update);
   if (!observed.ok()) {
     if (IsCallError(observed.status()) || !report.observation) return observed.status();
     Finish(SessionStatus::kFailed, absl::StrCat("grounding failed: ", observed.status().message()),
@@ -298,7 +299,7 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const De
   if (recompiled) {
     std::vector<GroundAction> names;
     for (ActionId id : plan_) names.push_back(info_.actions[id]);
-    SYM_RETURN_IF_ERROR(Compile(*observed, deadline));
+    SYM_RETURN_IF_ERROR(Compile(*observed, call));
     plan_.clear();
     for (const GroundAction &action : names) {
       std::optional<ActionId> id = info_.FindAction(action);
@@ -311,7 +312,7 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const De
   }
   bool still_valid = false;
   if (replayable) {
-    SYM_ASSIGN_OR_RETURN(still_valid, Revalidate(believed_, deadline));
+    SYM_ASSIGN_OR_RETURN(still_valid, Revalidate(believed_, call));
   }
   if (still_valid) {
     unreachable_streak_ = 0;
@@ -321,7 +322,7 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const De
     const TaskInfo info = info_;
     const std::vector<ActionId> plan = plan_;
     const std::vector<State> predicted = predicted_;
-    SYM_RETURN_IF_ERROR(Replan(deadline, cancel, update));
+    SYM_RETURN_IF_ERROR(Replan(call, cancel, update));
     if (update.replan) update.replan->recompiled = recompiled;
     if (status_ == SessionStatus::kRunning && unreachable_streak_ > 0) {
       spec_ = spec;

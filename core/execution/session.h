@@ -106,7 +106,7 @@ class Session {
 
   // One report. INVALID_ARGUMENT for a report on another step, nothing seen,
   // malformed atoms, or a session that has ended.
-  absl::StatusOr<SessionUpdate> Report(const StepReport &report, const Deadline &deadline,
+  absl::StatusOr<SessionUpdate> Report(const StepReport &report, const CallContext &call,
                                        const CancellationFlag *cancel);
   // Ends the session as CANCELLED.
   SessionUpdate Stop(const std::string &reason);
@@ -120,23 +120,23 @@ class Session {
           const MonitorOptions &options);
 
   absl::StatusOr<std::vector<Atom>> ObservedAtoms(const StepReport &report,
-                                                  const Deadline &deadline, SessionUpdate &update);
+                                                  const CallContext &call, SessionUpdate &update);
   // The atoms of `state` by name, with the static ones (outside the atom space)
   // added, sorted.
   std::vector<Atom> Named(const State &state) const;
   std::vector<Atom> Relevant(const std::vector<Atom> &predicted) const;
   // Replays the remaining plan from `state`; true (and the prediction renewed)
   // when it still reaches the goal.
-  absl::StatusOr<bool> Revalidate(const State &state, const Deadline &deadline);
+  absl::StatusOr<bool> Revalidate(const State &state, const CallContext &call);
   // Replans from believed_ on the current task; fills update.replan and ends
   // the session when there is no plan.
-  absl::Status Replan(const Deadline &deadline, const CancellationFlag *cancel,
+  absl::Status Replan(const CallContext &call, const CancellationFlag *cancel,
                       SessionUpdate &update);
   // The atoms of `init` outside the current atom space, sorted.
   std::vector<Atom> OutsideAtomSpace(const std::vector<Atom> &init) const;
   // Sets the current task (spec_, info_, statics_) by compiling a problem with
   // `init` as its start.
-  absl::Status Compile(const std::vector<Atom> &init, const Deadline &deadline);
+  absl::Status Compile(const std::vector<Atom> &init, const CallContext &call);
   void Finish(SessionStatus status, std::string reason, SessionUpdate &update);
   void Describe(SessionUpdate &update, bool plan_changed) const;
 

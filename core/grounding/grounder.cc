@@ -6,10 +6,10 @@ namespace symbolizer {
 
 absl::StatusOr<GroundedState> Grounder::GroundState(const Vocabulary& vocabulary,
                                                     const Observation& observation,
-                                                    const Deadline& deadline) {
-  SYM_ASSIGN_OR_RETURN(GroundedState objects, GroundObjects(vocabulary, observation, deadline));
+                                                    const CallContext& call) {
+  SYM_ASSIGN_OR_RETURN(GroundedState objects, GroundObjects(vocabulary, observation, call));
   SYM_ASSIGN_OR_RETURN(GroundedState state,
-                       GroundAtoms(vocabulary, observation, objects.objects, deadline));
+                       GroundAtoms(vocabulary, observation, objects.objects, call));
   state.usage.vlm_calls += objects.usage.vlm_calls;
   state.usage.cache_hits += objects.usage.cache_hits;
   state.usage.prompt_tokens += objects.usage.prompt_tokens;

@@ -13,7 +13,7 @@
 #include "core/task/atom.h"
 #include "core/task/observation.h"
 #include "core/task/vocabulary.h"
-#include "core/util/deadline.h"
+#include "core/util/call_context.h"
 
 namespace symbolizer {
 
@@ -47,34 +47,35 @@ struct GroundedGoal {
   std::vector<std::string> diagnostics;  // as GroundedState::diagnostics
 };
 
+// Every call takes the CallContext of the request it serves (deadline, request id).
 class Grounder {
  public:
   virtual ~Grounder() = default;
   // Stage 1: the objects in view, each typed with one of the vocabulary's types.
   virtual absl::StatusOr<GroundedState> GroundObjects(const Vocabulary& vocabulary,
                                                       const Observation& observation,
-                                                      const Deadline& deadline) = 0;
+                                                      const CallContext& call) = 0;
   // Stage 2: the atoms that hold, whose arguments are only names of `objects` of fitting type.
   virtual absl::StatusOr<GroundedState> GroundAtoms(const Vocabulary& vocabulary,
                                                     const Observation& observation,
                                                     const std::vector<Object>& objects,
-                                                    const Deadline& deadline) = 0;
+                                                    const CallContext& call) = 0;
   // Both stages.
   virtual absl::StatusOr<GroundedState> GroundState(const Vocabulary& vocabulary,
                                                     const Observation& observation,
-                                                    const Deadline& deadline);
+                                                    const CallContext& call);
   // Goal literals for `goal_text` over `objects`. `observation` may be empty.
   virtual absl::StatusOr<GroundedGoal> GroundGoal(const Vocabulary& vocabulary,
                                                   const std::vector<Object>& objects,
                                                   const std::string& goal_text,
                                                   const Observation& observation,
-                                                  const Deadline& deadline) = 0;
+                                                  const CallContext& call) = 0;
   // The state after `action`, predicted from `atoms` (UNIMPLEMENTED where unsupported).
   virtual absl::StatusOr<GroundedState> PredictSuccessor(const Vocabulary& vocabulary,
                                                          const std::vector<Object>& objects,
                                                          const std::vector<Atom>& atoms,
                                                          const GroundAction& action,
-                                                         const Deadline& deadline) = 0;
+                                                         const CallContext& call) = 0;
 };
 
 }  // namespace symbolizer

@@ -181,8 +181,8 @@ absl::Status OracleGrounder::Validate(const NoiseConfig& noise) {
 
 absl::StatusOr<GroundedState> OracleGrounder::GroundObjects(const Vocabulary& vocabulary,
                                                             const Observation& observation,
-                                                            const Deadline& deadline) {
-  SYM_RETURN_IF_ERROR(CheckDeadline(deadline));
+                                                            const CallContext& call) {
+  SYM_RETURN_IF_ERROR(CheckDeadline(call.deadline));
   SYM_RETURN_IF_ERROR(CheckTruth(observation));
   GroundedState state;
   std::set<std::string> seen;
@@ -201,8 +201,8 @@ absl::StatusOr<GroundedState> OracleGrounder::GroundObjects(const Vocabulary& vo
 absl::StatusOr<GroundedState> OracleGrounder::GroundAtoms(const Vocabulary& vocabulary,
                                                           const Observation& observation,
                                                           const std::vector<Object>& objects,
-                                                          const Deadline& deadline) {
-  SYM_RETURN_IF_ERROR(CheckDeadline(deadline));
+                                                          const CallContext& call) {
+  SYM_RETURN_IF_ERROR(CheckDeadline(call.deadline));
   SYM_RETURN_IF_ERROR(CheckTruth(observation));
   SYM_RETURN_IF_ERROR(Validate(noise_));
   GroundedState state;
@@ -232,8 +232,8 @@ absl::StatusOr<GroundedGoal> OracleGrounder::GroundGoal(const Vocabulary& vocabu
                                                         const std::vector<Object>& objects,
                                                         const std::string& goal_text,
                                                         const Observation& observation,
-                                                        const Deadline& deadline) {
-  SYM_RETURN_IF_ERROR(CheckDeadline(deadline));
+                                                        const CallContext& call) {
+  SYM_RETURN_IF_ERROR(CheckDeadline(call.deadline));
   if (!observation.truth.has_value() || observation.truth->goal.empty()) {
     return absl::FailedPreconditionError(
         "the oracle grounder grounds a goal only from an observation whose ground truth "
@@ -267,7 +267,7 @@ absl::StatusOr<GroundedState> OracleGrounder::PredictSuccessor(const Vocabulary&
                                                                const std::vector<Object>&,
                                                                const std::vector<Atom>&,
                                                                const GroundAction&,
-                                                               const Deadline&) {
+                                                               const CallContext&) {
   return absl::UnimplementedError(
       "the oracle grounder cannot predict successors: it has no action model (ask the "
       "simulator's Step instead)");

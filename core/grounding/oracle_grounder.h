@@ -31,25 +31,25 @@ class OracleGrounder : public Grounder {
   // object's type is not in the vocabulary.
   absl::StatusOr<GroundedState> GroundObjects(const Vocabulary& vocabulary,
                                               const Observation& observation,
-                                              const Deadline& deadline) override;
+                                              const CallContext& call) override;
   // The true atoms that are well-typed over `objects` (others are left out), then the noise.
   absl::StatusOr<GroundedState> GroundAtoms(const Vocabulary& vocabulary,
                                             const Observation& observation,
                                             const std::vector<Object>& objects,
-                                            const Deadline& deadline) override;
+                                            const CallContext& call) override;
   // The observation's ground-truth goal (goal_text is not read: the oracle knows the answer).
   // FAILED_PRECONDITION when the observation carries no goal.
   absl::StatusOr<GroundedGoal> GroundGoal(const Vocabulary& vocabulary,
                                           const std::vector<Object>& objects,
                                           const std::string& goal_text,
                                           const Observation& observation,
-                                          const Deadline& deadline) override;
+                                          const CallContext& call) override;
   // UNIMPLEMENTED: the oracle has no action model to predict with.
   absl::StatusOr<GroundedState> PredictSuccessor(const Vocabulary& vocabulary,
                                                  const std::vector<Object>& objects,
                                                  const std::vector<Atom>& atoms,
                                                  const GroundAction& action,
-                                                 const Deadline& deadline) override;
+                                                 const CallContext& call) override;
 
   const NoiseConfig& noise() const { return noise_; }
 

@@ -112,7 +112,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
                                          const SearchControl& control) {
   const auto started = std::chrono::steady_clock::now();
   SYM_RETURN_IF_ERROR(CheckRequest(request));
-  const Deadline& deadline = control.deadline;
+  const CallContext call = control.call();
   PlanResult result;
   // A cancelled plan stops between stages too, not only inside the search.
   auto cancelled = [&] {
@@ -138,7 +138,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
     vocabulary = domain->vocabulary();
   } else if (!request.problem_pddl.empty()) {
     SYM_ASSIGN_OR_RETURN(ResetResult r,
-                         simulator_.Reset(original, request.ground_observation, deadline));
+                         simulator_.Reset(original, request.ground_observation, call));
     vocabulary = r.info.vocabulary;
     reset = std::move(r);
   } else {
@@ -152,7 +152,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
   GroundedProblem problem;
   if (!request.problem_pddl.empty() && request.ground_observation) {
     if (!reset) {
-      SYM_ASSIGN_OR_RETURN(ResetResult r, simulator_.Reset(original, /*render=*/true, deadline));
+      SYM_ASSIGN_OR_RETURN(ResetResult r, simulator_.Reset(original, /*render=*/true, call));
       reset = std::move(r);
     }
     if (!reset->observation) {
@@ -160,7 +160,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
           absl::StrCat("world '", request.world, "' returned no observation of the scene"));
     }
     SYM_ASSIGN_OR_RETURN(GroundedState grounded,
-                         grounder_.GroundState(vocabulary, *reset->observation, deadline));
+                         grounder_.GroundState(vocabulary, *reset->observation, call));
     result.grounding += grounded.usage;
     problem.name = reset->info.problem_name.empty() ? "grounded" : reset->info.problem_name;
     problem.objects = std::move(grounded.objects);
@@ -185,7 +185,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
       // A built-in domain, or a goal that is not a conjunction of literals: the simulator's
       // compiled goal (always literals over the atom space) stands in.
       if (!reset) {
-        SYM_ASSIGN_OR_RETURN(ResetResult r, simulator_.Reset(original, false, deadline));
+        SYM_ASSIGN_OR_RETURN(ResetResult r, simulator_.Reset(original, false, call));
         reset = std::move(r);
       }
       if (!domain) {
@@ -198,7 +198,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
     }
   } else if (request.observation) {
     SYM_ASSIGN_OR_RETURN(GroundedState grounded,
-                         grounder_.GroundState(vocabulary, *request.observation, deadline));
+                         grounder_.GroundState(vocabulary, *request.observation, call));
     result.grounding += grounded.usage;
     problem.objects = std::move(grounded.objects);
     problem.init = std::move(grounded.atoms);
@@ -218,8 +218,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
   } else if (!request.goal_text.empty()) {
     SYM_ASSIGN_OR_RETURN(GroundedGoal grounded,
                          grounder_.GroundGoal(vocabulary, problem.objects, request.goal_text,
-                                              problem.observation.value_or(Observation{}),
-                                              deadline));
+                                              problem.observation.value_or(Observation{}), call));
     result.grounding += grounded.usage;
     if (grounded.literals.empty()) {
       return absl::InvalidArgumentError(
@@ -243,7 +242,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
   const TaskSpec spec{request.world, request.domain_pddl, result.problem_pddl,
                       request.world_options_json};
   if (cancelled()) return result;
-  SYM_ASSIGN_OR_RETURN(ResetResult compiled, simulator_.Reset(spec, false, deadline));
+  SYM_ASSIGN_OR_RETURN(ResetResult compiled, simulator_.Reset(spec, false, call));
   const TaskInfo& info = compiled.info;
   if (info.actions.empty()) {
     result.warnings.push_back(absl::StrCat(
@@ -255,7 +254,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
 
   // d. Search through the simulator's successors.
   SYM_ASSIGN_OR_RETURN(std::unique_ptr<SuccessorGenerator> successors,
-                       simulator_.Successors(spec, deadline, control.cancel));
+                       simulator_.Successors(spec, call, control.cancel));
   SYM_ASSIGN_OR_RETURN(SearchResult search,
                        RunSearch(request.engine, request.engine_options, info, *successors,
                                  control));
@@ -279,7 +278,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
         valid = false;  // not replayed to the end: not validated
         continue;
       }
-      SYM_ASSIGN_OR_RETURN(std::optional<State> next, simulator_.Step(spec, state, id, deadline));
+      SYM_ASSIGN_OR_RETURN(std::optional<State> next, simulator_.Step(spec, state, id, call));
       if (!next) {
         valid = false;
         continue;

@@ -17,6 +17,7 @@
 #include "core/registry/options.h"
 #include "core/successor/successor_generator.h"
 #include "core/task/task.h"
+#include "core/util/call_context.h"
 #include "core/util/deadline.h"
 
 namespace symbolizer {
@@ -101,11 +102,16 @@ struct SearchControl {
   Budget budget;
   Deadline deadline = Deadline::Infinite();
   const CancellationFlag* cancel = nullptr;
+  // The request this search serves, named in the calls made for it (see CallContext).
+  std::string request_id;
   // Called from the searching thread about every `progress_interval`.
   std::function<void(const SearchProgress&)> on_progress;
   absl::Duration progress_interval = absl::Milliseconds(250);
   // Borrowed; used only by engines that take a caller's heuristic (gbfs-custom).
   StateEvaluator* evaluator = nullptr;
+
+  // What the simulator and grounder calls made for this search take.
+  CallContext call() const { return CallContext(deadline, request_id); }
 };
 
 // Engine options as name -> value text, e.g. {"width", "2"}.

@@ -12,7 +12,7 @@
 #include "core/successor/successor_generator.h"
 #include "core/task/observation.h"
 #include "core/task/task.h"
-#include "core/util/deadline.h"
+#include "core/util/call_context.h"
 
 namespace symbolizer {
 
@@ -24,21 +24,23 @@ struct ResetResult {
   std::string completed_problem_pddl;
 };
 
+// Every call takes the CallContext of the request it serves: its deadline, and the request id a
+// remote port sends along.
 class SimulatorPort {
  public:
   virtual ~SimulatorPort() = default;
   // Compiles `spec`; with `render`, also returns an observation of the initial state.
   virtual absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render,
-                                            const Deadline& deadline) = 0;
+                                            const CallContext& call) = 0;
   // A successor generator for `spec` (which must have been Reset). It lives no longer than the
-  // port, and stops at `deadline`/`cancel` with DEADLINE_EXCEEDED/CANCELLED.
+  // port, and stops at `call.deadline`/`cancel` with DEADLINE_EXCEEDED/CANCELLED.
   virtual absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Successors(
-      const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) = 0;
+      const TaskSpec& spec, const CallContext& call, const CancellationFlag* cancel) = 0;
   // nullopt when the action is not applicable.
   virtual absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
-                                                    ActionId action, const Deadline& deadline) = 0;
+                                                    ActionId action, const CallContext& call) = 0;
   virtual absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
-                                             const Deadline& deadline) = 0;
+                                             const CallContext& call) = 0;
 };
 
 }  // namespace symbolizer

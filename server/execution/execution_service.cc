@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "client/channel.h"
 #include "core/execution/session.h"
 #include "core/util/deadline.h"
 #include "core/util/status_macros.h"
@@ -34,8 +33,8 @@ using Clock = std::chrono::steady_clock;
 class ExecuteReactor final
     : public grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse> {
  public:
-  ExecuteReactor(ExecutionServiceImpl &service, Deadline deadline, std::string request_id)
-      : service_(service), deadline_(deadline), request_id_(std::move(request_id)) {}
+  ExecuteReactor(ExecutionServiceImpl &service, CallContext call)
+      : service_(service), call_(std::move(call)) {}
 
   // Accepted: counts as a session and waits for the first request.
   void Begin() {
@@ -55,10 +54,8 @@ class ExecuteReactor final
       Closed();
       return;
     }
-    const bool queued = service_.pool_.TrySubmit([this, request = std::move(request_)] {
-      const client::RequestIdScope id(request_id_);
-      Handle(request);
-    });
+    const bool queued =
+        service_.pool_.TrySubmit([this, request = std::move(request_)] { Handle(request); });
     if (!queued) {
       End(
           ToGrpcStatus(absl::ResourceExhaustedError("execution service is at its limit of "
@@ -174,7 +171,8 @@ class ExecuteReactor final
                              convert::FromProto(request.start().monitor()));
         SearchControl control;
         control.budget = convert::FromProto(request.start().plan().budget());
-        control.deadline = deadline_;
+        control.deadline = call_.deadline;
+        control.request_id = call_.request_id;  // child calls carry the session's id
         control.cancel = &cancel_;
         SYM_ASSIGN_OR_RETURN(execution::Session::Opened opened,
                              execution::Session::Open(service_.simulator_, service_.grounder_, plan,
@@ -193,7 +191,7 @@ class ExecuteReactor final
         }
         SYM_ASSIGN_OR_RETURN(execution::StepReport report, convert::FromProto(request.report()));
         SYM_ASSIGN_OR_RETURN(execution::SessionUpdate update,
-                             session_->Report(report, deadline_, &cancel_));
+                             session_->Report(report, call_, &cancel_));
         convert::ToProto(update, &response);
         return std::make_pair(std::move(update), std::move(response));
       }
@@ -211,8 +209,7 @@ class ExecuteReactor final
   }
 
   ExecutionServiceImpl &service_;
-  const Deadline deadline_;
-  const std::string request_id_;
+  const CallContext call_;  // the stream's deadline and request id
   CancellationFlag cancel_;
   bool counted_ = false;
   // Touched by one step at a time (read -> worker -> write).
@@ -248,7 +245,7 @@ ExecutionServiceImpl::~ExecutionServiceImpl() {
 grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse> *ExecutionServiceImpl::Execute(
     grpc::CallbackServerContext *context) {
   auto reactor =
-      std::make_shared<ExecuteReactor>(*this, DeadlineFromContext(*context), RequestIdOf(*context));
+      std::make_shared<ExecuteReactor>(*this, CallContextOf(*context));
   bool admitted = false;
   {
     absl::MutexLock lock(&mu_);

@@ -62,7 +62,7 @@ grpc::Status GroundingServiceImpl::GroundObjects(grpc::ServerContext* context,
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
   return Answer(metrics_,
                 grounder_.GroundObjects(*vocabulary, convert::FromProto(request->observation()),
-                                        DeadlineFromContext(*context)),
+                                        CallContextOf(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.objects, response->mutable_objects());
                 });
@@ -78,7 +78,7 @@ grpc::Status GroundingServiceImpl::GroundPredicates(grpc::ServerContext* context
   if (!objects.ok()) return ToGrpcStatus(objects.status());
   return Answer(metrics_,
                 grounder_.GroundAtoms(*vocabulary, convert::FromProto(request->observation()),
-                                      *objects, DeadlineFromContext(*context)),
+                                      *objects, CallContextOf(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.atoms, response->mutable_atoms());
                 });
@@ -92,7 +92,7 @@ grpc::Status GroundingServiceImpl::GroundState(grpc::ServerContext* context,
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
   return Answer(metrics_,
                 grounder_.GroundState(*vocabulary, convert::FromProto(request->observation()),
-                                      DeadlineFromContext(*context)),
+                                      CallContextOf(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.objects, response->mutable_objects());
                   convert::ToProtoList(state.atoms, response->mutable_atoms());
@@ -109,7 +109,7 @@ grpc::Status GroundingServiceImpl::GroundGoal(grpc::ServerContext* context,
   return Answer(metrics_,
                 grounder_.GroundGoal(*vocabulary, *objects, request->goal_text(),
                                      convert::FromProto(request->observation()),
-                                     DeadlineFromContext(*context)),
+                                     CallContextOf(*context)),
                 response, [response](const GroundedGoal& goal) {
                   convert::ToProtoList(goal.literals, response->mutable_literals());
                 });
@@ -128,7 +128,7 @@ grpc::Status GroundingServiceImpl::PredictSuccessor(grpc::ServerContext* context
   return Answer(metrics_,
                 grounder_.PredictSuccessor(
                     *vocabulary, *objects, convert::AtomsFromProto(request->atoms()),
-                    convert::FromProto(request->action()), DeadlineFromContext(*context)),
+                    convert::FromProto(request->action()), CallContextOf(*context)),
                 response, [response](const GroundedState& state) {
                   convert::ToProtoList(state.objects, response->mutable_objects());
                   convert::ToProtoList(state.atoms, response->mutable_atoms());

@@ -3,7 +3,6 @@
 #include <optional>
 #include <utility>
 
-#include "client/channel.h"
 #include "core/execution/replay.h"
 #include "core/planner/planner.h"
 #include "core/search/search.h"
@@ -29,13 +28,14 @@ absl::Status AsArgumentError(absl::Status status) {
 absl::StatusOr<PlanResult> RunPlan(
     SimulatorPort& simulator, Grounder& grounder, PlannerMetrics& metrics,
     const std::function<absl::Status(const Deadline&, const CancellationFlag*)>& await_upstreams,
-    const v1::PlanRequest& wire, const Deadline& deadline, const CancellationFlag* cancel,
+    const v1::PlanRequest& wire, const CallContext& call, const CancellationFlag* cancel,
     std::function<void(const SearchProgress&)> on_progress) {
   SYM_ASSIGN_OR_RETURN(PlanRequest request, convert::FromProto(wire));
-  if (await_upstreams) SYM_RETURN_IF_ERROR(await_upstreams(deadline, cancel));
+  if (await_upstreams) SYM_RETURN_IF_ERROR(await_upstreams(call.deadline, cancel));
   SearchControl control;
   control.budget = convert::FromProto(wire.budget());
-  control.deadline = deadline;
+  control.deadline = call.deadline;
+  control.request_id = call.request_id;  // child calls carry this call's id
   control.cancel = cancel;
   control.on_progress = std::move(on_progress);
   Planner planner(simulator, grounder);
@@ -196,15 +196,14 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* 
                                                    const v1::PlanRequest* request,
                                                    v1::PlanResponse* response) {
   PlanReactor* reactor = Track(std::make_unique<PlanReactor>(*this));
-  const Deadline deadline = DeadlineFromContext(*context);
-  const bool queued = pool_.TrySubmit([this, reactor, request, response, deadline,
-                                       id = RequestIdOf(*context)] {
-    const client::RequestIdScope request_id(id);  // child calls carry this call's id
-    absl::StatusOr<PlanResult> result = RunPlan(simulator_, grounder_, metrics_, await_upstreams_,
-                                                *request, deadline, &reactor->cancel(), nullptr);
-    if (result.ok()) convert::ToProto(*result, response);
-    reactor->Finish(ToGrpcStatus(result.status()));
-  });
+  const bool queued =
+      pool_.TrySubmit([this, reactor, request, response, call = CallContextOf(*context)] {
+        absl::StatusOr<PlanResult> result =
+            RunPlan(simulator_, grounder_, metrics_, await_upstreams_, *request, call,
+                    &reactor->cancel(), nullptr);
+        if (result.ok()) convert::ToProto(*result, response);
+        reactor->Finish(ToGrpcStatus(result.status()));
+      });
   if (!queued) reactor->Finish(ToGrpcStatus(Overloaded()));
   return reactor;
 }
@@ -212,11 +211,8 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* 
 grpc::ServerWriteReactor<v1::PlanStreamResponse>* PlannerServiceImpl::PlanStream(
     grpc::CallbackServerContext* context, const v1::PlanRequest* request) {
   PlanStreamReactor* reactor = Track(std::make_unique<PlanStreamReactor>(*this));
-  const Deadline deadline = DeadlineFromContext(*context);
-  const bool queued = pool_.TrySubmit([this, reactor, request, deadline,
-                                       id = RequestIdOf(*context)] {
-    const client::RequestIdScope request_id(id);  // child calls carry this call's id
-    reactor->Complete(RunPlan(simulator_, grounder_, metrics_, await_upstreams_, *request, deadline,
+  const bool queued = pool_.TrySubmit([this, reactor, request, call = CallContextOf(*context)] {
+    reactor->Complete(RunPlan(simulator_, grounder_, metrics_, await_upstreams_, *request, call,
                               &reactor->cancel(),
                               [reactor](const SearchProgress& p) { reactor->Progress(p); }));
   });
@@ -242,14 +238,12 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Validate(grpc::CallbackServerConte
                                                        const v1::ValidateRequest* request,
                                                        v1::ValidateResponse* response) {
   PlanReactor* reactor = Track(std::make_unique<PlanReactor>(*this));
-  const Deadline deadline = DeadlineFromContext(*context);
-  const bool queued = pool_.TrySubmit([this, reactor, request, response, deadline,
-                                       id = RequestIdOf(*context)] {
-    const client::RequestIdScope request_id(id);
+  const bool queued = pool_.TrySubmit([this, reactor, request, response,
+                                       call = CallContextOf(*context)] {
     absl::Status status = [&]() -> absl::Status {
       SYM_ASSIGN_OR_RETURN(execution::ValidateQuery query, convert::FromProto(*request));
       SYM_ASSIGN_OR_RETURN(execution::Validation validation,
-                           execution::Validate(simulator_, query, deadline));
+                           execution::Validate(simulator_, query, call));
       convert::ToProto(validation, response);
       return absl::OkStatus();
     }();

@@ -1,9 +1,10 @@
 // Deadlines and cancellation of Plan over real gRPC: a planner service on a loopback port (in
 // this process, so the test can see when its search ends) over a RemoteSimulator to two real
 // symbolizer-sim processes. The port the planner uses is wrapped to record the deadlines the
-// child calls get and the moment the search's successor generator is released (the search has
-// returned). Cancelling a Plan, or closing a PlanStream, must end the search within 100 ms; a
-// Plan's deadline must reach every child call and end the search when it passes.
+// child calls get (deadline, request id) and the moment the search's successor generator is
+// released (the search has returned). Cancelling a Plan, or closing a PlanStream, must end the
+// search within 100 ms; a Plan's deadline must reach every child call and end the search when it
+// passes.
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -42,27 +43,27 @@ class ObservedSimulator : public SimulatorPort {
   explicit ObservedSimulator(SimulatorPort& inner) : inner_(inner) {}
 
   absl::StatusOr<ResetResult> Reset(const TaskSpec& spec, bool render,
-                                    const Deadline& deadline) override {
-    Record(deadline);
-    return inner_.Reset(spec, render, deadline);
+                                    const CallContext& call) override {
+    Record(call);
+    return inner_.Reset(spec, render, call);
   }
   absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Successors(
-      const TaskSpec& spec, const Deadline& deadline, const CancellationFlag* cancel) override {
-    Record(deadline);
+      const TaskSpec& spec, const CallContext& call, const CancellationFlag* cancel) override {
+    Record(call);
     SYM_ASSIGN_OR_RETURN(std::unique_ptr<SuccessorGenerator> inner,
-                         inner_.Successors(spec, deadline, cancel));
+                         inner_.Successors(spec, call, cancel));
     return std::unique_ptr<SuccessorGenerator>(
         std::make_unique<ObservedGenerator>(*this, std::move(inner)));
   }
   absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
-                                            ActionId action, const Deadline& deadline) override {
-    Record(deadline);
-    return inner_.Step(spec, state, action, deadline);
+                                            ActionId action, const CallContext& call) override {
+    Record(call);
+    return inner_.Step(spec, state, action, call);
   }
   absl::StatusOr<Observation> Render(const TaskSpec& spec, const State& state,
-                                     const Deadline& deadline) override {
-    Record(deadline);
-    return inner_.Render(spec, state, deadline);
+                                     const CallContext& call) override {
+    Record(call);
+    return inner_.Render(spec, state, call);
   }
 
   // Waits until the search has expanded `n` batches.
@@ -76,9 +77,9 @@ class ObservedSimulator : public SimulatorPort {
     if (!ended_.WaitForNotificationWithTimeout(absl::Seconds(10))) return std::nullopt;
     return ended_at_;
   }
-  std::vector<Deadline> deadlines() {
+  std::vector<CallContext> calls() {
     absl::MutexLock lock(&mu_);
-    return deadlines_;
+    return calls_;
   }
 
  private:
@@ -104,15 +105,15 @@ class ObservedSimulator : public SimulatorPort {
     std::unique_ptr<SuccessorGenerator> inner_;
   };
 
-  void Record(const Deadline& deadline) {
+  void Record(const CallContext& call) {
     absl::MutexLock lock(&mu_);
-    deadlines_.push_back(deadline);
+    calls_.push_back(call);
   }
 
   SimulatorPort& inner_;
   absl::Mutex mu_;
   int expand_calls_ ABSL_GUARDED_BY(mu_) = 0;
-  std::vector<Deadline> deadlines_ ABSL_GUARDED_BY(mu_);
+  std::vector<CallContext> calls_ ABSL_GUARDED_BY(mu_);
   absl::Notification ended_;
   Clock::time_point ended_at_;
 };
@@ -195,9 +196,10 @@ TEST_F(CancelTest, ClosedPlanStreamStopsTheSearchWithin100ms) {
   EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
 }
 
-TEST_F(CancelTest, DeadlineReachesEveryChildCallAndEndsTheSearch) {
+TEST_F(CancelTest, DeadlineAndRequestIdReachEveryChildCallAndTheDeadlineEndsTheSearch) {
   constexpr auto kBudget = std::chrono::milliseconds(1500);
   grpc::ClientContext context;
+  context.AddMetadata("x-request-id", "cancel-test-7");
   const Clock::time_point expires = Clock::now() + kBudget;
   context.set_deadline(std::chrono::system_clock::now() + kBudget);
   v1::PlanResponse response;
@@ -208,14 +210,15 @@ TEST_F(CancelTest, DeadlineReachesEveryChildCallAndEndsTheSearch) {
   std::printf("search stopped %.1f ms after the deadline\n", Ms(*ended - expires));
   EXPECT_LT(*ended - expires, kStopWithin) << Ms(*ended - expires) << " ms after the deadline";
 
-  // Reset (compiling the problem) and the search's generator both got the call's deadline: the
-  // same instant up to clock conversions, not an infinite or a fresh one.
-  const std::vector<Deadline> deadlines = observed_->deadlines();
-  ASSERT_GE(deadlines.size(), 2u);
-  for (const Deadline& d : deadlines) {
-    ASSERT_FALSE(d.infinite());
-    EXPECT_LT(std::chrono::abs(d.time_point() - expires), std::chrono::milliseconds(50))
-        << Ms(d.time_point() - expires) << " ms off the call's deadline";
+  // Reset (compiling the problem) and the search's generator both got the call's deadline (the
+  // same instant up to clock conversions, not an infinite or a fresh one) and its request id.
+  const std::vector<CallContext> calls = observed_->calls();
+  ASSERT_GE(calls.size(), 2u);
+  for (const CallContext& call : calls) {
+    EXPECT_EQ(call.request_id, "cancel-test-7");
+    ASSERT_FALSE(call.deadline.infinite());
+    EXPECT_LT(std::chrono::abs(call.deadline.time_point() - expires), std::chrono::milliseconds(50))
+        << Ms(call.deadline.time_point() - expires) << " ms off the call's deadline";
   }
 }
 

@@ -228,19 +228,19 @@ TEST_F(PlannerTest, UnreachableGoalIsAnOutcomeNotAnError) {
 class NoStepSimulator : public SimulatorPort {
  public:
   explicit NoStepSimulator(SimulatorPort& inner) : inner_(inner) {}
-  absl::StatusOr<ResetResult> Reset(const TaskSpec& s, bool r, const Deadline& d) override {
+  absl::StatusOr<ResetResult> Reset(const TaskSpec& s, bool r, const CallContext& d) override {
     return inner_.Reset(s, r, d);
   }
   absl::StatusOr<std::unique_ptr<SuccessorGenerator>> Successors(
-      const TaskSpec& s, const Deadline& d, const CancellationFlag* c) override {
+      const TaskSpec& s, const CallContext& d, const CancellationFlag* c) override {
     return inner_.Successors(s, d, c);
   }
   absl::StatusOr<std::optional<State>> Step(const TaskSpec&, const State&, ActionId,
-                                            const Deadline&) override {
+                                            const CallContext&) override {
     return std::optional<State>();
   }
   absl::StatusOr<Observation> Render(const TaskSpec& s, const State& st,
-                                     const Deadline& d) override {
+                                     const CallContext& d) override {
     return inner_.Render(s, st, d);
   }
 

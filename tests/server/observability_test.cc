@@ -242,12 +242,9 @@ TEST_F(ObservabilityTest, MetricsEndpointServesTheNamedSeries) {
 
 TEST_F(ObservabilityTest, LogLinesCarryTheRequestIdIntoChildCalls) {
   client::PlannerClient planner(client::MakeChannel(planner_runner_->address()));
-  {
-    const client::RequestIdScope scope("obs-test-42");
-    absl::StatusOr<PlanResult> solved =
-        planner.Plan(BlocksRequest(), Budget(), Deadline::In(absl::Seconds(120)));
-    ASSERT_TRUE(solved.ok()) << solved.status();
-  }
+  absl::StatusOr<PlanResult> solved = planner.Plan(
+      BlocksRequest(), Budget(), CallContext(Deadline::In(absl::Seconds(120)), "obs-test-42"));
+  ASSERT_TRUE(solved.ok()) << solved.status();
   bool plan_logged = false, reset_logged = false, expand_logged = false, grounding_logged = false;
   for (const json& line : logs_.Parsed()) {
     if (line["request_id"] != "obs-test-42") continue;

@@ -47,7 +47,7 @@ class VlmGrounder : public Grounder {
 
   absl::StatusOr<GroundedState> GroundObjects(const Vocabulary& vocabulary,
                                               const Observation& observation,
-                                              const Deadline& deadline) override {
+                                              const CallContext& call) override {
     SYM_ASSIGN_OR_RETURN(std::vector<const Example*> examples,
                          Examples(vocabulary, observation, false));
     SYM_ASSIGN_OR_RETURN(std::vector<Part> query, ObservationParts(observation));
@@ -59,7 +59,7 @@ class VlmGrounder : public Grounder {
       prompt.messages.push_back(vlm::AssistantJson(vlm::ObjectsAnswer(ex->objects)));
     }
     prompt.messages.push_back(vlm::UserWithObservation(text, std::move(query)));
-    SYM_ASSIGN_OR_RETURN(vlm::Completion completion, client_->Complete(prompt, deadline));
+    SYM_ASSIGN_OR_RETURN(vlm::Completion completion, client_->Complete(prompt, call.deadline));
     SYM_ASSIGN_OR_RETURN(vlm::ParsedObjects parsed,
                          vlm::ParseObjectsReply(completion.text, vocabulary));
     GroundedState state;
@@ -72,14 +72,14 @@ class VlmGrounder : public Grounder {
   absl::StatusOr<GroundedState> GroundAtoms(const Vocabulary& vocabulary,
                                             const Observation& observation,
                                             const std::vector<Object>& objects,
-                                            const Deadline& deadline) override {
+                                            const CallContext& call) override {
     SYM_ASSIGN_OR_RETURN(std::vector<const Example*> examples,
                          Examples(vocabulary, observation, false));
     SYM_ASSIGN_OR_RETURN(std::vector<Part> query, ObservationParts(observation));
     GroundedState state;
     state.objects = objects;
     SYM_RETURN_IF_ERROR(AskAtoms(
-        vocabulary, objects, /*literals=*/false, "atoms", deadline,
+        vocabulary, objects, /*literals=*/false, "atoms", call.deadline,
         [&](const std::vector<std::string>& predicates) {
           std::vector<Message> messages;
           for (const Example* ex : examples) {
@@ -100,7 +100,7 @@ class VlmGrounder : public Grounder {
                                           const std::vector<Object>& objects,
                                           const std::string& goal_text,
                                           const Observation& observation,
-                                          const Deadline& deadline) override {
+                                          const CallContext& call) override {
     if (goal_text.empty()) return absl::InvalidArgumentError("goal text is empty");
     // Goals are grounded from the instruction text alone (as in the reference), so the example
     // turns carry no images either; the observation only excludes its own problem.
@@ -108,7 +108,7 @@ class VlmGrounder : public Grounder {
                          Examples(vocabulary, observation, true));
     GroundedGoal goal;
     SYM_RETURN_IF_ERROR(AskAtoms(
-        vocabulary, objects, /*literals=*/true, "goal", deadline,
+        vocabulary, objects, /*literals=*/true, "goal", call.deadline,
         [&](const std::vector<std::string>& predicates) {
           std::vector<Message> messages;
           for (const Example* ex : examples) {
@@ -129,7 +129,7 @@ class VlmGrounder : public Grounder {
                                                  const std::vector<Object>& objects,
                                                  const std::vector<Atom>& atoms,
                                                  const GroundAction& action,
-                                                 const Deadline& deadline) override {
+                                                 const CallContext& call) override {
     if (vocabulary.FindAction(action.name) == nullptr) {
       return absl::InvalidArgumentError(
           absl::StrCat("unknown action '", action.name, "' in ", action.ToString()));
@@ -137,7 +137,7 @@ class VlmGrounder : public Grounder {
     GroundedState state;
     state.objects = objects;
     SYM_RETURN_IF_ERROR(AskAtoms(
-        vocabulary, objects, /*literals=*/false, "successor", deadline,
+        vocabulary, objects, /*literals=*/false, "successor", call.deadline,
         [&](const std::vector<std::string>& predicates) {
           return std::vector<Message>{vlm::UserText(
               vlm::SuccessorTaskText(vocabulary, objects, predicates, atoms, action))};
