@@ -86,8 +86,8 @@ std::string Usage() {
       "       --base-url URL --model NAME [--examples DIR] [--num-examples K] [--temperature T]\n"
       "       [--vlm-seed S] [--timeout S] [--max-tokens N] [--max-retries N] [--api-key-env VAR]\n"
       "       [--api-key-file FILE] [--cache-dir DIR --cache-mode off|record|replay]\n"
-      "suites: dev (all), ",
-      absl::StrJoin(eval::SuiteNames(), ", "), "\n");
+      "suites (--suite; dev: all of them, in this order):\n",
+      eval::SuiteListing());
 }
 
 // User spelling -> registered flag name.

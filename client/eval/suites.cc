@@ -119,30 +119,11 @@ std::vector<fs::path> SplitFolders(const fs::path& root) {
 // Where a suite's problems live under --data, and how they are read.
 // The suite's world has the suite's name.
 struct SuiteData {
-  const char* group;     // table row; "%s" is replaced by the split folder's name
-  const char* domain;    // domain file under --data; "" for the world's built-in domain
-  const char* problems;  // a folder of *.pddl files under --data, or of split folders
+  std::string group;     // table row; "%s" is replaced by the split folder's name
+  std::string domain;    // domain file under --data; "" for the world's built-in domain
+  std::string problems;  // a folder of *.pddl files under --data, or of split folders
   bool splits = false;   // `problems` holds split folders (ViPlan: simple/ medium/ hard/ ...)
 };
-
-// The suites that read --data. A suite whose folder is missing runs the world's examples.
-const SuiteData* FindSuiteData(const std::string& suite) {
-  static const std::pair<const char*, SuiteData> kSuites[] = {
-      {"sprite-blocks", {"PDDLGym Blocks", "pddlgym/blocks.pddl", "pddlgym/blocks"}},
-      {"sprite-hanoi", {"PDDLGym Hanoi", "pddlgym/hanoi.pddl", "pddlgym/hanoi"}},
-      {"sprite-hanoi-color", {"PDDLGym Hanoi Color", "pddlgym/hanoi.pddl", "pddlgym/hanoi"}},
-      {"bullet-blocks", {"PyBullet Blocks", "", "pddlgym/blocks_operator_actions"}},
-      {"bullet-hanoi", {"PyBullet Hanoi", "", "pddlgym/hanoi_operator_actions"}},
-      {"viplan-blocks", {"ViPlan Blocksworld (%s)", "viplan/blocksworld/domain.pddl",
-        "viplan/blocksworld/problems", true}},
-      {"viplan-household", {"ViPlan Household (%s)", "viplan/household/domain.pddl",
-        "viplan/household", true}},
-  };
-  for (const auto& [name, data] : kSuites) {
-    if (suite == name) return &data;
-  }
-  return nullptr;
-}
 
 // Every problem of `data` under `root`; NOT_FOUND when its domain file is missing.
 absl::StatusOr<std::vector<Instance>> DataInstances(const std::string& suite, const SuiteData& data,
@@ -150,7 +131,7 @@ absl::StatusOr<std::vector<Instance>> DataInstances(const std::string& suite, co
   const fs::path problems = root / data.problems;
   std::vector<fs::path> folders = {problems};
   if (data.splits) folders = SplitFolders(problems);
-  const bool builtin_domain = data.domain[0] == '\0';
+  const bool builtin_domain = data.domain.empty();
   std::vector<Instance> out;
   for (const fs::path& folder : folders) {
     const std::string group =
@@ -163,12 +144,102 @@ absl::StatusOr<std::vector<Instance>> DataInstances(const std::string& suite, co
   return out;
 }
 
+// A suite over its world's built-in examples, or (with `data`) over the problems under --data
+// when their folder is there. Empty when the build lacks the world.
+SuiteEntry::Factory WorldSuite(const std::string& name, std::optional<SuiteData> data,
+                               const std::string& examples_group) {
+  return [=](const Options&, const SuiteOptions& options,
+             const sim::WorldRegistry& registry) -> absl::StatusOr<std::vector<Instance>> {
+    std::vector<Instance> out;
+    if (!HasWorld(registry, name)) return out;  // the world is not in this build
+    const fs::path root(options.data_dir);
+    std::error_code ec;
+    if (data && fs::is_directory(root / data->problems, ec)) {
+      SYM_ASSIGN_OR_RETURN(out, DataInstances(name, *data, root));
+    } else {
+      out = ExampleInstances(name, examples_group, name, registry);
+    }
+    Truncate(out, options.max_instances);
+    return out;
+  };
+}
+
+// The suites, registered here in report order.
+RegistryOf<SuiteEntry> MakeSuiteRegistry() {
+  RegistryOf<SuiteEntry> r("suite");
+  int rank = 0;
+  auto add = [&](std::string name, std::string doc, SuiteEntry::Factory make) {
+    r.Add({std::move(name), std::move(doc), {}, std::move(make), rank++});
+  };
+  // Reads `data` under --data; without its folder, the world's examples (ViPlan's are its
+  // simple split).
+  auto data_suite = [&](const std::string& name, const std::string& about, SuiteData data) {
+    std::string doc = absl::StrCat(about, "; --data ", data.problems,
+                                   data.splits ? "/<split>/*.pddl" : "/*.pddl");
+    if (!data.domain.empty()) absl::StrAppend(&doc, " with ", data.domain);
+    const std::string examples_group = absl::StrReplaceAll(data.group, {{"%s", "simple"}});
+    add(name, std::move(doc), WorldSuite(name, std::move(data), examples_group));
+  };
+  add("prodg",
+      "ProDG images and instructions (blocksworld, cooking, hanoi), world pddl, engine astar; "
+      "--data prodg/<domain>/",
+      [](const Options&, const SuiteOptions& options, const sim::WorldRegistry&) {
+        return ProdgInstances((fs::path(options.data_dir) / "prodg").string(),
+                              options.max_instances);
+      });
+  data_suite("sprite-blocks", "PDDLGym Blocks, drawn as sprites",
+             {"PDDLGym Blocks", "pddlgym/blocks.pddl", "pddlgym/blocks"});
+  data_suite("sprite-hanoi", "PDDLGym Hanoi, drawn as sprites",
+             {"PDDLGym Hanoi", "pddlgym/hanoi.pddl", "pddlgym/hanoi"});
+  data_suite("sprite-hanoi-color", "PDDLGym Hanoi with coloured discs",
+             {"PDDLGym Hanoi Color", "pddlgym/hanoi.pddl", "pddlgym/hanoi"});
+  data_suite("bullet-blocks", "PyBullet Blocks (physics), built-in domain",
+             {"PyBullet Blocks", "", "pddlgym/blocks_operator_actions"});
+  data_suite("bullet-hanoi", "PyBullet Hanoi (physics), built-in domain",
+             {"PyBullet Hanoi", "", "pddlgym/hanoi_operator_actions"});
+  add("kitchen", "the kitchen world's built-in examples (it has no data format)",
+      WorldSuite("kitchen", std::nullopt, "Kitchen"));
+  data_suite("viplan-blocks", "ViPlan Blocksworld, every split",
+             {"ViPlan Blocksworld (%s)", "viplan/blocksworld/domain.pddl",
+              "viplan/blocksworld/problems", true});
+  data_suite("viplan-household", "ViPlan Household, every split",
+             {"ViPlan Household (%s)", "viplan/household/domain.pddl", "viplan/household", true});
+  return r;
+}
+
+// The entries in report order.
+std::vector<const SuiteEntry*> InReportOrder() {
+  std::vector<const SuiteEntry*> out;
+  for (const SuiteEntry& e : SuiteRegistry().entries()) out.push_back(&e);
+  std::sort(out.begin(), out.end(), [](const SuiteEntry* a, const SuiteEntry* b) {
+    return a->report_rank < b->report_rank;
+  });
+  return out;
+}
+
 }  // namespace
 
+const RegistryOf<SuiteEntry>& SuiteRegistry() {
+  static const RegistryOf<SuiteEntry>* const registry =
+      new RegistryOf<SuiteEntry>(MakeSuiteRegistry());
+  return *registry;
+}
+
 std::vector<std::string> SuiteNames() {
-  return {"prodg",        "sprite-blocks",  "sprite-hanoi",  "sprite-hanoi-color",
-          "bullet-blocks", "bullet-hanoi",  "kitchen",       "viplan-blocks",
-          "viplan-household"};
+  std::vector<std::string> names;
+  for (const SuiteEntry* e : InReportOrder()) names.push_back(e->name);
+  return names;
+}
+
+std::string SuiteListing() {
+  size_t width = 0;
+  for (const SuiteEntry& e : SuiteRegistry().entries()) width = std::max(width, e.name.size());
+  std::string out;
+  for (const SuiteEntry* e : InReportOrder()) {
+    absl::StrAppend(&out, "  ", e->name, std::string(width - e->name.size() + 2, ' '), e->doc,
+                    "\n");
+  }
+  return out;
 }
 
 absl::StatusOr<std::vector<Instance>> ProdgInstances(const std::string& prodg_dir,
@@ -222,30 +293,7 @@ absl::StatusOr<std::vector<Instance>> ProdgInstances(const std::string& prodg_di
 absl::StatusOr<std::vector<Instance>> BuildSuite(const std::string& name,
                                                  const SuiteOptions& options,
                                                  const sim::WorldRegistry& registry) {
-  const fs::path data(options.data_dir);
-  std::vector<Instance> out;
-  if (name == "prodg") {
-    SYM_ASSIGN_OR_RETURN(out, ProdgInstances((data / "prodg").string(), options.max_instances));
-    return out;
-  }
-  const std::vector<std::string> known = SuiteNames();
-  if (std::find(known.begin(), known.end(), name) == known.end()) {
-    return absl::InvalidArgumentError(absl::StrCat("unknown suite '", name, "'; known: dev, ",
-                                                   absl::StrJoin(known, ", ")));
-  }
-  if (!HasWorld(registry, name)) return out;  // the world is not in this build
-  const SuiteData* suite_data = FindSuiteData(name);
-  std::error_code ec;
-  if (suite_data != nullptr && fs::is_directory(data / suite_data->problems, ec)) {
-    SYM_ASSIGN_OR_RETURN(out, DataInstances(name, *suite_data, data));
-  } else {
-    // No data for this suite (the kitchen has no data format at all): the world's examples
-    // (ViPlan's are its simple split).
-    const char* group = suite_data != nullptr ? suite_data->group : "Kitchen";
-    out = ExampleInstances(name, absl::StrReplaceAll(group, {{"%s", "simple"}}), name, registry);
-  }
-  Truncate(out, options.max_instances);
-  return out;
+  return SuiteRegistry().Create(name, {}, options, registry);
 }
 
 }  // namespace symbolizer::eval

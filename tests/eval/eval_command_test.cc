@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "client/eval/suites.h"
 #include "core/util/file_io.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -382,6 +383,24 @@ TEST(EvalCommandTest, ProdgVilainProtocolOnViLaInsPublishedOutputs) {
       EXPECT_LT(s["objects_f1_micro"].get<double>(), v["objects_f1_micro"].get<double>()) << name;
     }
   }
+}
+
+// The usage lists the suite registry: every suite with its doc, in report order.
+TEST(EvalCommandTest, HelpListsEverySuiteOfTheRegistryInReportOrder) {
+  const ExecResult help = Exec("--help");
+  EXPECT_EQ(help.code, 0);
+  size_t last = 0;
+  for (const std::string& name : SuiteNames()) {
+    const SuiteEntry* suite = SuiteRegistry().Find(name);
+    ASSERT_NE(suite, nullptr) << name;
+    const size_t at = help.out.find(absl::StrCat("  ", name, " "));
+    ASSERT_NE(at, std::string::npos) << name << " missing from:\n" << help.out;
+    EXPECT_GT(at, last) << name << " out of report order";
+    EXPECT_NE(help.out.find(suite->doc, at), std::string::npos) << suite->doc;
+    last = at;
+  }
+  EXPECT_EQ(SuiteNames().front(), "prodg");
+  EXPECT_EQ(SuiteNames().size(), SuiteRegistry().entries().size());
 }
 
 TEST(EvalCommandTest, BadInputExitsWithTwo) {
