@@ -7,7 +7,6 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "core/util/file_io.h"
 
 namespace symbolizer::client {
 namespace {
@@ -34,29 +33,17 @@ absl::StatusOr<ChannelSecurity> LoadChannelSecurity(const ChannelSecurityFiles& 
     return absl::InvalidArgumentError(
         "a client certificate needs both its certificate and its key file");
   }
-  if (!files.ca_file.empty()) {
-    absl::StatusOr<std::string> ca = ReadNonEmptyFile(files.ca_file, "TLS CA");
-    if (!ca.ok()) return ca.status();
-    security.root_certs = *std::move(ca);
+  if (!files.token_file.empty() && !security.tls) {
+    return absl::InvalidArgumentError(
+        "a bearer token needs TLS (give the server's CA): it must not be sent in plaintext");
   }
-  if (!files.cert_file.empty()) {
-    absl::StatusOr<std::string> cert = ReadNonEmptyFile(files.cert_file, "TLS certificate");
-    if (!cert.ok()) return cert.status();
-    absl::StatusOr<std::string> key = ReadNonEmptyFile(files.key_file, "TLS key");
-    if (!key.ok()) return key.status();
-    security.cert_chain = *std::move(cert);
-    security.private_key = *std::move(key);
-  }
+  absl::StatusOr<TlsMaterial> read = ReadTlsFiles(files);
+  if (!read.ok()) return read.status();
+  security.root_certs = std::move(read->ca);
+  security.cert_chain = std::move(read->cert_chain);
+  security.private_key = std::move(read->private_key);
+  security.bearer_token = std::move(read->token);
   security.server_name = files.server_name;
-  if (!files.token_file.empty()) {
-    if (!security.tls) {
-      return absl::InvalidArgumentError(
-          "a bearer token needs TLS (give the server's CA): it must not be sent in plaintext");
-    }
-    absl::StatusOr<std::string> token = ReadNonEmptyFile(files.token_file, "auth token");
-    if (!token.ok()) return token.status();
-    security.bearer_token = std::string(absl::StripAsciiWhitespace(*token));
-  }
   return security;
 }
 

@@ -11,6 +11,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "core/util/call_context.h"
+#include "core/util/tls_files.h"
 #include "grpcpp/grpcpp.h"
 
 namespace symbolizer::client {
@@ -27,13 +28,10 @@ struct ChannelSecurity {
   std::string bearer_token;  // sent as "authorization: Bearer TOKEN" (TLS only)
 };
 
-// Paths as flags give them; any TLS field set turns TLS on.
-struct ChannelSecurityFiles {
-  std::string ca_file;
-  std::string cert_file;
-  std::string key_file;
+// Paths as flags give them (ca_file: the server's CA; cert_file + key_file: a client
+// certificate for mutual TLS; token_file: the bearer token); any TLS field set turns TLS on.
+struct ChannelSecurityFiles : TlsFiles {
   std::string server_name;
-  std::string token_file;
   bool tls = false;  // TLS with the system roots even when no file is given
 };
 

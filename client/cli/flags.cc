@@ -199,13 +199,26 @@ absl::StatusOr<client::ChannelSecurity> ChannelSecurityFromFlags() {
   return client::LoadChannelSecurity(files);
 }
 
+namespace {
+
+// What main loaded; fails closed until then.
+client::ChannelSecurity& LoadedChannelSecurity() {
+  static client::ChannelSecurity* const security = [] {
+    auto* fail_closed = new client::ChannelSecurity();
+    fail_closed->tls = true;
+    return fail_closed;
+  }();
+  return *security;
+}
+
+}  // namespace
+
+void UseChannelSecurity(client::ChannelSecurity security) {
+  LoadedChannelSecurity() = std::move(security);
+}
+
 std::shared_ptr<grpc::Channel> ChannelTo(const std::string& address) {
-  absl::StatusOr<client::ChannelSecurity> security = ChannelSecurityFromFlags();
-  // main checked the flags; should a file have gone since, fail closed: TLS with the system
-  // roots, which a plaintext or differently certified server refuses.
-  client::ChannelSecurity tls;
-  tls.tls = true;
-  return client::MakeChannel(address, security.ok() ? *security : tls);
+  return client::MakeChannel(address, LoadedChannelSecurity());
 }
 
 }  // namespace symbolizer::cli

@@ -49,9 +49,14 @@ absl::StatusOr<EngineOptions> EngineOptionsFromFlags();
 std::string WithFilePaths(std::string message, const std::string& domain_path,
                           const std::string& problem_path);
 // The TLS / token flags (--tls, --tls_ca, --tls_cert, --tls_key, --tls_server_name,
-// --auth_token_file) as a channel security; INVALID_ARGUMENT as client::LoadChannelSecurity.
+// --auth_token_file) as a channel security, its files read; INVALID_ARGUMENT as
+// client::LoadChannelSecurity.
 absl::StatusOr<client::ChannelSecurity> ChannelSecurityFromFlags();
-// A channel to a running service, secured as those flags say.
+// main loads the flags' security once, before the command runs, and hands it over here: every
+// channel ChannelTo opens is secured by it, without reading the files again.
+void UseChannelSecurity(client::ChannelSecurity security);
+// A channel to a running service, secured as UseChannelSecurity was given (before that: TLS
+// with the system roots, which fails closed against a plaintext or privately certified server).
 std::shared_ptr<grpc::Channel> ChannelTo(const std::string& address);
 // Parses `--name=value`, `--name value`, `--flag`/`--noflag` (bools) into the registered absl
 // flags and returns the positional arguments (argv[0] excluded). A repeated --sim accumulates.

@@ -20,8 +20,9 @@
 
 namespace {
 
-// Checks the channel-security flags once, up front; false (reason on stderr) when they do not
-// add up. Every channel a command opens is then secured by them (cli::ChannelTo).
+// Loads the channel-security flags (and their files) once, up front; false (reason on stderr)
+// when they do not add up. Every channel a command opens is then secured by what was loaded
+// (cli::UseChannelSecurity, cli::ChannelTo).
 bool ConfigureChannelSecurity(const char* command) {
   absl::StatusOr<symbolizer::client::ChannelSecurity> security =
       symbolizer::cli::ChannelSecurityFromFlags();
@@ -37,6 +38,7 @@ bool ConfigureChannelSecurity(const char* command) {
                  "--grounder\n";
     return false;
   }
+  symbolizer::cli::UseChannelSecurity(*std::move(security));
   return true;
 }
 

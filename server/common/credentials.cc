@@ -1,9 +1,8 @@
 #include "server/common/credentials.h"
 
-#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "core/util/file_io.h"
+#include "core/util/tls_files.h"
 #include "server/common/metrics.h"
 
 namespace symbolizer::server {
@@ -36,27 +35,23 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(
   if (security.tls_cert_file.empty() || security.tls_key_file.empty()) {
     return absl::InvalidArgumentError("TLS needs both --tls_cert and --tls_key");
   }
+  absl::StatusOr<TlsMaterial> read = ReadTlsFiles({.ca_file = security.tls_client_ca_file,
+                                                   .cert_file = security.tls_cert_file,
+                                                   .key_file = security.tls_key_file,
+                                                   .token_file = security.auth_token_file},
+                                                  "TLS client CA");
+  if (!read.ok()) return read.status();
   grpc::SslServerCredentialsOptions options;
-  grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
-  absl::StatusOr<std::string> cert = ReadNonEmptyFile(security.tls_cert_file, "TLS certificate");
-  if (!cert.ok()) return cert.status();
-  absl::StatusOr<std::string> key = ReadNonEmptyFile(security.tls_key_file, "TLS key");
-  if (!key.ok()) return key.status();
-  pair.cert_chain = *std::move(cert);
-  pair.private_key = *std::move(key);
-  options.pem_key_cert_pairs.push_back(std::move(pair));
-  if (!security.tls_client_ca_file.empty()) {
-    absl::StatusOr<std::string> ca = ReadNonEmptyFile(security.tls_client_ca_file, "TLS client CA");
-    if (!ca.ok()) return ca.status();
-    options.pem_root_certs = *std::move(ca);
+  options.pem_key_cert_pairs.push_back(
+      {.private_key = read->private_key, .cert_chain = read->cert_chain});
+  if (!read->ca.empty()) {
+    options.pem_root_certs = read->ca;
     options.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
   }
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::SslServerCredentials(options);
-  if (!security.auth_token_file.empty()) {
-    absl::StatusOr<std::string> token = ReadNonEmptyFile(security.auth_token_file, "auth token");
-    if (!token.ok()) return token.status();
-    credentials->SetAuthMetadataProcessor(std::make_shared<BearerTokenProcessor>(
-        std::string(absl::StripAsciiWhitespace(*token)), metrics));
+  if (!read->token.empty()) {
+    credentials->SetAuthMetadataProcessor(
+        std::make_shared<BearerTokenProcessor>(read->token, metrics));
   }
   return credentials;
 }
