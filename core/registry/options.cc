@@ -39,13 +39,14 @@ const char* TypeName(Type type) {
   return "a value";
 }
 
-// Checks `text` against `spec`; fills value's number for numeric and bool types.
-absl::Status ReadValue(const OptionSpec& spec, const std::string& text, double& number) {
+// Checks `text` against `spec`; fills value's integer (kInt) or number (kDouble, kBool).
+absl::Status ReadValue(const OptionSpec& spec, const std::string& text, int64_t& integer,
+                       double& number) {
   switch (spec.type) {
     case Type::kInt: {
       int64_t v = 0;
-      if (absl::SimpleAtoi(text, &v) && v >= spec.min && v <= spec.max) {
-        number = static_cast<double>(v);
+      if (absl::SimpleAtoi(text, &v) && v >= spec.int_min && v <= spec.int_max) {
+        integer = v;
         return absl::OkStatus();
       }
       break;
@@ -82,41 +83,55 @@ absl::Status ReadValue(const OptionSpec& spec, const std::string& text, double& 
   return absl::InvalidArgumentError(absl::StrCat("must be ", DescribeType(spec)));
 }
 
+OptionSpec Spec(std::string name, Type type, std::string doc, std::string default_text) {
+  OptionSpec spec;
+  spec.name = std::move(name);
+  spec.type = type;
+  spec.doc = std::move(doc);
+  spec.default_text = std::move(default_text);
+  return spec;
+}
+
 }  // namespace
 
 OptionSpec IntOption(std::string name, int64_t default_value, int64_t min, int64_t max,
                      std::string doc) {
-  return {std::move(name),
-          Type::kInt,
-          std::move(doc),
-          absl::StrCat(default_value),
-          static_cast<double>(min),
-          static_cast<double>(max),
-          {}};
+  OptionSpec spec = Spec(std::move(name), Type::kInt, std::move(doc), absl::StrCat(default_value));
+  spec.min = static_cast<double>(min);
+  spec.max = static_cast<double>(max);
+  spec.int_min = min;
+  spec.int_max = max;
+  return spec;
 }
 OptionSpec DoubleOption(std::string name, double default_value, double min, double max,
                         std::string doc) {
-  return {std::move(name), Type::kDouble, std::move(doc), NumberText(default_value), min, max, {}};
+  OptionSpec spec = Spec(std::move(name), Type::kDouble, std::move(doc), NumberText(default_value));
+  spec.min = min;
+  spec.max = max;
+  return spec;
 }
 OptionSpec BoolOption(std::string name, bool default_value, std::string doc) {
-  return {std::move(name), Type::kBool, std::move(doc), default_value ? "true" : "false", 0, 0, {}};
+  return Spec(std::move(name), Type::kBool, std::move(doc), default_value ? "true" : "false");
 }
 OptionSpec StringOption(std::string name, std::string default_value, std::string doc) {
-  return {std::move(name), Type::kString, std::move(doc), std::move(default_value), 0, 0, {}};
+  return Spec(std::move(name), Type::kString, std::move(doc), std::move(default_value));
 }
 OptionSpec ChoiceOption(std::string name, std::string default_value,
                         std::vector<std::string> choices, std::string doc) {
-  return {std::move(name),   Type::kChoice, std::move(doc), std::move(default_value), 0, 0,
-          std::move(choices)};
+  OptionSpec spec = Spec(std::move(name), Type::kChoice, std::move(doc), std::move(default_value));
+  spec.choices = std::move(choices);
+  return spec;
 }
 OptionSpec ObjectOption(std::string name, std::string doc) {
-  return {std::move(name), Type::kObject, std::move(doc), "", 0, 0, {}};
+  return Spec(std::move(name), Type::kObject, std::move(doc), "");
 }
 
 std::string DescribeType(const OptionSpec& spec) {
   std::string out;
   switch (spec.type) {
     case Type::kInt:
+      out = absl::StrCat(TypeName(spec.type), " in [", spec.int_min, ", ", spec.int_max, "]");
+      break;
     case Type::kDouble:
       out = absl::StrCat(TypeName(spec.type), " in [", NumberText(spec.min), ", ",
                          NumberText(spec.max), "]");
@@ -137,7 +152,8 @@ absl::StatusOr<Options> Options::FromText(const OptionSchema& schema,
   Options out;
   for (const OptionSpec& spec : schema) {
     Value v{spec.type, spec.default_text};
-    if (!v.text.empty() && spec.type != Type::kString && !ReadValue(spec, v.text, v.number).ok()) {
+    if (!v.text.empty() && spec.type != Type::kString &&
+        !ReadValue(spec, v.text, v.integer, v.number).ok()) {
       std::fprintf(stderr, "%s: default of option %s does not fit its type\n",
                    std::string(component).c_str(), spec.name.c_str());
       std::abort();
@@ -157,7 +173,7 @@ absl::StatusOr<Options> Options::FromText(const OptionSchema& schema,
     const OptionSpec& spec = *std::find_if(schema.begin(), schema.end(),
                                            [&](const OptionSpec& s) { return s.name == name; });
     Value& v = it->second;
-    if (absl::Status s = ReadValue(spec, text, v.number); !s.ok()) {
+    if (absl::Status s = ReadValue(spec, text, v.integer, v.number); !s.ok()) {
       return absl::InvalidArgumentError(
           absl::StrCat(component, ": option ", name, "=", text, " ", s.message()));
     }
@@ -200,9 +216,7 @@ const Options::Value& Options::Get(absl::string_view name, Type type) const {
   return it->second;
 }
 
-int64_t Options::Int(absl::string_view name) const {
-  return static_cast<int64_t>(Get(name, Type::kInt).number);
-}
+int64_t Options::Int(absl::string_view name) const { return Get(name, Type::kInt).integer; }
 double Options::Double(absl::string_view name) const { return Get(name, Type::kDouble).number; }
 bool Options::Bool(absl::string_view name) const { return Get(name, Type::kBool).number != 0; }
 const std::string& Options::String(absl::string_view name) const {

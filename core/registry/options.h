@@ -6,7 +6,9 @@
 #ifndef SYMBOLIZER_CORE_REGISTRY_OPTIONS_H_
 #define SYMBOLIZER_CORE_REGISTRY_OPTIONS_H_
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -23,9 +25,11 @@ struct OptionSpec {
   Type type = Type::kString;
   std::string doc;           // one line
   std::string default_text;  // as a user would write it; empty: unset unless given
-  double min = 0;            // kInt, kDouble: inclusive bounds
+  double min = 0;            // kInt, kDouble: inclusive bounds (kInt: as shown and sent)
   double max = 0;
   std::vector<std::string> choices;  // kChoice
+  int64_t int_min = 0;               // kInt: the exact bounds values are checked against
+  int64_t int_max = 0;
 };
 using OptionSchema = std::vector<OptionSpec>;
 
@@ -39,6 +43,16 @@ OptionSpec ChoiceOption(std::string name, std::string default_value,
                         std::vector<std::string> choices, std::string doc);
 // A JSON object the component reads itself (e.g. a camera); `doc` names its keys.
 OptionSpec ObjectOption(std::string name, std::string doc);
+
+// An integer option's bound from the double it travels as (OptionInfo.min/max): the nearest
+// int64, so INT64_MAX, sent as 2^63, comes back exact.
+inline int64_t IntBoundOf(double v) {
+  constexpr double kTwoTo63 = 9223372036854775808.0;
+  if (std::isnan(v)) return 0;
+  if (v >= kTwoTo63) return std::numeric_limits<int64_t>::max();
+  if (v <= -kTwoTo63) return std::numeric_limits<int64_t>::min();
+  return std::llround(v);
+}
 
 // "int in [1, 2], default 2", "one of low|high, default low", ... (for help texts).
 std::string DescribeType(const OptionSpec& spec);
@@ -70,7 +84,8 @@ class Options {
   struct Value {
     OptionSpec::Type type;
     std::string text;
-    double number = 0;
+    double number = 0;    // kDouble, kBool
+    int64_t integer = 0;  // kInt: exact (a double would round above 2^53)
     bool given = false;
   };
   const Value& Get(absl::string_view name, OptionSpec::Type type) const;

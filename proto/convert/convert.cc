@@ -63,6 +63,8 @@ OptionSpec FromProto(const v1::OptionInfo& in) {
   out.default_text = in.default_value();
   out.min = in.min();
   out.max = in.max();
+  out.int_min = IntBoundOf(in.min());
+  out.int_max = IntBoundOf(in.max());
   out.choices.assign(in.choices().begin(), in.choices().end());
   return out;
 }

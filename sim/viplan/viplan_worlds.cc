@@ -108,7 +108,7 @@ absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanBlocksWorld::DoCompile(
 
 OptionSchema ViplanHouseholdWorld::options() const {
   OptionSchema schema = PddlWorldOptions::Schema();
-  schema.push_back(IntOption("seed", 0, 0, std::numeric_limits<uint32_t>::max(),
+  schema.push_back(IntOption("seed", 0, 0, std::numeric_limits<int64_t>::max(),
                              "seed of the scene completion (where the unplaced objects go)"));
   return schema;
 }

@@ -1,8 +1,11 @@
 #include "core/registry/registry.h"
 
+#include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
 
 namespace symbolizer {
@@ -50,6 +53,31 @@ TEST(Options, TextAndJsonAreOneDialect) {
   EXPECT_EQ(json->String("camera"), R"({"eye":[1,2,3]})");
   EXPECT_TRUE(Options::FromJson(Schema(), "", "world w").ok());
   EXPECT_TRUE(Options::FromJson(Schema(), "{}", "world w").ok());
+}
+
+// Integers are kept as int64, not doubles: a seed above 2^53 (where doubles skip odd numbers)
+// and the int64 extremes read back exactly from k=v text and from JSON; one past is refused.
+TEST(Options, IntsAreExactInt64ThroughTextAndJson) {
+  constexpr int64_t kMax = std::numeric_limits<int64_t>::max();
+  const OptionSchema schema = {IntOption("seed", 0, 0, kMax, "a seed")};
+  for (const int64_t seed : {int64_t{9007199254740993}, int64_t{1234567890123456789}, kMax}) {
+    absl::StatusOr<Options> text =
+        Options::FromText(schema, {{"seed", absl::StrCat(seed)}}, "world w");
+    ASSERT_TRUE(text.ok()) << text.status();
+    EXPECT_EQ(text->Int("seed"), seed);
+    absl::StatusOr<Options> json =
+        Options::FromJson(schema, absl::StrCat(R"({"seed": )", seed, "}"), "world w");
+    ASSERT_TRUE(json.ok()) << json.status();
+    EXPECT_EQ(json->Int("seed"), seed);
+  }
+  EXPECT_FALSE(Options::FromText(schema, {{"seed", "9223372036854775808"}}, "world w").ok());
+  EXPECT_FALSE(Options::FromJson(schema, R"({"seed": 9223372036854775808})", "world w").ok());
+  EXPECT_FALSE(Options::FromJson(schema, R"({"seed": -1})", "world w").ok());
+  EXPECT_EQ(DescribeType(schema[0]), "an integer in [0, 9223372036854775807], default 0");
+  // The bounds travel as doubles (OptionInfo.min/max) and come back exact.
+  EXPECT_EQ(IntBoundOf(schema[0].max), kMax);
+  EXPECT_EQ(IntBoundOf(-1e300), std::numeric_limits<int64_t>::min());
+  EXPECT_EQ(IntBoundOf(4096), 4096);
 }
 
 TEST(Options, BadValuesNameTheComponentOptionAndWhatItAccepts) {

@@ -358,7 +358,8 @@ TEST(WorldOptionsTest, BadValuesNameTheWorldTheOptionAndWhatItAccepts) {
            {"sprite-blocks", R"({"all_atoms": "maybe"})",
             "option all_atoms=maybe must be true or false"},
            {"viplan-household", R"({"seed": -1})",
-            "world viplan-household: option seed=-1 must be an integer in [0, 4294967295]"},
+            "world viplan-household: option seed=-1 must be an integer in [0, "
+            "9223372036854775807]"},
            {"viplan-household", R"({"seed": 1.5})", "option seed=1.5 must be an integer"},
            {"bullet-blocks", R"({"max_settle_steps": 5})",
             "world bullet-blocks: option max_settle_steps=5 must be an integer in [10, 10000], "

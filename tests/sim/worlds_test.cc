@@ -253,7 +253,8 @@ TEST(ViplanWorldsTest, HouseholdSimpleTasksSolvableWithTextObservations) {
   ViplanHouseholdWorld world;
   ASSERT_EQ(ViplanHouseholdExamples().size(), 5u);
   for (const TaskSpec& spec : ViplanHouseholdExamples()) {
-    for (const char* options : {"", "{\"seed\": 7}"}) {
+    // A seed above 2^53 is accepted as the exact integer it is (options keep int64).
+    for (const char* options : {"", "{\"seed\": 7}", "{\"seed\": 9007199254740993}"}) {
       TaskSpec s = spec;
       s.options_json = options;
       auto task = MustCompile(world, s);
