@@ -11,8 +11,9 @@ target_link_libraries(sym_client PUBLIC sym_proto sym_proto_convert sym_groundin
   absl::synchronization absl::flat_hash_map)
 
 # The simulated robot of `symbolizer execute` and `eval execution` (true world + disturbances).
-add_library(sym_robot simulated_robot.cc)
-target_link_libraries(sym_robot PUBLIC sym_planner sym_pddl sym_task absl::strings)
+# robot_run: the execution loop both share.
+add_library(sym_robot simulated_robot.cc robot_run.cc)
+target_link_libraries(sym_robot PUBLIC sym_client sym_planner sym_pddl sym_task absl::strings)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)

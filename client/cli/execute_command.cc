@@ -13,6 +13,7 @@
 #include "client/cli/flags.h"
 #include "client/execution_client.h"
 #include "client/remote_simulator.h"
+#include "client/robot_run.h"
 #include "client/simulated_robot.h"
 #include "core/util/file_io.h"
 #include "core/util/status_macros.h"
@@ -176,49 +177,37 @@ absl::StatusOr<int> Execute() {
             << response.initial().stats().search_seconds() * 1e3 << " ms search)\n";
   SYM_ASSIGN_OR_RETURN(Observation first, robot->Observe(deadline, nullptr));
   SYM_RETURN_IF_ERROR(film.Add(first, false));
-  int executed = 0;
+  auto print = [&](const client::RunStep& step) -> absl::Status {
+    PrintStep(step.step, step.action, step.executed, step.noise);
+    const v1::ExecuteResponse* r = step.response;
+    if (r != nullptr && r->divergence().missing_size() + r->divergence().unexpected_size() > 0) {
+      std::cout << "  divergence: missing " << Atoms(r->divergence().missing()) << " | unexpected "
+                << Atoms(r->divergence().unexpected()) << "\n";
+    }
+    if (r != nullptr && r->replanned()) {
+      std::cout << "  replanned (" << convert::OutcomeName(r->replan().outcome()) << ", "
+                << r->replan().stats().search_seconds() * 1e3
+                << " ms): " << r->plan().actions_size() << " actions left\n";
+    }
+    return film.Add(*step.seen, r != nullptr && r->replanned());
+  };
+  client::RunResult run;
   if (absl::GetFlag(FLAGS_open_loop) && response.status() == v1::SESSION_STATUS_RUNNING) {
     // The first plan, executed blindly: what a controller without monitoring does.
-    for (const v1::Action& wire : response.plan().actions()) {
-      const GroundAction action = convert::FromProto(wire);
-      SYM_ASSIGN_OR_RETURN(client::SimulatedRobot::Executed done, robot->Execute(action, deadline));
-      PrintStep(executed++, action, done, "");
-      SYM_ASSIGN_OR_RETURN(Observation seen, robot->Observe(deadline, nullptr));
-      SYM_RETURN_IF_ERROR(film.Add(seen, false));
-    }
+    SYM_ASSIGN_OR_RETURN(run, client::RunOpenLoop(response.plan(), *robot, deadline, print));
     SYM_ASSIGN_OR_RETURN(response, session.Stop("open loop: the plan was executed blindly"));
+    run.status = response.status();
+    run.reason = response.reason();
+  } else {
+    SYM_ASSIGN_OR_RETURN(run, client::RunClosedLoop(session, response, *robot, deadline, print));
   }
-  while (response.status() == v1::SESSION_STATUS_RUNNING) {
-    const GroundAction action = convert::FromProto(response.next_action());
-    SYM_ASSIGN_OR_RETURN(client::SimulatedRobot::Executed done, robot->Execute(action, deadline));
-    ++executed;
-    std::string noise;
-    SYM_ASSIGN_OR_RETURN(Observation seen, robot->Observe(deadline, &noise));
-    PrintStep(response.step(), action, done, noise);
-    v1::StepReport report;
-    report.set_step(response.step());
-    convert::ToProto(seen, report.mutable_observation());
-    SYM_ASSIGN_OR_RETURN(response, session.Report(report));
-    const v1::Divergence& d = response.divergence();
-    if (d.missing_size() + d.unexpected_size() > 0) {
-      std::cout << "  divergence: missing " << Atoms(d.missing()) << " | unexpected "
-                << Atoms(d.unexpected()) << "\n";
-    }
-    if (response.replanned()) {
-      std::cout << "  replanned (" << convert::OutcomeName(response.replan().outcome()) << ", "
-                << response.replan().stats().search_seconds() * 1e3
-                << " ms): " << response.plan().actions_size() << " actions left\n";
-    }
-    SYM_RETURN_IF_ERROR(film.Add(seen, response.replanned()));
-  }
-  const bool truly = robot->GoalHolds();
-  std::cout << "outcome: " << v1::SessionStatus_Name(response.status())
-            << (response.reason().empty() ? "" : absl::StrCat(" (", response.reason(), ")"))
-            << "\nactions executed: " << executed << ", replans: " << response.replans()
-            << "\ngoal truly holds: " << (truly ? "yes" : "no") << "\n";
+  std::cout << "outcome: " << v1::SessionStatus_Name(run.status)
+            << (run.reason.empty() ? "" : absl::StrCat(" (", run.reason, ")"))
+            << "\nactions executed: " << run.executed << ", replans: " << run.replans
+            << "\ngoal truly holds: " << (run.goal_truly_holds ? "yes" : "no") << "\n";
   SYM_RETURN_IF_ERROR(film.Write(gif_path, absl::GetFlag(FLAGS_gif_delay_ms)));
   if (!gif_path.empty()) std::cout << "gif: " << gif_path << "\n";
-  return truly ? 0 : 1;
+  return run.goal_truly_holds ? 0 : 1;
 }
 
 }  // namespace

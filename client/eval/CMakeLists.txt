@@ -31,9 +31,10 @@ endif()
 
 # The `eval` command reuses the CLI's shared flags (client/cli/flags.h) and grounder flags.
 if(TARGET sym_cli_flags AND TARGET sym_grounder_flags)
-  add_library(sym_eval_command eval_command.cc)
+  # execution_eval drives sessions on the embedded services with the simulated robot.
+  add_library(sym_eval_command eval_command.cc execution_eval.cc)
   target_link_libraries(sym_eval_command PUBLIC sym_eval_harness sym_cli_flags sym_grounder_flags
-    absl::flags absl::str_format)
+    sym_embedded sym_robot sym_client absl::flags absl::str_format)
   target_compile_definitions(sym_eval_command PRIVATE
     SYMBOLIZER_DEFAULT_DATA_DIR="${SYMBOLIZER_SHARED_DIR}/data")
   add_executable(symbolizer-eval eval_main.cc)

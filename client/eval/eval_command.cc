@@ -16,6 +16,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "client/cli/flags.h"
+#include "client/eval/execution_eval.h"
 #include "client/eval/grounding_eval.h"
 #include "client/eval/prodg_score.h"
 #include "client/eval/report.h"
@@ -24,6 +25,7 @@
 #include "core/grounding/grounder_factory.h"
 #include "core/grounding/vlm/provider.h"
 #include "core/util/file_io.h"
+#include "core/util/status_macros.h"
 #include "server/grounding/grounder_flags.h"
 #include "sim/simulator.h"
 
@@ -57,6 +59,8 @@ ABSL_FLAG(double, eval_instance_deadline, 300,
 ABSL_FLAG(std::string, eval_baseline, "",
           "eval planning: methods to run, comma separated: symbolizer (default), vlm-plan, "
           "vlm-heuristic (the VLM from the --provider/--base-url/--model flags)");
+ABSL_FLAG(std::vector<std::string>, eval_disturbances, {},
+          "eval execution: disturbance rates per step (slip = knock = rate); default 0");
 ABSL_FLAG(std::vector<std::string>, eval_domains, {},
           "eval grounding: domain folder names to evaluate (default: all under --data)");
 
@@ -75,6 +79,10 @@ std::string Usage() {
       "                  [--baseline symbolizer,vlm-plan,vlm-heuristic]\n"
       "                  [--out DIR] [--instances N] [--data DIR] [--format text|json]\n"
       "                  [--max_expansions N] [--time_limit S] [--engine_options k=v,...]\n"
+      "       symbolizer eval execution [--suite NAME[,NAME...]|dev] [--disturbances 0,0.1]\n"
+      "                  [--noise-rates 0,0.05] [--seed S] [--out DIR] [--instances N] [--data "
+      "DIR]\n"
+      "                  [--engine E] [--max_expansions N] [--time_limit S] [--format text|json]\n"
       "       symbolizer eval grounding [--data DIR] [--domains a,b] [--grounding ",
       grounders,
       "]\n"
@@ -96,18 +104,33 @@ std::string FlagAlias(std::string name) {
     if (c == '-') c = '_';
   }
   static constexpr std::pair<const char*, const char*> kAliases[] = {
-      {"pairs", "eval_pairs"}, {"outputs", "eval_outputs"}, {"protocol", "eval_protocol"},
-      {"suite", "eval_suite"},   {"noise_rates", "eval_noise_rates"},
-      {"seed", "eval_seed"},   {"out", "eval_out"},       {"instances", "eval_instances"},
-      {"data", "eval_data"},   {"grounding", "backend"},  {"instance_deadline", "eval_instance_deadline"},
-      {"baseline", "eval_baseline"}, {"domains", "eval_domains"},
+      {"pairs", "eval_pairs"},
+      {"outputs", "eval_outputs"},
+      {"protocol", "eval_protocol"},
+      {"suite", "eval_suite"},
+      {"noise_rates", "eval_noise_rates"},
+      {"seed", "eval_seed"},
+      {"out", "eval_out"},
+      {"instances", "eval_instances"},
+      {"data", "eval_data"},
+      {"grounding", "backend"},
+      {"instance_deadline", "eval_instance_deadline"},
+      {"baseline", "eval_baseline"},
+      {"domains", "eval_domains"},
+      {"disturbances", "eval_disturbances"},
       // The VLM settings, spelled as `symbolizer ground` spells them.
-      {"examples", "vlm_examples_dir"}, {"num_examples", "vlm_num_examples"},
-      {"provider", "vlm_provider"},     {"base_url", "vlm_base_url"},
-      {"model", "vlm_model"},           {"temperature", "vlm_temperature"},
-      {"timeout", "vlm_timeout"},       {"max_tokens", "vlm_max_tokens"},
-      {"max_retries", "vlm_max_retries"}, {"cache_dir", "vlm_cache_dir"},
-      {"cache_mode", "vlm_cache_mode"}, {"api_key_env", "vlm_api_key_env"},
+      {"examples", "vlm_examples_dir"},
+      {"num_examples", "vlm_num_examples"},
+      {"provider", "vlm_provider"},
+      {"base_url", "vlm_base_url"},
+      {"model", "vlm_model"},
+      {"temperature", "vlm_temperature"},
+      {"timeout", "vlm_timeout"},
+      {"max_tokens", "vlm_max_tokens"},
+      {"max_retries", "vlm_max_retries"},
+      {"cache_dir", "vlm_cache_dir"},
+      {"cache_mode", "vlm_cache_mode"},
+      {"api_key_env", "vlm_api_key_env"},
       {"api_key_file", "vlm_api_key_file"}};
   for (const auto& [from, to] : kAliases) {
     if (name == from) return to;
@@ -246,18 +269,52 @@ int RunProdg(const std::vector<std::string>& given) {
   return 0;
 }
 
-absl::StatusOr<std::vector<double>> NoiseRates() {
+// A list of rates in [0, 1] from a flag's values.
+absl::StatusOr<std::vector<double>> Rates(const std::vector<std::string>& texts,
+                                          const std::string& flag) {
   std::vector<double> rates;
-  for (const std::string& text : absl::GetFlag(FLAGS_eval_noise_rates)) {
+  for (const std::string& text : texts) {
     if (text.empty()) continue;
     double rate = 0;
     if (!absl::SimpleAtod(text, &rate) || !(rate >= 0 && rate <= 1)) {
       return absl::InvalidArgumentError(
-          absl::StrCat("--noise-rates: '", text, "' is not a rate in [0, 1]"));
+          absl::StrCat("--", flag, ": '", text, "' is not a rate in [0, 1]"));
     }
     rates.push_back(rate);
   }
   return rates;
+}
+
+absl::StatusOr<std::vector<double>> NoiseRates() {
+  return Rates(absl::GetFlag(FLAGS_eval_noise_rates), "noise-rates");
+}
+
+// --suite: the suites' names ("dev": all) and their instances. A suite whose world this build
+// lacks is named on stderr and left out.
+absl::StatusOr<std::vector<eval::Instance>> SuiteInstances(const std::string& sub,
+                                                           const sim::WorldRegistry& registry,
+                                                           std::vector<std::string>* names) {
+  for (absl::string_view name : absl::StrSplit(absl::GetFlag(FLAGS_eval_suite), ',')) {
+    if (name == "dev") {
+      for (const std::string& s : eval::SuiteNames()) names->push_back(s);
+    } else if (!name.empty()) {
+      names->emplace_back(name);
+    }
+  }
+  eval::SuiteOptions suite_options;
+  suite_options.data_dir = absl::GetFlag(FLAGS_eval_data);
+  suite_options.max_instances = absl::GetFlag(FLAGS_eval_instances);
+  std::vector<eval::Instance> instances;
+  for (const std::string& name : *names) {
+    SYM_ASSIGN_OR_RETURN(std::vector<eval::Instance> suite,
+                         eval::BuildSuite(name, suite_options, registry));
+    if (suite.empty()) {
+      std::cerr << "symbolizer eval " << sub << ": suite " << name
+                << " has no instances in this build (its world is not registered)\n";
+    }
+    for (eval::Instance& i : suite) instances.push_back(std::move(i));
+  }
+  return instances;
 }
 
 // --baseline: the methods to run; default Symbolizer alone.
@@ -332,6 +389,27 @@ int RunGrounding(const std::vector<std::string>& given, const std::string& comma
   return result->errors > 0 ? 1 : 0;
 }
 
+// --format json: the run and its rows on stdout.
+void PrintJson(const eval::RunInfo& info, const nlohmann::json& rows) {
+  std::cout << nlohmann::json{{"command", info.command},
+                              {"configuration", info.configuration},
+                              {"wall_seconds", info.wall_seconds},
+                              {"results", rows}}
+                   .dump(2)
+            << "\n";
+}
+
+// The engine (the paper's unless --engine names another), its options, the budget per plan and
+// the deadline per instance.
+absl::StatusOr<eval::RunConfig> RunConfigFromFlags(const std::vector<std::string>& given) {
+  eval::RunConfig config;
+  if (Given(given, "engine")) config.engine = absl::GetFlag(FLAGS_engine);
+  SYM_ASSIGN_OR_RETURN(config.engine_options, EngineOptionsFromFlags());
+  config.budget = EvalBudget(500000, 120);
+  config.instance_deadline_seconds = absl::GetFlag(FLAGS_eval_instance_deadline);
+  return config;
+}
+
 int RunPlanning(const std::vector<std::string>& given, const std::string& command_line) {
   const auto started = std::chrono::steady_clock::now();
   absl::StatusOr<std::vector<double>> rates = NoiseRates();
@@ -366,41 +444,18 @@ int RunPlanning(const std::vector<std::string>& given, const std::string& comman
   }
 #endif
 
-  std::vector<std::string> suite_names;
-  for (absl::string_view name : absl::StrSplit(absl::GetFlag(FLAGS_eval_suite), ',')) {
-    if (name == "dev") {
-      for (const std::string& s : eval::SuiteNames()) suite_names.push_back(s);
-    } else if (!name.empty()) {
-      suite_names.emplace_back(name);
-    }
-  }
   sim::WorldRegistry registry;
   sim::RegisterBuiltinWorlds(registry);
   sim::Simulator simulator(registry);
-  eval::SuiteOptions suite_options;
-  suite_options.data_dir = absl::GetFlag(FLAGS_eval_data);
-  suite_options.max_instances = absl::GetFlag(FLAGS_eval_instances);
-  std::vector<eval::Instance> instances;
-  std::vector<std::string> empty_suites;
-  for (const std::string& name : suite_names) {
-    absl::StatusOr<std::vector<eval::Instance>> suite =
-        eval::BuildSuite(name, suite_options, registry);
-    if (!suite.ok()) return Fail("planning", suite.status());
-    if (suite->empty()) empty_suites.push_back(name);
-    for (eval::Instance& i : *suite) instances.push_back(std::move(i));
-  }
-  for (const std::string& name : empty_suites) {
-    std::cerr << "symbolizer eval planning: suite " << name
-              << " has no instances in this build (its world is not registered)\n";
-  }
+  std::vector<std::string> suite_names;
+  absl::StatusOr<std::vector<eval::Instance>> loaded =
+      SuiteInstances("planning", registry, &suite_names);
+  if (!loaded.ok()) return Fail("planning", loaded.status());
+  const std::vector<eval::Instance>& instances = *loaded;
 
-  eval::RunConfig config;  // the paper's engine unless --engine names another
-  if (Given(given, "engine")) config.engine = absl::GetFlag(FLAGS_engine);
-  absl::StatusOr<EngineOptions> engine_options = EngineOptionsFromFlags();
-  if (!engine_options.ok()) return Fail("planning", engine_options.status());
-  config.engine_options = *engine_options;
-  config.budget = EvalBudget(500000, 120);
-  config.instance_deadline_seconds = absl::GetFlag(FLAGS_eval_instance_deadline);
+  absl::StatusOr<eval::RunConfig> run_config = RunConfigFromFlags(given);
+  if (!run_config.ok()) return Fail("planning", run_config.status());
+  eval::RunConfig config = *run_config;
 
   std::vector<double> run_rates = sweep ? *rates : std::vector<double>{base.noise.drop_atom_rate};
   std::vector<eval::InstanceResult> results;
@@ -442,19 +497,18 @@ int RunPlanning(const std::vector<std::string>& given, const std::string& comman
   info.command = command_line;
   info.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  info.configuration = {
-      {"suites", suite_names},
-      {"engine", config.engine},
-      {"engine_options", config.engine_options},
-      {"budget_per_instance", BudgetJson(config.budget)},
-      {"instance_deadline_seconds", config.instance_deadline_seconds},
-      {"grounding", base.backend},
-      {"noise_seed", base.noise.seed},
-      {"noise_rates", run_rates},
-      {"data", suite_options.data_dir},
-      {"max_instances_per_suite", suite_options.max_instances},
-      {"prodg_engine", "astar"},
-      {"methods", *methods}};
+  info.configuration = {{"suites", suite_names},
+                        {"engine", config.engine},
+                        {"engine_options", config.engine_options},
+                        {"budget_per_instance", BudgetJson(config.budget)},
+                        {"instance_deadline_seconds", config.instance_deadline_seconds},
+                        {"grounding", base.backend},
+                        {"noise_seed", base.noise.seed},
+                        {"noise_rates", run_rates},
+                        {"data", absl::GetFlag(FLAGS_eval_data)},
+                        {"max_instances_per_suite", absl::GetFlag(FLAGS_eval_instances)},
+                        {"prodg_engine", "astar"},
+                        {"methods", *methods}};
   if (base.backend == "vlm" || uses_vlm_baseline) {
     info.configuration["vlm"] = {{"provider", base.vlm.provider},
                                  {"model", base.vlm.model},
@@ -470,18 +524,65 @@ int RunPlanning(const std::vector<std::string>& given, const std::string& comman
   if (absl::GetFlag(FLAGS_format) == "json") {
     nlohmann::json rows = nlohmann::json::array();
     for (const eval::InstanceResult& r : results) rows.push_back(eval::ResultJson(r));
-    std::cout << nlohmann::json{{"command", info.command},
-                                {"configuration", info.configuration},
-                                {"wall_seconds", info.wall_seconds},
-                                {"results", rows}}
-                     .dump(2)
-              << "\n";
+    PrintJson(info, rows);
   } else {
     std::cout << (sweep ? eval::SweepMarkdown(results, info) : eval::PlanningMarkdown(results, info));
   }
   if (sweep) return 0;
   for (const eval::InstanceResult& r : results) {
     if (!r.success) return 1;
+  }
+  return 0;
+}
+
+int RunExecution(const std::vector<std::string>& given, const std::string& command_line) {
+  const auto started = std::chrono::steady_clock::now();
+  eval::ExecutionEvalConfig config;
+  absl::StatusOr<std::vector<double>> disturbances =
+      Rates(absl::GetFlag(FLAGS_eval_disturbances), "disturbances");
+  if (!disturbances.ok()) return Fail("execution", disturbances.status());
+  if (!disturbances->empty()) config.disturbances = *disturbances;
+  absl::StatusOr<std::vector<double>> noise = NoiseRates();
+  if (!noise.ok()) return Fail("execution", noise.status());
+  if (!noise->empty()) config.noise_rates = *noise;
+  config.seed = absl::GetFlag(FLAGS_eval_seed);
+  absl::StatusOr<eval::RunConfig> run_config = RunConfigFromFlags(given);
+  if (!run_config.ok()) return Fail("execution", run_config.status());
+  config.run = *run_config;
+  sim::WorldRegistry registry;
+  sim::RegisterBuiltinWorlds(registry);
+  std::vector<std::string> suite_names;
+  absl::StatusOr<std::vector<eval::Instance>> instances =
+      SuiteInstances("execution", registry, &suite_names);
+  if (!instances.ok()) return Fail("execution", instances.status());
+  absl::StatusOr<std::vector<eval::ExecutionRun>> runs = eval::RunExecutionEval(*instances, config);
+  if (!runs.ok()) return Fail("execution", runs.status());
+
+  eval::RunInfo info;
+  info.command = command_line;
+  info.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  info.configuration = {{"suites", suite_names},
+                        {"engine", config.run.engine},
+                        {"engine_options", config.run.engine_options},
+                        {"budget_per_plan", BudgetJson(config.run.budget)},
+                        {"instance_deadline_seconds", config.run.instance_deadline_seconds},
+                        {"disturbances", config.disturbances},
+                        {"noise_rates", config.noise_rates},
+                        {"seed", config.seed},
+                        {"data", absl::GetFlag(FLAGS_eval_data)},
+                        {"max_instances_per_suite", absl::GetFlag(FLAGS_eval_instances)}};
+  const std::string out_dir = absl::GetFlag(FLAGS_eval_out);
+  if (!out_dir.empty()) {
+    absl::Status written = eval::WriteExecutionReport(out_dir, *runs, info);
+    if (!written.ok()) return Fail("execution", written);
+  }
+  if (absl::GetFlag(FLAGS_format) == "json") {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const eval::ExecutionRun& r : *runs) rows.push_back(eval::ExecutionRunJson(r));
+    PrintJson(info, rows);
+  } else {
+    std::cout << eval::ExecutionMarkdown(*runs, info);
   }
   return 0;
 }
@@ -508,6 +609,7 @@ int RunEvalCommand(int argc, char** argv) {
   if (sub == "prodg") return RunProdg(given);
   if (sub == "planning") return RunPlanning(given, command_line);
   if (sub == "grounding") return RunGrounding(given, command_line);
+  if (sub == "execution") return RunExecution(given, command_line);
   std::cerr << "symbolizer eval: unknown subcommand '" << sub << "'\n" << Usage();
   return 2;
 }

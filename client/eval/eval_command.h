@@ -5,6 +5,8 @@
 //                  [--noise-rates 0,0.05,...] [--seed S] [--out DIR]
 //                  [--baseline symbolizer,vlm-plan,vlm-heuristic]
 //   eval grounding [--data DIR] [--domains a,b] [--grounding oracle|noisy|vlm] [--out DIR]
+//   eval execution [--suite NAME] [--disturbances 0,0.1,...] [--noise-rates 0,0.05,...] [--seed S]
+//                  [--out DIR]   (open vs closed loop; docs/execution.md)
 // (VLM settings spelled as `symbolizer ground` spells them: --provider --base-url --model ...)
 // See docs/eval.md. Exit code: 0 done, 1 a planning instance failed or an instance could not be
 // grounded, 2 bad input.

@@ -68,6 +68,23 @@ void JudgeByReplay(SimulatorPort& simulator, const TaskSpec& truth,
   }
 }
 
+PlanRequest PlanRequestFor(const Instance& instance, const RunConfig& config) {
+  PlanRequest request;
+  request.world = instance.spec.world;
+  request.world_options_json = instance.spec.options_json;
+  request.domain_pddl = instance.spec.domain_pddl;
+  if (instance.observation) {
+    request.observation = instance.observation;
+    request.goal_text = instance.goal_text;
+  } else {
+    request.problem_pddl = instance.spec.problem_pddl;
+    request.ground_observation = true;
+  }
+  request.engine = instance.engine.empty() ? config.engine : instance.engine;
+  request.engine_options = config.engine_options;
+  return request;
+}
+
 InstanceResult ResultFor(const Instance& instance, const std::string& method) {
   InstanceResult r;
   r.suite = instance.suite;
@@ -101,19 +118,7 @@ InstanceResult RunInstance(const Instance& instance, Grounder& grounder, Simulat
   const TaskInfo& info = truth->info;
   r.size = static_cast<int>(info.objects.size());
 
-  PlanRequest request;
-  request.world = instance.spec.world;
-  request.world_options_json = instance.spec.options_json;
-  request.domain_pddl = instance.spec.domain_pddl;
-  if (instance.observation) {
-    request.observation = instance.observation;
-    request.goal_text = instance.goal_text;
-  } else {
-    request.problem_pddl = instance.spec.problem_pddl;
-    request.ground_observation = true;
-  }
-  request.engine = r.engine;
-  request.engine_options = config.engine_options;
+  const PlanRequest request = PlanRequestFor(instance, config);
   SearchControl control;
   control.budget = config.budget;
   control.deadline = deadline;

@@ -14,6 +14,7 @@
 #include "client/eval/suites.h"
 #include "core/grounding/grounder.h"
 #include "core/grounding/grounder_config.h"
+#include "core/planner/planner.h"
 #include "core/search/search.h"
 #include "core/successor/simulator_port.h"
 
@@ -51,6 +52,10 @@ struct InstanceResult {
 
 // A result naming `instance` (suite, group, name, world), for `method`; the rest to be filled.
 InstanceResult ResultFor(const Instance& instance, const std::string& method);
+
+// What the planner is asked for `instance`: its observation and goal text (ProDG) or its true
+// problem rendered and grounded, with the instance's engine or else the run's.
+PlanRequest PlanRequestFor(const Instance& instance, const RunConfig& config);
 
 // The time one instance may take (config.instance_deadline_seconds; <= 0: unbounded).
 Deadline InstanceDeadline(const RunConfig& config);

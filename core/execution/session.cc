@@ -331,6 +331,12 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const De
       believed_ = predicted_state;
       update.replanned = false;
       update.reason = "the goal looked unreachable from the observed state; kept the prediction";
+      // Nothing is left to execute: the prediction cannot be kept.
+      if (plan_.empty()) {
+        Finish(SessionStatus::kFailed,
+               "the plan is done, the goal is not observed and is unreachable from what is",
+               update);
+      }
     }
   }
   update.replans = replans_;

@@ -403,4 +403,55 @@ TEST(EvalCommandTest, BadInputExitsWithTwo) {
 }
 
 }  // namespace
+// `eval execution`: open and closed loop side by side on the same instances. Without disturbance
+// and noise both succeed everywhere; the table's counts agree with results.json.
+TEST(EvalCommandTest, ExecutionComparesOpenAndClosedLoop) {
+  const fs::path dir =
+      fs::temp_directory_path() /
+      absl::StrCat("eval_execution_", ::testing::UnitTest::GetInstance()->random_seed());
+  ExecResult run = Exec(absl::StrCat("execution --suite prodg --instances 1 ",
+                                     "--disturbances 0,0.3 --noise-rates 0,0.05 --seed 4 --out ",
+                                     (dir / "out").string(), " --data ", kData));
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_THAT(run.out,
+              ::testing::HasSubstr(
+                  "| suite | disturbance | noise | instances | open success | closed success "
+                  "| open actions | closed actions | closed replans | replan ms | "
+                  "first plan ms | errors |"));
+  EXPECT_THAT(run.out, ::testing::HasSubstr("| prodg | 0.00 | 0.00 | 3 | 1.00 (3/3) | "
+                                            "1.00 (3/3) |"));
+  const std::string report = ReadFile((dir / "out" / "report.md").string()).value_or("");
+  EXPECT_THAT(report, ::testing::HasSubstr("| prodg | 0.30 | 0.05 | 3 |"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "success_vs_disturbance.png"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "success_vs_noise.png"));
+
+  nlohmann::json j = nlohmann::json::parse(
+      ReadFile((dir / "out" / "results.json").string()).value_or(""), nullptr, false);
+  ASSERT_FALSE(j.is_discarded());
+  ASSERT_EQ(j["results"].size(),
+            3u * 2 * 2 * 2);  // 3 domains x 1 instance x disturbances x noise x loops
+  int disturbed_replans = 0;
+  for (const auto& r : j["results"]) {
+    EXPECT_EQ(r["error"], "") << r.dump();
+    const bool closed = r["loop"] == "closed";
+    if (!closed) {
+      EXPECT_EQ(r["replans"], 0) << r.dump();
+    }
+    if (r["disturbance"] == 0.0 && r["noise"] == 0.0) {
+      EXPECT_TRUE(r["success"].get<bool>()) << r.dump();
+      EXPECT_EQ(r["replans"], 0) << r.dump();
+    }
+    // With exact grounding, a goal the session saw is a goal the true world holds.
+    if (closed && r["noise"] == 0.0 && r["status"] == "SESSION_STATUS_GOAL_REACHED") {
+      EXPECT_TRUE(r["success"].get<bool>()) << r.dump();
+    }
+    if (closed && r["disturbance"] == 0.3) disturbed_replans += r["replans"].get<int>();
+  }
+  EXPECT_GT(disturbed_replans, 0);  // the disturbances were felt, and answered by replanning
+
+  ExecResult bad = Exec("execution --suite prodg --disturbances 2");
+  EXPECT_EQ(bad.code, 2);
+  fs::remove_all(dir);
+}
+
 }  // namespace symbolizer::eval
