@@ -28,12 +28,20 @@ absl::StatusOr<RunResult> RunClosedLoop(ExecutionClient& session, v1::ExecuteRes
                                         const StepCallback& on_step) {
   RunResult result;
   v1::ExecuteResponse response = std::move(opened);
+  RunStep step;
   while (response.status() == v1::SESSION_STATUS_RUNNING) {
-    RunStep step;
-    step.step = response.step();
-    step.action = convert::FromProto(response.next_action());
-    SYM_ASSIGN_OR_RETURN(step.executed, robot.Execute(step.action, deadline));
-    ++result.executed;
+    if (response.look_again()) {
+      // The session could not settle what it saw: another look at the same state, no action.
+      ++step.look;
+      step.noise.clear();
+    } else {
+      step = RunStep();
+      step.step = response.step();
+      step.action = convert::FromProto(response.next_action());
+      SYM_ASSIGN_OR_RETURN(step.executed, robot.Execute(step.action, deadline));
+      ++result.executed;
+    }
+    ++result.looks;
     SYM_ASSIGN_OR_RETURN(Observation seen, robot.Observe(deadline, &step.noise));
     v1::StepReport report;
     report.set_step(response.step());

@@ -17,19 +17,23 @@ namespace symbolizer::client {
 // One executed action (closed loop: and the session's answer to its report).
 struct RunStep {
   size_t step = 0;
+  // 0: the look right after the action; k > 0: the k-th further look the session asked for
+  // (ExecuteResponse.look_again), with no action executed in between.
+  int look = 0;
   GroundAction action;
   SimulatedRobot::Executed executed;
   std::string noise;                              // what the robot's noise model changed
   const Observation* seen = nullptr;              // the true state's observation after it
   const v1::ExecuteResponse* response = nullptr;  // null in open loop
 };
-// Called after every step; an error stops the run.
+// Called after every step (closed loop: after every look); an error stops the run.
 using StepCallback = std::function<absl::Status(const RunStep&)>;
 
 struct RunResult {
   v1::SessionStatus status = v1::SESSION_STATUS_UNSPECIFIED;  // closed loop: the final status
   std::string reason;
   int executed = 0;  // actions the robot executed
+  int looks = 0;     // observations reported (closed loop)
   int replans = 0;
   double replan_seconds = 0;  // search time of all replans
   bool goal_truly_holds = false;

@@ -32,6 +32,10 @@ ABSL_FLAG(uint64_t, seed, 0, "execute: seed of the disturbance model and of the 
 ABSL_FLAG(std::string, compare, "relevant",
           "execute: atoms compared with the prediction: all or relevant");
 ABSL_FLAG(int, max_replans, 10, "execute: most replans in the session");
+ABSL_FLAG(int, max_looks, 7,
+          "execute: most looks at one state before the session believes what it sees (1: the "
+          "first look decides)");
+ABSL_FLAG(int, look_margin, 3, "execute: looks by which every atom must be settled");
 ABSL_FLAG(bool, open_loop, false,
           "execute: run the first plan blindly (no reports, no replans), for comparison");
 ABSL_DECLARE_FLAG(std::string, gif);
@@ -43,7 +47,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: symbolizer execute --world W --problem FILE [--domain FILE]\n"
     "           [--disturbances slip=R,knock=R,noise=R] [--grounding oracle|noisy:RATE|vlm]\n"
-    "           [--seed S] [--compare all|relevant] [--max_replans N] [--open_loop]\n"
+    "           [--seed S] [--compare all|relevant] [--max_replans N] [--max_looks N]\n"
+    "           [--look_margin N] [--open_loop]\n"
     "           [--gif FILE.gif]\n"
     "           [--engine E] [--max_expansions N] [--time_limit S] [--planner ADDR [--sim ADDR]]\n";
 
@@ -63,6 +68,7 @@ absl::StatusOr<GrounderConfig> GrounderFromFlags() {
     config.backend = "noisy";
     config.noise.drop_atom_rate = rate;
     config.noise.spurious_atom_rate = rate;
+    config.noise.fresh_looks = true;  // every look at the robot's scene is a new camera frame
   } else {
     return absl::InvalidArgumentError(
         absl::StrCat("--grounding: '", grounding, "' (oracle, noisy:RATE, vlm)"));
@@ -165,6 +171,8 @@ absl::StatusOr<int> Execute() {
                                                         : v1::ATOM_SCOPE_RELEVANT);
   start.mutable_monitor()->mutable_max_replans()->set_value(absl::GetFlag(FLAGS_max_replans));
   start.mutable_monitor()->mutable_replan_budget()->CopyFrom(plan->budget());
+  start.mutable_monitor()->mutable_max_looks()->set_value(absl::GetFlag(FLAGS_max_looks));
+  start.mutable_monitor()->mutable_look_margin()->set_value(absl::GetFlag(FLAGS_look_margin));
 
   const std::string gif_path = absl::GetFlag(FLAGS_gif);
   Film film(!gif_path.empty());
@@ -178,8 +186,19 @@ absl::StatusOr<int> Execute() {
   SYM_ASSIGN_OR_RETURN(Observation first, robot->Observe(deadline, nullptr));
   SYM_RETURN_IF_ERROR(film.Add(first, false));
   auto print = [&](const client::RunStep& step) -> absl::Status {
-    PrintStep(step.step, step.action, step.executed, step.noise);
     const v1::ExecuteResponse* r = step.response;
+    const bool acted = !step.action.name.empty();  // else a look at the start, before acting
+    if (step.look == 0) {
+      PrintStep(step.step, step.action, step.executed, step.noise);
+    } else {
+      std::cout << (acted ? "  look " : "start: look ") << step.look + 1
+                << (step.noise.empty() ? "" : "  [") << step.noise
+                << (step.noise.empty() ? "" : "]") << "\n";
+    }
+    if (r != nullptr && r->look_again()) {
+      if (step.look == 0) std::cout << "  the look does not match the prediction: looking again\n";
+      return absl::OkStatus();
+    }
     if (r != nullptr && r->divergence().missing_size() + r->divergence().unexpected_size() > 0) {
       std::cout << "  divergence: missing " << Atoms(r->divergence().missing()) << " | unexpected "
                 << Atoms(r->divergence().unexpected()) << "\n";
@@ -189,7 +208,7 @@ absl::StatusOr<int> Execute() {
                 << r->replan().stats().search_seconds() * 1e3
                 << " ms): " << r->plan().actions_size() << " actions left\n";
     }
-    return film.Add(*step.seen, r != nullptr && r->replanned());
+    return acted ? film.Add(*step.seen, r != nullptr && r->replanned()) : absl::OkStatus();
   };
   client::RunResult run;
   if (absl::GetFlag(FLAGS_open_loop) && response.status() == v1::SESSION_STATUS_RUNNING) {

@@ -61,6 +61,9 @@ ABSL_FLAG(std::string, eval_baseline, "",
           "vlm-heuristic (the VLM from the --provider/--base-url/--model flags)");
 ABSL_FLAG(std::vector<std::string>, eval_disturbances, {},
           "eval execution: disturbance rates per step (slip = knock = rate); default 0");
+ABSL_FLAG(int, eval_max_looks, 7,
+          "eval execution: most looks at one state before the closed loop believes it (1: one)");
+ABSL_FLAG(int, eval_look_margin, 3, "eval execution: looks by which every atom must be settled");
 ABSL_FLAG(std::vector<std::string>, eval_domains, {},
           "eval grounding: domain folder names to evaluate (default: all under --data)");
 
@@ -118,6 +121,8 @@ std::string FlagAlias(std::string name) {
       {"baseline", "eval_baseline"},
       {"domains", "eval_domains"},
       {"disturbances", "eval_disturbances"},
+      {"max_looks", "eval_max_looks"},
+      {"look_margin", "eval_look_margin"},
       // The VLM settings, spelled as `symbolizer ground` spells them.
       {"examples", "vlm_examples_dir"},
       {"num_examples", "vlm_num_examples"},
@@ -546,6 +551,11 @@ int RunExecution(const std::vector<std::string>& given, const std::string& comma
   if (!noise.ok()) return Fail("execution", noise.status());
   if (!noise->empty()) config.noise_rates = *noise;
   config.seed = absl::GetFlag(FLAGS_eval_seed);
+  config.max_looks = absl::GetFlag(FLAGS_eval_max_looks);
+  config.look_margin = absl::GetFlag(FLAGS_eval_look_margin);
+  if (config.max_looks < 1 || config.look_margin < 1) {
+    return Fail("execution", absl::InvalidArgumentError("--max_looks and --look_margin: >= 1"));
+  }
   absl::StatusOr<eval::RunConfig> run_config = RunConfigFromFlags(given);
   if (!run_config.ok()) return Fail("execution", run_config.status());
   config.run = *run_config;
@@ -570,6 +580,8 @@ int RunExecution(const std::vector<std::string>& given, const std::string& comma
                         {"disturbances", config.disturbances},
                         {"noise_rates", config.noise_rates},
                         {"seed", config.seed},
+                        {"max_looks", config.max_looks},
+                        {"look_margin", config.look_margin},
                         {"data", absl::GetFlag(FLAGS_eval_data)},
                         {"max_instances_per_suite", absl::GetFlag(FLAGS_eval_instances)}};
   const std::string out_dir = absl::GetFlag(FLAGS_eval_out);

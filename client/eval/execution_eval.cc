@@ -33,11 +33,14 @@ uint64_t RobotSeed(uint64_t seed, const Instance& instance) {
   return h;
 }
 
-v1::StartSession StartFor(const Instance& instance, const RunConfig& config) {
+v1::StartSession StartFor(const Instance& instance, const ExecutionEvalConfig& config) {
   v1::StartSession start;
-  convert::ToProto(PlanRequestFor(instance, config), config.budget, start.mutable_plan());
-  start.mutable_monitor()->set_compare(v1::ATOM_SCOPE_RELEVANT);
-  convert::ToProto(config.budget, start.mutable_monitor()->mutable_replan_budget());
+  convert::ToProto(PlanRequestFor(instance, config.run), config.run.budget, start.mutable_plan());
+  v1::MonitorOptions* monitor = start.mutable_monitor();
+  monitor->set_compare(v1::ATOM_SCOPE_RELEVANT);
+  convert::ToProto(config.run.budget, monitor->mutable_replan_budget());
+  monitor->mutable_max_looks()->set_value(config.max_looks);
+  monitor->mutable_look_margin()->set_value(config.look_margin);
   return start;
 }
 
@@ -68,7 +71,7 @@ void RunBoth(const Instance& instance, const std::string& planner, SimulatorPort
   const uint64_t seed = RobotSeed(config.seed, instance);
 
   client::ExecutionClient session(client::MakeChannel(planner), deadline);
-  absl::StatusOr<v1::ExecuteResponse> opened = session.Open(StartFor(instance, config.run));
+  absl::StatusOr<v1::ExecuteResponse> opened = session.Open(StartFor(instance, config));
   if (!opened.ok()) return record(opened.status());
   open.first_plan_seconds = closed.first_plan_seconds = opened->initial().stats().search_seconds();
   if (opened->status() != v1::SESSION_STATUS_RUNNING) {
@@ -97,6 +100,7 @@ void RunBoth(const Instance& instance, const std::string& planner, SimulatorPort
     }
     r->success = run->goal_truly_holds;
     r->executed = run->executed;
+    r->looks = run->looks;
     r->replans = run->replans;
     r->replan_seconds = run->replan_seconds;
     if (r->closed_loop) {
@@ -115,6 +119,7 @@ struct Cell {
   int successes[2] = {0, 0};
   double executed[2] = {0, 0};
   int replans = 0;  // closed loop
+  int looks = 0;
   double replan_seconds = 0;
   double first_plan_seconds = 0;
   int errors = 0;
@@ -137,6 +142,7 @@ std::vector<std::pair<CellKey, Cell>> Cells(const std::vector<ExecutionRun>& run
       c.first_plan_seconds += r.first_plan_seconds;
     } else {
       c.replans += r.replans;
+      c.looks += r.looks;
       c.replan_seconds += r.replan_seconds;
     }
     c.successes[loop] += r.success ? 1 : 0;
@@ -160,15 +166,18 @@ absl::StatusOr<std::vector<ExecutionRun>> RunExecutionEval(const std::vector<Ins
                                                            const ExecutionEvalConfig& config) {
   std::vector<ExecutionRun> runs;
   for (double noise : config.noise_rates) {
-    server::EmbeddedOptions options;
-    options.grounder.backend = noise > 0 ? "noisy" : "oracle";
-    options.grounder.noise.drop_atom_rate = options.grounder.noise.spurious_atom_rate = noise;
-    options.grounder.noise.seed = config.seed;
-    SYM_ASSIGN_OR_RETURN(std::unique_ptr<server::EmbeddedServices> services,
-                         server::EmbeddedServices::Start(options));
-    SYM_ASSIGN_OR_RETURN(std::unique_ptr<client::RemoteSimulator> world,
-                         client::RemoteSimulator::Connect({services->simulator_address()}));
     for (double disturbance : config.disturbances) {
+      // Services of their own per setting: the grounder's looks start afresh, so every setting
+      // grounds each first observation as the others do.
+      server::EmbeddedOptions options;
+      options.grounder.backend = noise > 0 ? "noisy" : "oracle";
+      options.grounder.noise.drop_atom_rate = options.grounder.noise.spurious_atom_rate = noise;
+      options.grounder.noise.seed = config.seed;
+      options.grounder.noise.fresh_looks = true;
+      SYM_ASSIGN_OR_RETURN(std::unique_ptr<server::EmbeddedServices> services,
+                           server::EmbeddedServices::Start(options));
+      SYM_ASSIGN_OR_RETURN(std::unique_ptr<client::RemoteSimulator> world,
+                           client::RemoteSimulator::Connect({services->simulator_address()}));
       for (const Instance& instance : instances) {
         RunBoth(instance, services->planner_address(), *world, config, disturbance, noise, runs);
         for (auto r = runs.end() - 2; r != runs.end(); ++r) {
@@ -198,6 +207,7 @@ nlohmann::json ExecutionRunJson(const ExecutionRun& r) {
           {"status", r.status},
           {"reason", r.reason},
           {"actions_executed", r.executed},
+          {"looks", r.looks},
           {"replans", r.replans},
           {"replan_seconds", r.replan_seconds},
           {"first_plan_seconds", r.first_plan_seconds}};
@@ -212,22 +222,26 @@ std::string ExecutionMarkdown(const std::vector<ExecutionRun>& runs, const RunIn
       &out,
       "Success: the goal truly holds in the robot's world at the end. Disturbance: slip and knock "
       "rate per step; noise: the noisy grounder's rate (drop = spurious). Both loops execute the "
-      "same first plan on robots with the same seed. Replan ms: mean search time of one replan; "
+      "same first plan on robots with the same seed. Closed looks: observations reported (more "
+      "than one per action where the session asked to look again). Replan ms: mean search time of "
+      "one replan; "
       "first plan ms: mean search time of the first plan.\n\n",
       "| suite | disturbance | noise | instances | open success | closed success | open actions "
-      "| closed actions | closed replans | replan ms | first plan ms | errors |\n",
-      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+      "| closed actions | closed looks | closed replans | replan ms | first plan ms | errors |\n",
+      "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const auto& [key, c] : Cells(runs)) {
     const auto& [suite, disturbance, noise] = key;
     absl::StrAppend(
-        &out, absl::StrFormat(
-                  "| %s | %.2f | %.2f | %d | %s | %s | %.1f | %.1f | %.2f | %s | %.2f | %d |\n",
-                  suite, disturbance, noise, c.instances, Rate(c.successes[0], c.instances),
-                  Rate(c.successes[1], c.instances), Mean(c.executed[0], c.instances),
-                  Mean(c.executed[1], c.instances), Mean(c.replans, c.instances),
-                  c.replans == 0 ? std::string("-")
-                                 : absl::StrFormat("%.2f", 1e3 * c.replan_seconds / c.replans),
-                  1e3 * Mean(c.first_plan_seconds, c.instances), c.errors));
+        &out,
+        absl::StrFormat(
+            "| %s | %.2f | %.2f | %d | %s | %s | %.1f | %.1f | %.1f | %.2f | %s | %.2f | %d |\n",
+            suite, disturbance, noise, c.instances, Rate(c.successes[0], c.instances),
+            Rate(c.successes[1], c.instances), Mean(c.executed[0], c.instances),
+            Mean(c.executed[1], c.instances), Mean(c.looks, c.instances),
+            Mean(c.replans, c.instances),
+            c.replans == 0 ? std::string("-")
+                           : absl::StrFormat("%.2f", 1e3 * c.replan_seconds / c.replans),
+            1e3 * Mean(c.first_plan_seconds, c.instances), c.errors));
   }
   return out;
 }

@@ -1,9 +1,10 @@
 // `eval execution`: open loop against closed loop on the same instances, in the same run. For
-// each noise rate of the noisy grounder the three services run embedded (as `symbolizer
-// execute` runs them); for each disturbance rate (slip = knock = rate) and instance, one
-// ExecutionService session is opened, its first plan is executed blindly on one simulated robot
-// (open loop) and the session is driven to its end on a second robot with the same seed (closed
-// loop), both through client/robot_run. Success means the goal truly holds in the robot's world.
+// each noise rate of the noisy grounder (fresh noise per look, as a camera's frames have) and
+// each disturbance rate (slip = knock = rate) the three services run embedded (as `symbolizer
+// execute` runs them); for each instance, one ExecutionService session is opened, its first plan is
+// executed blindly on one simulated robot (open loop) and the session is driven to its end on a
+// second robot with the same seed (closed loop), both through client/robot_run. Success means the
+// goal truly holds in the robot's world.
 #ifndef SYMBOLIZER_CLIENT_EVAL_EXECUTION_EVAL_H_
 #define SYMBOLIZER_CLIENT_EVAL_EXECUTION_EVAL_H_
 
@@ -24,6 +25,8 @@ struct ExecutionEvalConfig {
   std::vector<double> disturbances = {0};  // slip = knock = rate per step
   std::vector<double> noise_rates = {0};   // noisy grounder, drop = spurious = rate
   uint64_t seed = 0;                       // robots and grounder
+  int max_looks = 7;                       // MonitorOptions of the closed loop
+  int look_margin = 3;
 };
 
 // One execution of one instance at one setting.
@@ -36,6 +39,7 @@ struct ExecutionRun {
   std::string status;    // the session's final status (closed loop)
   std::string reason;
   int executed = 0;  // actions executed
+  int looks = 0;     // observations reported (closed loop)
   int replans = 0;
   double replan_seconds = 0;      // search time of all replans
   double first_plan_seconds = 0;  // search time of the first plan

@@ -62,7 +62,15 @@ absl::StatusOr<Session::Opened> Session::Open(SimulatorPort &simulator, Grounder
     s.Finish(SessionStatus::kCancelled, "cancelled while planning", update);
     return opened;
   }
-  if (first.outcome != SearchOutcome::kSolved) {
+  // A start grounded from one look is confirmed by more before the first action; then even a
+  // start that looked unsolvable may be a misreading.
+  s.confirming_start_ = options.max_looks > 1 &&
+                        (request.observation.has_value() ||
+                         (request.ground_observation && !request.problem_pddl.empty())) &&
+                        !first.problem_pddl.empty();
+  const bool unsolvable =
+      first.outcome == SearchOutcome::kUnsolvable || first.outcome == SearchOutcome::kIncomplete;
+  if (first.outcome != SearchOutcome::kSolved && !(s.confirming_start_ && unsolvable)) {
     s.Finish(SessionStatus::kFailed,
              absl::StrCat("no first plan: ", SearchOutcomeName(first.outcome)), update);
     return opened;
@@ -77,7 +85,7 @@ absl::StatusOr<Session::Opened> Session::Open(SimulatorPort &simulator, Grounder
   s.problem_name_ = s.info_.problem_name.empty() ? "observed" : s.info_.problem_name;
   s.believed_ = s.info_.initial;
   s.statics_ = s.OutsideAtomSpace(first.init);
-  if (s.info_.IsGoal(s.believed_.view())) {
+  if (!s.confirming_start_ && s.info_.IsGoal(s.believed_.view())) {
     s.Finish(SessionStatus::kGoalReached, "", update);
     return opened;
   }
@@ -86,7 +94,16 @@ absl::StatusOr<Session::Opened> Session::Open(SimulatorPort &simulator, Grounder
     if (!id) return absl::InternalError(absl::StrCat(action.ToString(), " left the action space"));
     s.plan_.push_back(*id);
   }
-  SYM_ASSIGN_OR_RETURN(bool valid, s.Revalidate(s.believed_, control.deadline));
+  bool valid = false;
+  if (!s.plan_.empty() || !s.confirming_start_) {
+    SYM_ASSIGN_OR_RETURN(valid, s.Revalidate(s.believed_, control.deadline));
+  }
+  if (s.confirming_start_) {
+    if (!valid) s.plan_.clear();
+    s.looks_.push_back(s.Named(s.believed_));
+    s.LookAgain(update);
+    return opened;
+  }
   if (!valid) {
     s.Finish(SessionStatus::kFailed, "the first plan does not reach the goal in the simulator",
              update);
@@ -153,6 +170,87 @@ std::vector<Atom> Session::Relevant(const std::vector<Atom> &predicted) const {
   return Sorted(std::move(relevant));
 }
 
+absl::Status Session::ConfirmStart(std::vector<Atom> observed, const Deadline& deadline,
+                                   const CancellationFlag* cancel, SessionUpdate& update) {
+  const std::vector<Atom> first = looks_.front();
+  looks_.push_back(std::move(observed));
+  std::optional<std::vector<Atom>> agreed = Vote(first);
+  if (!agreed) {
+    LookAgain(update);
+    return absl::OkStatus();
+  }
+  update.looks = static_cast<int>(looks_.size());
+  looks_.clear();
+  confirming_start_ = false;
+  update.observed = *agreed;
+  if (GoalHolds(goal_, *agreed)) {
+    Finish(SessionStatus::kGoalReached, "", update);
+    return absl::OkStatus();
+  }
+  const bool confirmed = *agreed == first;
+  if (!confirmed) {
+    // The first look was misread, and the task compiled from it may be too (its atom and
+    // action spaces follow from its start): the start is compiled from what the looks agree on.
+    SYM_RETURN_IF_ERROR(Compile(*agreed, deadline));
+    plan_.clear();
+  }
+  bool valid = false;
+  if (!plan_.empty()) {
+    SYM_ASSIGN_OR_RETURN(valid, Revalidate(believed_, deadline));
+  }
+  if (!valid) {
+    SYM_RETURN_IF_ERROR(Replan(deadline, cancel, /*observed=*/nullptr, update));
+    if (status_ == SessionStatus::kRunning && unreachable_streak_ > 0) {
+      Finish(
+          SessionStatus::kFailed,
+          absl::StrCat("the goal is unreachable from the start ", update.looks, " looks agree on"),
+          update);
+    }
+  }
+  update.replans = replans_;
+  if (status_ == SessionStatus::kRunning) Describe(update, /*plan_changed=*/!confirmed || !valid);
+  return absl::OkStatus();
+}
+
+void Session::LookAgain(SessionUpdate& update) const {
+  Describe(update, /*plan_changed=*/update.plan_changed || confirming_start_);
+  update.next_action.reset();
+  update.look_again = true;
+  update.looks = static_cast<int>(looks_.size());
+}
+
+State Session::StateOf(const std::vector<Atom>& observed) const {
+  State state(info_.atoms.size());
+  for (const Atom& a : observed) {
+    if (std::optional<AtomId> id = info_.FindAtom(a)) state.Set(*id);
+  }
+  return state;
+}
+
+std::optional<std::vector<Atom>> Session::Vote(const std::vector<Atom>& predicted) const {
+  if (looks_.size() == 1 && looks_.front() == predicted) return predicted;
+  std::vector<Atom> candidates = predicted;
+  for (const std::vector<Atom>& look : looks_) {
+    candidates.insert(candidates.end(), look.begin(), look.end());
+  }
+  candidates = Sorted(std::move(candidates));
+  const int n = static_cast<int>(looks_.size());
+  const bool last = n >= options_.max_looks;
+  std::vector<Atom> agreed;
+  for (const Atom& a : candidates) {
+    int seen = 0;
+    for (const std::vector<Atom>& look : looks_) {
+      seen += std::binary_search(look.begin(), look.end(), a) ? 1 : 0;
+    }
+    const int margin = seen - (n - seen);
+    if (!last && std::abs(margin) < options_.look_margin) return std::nullopt;
+    if (margin > 0 || (margin == 0 && std::binary_search(predicted.begin(), predicted.end(), a))) {
+      agreed.push_back(a);
+    }
+  }
+  return agreed;
+}
+
 absl::StatusOr<bool> Session::Revalidate(const State &state, const Deadline &deadline) {
   SYM_ASSIGN_OR_RETURN(Replay replay, ReplayPlan(simulator_, spec_, info_, state, plan_, deadline));
   if (!replay.reaches_goal) return false;
@@ -170,8 +268,8 @@ absl::Status Session::Compile(const std::vector<Atom> &init, const Deadline &dea
   return absl::OkStatus();
 }
 
-absl::Status Session::Replan(const Deadline &deadline, const CancellationFlag *cancel,
-                             SessionUpdate &update) {
+absl::Status Session::Replan(const Deadline& deadline, const CancellationFlag* cancel,
+                             const std::vector<Atom>* observed, SessionUpdate& update) {
   if (replans_ >= options_.max_replans) {
     Finish(SessionStatus::kFailed,
            absl::StrCat("the remaining plan no longer reaches the goal and the limit of ",
@@ -181,17 +279,31 @@ absl::Status Session::Replan(const Deadline &deadline, const CancellationFlag *c
   }
   ++replans_;
   update.replanned = true;
-  TaskInfo from_observed = info_;
-  from_observed.initial = believed_;
   SearchControl control;
   control.budget = options_.replan_budget;
   control.deadline = deadline;
   control.cancel = cancel;
-  SYM_ASSIGN_OR_RETURN(std::unique_ptr<SuccessorGenerator> successors,
-                       simulator_.Successors(spec_, deadline, cancel));
-  SYM_ASSIGN_OR_RETURN(SearchResult search, RunSearch(request_.engine, request_.engine_options,
-                                                      from_observed, *successors, control));
+  auto search_from_believed = [&]() -> absl::StatusOr<SearchResult> {
+    TaskInfo from_observed = info_;
+    from_observed.initial = believed_;
+    SYM_ASSIGN_OR_RETURN(std::unique_ptr<SuccessorGenerator> successors,
+                         simulator_.Successors(spec_, deadline, cancel));
+    return RunSearch(request_.engine, request_.engine_options, from_observed, *successors, control);
+  };
+  SYM_ASSIGN_OR_RETURN(SearchResult search, search_from_believed());
   ReplanInfo &info = update.replan.emplace();
+  const bool unsolvable =
+      search.outcome == SearchOutcome::kUnsolvable || search.outcome == SearchOutcome::kIncomplete;
+  if (unsolvable && observed != nullptr) {
+    // The task was compiled from another start, and its atom and action spaces follow from
+    // that start: "unreachable" is believed only on the task of the observed state itself.
+    SYM_RETURN_IF_ERROR(Compile(*observed, deadline));
+    info.recompiled = true;
+    SearchStats first = search.stats;
+    SYM_ASSIGN_OR_RETURN(search, search_from_believed());
+    search.stats.search_seconds += first.search_seconds;
+    search.stats.expanded += first.expanded;
+  }
   info.outcome = search.outcome;
   info.stats = search.stats;
   switch (search.outcome) {
@@ -244,12 +356,27 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const De
            update);
     return update;
   }
+  if (confirming_start_) {
+    SYM_RETURN_IF_ERROR(ConfirmStart(std::move(*observed), deadline, cancel, update));
+    return update;
+  }
+  const std::vector<Atom> predicted = Named(predicted_.front());
+  if (report.observation && options_.max_looks > 1) {
+    looks_.push_back(*observed);
+    std::optional<std::vector<Atom>> agreed = Vote(predicted);
+    if (!agreed) {
+      LookAgain(update);
+      return update;
+    }
+    *observed = std::move(*agreed);
+  }
+  update.looks = std::max<int>(1, static_cast<int>(looks_.size()));
+  looks_.clear();
   ++step_;
   update.observed = *observed;
 
   // The prediction for this step, and what the comparison looks at.
   const State predicted_state = std::move(predicted_.front());
-  const std::vector<Atom> predicted = Named(predicted_state);
   const std::vector<Atom> scope =
       options_.compare == AtomScope::kAll ? std::vector<Atom>{} : Relevant(predicted);
   auto in_scope = [&](const Atom &a) {
@@ -280,14 +407,11 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const De
   if (missing.empty() && unexpected.empty()) {
     believed_ = predicted_state;
   } else {
-    State state(info_.atoms.size());
-    for (const Atom &a : *observed) {
-      if (std::optional<AtomId> id = info_.FindAtom(a)) state.Set(*id);
-    }
-    believed_ = std::move(state);
+    believed_ = StateOf(*observed);
     recompiled = OutsideAtomSpace(*observed) != statics_;
   }
   if (update.divergence.empty()) {
+    unreachable_streak_ = 0;  // "in a row": this observation is fine
     Describe(update, /*plan_changed=*/false);
     return update;
   }
@@ -319,13 +443,15 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const De
     // Kept in case the observation is taken for a misreading (see Replan).
     const TaskSpec spec = spec_;
     const TaskInfo info = info_;
+    const std::vector<Atom> statics = statics_;
     const std::vector<ActionId> plan = plan_;
     const std::vector<State> predicted = predicted_;
-    SYM_RETURN_IF_ERROR(Replan(deadline, cancel, update));
-    if (update.replan) update.replan->recompiled = recompiled;
+    SYM_RETURN_IF_ERROR(Replan(deadline, cancel, recompiled ? nullptr : &*observed, update));
+    if (update.replan) update.replan->recompiled |= recompiled;
     if (status_ == SessionStatus::kRunning && unreachable_streak_ > 0) {
       spec_ = spec;
       info_ = info;
+      statics_ = statics;
       plan_ = plan;
       predicted_ = predicted;
       believed_ = predicted_state;

@@ -42,6 +42,14 @@ struct MonitorOptions {
   // Observations in a row from which the goal is unreachable before the session fails; until
   // then the observation is taken for a misreading and the prediction is kept.
   int unreachable_confirmations = 2;
+  // Most looks (observations of one state) before the session believes what it sees. A look
+  // that matches the prediction is believed at once; otherwise the session asks for another
+  // look (SessionUpdate::look_again) until every atom is seen, or not seen, by `look_margin`
+  // looks more than the other way, or `max_looks` looks were taken (then the majority decides,
+  // a tie goes to the prediction). One misread atom then neither triggers a replan nor fakes
+  // the goal. 1: the first look decides.
+  int max_looks = 1;
+  int look_margin = 2;
 };
 
 enum class SessionStatus { kRunning, kGoalReached, kFailed, kCancelled };
@@ -75,6 +83,10 @@ struct SessionUpdate {
   Divergence divergence;
   bool replanned = false;
   std::optional<ReplanInfo> replan;
+  // The look did not settle what holds: observe the same state again and report it for the
+  // same step (next_action is then unset: do not act).
+  bool look_again = false;
+  int looks = 0;  // looks the decision of this report rests on
   int replans = 0;
   GroundingUsage grounding;
 };
@@ -125,13 +137,26 @@ class Session {
   // added, sorted.
   std::vector<Atom> Named(const State &state) const;
   std::vector<Atom> Relevant(const std::vector<Atom> &predicted) const;
+  // Before the first action (max_looks > 1 and a start grounded from an observation): the
+  // start's grounding is one look; more are asked for until they settle the initial state,
+  // which then keeps the first plan or is planned from.
+  absl::Status ConfirmStart(std::vector<Atom> observed, const Deadline& deadline,
+                            const CancellationFlag* cancel, SessionUpdate& update);
+  // The atoms the looks of this step agree on, or nullopt when another look is needed.
+  std::optional<std::vector<Atom>> Vote(const std::vector<Atom>& predicted) const;
+  // The update asking for another look at the same state.
+  void LookAgain(SessionUpdate& update) const;
+  // The state of the current task with exactly the atoms of `observed` that lie in its space.
+  State StateOf(const std::vector<Atom>& observed) const;
   // Replays the remaining plan from `state`; true (and the prediction renewed)
   // when it still reaches the goal.
   absl::StatusOr<bool> Revalidate(const State &state, const Deadline &deadline);
   // Replans from believed_ on the current task; fills update.replan and ends
   // the session when there is no plan.
-  absl::Status Replan(const Deadline &deadline, const CancellationFlag *cancel,
-                      SessionUpdate &update);
+  // `observed` (may be null): the observed atoms, to compile a task of their own when the
+  // current task, compiled from another start, finds the goal unreachable.
+  absl::Status Replan(const Deadline& deadline, const CancellationFlag* cancel,
+                      const std::vector<Atom>* observed, SessionUpdate& update);
   // The atoms of `init` outside the current atom space, sorted.
   std::vector<Atom> OutsideAtomSpace(const std::vector<Atom> &init) const;
   // Sets the current task (spec_, info_, statics_) by compiling a problem with
@@ -160,6 +185,8 @@ class Session {
   size_t step_ = 0;
   int replans_ = 0;
   int unreachable_streak_ = 0;  // reports in a row from which the goal was unreachable
+  std::vector<std::vector<Atom>> looks_;  // this step's looks so far, each sorted
+  bool confirming_start_ = false;         // see ConfirmStart
   SessionStatus status_ = SessionStatus::kRunning;
 };
 

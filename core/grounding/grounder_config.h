@@ -12,6 +12,11 @@ struct NoiseConfig {
   double drop_atom_rate = 0;      // probability that a true atom is dropped
   double spurious_atom_rate = 0;  // expected spurious atoms per true atom (well-typed, false)
   uint64_t seed = 0;
+  // false: the noise is a pure function of (seed, observation content): the same image is
+  // always misread the same way. true: every look draws afresh, as a camera's new frame does:
+  // the k-th grounding of one observation content always gets the k-th draw (reruns stay
+  // identical), so looking twice at an unchanged state is two independent readings.
+  bool fresh_looks = false;
 };
 
 struct VlmConfig {

@@ -166,6 +166,16 @@ std::vector<Atom> ApplyAtomNoise(const NoiseConfig& noise, uint64_t content_key,
   return out;
 }
 
+uint64_t OracleGrounder::LookKey(const Observation& observation) {
+  const uint64_t content = ObservationContentKey(observation);
+  if (!noise_.fresh_looks) return content;
+  absl::MutexLock lock(&mu_);
+  if (looks_.size() > (1u << 16)) looks_.clear();
+  const uint64_t look = looks_[content]++;
+  // The first look is the content's own draw: what the non-fresh grounder would read.
+  return look == 0 ? content : StreamSeed(content, look, 3);
+}
+
 absl::Status OracleGrounder::Validate(const NoiseConfig& noise) {
   if (!std::isfinite(noise.drop_atom_rate) || noise.drop_atom_rate < 0 ||
       noise.drop_atom_rate > 1) {
@@ -219,7 +229,7 @@ absl::StatusOr<GroundedState> OracleGrounder::GroundAtoms(const Vocabulary& voca
   }
   std::vector<Atom> atoms = truth;
   if (noise_.drop_atom_rate > 0 || noise_.spurious_atom_rate > 0) {
-    atoms = ApplyAtomNoise(noise_, ObservationContentKey(observation), vocabulary, objects, truth);
+    atoms = ApplyAtomNoise(noise_, LookKey(observation), vocabulary, objects, truth);
   }
   // The same re-check every backend's reply gets.
   for (Atom& a : atoms) {

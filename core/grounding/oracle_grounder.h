@@ -10,7 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
+#include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "core/grounding/grounder.h"
 #include "core/grounding/grounder_config.h"
 
@@ -54,7 +57,13 @@ class OracleGrounder : public Grounder {
   const NoiseConfig& noise() const { return noise_; }
 
  private:
+  // The noise's content key of the next look at `observation` (NoiseConfig::fresh_looks).
+  uint64_t LookKey(const Observation& observation);
+
   NoiseConfig noise_;
+  absl::Mutex mu_;
+  // Looks so far per observation content (fresh_looks); cleared when it grows past a bound.
+  absl::flat_hash_map<uint64_t, uint64_t> looks_ ABSL_GUARDED_BY(mu_);
 };
 
 // Applies `noise` to `true_atoms` (assumed well-typed over `objects`): each true atom is dropped

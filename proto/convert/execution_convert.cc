@@ -45,6 +45,18 @@ absl::StatusOr<execution::MonitorOptions> FromProto(const v1::MonitorOptions &in
     }
     out.unreachable_confirmations = in.unreachable_confirmations().value();
   }
+  if (in.has_max_looks()) {
+    if (in.max_looks().value() < 1) {
+      return absl::InvalidArgumentError("MonitorOptions.max_looks must be >= 1");
+    }
+    out.max_looks = in.max_looks().value();
+  }
+  if (in.has_look_margin()) {
+    if (in.look_margin().value() < 1) {
+      return absl::InvalidArgumentError("MonitorOptions.look_margin must be >= 1");
+    }
+    out.look_margin = in.look_margin().value();
+  }
   return out;
 }
 
@@ -54,6 +66,8 @@ void ToProto(const execution::MonitorOptions &in, v1::MonitorOptions *out) {
   out->mutable_max_replans()->set_value(in.max_replans);
   ToProto(in.replan_budget, out->mutable_replan_budget());
   out->mutable_unreachable_confirmations()->set_value(in.unreachable_confirmations);
+  out->mutable_max_looks()->set_value(in.max_looks);
+  out->mutable_look_margin()->set_value(in.look_margin);
 }
 
 absl::StatusOr<execution::StepReport> FromProto(const v1::StepReport &in) {
@@ -108,6 +122,8 @@ void ToProto(const execution::SessionUpdate &in, v1::ExecuteResponse *out) {
   }
   out->set_replans(in.replans);
   ToProto(in.grounding, out->mutable_grounding());
+  out->set_look_again(in.look_again);
+  out->set_looks(in.looks);
 }
 
 execution::SessionUpdate FromProto(const v1::ExecuteResponse &in) {
@@ -144,6 +160,8 @@ execution::SessionUpdate FromProto(const v1::ExecuteResponse &in) {
   }
   out.replans = in.replans();
   out.grounding = FromProto(in.grounding());
+  out.look_again = in.look_again();
+  out.looks = in.looks();
   return out;
 }
 

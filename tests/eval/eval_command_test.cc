@@ -416,7 +416,7 @@ TEST(EvalCommandTest, ExecutionComparesOpenAndClosedLoop) {
   EXPECT_THAT(run.out,
               ::testing::HasSubstr(
                   "| suite | disturbance | noise | instances | open success | closed success "
-                  "| open actions | closed actions | closed replans | replan ms | "
+                  "| open actions | closed actions | closed looks | closed replans | replan ms | "
                   "first plan ms | errors |"));
   EXPECT_THAT(run.out, ::testing::HasSubstr("| prodg | 0.00 | 0.00 | 3 | 1.00 (3/3) | "
                                             "1.00 (3/3) |"));
@@ -444,6 +444,10 @@ TEST(EvalCommandTest, ExecutionComparesOpenAndClosedLoop) {
     // With exact grounding, a goal the session saw is a goal the true world holds.
     if (closed && r["noise"] == 0.0 && r["status"] == "SESSION_STATUS_GOAL_REACHED") {
       EXPECT_TRUE(r["success"].get<bool>()) << r.dump();
+    }
+    // Every action executed in closed loop is looked at, at least once.
+    if (closed) {
+      EXPECT_GE(r["looks"].get<int>(), r["actions_executed"].get<int>()) << r.dump();
     }
     if (closed && r["disturbance"] == 0.3) disturbed_replans += r["replans"].get<int>();
   }

@@ -349,6 +349,97 @@ TEST_F(ExecutionServiceTest, DivergenceOffThePlanDoesNotReplan) {
   }
 }
 
+// A look at `atoms` of the session's objects: a text observation whose ground truth the
+// server's (oracle) grounder reads, so each look says exactly what the test makes it say.
+v1::ExecuteRequest ReportLook(uint32_t step, const std::vector<Atom>& atoms,
+                              const v1::ExecuteResponse& first) {
+  Observation seen;
+  seen.text = "one look";
+  seen.truth.emplace();
+  seen.truth->objects = convert::ObjectsFromProto(first.initial().problem().objects());
+  seen.truth->atoms = atoms;
+  v1::ExecuteRequest request;
+  request.mutable_report()->set_step(step);
+  convert::ToProto(seen, request.mutable_report()->mutable_observation());
+  return request;
+}
+
+// Half-closes: the session ends CANCELLED, then the stream with OK.
+void EndByHalfClose(OpenSession& session) {
+  session.stream->WritesDone();
+  v1::ExecuteResponse last;
+  ASSERT_TRUE(session.stream->Read(&last));
+  EXPECT_EQ(last.status(), v1::SESSION_STATUS_CANCELLED);
+  EXPECT_TRUE(session.stream->Finish().ok());
+}
+
+TEST_F(ExecutionServiceTest, LooksConfirmTheStartAndOutvoteAMisreading) {
+  const TaskSpec spec{"pddl", kBlocksDomain, kSmallProblem, ""};
+  v1::ExecuteRequest start = Start(spec, v1::ATOM_SCOPE_ALL);
+  start.mutable_start()->mutable_monitor()->mutable_max_looks()->set_value(3);
+  start.mutable_start()->mutable_monitor()->mutable_look_margin()->set_value(2);
+  OpenSession session(*PlannerStub(), start);
+  // The start was grounded from one look: before acting, the session asks for another.
+  const v1::ExecuteResponse& first = session.first;
+  EXPECT_EQ(first.status(), v1::SESSION_STATUS_RUNNING);
+  EXPECT_TRUE(first.look_again());
+  EXPECT_FALSE(first.has_next_action());
+  ASSERT_EQ(first.plan().actions_size(), 2);  // the tentative plan: pick-up a, stack a b
+  const std::vector<Atom> init = convert::AtomsFromProto(first.initial().problem().init());
+  v1::ExecuteResponse confirmed;
+  ASSERT_TRUE(session.Exchange(ReportLook(0, init, first), confirmed));
+  EXPECT_FALSE(confirmed.look_again());
+  EXPECT_EQ(confirmed.looks(), 2);
+  EXPECT_FALSE(confirmed.replanned());
+  ASSERT_EQ(confirmed.next_action().name(), first.plan().actions(0).name());
+
+  // After pick-up a, one look misses (holding a): the session looks again instead of
+  // replanning, and the two looks after it outvote the misreading.
+  const std::vector<Atom> predicted = convert::AtomsFromProto(first.predicted(0).atoms());
+  const std::vector<v1::ExecuteRequest> looks = {
+      ReportLook(0, Without(predicted, A("(holding a)")), first), ReportLook(0, predicted, first),
+      ReportLook(0, predicted, first)};
+  for (size_t i = 0; i < looks.size(); ++i) {
+    v1::ExecuteResponse answer;
+    ASSERT_TRUE(session.Exchange(looks[i], answer));
+    EXPECT_EQ(answer.status(), v1::SESSION_STATUS_RUNNING);
+    EXPECT_EQ(answer.look_again(), i + 1 < looks.size()) << i;
+    EXPECT_EQ(answer.looks(), static_cast<int>(i + 1));
+    if (answer.look_again()) {
+      EXPECT_FALSE(answer.has_next_action());
+      EXPECT_EQ(answer.step(), 0u);
+      continue;
+    }
+    EXPECT_EQ(answer.step(), 1u);
+    EXPECT_EQ(answer.divergence().missing_size() + answer.divergence().unexpected_size(), 0);
+    EXPECT_FALSE(answer.replanned());
+    EXPECT_EQ(answer.next_action().name(), first.plan().actions(1).name());
+  }
+  EndByHalfClose(session);
+}
+
+TEST_F(ExecutionServiceTest, TwoAgreeingLooksConfirmADivergence) {
+  const TaskSpec spec{"pddl", kBlocksDomain, kSmallProblem, ""};
+  v1::ExecuteRequest start = Start(spec, v1::ATOM_SCOPE_ALL);
+  start.mutable_start()->mutable_monitor()->mutable_max_looks()->set_value(5);
+  OpenSession session(*PlannerStub(), start);
+  const v1::ExecuteResponse& first = session.first;
+  const std::vector<Atom> init = convert::AtomsFromProto(first.initial().problem().init());
+  v1::ExecuteResponse answer;
+  ASSERT_TRUE(session.Exchange(ReportLook(0, init, first), answer));
+  ASSERT_FALSE(answer.look_again());
+  // The grasp slipped: the scene is still the start, and two looks agree on it.
+  ASSERT_TRUE(session.Exchange(ReportLook(0, init, first), answer));
+  EXPECT_TRUE(answer.look_again());
+  ASSERT_TRUE(session.Exchange(ReportLook(0, init, first), answer));
+  EXPECT_FALSE(answer.look_again());
+  EXPECT_EQ(answer.looks(), 2);
+  EXPECT_GT(answer.divergence().missing_size(), 0);
+  EXPECT_TRUE(answer.replanned());
+  EXPECT_EQ(answer.next_action().name(), first.plan().actions(0).name());  // pick-up a again
+  EndByHalfClose(session);
+}
+
 TEST_F(ExecutionServiceTest, UnsolvableObservedStateFailsWithAReason) {
   const TaskSpec spec{"pddl", kBlocksDomain, kSmallProblem, ""};
   OpenSession session(*PlannerStub(), Start(spec));

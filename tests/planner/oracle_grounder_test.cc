@@ -152,6 +152,35 @@ TEST(NoisyGrounderTest, IsDeterministicForSeedAndContent) {
   EXPECT_NE(ObservationContentKey(o), ObservationContentKey(other_content));
 }
 
+// fresh_looks: each look at one observation is an independent reading (a camera's new frame);
+// the first is the content's own draw, and a rerun reads the same sequence.
+TEST(NoisyGrounderTest, FreshLooksDrawAfreshPerLookAndRepeatPerRun) {
+  Vocabulary v = BlocksVocabulary();
+  NoiseConfig noise{0.3, 0.5, 7};
+  OracleGrounder same(noise);
+  noise.fresh_looks = true;
+  OracleGrounder fresh(noise), rerun(noise);
+  const Observation o = Tower(12);
+  std::vector<std::vector<Atom>> looks, again;
+  for (int k = 0; k < 3; ++k) {
+    auto look = fresh.GroundState(v, o, Deadline::Infinite());
+    auto repeated = rerun.GroundState(v, o, Deadline::Infinite());
+    ASSERT_TRUE(look.ok() && repeated.ok());
+    looks.push_back(look->atoms);
+    again.push_back(repeated->atoms);
+  }
+  auto content = same.GroundState(v, o, Deadline::Infinite());
+  ASSERT_TRUE(content.ok());
+  EXPECT_EQ(looks[0], content->atoms);
+  EXPECT_NE(looks[0], looks[1]);
+  EXPECT_NE(looks[1], looks[2]);
+  EXPECT_EQ(looks, again);
+  // Without fresh_looks, looking again reads the same.
+  auto second = same.GroundState(v, o, Deadline::Infinite());
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ(second->atoms, content->atoms);
+}
+
 TEST(NoisyGrounderTest, RatesMatchAndSpuriousAtomsAreWellTypedAndFalse) {
   Vocabulary v = BlocksVocabulary();
   const double drop = 0.2, spurious = 0.3;
