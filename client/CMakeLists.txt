@@ -13,7 +13,8 @@ target_link_libraries(sym_client PUBLIC sym_proto sym_proto_convert sym_groundin
 # The simulated robot of `symbolizer execute` and `eval execution` (true world + disturbances).
 # robot_run: the execution loop both share.
 add_library(sym_robot simulated_robot.cc robot_run.cc)
-target_link_libraries(sym_robot PUBLIC sym_client sym_planner sym_pddl sym_task absl::strings)
+target_link_libraries(sym_robot PUBLIC sym_client sym_planner sym_pddl sym_task absl::strings
+  nlohmann_json::nlohmann_json)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)

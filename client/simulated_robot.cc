@@ -8,6 +8,7 @@
 #include "absl/strings/str_split.h"
 #include "core/pddl/writer.h"
 #include "core/util/status_macros.h"
+#include "nlohmann/json.hpp"
 
 namespace symbolizer::client {
 
@@ -114,14 +115,40 @@ absl::StatusOr<std::string> SimulatedRobot::Knock(const Deadline &deadline) {
   if (candidates.empty()) return std::string();
   const Atom on =
       candidates[std::uniform_int_distribution<size_t>(0, candidates.size() - 1)(random_)];
+  auto scene = [&](const std::vector<Atom>& init) {
+    TaskSpec out = spec_;
+    out.problem_pddl = pddl::WriteProblem(info_.vocabulary.domain_name, "knocked",
+                                          info_.vocabulary.WithoutConstants(info_.objects), init,
+                                          info_.GoalAtoms());
+    return out;
+  };
+  if (spec_.world == "bullet-blocks") {
+    // A real impulse: the scene is laid out and settled, the block gets a push sideways (away
+    // from the row of towers), and the new state is whatever Bullet settles to.
+    nlohmann::json options = nlohmann::json::parse(
+        spec_.options_json.empty() ? "{}" : spec_.options_json, nullptr, false);
+    if (!options.is_object()) options = nlohmann::json::object();
+    options["knock_block"] = on.args[0];
+    options["knock_speed"] = 0.8;
+    options["knock_heading_deg"] = Chance(0.5) ? 90 : -90;
+    TaskSpec pushed = scene(atoms);
+    pushed.options_json = options.dump();
+    const std::vector<uint64_t> before = state_.bits;
+    const absl::Status pushed_ok = Become(pushed, deadline);
+    if (pushed_ok.ok()) {
+      return state_.bits == before
+                 ? absl::StrCat("knock: ", on.args[0], " pushed, stayed on ", on.args[1])
+                 : absl::StrCat("knock: ", on.args[0], " pushed off ", on.args[1],
+                                " by an impulse");
+    }
+    // A scene Bullet leaves unreadable (a block leaning on a tower): the block falls to the
+    // table in a scene laid out by the world instead.
+    if (!absl::IsInvalidArgument(pushed_ok)) return pushed_ok;
+  }
   std::erase(atoms, on);
   atoms.push_back(Atom{"ontable", {on.args[0]}});
   atoms.push_back(Atom{"clear", {on.args[1]}});
-  TaskSpec knocked = spec_;
-  knocked.problem_pddl = pddl::WriteProblem(info_.vocabulary.domain_name, "knocked",
-                                            info_.vocabulary.WithoutConstants(info_.objects), atoms,
-                                            info_.GoalAtoms());
-  SYM_RETURN_IF_ERROR(Become(knocked, deadline));
+  SYM_RETURN_IF_ERROR(Become(scene(atoms), deadline));
   return absl::StrCat("knock: ", on.args[0], " fell off ", on.args[1]);
 }
 

@@ -99,6 +99,13 @@ class BlocksTask final : public PhysicsTask {
     task->place_offset_ = static_cast<float>(options.Double("place_offset"));
     task->settle_.max_steps = static_cast<int>(options.Int("max_settle_steps"));
     SYM_RETURN_IF_ERROR(task->Setup(std::move(symbolic), view));
+    if (const std::string& knocked = options.String("knock_block"); !knocked.empty()) {
+      const double heading = options.Double("knock_heading_deg") * M_PI / 180;
+      const double speed = options.Double("knock_speed");
+      SYM_RETURN_IF_ERROR(
+          task->KnockInitial(knocked, {static_cast<float>(speed * std::cos(heading)),
+                                       static_cast<float>(speed * std::sin(heading)), 0.0f}));
+    }
     return std::shared_ptr<const PhysicsTask>(std::move(task));
   }
 
@@ -333,6 +340,73 @@ class BlocksTask final : public PhysicsTask {
     for (int i = 0; i < n; ++i) colours_.push_back(ObjectColour(blocks_[i], i));
     table_mesh_ = render3d::MakeBox({SlotX(n - 1) + kSpacing, 0.12f, 0.01f});
     return Init(std::move(symbolic), view, rules_.SceneAtoms());
+  }
+
+  // The settled initial scene with `block` given `velocity`: Bullet settles every block (no
+  // stability limits: things fall), each cube is re-expressed with the face nearest to up as its
+  // top (a cube looks the same on any face), and the initial state is read off the result.
+  absl::Status KnockInitial(const std::string& block, std::array<float, 3> velocity) {
+    const int x =
+        static_cast<int>(std::find(blocks_.begin(), blocks_.end(), block) - blocks_.begin());
+    if (x == static_cast<int>(blocks_.size())) {
+      return absl::InvalidArgumentError(absl::StrCat("knock_block: no block '", block, "'"));
+    }
+    SYM_ASSIGN_OR_RETURN(Layout layout, LayoutOf(info_.initial.view()));
+    if (x == layout.held) {
+      return absl::InvalidArgumentError(absl::StrCat("knock_block: ", block, " is held"));
+    }
+    std::vector<int> all;
+    for (int i = 0; i < static_cast<int>(blocks_.size()); ++i) {
+      if (i != layout.held) all.push_back(i);
+    }
+    std::vector<SimBody> bodies = Bodies(layout, all);
+    bodies[statics_.size() + (std::find(all.begin(), all.end(), x) - all.begin())].velocity =
+        velocity;
+    SettleResult settled;
+    {
+      ScratchPool::Lease scratch = pool_.Get();
+      SettleParams params = settle_;
+      params.max_steps = std::max(params.max_steps, 1200);  // a fall takes longer than a placement
+      settled = scratch->Settle(bodies, params);
+    }
+    if (!settled.at_rest) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("knock_block: the scene did not come to rest after knocking ", block));
+    }
+    Place(all, settled.poses, layout);
+    for (int i : all) layout.poses[i] = TopUp(layout.poses[i]);
+    absl::StatusOr<std::vector<uint64_t>> bits = ReadBack(layout, info_.initial.bits);
+    if (!bits.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("knock_block: the scene after knocking ",
+                                                     block,
+                                                     " cannot be read: ", bits.status().message()));
+    }
+    info_.initial.bits = std::move(*bits);
+    info_.initial.snapshot = EncodeLayout(layout);
+    return absl::OkStatus();
+  }
+
+  // The same cube with the local axis nearest to world up as its z axis.
+  static BodyPose TopUp(const BodyPose& pose) {
+    const btQuaternion q(pose.rotation[0], pose.rotation[1], pose.rotation[2], pose.rotation[3]);
+    const btMatrix3x3 m(q);
+    // Rotations taking local z to +-x, +-y, +-z.
+    const std::pair<btVector3, btQuaternion> faces[] = {
+        {{0, 0, 1}, btQuaternion::getIdentity()},
+        {{0, 0, -1}, btQuaternion(btVector3(1, 0, 0), SIMD_PI)},
+        {{1, 0, 0}, btQuaternion(btVector3(0, 1, 0), SIMD_HALF_PI)},
+        {{-1, 0, 0}, btQuaternion(btVector3(0, 1, 0), -SIMD_HALF_PI)},
+        {{0, 1, 0}, btQuaternion(btVector3(1, 0, 0), -SIMD_HALF_PI)},
+        {{0, -1, 0}, btQuaternion(btVector3(1, 0, 0), SIMD_HALF_PI)}};
+    size_t best = 0;
+    for (size_t k = 1; k < std::size(faces); ++k) {
+      if ((m * faces[k].first).z() > (m * faces[best].first).z()) best = k;
+    }
+    const btQuaternion up = q * faces[best].second;
+    BodyPose out = pose;
+    out.rotation = {static_cast<float>(up.x()), static_cast<float>(up.y()),
+                    static_cast<float>(up.z()), static_cast<float>(up.w())};
+    return out.Quantised();
   }
 
   float SlotX(int slot) const { return (slot - (static_cast<int>(blocks_.size()) - 1) * 0.5f) * kSpacing; }

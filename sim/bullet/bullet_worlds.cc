@@ -58,6 +58,15 @@ OptionSchema BulletBlocksOptions() {
   schema.push_back(MaxSettleSteps());
   schema.push_back(DoubleOption("place_offset", 0, -0.05, 0.05,
                                 "metres a stacked block lands off its support's centre along +x"));
+  schema.push_back(StringOption(
+      "knock_block", "",
+      "a block knocked in the initial scene: once the scene has settled it is given knock_speed "
+      "along knock_heading_deg, Bullet settles everything again, and the initial state is read "
+      "off the result (a disturbance of a robot's world)"));
+  schema.push_back(DoubleOption("knock_speed", 0.6, 0, 5, "m/s given to knock_block"));
+  schema.push_back(DoubleOption("knock_heading_deg", 90, -360, 360,
+                                "direction of the knock in the table plane, degrees from +x (90: "
+                                "+y, away from the row of towers)"));
   return schema;
 }
 

@@ -176,7 +176,10 @@ SettleResult Scratch::Settle(absl::Span<const SimBody> bodies, const SettleParam
     s.bodies.emplace_back(info);
     btRigidBody& rb = s.bodies.back();
     if (b.spec->tilt_locked) rb.setAngularFactor(btVector3(0, 0, 1));
-    if (mass > 0) rb.setActivationState(DISABLE_DEACTIVATION);
+    if (mass > 0) {
+      rb.setActivationState(DISABLE_DEACTIVATION);
+      rb.setLinearVelocity(btVector3(b.velocity[0], b.velocity[1], b.velocity[2]));
+    }
     s.world.addRigidBody(&rb);
   }
   SettleResult result;

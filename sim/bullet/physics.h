@@ -72,6 +72,9 @@ struct SimBody {
   // Held in place for this settle (loaded as a static body): a body at rest under its load that
   // the action does not touch. Its pose is returned unchanged.
   bool fixed = false;
+  // Initial linear velocity (m/s) of a dynamic body: an impulse (momentum / mass) applied as the
+  // settle starts, e.g. a block knocked off its tower.
+  std::array<float, 3> velocity = {0, 0, 0};
   bool dynamic() const { return !fixed && spec->mass > 0; }
 };
 

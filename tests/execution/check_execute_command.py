@@ -60,7 +60,8 @@ def main():
             "--seed", "1", "--world_options", '{"width": 96, "height": 96}', "--gif", gif])
         executed = [int(line.split()[2].rstrip(",")) for line in out.splitlines()
                     if line.startswith("actions executed:")]
-        if (code != 0 or "[knock:" not in out or "replanned" not in out
+        # In bullet-blocks a knock is a push Bullet simulates, not a re-laid scene.
+        if (code != 0 or "by an impulse]" not in out or "replanned" not in out
                 or "goal truly holds: yes" not in out or not executed):
             failures.append("knock run: exit %d\n%s%s" % (code, out, err))
         elif gif_frames(gif) != executed[0] + 1:

@@ -91,6 +91,45 @@ TEST(BulletBlocksTest, InitialStateIsTheProblemsAtomsOnASettledLayout) {
   }
 }
 
+// knock_block: the top block of a settled tower given a push; Bullet decides where it lands, and
+// the initial state is read off the settled scene. A push too weak to dislodge it changes nothing.
+TEST(BulletBlocksTest, KnockedBlockFallsByAPhysicsImpulse) {
+  const std::string tower = R"((define (problem knock) (:domain blocks)
+    (:objects red blue green - block)
+    (:init (ontable green) (on blue green) (on red blue) (clear red) (handempty))
+    (:goal (and (on green red)))))";
+  auto still = Blocks(tower);
+  auto knocked = Blocks(tower, R"({"knock_block": "red", "knock_speed": 0.8})");
+  ASSERT_NE(still, nullptr);
+  ASSERT_NE(knocked, nullptr);
+  auto holds = [](const PhysicsTask& t, const std::string& atom) {
+    std::optional<AtomId> id = t.info().FindAtom(*ParseAtom(atom));
+    return id && TestBit(t.info().initial.bits, *id);
+  };
+  EXPECT_TRUE(holds(*still, "(on red blue)"));
+  EXPECT_FALSE(holds(*knocked, "(on red blue)"));
+  EXPECT_TRUE(holds(*knocked, "(ontable red)"));
+  EXPECT_TRUE(holds(*knocked, "(clear blue)"));
+  EXPECT_TRUE(holds(*knocked, "(on blue green)"));  // the push was the top block's alone
+  // Where it landed: flown along +y off the tower (x unchanged), lying flat on the table.
+  absl::StatusOr<Layout> before = still->LayoutOf(still->info().initial.view());
+  absl::StatusOr<Layout> after = knocked->LayoutOf(knocked->info().initial.view());
+  ASSERT_TRUE(before.ok() && after.ok());
+  const BodyPose& red = after->poses[0];  // blocks in object order
+  EXPECT_GT(red.position[1] - before->poses[0].position[1], 0.05f);
+  EXPECT_NEAR(red.position[2], 0.025f, 0.003f);
+  EXPECT_LT(red.TiltDegrees(), 10.0f);
+  // The knocked scene is a scene like any other: its state steps and reads back.
+  RandomWalkAgrees(*knocked, 10, 3);
+
+  auto nudged = Blocks(tower, R"({"knock_block": "red", "knock_speed": 0.01})");
+  ASSERT_NE(nudged, nullptr);
+  EXPECT_TRUE(holds(*nudged, "(on red blue)"));
+  absl::StatusOr<std::shared_ptr<const PhysicsTask>> unknown =
+      CompileBulletBlocks(TaskSpec{"bullet-blocks", "", tower, R"({"knock_block": "purple"})"});
+  EXPECT_EQ(unknown.status().code(), absl::StatusCode::kInvalidArgument);
+}
+
 TEST(BulletBlocksTest, RandomWalkReadBackEqualsPddl) {
   auto t = Blocks(BlocksProblem(5, 2));
   ASSERT_NE(t, nullptr);
