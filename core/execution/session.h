@@ -7,6 +7,8 @@
 // the remaining plan no longer reaches the goal. Replans reuse the compiled
 // task (only the initial state changes); an observed atom outside the task's
 // atom space forces a recompile of the observed problem.
+// With MonitorOptions::max_looks > 1 one look is not trusted: the session asks
+// for further looks (look_again) until they agree, before the first action too.
 //
 // Statuses: GOAL_REACHED (the goal holds in the grounded observation), FAILED
 // with a reason (replans exhausted, replan budget exhausted, unsolvable from

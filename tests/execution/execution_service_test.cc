@@ -576,6 +576,10 @@ TEST_F(ExecutionServiceTest, MalformedOrOutOfOrderMessagesAreInvalidArgument) {
   bad_world.mutable_start()->mutable_plan()->set_world("no-such-world");
   v1::ExecuteRequest negative = Start(spec);
   negative.mutable_start()->mutable_monitor()->mutable_max_replans()->set_value(-1);
+  v1::ExecuteRequest no_looks = Start(spec);
+  no_looks.mutable_start()->mutable_monitor()->mutable_max_looks()->set_value(0);
+  v1::ExecuteRequest no_margin = Start(spec);
+  no_margin.mutable_start()->mutable_monitor()->mutable_look_margin()->set_value(0);
   const std::vector<std::pair<std::string, std::vector<v1::ExecuteRequest>>> cases = {
       {"report first", {ReportAtoms(0, {})}},
       {"empty message", {v1::ExecuteRequest()}},
@@ -586,6 +590,8 @@ TEST_F(ExecutionServiceTest, MalformedOrOutOfOrderMessagesAreInvalidArgument) {
       {"unknown object", {Start(spec), ReportAtoms(0, {A("(clear zz)")})}},
       {"unknown world", {bad_world}},
       {"negative max_replans", {negative}},
+      {"max_looks 0", {no_looks}},
+      {"look_margin 0", {no_margin}},
   };
   for (const auto &[name, requests] : cases) {
     const grpc::Status status = Converse(*stub, requests);
