@@ -13,6 +13,7 @@
 #include "client/cli/flags.h"
 #include "client/execution_client.h"
 #include "client/remote_simulator.h"
+#include "client/robot_run.h"
 #include "client/simulated_robot.h"
 #include "core/image/image_codec.h"
 #include "core/util/file_io.h"
@@ -31,6 +32,10 @@ ABSL_FLAG(uint64_t, seed, 0, "execute: seed of the disturbance model and of the 
 ABSL_FLAG(std::string, compare, "relevant",
           "execute: atoms compared with the prediction: all or relevant");
 ABSL_FLAG(int, max_replans, 10, "execute: most replans in the session");
+ABSL_FLAG(int, max_looks, 7,
+          "execute: most looks at one state before the session believes what it sees (1: the "
+          "first look decides)");
+ABSL_FLAG(int, look_margin, 3, "execute: looks by which every atom must be settled");
 ABSL_FLAG(bool, open_loop, false,
           "execute: run the first plan blindly (no reports, no replans), for comparison");
 ABSL_DECLARE_FLAG(std::string, gif);
@@ -42,7 +47,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: symbolizer execute --world W --problem FILE [--domain FILE]\n"
     "           [--disturbances slip=R,knock=R,noise=R] [--grounding oracle|noisy:RATE|vlm]\n"
-    "           [--seed S] [--compare all|relevant] [--max_replans N] [--open_loop]\n"
+    "           [--seed S] [--compare all|relevant] [--max_replans N] [--max_looks N]\n"
+    "           [--look_margin N] [--open_loop]\n"
     "           [--gif FILE.gif]\n"
     "           [--engine E] [--max_expansions N] [--time_limit S] [--planner ADDR [--sim ADDR]]\n";
 
@@ -62,6 +68,7 @@ absl::StatusOr<GrounderConfig> GrounderFromFlags() {
     config.backend = "noisy";
     config.noise.drop_atom_rate = rate;
     config.noise.spurious_atom_rate = rate;
+    config.noise.fresh_looks = true;  // every look at the robot's scene is a new camera frame
   } else {
     return absl::InvalidArgumentError(
         absl::StrCat("--grounding: '", grounding, "' (oracle, noisy:RATE, vlm)"));
@@ -164,6 +171,8 @@ absl::StatusOr<int> Execute() {
                                                         : v1::ATOM_SCOPE_RELEVANT);
   start.mutable_monitor()->mutable_max_replans()->set_value(absl::GetFlag(FLAGS_max_replans));
   start.mutable_monitor()->mutable_replan_budget()->CopyFrom(plan->budget());
+  start.mutable_monitor()->mutable_max_looks()->set_value(absl::GetFlag(FLAGS_max_looks));
+  start.mutable_monitor()->mutable_look_margin()->set_value(absl::GetFlag(FLAGS_look_margin));
 
   const std::string gif_path = absl::GetFlag(FLAGS_gif);
   Film film(!gif_path.empty());
@@ -176,49 +185,48 @@ absl::StatusOr<int> Execute() {
             << response.initial().stats().search_seconds() * 1e3 << " ms search)\n";
   SYM_ASSIGN_OR_RETURN(Observation first, robot->Observe(deadline, nullptr));
   SYM_RETURN_IF_ERROR(film.Add(first, false));
-  int executed = 0;
+  auto print = [&](const client::RunStep& step) -> absl::Status {
+    const v1::ExecuteResponse* r = step.response;
+    const bool acted = !step.action.name.empty();  // else a look at the start, before acting
+    if (step.look == 0) {
+      PrintStep(step.step, step.action, step.executed, step.noise);
+    } else {
+      std::cout << (acted ? "  look " : "start: look ") << step.look + 1
+                << (step.noise.empty() ? "" : "  [") << step.noise
+                << (step.noise.empty() ? "" : "]") << "\n";
+    }
+    if (r != nullptr && r->look_again()) {
+      if (step.look == 0) std::cout << "  the look does not match the prediction: looking again\n";
+      return absl::OkStatus();
+    }
+    if (r != nullptr && r->divergence().missing_size() + r->divergence().unexpected_size() > 0) {
+      std::cout << "  divergence: missing " << Atoms(r->divergence().missing()) << " | unexpected "
+                << Atoms(r->divergence().unexpected()) << "\n";
+    }
+    if (r != nullptr && r->replanned()) {
+      std::cout << "  replanned (" << convert::OutcomeName(r->replan().outcome()) << ", "
+                << r->replan().stats().search_seconds() * 1e3
+                << " ms): " << r->plan().actions_size() << " actions left\n";
+    }
+    return acted ? film.Add(*step.seen, r != nullptr && r->replanned()) : absl::OkStatus();
+  };
+  client::RunResult run;
   if (absl::GetFlag(FLAGS_open_loop) && response.status() == v1::SESSION_STATUS_RUNNING) {
     // The first plan, executed blindly: what a controller without monitoring does.
-    for (const v1::Action& wire : response.plan().actions()) {
-      const GroundAction action = convert::FromProto(wire);
-      SYM_ASSIGN_OR_RETURN(client::SimulatedRobot::Executed done, robot->Execute(action, deadline));
-      PrintStep(executed++, action, done, "");
-      SYM_ASSIGN_OR_RETURN(Observation seen, robot->Observe(deadline, nullptr));
-      SYM_RETURN_IF_ERROR(film.Add(seen, false));
-    }
+    SYM_ASSIGN_OR_RETURN(run, client::RunOpenLoop(response.plan(), *robot, deadline, print));
     SYM_ASSIGN_OR_RETURN(response, session.Stop("open loop: the plan was executed blindly"));
+    run.status = response.status();
+    run.reason = response.reason();
+  } else {
+    SYM_ASSIGN_OR_RETURN(run, client::RunClosedLoop(session, response, *robot, deadline, print));
   }
-  while (response.status() == v1::SESSION_STATUS_RUNNING) {
-    const GroundAction action = convert::FromProto(response.next_action());
-    SYM_ASSIGN_OR_RETURN(client::SimulatedRobot::Executed done, robot->Execute(action, deadline));
-    ++executed;
-    std::string noise;
-    SYM_ASSIGN_OR_RETURN(Observation seen, robot->Observe(deadline, &noise));
-    PrintStep(response.step(), action, done, noise);
-    v1::StepReport report;
-    report.set_step(response.step());
-    convert::ToProto(seen, report.mutable_observation());
-    SYM_ASSIGN_OR_RETURN(response, session.Report(report));
-    const v1::Divergence& d = response.divergence();
-    if (d.missing_size() + d.unexpected_size() > 0) {
-      std::cout << "  divergence: missing " << Atoms(d.missing()) << " | unexpected "
-                << Atoms(d.unexpected()) << "\n";
-    }
-    if (response.replanned()) {
-      std::cout << "  replanned (" << convert::OutcomeName(response.replan().outcome()) << ", "
-                << response.replan().stats().search_seconds() * 1e3
-                << " ms): " << response.plan().actions_size() << " actions left\n";
-    }
-    SYM_RETURN_IF_ERROR(film.Add(seen, response.replanned()));
-  }
-  const bool truly = robot->GoalHolds();
-  std::cout << "outcome: " << v1::SessionStatus_Name(response.status())
-            << (response.reason().empty() ? "" : absl::StrCat(" (", response.reason(), ")"))
-            << "\nactions executed: " << executed << ", replans: " << response.replans()
-            << "\ngoal truly holds: " << (truly ? "yes" : "no") << "\n";
+  std::cout << "outcome: " << v1::SessionStatus_Name(run.status)
+            << (run.reason.empty() ? "" : absl::StrCat(" (", run.reason, ")"))
+            << "\nactions executed: " << run.executed << ", replans: " << run.replans
+            << "\ngoal truly holds: " << (run.goal_truly_holds ? "yes" : "no") << "\n";
   SYM_RETURN_IF_ERROR(film.Write(gif_path, absl::GetFlag(FLAGS_gif_delay_ms)));
   if (!gif_path.empty()) std::cout << "gif: " << gif_path << "\n";
-  return truly ? 0 : 1;
+  return run.goal_truly_holds ? 0 : 1;
 }
 
 }  // namespace
