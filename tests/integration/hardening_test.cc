@@ -19,12 +19,10 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "proto/convert/convert.h"
-#include "server/common/server_runner.h"
-#include "server/simulator/simulator_service.h"
-#include "sim/simulator.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 #include "tests/integration/server_process.h"
 #include "tests/server/hardening_tasks.h"
+#include "tests/testing/in_process_simulator.h"
 #include "tests/testing/metrics.h"
 #include "tests/testing/test_files.h"
 
@@ -184,31 +182,11 @@ TEST_F(HardeningSimTest, AStalledReplicaCostsOneAttemptTimeoutNotThePlan) {
   kill(stalled.pid(), SIGCONT);
 }
 
-// A real simulator service in this process, so its call counters can be read directly.
-class InProcessSimulator {
- public:
-  InProcessSimulator() {
-    sim::RegisterBuiltinWorlds(registry_);
-    simulator_ = std::make_unique<sim::Simulator>(registry_);
-    runner_ = std::make_unique<server::ServerRunner>(server::ServerOptions{});
-    service_ = std::make_unique<server::SimulatorServiceImpl>(*simulator_, runner_->metrics());
-    runner_->AddService(service_.get(), server::kSimulatorServiceName);
-    status_ = runner_->Start();
-  }
-  const absl::Status& status() const { return status_; }
-  std::string address() const { return runner_->address(); }
-  double Calls(const std::string& method) const {
-    return testing::MetricValue(runner_->metrics(), "grpc_server_call_started_total",
-                                {{"grpc_method", "symbolizer.v1.SimulatorService/" + method}});
-  }
-
- private:
-  sim::WorldRegistry registry_;
-  std::unique_ptr<sim::Simulator> simulator_;
-  std::unique_ptr<server::ServerRunner> runner_;
-  std::unique_ptr<server::SimulatorServiceImpl> service_;
-  absl::Status status_;
-};
+// The calls of `method` (e.g. "Step") `simulator` has received.
+double Calls(const testing::InProcessSimulator& simulator, const std::string& method) {
+  return testing::MetricValue(simulator.metrics(), "grpc_server_call_started_total",
+                              {{"grpc_method", "symbolizer.v1.SimulatorService/" + method}});
+}
 
 TEST_F(HardeningSimTest, FailOverNeverResendsACallWhoseDeadlinePassed) {
   // Before: fail-over re-sent an expired Reset to the other replica, which then worked for
@@ -216,7 +194,7 @@ TEST_F(HardeningSimTest, FailOverNeverResendsACallWhoseDeadlinePassed) {
   // end there, DEADLINE_EXCEEDED, without reaching the healthy one.
   testing::ServerProcess stalled;
   ASSERT_TRUE(stalled.Start(kBin + "/server/symbolizer-sim", {})) << stalled.log();
-  InProcessSimulator healthy;
+  testing::InProcessSimulator healthy;
   ASSERT_TRUE(healthy.status().ok()) << healthy.status();
   auto remote = client::RemoteSimulator::Connect({stalled.address(), healthy.address()}, {});
   ASSERT_TRUE(remote.ok()) << remote.status();
@@ -226,7 +204,7 @@ TEST_F(HardeningSimTest, FailOverNeverResendsACallWhoseDeadlinePassed) {
     reset = (*remote)->Reset(spec, false, Deadline::In(absl::Seconds(30)));
     ASSERT_TRUE(reset.ok()) << reset.status();
   }
-  ASSERT_EQ(healthy.Calls("Reset"), 1);
+  ASSERT_EQ(Calls(healthy, "Reset"), 1);
   // One Step on each replica first: the first Step a replica sees by task key misses and is
   // sent again with the spec; later ones are a single call.
   for (int i = 0; i < 2; ++i) {
@@ -234,7 +212,7 @@ TEST_F(HardeningSimTest, FailOverNeverResendsACallWhoseDeadlinePassed) {
         (*remote)->Step(spec, reset->info.initial, 0, Deadline::In(absl::Seconds(30))).ok());
   }
   kill(stalled.pid(), SIGSTOP);
-  const double steps_before = healthy.Calls("Step");
+  const double steps_before = Calls(healthy, "Step");
   int expired = 0;
   for (int i = 0; i < 2; ++i) {  // round robin: one of the two starts on the stalled replica
     const auto start = std::chrono::steady_clock::now();
@@ -250,7 +228,7 @@ TEST_F(HardeningSimTest, FailOverNeverResendsACallWhoseDeadlinePassed) {
   kill(stalled.pid(), SIGCONT);
   EXPECT_EQ(expired, 1);
   // Only the call that started on the healthy replica reached it.
-  EXPECT_EQ(healthy.Calls("Step") - steps_before, 1);
+  EXPECT_EQ(Calls(healthy, "Step") - steps_before, 1);
 }
 
 } // namespace

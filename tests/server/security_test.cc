@@ -12,9 +12,7 @@
 #include "grpc_health/v1/health.grpc.pb.h"
 #include "gtest/gtest.h"
 #include "server/common/metrics.h"
-#include "server/common/server_runner.h"
-#include "server/simulator/simulator_service.h"
-#include "sim/simulator.h"
+#include "tests/testing/in_process_simulator.h"
 #include "tests/testing/metrics.h"
 
 namespace symbolizer {
@@ -22,28 +20,18 @@ namespace {
 
 std::string Tls(const std::string& name) { return absl::StrCat(SYMBOLIZER_TLS_DIR, "/", name); }
 
-class SecureServer {
+// A simulator service served with `security`.
+class SecureServer : public testing::InProcessSimulator {
  public:
-  explicit SecureServer(server::ServerSecurity security) {
-    sim::RegisterBuiltinWorlds(registry_);
-    simulator_ = std::make_unique<sim::Simulator>(registry_);
-    server::ServerOptions options;
-    options.security = std::move(security);
-    runner_ = std::make_unique<server::ServerRunner>(options);
-    service_ = std::make_unique<server::SimulatorServiceImpl>(*simulator_, runner_->metrics());
-    runner_->AddService(service_.get(), server::kSimulatorServiceName);
-    status_ = runner_->Start();
-  }
-  const absl::Status& status() const { return status_; }
-  std::string address() const { return runner_->address(); }
-  const server::Metrics& metrics() const { return runner_->metrics(); }
+  explicit SecureServer(server::ServerSecurity security)
+      : InProcessSimulator(WithSecurity(std::move(security))) {}
 
  private:
-  sim::WorldRegistry registry_;
-  std::unique_ptr<sim::Simulator> simulator_;
-  std::unique_ptr<server::ServerRunner> runner_;
-  std::unique_ptr<server::SimulatorServiceImpl> service_;
-  absl::Status status_;
+  static server::ServerOptions WithSecurity(server::ServerSecurity security) {
+    server::ServerOptions options;
+    options.security = std::move(security);
+    return options;
+  }
 };
 
 server::ServerSecurity ServerTls() {
