@@ -250,14 +250,8 @@ absl::Status WriteExecutionReport(const std::string& out_dir, const std::vector<
                                   const RunInfo& info) {
   nlohmann::json rows = nlohmann::json::array();
   for (const ExecutionRun& r : runs) rows.push_back(ExecutionRunJson(r));
-  const nlohmann::json doc = {{"command", info.command},
-                              {"configuration", info.configuration},
-                              {"versions", Versions()},
-                              {"wall_seconds", info.wall_seconds},
-                              {"results", rows}};
-  SYM_RETURN_IF_ERROR(MakeOutputFolder(out_dir));
-  SYM_RETURN_IF_ERROR(WriteFile(out_dir + "/results.json", doc.dump(2) + "\n"));
-  SYM_RETURN_IF_ERROR(WriteFile(out_dir + "/report.md", ExecutionMarkdown(runs, info)));
+  SYM_RETURN_IF_ERROR(
+      WriteResultsAndMarkdown(out_dir, info, std::move(rows), ExecutionMarkdown(runs, info)));
 
   // Success against one setting with the other at its first value: open and closed per suite.
   const std::vector<std::pair<CellKey, Cell>> cells = Cells(runs);

@@ -274,19 +274,25 @@ std::string SweepMarkdown(const std::vector<InstanceResult>& results, const RunI
   return out;
 }
 
+absl::Status WriteResultsAndMarkdown(const std::string& out_dir, const RunInfo& info,
+                                     nlohmann::json rows, const std::string& markdown) {
+  const nlohmann::json doc = {{"command", info.command},
+                              {"configuration", info.configuration},
+                              {"versions", Versions()},
+                              {"wall_seconds", info.wall_seconds},
+                              {"results", std::move(rows)}};
+  SYM_RETURN_IF_ERROR(MakeOutputFolder(out_dir));
+  SYM_RETURN_IF_ERROR(WriteFile(out_dir + "/results.json", doc.dump(2) + "\n"));
+  return WriteFile(out_dir + "/report.md", markdown);
+}
+
 absl::Status WriteReport(const std::string& out_dir, const std::vector<InstanceResult>& results,
                          const RunInfo& info, bool sweep) {
   nlohmann::json rows = nlohmann::json::array();
   for (const InstanceResult& r : results) rows.push_back(ResultJson(r));
-  nlohmann::json doc = {{"command", info.command},
-                        {"configuration", info.configuration},
-                        {"versions", Versions()},
-                        {"wall_seconds", info.wall_seconds},
-                        {"results", rows}};
-  SYM_RETURN_IF_ERROR(MakeOutputFolder(out_dir));
-  SYM_RETURN_IF_ERROR(WriteFile(out_dir + "/results.json", doc.dump(2) + "\n"));
-  SYM_RETURN_IF_ERROR(WriteFile(
-      out_dir + "/report.md", sweep ? SweepMarkdown(results, info) : PlanningMarkdown(results, info)));
+  SYM_RETURN_IF_ERROR(WriteResultsAndMarkdown(
+      out_dir, info, std::move(rows),
+      sweep ? SweepMarkdown(results, info) : PlanningMarkdown(results, info)));
 
   // Search time vs problem size, one series per suite (noise-free runs only in a sweep).
   Chart time_chart;

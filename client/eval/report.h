@@ -37,6 +37,11 @@ std::string SweepMarkdown(const std::vector<InstanceResult>& results, const RunI
 // paper column, hosted-VLM cells marked as such.
 std::string GroundingPaperMarkdown(const std::vector<DomainSummary>& summaries);
 
+// Makes `out_dir` (its parent must exist) and writes results.json (the command, configuration,
+// versions, wall time and `rows`) and report.md (`markdown`): what every eval report starts with.
+absl::Status WriteResultsAndMarkdown(const std::string& out_dir, const RunInfo& info,
+                                     nlohmann::json rows, const std::string& markdown);
+
 // Writes into `out_dir`: report.md, results.json, and the plots search_time_vs_size.png and (for
 // a sweep, i.e. results with more than one noise rate) noise_sweep.png.
 absl::Status WriteReport(const std::string& out_dir, const std::vector<InstanceResult>& results,
