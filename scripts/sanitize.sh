@@ -6,7 +6,10 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 dir="${BUILD_DIR:-$root/build-asan}"
 jobs="${JOBS:-$(nproc)}"
+# GCC 12 at -O1 with the sanitizers' instrumentation reports std::optional<State> members as
+# "maybe uninitialized" where they are not (core/execution/replay.cc); -Werror would stop there.
 flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1"
+flags="$flags -Wno-maybe-uninitialized"
 start=$(date +%s)
 cmake -S "$root" -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
