@@ -457,11 +457,7 @@ def source_dirs_built(cmake_text):
     return sorted(set(SERVICE_SOURCE_DIRS) | set(included))
 
 
-# The root CMakeLists.txt beside the Dockerfile, read with it.
-dockerfile_cmake = [""]
-
-
-def check_dockerfile(text, errors, cmake_text=""):
+def check_dockerfile(text, cmake_text, errors):
     for folder in source_dirs_built(cmake_text):
         if not re.search(rf"^COPY\s+{re.escape(folder)}/?\s+/src/{re.escape(folder)}/?\s*$", text,
                          re.MULTILINE):
@@ -727,22 +723,26 @@ def load(root):
             docs.extend(loaded)
     with open(os.path.join(root, "Dockerfile"), encoding="utf-8") as f:
         dockerfile = f.read()
+    # The root CMakeLists.txt says which folders the image's build stage must copy.
     with open(os.path.join(root, "CMakeLists.txt"), encoding="utf-8") as f:
-        dockerfile_cmake[0] = f.read()
-    return compose, docs, kustomization, k8s_dir, dockerfile
+        cmake_text = f.read()
+    return compose, docs, kustomization, k8s_dir, (dockerfile, cmake_text)
 
 
-def run_static(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
+def run_static(compose, docs, kustomization, k8s_dir, build_files, flags, names):
+    """`build_files`: the Dockerfile's text and the root CMakeLists.txt's."""
     errors = []
     check_compose(compose, flags, names, errors)
     check_k8s(docs, flags, names, errors)
     check_kustomization(k8s_dir, kustomization, errors)
-    check_dockerfile(dockerfile, errors, dockerfile_cmake[0])
+    check_dockerfile(*build_files, errors)
     return errors
 
 
-def self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
+def self_check(compose, docs, kustomization, k8s_dir, build_files, flags, names):
     """Every mutation of the real files must be reported."""
+    dockerfile, cmake_text = build_files
+
     def sim_services(c):
         return [s for s in c["services"].values() if s["command"][0] == "symbolizer-sim"]
 
@@ -804,7 +804,7 @@ def self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
     m_k8s("NetworkPolicy admits the part-of label", lambda d: doc_of(d, "NetworkPolicy", "symbolizer-sim")["spec"]["ingress"][0]["from"][0].__setitem__(
         "podSelector", {"matchLabels": {"app.kubernetes.io/part-of": "symbolizer"}}))
 
-    baseline = run_static(compose, docs, kustomization, k8s_dir, dockerfile, flags, names)
+    baseline = run_static(compose, docs, kustomization, k8s_dir, build_files, flags, names)
     if baseline:
         print("self-check: the real files must pass first:", *baseline, sep="\n  ")
         return 1
@@ -812,17 +812,20 @@ def self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names):
     for label, target, fn in mutations:
         c, d = copy.deepcopy(compose), copy.deepcopy(docs)
         fn(c if target == "compose" else d)
-        if not run_static(c, d, kustomization, k8s_dir, dockerfile, flags, names):
+        if not run_static(c, d, kustomization, k8s_dir, build_files, flags, names):
             missed.append(label)
     bad_docker = dockerfile.replace("USER 10001:10001", "USER root")
-    if not run_static(compose, docs, kustomization, k8s_dir, bad_docker, flags, names):
+    if not run_static(compose, docs, kustomization, k8s_dir, (bad_docker, cmake_text), flags,
+                      names):
         missed.append("Dockerfile root user")
     no_cmake = dockerfile.replace("COPY cmake /src/cmake\n", "")
-    if no_cmake == dockerfile or not run_static(compose, docs, kustomization, k8s_dir, no_cmake,
+    if no_cmake == dockerfile or not run_static(compose, docs, kustomization, k8s_dir,
+                                                (no_cmake, cmake_text),
                                                 flags, names):
         missed.append("Dockerfile without cmake/")
     whole = dockerfile.replace("COPY core /src/core", "COPY . /src")
-    if whole == dockerfile or not run_static(compose, docs, kustomization, k8s_dir, whole,
+    if whole == dockerfile or not run_static(compose, docs, kustomization, k8s_dir,
+                                             (whole, cmake_text),
                                              flags, names):
         missed.append("Dockerfile COPY .")
     if missed:
@@ -841,10 +844,10 @@ def main():
     tool = os.path.join(args.root, "deploy", "health", HEALTH_TOOL)
     flags = {b: binary_flags(os.path.join(args.bin_dir, b)) for b in BINARIES}
     names = health_service_names(args.root)
-    compose, docs, kustomization, k8s_dir, dockerfile = load(args.root)
+    compose, docs, kustomization, k8s_dir, build_files = load(args.root)
     if args.self_check:
-        return self_check(compose, docs, kustomization, k8s_dir, dockerfile, flags, names)
-    errors = run_static(compose, docs, kustomization, k8s_dir, dockerfile, flags, names)
+        return self_check(compose, docs, kustomization, k8s_dir, build_files, flags, names)
+    errors = run_static(compose, docs, kustomization, k8s_dir, build_files, flags, names)
     check_live(args.bin_dir, tool, names, errors)
     check_live_tls(args.root, args.bin_dir, tool, names, errors)
     check_runtime_libs(args.root, args.bin_dir, errors)
