@@ -57,8 +57,9 @@ int main(int argc, char** argv) {
   int k = argc > 2 ? std::max(0, std::atoi(argv[2])) : 3;
   std::string root = std::string(SYMBOLIZER_SHARED_DIR) + "/data/prodg/";
   json rows = json::array();
-  std::printf("| domain | objects | provider | schema us | image us | request us | parse us | "
-              "per call us | request KB |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| domain | objects | provider | schema us | image us | request us | parse us | "
+      "per call us | request KB |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const char* name : {"blocksworld", "cooking", "hanoi"}) {
     std::string dir = root + name;
     auto domain = pddl::ParseDomain(Read(dir + "/domain.pddl"), "domain");
@@ -83,8 +84,8 @@ int main(int argc, char** argv) {
         vlm::SelectExamples(*examples, k, query, largest->problem_name, 1, false);
     const std::vector<Object>& objects = largest->objects;
     for (const char* provider_name : {"openai", "gemini"}) {
-      vlm::ProviderSettings settings{provider_name, "http://127.0.0.1:1/v1", "model", "key",
-                                     0, 0, 4096};
+      vlm::ProviderSettings settings{provider_name, "http://127.0.0.1:1/v1", "model", "key", 0, 0,
+                                     4096};
       auto provider = vlm::MakeProvider(settings);
       if (!provider.ok()) return 1;
       vlm::Dialect dialect = (*provider)->dialect();
@@ -106,7 +107,8 @@ int main(int argc, char** argv) {
       prompt.schema = (*parts)[0].schema;
       for (const vlm::Example* ex : chosen) {
         vlm::Message user;
-        user.parts = {vlm::TextPart("task text"), vlm::ImagePart(ex->image, ex->mime_type, ex->image_base64)};
+        user.parts = {vlm::TextPart("task text"),
+                      vlm::ImagePart(ex->image, ex->mime_type, ex->image_base64)};
         vlm::Message answer;
         answer.assistant = true;
         answer.parts = {vlm::TextPart(
@@ -116,7 +118,7 @@ int main(int argc, char** argv) {
       }
       vlm::Message q;
       q.parts = {vlm::TextPart("task text"), vlm::ImagePart(prepared->bytes, prepared->mime_type,
-                                                          absl::Base64Escape(prepared->bytes))};
+                                                            absl::Base64Escape(prepared->bytes))};
       prompt.messages.push_back(q);
       size_t request_bytes = 0;
       double request_us = MedianMicros(iterations, [&] {
@@ -145,8 +147,8 @@ int main(int argc, char** argv) {
                       {"request_bytes", request_bytes}});
     }
   }
-  std::printf("\n%s\n", json{{"bench", "grounding"}, {"iterations", iterations}, {"rows", rows}}
-                            .dump()
-                            .c_str());
+  std::printf(
+      "\n%s\n",
+      json{{"bench", "grounding"}, {"iterations", iterations}, {"rows", rows}}.dump().c_str());
   return 0;
 }

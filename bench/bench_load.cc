@@ -94,7 +94,7 @@ struct Sample {
   double finished_at;  // seconds since the start of the run
   double latency;      // seconds
   absl::StatusCode code;
-  int outcome;         // v1::Outcome, when code is OK
+  int outcome;  // v1::Outcome, when code is OK
 };
 
 double Percentile(const std::vector<double>& sorted, double p) {
@@ -120,8 +120,8 @@ int Main(int argc, char** argv) {
   if (!Slurp(data + problem.substr(0, problem.find('/')) + ".pddl",
              request.mutable_domain_pddl()) ||
       !Slurp(data + problem, request.mutable_problem_pddl())) {
-    std::fprintf(stderr, "bench_load: cannot read %s (or its domain) under %s\n",
-                 problem.c_str(), data.c_str());
+    std::fprintf(stderr, "bench_load: cannot read %s (or its domain) under %s\n", problem.c_str(),
+                 data.c_str());
     return 2;
   }
 
@@ -145,18 +145,19 @@ int Main(int argc, char** argv) {
     address = services->planner_address();
     pids = {std::to_string(getpid())};
   }
-  std::printf("bench_load: %d concurrent Plan calls for %.0f s (warm-up %.0f s) on %s, "
-              "planner %s (%s)\n",
-              concurrency, seconds, warmup, problem.c_str(), address.c_str(),
-              services ? "in-process" : "remote");
+  std::printf(
+      "bench_load: %d concurrent Plan calls for %.0f s (warm-up %.0f s) on %s, "
+      "planner %s (%s)\n",
+      concurrency, seconds, warmup, problem.c_str(), address.c_str(),
+      services ? "in-process" : "remote");
 
   long rss_start = 0;
   std::printf("RSS at start: %s\n", RssLine(pids, &rss_start).c_str());
 
   client::PlannerClient planner(client::MakeChannel(address));
   const Clock::time_point start = Clock::now();
-  const Clock::time_point stop = start + std::chrono::duration_cast<Clock::duration>(
-                                             std::chrono::duration<double>(seconds));
+  const Clock::time_point stop =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   const absl::Duration call_deadline = absl::Seconds(absl::GetFlag(FLAGS_call_deadline));
 
   absl::Mutex mu;
@@ -167,8 +168,7 @@ int Main(int argc, char** argv) {
       std::vector<Sample> mine;
       while (Clock::now() < stop) {
         const Clock::time_point t0 = Clock::now();
-        absl::StatusOr<v1::PlanResponse> r =
-            planner.Plan(request, Deadline::In(call_deadline));
+        absl::StatusOr<v1::PlanResponse> r = planner.Plan(request, Deadline::In(call_deadline));
         const Clock::time_point t1 = Clock::now();
         mine.push_back({Seconds(t1 - start), Seconds(t1 - t0), r.status().code(),
                         r.ok() ? static_cast<int>(r->outcome()) : 0});
@@ -235,10 +235,11 @@ int Main(int argc, char** argv) {
   std::printf("\nRSS after warm-up (steady state): %s\n", steady_line.c_str());
   std::printf("RSS at end: %s\n", end_line.c_str());
   if (rss_steady > 0 && rss_end > 0) {
-    std::printf("RSS total: start %ld MB, steady %ld MB, peak %ld MB, end %ld MB "
-                "(end/steady %+.1f%%)\n",
-                rss_start / 1024, rss_steady / 1024, rss_peak / 1024, rss_end / 1024,
-                100.0 * (rss_end - rss_steady) / rss_steady);
+    std::printf(
+        "RSS total: start %ld MB, steady %ld MB, peak %ld MB, end %ld MB "
+        "(end/steady %+.1f%%)\n",
+        rss_start / 1024, rss_steady / 1024, rss_peak / 1024, rss_end / 1024,
+        100.0 * (rss_end - rss_steady) / rss_steady);
   }
   return num_errors == 0 ? 0 : 1;
 }

@@ -78,8 +78,7 @@ std::string ColumnsProblem(int n) {
   }
   for (int c = 1; c < columns; ++c) absl::StrAppend(&init, " (rightof c", c, " c", c - 1, ")");
   return absl::StrCat("(define (problem cols", n, ") (:domain blocksworld) (:objects", objects,
-                      " - block", cols, " - column) (:init", init, ") (:goal (and ", goal,
-                      ")))");
+                      " - block", cols, " - column) (:init", init, ") (:goal (and ", goal, ")))");
 }
 
 struct Row {
@@ -126,7 +125,8 @@ Row Measure(const std::string& name, const std::string& domain, const std::strin
   for (size_t round = 0; elapsed < seconds; ++round) {
     size_t first = (round * kBatch) % views.size();
     size_t count = std::min(kBatch, views.size() - first);
-    absl::Status st = (*task)->Expand(absl::Span<const StateView>(views.data() + first, count), out);
+    absl::Status st =
+        (*task)->Expand(absl::Span<const StateView>(views.data() + first, count), out);
     if (!st.ok()) std::exit(1);
     successors += out.num_successors();
     parents += count;
@@ -148,8 +148,10 @@ int main(int argc, char** argv) {
   unsigned seed = 7;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    if (a.rfind("--seconds=", 0) == 0) seconds = std::atof(a.c_str() + 10);
-    else if (a.rfind("--seed=", 0) == 0) seed = static_cast<unsigned>(std::atoi(a.c_str() + 7));
+    if (a.rfind("--seconds=", 0) == 0)
+      seconds = std::atof(a.c_str() + 10);
+    else if (a.rfind("--seed=", 0) == 0)
+      seed = static_cast<unsigned>(std::atoi(a.c_str() + 7));
     else {
       std::fprintf(stderr, "usage: bench_pddl [--seconds=S] [--seed=N]\n");
       return 2;
@@ -170,8 +172,8 @@ int main(int argc, char** argv) {
                 std::string(symbolizer::sim::data::EmbeddedFile("viplan/blocksworld/domain.pddl")),
                 symbolizer::sim::ColumnsProblem(n), seconds, rng));
   }
-  std::printf("%-22s %7s %8s %11s %9s %16s\n", "task", "atoms", "actions", "compile_ms",
-              "branch", "successors/s/core");
+  std::printf("%-22s %7s %8s %11s %9s %16s\n", "task", "atoms", "actions", "compile_ms", "branch",
+              "successors/s/core");
   for (const auto& r : rows) {
     std::printf("%-22s %7zu %8zu %11.2f %9.2f %16.3e\n", r.name.c_str(), r.atoms, r.actions,
                 r.compile_ms, r.branching, r.successors_per_s);
@@ -179,10 +181,11 @@ int main(int argc, char** argv) {
   std::printf("{\"bench\":\"pddl\",\"rows\":[");
   for (size_t i = 0; i < rows.size(); ++i) {
     const auto& r = rows[i];
-    std::printf("%s{\"task\":\"%s\",\"atoms\":%zu,\"actions\":%zu,\"compile_ms\":%.3f,"
-                "\"branching\":%.3f,\"successors_per_s\":%.0f}",
-                i ? "," : "", r.name.c_str(), r.atoms, r.actions, r.compile_ms, r.branching,
-                r.successors_per_s);
+    std::printf(
+        "%s{\"task\":\"%s\",\"atoms\":%zu,\"actions\":%zu,\"compile_ms\":%.3f,"
+        "\"branching\":%.3f,\"successors_per_s\":%.0f}",
+        i ? "," : "", r.name.c_str(), r.atoms, r.actions, r.compile_ms, r.branching,
+        r.successors_per_s);
   }
   std::printf("]}\n");
   return 0;

@@ -55,7 +55,7 @@ std::vector<State> WalkStates(const PhysicsTask& task, int count, uint32_t seed)
 
 struct Row {
   std::string name;
-  double successors_per_s = 0;      // per CPU second of the benchmark thread
+  double successors_per_s = 0;  // per CPU second of the benchmark thread
   double wall_successors_per_s = 0;
   double us_per_successor = 0;
   double render_ms = 0, png_ms = 0, jpeg_ms = 0;
@@ -127,16 +127,19 @@ int main(int argc, char** argv) {
     }
     rows.push_back(Measure(name, **task, seconds));
     const Row& r = rows.back();
-    std::printf("%-18s %8.0f succ/cpu-s %8.0f succ/wall-s %7.1f us/succ | render %5.2f ms  png %5.2f ms (%zu B)  jpeg %5.2f ms\n",
-                r.name.c_str(), r.successors_per_s, r.wall_successors_per_s, r.us_per_successor,
-                r.render_ms, r.png_ms, r.png_bytes, r.jpeg_ms);
+    std::printf(
+        "%-18s %8.0f succ/cpu-s %8.0f succ/wall-s %7.1f us/succ | render %5.2f ms  png %5.2f ms "
+        "(%zu B)  jpeg %5.2f ms\n",
+        r.name.c_str(), r.successors_per_s, r.wall_successors_per_s, r.us_per_successor,
+        r.render_ms, r.png_ms, r.png_bytes, r.jpeg_ms);
     std::fflush(stdout);
   };
   // Rows are blocks/towers: 40 blocks in towers of 10, and in two towers of 20.
-  for (auto [n, towers] : {std::pair{3, 2}, std::pair{10, 4}, std::pair{20, 6}, std::pair{40, 4},
-                           std::pair{40, 2}}) {
+  for (auto [n, towers] :
+       {std::pair{3, 2}, std::pair{10, 4}, std::pair{20, 6}, std::pair{40, 4}, std::pair{40, 2}}) {
     run("bullet-blocks/" + std::to_string(n) + "/" + std::to_string(towers),
-        bullet::CompileBulletBlocks(TaskSpec{"bullet-blocks", "", bullet::BlocksProblem(n, towers), "{}"}));
+        bullet::CompileBulletBlocks(
+            TaskSpec{"bullet-blocks", "", bullet::BlocksProblem(n, towers), "{}"}));
   }
   for (int d : {5, 7, 12, 15}) {
     run("bullet-hanoi/" + std::to_string(d),
@@ -151,10 +154,11 @@ int main(int argc, char** argv) {
   std::printf("\n{\"bench\": \"bench_physics\", \"rows\": [");
   for (size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
-    std::printf("%s{\"case\": \"%s\", \"successors_per_cpu_s\": %.0f, \"successors_per_wall_s\": %.0f, "
-                "\"render_ms\": %.3f, \"png_ms\": %.3f, \"jpeg_ms\": %.3f}",
-                i ? ", " : "", r.name.c_str(), r.successors_per_s, r.wall_successors_per_s,
-                r.render_ms, r.png_ms, r.jpeg_ms);
+    std::printf(
+        "%s{\"case\": \"%s\", \"successors_per_cpu_s\": %.0f, \"successors_per_wall_s\": %.0f, "
+        "\"render_ms\": %.3f, \"png_ms\": %.3f, \"jpeg_ms\": %.3f}",
+        i ? ", " : "", r.name.c_str(), r.successors_per_s, r.wall_successors_per_s, r.render_ms,
+        r.png_ms, r.jpeg_ms);
   }
   std::printf("]}\n");
   return 0;

@@ -125,12 +125,15 @@ int Main(int argc, char** argv) {
   std::vector<Instance> instances;
   for (const std::string& w : wanted) {
     if (w == "pddl" || w == "sprite-blocks") {
-      instances.push_back({w + " blocks_medium/problem10", TaskSpec{w, medium_domain, medium, ""}, 4096,
+      instances.push_back({w + " blocks_medium/problem10",
+                           TaskSpec{w, medium_domain, medium, ""},
+                           4096,
                            {1, 16, 64, 256, 1024}});
     } else if (w == "bullet-blocks") {
       // Physics steps are slow: fewer states and smaller batches.
       instances.push_back({w + " blocks/problem1",
-                           TaskSpec{w, blocks, Slurp(data + "blocks/problem1.pddl"), ""}, 256,
+                           TaskSpec{w, blocks, Slurp(data + "blocks/problem1.pddl"), ""},
+                           256,
                            {1, 16, 64}});
     } else {
       std::fprintf(stderr, "unknown instance %s\n", w.c_str());
@@ -207,10 +210,11 @@ int Main(int argc, char** argv) {
                           Deadline::Infinite(), out);
     });
     std::vector<std::unique_ptr<SuccessorGenerator>> generators;
-    for (auto& [name, remote] : {std::pair<const char*, client::RemoteSimulator*>{"key 1x1", remote11.get()},
-                                 {"key 1x4", remote14.get()},
-                                 {"key 2x4", remote24.get()},
-                                 {"key 2x8", remote28.get()}}) {
+    for (auto& [name, remote] :
+         {std::pair<const char*, client::RemoteSimulator*>{"key 1x1", remote11.get()},
+          {"key 1x4", remote14.get()},
+          {"key 2x4", remote24.get()},
+          {"key 2x8", remote28.get()}}) {
       auto gen = remote->Successors(instance.spec, Deadline::Infinite(), nullptr);
       if (!gen.ok()) {
         std::fprintf(stderr, "%s\n", gen.status().ToString().c_str());
@@ -223,10 +227,10 @@ int Main(int argc, char** argv) {
       });
     }
 
-    std::printf("\n%s: %zu atoms, %zu actions, %zu states in the benchmark set, %.1f successors "
-                "each\n",
-                instance.label.c_str(), info.atoms.size(), info.actions.size(), states.size(),
-                per_state);
+    std::printf(
+        "\n%s: %zu atoms, %zu actions, %zu states in the benchmark set, %.1f successors "
+        "each\n",
+        instance.label.c_str(), info.atoms.size(), info.actions.size(), states.size(), per_state);
     std::printf("%-6s", "batch");
     for (const auto& way : ways) std::printf(" %13s", way.first);
     std::printf("   ratio to in-process (spec/call, 1x1, 1x4, 2x4, 2x8)\n");
@@ -236,7 +240,8 @@ int Main(int argc, char** argv) {
       std::printf("%-6zu", batch);
       for (double r : rates) std::printf(" %13.0f", r);
       std::printf("  ");
-      for (size_t i = 1; i < rates.size(); ++i) std::printf(" %6.1f%%", 100.0 * rates[i] / rates[0]);
+      for (size_t i = 1; i < rates.size(); ++i)
+        std::printf(" %6.1f%%", 100.0 * rates[i] / rates[0]);
       std::printf("\n");
     }
   }
@@ -259,9 +264,10 @@ int Main(int argc, char** argv) {
     wall.push_back(Seconds(Clock::now() - start));
   }
   std::sort(wall.begin(), wall.end());
-  std::printf("\nPlan blocks/problem1 through planner->grounder+sim (loopback): median %.1f ms, "
-              "p90 %.1f ms over %d calls\n",
-              1000 * wall[wall.size() / 2], 1000 * wall[wall.size() * 9 / 10], plans);
+  std::printf(
+      "\nPlan blocks/problem1 through planner->grounder+sim (loopback): median %.1f ms, "
+      "p90 %.1f ms over %d calls\n",
+      1000 * wall[wall.size() / 2], 1000 * wall[wall.size() * 9 / 10], plans);
   return 0;
 }
 

@@ -184,10 +184,10 @@ FdRun RunFastDownward(const std::string& fd, const Instance& inst, const std::st
   std::ofstream(dir / "domain.pddl") << inst.domain;
   std::ofstream(dir / "problem.pddl") << inst.problem;
   const std::string alias = engine == "fd-lama-first" ? "--alias lama-first " : "";
-  const std::string command = absl::StrCat(
-      "cd '", dir.string(), "' && rm -f sas_plan* && python3 '", fd, "' ", alias,
-      "--search-time-limit ", static_cast<int>(time_limit), " domain.pddl problem.pddl ", search,
-      " 2>&1");
+  const std::string command =
+      absl::StrCat("cd '", dir.string(), "' && rm -f sas_plan* && python3 '", fd, "' ", alias,
+                   "--search-time-limit ", static_cast<int>(time_limit),
+                   " domain.pddl problem.pddl ", search, " 2>&1");
   const auto start = std::chrono::steady_clock::now();
   std::string log;
   if (FILE* pipe = ::popen(command.c_str(), "r")) {
@@ -195,7 +195,8 @@ FdRun RunFastDownward(const std::string& fd, const Instance& inst, const std::st
     while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) log.append(buffer, n);
     ::pclose(pipe);
   }
-  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.ran = log.find("search") != std::string::npos;
   run.solved = log.find("Solution found") != std::string::npos;
   run.expanded = static_cast<int64_t>(FdFigure(log, "Expanded "));
@@ -231,14 +232,14 @@ struct Flags {
   std::vector<std::string> engines;
   std::vector<std::string> instances;
   double time_limit = 60;
-  double cpu_time_limit = 0;  // > 0: also stop after this many CPU seconds of the search thread
+  double cpu_time_limit = 0;   // > 0: also stop after this many CPU seconds of the search thread
   int64_t max_expansions = 0;  // > 0: a fixed amount of work, so two builds' runs compare exactly
   size_t batch = 1;
   bool remote = false;
   size_t remote_batch = 64;
   std::string json_path;
-  std::string fd;               // Fast Downward's fast-downward.py (--fd or $FAST_DOWNWARD)
-  std::string coverage_path;    // --coverage-table=FILE: a markdown coverage table
+  std::string fd;             // Fast Downward's fast-downward.py (--fd or $FAST_DOWNWARD)
+  std::string coverage_path;  // --coverage-table=FILE: a markdown coverage table
   bool list = false;
 };
 
@@ -333,8 +334,9 @@ nlohmann::json RunOne(const Instance& inst, const TaskSpec& spec,
   // An anytime engine stopped by the CPU limit keeps its best plan, as it does at a time limit.
   const bool solved =
       r->outcome == SearchOutcome::kSolved || (cpu_limit && !r->improvements.empty());
-  const std::string outcome =
-      solved ? "SOLVED" : cpu_limit ? "CPU_LIMIT" : SearchOutcomeName(r->outcome);
+  const std::string outcome = solved      ? "SOLVED"
+                              : cpu_limit ? "CPU_LIMIT"
+                                          : SearchOutcomeName(r->outcome);
   const bool valid = solved && sim::PlanReachesGoal(*task, r->plan);
   const SearchStats& st = r->stats;
   const double rate = st.search_seconds > 0 ? st.expanded / st.search_seconds : 0;

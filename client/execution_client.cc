@@ -17,19 +17,19 @@ ExecutionClient::~ExecutionClient() {
   }
 }
 
-absl::StatusOr<v1::ExecuteResponse> ExecutionClient::Open(const v1::StartSession &start) {
+absl::StatusOr<v1::ExecuteResponse> ExecutionClient::Open(const v1::StartSession& start) {
   v1::ExecuteRequest request;
   *request.mutable_start() = start;
   return Exchange(request);
 }
 
-absl::StatusOr<v1::ExecuteResponse> ExecutionClient::Report(const v1::StepReport &report) {
+absl::StatusOr<v1::ExecuteResponse> ExecutionClient::Report(const v1::StepReport& report) {
   v1::ExecuteRequest request;
   *request.mutable_report() = report;
   return Exchange(request);
 }
 
-absl::StatusOr<v1::ExecuteResponse> ExecutionClient::Stop(const std::string &reason) {
+absl::StatusOr<v1::ExecuteResponse> ExecutionClient::Stop(const std::string& reason) {
   v1::ExecuteRequest request;
   request.mutable_stop()->set_reason(reason);
   return Exchange(request);
@@ -41,7 +41,7 @@ absl::Status ExecutionClient::Close() {
   return FromGrpcStatus(stream_->Finish(), "Execute");
 }
 
-absl::StatusOr<v1::ExecuteResponse> ExecutionClient::Exchange(const v1::ExecuteRequest &request) {
+absl::StatusOr<v1::ExecuteResponse> ExecutionClient::Exchange(const v1::ExecuteRequest& request) {
   if (closed_) return absl::FailedPreconditionError("the session has ended");
   v1::ExecuteResponse response;
   if (!stream_->Write(request) || !stream_->Read(&response)) {

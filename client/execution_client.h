@@ -21,12 +21,12 @@ class ExecutionClient {
   ExecutionClient(std::shared_ptr<grpc::Channel> channel, const CallContext& call);
   ~ExecutionClient();  // cancels a session still open
 
-  absl::StatusOr<v1::ExecuteResponse> Open(const v1::StartSession &start);
-  absl::StatusOr<v1::ExecuteResponse> Report(const v1::StepReport &report);
-  absl::StatusOr<v1::ExecuteResponse> Stop(const std::string &reason);
+  absl::StatusOr<v1::ExecuteResponse> Open(const v1::StartSession& start);
+  absl::StatusOr<v1::ExecuteResponse> Report(const v1::StepReport& report);
+  absl::StatusOr<v1::ExecuteResponse> Stop(const std::string& reason);
 
  private:
-  absl::StatusOr<v1::ExecuteResponse> Exchange(const v1::ExecuteRequest &request);
+  absl::StatusOr<v1::ExecuteResponse> Exchange(const v1::ExecuteRequest& request);
   absl::Status Close();
 
   std::unique_ptr<v1::ExecutionService::Stub> stub_;

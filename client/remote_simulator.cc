@@ -45,9 +45,9 @@ const absl::Status& StatusOf(const absl::StatusOr<T>& s) {
 }
 
 absl::Status AllFailed(size_t attempts, const absl::Status& last) {
-  return absl::Status(last.code(), absl::StrCat("simulator call failed on ", attempts,
-                                                " attempt(s) over every replica; last: ",
-                                                last.message()));
+  return absl::Status(last.code(),
+                      absl::StrCat("simulator call failed on ", attempts,
+                                   " attempt(s) over every replica; last: ", last.message()));
 }
 
 class RemoteSuccessorGenerator : public SuccessorGenerator {
@@ -215,8 +215,8 @@ absl::StatusOr<std::unique_ptr<SuccessorGenerator>> RemoteSimulator::Successors(
       std::make_unique<RemoteSuccessorGenerator>(*this, std::move(shape), call, cancel));
 }
 
-absl::StatusOr<std::optional<State>> RemoteSimulator::Step(const TaskSpec& spec,
-                                                           const State& state, ActionId action,
+absl::StatusOr<std::optional<State>> RemoteSimulator::Step(const TaskSpec& spec, const State& state,
+                                                           ActionId action,
                                                            const CallContext& call) {
   const std::string key = convert::TaskKey(spec);
   return WithFailover(call, options_.attempt_timeout,
@@ -269,10 +269,8 @@ struct SubBatch {
 
 }  // namespace
 
-absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task,
-                                          absl::Span<const StateView> states,
-                                          const CallContext& call,
-                                          const CancellationFlag* cancel,
+absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<const StateView> states,
+                                          const CallContext& call, const CancellationFlag* cancel,
                                           grpc::CompletionQueue& cq, ExpandResult& out) {
   const Deadline& deadline = call.deadline;
   auto cancelled = [cancel] { return cancel != nullptr && cancel->cancelled(); };
@@ -334,7 +332,8 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task,
     SubBatch* sub = next_finished(kCancelPoll);
     if (cancelled()) return abandon(absl::CancelledError("expand: the search was cancelled"));
     if (sub == nullptr) {
-      if (deadline.Expired()) return abandon(absl::DeadlineExceededError("expand: deadline passed"));
+      if (deadline.Expired())
+        return abandon(absl::DeadlineExceededError("expand: deadline passed"));
       continue;
     }
     const absl::Status status = FromGrpcStatus(sub->status, "Expand");
@@ -343,8 +342,7 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task,
       ++succeeded;
     } else if (deadline.Expired()) {
       return abandon(absl::DeadlineExceededError("expand: deadline passed"));
-    } else if (status.code() == absl::StatusCode::kFailedPrecondition &&
-               !sub->request.has_spec()) {
+    } else if (status.code() == absl::StatusCode::kFailedPrecondition && !sub->request.has_spec()) {
       // This replica has not compiled the task yet: send it the spec, once.
       convert::ToProto(task.spec, sub->request.mutable_spec());
       launch(*sub);

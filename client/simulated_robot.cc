@@ -35,17 +35,17 @@ absl::StatusOr<Disturbances> ParseDisturbances(absl::string_view spec) {
   return out;
 }
 
-absl::StatusOr<std::unique_ptr<SimulatedRobot>> SimulatedRobot::Create(SimulatorPort &simulator,
-                                                                       const TaskSpec &spec,
+absl::StatusOr<std::unique_ptr<SimulatedRobot>> SimulatedRobot::Create(SimulatorPort& simulator,
+                                                                       const TaskSpec& spec,
                                                                        Disturbances disturbances,
                                                                        uint64_t seed,
-                                                                       const Deadline &deadline) {
+                                                                       const Deadline& deadline) {
   std::unique_ptr<SimulatedRobot> robot(new SimulatedRobot(simulator, disturbances, seed));
   SYM_RETURN_IF_ERROR(robot->Become(spec, deadline));
   return robot;
 }
 
-absl::Status SimulatedRobot::Become(const TaskSpec &spec, const Deadline &deadline) {
+absl::Status SimulatedRobot::Become(const TaskSpec& spec, const Deadline& deadline) {
   SYM_ASSIGN_OR_RETURN(ResetResult reset, simulator_.Reset(spec, false, deadline));
   spec_ = spec;
   info_ = std::move(reset.info);
@@ -53,8 +53,8 @@ absl::Status SimulatedRobot::Become(const TaskSpec &spec, const Deadline &deadli
   return absl::OkStatus();
 }
 
-absl::StatusOr<SimulatedRobot::Executed> SimulatedRobot::Execute(const GroundAction &action,
-                                                                 const Deadline &deadline) {
+absl::StatusOr<SimulatedRobot::Executed> SimulatedRobot::Execute(const GroundAction& action,
+                                                                 const Deadline& deadline) {
   Executed out;
   std::optional<ActionId> id = info_.FindAction(action);
   if (Chance(disturbances_.slip) && id) {
@@ -76,7 +76,7 @@ absl::StatusOr<SimulatedRobot::Executed> SimulatedRobot::Execute(const GroundAct
   return out;
 }
 
-absl::StatusOr<std::string> SimulatedRobot::Slip(ActionId intended, const Deadline &deadline) {
+absl::StatusOr<std::string> SimulatedRobot::Slip(ActionId intended, const Deadline& deadline) {
   // Half the slips do nothing; the others do what another applicable action
   // does.
   if (Chance(0.5)) return std::string("slip: no effect");
@@ -95,18 +95,18 @@ absl::StatusOr<std::string> SimulatedRobot::Slip(ActionId intended, const Deadli
   return absl::StrCat("slip: ", info_.actions[expanded.action[j]].ToString(), " instead");
 }
 
-absl::StatusOr<std::string> SimulatedRobot::Knock(const Deadline &deadline) {
+absl::StatusOr<std::string> SimulatedRobot::Knock(const Deadline& deadline) {
   // The scene as the world measures it (static atoms included), with one top
   // block moved from its support to the table; the world then realises (and,
   // with physics, settles) that scene.
   SYM_ASSIGN_OR_RETURN(Observation seen, simulator_.Render(spec_, state_, deadline));
   if (!seen.truth) return std::string();
   std::vector<Atom> atoms = seen.truth->atoms;
-  auto holds = [&](const Atom &a) {
+  auto holds = [&](const Atom& a) {
     return std::find(atoms.begin(), atoms.end(), a) != atoms.end();
   };
   std::vector<Atom> candidates;
-  for (const Atom &a : atoms) {
+  for (const Atom& a : atoms) {
     if (a.predicate == "on" && a.args.size() == 2 && holds(Atom{"clear", {a.args[0]}}) &&
         info_.vocabulary.FindPredicate("ontable") != nullptr) {
       candidates.push_back(a);
@@ -152,23 +152,23 @@ absl::StatusOr<std::string> SimulatedRobot::Knock(const Deadline &deadline) {
   return absl::StrCat("knock: ", on.args[0], " fell off ", on.args[1]);
 }
 
-absl::StatusOr<Observation> SimulatedRobot::Observe(const Deadline &deadline, std::string *noise) {
+absl::StatusOr<Observation> SimulatedRobot::Observe(const Deadline& deadline, std::string* noise) {
   SYM_ASSIGN_OR_RETURN(Observation seen, simulator_.Render(spec_, state_, deadline));
   if (!seen.truth || !Chance(disturbances_.noise)) return seen;
   // One wrong atom: a true one dropped, or a false one of the atom space added.
-  std::vector<Atom> &atoms = seen.truth->atoms;
+  std::vector<Atom>& atoms = seen.truth->atoms;
   std::string what;
   if (Chance(0.5) && !atoms.empty()) {
     const size_t i = std::uniform_int_distribution<size_t>(0, atoms.size() - 1)(random_);
     what = absl::StrCat("noise: ", atoms[i].ToString(), " not seen");
     atoms.erase(atoms.begin() + static_cast<std::ptrdiff_t>(i));
   } else {
-    std::vector<const Atom *> absent;
-    for (const Atom &a : info_.atoms) {
+    std::vector<const Atom*> absent;
+    for (const Atom& a : info_.atoms) {
       if (std::find(atoms.begin(), atoms.end(), a) == atoms.end()) absent.push_back(&a);
     }
     if (absent.empty()) return seen;
-    const Atom &extra =
+    const Atom& extra =
         *absent[std::uniform_int_distribution<size_t>(0, absent.size() - 1)(random_)];
     what = absl::StrCat("noise: ", extra.ToString(), " seen");
     atoms.push_back(extra);

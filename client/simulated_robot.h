@@ -36,11 +36,11 @@ absl::StatusOr<Disturbances> ParseDisturbances(absl::string_view spec);
 class SimulatedRobot {
  public:
   // Compiles `spec` in `simulator` (borrowed) as the true world.
-  static absl::StatusOr<std::unique_ptr<SimulatedRobot>> Create(SimulatorPort &simulator,
-                                                                const TaskSpec &spec,
+  static absl::StatusOr<std::unique_ptr<SimulatedRobot>> Create(SimulatorPort& simulator,
+                                                                const TaskSpec& spec,
                                                                 Disturbances disturbances,
                                                                 uint64_t seed,
-                                                                const Deadline &deadline);
+                                                                const Deadline& deadline);
 
   struct Executed {
     bool applied = false;     // the true world changed as the action says
@@ -49,24 +49,24 @@ class SimulatedRobot {
   // Executes `action` in the true world, then lets the disturbance model act.
   // An action that is not applicable in the true state has no effect (applied =
   // false).
-  absl::StatusOr<Executed> Execute(const GroundAction &action, const Deadline &deadline);
+  absl::StatusOr<Executed> Execute(const GroundAction& action, const Deadline& deadline);
   // The true state's observation; `noise` (may be null) tells what the noise
   // model changed.
-  absl::StatusOr<Observation> Observe(const Deadline &deadline, std::string *noise);
+  absl::StatusOr<Observation> Observe(const Deadline& deadline, std::string* noise);
 
   bool GoalHolds() const { return info_.IsGoal(state_.view()); }
-  const TaskSpec &spec() const { return spec_; }
-  const State &state() const { return state_; }
+  const TaskSpec& spec() const { return spec_; }
+  const State& state() const { return state_; }
 
  private:
-  SimulatedRobot(SimulatorPort &simulator, Disturbances disturbances, uint64_t seed)
+  SimulatedRobot(SimulatorPort& simulator, Disturbances disturbances, uint64_t seed)
       : simulator_(simulator), disturbances_(disturbances), random_(seed) {}
   bool Chance(double p) { return p > 0 && std::uniform_real_distribution<>(0, 1)(random_) < p; }
-  absl::Status Become(const TaskSpec &spec, const Deadline &deadline);
-  absl::StatusOr<std::string> Slip(ActionId intended, const Deadline &deadline);
-  absl::StatusOr<std::string> Knock(const Deadline &deadline);
+  absl::Status Become(const TaskSpec& spec, const Deadline& deadline);
+  absl::StatusOr<std::string> Slip(ActionId intended, const Deadline& deadline);
+  absl::StatusOr<std::string> Knock(const Deadline& deadline);
 
-  SimulatorPort &simulator_;
+  SimulatorPort& simulator_;
   Disturbances disturbances_;
   std::mt19937_64 random_;
   TaskSpec spec_;

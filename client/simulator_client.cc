@@ -16,8 +16,8 @@ absl::StatusOr<std::vector<WorldDescription>> SimulatorClient::ListWorlds(const 
   grpc::ClientContext context;
   SetCallContext(context, call);
   v1::ListWorldsResponse response;
-  SYM_RETURN_IF_ERROR(
-      FromGrpcStatus(stub_->ListWorlds(&context, v1::ListWorldsRequest(), &response), "ListWorlds"));
+  SYM_RETURN_IF_ERROR(FromGrpcStatus(
+      stub_->ListWorlds(&context, v1::ListWorldsRequest(), &response), "ListWorlds"));
   std::vector<WorldDescription> out;
   for (const v1::WorldInfo& w : response.worlds()) {
     out.push_back({w.name(), w.description(), convert::FromProtoList<OptionSpec>(w.options()),
@@ -84,8 +84,7 @@ absl::StatusOr<std::optional<State>> SimulatorClient::Step(const TaskSpec& spec,
 }
 
 absl::Status SimulatorClient::FillExpandStates(absl::Span<const StateView> states,
-                                               size_t words_per_state,
-                                               v1::ExpandRequest& request) {
+                                               size_t words_per_state, v1::ExpandRequest& request) {
   request.set_num_states(static_cast<uint32_t>(states.size()));
   std::string* bits = request.mutable_bits();
   bits->clear();

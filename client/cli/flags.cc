@@ -24,8 +24,7 @@ ABSL_FLAG(std::string, engine, symbolizer::kDefaultEngine,
           "search engine (see `symbolizer engines`; eval: default symbolizer, the paper's)");
 ABSL_FLAG(std::vector<std::string>, engine_options, {},
           "engine options as key=value, comma separated (e.g. width=2)");
-ABSL_FLAG(std::vector<std::string>, sim, {},
-          "simulator service HOST:PORT; repeat for replicas");
+ABSL_FLAG(std::vector<std::string>, sim, {}, "simulator service HOST:PORT; repeat for replicas");
 ABSL_FLAG(std::string, grounder, "", "grounding service HOST:PORT");
 ABSL_FLAG(std::string, goal, "", "goal as text, grounded by the grounder (default: the problem's)");
 ABSL_FLAG(bool, ground_observation, true,
@@ -89,7 +88,8 @@ std::string ReplaceLabel(std::string message, const std::string& label, const st
     const bool starts_word = at == 0 || message[at - 1] == ' ';
     size_t p = at + needle.size();
     size_t digits = 0;
-    while (p < message.size() && std::isdigit(static_cast<unsigned char>(message[p]))) ++p, ++digits;
+    while (p < message.size() && std::isdigit(static_cast<unsigned char>(message[p])))
+      ++p, ++digits;
     if (starts_word && digits > 0 && p < message.size() && message[p] == ':') {
       message.replace(at, label.size(), path);
       at += path.size();

@@ -24,17 +24,17 @@ ABSL_DECLARE_FLAG(std::string, format);         // "text" or "json"
 ABSL_DECLARE_FLAG(std::string, planner);        // planner service address; empty: embedded
 ABSL_DECLARE_FLAG(std::string, engine);         // search engine name
 ABSL_DECLARE_FLAG(std::vector<std::string>, engine_options);  // key=value,...
-ABSL_DECLARE_FLAG(std::vector<std::string>, sim);  // simulator service address(es)
-ABSL_DECLARE_FLAG(std::string, grounder);       // grounding service address
-ABSL_DECLARE_FLAG(std::string, goal);           // goal text (grounded by the grounder)
-ABSL_DECLARE_FLAG(bool, ground_observation);    // ground the problem's rendered view
+ABSL_DECLARE_FLAG(std::vector<std::string>, sim);             // simulator service address(es)
+ABSL_DECLARE_FLAG(std::string, grounder);                     // grounding service address
+ABSL_DECLARE_FLAG(std::string, goal);         // goal text (grounded by the grounder)
+ABSL_DECLARE_FLAG(bool, ground_observation);  // ground the problem's rendered view
 ABSL_DECLARE_FLAG(int64_t, max_expansions);
 ABSL_DECLARE_FLAG(int64_t, max_generated);
 ABSL_DECLARE_FLAG(int64_t, max_successor_calls);
-ABSL_DECLARE_FLAG(double, time_limit);          // search seconds; 0: none
-ABSL_DECLARE_FLAG(double, deadline);            // seconds for the whole call; 0: none
-ABSL_DECLARE_FLAG(bool, progress);              // every progress event to stderr
-ABSL_DECLARE_FLAG(std::string, out);            // output file (render, eval, ...)
+ABSL_DECLARE_FLAG(double, time_limit);  // search seconds; 0: none
+ABSL_DECLARE_FLAG(double, deadline);    // seconds for the whole call; 0: none
+ABSL_DECLARE_FLAG(bool, progress);      // every progress event to stderr
+ABSL_DECLARE_FLAG(std::string, out);    // output file (render, eval, ...)
 
 namespace symbolizer::cli {
 

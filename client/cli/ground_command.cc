@@ -46,16 +46,19 @@ absl::StatusOr<GroundResult> RunGround(const GroundRequest& request, const Deadl
   SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(domain_text, request.domain_path));
   Vocabulary vocabulary = domain.vocabulary();
   Observation observation;
-  std::string observation_path = request.image_path.empty() ? request.text_path : request.image_path;
+  std::string observation_path =
+      request.image_path.empty() ? request.text_path : request.image_path;
   if (!request.image_path.empty()) {
     SYM_ASSIGN_OR_RETURN(observation.image, ReadFile(request.image_path, "image"));
     if (observation.image.empty()) {
-      return absl::InvalidArgumentError(absl::StrCat("image file '", request.image_path, "' is empty"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("image file '", request.image_path, "' is empty"));
     }
   } else {
     SYM_ASSIGN_OR_RETURN(observation.text, ReadFile(request.text_path, "text"));
     if (absl::StripAsciiWhitespace(observation.text).empty()) {
-      return absl::InvalidArgumentError(absl::StrCat("text file '", request.text_path, "' is empty"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("text file '", request.text_path, "' is empty"));
     }
   }
   if (options.exclude_problem.empty()) {
@@ -72,8 +75,9 @@ absl::StatusOr<GroundResult> RunGround(const GroundRequest& request, const Deadl
   result.diagnostics = std::move(state.diagnostics);
   std::string instruction(absl::StripAsciiWhitespace(request.instruction));
   if (!instruction.empty()) {
-    SYM_ASSIGN_OR_RETURN(GroundedGoal goal, grounder->GroundGoal(vocabulary, result.objects,
-                                                                 instruction, observation, deadline));
+    SYM_ASSIGN_OR_RETURN(
+        GroundedGoal goal,
+        grounder->GroundGoal(vocabulary, result.objects, instruction, observation, deadline));
     result.goal = std::move(goal.literals);
     result.usage.vlm_calls += goal.usage.vlm_calls;
     result.usage.cache_hits += goal.usage.cache_hits;
@@ -106,23 +110,31 @@ std::string FormatGroundResult(const GroundResult& result, absl::string_view for
   absl::StrAppend(&out, "goal:\n");
   for (const std::string& a : AtomStrings(result.goal)) absl::StrAppend(&out, "  ", a, "\n");
   for (const std::string& d : result.diagnostics) absl::StrAppend(&out, "note: ", d, "\n");
-  absl::StrAppend(&out, "vlm calls: ", result.usage.vlm_calls, ", cache hits: ",
-                  result.usage.cache_hits, ", tokens: ", result.usage.prompt_tokens, " in / ",
-                  result.usage.completion_tokens, " out\n");
+  absl::StrAppend(
+      &out, "vlm calls: ", result.usage.vlm_calls, ", cache hits: ", result.usage.cache_hits,
+      ", tokens: ", result.usage.prompt_tokens, " in / ", result.usage.completion_tokens, " out\n");
   return out;
 }
 
 std::vector<std::string> CanonicalGroundArgs(const std::vector<std::string>& args) {
   // Short spellings of the command line -> the registered flag names.
   constexpr std::pair<absl::string_view, absl::string_view> kAliases[] = {
-      {"image", "ground_image"},          {"text", "ground_text"},
-      {"instruction", "ground_instruction"}, {"examples", "vlm_examples_dir"},
-      {"num_examples", "vlm_num_examples"}, {"provider", "vlm_provider"},
-      {"base_url", "vlm_base_url"},       {"model", "vlm_model"},
-      {"temperature", "vlm_temperature"}, {"seed", "vlm_seed"},
-      {"timeout", "vlm_timeout"},         {"max_tokens", "vlm_max_tokens"},
-      {"max_retries", "vlm_max_retries"}, {"cache_dir", "vlm_cache_dir"},
-      {"cache_mode", "vlm_cache_mode"},   {"api_key_env", "vlm_api_key_env"},
+      {"image", "ground_image"},
+      {"text", "ground_text"},
+      {"instruction", "ground_instruction"},
+      {"examples", "vlm_examples_dir"},
+      {"num_examples", "vlm_num_examples"},
+      {"provider", "vlm_provider"},
+      {"base_url", "vlm_base_url"},
+      {"model", "vlm_model"},
+      {"temperature", "vlm_temperature"},
+      {"seed", "vlm_seed"},
+      {"timeout", "vlm_timeout"},
+      {"max_tokens", "vlm_max_tokens"},
+      {"max_retries", "vlm_max_retries"},
+      {"cache_dir", "vlm_cache_dir"},
+      {"cache_mode", "vlm_cache_mode"},
+      {"api_key_env", "vlm_api_key_env"},
       {"api_key_file", "vlm_api_key_file"}};
   std::vector<std::string> out;
   bool positional_only = false;
@@ -181,8 +193,7 @@ int RunGroundCommand(int argc, char** argv) {
   request.vlm = server::GrounderConfigFromFlags().vlm;
   absl::StatusOr<GroundResult> result = RunGround(request, DeadlineFromFlags());
   if (!result.ok()) {
-    std::cerr << "symbolizer ground: "
-              << absl::StatusCodeToString(result.status().code()) << ": "
+    std::cerr << "symbolizer ground: " << absl::StatusCodeToString(result.status().code()) << ": "
               << result.status().message() << "\n";
     return 2;
   }

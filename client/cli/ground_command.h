@@ -22,7 +22,7 @@ namespace symbolizer::cli {
 
 struct GroundRequest {
   std::string domain_path;
-  std::string image_path;   // exactly one of image_path / text_path
+  std::string image_path;  // exactly one of image_path / text_path
   std::string text_path;
   std::string instruction;  // goal sentence; empty: no goal grounding
   VlmConfig vlm;

@@ -11,10 +11,10 @@
 #include "client/channel.h"
 #include "client/cli/execute_command.h"
 #include "client/cli/flags.h"
+#include "client/cli/ground_command.h"
 #include "client/cli/list_commands.h"
 #include "client/cli/plan_command.h"
 #include "client/cli/render_command.h"
-#include "client/cli/ground_command.h"
 #include "client/eval/eval_command.h"
 #include "core/util/build_info.h"
 

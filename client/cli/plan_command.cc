@@ -103,7 +103,8 @@ absl::StatusOr<v1::PlanRequest> BuildRequest() {
   }
   SYM_ASSIGN_OR_RETURN(*request.mutable_problem_pddl(), ReadTextFile(problem_path, "problem"));
   request.mutable_ground_observation()->set_value(absl::GetFlag(FLAGS_ground_observation));
-  if (const std::string goal = absl::GetFlag(FLAGS_goal); !goal.empty()) request.set_goal_text(goal);
+  if (const std::string goal = absl::GetFlag(FLAGS_goal); !goal.empty())
+    request.set_goal_text(goal);
   request.set_engine(absl::GetFlag(FLAGS_engine));
   SYM_ASSIGN_OR_RETURN(EngineOptions options, EngineOptionsFromFlags());
   for (const auto& [key, value] : options) (*request.mutable_engine_options())[key] = value;
@@ -112,7 +113,8 @@ absl::StatusOr<v1::PlanRequest> BuildRequest() {
 }
 
 // Always the streaming RPC: progress while the search runs, the result last.
-absl::StatusOr<v1::PlanResponse> Call(client::PlannerClient& client, const v1::PlanRequest& request) {
+absl::StatusOr<v1::PlanResponse> Call(client::PlannerClient& client,
+                                      const v1::PlanRequest& request) {
   std::optional<ProgressPrinter> printer = PrinterFromFlags();
   absl::StatusOr<v1::PlanResponse> response =
       client.PlanStream(request, DeadlineFromFlags(), [&printer](const SearchProgress& p) {
@@ -177,9 +179,7 @@ absl::StatusOr<Reply> Plan(const v1::PlanRequest& request) {
   return reply;
 }
 
-std::string ActionText(const v1::Action& action) {
-  return convert::FromProto(action).ToString();
-}
+std::string ActionText(const v1::Action& action) { return convert::FromProto(action).ToString(); }
 
 void PrintJson(const Reply& reply) {
   const v1::PlanResponse& r = reply.response;

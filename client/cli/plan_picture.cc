@@ -22,7 +22,8 @@ absl::Status CheckPlanPictureOptions(const PlanPictureOptions& options) {
   if (!options.strip_path.empty()) {
     absl::StatusOr<image::ImageFormat> format = image::FormatForPath(options.strip_path);
     if (!format.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat("--picture_strip: ", format.status().message()));
+      return absl::InvalidArgumentError(
+          absl::StrCat("--picture_strip: ", format.status().message()));
     }
   }
   if (!options.gif_path.empty() &&
@@ -41,16 +42,14 @@ absl::Status CheckPlanPictureOptions(const PlanPictureOptions& options) {
 
 absl::StatusOr<int> WritePlanPictures(client::SimulatorClient& simulator, const TaskSpec& spec,
                                       absl::Span<const GroundAction> plan,
-                                      const PlanPictureOptions& options,
-                                      const Deadline& deadline) {
+                                      const PlanPictureOptions& options, const Deadline& deadline) {
   SYM_ASSIGN_OR_RETURN(ResetResult reset, simulator.Reset(spec, /*render=*/false, deadline));
   const TaskInfo& info = reset.info;
   std::vector<State> states{info.initial};
   for (size_t i = 0; i < plan.size(); ++i) {
     const std::optional<ActionId> id = info.FindAction(plan[i]);
     if (!id) {
-      return absl::InvalidArgumentError(absl::StrCat("plan step ", i + 1, ": ",
-                                                     plan[i].ToString(),
+      return absl::InvalidArgumentError(absl::StrCat("plan step ", i + 1, ": ", plan[i].ToString(),
                                                      " is not an action of this task"));
     }
     SYM_ASSIGN_OR_RETURN(std::optional<State> next,

@@ -38,8 +38,7 @@ absl::Status CheckPlanPictureOptions(const PlanPictureOptions& options);
 // RPC errors as they come.
 absl::StatusOr<int> WritePlanPictures(client::SimulatorClient& simulator, const TaskSpec& spec,
                                       absl::Span<const GroundAction> plan,
-                                      const PlanPictureOptions& options,
-                                      const Deadline& deadline);
+                                      const PlanPictureOptions& options, const Deadline& deadline);
 
 }  // namespace symbolizer::cli
 

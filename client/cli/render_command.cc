@@ -72,8 +72,8 @@ absl::StatusOr<std::vector<std::string>> RunRender(const sim::WorldRegistry& reg
   SYM_ASSIGN_OR_RETURN(spec.problem_pddl, ReadTextFile(request.problem_path, "problem"));
   spec.options_json = request.options_json;
   if (!request.format.empty() && request.format != "text" && request.format != "pddl") {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "render --format ", request.format, ": expected text (the observation) or pddl"));
+    return absl::InvalidArgumentError(absl::StrCat("render --format ", request.format,
+                                                   ": expected text (the observation) or pddl"));
   }
   if (request.format == "pddl" && !request.plan_path.empty()) {
     return absl::InvalidArgumentError("render --format pddl writes the initial state; drop --plan");

@@ -104,8 +104,9 @@ InstanceResult RunVlmPlanInstance(const Instance& instance, vlm::VlmClient& clie
   }
   const TaskInfo& info = truth->info;
   r.size = static_cast<int>(info.objects.size());
-  const Observation* scene = instance.observation ? &*instance.observation
-                                                  : (truth->observation ? &*truth->observation : nullptr);
+  const Observation* scene = instance.observation
+                                 ? &*instance.observation
+                                 : (truth->observation ? &*truth->observation : nullptr);
   if (scene == nullptr) {
     r.error = absl::StrCat("world ", instance.spec.world, " renders no observation");
     return finish();

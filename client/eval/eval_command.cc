@@ -51,7 +51,8 @@ ABSL_FLAG(std::string, eval_suite, "dev", "eval planning: suite name(s), comma s
 ABSL_FLAG(std::vector<std::string>, eval_noise_rates, {},
           "eval planning: noise sweep rates (noisy grounder, drop = spurious = rate)");
 ABSL_FLAG(uint64_t, eval_seed, 0, "eval planning: seed of the noisy grounder");
-ABSL_FLAG(std::string, eval_out, "", "eval planning: report folder (report.md, results.json, PNGs)");
+ABSL_FLAG(std::string, eval_out, "",
+          "eval planning: report folder (report.md, results.json, PNGs)");
 ABSL_FLAG(int, eval_instances, 0, "eval planning: at most this many instances per suite; 0: all");
 ABSL_FLAG(std::string, eval_data, SYMBOLIZER_DEFAULT_DATA_DIR, "eval: the shared data folder");
 ABSL_FLAG(double, eval_instance_deadline, 300,
@@ -151,7 +152,8 @@ std::vector<std::string> RewriteFlags(int argc, char** argv, std::vector<std::st
     if (i > 0 && arg.size() > 2 && arg[0] == '-' && arg != "--") {
       const size_t dashes = arg[1] == '-' ? 2 : 1;
       const size_t eq = arg.find('=');
-      std::string name = arg.substr(dashes, eq == std::string::npos ? std::string::npos : eq - dashes);
+      std::string name =
+          arg.substr(dashes, eq == std::string::npos ? std::string::npos : eq - dashes);
       std::string rest = eq == std::string::npos ? "" : arg.substr(eq);
       name = FlagAlias(name);
       given->push_back(name);
@@ -257,8 +259,8 @@ int RunProdg(const std::vector<std::string>& given) {
   if (!domain.ok()) return Fail("prodg", domain.status());
   absl::StatusOr<std::string> pairs_text = ReadFile(pairs_path);
   if (!pairs_text.ok()) return Fail("prodg", pairs_text.status());
-  absl::StatusOr<std::vector<eval::ProdgPair>> pairs = eval::ParsePairs(
-      *pairs_text, std::filesystem::path(pairs_path).parent_path().string());
+  absl::StatusOr<std::vector<eval::ProdgPair>> pairs =
+      eval::ParsePairs(*pairs_text, std::filesystem::path(pairs_path).parent_path().string());
   if (!pairs.ok()) return Fail("prodg", pairs.status());
   absl::StatusOr<eval::ProdgScore> score = eval::ScoreProdg(*domain, *pairs, options, simulator);
   if (!score.ok()) {
@@ -332,7 +334,8 @@ absl::StatusOr<std::vector<std::string>> Methods() {
       return absl::InvalidArgumentError(absl::StrCat("--baseline: unknown method '", name,
                                                      "'; known: ", absl::StrJoin(known, ", ")));
     }
-    if (std::find(methods.begin(), methods.end(), name) == methods.end()) methods.emplace_back(name);
+    if (std::find(methods.begin(), methods.end(), name) == methods.end())
+      methods.emplace_back(name);
   }
   if (methods.empty()) methods.push_back("symbolizer");
   return methods;
@@ -371,14 +374,14 @@ int RunGrounding(const std::vector<std::string>& given, const std::string& comma
                                    {"seed", grounder.noise.seed}};
   }
   if (grounder.backend == "vlm") {
-    info.configuration["vlm"] = {{"provider", grounder.vlm.provider},
-                                 {"model", grounder.vlm.model},
-                                 {"base_url", grounder.vlm.base_url},
-                                 {"examples", grounder.vlm.examples_dir.empty()
-                                                  ? "the query's domain folder"
-                                                  : grounder.vlm.examples_dir},
-                                 {"num_examples", grounder.vlm.num_examples},
-                                 {"temperature", grounder.vlm.temperature}};
+    info.configuration["vlm"] = {
+        {"provider", grounder.vlm.provider},
+        {"model", grounder.vlm.model},
+        {"base_url", grounder.vlm.base_url},
+        {"examples", grounder.vlm.examples_dir.empty() ? "the query's domain folder"
+                                                       : grounder.vlm.examples_dir},
+        {"num_examples", grounder.vlm.num_examples},
+        {"temperature", grounder.vlm.temperature}};
   }
   const std::string out_dir = absl::GetFlag(FLAGS_eval_out);
   if (!out_dir.empty()) {
@@ -423,14 +426,15 @@ int RunPlanning(const std::vector<std::string>& given, const std::string& comman
   GrounderConfig base = server::GrounderConfigFromFlags();
   if (sweep && base.backend == "oracle") base.backend = "noisy";
   if (sweep && base.backend != "noisy") {
-    return Fail("planning", absl::InvalidArgumentError(
-                                "--noise-rates sweeps the noisy grounder; --grounding must be noisy"));
+    return Fail("planning",
+                absl::InvalidArgumentError(
+                    "--noise-rates sweeps the noisy grounder; --grounding must be noisy"));
   }
   if (Given(given, "eval_seed")) base.noise.seed = absl::GetFlag(FLAGS_eval_seed);
   absl::StatusOr<std::vector<std::string>> methods = Methods();
   if (!methods.ok()) return Fail("planning", methods.status());
-  const bool uses_vlm_baseline =
-      std::any_of(methods->begin(), methods->end(), [](const std::string& m) { return m != "symbolizer"; });
+  const bool uses_vlm_baseline = std::any_of(
+      methods->begin(), methods->end(), [](const std::string& m) { return m != "symbolizer"; });
   if (sweep && uses_vlm_baseline) {
     return Fail("planning", absl::InvalidArgumentError(
                                 "--noise-rates and the VLM baselines cannot be combined"));
@@ -444,8 +448,9 @@ int RunPlanning(const std::vector<std::string>& given, const std::string& comman
   }
 #else
   if (uses_vlm_baseline) {
-    return Fail("planning", absl::UnimplementedError(
-                                "this build has no VLM backend (core/grounding/vlm) for the baselines"));
+    return Fail("planning",
+                absl::UnimplementedError(
+                    "this build has no VLM backend (core/grounding/vlm) for the baselines"));
   }
 #endif
 
@@ -531,7 +536,8 @@ int RunPlanning(const std::vector<std::string>& given, const std::string& comman
     for (const eval::InstanceResult& r : results) rows.push_back(eval::ResultJson(r));
     PrintJson(info, rows);
   } else {
-    std::cout << (sweep ? eval::SweepMarkdown(results, info) : eval::PlanningMarkdown(results, info));
+    std::cout << (sweep ? eval::SweepMarkdown(results, info)
+                        : eval::PlanningMarkdown(results, info));
   }
   if (sweep) return 0;
   for (const eval::InstanceResult& r : results) {

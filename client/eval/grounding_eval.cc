@@ -215,8 +215,8 @@ absl::StatusOr<GroundingEvalResult> RunGroundingEval(const std::vector<Grounding
       }();
       if (!status.ok()) {
         if (IsConfigurationError(status)) {
-          return absl::Status(status.code(), absl::StrCat(domain.name, "/", c.stem, ": ",
-                                                          status.message()));
+          return absl::Status(status.code(),
+                              absl::StrCat(domain.name, "/", c.stem, ": ", status.message()));
         }
         r.error = absl::StrCat(absl::StatusCodeToString(status.code()), ": ", status.message());
         ++result.errors;
@@ -242,10 +242,12 @@ std::string GroundingEvalMarkdown(const GroundingEvalResult& result, const RunIn
                   "atom counts as recalled when a permutation of its arguments was predicted).\n\n",
                   GroundingMarkdownTable(result.summaries),
                   GroundingPaperMarkdown(result.summaries));
-  absl::StrAppend(&out, "\nVLM calls: ", result.usage.vlm_calls, ", cache hits: ",
-                  result.usage.cache_hits, ", tokens: ", result.usage.prompt_tokens, " in / ",
-                  result.usage.completion_tokens, " out. Instances that failed to ground (scored "
-                  "as empty): ", result.errors, "\n");
+  absl::StrAppend(
+      &out, "\nVLM calls: ", result.usage.vlm_calls, ", cache hits: ", result.usage.cache_hits,
+      ", tokens: ", result.usage.prompt_tokens, " in / ", result.usage.completion_tokens,
+      " out. Instances that failed to ground (scored "
+      "as empty): ",
+      result.errors, "\n");
   for (const GroundingInstanceResult& r : result.instances) {
     if (!r.error.empty()) {
       absl::StrAppend(&out, "- ", r.score.domain, "/", r.score.instance, ": ", r.error, "\n");

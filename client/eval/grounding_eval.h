@@ -22,9 +22,9 @@
 namespace symbolizer::eval {
 
 struct GroundingCase {
-  std::string stem;          // "problem3"
-  Observation observation;   // image or text, with the problem file's truth (for the oracle)
-  std::string instruction;   // empty when the folder has none
+  std::string stem;         // "problem3"
+  Observation observation;  // image or text, with the problem file's truth (for the oracle)
+  std::string instruction;  // empty when the folder has none
 };
 
 struct GroundingDomain {

@@ -13,9 +13,9 @@ namespace symbolizer::eval {
 namespace {
 
 // A colour-blind friendly palette (Okabe-Ito), as BGR.
-const cv::Scalar kPalette[] = {{178, 114, 0},  {0, 159, 230},  {115, 158, 0}, {66, 228, 240},
-                               {167, 121, 204}, {0, 94, 213},  {233, 180, 86}, {0, 0, 0},
-                               {128, 128, 128}};
+const cv::Scalar kPalette[] = {{178, 114, 0},  {0, 159, 230},   {115, 158, 0},
+                               {66, 228, 240}, {167, 121, 204}, {0, 94, 213},
+                               {233, 180, 86}, {0, 0, 0},       {128, 128, 128}};
 
 std::string TickText(double v) {
   if (std::fabs(v) < 1e-9) return "0";  // not "-0" from accumulated steps
@@ -66,7 +66,9 @@ absl::StatusOr<std::string> DrawChartPng(const Chart& chart) {
   const int left = 90, right = 230, top = 50, bottom = 70;
   const cv::Rect area(left, top, chart.width - left - right, chart.height - top - bottom);
   auto px = [&](double x) { return area.x + (x - x_lo) / (x_hi - x_lo) * area.width; };
-  auto py = [&](double y) { return area.y + area.height - (y - y_lo) / (y_hi - y_lo) * area.height; };
+  auto py = [&](double y) {
+    return area.y + area.height - (y - y_lo) / (y_hi - y_lo) * area.height;
+  };
   const cv::Scalar ink(40, 40, 40), grid(225, 225, 225);
   const int font = cv::FONT_HERSHEY_SIMPLEX;
 
@@ -103,10 +105,12 @@ absl::StatusOr<std::string> DrawChartPng(const Chart& chart) {
     std::sort(pts.begin(), pts.end());
     std::vector<cv::Point> poly;
     for (const auto& [x, y] : pts) {
-      poly.emplace_back(static_cast<int>(std::lround(px(x))), static_cast<int>(std::lround(py(ty(y)))));
+      poly.emplace_back(static_cast<int>(std::lround(px(x))),
+                        static_cast<int>(std::lround(py(ty(y)))));
     }
     if (chart.lines && poly.size() > 1) cv::polylines(img, poly, false, colour, 2, cv::LINE_AA);
-    for (const cv::Point& p : poly) cv::circle(img, p, chart.lines ? 4 : 5, colour, -1, cv::LINE_AA);
+    for (const cv::Point& p : poly)
+      cv::circle(img, p, chart.lines ? 4 : 5, colour, -1, cv::LINE_AA);
     const int lx = area.x + area.width + 15;
     cv::line(img, {lx, legend_y}, {lx + 25, legend_y}, colour, 3, cv::LINE_AA);
     cv::putText(img, s.name, {lx + 32, legend_y + 5}, font, 0.45, ink, 1, cv::LINE_AA);

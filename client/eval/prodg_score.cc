@@ -18,10 +18,10 @@
 #include "client/eval/replay.h"
 #include "core/pddl/pddl.h"
 #include "core/pddl/sexpr.h"
-#include "core/util/text.h"
 #include "core/pddl/validate.h"
 #include "core/util/file_io.h"
 #include "core/util/status_macros.h"
+#include "core/util/text.h"
 
 namespace symbolizer::eval {
 namespace {

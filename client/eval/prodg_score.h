@@ -107,8 +107,8 @@ struct ProdgOptions {
   ProdgProtocol protocol = ProdgProtocol::kStrict;
   std::string engine = "astar";  // A* with the goal-count heuristic, the paper's protocol
   EngineOptions engine_options;
-  Budget budget;                 // per pair
-  bool plan = true;              // false: F1 and parse rates only
+  Budget budget;     // per pair
+  bool plan = true;  // false: F1 and parse rates only
 };
 
 // Scores every pair under `options.protocol`. The generated side may be missing or malformed (it

@@ -55,8 +55,9 @@ absl::StatusOr<ReplayResult> ReplayPlan(SimulatorPort& simulator, const TaskSpec
   }
   result.reached_goal = info.IsGoal(state.view());
   if (!result.reached_goal) {
-    result.failure = absl::StrCat("after ", plan.size(), " steps ", info.UnsatisfiedGoals(state.view()),
-                                  " true goal literal(s) do not hold");
+    result.failure =
+        absl::StrCat("after ", plan.size(), " steps ", info.UnsatisfiedGoals(state.view()),
+                     " true goal literal(s) do not hold");
   }
   return result;
 }

@@ -54,16 +54,17 @@ std::string SuccessCell(const std::vector<Summary>& groups, const std::string& k
 }  // namespace
 
 nlohmann::json Versions() {
-  return {{"symbolizer", SYMBOLIZER_VERSION},
-          {"git_commit", SYMBOLIZER_GIT_COMMIT},
-          {"compiler", __VERSION__},
-          {"opencv", CV_VERSION},
+  return {
+      {"symbolizer", SYMBOLIZER_VERSION},
+      {"git_commit", SYMBOLIZER_GIT_COMMIT},
+      {"compiler", __VERSION__},
+      {"opencv", CV_VERSION},
 #ifdef ABSL_LTS_RELEASE_VERSION
-          {"abseil", ABSL_LTS_RELEASE_VERSION},
+      {"abseil", ABSL_LTS_RELEASE_VERSION},
 #endif
-          {"nlohmann_json", absl::StrCat(NLOHMANN_JSON_VERSION_MAJOR, ".", NLOHMANN_JSON_VERSION_MINOR,
-                                         ".", NLOHMANN_JSON_VERSION_PATCH)},
-          {"hardware_threads", std::thread::hardware_concurrency()}};
+      {"nlohmann_json", absl::StrCat(NLOHMANN_JSON_VERSION_MAJOR, ".", NLOHMANN_JSON_VERSION_MINOR,
+                                     ".", NLOHMANN_JSON_VERSION_PATCH)},
+      {"hardware_threads", std::thread::hardware_concurrency()}};
 }
 
 nlohmann::json ResultJson(const InstanceResult& r) {
@@ -116,13 +117,14 @@ std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const R
   std::string out = "# Symbolizer planning evaluation\n\n";
   absl::StrAppend(&out, Header(info));
 
-  absl::StrAppend(&out, "## All suites\n\n",
-                  "Success: the plan, replayed in the world from the true initial state, reaches "
-                  "the true goal. Plan length over successes; time is the whole pipeline "
-                  "(grounding, compilation, search, replay) per instance.\n\n",
-                  "| suite | instances | success rate | valid on grounded problem | mean plan length "
-                  "| mean time (s) | mean search (s) | mean expansions | VLM calls | grounding F1 "
-                  "(atoms) | errors |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  absl::StrAppend(
+      &out, "## All suites\n\n",
+      "Success: the plan, replayed in the world from the true initial state, reaches "
+      "the true goal. Plan length over successes; time is the whole pipeline "
+      "(grounding, compilation, search, replay) per instance.\n\n",
+      "| suite | instances | success rate | valid on grounded problem | mean plan length "
+      "| mean time (s) | mean search (s) | mean expansions | VLM calls | grounding F1 "
+      "(atoms) | errors |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   // Baseline rows are labelled "suite / method".
   for (const std::string& method : methods) {
     for (const Summary& s : Summarize(OfMethod(results, method), SuiteKey)) {
@@ -212,8 +214,8 @@ std::string PlanningMarkdown(const std::vector<InstanceResult>& results, const R
     if (r.success) continue;
     absl::StrAppend(&failures, "- ", r.suite, " ", r.name,
                     r.method == "symbolizer" ? "" : absl::StrCat(" [", r.method, "]"), " (noise ",
-                    r.noise_rate, "): ",
-                    r.error.empty() ? r.failure : absl::StrCat("error: ", r.error), "\n");
+                    r.noise_rate,
+                    "): ", r.error.empty() ? r.failure : absl::StrCat("error: ", r.error), "\n");
   }
   absl::StrAppend(&out, "\n## Failures\n\n", failures.empty() ? "None.\n" : failures);
   return out;

@@ -17,7 +17,7 @@
 namespace symbolizer::eval {
 
 struct RunInfo {
-  std::string command;         // the exact command line
+  std::string command;           // the exact command line
   nlohmann::json configuration;  // engine, budget, grounder, suites, data folder, ...
   double wall_seconds = 0;
 };

@@ -21,11 +21,13 @@ void MeasureGrounding(const Instance& instance, const TaskInfo& info, Grounder& 
     if (!rendered.ok() || !rendered->observation) return;
     observation = std::move(rendered->observation);
   }
-  absl::StatusOr<GroundedState> grounded = grounder.GroundState(info.vocabulary, *observation, deadline);
+  absl::StatusOr<GroundedState> grounded =
+      grounder.GroundState(info.vocabulary, *observation, deadline);
   if (!grounded.ok()) return;
-  std::vector<Atom> true_atoms = observation->truth ? observation->truth->atoms
-                                                    : info.AtomsOf(info.initial.view());
-  std::vector<Object> true_objects = observation->truth ? observation->truth->objects : info.objects;
+  std::vector<Atom> true_atoms =
+      observation->truth ? observation->truth->atoms : info.AtomsOf(info.initial.view());
+  std::vector<Object> true_objects =
+      observation->truth ? observation->truth->objects : info.objects;
   r.objects = MatchObjects(info.vocabulary.WithoutConstants(grounded->objects),
                            info.vocabulary.WithoutConstants(true_objects));
   r.atoms = MatchAtoms(grounded->atoms, true_atoms);
@@ -59,8 +61,8 @@ void JudgeByReplay(SimulatorPort& simulator, const TaskSpec& truth,
                            reset->completed_problem_pddl, ""};
   absl::StatusOr<ReplayResult> on_completed = ReplayPlan(simulator, completed, plan, deadline);
   if (!on_completed.ok()) {
-    r.error = absl::StrCat("replay on the completed initial state: ",
-                           on_completed.status().message());
+    r.error =
+        absl::StrCat("replay on the completed initial state: ", on_completed.status().message());
     r.success = false;
   } else if (!on_completed->reached_goal) {
     r.success = false;

@@ -25,12 +25,12 @@ struct RunConfig {
   // instance fixes one (ProDG: astar).
   std::string engine = "symbolizer";
   EngineOptions engine_options;
-  Budget budget;                     // per instance
+  Budget budget;                         // per instance
   double instance_deadline_seconds = 0;  // whole pipeline per instance; 0: none
-  GrounderConfig grounder;           // recorded in the report
-  double noise_rate = 0;             // the sweep's rate for this run (noisy backend)
-  std::string method = "symbolizer";  // recorded; baselines.h sets its own
-  StateEvaluator* evaluator = nullptr;  // passed to the search (vlm-heuristic: gbfs-custom)
+  GrounderConfig grounder;               // recorded in the report
+  double noise_rate = 0;                 // the sweep's rate for this run (noisy backend)
+  std::string method = "symbolizer";     // recorded; baselines.h sets its own
+  StateEvaluator* evaluator = nullptr;   // passed to the search (vlm-heuristic: gbfs-custom)
 };
 
 struct InstanceResult {

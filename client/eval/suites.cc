@@ -134,11 +134,10 @@ absl::StatusOr<std::vector<Instance>> DataInstances(const std::string& suite, co
   const bool builtin_domain = data.domain.empty();
   std::vector<Instance> out;
   for (const fs::path& folder : folders) {
-    const std::string group =
-        absl::StrReplaceAll(data.group, {{"%s", folder.filename().string()}});
-    SYM_ASSIGN_OR_RETURN(std::vector<Instance> more,
-                         FolderInstances(suite, group, suite, root / data.domain, folder,
-                                         builtin_domain));
+    const std::string group = absl::StrReplaceAll(data.group, {{"%s", folder.filename().string()}});
+    SYM_ASSIGN_OR_RETURN(
+        std::vector<Instance> more,
+        FolderInstances(suite, group, suite, root / data.domain, folder, builtin_domain));
     for (Instance& i : more) out.push_back(std::move(i));
   }
   return out;

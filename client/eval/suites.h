@@ -34,7 +34,7 @@ struct Instance {
 };
 
 struct SuiteOptions {
-  std::string data_dir;  // the shared data folder
+  std::string data_dir;   // the shared data folder
   int max_instances = 0;  // per suite; 0: all
 };
 
@@ -57,8 +57,9 @@ std::vector<std::string> SuiteNames();
 std::string SuiteListing();
 
 // INVALID_ARGUMENT for an unknown suite name (listing the known ones); NOT_FOUND when a suite's
-// folder is present but its domain file is not (ProDG: when its folders are missing). A suite over a world this build lacks is empty (the report
-// says so) rather than an error, so `dev` still runs the rest.
+// folder is present but its domain file is not (ProDG: when its folders are missing). A suite over
+// a world this build lacks is empty (the report says so) rather than an error, so `dev` still runs
+// the rest.
 absl::StatusOr<std::vector<Instance>> BuildSuite(const std::string& name,
                                                  const SuiteOptions& options,
                                                  const sim::WorldRegistry& registry);

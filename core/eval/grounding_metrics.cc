@@ -27,8 +27,7 @@ Prf Finish(int64_t tp, int64_t recalled, int64_t predicted, int64_t truth) {
   }
   p.precision = predicted == 0 ? 0.0 : static_cast<double>(tp) / predicted;
   p.recall = static_cast<double>(recalled) / truth;
-  p.f1 = p.precision + p.recall == 0 ? 0.0
-                                     : 2 * p.precision * p.recall / (p.precision + p.recall);
+  p.f1 = p.precision + p.recall == 0 ? 0.0 : 2 * p.precision * p.recall / (p.precision + p.recall);
   return p;
 }
 
@@ -39,7 +38,7 @@ Atom Lower(const Atom& a) {
 }
 
 json PrfJson(const Prf& p) {
-  return {{"precision", p.precision}, {"recall", p.recall},      {"f1", p.f1},
+  return {{"precision", p.precision}, {"recall", p.recall},       {"f1", p.f1},
           {"tp", p.true_positives},   {"predicted", p.predicted}, {"truth", p.truth},
           {"recalled", p.recalled}};
 }
@@ -97,9 +96,7 @@ struct DomainAccumulator {
   }
 };
 
-std::string Cell(const MeanPrf& m) {
-  return m.count == 0 ? "-" : absl::StrFormat("%.3f", m.f1);
-}
+std::string Cell(const MeanPrf& m) { return m.count == 0 ? "-" : absl::StrFormat("%.3f", m.f1); }
 
 }  // namespace
 

@@ -25,9 +25,9 @@ enum class Matching { kStrict, kLenient };
 
 struct Prf {
   int64_t true_positives = 0;
-  int64_t predicted = 0;   // distinct predicted items
-  int64_t truth = 0;       // distinct ground-truth items
-  int64_t recalled = 0;    // truth items counted as found (lenient: with permutations)
+  int64_t predicted = 0;  // distinct predicted items
+  int64_t truth = 0;      // distinct ground-truth items
+  int64_t recalled = 0;   // truth items counted as found (lenient: with permutations)
   double precision = 0;
   double recall = 0;
   double f1 = 0;

@@ -18,9 +18,9 @@ namespace symbolizer::execution {
 
 // True when every literal holds in `atoms` (positive ones present, negated ones
 // absent).
-bool GoalHolds(const std::vector<Atom> &goal, const std::vector<Atom> &atoms);
+bool GoalHolds(const std::vector<Atom>& goal, const std::vector<Atom>& atoms);
 // The literals of `goal` that do not hold in `atoms`.
-std::vector<Atom> UnsatisfiedGoal(const std::vector<Atom> &goal, const std::vector<Atom> &atoms);
+std::vector<Atom> UnsatisfiedGoal(const std::vector<Atom>& goal, const std::vector<Atom>& atoms);
 
 struct Replay {
   std::vector<State> states;          // after each applied step
@@ -31,9 +31,9 @@ struct Replay {
 // Steps `plan` (ids of the task's action space) from `start`, stopping at the
 // first step that is not applicable. A non-OK status only for transport
 // failures or malformed input.
-absl::StatusOr<Replay> ReplayPlan(SimulatorPort &simulator, const TaskSpec &spec,
-                                  const TaskInfo &info, const State &start,
-                                  const std::vector<ActionId> &plan, const CallContext &call);
+absl::StatusOr<Replay> ReplayPlan(SimulatorPort& simulator, const TaskSpec& spec,
+                                  const TaskInfo& info, const State& start,
+                                  const std::vector<ActionId>& plan, const CallContext& call);
 
 // What the Validate RPC asks: a start (a PDDL problem's init, or objects +
 // atoms), an optional goal (default: the problem's), and a plan by name.
@@ -60,8 +60,8 @@ struct Validation {
 // Compiles the start in the simulator and replays the plan. INVALID_ARGUMENT
 // for a query without a start, a symbolic start without domain or goal, bad
 // PDDL or atoms.
-absl::StatusOr<Validation> Validate(SimulatorPort &simulator, const ValidateQuery &query,
-                                    const CallContext &call);
+absl::StatusOr<Validation> Validate(SimulatorPort& simulator, const ValidateQuery& query,
+                                    const CallContext& call);
 
 }  // namespace symbolizer::execution
 

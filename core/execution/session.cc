@@ -14,7 +14,7 @@ namespace {
 
 // Errors of the call itself; any other grounding error ends the session as an
 // outcome.
-bool IsCallError(const absl::Status &status) {
+bool IsCallError(const absl::Status& status) {
   return absl::IsDeadlineExceeded(status) || absl::IsCancelled(status);
 }
 
@@ -27,7 +27,7 @@ std::vector<Atom> Sorted(std::vector<Atom> atoms) {
 
 }  // namespace
 
-const char *SessionStatusName(SessionStatus status) {
+const char* SessionStatusName(SessionStatus status) {
   switch (status) {
     case SessionStatus::kRunning:
       return "RUNNING";
@@ -41,22 +41,22 @@ const char *SessionStatusName(SessionStatus status) {
   return "UNKNOWN";
 }
 
-Session::Session(SimulatorPort &simulator, Grounder &grounder, const PlanRequest &request,
-                 const MonitorOptions &options)
+Session::Session(SimulatorPort& simulator, Grounder& grounder, const PlanRequest& request,
+                 const MonitorOptions& options)
     : simulator_(simulator), grounder_(grounder), request_(request), options_(options) {}
 
-absl::StatusOr<Session::Opened> Session::Open(SimulatorPort &simulator, Grounder &grounder,
-                                              const PlanRequest &request,
-                                              const MonitorOptions &options,
-                                              const SearchControl &control) {
+absl::StatusOr<Session::Opened> Session::Open(SimulatorPort& simulator, Grounder& grounder,
+                                              const PlanRequest& request,
+                                              const MonitorOptions& options,
+                                              const SearchControl& control) {
   if (options.max_replans < 0) return absl::InvalidArgumentError("max_replans is negative");
   Opened opened;
   Planner planner(simulator, grounder);
   SYM_ASSIGN_OR_RETURN(opened.plan, planner.Plan(request, control));
-  const PlanResult &first = opened.plan;
+  const PlanResult& first = opened.plan;
   opened.session = std::unique_ptr<Session>(new Session(simulator, grounder, request, options));
-  Session &s = *opened.session;
-  SessionUpdate &update = opened.update;
+  Session& s = *opened.session;
+  SessionUpdate& update = opened.update;
   update.grounding = first.grounding;
   if (first.outcome == SearchOutcome::kCancelled) {
     s.Finish(SessionStatus::kCancelled, "cancelled while planning", update);
@@ -89,7 +89,7 @@ absl::StatusOr<Session::Opened> Session::Open(SimulatorPort &simulator, Grounder
     s.Finish(SessionStatus::kGoalReached, "", update);
     return opened;
   }
-  for (const GroundAction &action : first.plan) {
+  for (const GroundAction& action : first.plan) {
     std::optional<ActionId> id = s.info_.FindAction(action);
     if (!id) return absl::InternalError(absl::StrCat(action.ToString(), " left the action space"));
     s.plan_.push_back(*id);
@@ -113,9 +113,9 @@ absl::StatusOr<Session::Opened> Session::Open(SimulatorPort &simulator, Grounder
   return opened;
 }
 
-absl::StatusOr<std::vector<Atom>> Session::ObservedAtoms(const StepReport &report,
-                                                         const CallContext &call,
-                                                         SessionUpdate &update) {
+absl::StatusOr<std::vector<Atom>> Session::ObservedAtoms(const StepReport& report,
+                                                         const CallContext& call,
+                                                         SessionUpdate& update) {
   if (report.observation) {
     absl::StatusOr<GroundedState> grounded =
         grounder_.GroundAtoms(vocabulary_, *report.observation, objects_, call);
@@ -124,7 +124,7 @@ absl::StatusOr<std::vector<Atom>> Session::ObservedAtoms(const StepReport &repor
     return Sorted(std::move(grounded->atoms));
   }
   if (report.atoms) {
-    for (const Atom &a : *report.atoms) {
+    for (const Atom& a : *report.atoms) {
       if (a.negated) {
         return absl::InvalidArgumentError(
             absl::StrCat("observed atom ", a.ToString(), " is negated; a state lists what holds"));
@@ -141,23 +141,23 @@ absl::StatusOr<std::vector<Atom>> Session::ObservedAtoms(const StepReport &repor
       "a report needs an observation, a symbolic state or action_failed");
 }
 
-std::vector<Atom> Session::Named(const State &state) const {
+std::vector<Atom> Session::Named(const State& state) const {
   std::vector<Atom> atoms = info_.AtomsOf(state.view());
   atoms.insert(atoms.end(), statics_.begin(), statics_.end());
   return Sorted(std::move(atoms));
 }
 
-std::vector<Atom> Session::OutsideAtomSpace(const std::vector<Atom> &init) const {
+std::vector<Atom> Session::OutsideAtomSpace(const std::vector<Atom>& init) const {
   std::vector<Atom> outside;
-  for (const Atom &a : init) {
+  for (const Atom& a : init) {
     if (!info_.FindAtom(a)) outside.push_back(a);
   }
   return Sorted(std::move(outside));
 }
 
-std::vector<Atom> Session::Relevant(const std::vector<Atom> &predicted) const {
+std::vector<Atom> Session::Relevant(const std::vector<Atom>& predicted) const {
   std::vector<Atom> relevant;
-  for (const Atom &literal : goal_) relevant.push_back(literal.Positive());
+  for (const Atom& literal : goal_) relevant.push_back(literal.Positive());
   // Atoms the remaining plan changes: those that differ between consecutive
   // predicted states.
   std::vector<Atom> before = predicted;
@@ -251,14 +251,14 @@ std::optional<std::vector<Atom>> Session::Vote(const std::vector<Atom>& predicte
   return agreed;
 }
 
-absl::StatusOr<bool> Session::Revalidate(const State &state, const CallContext &call) {
+absl::StatusOr<bool> Session::Revalidate(const State& state, const CallContext& call) {
   SYM_ASSIGN_OR_RETURN(Replay replay, ReplayPlan(simulator_, spec_, info_, state, plan_, call));
   if (!replay.reaches_goal) return false;
   predicted_ = std::move(replay.states);
   return true;
 }
 
-absl::Status Session::Compile(const std::vector<Atom> &init, const CallContext &call) {
+absl::Status Session::Compile(const std::vector<Atom>& init, const CallContext& call) {
   spec_.problem_pddl =
       pddl::WriteProblem(vocabulary_.domain_name, problem_name_, objects_, init, goal_);
   SYM_ASSIGN_OR_RETURN(ResetResult compiled, simulator_.Reset(spec_, false, call));
@@ -292,7 +292,7 @@ absl::Status Session::Replan(const CallContext& call, const CancellationFlag* ca
     return RunSearch(request_.engine, request_.engine_options, from_observed, *successors, control);
   };
   SYM_ASSIGN_OR_RETURN(SearchResult search, search_from_believed());
-  ReplanInfo &info = update.replan.emplace();
+  ReplanInfo& info = update.replan.emplace();
   const bool unsolvable =
       search.outcome == SearchOutcome::kUnsolvable || search.outcome == SearchOutcome::kIncomplete;
   if (unsolvable && observed != nullptr) {
@@ -339,8 +339,8 @@ absl::Status Session::Replan(const CallContext& call, const CancellationFlag* ca
   return absl::OkStatus();
 }
 
-absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const CallContext &call,
-                                              const CancellationFlag *cancel) {
+absl::StatusOr<SessionUpdate> Session::Report(const StepReport& report, const CallContext& call,
+                                              const CancellationFlag* cancel) {
   if (status_ != SessionStatus::kRunning) {
     return absl::InvalidArgumentError(
         absl::StrCat("the session has ended (", SessionStatusName(status_), ")"));
@@ -380,7 +380,7 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const Ca
   const State predicted_state = std::move(predicted_.front());
   const std::vector<Atom> scope =
       options_.compare == AtomScope::kAll ? std::vector<Atom>{} : Relevant(predicted);
-  auto in_scope = [&](const Atom &a) {
+  auto in_scope = [&](const Atom& a) {
     return options_.compare == AtomScope::kAll || std::binary_search(scope.begin(), scope.end(), a);
   };
   std::vector<Atom> missing, unexpected;
@@ -425,7 +425,7 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const Ca
     for (ActionId id : plan_) names.push_back(info_.actions[id]);
     SYM_RETURN_IF_ERROR(Compile(*observed, call));
     plan_.clear();
-    for (const GroundAction &action : names) {
+    for (const GroundAction& action : names) {
       std::optional<ActionId> id = info_.FindAction(action);
       if (!id) {
         replayable = false;
@@ -471,7 +471,7 @@ absl::StatusOr<SessionUpdate> Session::Report(const StepReport &report, const Ca
   return update;
 }
 
-SessionUpdate Session::Stop(const std::string &reason) {
+SessionUpdate Session::Stop(const std::string& reason) {
   SessionUpdate update;
   if (status_ == SessionStatus::kRunning) {
     Finish(SessionStatus::kCancelled, reason.empty() ? "stopped by the client" : reason, update);
@@ -482,7 +482,7 @@ SessionUpdate Session::Stop(const std::string &reason) {
   return update;
 }
 
-void Session::Finish(SessionStatus status, std::string reason, SessionUpdate &update) {
+void Session::Finish(SessionStatus status, std::string reason, SessionUpdate& update) {
   status_ = status;
   update.status = status;
   update.reason = std::move(reason);
@@ -491,7 +491,7 @@ void Session::Finish(SessionStatus status, std::string reason, SessionUpdate &up
   update.replans = replans_;
 }
 
-void Session::Describe(SessionUpdate &update, bool plan_changed) const {
+void Session::Describe(SessionUpdate& update, bool plan_changed) const {
   update.status = status_;
   update.step = step_;
   update.replans = replans_;
@@ -501,7 +501,7 @@ void Session::Describe(SessionUpdate &update, bool plan_changed) const {
   update.plan.clear();
   update.predicted.clear();
   for (ActionId id : plan_) update.plan.push_back(info_.actions[id]);
-  for (const State &s : predicted_) update.predicted.push_back(Named(s));
+  for (const State& s : predicted_) update.predicted.push_back(Named(s));
 }
 
 }  // namespace symbolizer::execution

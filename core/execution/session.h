@@ -55,7 +55,7 @@ struct MonitorOptions {
 };
 
 enum class SessionStatus { kRunning, kGoalReached, kFailed, kCancelled };
-const char *SessionStatusName(SessionStatus status);  // "RUNNING", "GOAL_REACHED", ...
+const char* SessionStatusName(SessionStatus status);  // "RUNNING", "GOAL_REACHED", ...
 
 struct Divergence {
   std::vector<Atom> missing;     // predicted, not observed
@@ -114,31 +114,31 @@ class Session {
   // that is not SOLVED (or not validated) gives a FAILED update with the search
   // outcome as reason. `simulator` and `grounder` are borrowed and must outlive
   // the session.
-  static absl::StatusOr<Opened> Open(SimulatorPort &simulator, Grounder &grounder,
-                                     const PlanRequest &request, const MonitorOptions &options,
-                                     const SearchControl &control);
+  static absl::StatusOr<Opened> Open(SimulatorPort& simulator, Grounder& grounder,
+                                     const PlanRequest& request, const MonitorOptions& options,
+                                     const SearchControl& control);
 
   // One report. INVALID_ARGUMENT for a report on another step, nothing seen,
   // malformed atoms, or a session that has ended.
-  absl::StatusOr<SessionUpdate> Report(const StepReport &report, const CallContext &call,
-                                       const CancellationFlag *cancel);
+  absl::StatusOr<SessionUpdate> Report(const StepReport& report, const CallContext& call,
+                                       const CancellationFlag* cancel);
   // Ends the session as CANCELLED.
-  SessionUpdate Stop(const std::string &reason);
+  SessionUpdate Stop(const std::string& reason);
 
   SessionStatus status() const { return status_; }
   int replans() const { return replans_; }
-  const std::vector<Object> &objects() const { return objects_; }
+  const std::vector<Object>& objects() const { return objects_; }
 
  private:
-  Session(SimulatorPort &simulator, Grounder &grounder, const PlanRequest &request,
-          const MonitorOptions &options);
+  Session(SimulatorPort& simulator, Grounder& grounder, const PlanRequest& request,
+          const MonitorOptions& options);
 
-  absl::StatusOr<std::vector<Atom>> ObservedAtoms(const StepReport &report,
-                                                  const CallContext &call, SessionUpdate &update);
+  absl::StatusOr<std::vector<Atom>> ObservedAtoms(const StepReport& report, const CallContext& call,
+                                                  SessionUpdate& update);
   // The atoms of `state` by name, with the static ones (outside the atom space)
   // added, sorted.
-  std::vector<Atom> Named(const State &state) const;
-  std::vector<Atom> Relevant(const std::vector<Atom> &predicted) const;
+  std::vector<Atom> Named(const State& state) const;
+  std::vector<Atom> Relevant(const std::vector<Atom>& predicted) const;
   // Before the first action (max_looks > 1 and a start grounded from an observation): the
   // start's grounding is one look; more are asked for until they settle the initial state,
   // which then keeps the first plan or is planned from.
@@ -152,7 +152,7 @@ class Session {
   State StateOf(const std::vector<Atom>& observed) const;
   // Replays the remaining plan from `state`; true (and the prediction renewed)
   // when it still reaches the goal.
-  absl::StatusOr<bool> Revalidate(const State &state, const CallContext &call);
+  absl::StatusOr<bool> Revalidate(const State& state, const CallContext& call);
   // Replans from believed_ on the current task; fills update.replan and ends
   // the session when there is no plan.
   // `observed` (may be null): the observed atoms, to compile a task of their own when the
@@ -160,15 +160,15 @@ class Session {
   absl::Status Replan(const CallContext& call, const CancellationFlag* cancel,
                       const std::vector<Atom>* observed, SessionUpdate& update);
   // The atoms of `init` outside the current atom space, sorted.
-  std::vector<Atom> OutsideAtomSpace(const std::vector<Atom> &init) const;
+  std::vector<Atom> OutsideAtomSpace(const std::vector<Atom>& init) const;
   // Sets the current task (spec_, info_, statics_) by compiling a problem with
   // `init` as its start.
-  absl::Status Compile(const std::vector<Atom> &init, const CallContext &call);
-  void Finish(SessionStatus status, std::string reason, SessionUpdate &update);
-  void Describe(SessionUpdate &update, bool plan_changed) const;
+  absl::Status Compile(const std::vector<Atom>& init, const CallContext& call);
+  void Finish(SessionStatus status, std::string reason, SessionUpdate& update);
+  void Describe(SessionUpdate& update, bool plan_changed) const;
 
-  SimulatorPort &simulator_;
-  Grounder &grounder_;
+  SimulatorPort& simulator_;
+  Grounder& grounder_;
   const PlanRequest request_;  // world, domain, engine
   const MonitorOptions options_;
   Vocabulary vocabulary_;
@@ -186,7 +186,7 @@ class Session {
   std::vector<State> predicted_;  // after each action of plan_
   size_t step_ = 0;
   int replans_ = 0;
-  int unreachable_streak_ = 0;  // reports in a row from which the goal was unreachable
+  int unreachable_streak_ = 0;            // reports in a row from which the goal was unreachable
   std::vector<std::vector<Atom>> looks_;  // this step's looks so far, each sorted
   bool confirming_start_ = false;         // see ConfirmStart
   SessionStatus status_ = SessionStatus::kRunning;

@@ -23,17 +23,18 @@ struct VlmConfig {
   std::string provider = "openai";  // a name in vlm::ProviderRegistry()
   std::string base_url;             // openai: root ending in /v1; gemini: API root
   std::string model;
-  std::string api_key_env;          // env var holding the key; empty: provider default
-  std::string api_key_file;         // or a file holding it
+  std::string api_key_env;   // env var holding the key; empty: provider default
+  std::string api_key_file;  // or a file holding it
   double temperature = 0;
   int64_t seed = 0;
   double timeout_seconds = 60;
   int max_tokens = 4096;
   int max_retries = 4;
-  std::string examples_dir;         // ProDG-layout folder of in-context examples
+  std::string examples_dir;  // ProDG-layout folder of in-context examples
   int num_examples = 0;
-  std::string cache_dir;            // content-addressed reply cache; empty: off
-  std::string cache_mode = "off";   // "off", "record" (read+write), "replay" (read only; miss = error)
+  std::string cache_dir;  // content-addressed reply cache; empty: off
+  std::string cache_mode =
+      "off";  // "off", "record" (read+write), "replay" (read only; miss = error)
 };
 
 struct GrounderConfig {

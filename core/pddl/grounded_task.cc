@@ -13,9 +13,12 @@ namespace symbolizer::pddl {
 
 bool GroundCondition::Holds(absl::Span<const uint64_t> bits) const {
   switch (kind) {
-    case Kind::kTrue: return true;
-    case Kind::kFalse: return false;
-    case Kind::kLiteral: return TestBit(bits, atom) != negated;
+    case Kind::kTrue:
+      return true;
+    case Kind::kFalse:
+      return false;
+    case Kind::kLiteral:
+      return TestBit(bits, atom) != negated;
     case Kind::kAnd:
       for (const GroundCondition& c : children) {
         if (!c.Holds(bits)) return false;
@@ -100,9 +103,9 @@ class Grounder {
   // Every kStopPoll units it also asks the stop token, so grounding honours the call's deadline.
   absl::Status Spend() {
     if (++work_ > options_.max_bindings) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "task too large to ground: more than ", options_.max_bindings,
-          " bindings of action parameters and quantified variables"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("task too large to ground: more than ", options_.max_bindings,
+                       " bindings of action parameters and quantified variables"));
     }
     if (work_ % kStopPoll == 0) return options_.stop.Check("grounding the task");
     return absl::OkStatus();
@@ -136,8 +139,8 @@ class Grounder {
     return it->second;
   }
 
-  absl::StatusOr<uint32_t> AtomOf(const std::string& predicate, const std::vector<std::string>& args,
-                                  const Binding& b) {
+  absl::StatusOr<uint32_t> AtomOf(const std::string& predicate,
+                                  const std::vector<std::string>& args, const Binding& b) {
     auto p = pred_index_.find(predicate);
     if (p == pred_index_.end()) {
       return absl::InvalidArgumentError(absl::StrCat("unknown predicate '", predicate, "'"));
@@ -198,7 +201,8 @@ class Grounder {
   absl::StatusOr<GroundCondition> GroundFormula(const Formula& f, Binding& b, bool negate,
                                                 bool fold_static) {
     switch (f.kind) {
-      case FormulaKind::kTrue: return Const(!negate);
+      case FormulaKind::kTrue:
+        return Const(!negate);
       case FormulaKind::kAtom: {
         if (fold_static) {
           // A static atom is true iff init has it: look it up, never intern it (interning every
@@ -215,7 +219,8 @@ class Grounder {
         SYM_ASSIGN_OR_RETURN(uint32_t y, ObjectId(f.args[1], b));
         return Const((x == y) != negate);
       }
-      case FormulaKind::kNot: return GroundFormula(f.children[0], b, !negate, fold_static);
+      case FormulaKind::kNot:
+        return GroundFormula(f.children[0], b, !negate, fold_static);
       case FormulaKind::kAnd:
       case FormulaKind::kOr: {
         std::vector<GroundCondition> kids;
@@ -228,8 +233,10 @@ class Grounder {
       }
       case FormulaKind::kImply: {
         // a -> c  ==  (not a) or c; negated: a and (not c).
-        SYM_ASSIGN_OR_RETURN(GroundCondition a, GroundFormula(f.children[0], b, !negate, fold_static));
-        SYM_ASSIGN_OR_RETURN(GroundCondition c, GroundFormula(f.children[1], b, negate, fold_static));
+        SYM_ASSIGN_OR_RETURN(GroundCondition a,
+                             GroundFormula(f.children[0], b, !negate, fold_static));
+        SYM_ASSIGN_OR_RETURN(GroundCondition c,
+                             GroundFormula(f.children[1], b, negate, fold_static));
         std::vector<GroundCondition> kids;
         kids.push_back(std::move(a));
         kids.push_back(std::move(c));
@@ -281,16 +288,20 @@ class Grounder {
         out.push_back(TempEffect{std::move(cond), {}, {}, false});
         return GroundEffect(e.children[0], b, out.size() - 1, out);
       }
-      case EffectKind::kIgnored: return absl::OkStatus();
+      case EffectKind::kIgnored:
+        return absl::OkStatus();
     }
     return absl::OkStatus();
   }
 
   bool Relaxed(const GroundCondition& c) const {
     switch (c.kind) {
-      case Kind::kTrue: return true;
-      case Kind::kFalse: return false;
-      case Kind::kLiteral: return c.negated || reached_[c.atom];
+      case Kind::kTrue:
+        return true;
+      case Kind::kFalse:
+        return false;
+      case Kind::kLiteral:
+        return c.negated || reached_[c.atom];
       case Kind::kAnd:
         for (const GroundCondition& g : c.children) {
           if (!Relaxed(g)) return false;
@@ -368,7 +379,8 @@ class Grounder {
   GroundCondition Finalize(const GroundCondition& c) const {
     switch (c.kind) {
       case Kind::kTrue:
-      case Kind::kFalse: return c;
+      case Kind::kFalse:
+        return c;
       case Kind::kLiteral: {
         int64_t id = final_id_[c.atom];
         if (id < 0) return Const(c.negated);
@@ -425,8 +437,7 @@ class Grounder {
                  std::optional<GroundCondition>& residual) const {
     auto simple = [](const GroundCondition& g) { return g.kind == Kind::kLiteral; };
     bool flat = c.kind == Kind::kTrue || c.kind == Kind::kLiteral ||
-                (c.kind == Kind::kAnd &&
-                 std::all_of(c.children.begin(), c.children.end(), simple));
+                (c.kind == Kind::kAnd && std::all_of(c.children.begin(), c.children.end(), simple));
     if (!flat) return Split(Finalize(c), lits, residual);
     auto take = [&](const GroundCondition& g) {
       int64_t id = final_id_[g.atom];
@@ -454,7 +465,7 @@ class Grounder {
   absl::flat_hash_map<std::string, uint32_t> object_index_;
   absl::flat_hash_map<std::string, uint32_t> pred_index_;
   absl::flat_hash_map<std::string, std::vector<uint32_t>> objects_of_type_;
-  std::vector<char> is_static_;  // per predicate
+  std::vector<char> is_static_;                    // per predicate
   std::vector<std::vector<uint32_t>> temp_atoms_;  // [predicate, args...]
   absl::flat_hash_map<std::vector<uint32_t>, uint32_t> temp_index_;
   std::vector<char> init_true_;  // per temp atom

@@ -49,18 +49,22 @@ std::optional<std::vector<Atom>> Problem::GoalLiterals() const {
     const Formula* f = stack.back();
     stack.pop_back();
     switch (f->kind) {
-      case FormulaKind::kTrue: break;
+      case FormulaKind::kTrue:
+        break;
       case FormulaKind::kAnd:
         for (auto it = f->children.rbegin(); it != f->children.rend(); ++it) stack.push_back(&*it);
         break;
-      case FormulaKind::kAtom: out.push_back(Atom{f->predicate, f->args, false}); break;
+      case FormulaKind::kAtom:
+        out.push_back(Atom{f->predicate, f->args, false});
+        break;
       case FormulaKind::kNot:
         if (f->children.size() == 1 && f->children[0].kind == FormulaKind::kAtom) {
           out.push_back(Atom{f->children[0].predicate, f->children[0].args, true});
           break;
         }
         return std::nullopt;
-      default: return std::nullopt;
+      default:
+        return std::nullopt;
     }
   }
   return out;
@@ -85,29 +89,43 @@ std::string FormulaToString(const Formula& f) {
     return absl::StrJoin(parts, " ");
   };
   switch (f.kind) {
-    case FormulaKind::kTrue: return "(and)";
+    case FormulaKind::kTrue:
+      return "(and)";
     case FormulaKind::kAtom:
       return f.args.empty() ? absl::StrCat("(", f.predicate, ")")
                             : absl::StrCat("(", f.predicate, " ", absl::StrJoin(f.args, " "), ")");
-    case FormulaKind::kEquals: return absl::StrCat("(= ", absl::StrJoin(f.args, " "), ")");
-    case FormulaKind::kNot: return absl::StrCat("(not ", kids(), ")");
-    case FormulaKind::kAnd: return absl::StrCat("(and ", kids(), ")");
-    case FormulaKind::kOr: return absl::StrCat("(or ", kids(), ")");
-    case FormulaKind::kImply: return absl::StrCat("(imply ", kids(), ")");
-    case FormulaKind::kExists: return absl::StrCat("(exists ", vars(f.vars), " ", kids(), ")");
-    case FormulaKind::kForall: return absl::StrCat("(forall ", vars(f.vars), " ", kids(), ")");
+    case FormulaKind::kEquals:
+      return absl::StrCat("(= ", absl::StrJoin(f.args, " "), ")");
+    case FormulaKind::kNot:
+      return absl::StrCat("(not ", kids(), ")");
+    case FormulaKind::kAnd:
+      return absl::StrCat("(and ", kids(), ")");
+    case FormulaKind::kOr:
+      return absl::StrCat("(or ", kids(), ")");
+    case FormulaKind::kImply:
+      return absl::StrCat("(imply ", kids(), ")");
+    case FormulaKind::kExists:
+      return absl::StrCat("(exists ", vars(f.vars), " ", kids(), ")");
+    case FormulaKind::kForall:
+      return absl::StrCat("(forall ", vars(f.vars), " ", kids(), ")");
   }
   return "";
 }
 
 namespace {
 
-
 bool IsSupportedRequirement(absl::string_view r) {
-  static constexpr absl::string_view kSupported[] = {
-      ":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions",
-      ":equality", ":existential-preconditions", ":universal-preconditions",
-      ":quantified-preconditions", ":conditional-effects", ":adl", ":action-costs"};
+  static constexpr absl::string_view kSupported[] = {":strips",
+                                                     ":typing",
+                                                     ":negative-preconditions",
+                                                     ":disjunctive-preconditions",
+                                                     ":equality",
+                                                     ":existential-preconditions",
+                                                     ":universal-preconditions",
+                                                     ":quantified-preconditions",
+                                                     ":conditional-effects",
+                                                     ":adl",
+                                                     ":action-costs"};
   return std::find(std::begin(kSupported), std::end(kSupported), r) != std::end(kSupported);
 }
 
@@ -369,7 +387,8 @@ class Parser {
   absl::Status AppendParams(const std::vector<TypedName>& names, std::vector<Parameter>& params) {
     for (const TypedName& n : names) {
       for (const Parameter& p : params) {
-        if (p.name == n.name) return Error(n.pos, absl::StrCat("duplicate parameter '", n.name, "'"));
+        if (p.name == n.name)
+          return Error(n.pos, absl::StrCat("duplicate parameter '", n.name, "'"));
       }
       params.push_back(Parameter{n.name, n.type});
     }
@@ -496,8 +515,9 @@ class Parser {
     }
     if (FindConstant(t.word) != nullptr) return absl::OkStatus();
     if (problem_ != nullptr && FindObject(t.word) != nullptr) return absl::OkStatus();
-    return Error(t.pos, absl::StrCat(problem_ != nullptr ? "unknown object '" : "unknown constant '",
-                                     t.word, "'"));
+    return Error(
+        t.pos,
+        absl::StrCat(problem_ != nullptr ? "unknown object '" : "unknown constant '", t.word, "'"));
   }
 
   std::string TermType(const std::string& term, const Scope& scope) const {
@@ -519,7 +539,8 @@ class Parser {
     }
     const SExpr& head = e.items[0];
     const PredicateDef* pred = domain_->FindPredicate(head.word);
-    if (pred == nullptr) return Error(head.pos, absl::StrCat("unknown predicate '", head.word, "'"));
+    if (pred == nullptr)
+      return Error(head.pos, absl::StrCat("unknown predicate '", head.word, "'"));
     if (pred->params.size() + 1 != e.items.size()) {
       return Error(head.pos, absl::StrCat("predicate '", head.word, "' takes ", pred->params.size(),
                                           " arguments, got ", e.items.size() - 1));
@@ -537,9 +558,9 @@ class Parser {
         std::string type = TermType(term, scope);
         const std::string& want = pred->params[j - 1].type;
         if (!domain_->IsSubtype(type, want)) {
-          return Error(e.items[j].pos, absl::StrCat("argument ", j, " '", term, "' of '", head.word,
-                                                    "' has type '", type, "', expected '", want,
-                                                    "'"));
+          return Error(e.items[j].pos,
+                       absl::StrCat("argument ", j, " '", term, "' of '", head.word, "' has type '",
+                                    type, "', expected '", want, "'"));
         }
       }
       f.args.push_back(term);

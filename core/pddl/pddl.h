@@ -70,7 +70,7 @@ struct Domain {
 
 struct Problem {
   std::string name;
-  std::string domain_name;  // as written in (:domain ...)
+  std::string domain_name;      // as written in (:domain ...)
   std::vector<Object> objects;  // the domain constants first, then the problem objects
   std::vector<Atom> init;       // positive atoms; negative init literals are dropped (closed world)
   Formula goal;

@@ -8,7 +8,8 @@
 namespace symbolizer::pddl {
 
 absl::Status ErrorAt(absl::string_view source, Position pos, absl::string_view message) {
-  return absl::InvalidArgumentError(absl::StrCat(source, ":", pos.line, ":", pos.col, ": ", message));
+  return absl::InvalidArgumentError(
+      absl::StrCat(source, ":", pos.line, ":", pos.col, ": ", message));
 }
 
 namespace {
@@ -17,9 +18,28 @@ bool IsNameChar(char c) {
   unsigned char u = static_cast<unsigned char>(c);
   if (std::isalnum(u)) return true;
   switch (c) {
-    case '-': case '_': case '?': case ':': case '.': case '=': case '<': case '>':
-    case '+': case '*': case '/': case '!': case '@': case '#': case '$': case '%':
-    case '&': case '^': case '~': case '[': case ']': case '\'':
+    case '-':
+    case '_':
+    case '?':
+    case ':':
+    case '.':
+    case '=':
+    case '<':
+    case '>':
+    case '+':
+    case '*':
+    case '/':
+    case '!':
+    case '@':
+    case '#':
+    case '$':
+    case '%':
+    case '&':
+    case '^':
+    case '~':
+    case '[':
+    case ']':
+    case '\'':
       return true;
     default:
       return false;

@@ -22,9 +22,11 @@ absl::StatusOr<NamedState> StateFromJson(const nlohmann::json& j, const Vocabula
   NamedState out;
   auto objects = j.find("objects");
   if (objects != j.end()) {
-    if (!objects->is_array()) return absl::InvalidArgumentError("state JSON: 'objects' must be an array");
+    if (!objects->is_array())
+      return absl::InvalidArgumentError("state JSON: 'objects' must be an array");
     for (const nlohmann::json& o : *objects) {
-      if (!o.is_object()) return absl::InvalidArgumentError("state JSON: each object must be an object");
+      if (!o.is_object())
+        return absl::InvalidArgumentError("state JSON: each object must be an object");
       auto name = o.find("name");
       if (name == o.end() || !name->is_string()) {
         return absl::InvalidArgumentError("state JSON: object without a string 'name'");
@@ -58,11 +60,14 @@ absl::StatusOr<NamedState> StateFromJson(const nlohmann::json& j, const Vocabula
   }
   auto atoms = j.find("atoms");
   if (atoms != j.end()) {
-    if (!atoms->is_array()) return absl::InvalidArgumentError("state JSON: 'atoms' must be an array");
+    if (!atoms->is_array())
+      return absl::InvalidArgumentError("state JSON: 'atoms' must be an array");
     for (const nlohmann::json& a : *atoms) {
-      if (!a.is_string()) return absl::InvalidArgumentError("state JSON: each atom must be a string");
+      if (!a.is_string())
+        return absl::InvalidArgumentError("state JSON: each atom must be a string");
       absl::StatusOr<Atom> atom = ParseAtom(a.get<std::string>());
-      if (!atom.ok()) return absl::InvalidArgumentError(absl::StrCat("state JSON: ", atom.status().message()));
+      if (!atom.ok())
+        return absl::InvalidArgumentError(absl::StrCat("state JSON: ", atom.status().message()));
       if (atom->negated) {
         return absl::InvalidArgumentError(
             absl::StrCat("state JSON: negated atom ", atom->ToString(), " in a state"));

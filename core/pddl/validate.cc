@@ -49,10 +49,14 @@ class Interpreter {
 
   bool Holds(const Formula& f, Binding& b, const StateSet& s) const {
     switch (f.kind) {
-      case FormulaKind::kTrue: return true;
-      case FormulaKind::kAtom: return s.contains(Substitute(f.predicate, f.args, b));
-      case FormulaKind::kEquals: return Resolve(f.args[0], b) == Resolve(f.args[1], b);
-      case FormulaKind::kNot: return !Holds(f.children[0], b, s);
+      case FormulaKind::kTrue:
+        return true;
+      case FormulaKind::kAtom:
+        return s.contains(Substitute(f.predicate, f.args, b));
+      case FormulaKind::kEquals:
+        return Resolve(f.args[0], b) == Resolve(f.args[1], b);
+      case FormulaKind::kNot:
+        return !Holds(f.children[0], b, s);
       case FormulaKind::kAnd:
         for (const Formula& c : f.children) {
           if (!Holds(c, b, s)) return false;
@@ -84,15 +88,20 @@ class Interpreter {
       case EffectKind::kAnd:
         for (const Effect& c : e.children) Collect(c, b, s, add, del);
         return;
-      case EffectKind::kAdd: add.push_back(Substitute(e.predicate, e.args, b)); return;
-      case EffectKind::kDelete: del.push_back(Substitute(e.predicate, e.args, b)); return;
+      case EffectKind::kAdd:
+        add.push_back(Substitute(e.predicate, e.args, b));
+        return;
+      case EffectKind::kDelete:
+        del.push_back(Substitute(e.predicate, e.args, b));
+        return;
       case EffectKind::kForall:
         ForEachBinding(e.vars, 0, b, [&] { Collect(e.children[0], b, s, add, del); });
         return;
       case EffectKind::kWhen:
         if (Holds(e.condition, b, s)) Collect(e.children[0], b, s, add, del);
         return;
-      case EffectKind::kIgnored: return;
+      case EffectKind::kIgnored:
+        return;
     }
   }
 
@@ -127,7 +136,8 @@ class Interpreter {
   // Checks the step and binds its parameters.
   absl::StatusOr<const ActionSchema*> Bind(const GroundAction& a, Binding& b) const {
     const ActionSchema* schema = domain_.FindAction(a.name);
-    if (schema == nullptr) return absl::InvalidArgumentError(absl::StrCat("unknown action '", a.name, "'"));
+    if (schema == nullptr)
+      return absl::InvalidArgumentError(absl::StrCat("unknown action '", a.name, "'"));
     if (schema->params.size() != a.args.size()) {
       return absl::InvalidArgumentError(absl::StrCat("action '", a.name, "' takes ",
                                                      schema->params.size(), " arguments, got ",

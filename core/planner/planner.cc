@@ -19,7 +19,7 @@ struct GroundedProblem {
   std::string name = "grounded";
   std::vector<Object> objects;
   std::vector<Atom> init;
-  std::vector<Atom> goal;           // the default goal (from the problem), if any
+  std::vector<Atom> goal;  // the default goal (from the problem), if any
   bool has_default_goal = false;
   std::optional<Observation> observation;  // what the start was grounded from, for the goal
 };
@@ -48,7 +48,8 @@ absl::StatusOr<std::vector<Object>> CleanObjects(const Vocabulary& vocabulary,
     if (!pddl::IsPddlName(o.name)) {
       // The grounded problem is written as PDDL text; a name it cannot carry would change it.
       return absl::InvalidArgumentError(
-          absl::StrCat("object name '", o.name, "' is not a PDDL name (lower case letter, then "
+          absl::StrCat("object name '", o.name,
+                       "' is not a PDDL name (lower case letter, then "
                        "letters, digits, '-' or '_')"));
     }
     if (!vocabulary.HasType(o.type)) {
@@ -59,7 +60,8 @@ absl::StatusOr<std::vector<Object>> CleanObjects(const Vocabulary& vocabulary,
     if (std::any_of(vocabulary.constants.begin(), vocabulary.constants.end(), is_constant)) {
       continue;
     }
-    auto same = std::find_if(out.begin(), out.end(), [&](const Object& p) { return p.name == o.name; });
+    auto same =
+        std::find_if(out.begin(), out.end(), [&](const Object& p) { return p.name == o.name; });
     if (same == out.end()) {
       out.push_back(o);
     } else if (same->type != o.type) {
@@ -120,8 +122,7 @@ SearchControl LeavingTimeToAnswer(const SearchControl& control) {
 Planner::Planner(SimulatorPort& simulator, Grounder& grounder)
     : simulator_(simulator), grounder_(grounder) {}
 
-absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
-                                         const SearchControl& control) {
+absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request, const SearchControl& control) {
   const auto started = std::chrono::steady_clock::now();
   SYM_RETURN_IF_ERROR(CheckRequest(request));
   const CallContext call = control.call();
@@ -255,8 +256,8 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
   result.objects = problem.objects;
   result.init = problem.init;
   result.goal = goal;
-  result.problem_pddl = pddl::WriteProblem(vocabulary.domain_name, problem.name, problem.objects,
-                                           problem.init, goal);
+  result.problem_pddl =
+      pddl::WriteProblem(vocabulary.domain_name, problem.name, problem.objects, problem.init, goal);
   const TaskSpec spec{request.world, request.domain_pddl, result.problem_pddl,
                       request.world_options_json};
   if (cancelled()) return result;
@@ -265,7 +266,9 @@ absl::StatusOr<PlanResult> Planner::Plan(const PlanRequest& request,
   if (info.actions.empty()) {
     result.warnings.push_back(absl::StrCat(
         "the task has no ground actions: no action of the domain applies to these objects in "
-        "world '", request.world, "'. Does the domain fit the world (a built-in world simulates "
+        "world '",
+        request.world,
+        "'. Does the domain fit the world (a built-in world simulates "
         "its own actions, named as in its domain: see ListWorlds) and do the object types "
         "match the action parameters?"));
   }

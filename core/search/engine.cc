@@ -32,9 +32,9 @@ Engine::Engine(const EngineEnv& env) : env_(env), words_(env.task.words_per_stat
 // One body, compiled twice: for any CPU, and (inlined into a popcnt-target function) with the
 // popcnt instruction.
 [[gnu::always_inline]] static inline int CountUnsatisfied(const std::vector<uint32_t>& words,
-                                                   const std::vector<uint64_t>& pos,
-                                                   const std::vector<uint64_t>& neg,
-                                                   const uint64_t* bits) {
+                                                          const std::vector<uint64_t>& pos,
+                                                          const std::vector<uint64_t>& neg,
+                                                          const uint64_t* bits) {
   int n = 0;
   for (size_t i = 0; i < words.size(); ++i) {
     const size_t w = words[i];
@@ -74,10 +74,10 @@ absl::Status Engine::ExpandBatch(absl::Span<const StateView> states) {
   if (result_.num_parents() != states.size() || result_.words_per_state != words_ ||
       result_.bits.size() != n * words_ || result_.begin.back() != n ||
       (!result_.snapshots.empty() && result_.snapshots.size() != n)) {
-    return absl::InternalError(absl::StrCat(
-        "successor generator returned a malformed batch: ", result_.num_parents(), " parents for ",
-        states.size(), " states, ", result_.words_per_state, " words per state (want ", words_,
-        ")"));
+    return absl::InternalError(
+        absl::StrCat("successor generator returned a malformed batch: ", result_.num_parents(),
+                     " parents for ", states.size(), " states, ", result_.words_per_state,
+                     " words per state (want ", words_, ")"));
   }
   const size_t num_actions = env_.task.actions.size();
   for (size_t i = 0; i < n; ++i) {
@@ -139,23 +139,22 @@ absl::StatusOr<SearchResult> RunEngine(Engine& engine, const EngineEnv& env) {
     SearchResult result;
     // An anytime engine stopped by a budget still has its best plan.
     const bool has_plan = !engine.improvements().empty();
-    if (has_plan && (outcome == SearchOutcome::kTimeLimit ||
-                     outcome == SearchOutcome::kBudgetExhausted)) {
+    if (has_plan &&
+        (outcome == SearchOutcome::kTimeLimit || outcome == SearchOutcome::kBudgetExhausted)) {
       outcome = SearchOutcome::kSolved;
     }
     result.outcome = outcome;
     result.stats = stats;
     result.stats.stored_states = std::max(stats.stored_states, engine.StoredStates());
     result.stats.peak_memory_bytes = peak_memory;
-    result.stats.search_seconds =
-        std::chrono::duration<double>(Clock::now() - start).count();
+    result.stats.search_seconds = std::chrono::duration<double>(Clock::now() - start).count();
     // A cancelled anytime search still hands back its best plan (the outcome says CANCELLED).
     if (outcome == SearchOutcome::kSolved || (outcome == SearchOutcome::kCancelled && has_plan)) {
       result.plan = std::move(engine.plan());
       result.improvements = engine.improvements();
       if (!has_plan) {
-        result.improvements.push_back({static_cast<int>(result.plan.size()), stats.expanded,
-                                       result.stats.search_seconds});
+        result.improvements.push_back(
+            {static_cast<int>(result.plan.size()), stats.expanded, result.stats.search_seconds});
       }
       result.proven_optimal = engine.proven_optimal() || result.plan.empty();
     }

@@ -41,13 +41,13 @@ absl::Status CheckTask(const TaskInfo& task) {
   for (const GoalLiteral& g : task.goal) {
     if (g.atom >= task.atoms.size()) {
       return absl::InvalidArgumentError(absl::StrCat("goal literal names atom ", g.atom,
-                                                     " outside the atom space (",
-                                                     task.atoms.size(), " atoms)"));
+                                                     " outside the atom space (", task.atoms.size(),
+                                                     " atoms)"));
     }
   }
   // Bits past the last atom must be clear, or equal states would hash apart.
-  if (const size_t tail = task.atoms.size() % 64; tail != 0 && words > 0 &&
-                                                  (task.initial.bits[words - 1] >> tail) != 0) {
+  if (const size_t tail = task.atoms.size() % 64;
+      tail != 0 && words > 0 && (task.initial.bits[words - 1] >> tail) != 0) {
     return absl::InvalidArgumentError("initial state sets bits outside the atom space");
   }
   return absl::OkStatus();

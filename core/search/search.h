@@ -39,7 +39,7 @@ enum class SearchOutcome {
   kBudgetExhausted,  // an expansion / generation / successor-call limit was hit
   kTimeLimit,        // wall-time budget or deadline
   kCancelled,
-  kIncomplete,       // an incomplete engine (IW, SIW) exhausted its space without a plan
+  kIncomplete,  // an incomplete engine (IW, SIW) exhausted its space without a plan
 };
 const char* SearchOutcomeName(SearchOutcome outcome);  // "SOLVED", "UNSOLVABLE", ...
 
@@ -119,7 +119,7 @@ using EngineOptions = std::map<std::string, std::string>;
 
 struct EngineInfo {
   std::string name;
-  std::string description;  // one line, shown by `symbolizer engines`
+  std::string description;    // one line, shown by `symbolizer engines`
   OptionSchema options = {};  // what the engine accepts (DescribeComponent prints it)
 };
 

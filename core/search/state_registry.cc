@@ -10,7 +10,8 @@ namespace symbolizer::search {
 void* AllocateArenaBlock(size_t bytes, bool huge_pages) {
   constexpr size_t kHugePage = size_t{2} << 20;
   void* p = nullptr;
-  if (huge_pages && bytes >= kHugePage / 2) {  // rounding up 1-2 MB wastes less than the 4 KB faults cost
+  if (huge_pages &&
+      bytes >= kHugePage / 2) {  // rounding up 1-2 MB wastes less than the 4 KB faults cost
     const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
     p = std::aligned_alloc(kHugePage, rounded);
     if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);  // a hint; failure is harmless

@@ -21,9 +21,9 @@ namespace symbolizer {
 // every implementation must produce the same bytes for the same input (determinism).
 struct ExpandResult {
   size_t words_per_state = 0;
-  std::vector<uint32_t> begin{0};   // size num_parents()+1
-  std::vector<ActionId> action;     // per successor
-  std::vector<uint64_t> bits;       // per successor, words_per_state words
+  std::vector<uint32_t> begin{0};      // size num_parents()+1
+  std::vector<ActionId> action;        // per successor
+  std::vector<uint64_t> bits;          // per successor, words_per_state words
   std::vector<std::string> snapshots;  // per successor; empty vector when the world has none
 
   void Clear(size_t words) {

@@ -42,8 +42,10 @@ struct State {
 
   bool Has(AtomId a) const { return TestBit(bits, a); }
   void Set(AtomId a, bool value = true) {
-    if (value) bits[a >> 6] |= uint64_t{1} << (a & 63);
-    else bits[a >> 6] &= ~(uint64_t{1} << (a & 63));
+    if (value)
+      bits[a >> 6] |= uint64_t{1} << (a & 63);
+    else
+      bits[a >> 6] &= ~(uint64_t{1} << (a & 63));
   }
   StateView view() const { return StateView{bits, snapshot}; }
   // Atom ids that hold, ascending.

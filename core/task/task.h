@@ -53,9 +53,9 @@ struct GoalLiteral {
 struct TaskInfo {
   std::string problem_name;
   Vocabulary vocabulary;
-  std::vector<Object> objects;         // problem objects and domain constants
-  std::vector<Atom> atoms;             // the atom space; all positive, no duplicates
-  std::vector<GroundAction> actions;   // the action space, no duplicates
+  std::vector<Object> objects;        // problem objects and domain constants
+  std::vector<Atom> atoms;            // the atom space; all positive, no duplicates
+  std::vector<GroundAction> actions;  // the action space, no duplicates
   std::vector<GoalLiteral> goal;
   State initial;
 

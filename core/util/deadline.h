@@ -67,7 +67,8 @@ struct StopToken {
   }
   // OK while work may go on; else CANCELLED or DEADLINE_EXCEEDED "... while <what>".
   absl::Status Check(absl::string_view what) const {
-    if (cancelled && cancelled()) return absl::CancelledError(absl::StrCat("cancelled while ", what));
+    if (cancelled && cancelled())
+      return absl::CancelledError(absl::StrCat("cancelled while ", what));
     if (deadline.Expired()) {
       return absl::DeadlineExceededError(absl::StrCat("deadline passed while ", what));
     }

@@ -10,11 +10,11 @@
 #define SYM_CONCAT_(a, b) SYM_CONCAT_INNER_(a, b)
 
 // Returns from the enclosing function when `expr` (an absl::Status) is not OK.
-#define SYM_RETURN_IF_ERROR(expr)                  \
-  do {                                             \
+#define SYM_RETURN_IF_ERROR(expr)                               \
+  do {                                                          \
     if (absl::Status sym_status_ = (expr); !sym_status_.ok()) { \
-      return sym_status_;                          \
-    }                                              \
+      return sym_status_;                                       \
+    }                                                           \
   } while (false)
 
 // `lhs = value of expr` (an absl::StatusOr<T>), or returns its error.

@@ -18,7 +18,7 @@ namespace symbolizer {
 // sequence (overlong forms, surrogates and code points above U+10FFFF
 // included), or npos when `text` is UTF-8.
 inline size_t FirstInvalidUtf8(absl::string_view text) {
-  const auto *s = reinterpret_cast<const unsigned char *>(text.data());
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
   const size_t n = text.size();
   size_t i = 0;
   while (i < n) {
@@ -39,15 +39,12 @@ inline size_t FirstInvalidUtf8(absl::string_view text) {
     } else {
       return i;
     }
-    if (i + len > n)
-      return i;
+    if (i + len > n) return i;
     for (size_t k = 1; k < len; ++k) {
-      if ((s[i + k] & 0xC0) != 0x80)
-        return i;
+      if ((s[i + k] & 0xC0) != 0x80) return i;
       cp = (cp << 6) | (s[i + k] & 0x3F);
     }
-    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
-      return i;
+    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return i;
     i += len;
   }
   return absl::string_view::npos;
@@ -57,17 +54,14 @@ inline size_t FirstInvalidUtf8(absl::string_view text) {
 // 0xNN at offset O)".
 inline absl::Status CheckUtf8(absl::string_view text, absl::string_view what) {
   const size_t bad = FirstInvalidUtf8(text);
-  if (bad == absl::string_view::npos)
-    return absl::OkStatus();
+  if (bad == absl::string_view::npos) return absl::OkStatus();
   size_t line = 1;
-  for (size_t i = 0; i < bad; ++i)
-    line += text[i] == '\n';
+  for (size_t i = 0; i < bad; ++i) line += text[i] == '\n';
   return absl::InvalidArgumentError(absl::StrCat(
       what, " is not valid UTF-8 (line ", line, ", byte 0x",
-      absl::Hex(static_cast<unsigned char>(text[bad]), absl::kZeroPad2),
-      " at offset ", bad, ")"));
+      absl::Hex(static_cast<unsigned char>(text[bad]), absl::kZeroPad2), " at offset ", bad, ")"));
 }
 
-} // namespace symbolizer
+}  // namespace symbolizer
 
-#endif // SYMBOLIZER_CORE_UTIL_UTF8_H_
+#endif  // SYMBOLIZER_CORE_UTIL_UTF8_H_

@@ -80,7 +80,9 @@ void ToProto(const Atom& in, v1::Atom* out) {
   out->mutable_args()->Assign(in.args.begin(), in.args.end());
   out->set_negated(in.negated);
 }
-Atom FromProto(const v1::Atom& in) { return Atom{in.predicate(), Strings(in.args()), in.negated()}; }
+Atom FromProto(const v1::Atom& in) {
+  return Atom{in.predicate(), Strings(in.args()), in.negated()};
+}
 
 void ToProto(const GroundAction& in, v1::Action* out) {
   out->set_name(in.name);
@@ -111,7 +113,8 @@ void ToProto(const Vocabulary& in, v1::Vocabulary* out) {
 Vocabulary FromProto(const v1::Vocabulary& in) {
   Vocabulary out;
   out.domain_name = in.domain_name();
-  for (const v1::TypeDef& t : in.types()) out.types.push_back(TypeDef{t.name(), Strings(t.parents())});
+  for (const v1::TypeDef& t : in.types())
+    out.types.push_back(TypeDef{t.name(), Strings(t.parents())});
   for (const v1::PredicateDef& d : in.predicates()) {
     out.predicates.push_back(PredicateDef{d.name(), ParamsFromProto(d.params())});
   }
@@ -158,8 +161,8 @@ void AppendBits(absl::Span<const uint64_t> words, std::string* out) {
 absl::Status ReadBits(absl::string_view bytes, size_t num_words, absl::string_view what,
                       std::vector<uint64_t>* out) {
   if (bytes.size() != num_words * 8) {
-    return absl::InvalidArgumentError(absl::StrCat(what, " has ", bytes.size(),
-                                                   " bytes of bits, expected ", num_words * 8));
+    return absl::InvalidArgumentError(
+        absl::StrCat(what, " has ", bytes.size(), " bytes of bits, expected ", num_words * 8));
   }
   const size_t start = out->size();
   out->resize(start + num_words);
@@ -189,8 +192,7 @@ void ToProtoWithAtoms(const TaskInfo& info, StateView in, v1::State* out) {
   ToProtoList(info.AtomsOf(in), out->mutable_atoms());
 }
 
-absl::StatusOr<State> FromProto(const v1::State& in, size_t words_per_state,
-                                const TaskInfo* info) {
+absl::StatusOr<State> FromProto(const v1::State& in, size_t words_per_state, const TaskInfo* info) {
   if (in.bits().empty() && in.atoms_size() > 0) {
     if (info == nullptr) return absl::InvalidArgumentError("state given by atoms needs its task");
     SYM_ASSIGN_OR_RETURN(State state, info->StateFromAtoms(AtomsFromProto(in.atoms())));
@@ -222,9 +224,9 @@ Observation FromProto(const v1::Observation& in) {
   out.mime_type = in.mime_type();
   out.text = in.text();
   if (in.has_truth()) {
-    out.truth = GroundTruth{ObjectsFromProto(in.truth().objects()),
-                            AtomsFromProto(in.truth().atoms()), AtomsFromProto(in.truth().goal()),
-                            in.truth().goal_text()};
+    out.truth =
+        GroundTruth{ObjectsFromProto(in.truth().objects()), AtomsFromProto(in.truth().atoms()),
+                    AtomsFromProto(in.truth().goal()), in.truth().goal_text()};
   }
   return out;
 }
@@ -246,7 +248,8 @@ std::string TaskKeyOf(absl::string_view world, absl::string_view domain, absl::s
   EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
   for (absl::string_view field : {world, domain, problem, options}) {
     unsigned char length[8];
-    for (int b = 0; b < 8; ++b) length[b] = static_cast<unsigned char>(uint64_t{field.size()} >> (8 * b));
+    for (int b = 0; b < 8; ++b)
+      length[b] = static_cast<unsigned char>(uint64_t{field.size()} >> (8 * b));
     EVP_DigestUpdate(ctx, length, sizeof(length));
     EVP_DigestUpdate(ctx, field.data(), field.size());
   }
@@ -374,8 +377,8 @@ void ToProto(const Budget& in, v1::Budget* out) {
   out->set_max_generated(in.max_generated);
   out->set_max_successor_calls(in.max_successor_calls);
   out->set_max_memory_bytes(in.max_memory_bytes);
-  out->set_max_seconds(in.max_time == absl::InfiniteDuration() ? 0
-                                                               : absl::ToDoubleSeconds(in.max_time));
+  out->set_max_seconds(
+      in.max_time == absl::InfiniteDuration() ? 0 : absl::ToDoubleSeconds(in.max_time));
 }
 
 Budget FromProto(const v1::Budget& in) {
@@ -414,25 +417,38 @@ SearchStats FromProto(const v1::SearchStats& in) {
 
 v1::Outcome ToProto(SearchOutcome in) {
   switch (in) {
-    case SearchOutcome::kSolved: return v1::OUTCOME_SOLVED;
-    case SearchOutcome::kUnsolvable: return v1::OUTCOME_UNSOLVABLE;
-    case SearchOutcome::kBudgetExhausted: return v1::OUTCOME_BUDGET_EXHAUSTED;
-    case SearchOutcome::kTimeLimit: return v1::OUTCOME_TIME_LIMIT;
-    case SearchOutcome::kCancelled: return v1::OUTCOME_CANCELLED;
-    case SearchOutcome::kIncomplete: return v1::OUTCOME_INCOMPLETE;
+    case SearchOutcome::kSolved:
+      return v1::OUTCOME_SOLVED;
+    case SearchOutcome::kUnsolvable:
+      return v1::OUTCOME_UNSOLVABLE;
+    case SearchOutcome::kBudgetExhausted:
+      return v1::OUTCOME_BUDGET_EXHAUSTED;
+    case SearchOutcome::kTimeLimit:
+      return v1::OUTCOME_TIME_LIMIT;
+    case SearchOutcome::kCancelled:
+      return v1::OUTCOME_CANCELLED;
+    case SearchOutcome::kIncomplete:
+      return v1::OUTCOME_INCOMPLETE;
   }
   return v1::OUTCOME_UNSPECIFIED;
 }
 
 absl::StatusOr<SearchOutcome> FromProto(v1::Outcome in) {
   switch (in) {
-    case v1::OUTCOME_SOLVED: return SearchOutcome::kSolved;
-    case v1::OUTCOME_UNSOLVABLE: return SearchOutcome::kUnsolvable;
-    case v1::OUTCOME_BUDGET_EXHAUSTED: return SearchOutcome::kBudgetExhausted;
-    case v1::OUTCOME_TIME_LIMIT: return SearchOutcome::kTimeLimit;
-    case v1::OUTCOME_CANCELLED: return SearchOutcome::kCancelled;
-    case v1::OUTCOME_INCOMPLETE: return SearchOutcome::kIncomplete;
-    default: break;
+    case v1::OUTCOME_SOLVED:
+      return SearchOutcome::kSolved;
+    case v1::OUTCOME_UNSOLVABLE:
+      return SearchOutcome::kUnsolvable;
+    case v1::OUTCOME_BUDGET_EXHAUSTED:
+      return SearchOutcome::kBudgetExhausted;
+    case v1::OUTCOME_TIME_LIMIT:
+      return SearchOutcome::kTimeLimit;
+    case v1::OUTCOME_CANCELLED:
+      return SearchOutcome::kCancelled;
+    case v1::OUTCOME_INCOMPLETE:
+      return SearchOutcome::kIncomplete;
+    default:
+      break;
   }
   return absl::InvalidArgumentError(absl::StrCat("unknown outcome ", static_cast<int>(in)));
 }
@@ -519,8 +535,9 @@ absl::StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in) {
   const size_t spec_bytes =
       in.domain_pddl().size() + in.problem_pddl().size() + in.world_options_json().size();
   if (spec_bytes > kMaxSpecBytes) {
-    return absl::ResourceExhaustedError(absl::StrCat("the request's PDDL and options of ", spec_bytes,
-                                                     " bytes exceed the limit of ", kMaxSpecBytes));
+    return absl::ResourceExhaustedError(absl::StrCat("the request's PDDL and options of ",
+                                                     spec_bytes, " bytes exceed the limit of ",
+                                                     kMaxSpecBytes));
   }
   PlanRequest out;
   out.world = in.world().empty() ? "pddl" : in.world();

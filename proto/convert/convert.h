@@ -57,7 +57,8 @@ std::vector<Core> FromProtoList(const google::protobuf::RepeatedPtrField<Proto>&
 }
 std::vector<Object> ObjectsFromProto(const google::protobuf::RepeatedPtrField<v1::Object>& in);
 std::vector<Atom> AtomsFromProto(const google::protobuf::RepeatedPtrField<v1::Atom>& in);
-std::vector<GroundAction> ActionsFromProto(const google::protobuf::RepeatedPtrField<v1::Action>& in);
+std::vector<GroundAction> ActionsFromProto(
+    const google::protobuf::RepeatedPtrField<v1::Action>& in);
 
 // --- Packed bits: little-endian 64-bit words, concatenated. ---
 // Appends the words to `out`.

@@ -5,21 +5,21 @@
 namespace symbolizer::convert {
 namespace {
 
-void ToProto(const std::vector<std::vector<Atom>> &states,
-             google::protobuf::RepeatedPtrField<v1::StateAtoms> *out) {
-  for (const std::vector<Atom> &state : states) ToProtoList(state, out->Add()->mutable_atoms());
+void ToProto(const std::vector<std::vector<Atom>>& states,
+             google::protobuf::RepeatedPtrField<v1::StateAtoms>* out) {
+  for (const std::vector<Atom>& state : states) ToProtoList(state, out->Add()->mutable_atoms());
 }
 
 std::vector<std::vector<Atom>> FromProto(
-    const google::protobuf::RepeatedPtrField<v1::StateAtoms> &in) {
+    const google::protobuf::RepeatedPtrField<v1::StateAtoms>& in) {
   std::vector<std::vector<Atom>> out;
-  for (const v1::StateAtoms &state : in) out.push_back(AtomsFromProto(state.atoms()));
+  for (const v1::StateAtoms& state : in) out.push_back(AtomsFromProto(state.atoms()));
   return out;
 }
 
 }  // namespace
 
-absl::StatusOr<execution::MonitorOptions> FromProto(const v1::MonitorOptions &in) {
+absl::StatusOr<execution::MonitorOptions> FromProto(const v1::MonitorOptions& in) {
   execution::MonitorOptions out;
   switch (in.compare()) {
     case v1::ATOM_SCOPE_UNSPECIFIED:
@@ -60,7 +60,7 @@ absl::StatusOr<execution::MonitorOptions> FromProto(const v1::MonitorOptions &in
   return out;
 }
 
-void ToProto(const execution::MonitorOptions &in, v1::MonitorOptions *out) {
+void ToProto(const execution::MonitorOptions& in, v1::MonitorOptions* out) {
   out->set_compare(in.compare == execution::AtomScope::kAll ? v1::ATOM_SCOPE_ALL
                                                             : v1::ATOM_SCOPE_RELEVANT);
   out->mutable_max_replans()->set_value(in.max_replans);
@@ -70,7 +70,7 @@ void ToProto(const execution::MonitorOptions &in, v1::MonitorOptions *out) {
   out->mutable_look_margin()->set_value(in.look_margin);
 }
 
-absl::StatusOr<execution::StepReport> FromProto(const v1::StepReport &in) {
+absl::StatusOr<execution::StepReport> FromProto(const v1::StepReport& in) {
   execution::StepReport out;
   out.step = in.step();
   out.action_failed = in.action_failed();
@@ -99,7 +99,7 @@ v1::SessionStatus ToProto(execution::SessionStatus in) {
   return v1::SESSION_STATUS_UNSPECIFIED;
 }
 
-void ToProto(const execution::SessionUpdate &in, v1::ExecuteResponse *out) {
+void ToProto(const execution::SessionUpdate& in, v1::ExecuteResponse* out) {
   out->set_status(ToProto(in.status));
   out->set_reason(in.reason);
   out->set_step(static_cast<uint32_t>(in.step));
@@ -115,7 +115,7 @@ void ToProto(const execution::SessionUpdate &in, v1::ExecuteResponse *out) {
   }
   out->set_replanned(in.replanned);
   if (in.replan) {
-    v1::ReplanInfo *replan = out->mutable_replan();
+    v1::ReplanInfo* replan = out->mutable_replan();
     replan->set_outcome(ToProto(in.replan->outcome));
     ToProto(in.replan->stats, replan->mutable_stats());
     replan->set_recompiled(in.replan->recompiled);
@@ -126,7 +126,7 @@ void ToProto(const execution::SessionUpdate &in, v1::ExecuteResponse *out) {
   out->set_looks(in.looks);
 }
 
-execution::SessionUpdate FromProto(const v1::ExecuteResponse &in) {
+execution::SessionUpdate FromProto(const v1::ExecuteResponse& in) {
   execution::SessionUpdate out;
   switch (in.status()) {
     case v1::SESSION_STATUS_GOAL_REACHED:
@@ -153,7 +153,7 @@ execution::SessionUpdate FromProto(const v1::ExecuteResponse &in) {
   out.divergence.unexpected = AtomsFromProto(in.divergence().unexpected());
   out.replanned = in.replanned();
   if (in.has_replan()) {
-    execution::ReplanInfo &replan = out.replan.emplace();
+    execution::ReplanInfo& replan = out.replan.emplace();
     replan.outcome = FromProto(in.replan().outcome()).value_or(SearchOutcome::kUnsolvable);
     replan.stats = FromProto(in.replan().stats());
     replan.recompiled = in.replan().recompiled();
@@ -165,7 +165,7 @@ execution::SessionUpdate FromProto(const v1::ExecuteResponse &in) {
   return out;
 }
 
-absl::StatusOr<execution::ValidateQuery> FromProto(const v1::ValidateRequest &in) {
+absl::StatusOr<execution::ValidateQuery> FromProto(const v1::ValidateRequest& in) {
   execution::ValidateQuery out;
   out.world = in.world().empty() ? "pddl" : in.world();
   out.world_options_json = in.world_options_json();
@@ -186,7 +186,7 @@ absl::StatusOr<execution::ValidateQuery> FromProto(const v1::ValidateRequest &in
   return out;
 }
 
-void ToProto(const execution::Validation &in, v1::ValidateResponse *out) {
+void ToProto(const execution::Validation& in, v1::ValidateResponse* out) {
   out->set_reaches_goal(in.reaches_goal);
   out->set_steps_applied(static_cast<uint32_t>(in.steps_applied));
   out->set_step_failed(in.step_failed);

@@ -13,18 +13,18 @@
 namespace symbolizer::convert {
 
 // INVALID_ARGUMENT for a negative max_replans or an unknown scope.
-absl::StatusOr<execution::MonitorOptions> FromProto(const v1::MonitorOptions &in);
-void ToProto(const execution::MonitorOptions &in, v1::MonitorOptions *out);
+absl::StatusOr<execution::MonitorOptions> FromProto(const v1::MonitorOptions& in);
+void ToProto(const execution::MonitorOptions& in, v1::MonitorOptions* out);
 // INVALID_ARGUMENT for a report with nothing seen and no action_failed.
-absl::StatusOr<execution::StepReport> FromProto(const v1::StepReport &in);
-void ToProto(const execution::SessionUpdate &in, v1::ExecuteResponse *out);
+absl::StatusOr<execution::StepReport> FromProto(const v1::StepReport& in);
+void ToProto(const execution::SessionUpdate& in, v1::ExecuteResponse* out);
 // The update a response describes (the `initial` plan is left out).
-execution::SessionUpdate FromProto(const v1::ExecuteResponse &in);
+execution::SessionUpdate FromProto(const v1::ExecuteResponse& in);
 v1::SessionStatus ToProto(execution::SessionStatus in);
 
 // INVALID_ARGUMENT for a request without a start.
-absl::StatusOr<execution::ValidateQuery> FromProto(const v1::ValidateRequest &in);
-void ToProto(const execution::Validation &in, v1::ValidateResponse *out);
+absl::StatusOr<execution::ValidateQuery> FromProto(const v1::ValidateRequest& in);
+void ToProto(const execution::Validation& in, v1::ValidateResponse* out);
 
 }  // namespace symbolizer::convert
 

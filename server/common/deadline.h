@@ -30,9 +30,8 @@ inline CallContext CallContextOf(const grpc::ServerContextBase& context) {
 // The call's stop token: its deadline, and cancellation once the client cancels, the deadline
 // passes, or a shutdown drains the calls its grace period did not let finish (shutdown.h).
 inline StopToken StopTokenFromContext(const grpc::ServerContextBase& context) {
-  return StopToken{DeadlineFromContext(context), [&context] {
-                     return context.IsCancelled() || LiveCalls::Draining(context);
-                   }};
+  return StopToken{DeadlineFromContext(context),
+                   [&context] { return context.IsCancelled() || LiveCalls::Draining(context); }};
 }
 
 }  // namespace symbolizer::server

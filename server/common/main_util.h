@@ -11,7 +11,8 @@
 namespace symbolizer::server {
 
 // ServerOptions from --listen (default `default_listen`), --max_message_bytes,
-// --shutdown_grace_seconds, --max_connection_age_seconds, --keepalive_seconds, --tls_cert/--tls_key/--tls_client_ca, --auth_token_file,
+// --shutdown_grace_seconds, --max_connection_age_seconds, --keepalive_seconds,
+// --tls_cert/--tls_key/--tls_client_ca, --auth_token_file,
 // --metrics_listen and --log_rpcs.
 ServerOptions ServerOptionsFromFlags(const std::string& default_listen);
 

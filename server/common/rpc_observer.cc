@@ -44,9 +44,8 @@ std::string MetricMethod(absl::string_view full_method) {
 // gRPC answers a request it cannot parse with an empty message: INTERNAL from synchronous
 // handlers, UNIMPLEMENTED from callback ones. Our handlers always say why they fail.
 bool IsUnparsedRequest(const grpc::Status& status) {
-  return status.error_message().empty() &&
-         (status.error_code() == grpc::StatusCode::INTERNAL ||
-          status.error_code() == grpc::StatusCode::UNIMPLEMENTED);
+  return status.error_message().empty() && (status.error_code() == grpc::StatusCode::INTERNAL ||
+                                            status.error_code() == grpc::StatusCode::UNIMPLEMENTED);
 }
 
 class RpcObserver final : public grpc::experimental::Interceptor {
@@ -101,10 +100,10 @@ class RpcObserver final : public grpc::experimental::Interceptor {
       if (info_->server_context()->IsCancelled()) {
         // Cancelled first (by the client, its deadline or a shutdown): the client got
         // DEADLINE_EXCEEDED or CANCELLED, never the handler's status.
-        status = grpc::Status(CancelledCode(),
-                              absl::StrCat("cancelled before the handler answered ",
-                                           absl::StatusCodeToString(static_cast<absl::StatusCode>(
-                                               status.error_code()))));
+        status = grpc::Status(
+            CancelledCode(), absl::StrCat("cancelled before the handler answered ",
+                                          absl::StatusCodeToString(
+                                              static_cast<absl::StatusCode>(status.error_code()))));
       }
       Finish(status.error_code(), status.error_message());
     }
@@ -233,7 +232,8 @@ bool LiveCalls::Draining(const grpc::ServerContextBase& call) {
 
 std::pair<std::string, std::string> MethodLabels(absl::string_view full_method) {
   const auto [service, method] = SplitMethod(full_method);
-  const bool health = service == "grpc.health.v1.Health" && (method == "Check" || method == "Watch");
+  const bool health =
+      service == "grpc.health.v1.Health" && (method == "Check" || method == "Watch");
   const google::protobuf::ServiceDescriptor* descriptor =
       health ? nullptr
              : google::protobuf::DescriptorPool::generated_pool()->FindServiceByName(

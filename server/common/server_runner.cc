@@ -95,7 +95,8 @@ absl::Status ServerRunner::Start() {
 
 std::string ServerRunner::address() const {
   absl::string_view host = options_.listen;
-  if (size_t colon = host.rfind(':'); colon != absl::string_view::npos) host = host.substr(0, colon);
+  if (size_t colon = host.rfind(':'); colon != absl::string_view::npos)
+    host = host.substr(0, colon);
   if (host.empty() || host == "0.0.0.0" || host == "[::]" || host == "::" || host == "localhost") {
     host = "127.0.0.1";
   }

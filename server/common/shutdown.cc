@@ -12,22 +12,18 @@ absl::Duration CancelCallsAfter(absl::Duration grace) {
   return grace - std::min(grace / 5, absl::Milliseconds(500));
 }
 
-void ShutdownWithinGrace(grpc::Server &server, LiveCalls *live,
-                         absl::Duration grace) {
-  const auto deadline =
-      std::chrono::system_clock::now() + absl::ToChronoNanoseconds(grace);
+void ShutdownWithinGrace(grpc::Server& server, LiveCalls* live, absl::Duration grace) {
+  const auto deadline = std::chrono::system_clock::now() + absl::ToChronoNanoseconds(grace);
   absl::Notification done;
   std::thread canceller([&] {
     const absl::Duration drain = CancelCallsAfter(grace);
-    if (live == nullptr || done.WaitForNotificationWithTimeout(drain))
-      return;
+    if (live == nullptr || done.WaitForNotificationWithTimeout(drain)) return;
     live->Drain();
-    if (!done.WaitForNotificationWithTimeout((grace - drain) / 2))
-      live->CancelAll();
+    if (!done.WaitForNotificationWithTimeout((grace - drain) / 2)) live->CancelAll();
   });
   server.Shutdown(deadline);
   done.Notify();
   canceller.join();
 }
 
-} // namespace symbolizer::server
+}  // namespace symbolizer::server

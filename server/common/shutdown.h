@@ -22,9 +22,8 @@ absl::Duration CancelCallsAfter(absl::Duration grace);
 // be null) after CancelCallsAfter(grace) and cancelling those left half-way to
 // the end. Returns when the server has stopped accepting calls and the grace
 // has passed or every call has ended.
-void ShutdownWithinGrace(grpc::Server &server, LiveCalls *live,
-                         absl::Duration grace);
+void ShutdownWithinGrace(grpc::Server& server, LiveCalls* live, absl::Duration grace);
 
-} // namespace symbolizer::server
+}  // namespace symbolizer::server
 
-#endif // SYMBOLIZER_SERVER_COMMON_SHUTDOWN_H_
+#endif  // SYMBOLIZER_SERVER_COMMON_SHUTDOWN_H_

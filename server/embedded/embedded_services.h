@@ -26,12 +26,12 @@
 namespace symbolizer::server {
 
 struct EmbeddedOptions {
-  GrounderConfig grounder;           // default: oracle
+  GrounderConfig grounder;  // default: oracle
   PlannerServiceOptions planner;
   ExecutionServiceOptions execution;
-  size_t expand_batch = 64;          // states a search step expands (per Expand RPC when remote)
-  size_t expand_in_flight = 4;       // sub-batches of one Expand step in flight at once
-  std::string host = "127.0.0.1";    // every server listens on host:0
+  size_t expand_batch = 64;        // states a search step expands (per Expand RPC when remote)
+  size_t expand_in_flight = 4;     // sub-batches of one Expand step in flight at once
+  std::string host = "127.0.0.1";  // every server listens on host:0
   // Running services to use over gRPC instead of local ones (the planner always runs here).
   std::vector<std::string> sim_addresses;
   std::string grounder_address;

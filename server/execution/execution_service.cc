@@ -33,7 +33,7 @@ using Clock = std::chrono::steady_clock;
 class ExecuteReactor final
     : public grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse> {
  public:
-  ExecuteReactor(ExecutionServiceImpl &service, CallContext call)
+  ExecuteReactor(ExecutionServiceImpl& service, CallContext call)
       : service_(service), call_(std::move(call)) {}
 
   // Accepted: counts as a session and waits for the first request.
@@ -42,7 +42,7 @@ class ExecuteReactor final
     service_.metrics_.active.Increment();
     ReadNext();
   }
-  void Reject(const grpc::Status &status) { End(status); }
+  void Reject(const grpc::Status& status) { End(status); }
 
   void OnReadDone(bool ok) override {
     {
@@ -99,7 +99,7 @@ class ExecuteReactor final
   }
 
   // Finishes once.
-  void End(const grpc::Status &status) {
+  void End(const grpc::Status& status) {
     {
       absl::MutexLock lock(&mu_);
       if (finished_) return;
@@ -109,7 +109,7 @@ class ExecuteReactor final
   }
 
   // Sends `response`; the last one also finishes the stream with OK.
-  void Send(const execution::SessionUpdate &update, v1::ExecuteResponse response) {
+  void Send(const execution::SessionUpdate& update, v1::ExecuteResponse response) {
     Count(update);
     response_ = std::move(response);
     if (update.status == execution::SessionStatus::kRunning) {
@@ -126,7 +126,7 @@ class ExecuteReactor final
     StartWriteAndFinish(&response_, grpc::WriteOptions(), grpc::Status::OK);
   }
 
-  void Count(const execution::SessionUpdate &update) {
+  void Count(const execution::SessionUpdate& update) {
     ExecutionMetrics& metrics = service_.metrics_;
     if (!update.divergence.empty()) metrics.divergences.Increment();
     if (update.replanned) metrics.replans.Increment();
@@ -144,7 +144,7 @@ class ExecuteReactor final
   }
 
   // One request, on a worker.
-  void Handle(const v1::ExecuteRequest &request) {
+  void Handle(const v1::ExecuteRequest& request) {
     absl::StatusOr<std::pair<execution::SessionUpdate, v1::ExecuteResponse>> answer =
         Answer(request);
     if (!answer.ok()) {
@@ -159,7 +159,7 @@ class ExecuteReactor final
   }
 
   absl::StatusOr<std::pair<execution::SessionUpdate, v1::ExecuteResponse>> Answer(
-      const v1::ExecuteRequest &request) {
+      const v1::ExecuteRequest& request) {
     v1::ExecuteResponse response;
     switch (request.kind_case()) {
       case v1::ExecuteRequest::kStart: {
@@ -208,7 +208,7 @@ class ExecuteReactor final
     }
   }
 
-  ExecutionServiceImpl &service_;
+  ExecutionServiceImpl& service_;
   const CallContext call_;  // the stream's deadline and request id
   CancellationFlag cancel_;
   bool counted_ = false;
@@ -242,10 +242,9 @@ ExecutionServiceImpl::~ExecutionServiceImpl() {
   reaper_.join();
 }
 
-grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse> *ExecutionServiceImpl::Execute(
-    grpc::CallbackServerContext *context) {
-  auto reactor =
-      std::make_shared<ExecuteReactor>(*this, CallContextOf(*context));
+grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse>* ExecutionServiceImpl::Execute(
+    grpc::CallbackServerContext* context) {
+  auto reactor = std::make_shared<ExecuteReactor>(*this, CallContextOf(*context));
   bool admitted = false;
   {
     absl::MutexLock lock(&mu_);
@@ -270,7 +269,7 @@ int ExecutionServiceImpl::active_sessions() {
   return active_;
 }
 
-void ExecutionServiceImpl::Release(ExecuteReactor *reactor, bool counted) {
+void ExecutionServiceImpl::Release(ExecuteReactor* reactor, bool counted) {
   std::shared_ptr<ExecuteReactor> owned;
   {
     absl::MutexLock lock(&mu_);
@@ -295,10 +294,10 @@ void ExecutionServiceImpl::ReapIdle() {
     if (stopping_) break;
     std::vector<std::shared_ptr<ExecuteReactor>> calls;
     calls.reserve(calls_.size());
-    for (auto &[raw, call] : calls_) calls.push_back(call);
+    for (auto& [raw, call] : calls_) calls.push_back(call);
     mu_.Unlock();
     const auto now = Clock::now();
-    for (const auto &call : calls) call->ReapIfIdle(now, options_.idle_timeout);
+    for (const auto& call : calls) call->ReapIfIdle(now, options_.idle_timeout);
     calls.clear();  // a released call may be destroyed here, without the lock
     mu_.Lock();
   }

@@ -46,25 +46,24 @@ class ExecutionServiceImpl final : public v1::ExecutionService::CallbackService 
   // Destroy only after the server has shut down (every call finished).
   ~ExecutionServiceImpl() override;
 
-  grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse> *Execute(
-      grpc::CallbackServerContext *context) override;
+  grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse>* Execute(
+      grpc::CallbackServerContext* context) override;
 
   // Sessions open now.
   int active_sessions();
 
  private:
   friend class ExecuteReactor;
-  void Release(ExecuteReactor *reactor, bool counted);
+  void Release(ExecuteReactor* reactor, bool counted);
   void ReapIdle();
 
-  SimulatorPort &simulator_;
-  Grounder &grounder_;
+  SimulatorPort& simulator_;
+  Grounder& grounder_;
   ExecutionMetrics metrics_;
   PlannerMetrics plan_metrics_;
   const ExecutionServiceOptions options_;
   absl::Mutex mu_;
-  absl::flat_hash_map<ExecuteReactor *, std::shared_ptr<ExecuteReactor>> calls_
-      ABSL_GUARDED_BY(mu_);
+  absl::flat_hash_map<ExecuteReactor*, std::shared_ptr<ExecuteReactor>> calls_ ABSL_GUARDED_BY(mu_);
   int active_ ABSL_GUARDED_BY(mu_) = 0;
   bool stopping_ ABSL_GUARDED_BY(mu_) = false;
   WorkerPool pool_;

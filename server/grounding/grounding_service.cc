@@ -106,13 +106,13 @@ grpc::Status GroundingServiceImpl::GroundGoal(grpc::ServerContext* context,
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
   absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
   if (!objects.ok()) return ToGrpcStatus(objects.status());
-  return Answer(metrics_,
-                grounder_.GroundGoal(*vocabulary, *objects, request->goal_text(),
-                                     convert::FromProto(request->observation()),
-                                     CallContextOf(*context)),
-                response, [response](const GroundedGoal& goal) {
-                  convert::ToProtoList(goal.literals, response->mutable_literals());
-                });
+  return Answer(
+      metrics_,
+      grounder_.GroundGoal(*vocabulary, *objects, request->goal_text(),
+                           convert::FromProto(request->observation()), CallContextOf(*context)),
+      response, [response](const GroundedGoal& goal) {
+        convert::ToProtoList(goal.literals, response->mutable_literals());
+      });
 }
 
 grpc::Status GroundingServiceImpl::PredictSuccessor(grpc::ServerContext* context,
@@ -125,14 +125,14 @@ grpc::Status GroundingServiceImpl::PredictSuccessor(grpc::ServerContext* context
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
   absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
   if (!objects.ok()) return ToGrpcStatus(objects.status());
-  return Answer(metrics_,
-                grounder_.PredictSuccessor(
-                    *vocabulary, *objects, convert::AtomsFromProto(request->atoms()),
-                    convert::FromProto(request->action()), CallContextOf(*context)),
-                response, [response](const GroundedState& state) {
-                  convert::ToProtoList(state.objects, response->mutable_objects());
-                  convert::ToProtoList(state.atoms, response->mutable_atoms());
-                });
+  return Answer(
+      metrics_,
+      grounder_.PredictSuccessor(*vocabulary, *objects, convert::AtomsFromProto(request->atoms()),
+                                 convert::FromProto(request->action()), CallContextOf(*context)),
+      response, [response](const GroundedState& state) {
+        convert::ToProtoList(state.objects, response->mutable_objects());
+        convert::ToProtoList(state.atoms, response->mutable_atoms());
+      });
 }
 
 grpc::Status GroundingServiceImpl::Describe(grpc::ServerContext* context,

@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   if (absl::GetFlag(FLAGS_sim_in_process)) {
     sim::RegisterBuiltinWorlds(registry);
     simulator = std::make_unique<sim::Simulator>(registry, /*cache_capacity=*/64, TaskLimits{},
-                                               absl::Seconds(60), remote.batch_size);
+                                                 absl::Seconds(60), remote.batch_size);
   } else {
     remote.observer = &replica_metrics.emplace(runner.metrics());
     absl::StatusOr<std::unique_ptr<client::RemoteSimulator>> remote_simulator =
@@ -135,8 +135,7 @@ int main(int argc, char** argv) {
   server::PlannerServiceOptions options;
   options.max_concurrent_plans = absl::GetFlag(FLAGS_max_concurrent_plans);
   options.max_queued_plans = absl::GetFlag(FLAGS_max_queued_plans);
-  options.await_upstreams = [&upstreams](const Deadline& deadline,
-                                         const CancellationFlag* cancel) {
+  options.await_upstreams = [&upstreams](const Deadline& deadline, const CancellationFlag* cancel) {
     return upstreams.AwaitReady(deadline, cancel);
   };
   server::PlannerServiceImpl service(*simulator, grounder, runner.metrics(), options);

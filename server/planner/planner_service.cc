@@ -139,10 +139,17 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanStreamRe
       }
     }
     switch (action) {
-      case kWrite: StartWrite(&buffer_); break;
-      case kWriteAndFinish: StartWriteAndFinish(&buffer_, grpc::WriteOptions(), grpc::Status::OK); break;
-      case kFinish: Finish(status); break;
-      case kNothing: break;
+      case kWrite:
+        StartWrite(&buffer_);
+        break;
+      case kWriteAndFinish:
+        StartWriteAndFinish(&buffer_, grpc::WriteOptions(), grpc::Status::OK);
+        break;
+      case kFinish:
+        Finish(status);
+        break;
+      case kNothing:
+        break;
     }
   }
 
@@ -238,17 +245,17 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Validate(grpc::CallbackServerConte
                                                        const v1::ValidateRequest* request,
                                                        v1::ValidateResponse* response) {
   PlanReactor* reactor = Track(std::make_unique<PlanReactor>(*this));
-  const bool queued = pool_.TrySubmit([this, reactor, request, response,
-                                       call = CallContextOf(*context)] {
-    absl::Status status = [&]() -> absl::Status {
-      SYM_ASSIGN_OR_RETURN(execution::ValidateQuery query, convert::FromProto(*request));
-      SYM_ASSIGN_OR_RETURN(execution::Validation validation,
-                           execution::Validate(simulator_, query, call));
-      convert::ToProto(validation, response);
-      return absl::OkStatus();
-    }();
-    reactor->Finish(ToGrpcStatus(AsArgumentError(status)));
-  });
+  const bool queued =
+      pool_.TrySubmit([this, reactor, request, response, call = CallContextOf(*context)] {
+        absl::Status status = [&]() -> absl::Status {
+          SYM_ASSIGN_OR_RETURN(execution::ValidateQuery query, convert::FromProto(*request));
+          SYM_ASSIGN_OR_RETURN(execution::Validation validation,
+                               execution::Validate(simulator_, query, call));
+          convert::ToProto(validation, response);
+          return absl::OkStatus();
+        }();
+        reactor->Finish(ToGrpcStatus(AsArgumentError(status)));
+      });
   if (!queued) reactor->Finish(ToGrpcStatus(Overloaded()));
   return reactor;
 }

@@ -23,13 +23,12 @@ std::string CheckHealth(const std::shared_ptr<grpc::Channel>& channel, absl::Dur
   grpc::health::v1::HealthCheckResponse response;
   const grpc::Status status = stub->Check(&context, request, &response);
   if (!status.ok()) {
-    return absl::StrCat("health check failed (", status.error_code(), "): ",
-                        status.error_message());
+    return absl::StrCat("health check failed (", status.error_code(),
+                        "): ", status.error_message());
   }
   if (response.status() != grpc::health::v1::HealthCheckResponse::SERVING) {
-    return absl::StrCat("reports ",
-                        grpc::health::v1::HealthCheckResponse::ServingStatus_Name(
-                            response.status()));
+    return absl::StrCat(
+        "reports ", grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status()));
   }
   return "";
 }
@@ -77,8 +76,8 @@ std::string UpstreamHealth::ProblemsLocked() const {
   std::string text;
   for (size_t i = 0; i < upstreams_.size(); ++i) {
     if (problems_[i].empty()) continue;
-    absl::StrAppend(&text, text.empty() ? "" : "; ", upstreams_[i].role, " ",
-                    upstreams_[i].address, ": ", problems_[i]);
+    absl::StrAppend(&text, text.empty() ? "" : "; ", upstreams_[i].role, " ", upstreams_[i].address,
+                    ": ", problems_[i]);
   }
   return text;
 }

@@ -30,8 +30,8 @@ absl::Status CheckPadding(absl::Span<const uint64_t> bits, size_t num_atoms,
   if (num_atoms % 64 == 0 || bits.empty()) return absl::OkStatus();
   const uint64_t padding = ~uint64_t{0} << (num_atoms % 64);
   if ((bits.back() & padding) != 0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        what, " sets bits beyond the task's ", num_atoms, " atoms (the last word's padding)"));
+    return absl::InvalidArgumentError(absl::StrCat(what, " sets bits beyond the task's ", num_atoms,
+                                                   " atoms (the last word's padding)"));
   }
   return absl::OkStatus();
 }
@@ -52,8 +52,8 @@ absl::Status DoStep(const sim::WorldTask& task, const v1::StepRequest& request,
     case v1::StepRequest::kActionId:
       action = request.action_id();
       if (action >= info.actions.size()) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "action id ", action, " is outside the ", info.actions.size(), "-action space"));
+        return absl::InvalidArgumentError(absl::StrCat("action id ", action, " is outside the ",
+                                                       info.actions.size(), "-action space"));
       }
       break;
     case v1::StepRequest::kAction: {
@@ -96,7 +96,8 @@ absl::Status DoExpand(SimulatorMetrics& metrics, const sim::WorldTask& task,
                                                    " snapshots for ", n, " states"));
   }
   std::vector<uint64_t> bits;
-  SYM_RETURN_IF_ERROR(convert::ReadBits(request.bits(), size_t{n} * words, "expand request", &bits));
+  SYM_RETURN_IF_ERROR(
+      convert::ReadBits(request.bits(), size_t{n} * words, "expand request", &bits));
   std::vector<StateView> views;
   views.reserve(n);
   for (uint32_t i = 0; i < n; ++i) {
@@ -211,8 +212,8 @@ grpc::Status SimulatorServiceImpl::Expand(grpc::ServerContext* context,
 
 absl::Status SimulatorServiceImpl::CheckSpec(const v1::TaskSpec& spec) const {
   if (spec.world().empty()) return absl::InvalidArgumentError("task spec has no world");
-  const size_t bytes = spec.domain_pddl().size() + spec.problem_pddl().size() +
-                       spec.options_json().size();
+  const size_t bytes =
+      spec.domain_pddl().size() + spec.problem_pddl().size() + spec.options_json().size();
   if (bytes > limits_.max_spec_bytes) {
     return OverLimit(absl::StrCat("a task spec of ", bytes, " bytes"), limits_.max_spec_bytes,
                      "max_spec_bytes");

@@ -61,15 +61,15 @@ class SimulatorServiceImpl final : public v1::SimulatorService::Service {
   // FAILED_PRECONDITION for a key this replica does not know and no spec, INVALID_ARGUMENT for a
   // key that does not match the spec or a request that names no task.
   absl::StatusOr<std::shared_ptr<const sim::WorldTask>> TaskFor(const v1::TaskSpec& spec,
-                                                               const std::string& task_key,
-                                                               const StopToken& stop = {});
+                                                                const std::string& task_key,
+                                                                const StopToken& stop = {});
 
  private:
   // INVALID_ARGUMENT without a world, RESOURCE_EXHAUSTED beyond max_spec_bytes.
   absl::Status CheckSpec(const v1::TaskSpec& spec) const;
   // The compiled task of `spec` (checked, compiled under `stop`).
   absl::StatusOr<std::shared_ptr<const sim::WorldTask>> TaskOf(const v1::TaskSpec& spec,
-                                                              const StopToken& stop);
+                                                               const StopToken& stop);
 
   std::shared_ptr<const sim::WorldTask> FindKey(const std::string& key);
   void RememberKey(const std::string& key, std::shared_ptr<const sim::WorldTask> task);

@@ -204,7 +204,8 @@ class BlocksTask final : public PhysicsTask {
       }
       if (above[found] >= 0) {
         return absl::InvalidArgumentError(absl::StrCat("blocks ", blocks_[above[found]], " and ",
-                                                       blocks_[i], " both rest on ", blocks_[found]));
+                                                       blocks_[i], " both rest on ",
+                                                       blocks_[found]));
       }
       support[i] = found;
       above[found] = i;
@@ -321,9 +322,9 @@ class BlocksTask final : public PhysicsTask {
       } else if (a.name == "unstack") {
         call.skill = Skill::kUnstack;
       } else {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "bullet-blocks has no skill for action '", a.name,
-            "' (known: pick-up, put-down, stack, unstack)"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("bullet-blocks has no skill for action '", a.name,
+                         "' (known: pick-up, put-down, stack, unstack)"));
       }
       const size_t want = (call.skill == Skill::kStack || call.skill == Skill::kUnstack) ? 2 : 1;
       std::vector<int> args;
@@ -410,7 +411,9 @@ class BlocksTask final : public PhysicsTask {
     return out.Quantised();
   }
 
-  float SlotX(int slot) const { return (slot - (static_cast<int>(blocks_.size()) - 1) * 0.5f) * kSpacing; }
+  float SlotX(int slot) const {
+    return (slot - (static_cast<int>(blocks_.size()) - 1) * 0.5f) * kSpacing;
+  }
 
   // `y` and every block under it, top down (from the PDDL state, which the layout matches).
   std::vector<int> Chain(int y, absl::Span<const uint64_t> bits) const {
@@ -480,7 +483,8 @@ class BlocksTask final : public PhysicsTask {
     const float yaw = p.Yaw(), c = std::cos(yaw), s = std::sin(yaw);
     std::vector<Point2> face;
     for (auto [u, v] : {std::pair{-1, -1}, std::pair{1, -1}, std::pair{1, 1}, std::pair{-1, 1}}) {
-      face.push_back({p.position[0] + kHalf * (c * u - s * v), p.position[1] + kHalf * (s * u + c * v)});
+      face.push_back(
+          {p.position[0] + kHalf * (c * u - s * v), p.position[1] + kHalf * (s * u + c * v)});
     }
     return face;
   }

@@ -11,7 +11,7 @@
 namespace symbolizer::sim::bullet {
 namespace {
 
-constexpr const char* kColourNames[] = {"red",   "blue",  "green", "yellow", "orange",
+constexpr const char* kColourNames[] = {"red",    "blue", "green", "yellow", "orange",
                                         "purple", "cyan", "pink",  "brown",  "gray"};
 
 std::string BlockName(int i) {
@@ -115,8 +115,8 @@ std::string BlocksProblem(int num_blocks, int num_towers) {
   if (goal.empty()) goal.push_back(absl::StrCat("(holding ", names[0], ")"));
   return absl::StrCat("(define (problem blocks-", num_blocks, "-", num_towers, ")\n",
                       "  (:domain blocks)\n  (:objects ", absl::StrJoin(names, " "), " - block)\n",
-                      "  (:init ", absl::StrJoin(init, " "), ")\n",
-                      "  (:goal (and ", absl::StrJoin(goal, " "), ")))\n");
+                      "  (:init ", absl::StrJoin(init, " "), ")\n", "  (:goal (and ",
+                      absl::StrJoin(goal, " "), ")))\n");
 }
 
 std::string HanoiProblem(int num_disks, int num_pegs) {
@@ -132,7 +132,8 @@ std::string HanoiProblem(int num_disks, int num_pegs) {
     for (const std::string& d : disks) init.push_back(absl::StrCat("(smaller ", p, " ", d, ")"));
   }
   for (int a = 0; a < num_disks; ++a) {
-    for (int b = 0; b < a; ++b) init.push_back(absl::StrCat("(smaller ", disks[a], " ", disks[b], ")"));
+    for (int b = 0; b < a; ++b)
+      init.push_back(absl::StrCat("(smaller ", disks[a], " ", disks[b], ")"));
   }
   // All disks on the first peg, largest at the bottom.
   init.push_back(absl::StrCat("(on ", disks.back(), " ", pegs[0], ")"));
@@ -144,9 +145,9 @@ std::string HanoiProblem(int num_disks, int num_pegs) {
   init.push_back(absl::StrCat("(clear ", disks[0], ")"));
   for (int p = 1; p < num_pegs; ++p) init.push_back(absl::StrCat("(clear ", pegs[p], ")"));
   return absl::StrCat("(define (problem hanoi-", num_disks, ")\n  (:domain hanoi)\n",
-                      "  (:objects ", absl::StrJoin(objects, " "), ")\n",
-                      "  (:init ", absl::StrJoin(init, " "), ")\n",
-                      "  (:goal (and ", absl::StrJoin(goal, " "), ")))\n");
+                      "  (:objects ", absl::StrJoin(objects, " "), ")\n", "  (:init ",
+                      absl::StrJoin(init, " "), ")\n", "  (:goal (and ", absl::StrJoin(goal, " "),
+                      ")))\n");
 }
 
 std::vector<TaskSpec> BulletBlocksExamples() {
@@ -174,8 +175,7 @@ void RegisterBulletWorlds(WorldRegistry& registry) {
       "bullet-blocks",
       "3D blocksworld with Bullet rigid-body physics (settled placements, unstable stacks "
       "rejected), software-rendered",
-      [] { return std::make_unique<bullet::BulletWorld>(false); },
-      bullet::BulletBlocksExamples});
+      [] { return std::make_unique<bullet::BulletWorld>(false); }, bullet::BulletBlocksExamples});
   registry.Register(WorldEntry{
       "bullet-hanoi",
       "3D towers of Hanoi with Bullet physics (tilt-locked disks on pegs), software-rendered",

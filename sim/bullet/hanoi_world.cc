@@ -120,7 +120,8 @@ class HanoiTask final : public PhysicsTask {
           if (e == d || peg_of[e] != peg_of[d]) continue;
           if (std::fabs(bottom - (layout.poses[e].position[2] + kHalfThick)) > kEps) continue;
           if (support >= 0) {
-            return absl::InvalidArgumentError(absl::StrCat("disk ", disks_[d], " rests on two disks"));
+            return absl::InvalidArgumentError(
+                absl::StrCat("disk ", disks_[d], " rests on two disks"));
           }
           support = disk_object_[e];
         }
@@ -129,8 +130,7 @@ class HanoiTask final : public PhysicsTask {
         return absl::InvalidArgumentError(absl::StrCat("disk ", disks_[d], " is floating"));
       }
       if (covered[support]) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("two disks rest on ", objects_[support]));
+        return absl::InvalidArgumentError(absl::StrCat("two disks rest on ", objects_[support]));
       }
       covered[support] = true;
       int atom = rules_.on(d, support);
@@ -144,8 +144,8 @@ class HanoiTask final : public PhysicsTask {
     for (size_t o = 0; o < objects_.size(); ++o) {
       if (covered[o]) continue;
       if (rules_.clear(o) < 0 && rules_.has_clear()) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "the geometry shows (clear ", objects_[o], "), which is outside the atom space"));
+        return absl::InvalidArgumentError(absl::StrCat("the geometry shows (clear ", objects_[o],
+                                                       "), which is outside the atom space"));
       }
       SetBit(bits, rules_.clear(o));
     }
@@ -210,7 +210,8 @@ class HanoiTask final : public PhysicsTask {
     peg_object_ = rules_.peg_objects();
     const int no = objects_.size(), nd = disk_object_.size();
     if (disk_object_.size() > kMaxDisks) {
-      return absl::InvalidArgumentError(absl::StrCat("bullet-hanoi: at most ", kMaxDisks, " disks"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("bullet-hanoi: at most ", kMaxDisks, " disks"));
     }
     auto index = [&](const std::string& name) {
       return static_cast<int>(std::find(objects_.begin(), objects_.end(), name) - objects_.begin());
@@ -236,17 +237,18 @@ class HanoiTask final : public PhysicsTask {
       colours_.push_back(ObjectColour(disks_[d], rank_[d]));
     }
     peg_mesh_ = render3d::MakeCylinder(0.006f, peg_half_height_, 12);
-    base_mesh_ = render3d::MakeBox({PegX(pegs_.size() - 1) + peg_spacing_ * 0.5f, max_radius + 0.03f, 0.01f});
+    base_mesh_ = render3d::MakeBox(
+        {PegX(pegs_.size() - 1) + peg_spacing_ * 0.5f, max_radius + 0.03f, 0.01f});
     for (const GroundAction& a : info.actions) {
       if (a.name != "move" || a.args.size() != 3) {
-        return absl::InvalidArgumentError(absl::StrCat("bullet-hanoi has no skill for action ",
-                                                       a.ToString(), " (known: move disc from to)"));
+        return absl::InvalidArgumentError(absl::StrCat(
+            "bullet-hanoi has no skill for action ", a.ToString(), " (known: move disc from to)"));
       }
       Move m;
       int d = index(a.args[0]), from = index(a.args[1]), to = index(a.args[2]);
       if (d >= no || disk_of_object_[d] < 0 || from >= no || to >= no) {
-        return absl::InvalidArgumentError(absl::StrCat("bullet-hanoi: action ", a.ToString(),
-                                                       " does not move a disk"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("bullet-hanoi: action ", a.ToString(), " does not move a disk"));
       }
       m.disk = disk_of_object_[d];
       m.from_disk = disk_of_object_[from];

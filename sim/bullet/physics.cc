@@ -32,12 +32,14 @@ int32_t GetI32(const char* p) {
 
 BodyPose BodyPose::Quantised() const {
   BodyPose q;
-  for (int i = 0; i < 3; ++i) q.position[i] = Quantise(position[i], kPositionQuantum) * kPositionQuantum;
+  for (int i = 0; i < 3; ++i)
+    q.position[i] = Quantise(position[i], kPositionQuantum) * kPositionQuantum;
   double n = 0;
   for (float c : rotation) n += static_cast<double>(c) * c;
   n = n > 0 ? std::sqrt(n) : 1.0;
   std::array<int32_t, 4> r;
-  for (int i = 0; i < 4; ++i) r[i] = Quantise(static_cast<float>(rotation[i] / n), kRotationQuantum);
+  for (int i = 0; i < 4; ++i)
+    r[i] = Quantise(static_cast<float>(rotation[i] / n), kRotationQuantum);
   // A canonical sign (w >= 0) so q and -q store alike.
   if (r[3] < 0 || (r[3] == 0 && (r[2] < 0 || (r[2] == 0 && r[1] < 0)))) {
     for (auto& c : r) c = -c;
@@ -51,15 +53,16 @@ float BodyPose::TiltDegrees() const {
   double n2 = static_cast<double>(q[0]) * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
   if (n2 <= 0) return 0;
   // z component of the rotated z axis: 1 - 2 (x^2 + y^2) for a unit quaternion.
-  double cz = 1.0 - 2.0 * (static_cast<double>(q[0]) * q[0] + static_cast<double>(q[1]) * q[1]) / n2;
+  double cz =
+      1.0 - 2.0 * (static_cast<double>(q[0]) * q[0] + static_cast<double>(q[1]) * q[1]) / n2;
   cz = std::clamp(cz, -1.0, 1.0);
   return static_cast<float>(std::acos(cz) * 180.0 / M_PI);
 }
 
 float BodyPose::Yaw() const {
   const auto& q = rotation;
-  return static_cast<float>(std::atan2(2.0 * (q[3] * q[2] + q[0] * q[1]),
-                                       1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2])));
+  return static_cast<float>(
+      std::atan2(2.0 * (q[3] * q[2] + q[0] * q[1]), 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2])));
 }
 
 std::string EncodeLayout(const Layout& layout) {
@@ -87,7 +90,8 @@ absl::StatusOr<Layout> DecodeLayout(absl::string_view bytes, size_t num_bodies) 
   int32_t n = GetI32(p + 4), extra = GetI32(p + 8);
   if (n < 0 || static_cast<size_t>(n) != num_bodies || extra < 0 || extra > 4096) {
     return absl::InvalidArgumentError(absl::StrCat("state snapshot has ", n, " bodies and ", extra,
-                                                   " extras; the task has ", num_bodies, " bodies"));
+                                                   " extras; the task has ", num_bodies,
+                                                   " bodies"));
   }
   if (bytes.size() != kHeader + static_cast<size_t>(n) * 28 + static_cast<size_t>(extra) * 4) {
     return absl::InvalidArgumentError("state snapshot has the wrong length");
@@ -131,9 +135,7 @@ struct Scratch::Impl {
   btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
   std::deque<btRigidBody> bodies;  // deque: btRigidBody is neither movable nor cheap to copy
 
-  Impl() {
-    world.setGravity(btVector3(0, 0, -9.81f));
-  }
+  Impl() { world.setGravity(btVector3(0, 0, -9.81f)); }
 };
 
 Scratch::Scratch() : impl_(std::make_unique<Impl>()) {}
@@ -167,8 +169,8 @@ SettleResult Scratch::Settle(absl::Span<const SimBody> bodies, const SettleParam
     btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, inertia);
     info.m_startWorldTransform.setOrigin(
         btVector3(b.pose.position[0], b.pose.position[1], b.pose.position[2]));
-    info.m_startWorldTransform.setRotation(
-        btQuaternion(b.pose.rotation[0], b.pose.rotation[1], b.pose.rotation[2], b.pose.rotation[3]));
+    info.m_startWorldTransform.setRotation(btQuaternion(b.pose.rotation[0], b.pose.rotation[1],
+                                                        b.pose.rotation[2], b.pose.rotation[3]));
     info.m_friction = b.spec->friction;
     info.m_restitution = 0;
     info.m_linearDamping = 0.05f;

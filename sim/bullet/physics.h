@@ -61,8 +61,8 @@ absl::StatusOr<Layout> DecodeLayout(absl::string_view bytes, size_t num_bodies);
 // How a body behaves in the scratch world. Shapes are owned by the compiled task and only read.
 struct BodySpec {
   const btCollisionShape* shape = nullptr;
-  float mass = 0.1f;              // 0: static
-  bool tilt_locked = false;       // only translation and yaw (Hanoi disks, SIM.md §4.4)
+  float mass = 0.1f;         // 0: static
+  bool tilt_locked = false;  // only translation and yaw (Hanoi disks, SIM.md §4.4)
   float friction = 0.6f;
 };
 

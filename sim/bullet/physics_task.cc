@@ -195,7 +195,8 @@ bool PhysicsTask::SettleOn(Layout& layout, const std::vector<int>& moving,
   return true;
 }
 
-std::vector<SimBody> PhysicsTask::Bodies(const Layout& layout, const std::vector<int>& which) const {
+std::vector<SimBody> PhysicsTask::Bodies(const Layout& layout,
+                                         const std::vector<int>& which) const {
   std::vector<SimBody> bodies = statics_;
   for (int b : which) bodies.push_back(SimBody{SpecOf(b), layout.poses[b]});
   return bodies;
@@ -238,8 +239,8 @@ std::optional<std::vector<BodyPose>> PhysicsTask::SettleStable(Scratch& scratch,
 
 absl::StatusOr<Trial> PhysicsTask::Try(StateView state, ActionId action) const {
   if (action >= info_.actions.size()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("action id ", action, " is outside the ", info_.actions.size(), "-action space"));
+    return absl::InvalidArgumentError(absl::StrCat("action id ", action, " is outside the ",
+                                                   info_.actions.size(), "-action space"));
   }
   SYM_ASSIGN_OR_RETURN(Layout layout, LayoutOf(state));
   Trial trial;
@@ -320,10 +321,10 @@ absl::StatusOr<render3d::Image> PhysicsTask::RenderImage(StateView state, int wi
   BuildScene(layout, scene);
   render3d::RenderSettings settings;
   // One dimension given: the other follows the configured aspect ratio.
-  settings.width = width > 0 ? width
+  settings.width = width > 0    ? width
                    : height > 0 ? std::max(1, height * view_.width / view_.height)
                                 : view_.width;
-  settings.height = height > 0 ? height
+  settings.height = height > 0  ? height
                     : width > 0 ? std::max(1, width * view_.height / view_.width)
                                 : view_.height;
   settings.supersample = view_.supersample;

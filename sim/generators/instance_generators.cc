@@ -29,20 +29,23 @@ std::string BlocksProblemText(const std::string& name, const Towers& init, const
   const bool gym = style == BlocksStyle::kPddlGym;
   std::vector<std::string> blocks;
   for (const auto& t : init) blocks.insert(blocks.end(), t.begin(), t.end());
-  std::string out = absl::StrCat("(define (problem ", name, ")\n    (:domain blocks)\n    (:objects\n");
+  std::string out =
+      absl::StrCat("(define (problem ", name, ")\n    (:domain blocks)\n    (:objects\n");
   for (const std::string& b : blocks) absl::StrAppend(&out, "        ", b, " - block\n");
   if (gym) absl::StrAppend(&out, "        robot - robot\n");
   absl::StrAppend(&out, "    )\n    (:init\n");
   for (const auto& t : init) {
     absl::StrAppend(&out, "        (ontable ", t.front(), ")\n");
-    for (size_t i = 1; i < t.size(); ++i) absl::StrAppend(&out, "        (on ", t[i], " ", t[i - 1], ")\n");
+    for (size_t i = 1; i < t.size(); ++i)
+      absl::StrAppend(&out, "        (on ", t[i], " ", t[i - 1], ")\n");
     absl::StrAppend(&out, "        (clear ", t.back(), ")\n");
   }
   absl::StrAppend(&out, gym ? "        (handempty robot)\n" : "        (handempty)\n");
   if (gym) {
     absl::StrAppend(&out, "\n        ; action literals\n");
     for (const std::string& x : blocks) {
-      absl::StrAppend(&out, "        (pickup ", x, ")\n        (putdown ", x, ")\n        (unstack ", x, ")\n");
+      absl::StrAppend(&out, "        (pickup ", x, ")\n        (putdown ", x,
+                      ")\n        (unstack ", x, ")\n");
       for (const std::string& y : blocks) {
         if (y != x) absl::StrAppend(&out, "        (stack ", x, " ", y, ")\n");
       }
@@ -50,16 +53,19 @@ std::string BlocksProblemText(const std::string& name, const Towers& init, const
   }
   absl::StrAppend(&out, "    )\n    (:goal (and\n");
   for (const auto& t : goal) {
-    for (size_t i = t.size(); i-- > 1;) absl::StrAppend(&out, "        (on ", t[i], " ", t[i - 1], ")\n");
+    for (size_t i = t.size(); i-- > 1;)
+      absl::StrAppend(&out, "        (on ", t[i], " ", t[i - 1], ")\n");
     absl::StrAppend(&out, "        (ontable ", t.front(), ")\n");
   }
   absl::StrAppend(&out, "    ))\n)\n");
   return out;
 }
 
-absl::StatusOr<std::string> GenerateBlocksProblem(int num_blocks, uint64_t seed, BlocksStyle style) {
+absl::StatusOr<std::string> GenerateBlocksProblem(int num_blocks, uint64_t seed,
+                                                  BlocksStyle style) {
   if (num_blocks < 1 || num_blocks > 1000) {
-    return absl::InvalidArgumentError(absl::StrCat("blocks: num_blocks must be in [1, 1000], got ", num_blocks));
+    return absl::InvalidArgumentError(
+        absl::StrCat("blocks: num_blocks must be in [1, 1000], got ", num_blocks));
   }
   // Independent streams for the initial and the goal towers.
   const Towers init = RandomTowers(num_blocks, seed * 2 + 1);
@@ -69,7 +75,8 @@ absl::StatusOr<std::string> GenerateBlocksProblem(int num_blocks, uint64_t seed,
 
 absl::StatusOr<std::string> GenerateHanoiProblem(int num_disks, HanoiStyle style) {
   if (num_disks < 1 || num_disks > 64) {
-    return absl::InvalidArgumentError(absl::StrCat("hanoi: num_disks must be in [1, 64], got ", num_disks));
+    return absl::InvalidArgumentError(
+        absl::StrCat("hanoi: num_disks must be in [1, 64], got ", num_disks));
   }
   const int n = num_disks;
   std::vector<std::string> pegs = {"peg1", "peg2", "peg3"}, disks;
@@ -83,7 +90,8 @@ absl::StatusOr<std::string> GenerateHanoiProblem(int num_disks, HanoiStyle style
     for (const auto& d : disks) absl::StrAppend(&out, "   (smaller ", p, " ", d, ")\n");
   }
   for (int big = 2; big <= n; ++big) {
-    for (int small = 1; small < big; ++small) absl::StrAppend(&out, "   (smaller d", big, " d", small, ")\n");
+    for (int small = 1; small < big; ++small)
+      absl::StrAppend(&out, "   (smaller d", big, " d", small, ")\n");
   }
   absl::StrAppend(&out, "   (clear peg2) (clear peg3) (clear d1)\n");
   absl::StrAppend(&out, "   (on d", n, " peg1)");

@@ -33,11 +33,11 @@ constexpr float kRegionWidth = 0.46f;  // one surface's worktop region: 2 x 2 it
 constexpr float kRegionGap = 0.04f;
 constexpr float kSlotPitch = 0.23f;
 constexpr int kSurfaceSlots = 4;
-constexpr float kFrontY = -0.07f;  // first row of item slots (the second is one pitch nearer)
-constexpr float kBackY = 0.17f;    // vessels
-constexpr float kRegionY = -0.06f; // worktop centre line and half depth
+constexpr float kFrontY = -0.07f;   // first row of item slots (the second is one pitch nearer)
+constexpr float kBackY = 0.17f;     // vessels
+constexpr float kRegionY = -0.06f;  // worktop centre line and half depth
 constexpr float kDepth = 0.36f;
-constexpr float kFloorTop = 0.01f; // vessel floor thickness
+constexpr float kFloorTop = 0.01f;  // vessel floor thickness
 constexpr float kWall = 0.01f;
 constexpr float kVesselSlotPitch = 0.045f;
 constexpr int kVesselSlots = 3;
@@ -128,8 +128,8 @@ class KitchenTask final : public PhysicsTask {
         }
         next.held = -1;
         next.poses[call.item] = BodyPose{};
-        next.poses[call.item].position = {SurfaceSlotX(call.place, *slot),
-                                          SurfaceSlotY(*slot), HalfHeight(it) + kDropGap};
+        next.poses[call.item].position = {SurfaceSlotX(call.place, *slot), SurfaceSlotY(*slot),
+                                          HalfHeight(it) + kDropGap};
         settle = {call.item};
         break;
       }
@@ -145,7 +145,8 @@ class KitchenTask final : public PhysicsTask {
         next.poses[call.item].position = {v.cx, VesselSlotY(call.place, *slot),
                                           kFloorTop + HalfHeight(it) + kDropGap};
         for (int i = 0; i < static_cast<int>(items_.size()); ++i) {
-          if (i != parent.held && InVessel(parent.poses[i], items_[i], call.place)) settle.push_back(i);
+          if (i != parent.held && InVessel(parent.poses[i], items_[i], call.place))
+            settle.push_back(i);
         }
         settle.push_back(call.item);
         break;
@@ -229,7 +230,8 @@ class KitchenTask final : public PhysicsTask {
     for (int v = 0; v < nv; ++v) {
       bool closed = HasBit(bits, closed_[v]), open = HasBit(bits, open_[v]);
       if (has_open_ && has_closed_ && closed == open) {
-        return absl::InvalidArgumentError(absl::StrCat(vessels_[v].name, " must be either open or closed"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(vessels_[v].name, " must be either open or closed"));
       }
       if (!closed && !open && has_open_) {
         return absl::InvalidArgumentError(absl::StrCat("(open ", vessels_[v].name, ") is missing"));
@@ -240,8 +242,8 @@ class KitchenTask final : public PhysicsTask {
         if (items_[i].lid_of == v) lid = i;
       }
       if (lid < 0) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(vessels_[v].name, " is closed but no lid is (lidof ?l ", vessels_[v].name, ")"));
+        return absl::InvalidArgumentError(absl::StrCat(
+            vessels_[v].name, " is closed but no lid is (lidof ?l ", vessels_[v].name, ")"));
       }
       rim_of[lid] = v;
     }
@@ -251,8 +253,8 @@ class KitchenTask final : public PhysicsTask {
       if (HasBit(bits, holding_[i])) {
         places.push_back("in the gripper");
         if (layout.held >= 0) {
-          return absl::InvalidArgumentError(absl::StrCat("the gripper cannot hold both ",
-                                                         items_[layout.held].name, " and ", items_[i].name));
+          return absl::InvalidArgumentError(absl::StrCat(
+              "the gripper cannot hold both ", items_[layout.held].name, " and ", items_[i].name));
         }
         layout.held = i;
       }
@@ -260,18 +262,21 @@ class KitchenTask final : public PhysicsTask {
         if (HasBit(bits, on_[i * ns + s])) places.push_back(surfaces_[s].name), surface_of[i] = s;
       }
       for (int v = 0; v < nv; ++v) {
-        if (HasBit(bits, in_[i * nv + v])) places.push_back(absl::StrCat("in ", vessels_[v].name)), vessel_of[i] = v;
+        if (HasBit(bits, in_[i * nv + v]))
+          places.push_back(absl::StrCat("in ", vessels_[v].name)), vessel_of[i] = v;
       }
       if (places.size() != 1) {
         return absl::InvalidArgumentError(
-            places.empty() ? absl::StrCat(items_[i].name, " is nowhere (not on, in, held, or a closing lid)")
-                           : absl::StrCat(items_[i].name, " cannot be ", absl::StrJoin(places, " and "),
-                                          " at once"));
+            places.empty()
+                ? absl::StrCat(items_[i].name, " is nowhere (not on, in, held, or a closing lid)")
+                : absl::StrCat(items_[i].name, " cannot be ", absl::StrJoin(places, " and "),
+                               " at once"));
       }
     }
     if (has_handempty_ && HasBit(bits, handempty_) != (layout.held < 0)) {
-      return absl::InvalidArgumentError(layout.held < 0 ? "(handempty) is missing although nothing is held"
-                                                        : "(handempty) is stated although an item is held");
+      return absl::InvalidArgumentError(layout.held < 0
+                                            ? "(handempty) is missing although nothing is held"
+                                            : "(handempty) is stated although an item is held");
     }
     std::vector<int> used_surface(ns, 0), used_vessel(nv, 0);
     for (int i = 0; i < ni; ++i) {
@@ -279,7 +284,8 @@ class KitchenTask final : public PhysicsTask {
       if (surface_of[i] >= 0) {
         int s = surface_of[i];
         if (used_surface[s] >= kSurfaceSlots) {
-          return absl::InvalidArgumentError(absl::StrCat(surfaces_[s].name, " holds at most ", kSurfaceSlots, " items"));
+          return absl::InvalidArgumentError(
+              absl::StrCat(surfaces_[s].name, " holds at most ", kSurfaceSlots, " items"));
         }
         p.position = {SurfaceSlotX(s, used_surface[s]), SurfaceSlotY(used_surface[s]),
                       HalfHeight(items_[i])};
@@ -287,9 +293,11 @@ class KitchenTask final : public PhysicsTask {
       } else if (vessel_of[i] >= 0) {
         int v = vessel_of[i];
         if (used_vessel[v] >= kVesselSlots) {
-          return absl::InvalidArgumentError(absl::StrCat(vessels_[v].name, " holds at most ", kVesselSlots, " items"));
+          return absl::InvalidArgumentError(
+              absl::StrCat(vessels_[v].name, " holds at most ", kVesselSlots, " items"));
         }
-        p.position = {vessels_[v].cx, VesselSlotY(v, used_vessel[v]++), kFloorTop + HalfHeight(items_[i])};
+        p.position = {vessels_[v].cx, VesselSlotY(v, used_vessel[v]++),
+                      kFloorTop + HalfHeight(items_[i])};
       } else if (rim_of[i] >= 0) {
         const Vessel& v = vessels_[rim_of[i]];
         p.position = {v.cx, v.cy, v.height + kLidHalf};
@@ -305,16 +313,19 @@ class KitchenTask final : public PhysicsTask {
       scene.push_back({&region_mesh_, {{cx, kRegionY, -0.02f}, {0, 0, 0, 1}}, surfaces_[s].colour});
       if (absl::StrContains(surfaces_[s].name, "stove")) {
         for (int k = 0; k < kSurfaceSlots; ++k) {
-          scene.push_back({&burner_mesh_, {{SurfaceSlotX(s, k), SurfaceSlotY(k), 0.0005f}, {0, 0, 0, 1}},
+          scene.push_back({&burner_mesh_,
+                           {{SurfaceSlotX(s, k), SurfaceSlotY(k), 0.0005f}, {0, 0, 0, 1}},
                            {40, 40, 40}});
         }
       } else if (absl::StrContains(surfaces_[s].name, "sink")) {
-        scene.push_back({&basin_mesh_, {{cx, kFrontY - 0.5f * kSlotPitch, 0.0005f}, {0, 0, 0, 1}},
+        scene.push_back({&basin_mesh_,
+                         {{cx, kFrontY - 0.5f * kSlotPitch, 0.0005f}, {0, 0, 0, 1}},
                          {150, 165, 175}});
       }
     }
     for (size_t v = 0; v < vessels_.size(); ++v) {
-      scene.push_back({&vessel_meshes_[v], {{vessels_[v].cx, vessels_[v].cy, 0}, {0, 0, 0, 1}},
+      scene.push_back({&vessel_meshes_[v],
+                       {{vessels_[v].cx, vessels_[v].cy, 0}, {0, 0, 0, 1}},
                        vessels_[v].colour});
     }
     for (size_t i = 0; i < items_.size(); ++i) {
@@ -378,11 +389,14 @@ class KitchenTask final : public PhysicsTask {
       }
     }
     if (surfaces_.empty()) return absl::InvalidArgumentError("kitchen: the problem has no surface");
-    if (items_.empty()) return absl::InvalidArgumentError("kitchen: the problem has no food or lid");
+    if (items_.empty())
+      return absl::InvalidArgumentError("kitchen: the problem has no food or lid");
     if (static_cast<int>(items_.size()) > kMaxItems) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "kitchen: at most ", kMaxItems, " items (foods and lids), so that every surface and vessel "
-          "can always take one more; the problem has ", items_.size()));
+      return absl::InvalidArgumentError(
+          absl::StrCat("kitchen: at most ", kMaxItems,
+                       " items (foods and lids), so that every surface and vessel "
+                       "can always take one more; the problem has ",
+                       items_.size()));
     }
     if (surfaces_.size() > 6 || vessels_.size() > 2 * surfaces_.size()) {
       return absl::InvalidArgumentError("kitchen: at most 6 surfaces and two vessels per surface");
@@ -392,8 +406,8 @@ class KitchenTask final : public PhysicsTask {
       surfaces_[s].x0 = -0.5f * total + s * (kRegionWidth + kRegionGap);
       surfaces_[s].x1 = surfaces_[s].x0 + kRegionWidth;
       const std::string& n = surfaces_[s].name;
-      surfaces_[s].colour = absl::StrContains(n, "stove")   ? Rgb{70, 70, 75}
-                            : absl::StrContains(n, "sink")  ? Rgb{190, 200, 208}
+      surfaces_[s].colour = absl::StrContains(n, "stove")     ? Rgb{70, 70, 75}
+                            : absl::StrContains(n, "sink")    ? Rgb{190, 200, 208}
                             : absl::StrContains(n, "counter") ? Rgb{196, 160, 112}
                                                               : bullet::ObjectColour(n, s + 3);
     }
@@ -431,7 +445,8 @@ class KitchenTask final : public PhysicsTask {
       for (Item& it : items_) {
         if (it.name != a.args[0]) continue;
         if (it.lid_of >= 0) {
-          return absl::InvalidArgumentError(absl::StrCat("lid ", it.name, " cannot fit two vessels"));
+          return absl::InvalidArgumentError(
+              absl::StrCat("lid ", it.name, " cannot fit two vessels"));
         }
         it.lid_of = vessel_index(a.args[1]);
       }
@@ -544,13 +559,13 @@ class KitchenTask final : public PhysicsTask {
         call.skill = Skill::kClose;
         call.place = find(vessels_, a.args[1]);
       } else {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "kitchen has no skill for action '", a.name,
-            "' (known: pick, pick-from, place, place-in, open, close)"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("kitchen has no skill for action '", a.name,
+                         "' (known: pick, pick-from, place, place-in, open, close)"));
       }
       if (call.item < 0 || (call.skill != Skill::kPick && call.place < 0)) {
-        return absl::InvalidArgumentError(absl::StrCat("kitchen: action ", a.ToString(),
-                                                       " does not name an item and a place"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("kitchen: action ", a.ToString(), " does not name an item and a place"));
       }
       skills_.push_back(call);
     }
@@ -591,7 +606,8 @@ class KitchenTask final : public PhysicsTask {
         if (i == layout.held) continue;
         const BodyPose& p = layout.poses[i];
         used = std::fabs(p.position[0] - SurfaceSlotX(s, k)) < 0.5f * kSlotPitch &&
-               std::fabs(p.position[1] - SurfaceSlotY(k)) < 0.5f * kSlotPitch && p.position[2] < 0.05f;
+               std::fabs(p.position[1] - SurfaceSlotY(k)) < 0.5f * kSlotPitch &&
+               p.position[2] < 0.05f;
       }
       if (!used) return k;
     }
@@ -624,11 +640,11 @@ class KitchenTask final : public PhysicsTask {
 };
 
 std::string Problem(const std::string& name, const std::string& init, const std::string& goal) {
-  return absl::StrCat("(define (problem ", name, ") (:domain kitchen)\n",
-                      "  (:objects counter stove sink - surface braiser pot - vessel braiserlid - lid\n",
-                      "            carrot tomato potato - food)\n",
-                      "  (:init (handempty) (lidof braiserlid braiser) ", init, ")\n",
-                      "  (:goal ", goal, "))\n");
+  return absl::StrCat(
+      "(define (problem ", name, ") (:domain kitchen)\n",
+      "  (:objects counter stove sink - surface braiser pot - vessel braiserlid - lid\n",
+      "            carrot tomato potato - food)\n",
+      "  (:init (handempty) (lidof braiserlid braiser) ", init, ")\n", "  (:goal ", goal, "))\n");
 }
 
 class KitchenWorld final : public World {

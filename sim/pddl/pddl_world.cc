@@ -40,8 +40,8 @@ absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(const TaskSpec
     return absl::InvalidArgumentError("the pddl world needs a problem (problem_pddl is empty)");
   }
   SYM_ASSIGN_OR_RETURN(pddl::Domain domain, pddl::ParseDomain(spec.domain_pddl, domain_source));
-  SYM_ASSIGN_OR_RETURN(pddl::Problem problem, pddl::ParseProblem(spec.problem_pddl, domain,
-                                                                 problem_source, budget.stop));
+  SYM_ASSIGN_OR_RETURN(pddl::Problem problem,
+                       pddl::ParseProblem(spec.problem_pddl, domain, problem_source, budget.stop));
   return FromParsed(std::move(domain), std::move(problem), options, budget);
 }
 
@@ -98,8 +98,7 @@ absl::StatusOr<std::optional<State>> PddlTask::Step(StateView state, ActionId ac
   SYM_RETURN_IF_ERROR(CheckState(state));
   if (action >= grounded_.actions().size()) {
     return absl::InvalidArgumentError(absl::StrCat("action id ", action, " is outside the ",
-                                                   grounded_.actions().size(),
-                                                   "-action space"));
+                                                   grounded_.actions().size(), "-action space"));
   }
   if (!grounded_.Applicable(state.bits, action)) return std::optional<State>();
   State next;

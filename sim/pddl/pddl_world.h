@@ -82,7 +82,6 @@ class PddlTask final : public WorldTask {  // immutable, thread-safe
         info_(std::move(info)) {}
 
  private:
-
   pddl::Domain domain_;
   pddl::Problem problem_;
   pddl::GroundedTask grounded_;

@@ -8,7 +8,7 @@
 namespace symbolizer::sim {
 namespace {
 
-int AtomIdOf(const TaskInfo &info, absl::string_view predicate, std::vector<std::string> args) {
+int AtomIdOf(const TaskInfo& info, absl::string_view predicate, std::vector<std::string> args) {
   std::optional<AtomId> id = info.FindAtom(Atom{std::string(predicate), std::move(args), false});
   return id ? static_cast<int>(*id) : -1;
 }
@@ -18,7 +18,7 @@ bool Holds(absl::Span<const uint64_t> bits, int atom) {
 }
 
 // (clear x) must hold exactly when `clear` says so.
-absl::Status CheckClear(absl::Span<const uint64_t> bits, int atom, const std::string &x, bool clear,
+absl::Status CheckClear(absl::Span<const uint64_t> bits, int atom, const std::string& x, bool clear,
                         absl::string_view covered_by) {
   if (Holds(bits, atom) == clear) return absl::OkStatus();
   return absl::InvalidArgumentError(absl::StrCat("(clear ", x, ") is ",
@@ -28,11 +28,11 @@ absl::Status CheckClear(absl::Span<const uint64_t> bits, int atom, const std::st
 
 }  // namespace
 
-absl::StatusOr<BlocksRules> BlocksRules::For(const pddl::Domain &domain, const TaskInfo &info) {
+absl::StatusOr<BlocksRules> BlocksRules::For(const pddl::Domain& domain, const TaskInfo& info) {
   BlocksRules r;
   const bool typed = std::any_of(domain.types.begin(), domain.types.end(),
-                                 [](const TypeDef &t) { return t.name == "block"; });
-  for (const Object &o : info.objects) {
+                                 [](const TypeDef& t) { return t.name == "block"; });
+  for (const Object& o : info.objects) {
     if (typed ? domain.IsSubtype(o.type, "block") : o.type != "robot") r.blocks_.push_back(o.name);
   }
   if (r.blocks_.empty()) return absl::InvalidArgumentError("the problem has no blocks");
@@ -58,7 +58,7 @@ absl::StatusOr<BlocksRules> BlocksRules::For(const pddl::Domain &domain, const T
 
 std::vector<int> BlocksRules::SceneAtoms() const {
   std::vector<int> atoms;
-  for (const auto *v : {&on_, &ontable_, &clear_, &holding_, &handempty_, &handfull_}) {
+  for (const auto* v : {&on_, &ontable_, &clear_, &holding_, &handempty_, &handfull_}) {
     atoms.insert(atoms.end(), v->begin(), v->end());
   }
   return atoms;
@@ -147,19 +147,19 @@ absl::StatusOr<BlocksRules::Scene> BlocksRules::Read(absl::Span<const uint64_t> 
   return scene;
 }
 
-absl::StatusOr<HanoiRules> HanoiRules::For(const pddl::Domain &domain, const pddl::Problem &problem,
-                                           const TaskInfo &info) {
+absl::StatusOr<HanoiRules> HanoiRules::For(const pddl::Domain& domain, const pddl::Problem& problem,
+                                           const TaskInfo& info) {
   HanoiRules r;
-  for (const Object &o : info.objects) r.objects_.push_back(o.name);
+  for (const Object& o : info.objects) r.objects_.push_back(o.name);
   const int no = r.objects_.size();
-  auto index = [&](const std::string &name) {
+  auto index = [&](const std::string& name) {
     return static_cast<int>(std::find(r.objects_.begin(), r.objects_.end(), name) -
                             r.objects_.begin());
   };
   // (smaller x y): y is smaller than x.
   std::vector<std::vector<bool>> smaller(no, std::vector<bool>(no, false));
   std::vector<bool> is_disk(no, false);
-  for (const Atom &a : problem.init) {
+  for (const Atom& a : problem.init) {
     if (a.predicate != "smaller" || a.args.size() != 2) continue;
     const int x = index(a.args[0]), y = index(a.args[1]);
     if (x >= no || y >= no) continue;
@@ -229,7 +229,7 @@ absl::StatusOr<HanoiRules::Scene> HanoiRules::Read(absl::Span<const uint64_t> bi
   scene.support.assign(nd, -1);
   scene.above.assign(no, -1);
   for (int d = 0; d < nd; ++d) {
-    const std::string &name = objects_[disk_object_[d]];
+    const std::string& name = objects_[disk_object_[d]];
     std::vector<std::string> names;
     for (int o = 0; o < no; ++o) {
       if (!Holds(bits, on(d, o))) continue;

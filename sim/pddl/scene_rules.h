@@ -30,7 +30,7 @@ class BlocksRules {
  public:
   // The blocks are the objects of type block when the domain declares that type, else every object
   // not of type robot. INVALID_ARGUMENT when there is none. `info` must be indexed.
-  static absl::StatusOr<BlocksRules> For(const pddl::Domain &domain, const TaskInfo &info);
+  static absl::StatusOr<BlocksRules> For(const pddl::Domain& domain, const TaskInfo& info);
 
   struct Scene {
     std::vector<int> below;  // per block: the block it is on, -1 when on the table or held
@@ -40,13 +40,13 @@ class BlocksRules {
   // The scene `bits` describe; INVALID_ARGUMENT naming the atoms when it cannot exist.
   absl::StatusOr<Scene> Read(absl::Span<const uint64_t> bits) const;
 
-  const std::vector<std::string> &blocks() const { return blocks_; }
+  const std::vector<std::string>& blocks() const { return blocks_; }
   int on(int x, int y) const { return on_[x * blocks_.size() + y]; }
   int ontable(int x) const { return ontable_[x]; }
   int clear(int x) const { return clear_[x]; }
   int holding(int x) const { return holding_[x]; }
-  const std::vector<int> &handempty() const { return handempty_; }
-  const std::vector<int> &handfull() const { return handfull_; }
+  const std::vector<int>& handempty() const { return handempty_; }
+  const std::vector<int>& handfull() const { return handfull_; }
   bool has_ontable() const { return has_ontable_; }
   bool has_clear() const { return has_clear_; }
   bool has_handempty() const { return has_handempty_; }
@@ -66,8 +66,8 @@ class HanoiRules {
  public:
   // INVALID_ARGUMENT when there are no pegs or no disks, or the smaller atoms do not order the
   // disks totally. `info` must be indexed.
-  static absl::StatusOr<HanoiRules> For(const pddl::Domain &domain, const pddl::Problem &problem,
-                                        const TaskInfo &info);
+  static absl::StatusOr<HanoiRules> For(const pddl::Domain& domain, const pddl::Problem& problem,
+                                        const TaskInfo& info);
 
   struct Scene {
     std::vector<int> support;  // per disk: the object it is on
@@ -76,9 +76,9 @@ class HanoiRules {
   // The scene `bits` describe; INVALID_ARGUMENT naming the atoms when it cannot exist.
   absl::StatusOr<Scene> Read(absl::Span<const uint64_t> bits) const;
 
-  const std::vector<std::string> &objects() const { return objects_; }
-  const std::vector<int> &disk_objects() const { return disk_object_; }  // per disk
-  const std::vector<int> &peg_objects() const { return peg_object_; }    // per peg
+  const std::vector<std::string>& objects() const { return objects_; }
+  const std::vector<int>& disk_objects() const { return disk_object_; }  // per disk
+  const std::vector<int>& peg_objects() const { return peg_object_; }    // per peg
   int disk_of(int object) const { return disk_of_object_[object]; }      // -1 for a peg
   int rank(int disk) const { return rank_[disk]; }                       // 0 for the smallest
   int on(int disk, int object) const { return on_[disk * objects_.size() + object]; }

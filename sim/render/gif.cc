@@ -93,8 +93,8 @@ class MedianCut {
       for (size_t i = 0; i < means.size(); ++i) {
         double d = 0;
         for (size_t c = 0; c < 3; ++c) {
-          const double diff = static_cast<double>(h.sum[c]) / static_cast<double>(h.count) -
-                              means[i][c];
+          const double diff =
+              static_cast<double>(h.sum[c]) / static_cast<double>(h.count) - means[i][c];
           d += diff * diff;
         }
         if (best_distance < 0 || d < best_distance) {
@@ -152,8 +152,7 @@ class MedianCut {
     // The last slice that keeps the left part at most half, but never an empty side.
     int cut = box.lo[axis];
     uint64_t left = slice[static_cast<size_t>(cut)];
-    while (cut + 1 < box.hi[axis] &&
-           left + slice[static_cast<size_t>(cut + 1)] <= box.count / 2) {
+    while (cut + 1 < box.hi[axis] && left + slice[static_cast<size_t>(cut + 1)] <= box.count / 2) {
       ++cut;
       left += slice[static_cast<size_t>(cut)];
     }
@@ -244,13 +243,12 @@ cv::Rect ChangedRect(const std::vector<uint8_t>& a, const std::vector<uint8_t>& 
 
 }  // namespace
 
-absl::StatusOr<std::string> EncodeGif(absl::Span<const cv::Mat> frames,
-                                      const GifOptions& options) {
+absl::StatusOr<std::string> EncodeGif(absl::Span<const cv::Mat> frames, const GifOptions& options) {
   if (frames.empty()) return absl::InvalidArgumentError("a GIF needs at least one frame");
   const cv::Size size = frames.front().size();
   if (size.width > 65535 || size.height > 65535) {
-    return absl::InvalidArgumentError(absl::StrCat("a GIF cannot be ", size.width, "x",
-                                                   size.height, " pixels (65535 at most a side)"));
+    return absl::InvalidArgumentError(absl::StrCat("a GIF cannot be ", size.width, "x", size.height,
+                                                   " pixels (65535 at most a side)"));
   }
   std::vector<cv::Mat> bgr;
   for (size_t i = 0; i < frames.size(); ++i) {
@@ -325,9 +323,9 @@ absl::StatusOr<std::string> EncodeGif(absl::Span<const cv::Mat> frames,
   std::vector<uint8_t> previous;
   for (const cv::Mat& frame : bgr) {
     std::vector<uint8_t> indexed = Indexed(frame, palette);
-    const cv::Rect rect = previous.empty() ? cv::Rect(0, 0, size.width, size.height)
-                                           : ChangedRect(previous, indexed, size.width,
-                                                         size.height);
+    const cv::Rect rect = previous.empty()
+                              ? cv::Rect(0, 0, size.width, size.height)
+                              : ChangedRect(previous, indexed, size.width, size.height);
     if (EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, static_cast<int>(control_size),
                          control_bytes) != GIF_OK ||
         EGifPutImageDesc(gif, rect.x, rect.y, rect.width, rect.height, false, nullptr) != GIF_OK) {

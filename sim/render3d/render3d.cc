@@ -178,9 +178,10 @@ Mesh MakeEllipsoid(Vec3 r, int rings, int segments) {
   m.vertices.push_back({0, 0, r.z});
   auto at = [&](int ring, int seg) { return 1 + (ring - 1) * segments + (seg % segments); };
   for (int j = 0; j < segments; ++j) {
-    m.triangles.push_back({0u, static_cast<uint32_t>(at(1, j + 1)), static_cast<uint32_t>(at(1, j))});
     m.triangles.push_back(
-        {top, static_cast<uint32_t>(at(rings - 1, j)), static_cast<uint32_t>(at(rings - 1, j + 1))});
+        {0u, static_cast<uint32_t>(at(1, j + 1)), static_cast<uint32_t>(at(1, j))});
+    m.triangles.push_back({top, static_cast<uint32_t>(at(rings - 1, j)),
+                           static_cast<uint32_t>(at(rings - 1, j + 1))});
   }
   for (int i = 1; i + 1 < rings; ++i) {
     for (int j = 0; j < segments; ++j) {
@@ -211,7 +212,7 @@ Mesh MakeVessel(float radius, float height, float wall, int segments) {
   m.vertices.push_back({0, 0, wall});
   for (int i = 0; i < segments; ++i) {
     uint32_t k = 4 * i, n = 4 * ((i + 1) % segments);
-    m.triangles.push_back({k, n, n + 1});          // outer wall
+    m.triangles.push_back({k, n, n + 1});  // outer wall
     m.triangles.push_back({k, n + 1, k + 1});
     m.triangles.push_back({k + 1, n + 1, n + 2});  // rim
     m.triangles.push_back({k + 1, n + 2, k + 2});

@@ -64,7 +64,7 @@ struct Camera {
 struct RenderSettings {
   int width = 480;
   int height = 480;
-  bool supersample = false;               // 2x2 supersampling with box downsampling
+  bool supersample = false;  // 2x2 supersampling with box downsampling
   // Direction the light travels (need not be unit): from above, behind the default camera.
   Vec3 light_direction{0.35f, 0.6f, -1.0f};
   float ambient = 0.4f;  // share of the colour lit without the light

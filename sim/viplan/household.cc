@@ -98,7 +98,8 @@ std::string WriteHouseholdProblem(const pddl::Domain& domain, const pddl::Proble
     if (!constant) objects.push_back(o);
   }
   // The writer takes goal literals; the goal formula (forall, or, ...) is written as it is.
-  std::string text = pddl::WriteProblem(problem.domain_name, problem.name, objects, problem.init, {});
+  std::string text =
+      pddl::WriteProblem(problem.domain_name, problem.name, objects, problem.init, {});
   const absl::string_view empty_goal = "(:goal (and)))\n";
   text.resize(text.size() - empty_goal.size());
   absl::StrAppend(&text, "(:goal ", pddl::FormulaToString(problem.goal), "))\n");

@@ -24,7 +24,7 @@
 namespace symbolizer::sim {
 
 struct RenderOptions {
-  int width = 0;   // 0: the world's default size
+  int width = 0;  // 0: the world's default size
   int height = 0;
   std::string format = "png";  // "png" or "jpeg"
 };
@@ -43,7 +43,8 @@ class WorldTask {
   virtual std::vector<Atom> GroundTruth(StateView state) const { return info().AtomsOf(state); }
   // An observation of the state: an image for visual worlds, a text description otherwise.
   // Carries the ground truth (for the oracle grounder). UNIMPLEMENTED for worlds without a view.
-  virtual absl::StatusOr<Observation> Render(StateView state, const RenderOptions& options) const = 0;
+  virtual absl::StatusOr<Observation> Render(StateView state,
+                                             const RenderOptions& options) const = 0;
   // The problem as PDDL with the :init the world actually starts from, when the world completes
   // the spec's :init (viplan-household); empty when it starts from the :init as given.
   virtual std::string CompletedProblemPddl() const { return ""; }

@@ -135,8 +135,8 @@ TEST_F(PlanPicturesTest, OneFramePerStateAlongThePlan) {
 TEST_F(PlanPicturesTest, BadPlansWorldsAndNamesAreInvalidArguments) {
   PlanPictureOptions options;
   options.gif_path = Path("bad.gif");
-  absl::StatusOr<int> unknown = WritePlanPictures(*simulator_, spec_, Plan({"(fly a)"}), options,
-                                                  Deadline::Infinite());
+  absl::StatusOr<int> unknown =
+      WritePlanPictures(*simulator_, spec_, Plan({"(fly a)"}), options, Deadline::Infinite());
   EXPECT_EQ(unknown.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(unknown.status().message(), HasSubstr("plan step 1"));
   // Two pick-ups in a row: the second cannot apply (the hand is full).
@@ -159,8 +159,8 @@ TEST_F(PlanPicturesTest, BadPlansWorldsAndNamesAreInvalidArguments) {
   EXPECT_EQ(inapplicable.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(inapplicable.status().message(), HasSubstr("plan step 2"));
 
-  const TaskSpec text{"pddl", ReadTestFile(kData + "blocks.pddl"), ReadTestFile(kData + "blocks/problem1.pddl"),
-                      ""};
+  const TaskSpec text{"pddl", ReadTestFile(kData + "blocks.pddl"),
+                      ReadTestFile(kData + "blocks/problem1.pddl"), ""};
   absl::StatusOr<int> text_world =
       WritePlanPictures(*simulator_, text, {}, options, Deadline::Infinite());
   EXPECT_EQ(text_world.status().code(), absl::StatusCode::kInvalidArgument);

@@ -31,12 +31,15 @@ using ::symbolizer::testing::FakeVlmServer;
 using ::symbolizer::testing::ReceivedRequest;
 using ::testing::HasSubstr;
 
-bool IsGemini(const ReceivedRequest& r) { return r.path.find(":generateContent") != std::string::npos; }
+bool IsGemini(const ReceivedRequest& r) {
+  return r.path.find(":generateContent") != std::string::npos;
+}
 
 FakeResponse Reply(const ReceivedRequest& r, const std::string& text) {
   if (IsGemini(r)) {
-    json reply = {{"candidates", json::array({{{"content", {{"parts", json::array({{{"text", text}}})}}},
-                                               {"finishReason", "STOP"}}})}};
+    json reply = {
+        {"candidates", json::array({{{"content", {{"parts", json::array({{{"text", text}}})}}},
+                                     {"finishReason", "STOP"}}})}};
     return FakeResponse{200, {}, reply.dump()};
   }
   json reply = {{"choices", json::array({{{"message", {{"role", "assistant"}, {"content", text}}},
@@ -82,7 +85,8 @@ std::set<std::string> AtomsAfter(const std::string& text, const std::string& lab
   if (at == std::string::npos) return out;
   const std::string line = text.substr(at + label.size(), text.find('\n', at) - at - label.size());
   static const std::regex atom(R"re(\([^()]*\))re");
-  for (std::sregex_iterator it(line.begin(), line.end(), atom), end; it != end; ++it) out.insert(it->str());
+  for (std::sregex_iterator it(line.begin(), line.end(), atom), end; it != end; ++it)
+    out.insert(it->str());
   return out;
 }
 
@@ -149,7 +153,8 @@ TEST_F(BaselinesTest, DirectPlanningSucceedsWithACorrectPlanInBothWireFormats) {
             return Reject(absl::StrCat("the enum lacks ", step));
           }
         }
-        if (q.text.find("Goal: (") == std::string::npos || q.text.find("Actions:\n(") == std::string::npos) {
+        if (q.text.find("Goal: (") == std::string::npos ||
+            q.text.find("Actions:\n(") == std::string::npos) {
           return Reject("no goal literals or actions in the prompt");
         }
         return Reply(r, json{{"plan", plan}}.dump());
@@ -264,7 +269,8 @@ TEST_F(BaselinesTest, HeuristicScoringFailuresAreTheInstancesError) {
   FakeVlmServer server([](const ReceivedRequest& r) { return Reply(r, R"({"estimate": 3})"); });
   std::unique_ptr<vlm::VlmClient> client = Client(server, "openai");
   std::unique_ptr<Grounder> grounder = std::move(MakeGrounder(GrounderConfig{})).value();
-  InstanceResult r = RunVlmHeuristicInstance(instances_[0], *grounder, *client, *simulator_, config_);
+  InstanceResult r =
+      RunVlmHeuristicInstance(instances_[0], *grounder, *client, *simulator_, config_);
   EXPECT_FALSE(r.success);
   EXPECT_THAT(r.error, HasSubstr("steps_to_goal"));
   // Rejected replies were still calls (the first expansion's children, scored concurrently).

@@ -45,19 +45,20 @@ ExecResult Exec(const std::string& args) {
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data";
 
 TEST(EvalCommandTest, ProdgJsonHasTheIssueKeys) {
-  const fs::path dir = fs::temp_directory_path() /
-                       absl::StrCat("eval_command_test_", ::testing::UnitTest::GetInstance()->random_seed());
+  const fs::path dir =
+      fs::temp_directory_path() /
+      absl::StrCat("eval_command_test_", ::testing::UnitTest::GetInstance()->random_seed());
   fs::create_directories(dir);
   const std::string truth = kData + "/prodg/hanoi/problems/problem2.pddl";
   ASSERT_TRUE(WriteFile((dir / "pairs.tsv").string(), absl::StrCat(truth, "\t", truth, "\n")).ok());
   ExecResult run = Exec(absl::StrCat("prodg --domain ", kData, "/prodg/hanoi/domain.pddl --pairs ",
-                              (dir / "pairs.tsv").string(), " --format json"));
+                                     (dir / "pairs.tsv").string(), " --format json"));
   ASSERT_EQ(run.code, 0) << run.out;
   nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
   ASSERT_FALSE(j.is_discarded()) << run.out;
-  for (const char* key : {"objects_f1_micro", "init_f1_micro", "goal_f1_micro", "objects_f1_macro",
-                          "init_f1_macro", "goal_f1_macro", "parsed", "plan_found",
-                          "plan_valid_on_truth"}) {
+  for (const char* key :
+       {"objects_f1_micro", "init_f1_micro", "goal_f1_micro", "objects_f1_macro", "init_f1_macro",
+        "goal_f1_macro", "parsed", "plan_found", "plan_valid_on_truth"}) {
     ASSERT_TRUE(j.contains(key)) << key;
     EXPECT_DOUBLE_EQ(j[key].get<double>(), 1.0) << key;
   }
@@ -75,8 +76,9 @@ TEST(EvalCommandTest, ProdgJsonHasTheIssueKeys) {
   EXPECT_EQ(j["counts"]["objects"]["tp"].get<int>(), 7);  // 3 pegs, 4 disks
 
   // Planning with --suite/--out aliases: a report folder with the tables.
-  ExecResult planning = Exec(absl::StrCat("planning --suite viplan-household --instances 2 --grounding oracle --out ",
-                                   (dir / "out").string(), " --data ", kData));
+  ExecResult planning =
+      Exec(absl::StrCat("planning --suite viplan-household --instances 2 --grounding oracle --out ",
+                        (dir / "out").string(), " --data ", kData));
   EXPECT_EQ(planning.code, 0) << planning.out;
   EXPECT_THAT(planning.out, ::testing::HasSubstr("| viplan-household | 2 | 1.00 (2/2) |"));
   EXPECT_TRUE(fs::exists(dir / "out" / "report.md"));
@@ -93,11 +95,13 @@ TEST(EvalCommandTest, ProdgJsonHasTheIssueKeys) {
 }
 
 TEST(EvalCommandTest, GroundingPrintsPerDomainF1AsJsonAndWritesTheReport) {
-  const fs::path dir = fs::temp_directory_path() /
-                       absl::StrCat("eval_grounding_cmd_", ::testing::UnitTest::GetInstance()->random_seed());
+  const fs::path dir =
+      fs::temp_directory_path() /
+      absl::StrCat("eval_grounding_cmd_", ::testing::UnitTest::GetInstance()->random_seed());
   fs::create_directories(dir);
-  ExecResult run = Exec(absl::StrCat("grounding --data ", kData, "/prodg --grounding oracle --format json --out ",
-                                     (dir / "out").string()));
+  ExecResult run =
+      Exec(absl::StrCat("grounding --data ", kData,
+                        "/prodg --grounding oracle --format json --out ", (dir / "out").string()));
   ASSERT_EQ(run.code, 0) << run.out;
   nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
   ASSERT_FALSE(j.is_discarded()) << run.out;
@@ -105,7 +109,8 @@ TEST(EvalCommandTest, GroundingPrintsPerDomainF1AsJsonAndWritesTheReport) {
   for (const auto& d : j["domains"]) {
     for (const char* variant : {"strict", "lenient"}) {
       for (const char* part : {"objects", "atoms", "goal"}) {
-        EXPECT_DOUBLE_EQ(d[variant][part]["f1"].get<double>(), 1.0) << d["domain"] << variant << part;
+        EXPECT_DOUBLE_EQ(d[variant][part]["f1"].get<double>(), 1.0)
+            << d["domain"] << variant << part;
       }
     }
   }
@@ -120,8 +125,9 @@ TEST(EvalCommandTest, GroundingPrintsPerDomainF1AsJsonAndWritesTheReport) {
   EXPECT_TRUE(fs::exists(dir / "out" / "results.json"));
 
   // Noise on the atoms only, markdown by default.
-  ExecResult noisy = Exec(absl::StrCat("grounding --data ", kData,
-                                       "/prodg --domains hanoi --grounding noisy --noise_drop 0.5 --seed 2"));
+  ExecResult noisy =
+      Exec(absl::StrCat("grounding --data ", kData,
+                        "/prodg --domains hanoi --grounding noisy --noise_drop 0.5 --seed 2"));
   EXPECT_EQ(noisy.code, 0);
   EXPECT_THAT(noisy.out, ::testing::HasSubstr("| hanoi | 7 | 1.000 | 0."));
   fs::remove_all(dir);
@@ -132,15 +138,18 @@ TEST(EvalCommandTest, VlmPlanBaselineThroughTheCommand) {
   symbolizer::testing::FakeVlmServer server([](const symbolizer::testing::ReceivedRequest& r) {
     if (r.path != "/v1/chat/completions") return symbolizer::testing::FakeResponse{404, {}, "{}"};
     nlohmann::json reply = {
-        {"choices", nlohmann::json::array({{{"message", {{"role", "assistant"}, {"content", R"({"plan": []})"}}},
-                                            {"finish_reason", "stop"}}})}};
+        {"choices", nlohmann::json::array(
+                        {{{"message", {{"role", "assistant"}, {"content", R"({"plan": []})"}}},
+                          {"finish_reason", "stop"}}})}};
     return symbolizer::testing::FakeResponse{200, {}, reply.dump()};
   });
   const std::string key = absl::StrCat(::testing::TempDir(), "/eval_cmd_key_", getpid());
   std::ofstream(key) << "sk";
   ExecResult run = Exec(absl::StrCat(
-      "planning --suite viplan-blocks --instances 2 --baseline symbolizer,vlm-plan --provider openai "
-      "--base-url ", server.url(), "/v1 --model m --api-key-file ", key, " --format json --data ", kData));
+      "planning --suite viplan-blocks --instances 2 --baseline symbolizer,vlm-plan --provider "
+      "openai "
+      "--base-url ",
+      server.url(), "/v1 --model m --api-key-file ", key, " --format json --data ", kData));
   EXPECT_EQ(run.code, 1) << run.out;
   nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
   ASSERT_FALSE(j.is_discarded()) << run.out;
@@ -163,8 +172,9 @@ TEST(EvalCommandTest, VlmPlanBaselineThroughTheCommand) {
 // Every suite takes its problems from --data: a scratch folder in ViPlan's layout with a split
 // that is not shipped ("medium", "hard") runs exactly those problems, not the built-in ones.
 TEST(EvalCommandTest, ViplanSuitesRunTheProblemsOfTheDataFolder) {
-  const fs::path dir = fs::temp_directory_path() /
-                       absl::StrCat("eval_suite_data_", ::testing::UnitTest::GetInstance()->random_seed());
+  const fs::path dir =
+      fs::temp_directory_path() /
+      absl::StrCat("eval_suite_data_", ::testing::UnitTest::GetInstance()->random_seed());
   const fs::path blocks = dir / "viplan" / "blocksworld", household = dir / "viplan" / "household";
   fs::create_directories(blocks / "problems" / "medium");
   fs::create_directories(household / "hard");
@@ -190,10 +200,11 @@ TEST(EvalCommandTest, ViplanSuitesRunTheProblemsOfTheDataFolder) {
     groups.push_back(row["group"].get<std::string>());
     EXPECT_TRUE(row["success"].get<bool>()) << row.dump();
   }
-  EXPECT_THAT(names, ::testing::ElementsAre("medium/scratch_a", "medium/scratch_b",
-                                            "hard/scratch_books"));
-  EXPECT_THAT(groups, ::testing::ElementsAre("ViPlan Blocksworld (medium)",
-                                             "ViPlan Blocksworld (medium)", "ViPlan Household (hard)"));
+  EXPECT_THAT(names,
+              ::testing::ElementsAre("medium/scratch_a", "medium/scratch_b", "hard/scratch_books"));
+  EXPECT_THAT(groups,
+              ::testing::ElementsAre("ViPlan Blocksworld (medium)", "ViPlan Blocksworld (medium)",
+                                     "ViPlan Household (hard)"));
   // Table 6 reports them by split.
   const std::string report = ReadFile((dir / "out" / "report.md").string()).value_or("");
   EXPECT_THAT(report, ::testing::HasSubstr("| Blocksworld Simple | not run |"));
@@ -202,9 +213,9 @@ TEST(EvalCommandTest, ViplanSuitesRunTheProblemsOfTheDataFolder) {
   EXPECT_THAT(report, ::testing::HasSubstr("| Household Hard | 1.00 (1/1) |"));
 
   // Without data for a suite, its world's built-in examples run (ViPlan's simple split).
-  ExecResult builtin = Exec(absl::StrCat("planning --suite viplan-household --instances 1 ",
-                                         "--grounding oracle --format json --data ",
-                                         (dir / "nothing").string()));
+  ExecResult builtin =
+      Exec(absl::StrCat("planning --suite viplan-household --instances 1 ",
+                        "--grounding oracle --format json --data ", (dir / "nothing").string()));
   EXPECT_EQ(builtin.code, 0) << builtin.out;
   EXPECT_THAT(builtin.out, ::testing::HasSubstr("\"ViPlan Household (simple)\""));
   fs::remove_all(dir);
@@ -411,7 +422,10 @@ TEST(EvalCommandTest, BadInputExitsWithTwo) {
   EXPECT_EQ(Exec("grounding --data /nonexistent").code, 2);
   EXPECT_EQ(Exec(absl::StrCat("grounding --data ", kData, "/prodg --grounding vlm")).code, 2);
   EXPECT_EQ(Exec("prodg --pairs /nonexistent.tsv").code, 2);  // no --domain
-  EXPECT_EQ(Exec(absl::StrCat("prodg --domain ", kData, "/prodg/hanoi/domain.pddl --pairs /nonexistent.tsv")).code, 2);
+  EXPECT_EQ(Exec(absl::StrCat("prodg --domain ", kData,
+                              "/prodg/hanoi/domain.pddl --pairs /nonexistent.tsv"))
+                .code,
+            2);
   EXPECT_EQ(Exec("planning --suite nope").code, 2);
   EXPECT_EQ(Exec("planning --noise-rates 0,2").code, 2);
   EXPECT_EQ(Exec("frobnicate").code, 2);

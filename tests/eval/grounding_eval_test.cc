@@ -48,8 +48,8 @@ TEST(GroundingEvalTest, OracleScoresOneOnEveryProdgDomain) {
   EXPECT_EQ(result->errors, 0);
   ASSERT_EQ(result->summaries.size(), 4u);  // blocksworld, cooking, hanoi, all
   for (const DomainSummary& d : result->summaries) {
-    for (const MeanPrf* m : {&d.objects, &d.atoms, &d.goal, &d.objects_lenient, &d.atoms_lenient,
-                             &d.goal_lenient}) {
+    for (const MeanPrf* m :
+         {&d.objects, &d.atoms, &d.goal, &d.objects_lenient, &d.atoms_lenient, &d.goal_lenient}) {
       EXPECT_DOUBLE_EQ(m->f1, 1.0) << d.domain;
     }
   }
@@ -121,12 +121,12 @@ class TruthVlm {
                       query_text.find("Task: turn the instruction") != std::string::npos;
     for (const Entry& e : cases_) {
       if (goal) {
-        const std::string key = absl::StrCat("Instruction: ", e.c->instruction, "\nObjects: ",
-                                             vlm::ObjectList(e.c->observation.truth->objects,
-                                                             e.d->vocabulary));
+        const std::string key = absl::StrCat(
+            "Instruction: ", e.c->instruction,
+            "\nObjects: ", vlm::ObjectList(e.c->observation.truth->objects, e.d->vocabulary));
         if (query_text.find(key) != std::string::npos) hit = &e;
-      } else if (!images.empty() &&
-                 images.back().find(absl::Base64Escape(e.c->observation.image)) != std::string::npos) {
+      } else if (!images.empty() && images.back().find(absl::Base64Escape(
+                                        e.c->observation.image)) != std::string::npos) {
         hit = &e;
         for (size_t i = 0; i + 1 < images.size(); ++i) {
           if (images[i] == images.back()) own_example_ = true;

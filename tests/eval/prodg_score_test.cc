@@ -59,9 +59,9 @@ TEST_F(ProdgScoreTest, TruthAgainstItselfScoresOneOnEveryDomain) {
     absl::StatusOr<ProdgScore> score = ScoreProdg(Domain(domain), pairs, {}, *simulator_);
     ASSERT_TRUE(score.ok()) << score.status();
     const nlohmann::json j = ProdgScoreJson(*score);
-    for (const char* key : {"objects_f1_micro", "init_f1_micro", "goal_f1_micro", "objects_f1_macro",
-                            "init_f1_macro", "goal_f1_macro", "parsed", "plan_found",
-                            "plan_valid_on_truth"}) {
+    for (const char* key :
+         {"objects_f1_micro", "init_f1_micro", "goal_f1_micro", "objects_f1_macro", "init_f1_macro",
+          "goal_f1_macro", "parsed", "plan_found", "plan_valid_on_truth"}) {
       EXPECT_DOUBLE_EQ(j[key].get<double>(), 1.0) << domain << " " << key << "\n"
                                                   << ProdgScoreText(*score);
     }
@@ -82,28 +82,30 @@ TEST_F(ProdgScoreTest, PerturbedProblemsGiveTheHandComputedScores) {
   const std::string truth = kProdg + "/blocksworld/problems/problem1.pddl";
   // A: (clear pink_block) dropped from init, (on yellow_block green_block) dropped from the goal.
   // Pink cannot be picked up any more, so there is no plan.
-  const std::string a = Write("a.pddl", absl::StrCat("(define (problem a) (:domain blocksworld) ",
-                                                     kObjects, " (:init ", kInit, ") (:goal (and ",
-                                                     kGoal, ")))"));
+  const std::string a =
+      Write("a.pddl", absl::StrCat("(define (problem a) (:domain blocksworld) ", kObjects,
+                                   " (:init ", kInit, ") (:goal (and ", kGoal, ")))"));
   // B: upper case and odd whitespace (normalised away), pink_block typed robot (an object error,
   // and the strict parser rejects (ontable pink_block)), one extra init atom.
-  const std::string b = Write(
-      "b.pddl",
-      "(DEFINE (PROBLEM b)\n\t(:DOMAIN blocksworld)\n(:OBJECTS Green_Block YELLOW_BLOCK red_block - "
-      "block\n  Pink_Block - ROBOT  robot - robot)\n(:INIT (ONTABLE green_block) (ontable "
-      "yellow_block)(ontable red_block) (ontable pink_block) (clear green_block) (clear "
-      "yellow_block) (clear red_block) (clear pink_block) (handempty robot) (on green_block "
-      "red_block))\n(:goal (AND (on pink_block red_block) (on red_block yellow_block)  (on "
-      "yellow_block green_block))))");
+  const std::string b =
+      Write("b.pddl",
+            "(DEFINE (PROBLEM b)\n\t(:DOMAIN blocksworld)\n(:OBJECTS Green_Block YELLOW_BLOCK "
+            "red_block - "
+            "block\n  Pink_Block - ROBOT  robot - robot)\n(:INIT (ONTABLE green_block) (ontable "
+            "yellow_block)(ontable red_block) (ontable pink_block) (clear green_block) (clear "
+            "yellow_block) (clear red_block) (clear pink_block) (handempty robot) (on green_block "
+            "red_block))\n(:goal (AND (on pink_block red_block) (on red_block yellow_block)  (on "
+            "yellow_block green_block))))");
   // C: the full truth plus an extra negative goal literal; solvable, and its plan also solves
   // the truth.
-  const std::string c = Write(
-      "c.pddl", absl::StrCat("(define (problem c) (:domain blocksworld) ", kObjects, " (:init ",
-                             kInit, " (clear pink_block)) (:goal (and ", kGoal,
-                             " (on yellow_block green_block) (not (clear green_block)))))"));
+  const std::string c =
+      Write("c.pddl", absl::StrCat("(define (problem c) (:domain blocksworld) ", kObjects,
+                                   " (:init ", kInit, " (clear pink_block)) (:goal (and ", kGoal,
+                                   " (on yellow_block green_block) (not (clear green_block)))))"));
   // D: not even an s-expression.
   const std::string d = Write("d.pddl", "(define (problem d) (:objects red_block - block");
-  const std::vector<ProdgPair> pairs = {{truth, truth}, {a, truth}, {b, truth}, {c, truth}, {d, truth}};
+  const std::vector<ProdgPair> pairs = {
+      {truth, truth}, {a, truth}, {b, truth}, {c, truth}, {d, truth}};
 
   absl::StatusOr<ProdgScore> score = ScoreProdg(Domain("blocksworld"), pairs, {}, *simulator_);
   ASSERT_TRUE(score.ok()) << score.status();
@@ -134,10 +136,12 @@ TEST_F(ProdgScoreTest, PerturbedProblemsGiveTheHandComputedScores) {
 TEST_F(ProdgScoreTest, APlanThatOnlySolvesTheGeneratedProblemIsNotValidOnTheTruth) {
   const std::string truth = kProdg + "/blocksworld/problems/problem1.pddl";
   // The goal misread as a different tower: a plan exists but leaves the true goal unmet.
-  const std::string wrong = Write(
-      "wrong.pddl", absl::StrCat("(define (problem w) (:domain blocksworld) ", kObjects, " (:init ",
-                                 kInit, " (clear pink_block)) (:goal (and (on green_block pink_block))))"));
-  absl::StatusOr<ProdgScore> score = ScoreProdg(Domain("blocksworld"), {{wrong, truth}}, {}, *simulator_);
+  const std::string wrong =
+      Write("wrong.pddl",
+            absl::StrCat("(define (problem w) (:domain blocksworld) ", kObjects, " (:init ", kInit,
+                         " (clear pink_block)) (:goal (and (on green_block pink_block))))"));
+  absl::StatusOr<ProdgScore> score =
+      ScoreProdg(Domain("blocksworld"), {{wrong, truth}}, {}, *simulator_);
   ASSERT_TRUE(score.ok()) << score.status();
   EXPECT_TRUE(score->pairs[0].plan_found);
   EXPECT_TRUE(score->pairs[0].plan_valid_on_generated);
@@ -156,7 +160,8 @@ TEST_F(ProdgScoreTest, MissingGeneratedFileCountsAsUnparsedButMissingTruthIsAnEr
   EXPECT_THAT(score->pairs[0].error, ::testing::HasSubstr("missing.pddl"));
   EXPECT_DOUBLE_EQ(score->objects.Micro(), 0.0);
 
-  absl::StatusOr<ProdgScore> bad = ScoreProdg(Domain("blocksworld"), {{truth, missing}}, {}, *simulator_);
+  absl::StatusOr<ProdgScore> bad =
+      ScoreProdg(Domain("blocksworld"), {{truth, missing}}, {}, *simulator_);
   EXPECT_EQ(bad.status().code(), absl::StatusCode::kNotFound);
 }
 
@@ -180,11 +185,9 @@ TEST(ExtractProblemItemsTest, NormalisesCaseTypesAndPolarity) {
       "(define (problem p) (:objects A B - Block C) (:init (ON a b) (on a b) (not (clear c)) "
       "(= (total-cost) 0)) (:goal (and (On B A) (not (Clear a)) (or (p) (q)))))");
   ASSERT_TRUE(items.ok()) << items.status();
-  EXPECT_EQ(items->objects,
-            (std::vector<Object>{{"a", "block"}, {"b", "block"}, {"c", "object"}}));
+  EXPECT_EQ(items->objects, (std::vector<Object>{{"a", "block"}, {"b", "block"}, {"c", "object"}}));
   EXPECT_EQ(items->init, (std::vector<Atom>{{"on", {"a", "b"}, false}}));
-  EXPECT_EQ(items->goal,
-            (std::vector<Atom>{{"clear", {"a"}, true}, {"on", {"b", "a"}, false}}));
+  EXPECT_EQ(items->goal, (std::vector<Atom>{{"clear", {"a"}, true}, {"on", {"b", "a"}, false}}));
   EXPECT_FALSE(ExtractProblemItems("(:objects a").ok());
   EXPECT_FALSE(ExtractProblemItems("(domain x)").ok());
 }

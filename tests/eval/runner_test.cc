@@ -84,8 +84,9 @@ TEST_F(RunnerTest, OracleSolvesSpriteViplanAndProdgInstancesByTrueReplay) {
   ASSERT_EQ(groups.size(), 5u);  // PDDLGym Blocks, ViPlan, ProDG Blocks / Cooking / Hanoi
   for (const Summary& s : groups) EXPECT_DOUBLE_EQ(s.success_rate(), 1.0) << s.key;
 
-  const fs::path out = fs::temp_directory_path() /
-                       absl::StrCat("eval_runner_test_", ::testing::UnitTest::GetInstance()->random_seed());
+  const fs::path out =
+      fs::temp_directory_path() /
+      absl::StrCat("eval_runner_test_", ::testing::UnitTest::GetInstance()->random_seed());
   RunInfo info;
   info.command = "test";
   ASSERT_TRUE(WriteReport(out.string(), results, info, /*sweep=*/false).ok());

@@ -48,9 +48,9 @@ const char kSmallProblem[] = R"((define (problem small) (:domain blocks)
   (:goal (and (on a b))))
 )";
 
-v1::ExecuteRequest Start(const TaskSpec &spec, v1::AtomScope compare = v1::ATOM_SCOPE_RELEVANT) {
+v1::ExecuteRequest Start(const TaskSpec& spec, v1::AtomScope compare = v1::ATOM_SCOPE_RELEVANT) {
   v1::ExecuteRequest request;
-  v1::PlanRequest *plan = request.mutable_start()->mutable_plan();
+  v1::PlanRequest* plan = request.mutable_start()->mutable_plan();
   plan->set_world(spec.world);
   plan->set_domain_pddl(spec.domain_pddl);
   plan->set_problem_pddl(spec.problem_pddl);
@@ -60,32 +60,32 @@ v1::ExecuteRequest Start(const TaskSpec &spec, v1::AtomScope compare = v1::ATOM_
   return request;
 }
 
-v1::ExecuteRequest ReportAtoms(uint32_t step, const std::vector<Atom> &atoms) {
+v1::ExecuteRequest ReportAtoms(uint32_t step, const std::vector<Atom>& atoms) {
   v1::ExecuteRequest request;
   request.mutable_report()->set_step(step);
   convert::ToProtoList(atoms, request.mutable_report()->mutable_symbolic()->mutable_atoms());
   return request;
 }
 
-std::vector<Atom> Without(std::vector<Atom> atoms, const Atom &gone) {
+std::vector<Atom> Without(std::vector<Atom> atoms, const Atom& gone) {
   std::erase(atoms, gone);
   return atoms;
 }
 
-Atom A(const std::string &text) { return *ParseAtom(text); }
+Atom A(const std::string& text) { return *ParseAtom(text); }
 
 // The robot's world: a task of its own in an in-process simulator, stepped by
 // action name.
 class TrueWorld {
  public:
-  explicit TrueWorld(const TaskSpec &spec) : simulator_(Registry()), spec_(spec) {
+  explicit TrueWorld(const TaskSpec& spec) : simulator_(Registry()), spec_(spec) {
     absl::StatusOr<ResetResult> reset = simulator_.Reset(spec_, false, Deadline::Infinite());
     EXPECT_TRUE(reset.ok()) << reset.status();
     info_ = reset->info;
     state_ = info_.initial;
   }
   // Executes the action (no effect when `slip`).
-  void Execute(const v1::Action &wire, bool slip = false) {
+  void Execute(const v1::Action& wire, bool slip = false) {
     std::optional<ActionId> id = info_.FindAction(convert::FromProto(wire));
     ASSERT_TRUE(id.has_value());
     if (slip) return;
@@ -97,7 +97,7 @@ class TrueWorld {
   }
   // Replaces the world by another scene of the same objects (a block knocked
   // off, say).
-  void Become(const TaskSpec &spec) {
+  void Become(const TaskSpec& spec) {
     spec_ = spec;
     absl::StatusOr<ResetResult> reset = simulator_.Reset(spec_, false, Deadline::Infinite());
     ASSERT_TRUE(reset.ok()) << reset.status();
@@ -115,9 +115,9 @@ class TrueWorld {
   bool GoalHolds() const { return info_.IsGoal(state_.view()); }
 
  private:
-  static sim::WorldRegistry &Registry() {
-    static sim::WorldRegistry *registry = [] {
-      auto *r = new sim::WorldRegistry;
+  static sim::WorldRegistry& Registry() {
+    static sim::WorldRegistry* registry = [] {
+      auto* r = new sim::WorldRegistry;
       sim::RegisterBuiltinWorlds(*r);
       return r;
     }();
@@ -133,18 +133,18 @@ class TrueWorld {
 struct SessionRun {
   std::vector<v1::ExecuteResponse> responses;
   grpc::Status status;
-  const v1::ExecuteResponse &last() const { return responses.back(); }
+  const v1::ExecuteResponse& last() const { return responses.back(); }
   int replanned_steps() const {
     int n = 0;
-    for (const auto &r : responses) n += r.replanned();
+    for (const auto& r : responses) n += r.replanned();
     return n;
   }
 };
 
 // Runs a session to its end; `disturb(step, world)` acts after each action.
-SessionRun Execute(v1::ExecutionService::Stub &stub, const v1::ExecuteRequest &start,
-                   TrueWorld &world,
-                   const std::function<void(uint32_t, const v1::Action &, TrueWorld &)> &act) {
+SessionRun Execute(v1::ExecutionService::Stub& stub, const v1::ExecuteRequest& start,
+                   TrueWorld& world,
+                   const std::function<void(uint32_t, const v1::Action&, TrueWorld&)>& act) {
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
   std::unique_ptr<Stream> stream = stub.Execute(&context);
@@ -164,13 +164,13 @@ SessionRun Execute(v1::ExecutionService::Stub &stub, const v1::ExecuteRequest &s
 
 // A session opened with `start`; `first` is the server's first response.
 struct OpenSession {
-  OpenSession(v1::ExecutionService::Stub &stub, const v1::ExecuteRequest &start)
+  OpenSession(v1::ExecutionService::Stub& stub, const v1::ExecuteRequest& start)
       : stream(stub.Execute(&context)) {
     EXPECT_TRUE(stream->Write(start));
     EXPECT_TRUE(stream->Read(&first));
   }
   // Sends `request` and reads the answer into `response`.
-  bool Exchange(const v1::ExecuteRequest &request, v1::ExecuteResponse &response) {
+  bool Exchange(const v1::ExecuteRequest& request, v1::ExecuteResponse& response) {
     return stream->Write(request) && stream->Read(&response);
   }
   grpc::ClientContext context;
@@ -178,13 +178,13 @@ struct OpenSession {
   v1::ExecuteResponse first;
 };
 
-void Faithfully(uint32_t, const v1::Action &action, TrueWorld &world) { world.Execute(action); }
+void Faithfully(uint32_t, const v1::Action& action, TrueWorld& world) { world.Execute(action); }
 
 // An execution service of the test's own (other limits), over the embedded
 // upstreams.
 class OwnExecutionServer {
  public:
-  OwnExecutionServer(const server::EmbeddedServices &upstream,
+  OwnExecutionServer(const server::EmbeddedServices& upstream,
                      server::ExecutionServiceOptions options) {
     simulator_ = *client::RemoteSimulator::Connect({upstream.simulator_address()});
     grounder_ =
@@ -197,8 +197,8 @@ class OwnExecutionServer {
     stub_ = v1::ExecutionService::NewStub(client::MakeChannel(runner_->address()));
   }
   ~OwnExecutionServer() { runner_->Shutdown(); }
-  v1::ExecutionService::Stub &stub() { return *stub_; }
-  server::ExecutionServiceImpl &service() { return *service_; }
+  v1::ExecutionService::Stub& stub() { return *stub_; }
+  server::ExecutionServiceImpl& service() { return *service_; }
   const server::Metrics& metrics() const { return runner_->metrics(); }
   // Waits until no session is open (sessions end asynchronously after the
   // call).
@@ -230,14 +230,14 @@ class ExecutionServiceTest : public ::testing::Test {
   std::unique_ptr<v1::ExecutionService::Stub> PlannerStub() {
     return v1::ExecutionService::NewStub(client::MakeChannel(services_->planner_address()));
   }
-  static TaskSpec Blocks(const std::string &problem) {
+  static TaskSpec Blocks(const std::string& problem) {
     return TaskSpec{"pddl", kBlocksDomain,
                     ReadTestFile(SharedDataPath("pddlgym/blocks/" + problem)), ""};
   }
 
-  static server::EmbeddedServices *services_;
+  static server::EmbeddedServices* services_;
 };
-server::EmbeddedServices *ExecutionServiceTest::services_ = nullptr;
+server::EmbeddedServices* ExecutionServiceTest::services_ = nullptr;
 
 TEST_F(ExecutionServiceTest, ReachesTheGoalWithoutDisturbance) {
   const TaskSpec spec = Blocks("problem1.pddl");
@@ -245,7 +245,7 @@ TEST_F(ExecutionServiceTest, ReachesTheGoalWithoutDisturbance) {
   SessionRun run = Execute(*PlannerStub(), Start(spec, v1::ATOM_SCOPE_ALL), world, Faithfully);
   ASSERT_TRUE(run.status.ok()) << run.status.error_message();
   ASSERT_FALSE(run.responses.empty());
-  const v1::ExecuteResponse &first = run.responses.front();
+  const v1::ExecuteResponse& first = run.responses.front();
   EXPECT_EQ(first.initial().outcome(), v1::OUTCOME_SOLVED);
   ASSERT_GT(first.plan().actions_size(), 0);
   EXPECT_EQ(first.predicted_size(), first.plan().actions_size());
@@ -253,7 +253,7 @@ TEST_F(ExecutionServiceTest, ReachesTheGoalWithoutDisturbance) {
   EXPECT_EQ(first.initial().trajectory_size(), 0);
   EXPECT_EQ(run.last().status(), v1::SESSION_STATUS_GOAL_REACHED) << run.last().reason();
   EXPECT_EQ(run.responses.size(), first.plan().actions_size() + 1u);
-  for (const auto &r : run.responses) {
+  for (const auto& r : run.responses) {
     EXPECT_EQ(r.divergence().missing_size() + r.divergence().unexpected_size(), 0);
   }
   EXPECT_EQ(run.replanned_steps(), 0);
@@ -268,12 +268,12 @@ TEST_F(ExecutionServiceTest, SlippedGraspForcesAReplan) {
   const double divergences_before =
       testing::MetricValue(services_->metrics(), "symbolizer_execution_divergences_total");
   SessionRun run = Execute(*PlannerStub(), Start(spec), world,
-                           [](uint32_t step, const v1::Action &action, TrueWorld &w) {
+                           [](uint32_t step, const v1::Action& action, TrueWorld& w) {
                              w.Execute(action, /*slip=*/step == 0);
                            });
   ASSERT_TRUE(run.status.ok()) << run.status.error_message();
   ASSERT_GE(run.responses.size(), 2u);
-  const v1::ExecuteResponse &after_slip = run.responses[1];
+  const v1::ExecuteResponse& after_slip = run.responses[1];
   EXPECT_GT(after_slip.divergence().missing_size(), 0);
   EXPECT_TRUE(after_slip.replanned());
   EXPECT_EQ(after_slip.replan().outcome(), v1::OUTCOME_SOLVED);
@@ -302,7 +302,7 @@ TEST_F(ExecutionServiceTest, KnockedBlockInBulletBlocksIsReplannedAround) {
     (:goal (and (on red blue) (on blue green)))))",
                          spec.options_json};
   SessionRun run = Execute(*PlannerStub(), Start(spec), world,
-                           [&](uint32_t step, const v1::Action &action, TrueWorld &w) {
+                           [&](uint32_t step, const v1::Action& action, TrueWorld& w) {
                              w.Execute(action);
                              if (step == 0) {
                                EXPECT_EQ(action.name(), "unstack");
@@ -311,9 +311,9 @@ TEST_F(ExecutionServiceTest, KnockedBlockInBulletBlocksIsReplannedAround) {
                            });
   ASSERT_TRUE(run.status.ok()) << run.status.error_message();
   ASSERT_GE(run.responses.size(), 2u);
-  const v1::ExecuteResponse &after_knock = run.responses[1];
+  const v1::ExecuteResponse& after_knock = run.responses[1];
   std::set<std::string> missing;
-  for (const v1::Atom &a : after_knock.divergence().missing()) {
+  for (const v1::Atom& a : after_knock.divergence().missing()) {
     missing.insert(convert::FromProto(a).ToString());
   }
   EXPECT_TRUE(missing.count("(on blue red)")) << after_knock.DebugString();
@@ -326,7 +326,7 @@ TEST_F(ExecutionServiceTest, DivergenceOffThePlanDoesNotReplan) {
   const TaskSpec spec{"pddl", kBlocksDomain, kSmallProblem, ""};
   for (v1::AtomScope scope : {v1::ATOM_SCOPE_ALL, v1::ATOM_SCOPE_RELEVANT}) {
     OpenSession session(*PlannerStub(), Start(spec, scope));
-    const v1::ExecuteResponse &first = session.first;
+    const v1::ExecuteResponse& first = session.first;
     ASSERT_EQ(first.plan().actions_size(), 2);  // pick-up a, stack a b
     // Exactly the prediction, except that e is reported no longer clear.
     std::vector<Atom> seen = convert::AtomsFromProto(first.predicted(0).atoms());
@@ -530,7 +530,7 @@ TEST_F(ExecutionServiceTest, SessionLimitIsResourceExhausted) {
   grpc::ClientContext c1, c2, c3;
   std::unique_ptr<Stream> s1 = own.stub().Execute(&c1), s2 = own.stub().Execute(&c2);
   v1::ExecuteResponse response;
-  for (Stream *s : {s1.get(), s2.get()}) {
+  for (Stream* s : {s1.get(), s2.get()}) {
     ASSERT_TRUE(s->Write(Start(spec)));
     ASSERT_TRUE(s->Read(&response));
   }
@@ -554,13 +554,13 @@ TEST_F(ExecutionServiceTest, SessionLimitIsResourceExhausted) {
 
 // Sends `requests` in order on a fresh stream, reading one response after each
 // but the last; returns the final status.
-grpc::Status Converse(v1::ExecutionService::Stub &stub,
-                      const std::vector<v1::ExecuteRequest> &requests) {
+grpc::Status Converse(v1::ExecutionService::Stub& stub,
+                      const std::vector<v1::ExecuteRequest>& requests) {
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
   std::unique_ptr<Stream> stream = stub.Execute(&context);
   v1::ExecuteResponse response;
-  for (const v1::ExecuteRequest &r : requests) {
+  for (const v1::ExecuteRequest& r : requests) {
     if (!stream->Write(r)) break;
     if (!stream->Read(&response)) break;
   }
@@ -593,7 +593,7 @@ TEST_F(ExecutionServiceTest, MalformedOrOutOfOrderMessagesAreInvalidArgument) {
       {"max_looks 0", {no_looks}},
       {"look_margin 0", {no_margin}},
   };
-  for (const auto &[name, requests] : cases) {
+  for (const auto& [name, requests] : cases) {
     const grpc::Status status = Converse(*stub, requests);
     EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
         << name << ": " << status.error_message();
@@ -606,7 +606,7 @@ TEST_F(ExecutionServiceTest, ValidateFindsTheFirstFailingStep) {
   v1::ValidateRequest request;
   request.set_domain_pddl(spec.domain_pddl);
   request.set_problem_pddl(spec.problem_pddl);
-  auto add = [&](const std::string &text) {
+  auto add = [&](const std::string& text) {
     convert::ToProto(*ParseGroundAction(text), request.mutable_plan()->add_actions());
   };
   v1::ValidateResponse response;
@@ -643,15 +643,15 @@ TEST_F(ExecutionServiceTest, ValidateFindsTheFirstFailingStep) {
     // all.
     v1::ValidateRequest symbolic;
     symbolic.set_domain_pddl(spec.domain_pddl);
-    for (const char *text : {"(on b a)", "(ontable a)", "(clear b)", "(handempty robot)"}) {
+    for (const char* text : {"(on b a)", "(ontable a)", "(clear b)", "(handempty robot)"}) {
       convert::ToProto(A(text), symbolic.mutable_symbolic()->add_atoms());
     }
-    for (const char *name : {"a", "b"}) {
-      v1::Object *o = symbolic.mutable_symbolic()->add_objects();
+    for (const char* name : {"a", "b"}) {
+      v1::Object* o = symbolic.mutable_symbolic()->add_objects();
       o->set_name(name);
       o->set_type("block");
     }
-    v1::Object *robot = symbolic.mutable_symbolic()->add_objects();
+    v1::Object* robot = symbolic.mutable_symbolic()->add_objects();
     robot->set_name("robot");
     robot->set_type("robot");
     grpc::ClientContext c1;

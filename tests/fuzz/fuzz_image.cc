@@ -7,7 +7,7 @@
 #include "core/image/image_codec.h"
 #include "tests/fuzz/fuzz_common.h"
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace symbolizer;
   const absl::string_view bytes = fuzz::Bytes(data, size);
   (void)image::DecodeImage(bytes);

@@ -18,9 +18,9 @@ constexpr char kBlocks[] =
     "  :precondition (and (clear ?x) (clear ?y) (not (= ?x ?y)) (handempty))\n"
     "  :effect (and (on ?x ?y) (not (clear ?y)))))";
 
-} // namespace
+}  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace symbolizer::pddl;
   const absl::string_view text = symbolizer::fuzz::Bytes(data, size);
   GroundOptions options;
@@ -28,11 +28,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (absl::StatusOr<Domain> domain = ParseDomain(text); domain.ok()) {
     (void)domain->vocabulary().Validate();
   }
-  static const Domain *blocks = new Domain(*ParseDomain(kBlocks));
-  if (absl::StatusOr<Problem> problem = ParseProblem(text, *blocks);
-      problem.ok()) {
-    if (absl::StatusOr<GroundedTask> task = Ground(*blocks, *problem, options);
-        task.ok()) {
+  static const Domain* blocks = new Domain(*ParseDomain(kBlocks));
+  if (absl::StatusOr<Problem> problem = ParseProblem(text, *blocks); problem.ok()) {
+    if (absl::StatusOr<GroundedTask> task = Ground(*blocks, *problem, options); task.ok()) {
       (void)MakeTaskInfo(*blocks, *problem, *task);
     }
   }

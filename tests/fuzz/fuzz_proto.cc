@@ -11,60 +11,53 @@
 namespace {
 
 template <typename Message>
-bool Parse(absl::string_view bytes, Message &message) {
+bool Parse(absl::string_view bytes, Message& message) {
   return message.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()));
 }
 
-} // namespace
+}  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace symbolizer;
-  if (size < 2)
-    return 0;
+  if (size < 2) return 0;
   const absl::string_view bytes = fuzz::Bytes(data + 2, size - 2);
-  const size_t small =
-      data[1] % 8; // parents, words, actions of an ExpandResponse check
+  const size_t small = data[1] % 8;  // parents, words, actions of an ExpandResponse check
   switch (data[0] % 5) {
-  case 0: {
-    v1::TaskInfo wire;
-    if (!Parse(bytes, wire))
-      return 0;
-    absl::StatusOr<TaskInfo> info = convert::FromProto(wire);
-    if (info.ok()) {
-      (void)info->vocabulary.Validate();
-      (void)info->AtomsOf(info->initial.view());
+    case 0: {
+      v1::TaskInfo wire;
+      if (!Parse(bytes, wire)) return 0;
+      absl::StatusOr<TaskInfo> info = convert::FromProto(wire);
+      if (info.ok()) {
+        (void)info->vocabulary.Validate();
+        (void)info->AtomsOf(info->initial.view());
+      }
+      break;
     }
-    break;
-  }
-  case 1: {
-    v1::ExpandResponse wire;
-    if (!Parse(bytes, wire))
-      return 0;
-    ExpandResult out;
-    if (convert::FromProto(wire, small, small % 3 + 1, small + 1, out).ok()) {
-      v1::ExpandResponse back;
-      convert::ToProto(out, &back);
+    case 1: {
+      v1::ExpandResponse wire;
+      if (!Parse(bytes, wire)) return 0;
+      ExpandResult out;
+      if (convert::FromProto(wire, small, small % 3 + 1, small + 1, out).ok()) {
+        v1::ExpandResponse back;
+        convert::ToProto(out, &back);
+      }
+      break;
     }
-    break;
-  }
-  case 2: {
-    v1::PlanRequest wire;
-    if (Parse(bytes, wire))
-      (void)convert::FromProto(wire);
-    break;
-  }
-  case 3: {
-    v1::PlanResponse wire;
-    if (Parse(bytes, wire))
-      (void)convert::FromProto(wire);
-    break;
-  }
-  default: {
-    v1::State wire;
-    if (Parse(bytes, wire))
-      (void)convert::FromProto(wire, small);
-    break;
-  }
+    case 2: {
+      v1::PlanRequest wire;
+      if (Parse(bytes, wire)) (void)convert::FromProto(wire);
+      break;
+    }
+    case 3: {
+      v1::PlanResponse wire;
+      if (Parse(bytes, wire)) (void)convert::FromProto(wire);
+      break;
+    }
+    default: {
+      v1::State wire;
+      if (Parse(bytes, wire)) (void)convert::FromProto(wire, small);
+      break;
+    }
   }
   return 0;
 }

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 
-int main(int argc, char **argv) {
+int main(int argc, char** argv) {
   size_t max_files = SIZE_MAX;
   std::vector<std::filesystem::path> inputs;
   for (int i = 1; i < argc; ++i) {
@@ -30,26 +30,21 @@ int main(int argc, char **argv) {
       continue;
     }
     std::vector<std::filesystem::path> files;
-    for (const auto &entry :
-         std::filesystem::recursive_directory_iterator(arg, ec)) {
-      if (entry.is_regular_file())
-        files.push_back(entry.path());
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(arg, ec)) {
+      if (entry.is_regular_file()) files.push_back(entry.path());
     }
-    std::sort(files.begin(), files.end()); // the same files every run
-    if (files.size() > max_files)
-      files.resize(max_files);
+    std::sort(files.begin(), files.end());  // the same files every run
+    if (files.size() > max_files) files.resize(max_files);
     inputs.insert(inputs.end(), files.begin(), files.end());
   }
-  for (const std::filesystem::path &path : inputs) {
+  for (const std::filesystem::path& path : inputs) {
     std::ifstream in(path, std::ios::binary);
     if (!in) {
       std::fprintf(stderr, "cannot read %s\n", path.c_str());
       return 2;
     }
-    const std::string bytes((std::istreambuf_iterator<char>(in)),
-                            std::istreambuf_iterator<char>());
-    LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t *>(bytes.data()),
-                           bytes.size());
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
   }
   std::printf("replayed %zu inputs\n", inputs.size());
   return 0;

@@ -1,10 +1,9 @@
 // Grounding F1: strict vs lenient matching, empty-truth conventions, per-domain macro averages,
 // and the markdown / JSON renderings.
-#include "core/eval/grounding_metrics.h"
-
 #include <string>
 #include <vector>
 
+#include "core/eval/grounding_metrics.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -18,7 +17,9 @@ Atom A(const std::string& text) { return *ParseAtom(text); }
 
 TEST(GroundingMetricsTest, ObjectsStrictAndLenient) {
   std::vector<Object> truth = {{"red", "block"}, {"blue", "block"}, {"robot", "robot"}};
-  std::vector<Object> pred = {{"Red", "block"}, {"blue", "block"}, {"robot", "object"},
+  std::vector<Object> pred = {{"Red", "block"},
+                              {"blue", "block"},
+                              {"robot", "object"},
                               {"blue", "block"}};  // duplicate ignored
   Prf strict = ScoreObjects(pred, truth, Matching::kStrict);
   EXPECT_EQ(strict.true_positives, 1);  // only blue: "Red" differs in case, robot in type
@@ -59,8 +60,9 @@ TEST(GroundingMetricsTest, EmptyConventions) {
 }
 
 TEST(GroundingMetricsTest, MacroAveragesPerDomainAndRendering) {
-  GroundingSample perfect{"blocks", "p1", {{"a", "block"}}, {{"a", "block"}},
-                          {A("(clear a)")}, {A("(clear a)")}, true, {A("(on a b)")}, {A("(on a b)")}};
+  GroundingSample perfect{
+      "blocks",         "p1", {{"a", "block"}}, {{"a", "block"}}, {A("(clear a)")},
+      {A("(clear a)")}, true, {A("(on a b)")},  {A("(on a b)")}};
   GroundingSample half = perfect;
   half.instance = "p2";
   half.atoms = {A("(clear a)"), A("(ontable a)")};  // P 0.5, R 1 -> F1 2/3

@@ -19,8 +19,8 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
-#include "tests/testing/fake_vlm_server.h"
 #include "tests/grounding/grounding_test_util.h"
+#include "tests/testing/fake_vlm_server.h"
 
 #ifdef SYMBOLIZER_GROUND_COMMAND_LOGIC_ONLY
 #include "client/cli/ground_command.h"
@@ -66,8 +66,9 @@ class TruthVlm {
     }
     std::string text = answer.dump();
     if (gemini) {
-      json reply = {{"candidates", json::array({{{"content", {{"parts", json::array({{{"text", text}}})}}},
-                                                 {"finishReason", "STOP"}}})}};
+      json reply = {
+          {"candidates", json::array({{{"content", {{"parts", json::array({{{"text", text}}})}}},
+                                       {"finishReason", "STOP"}}})}};
       return FakeResponse{200, {}, reply.dump()};
     }
     json reply = {{"choices", json::array({{{"message", {{"role", "assistant"}, {"content", text}}},
@@ -90,9 +91,8 @@ std::vector<std::string> Strings(const std::vector<Atom>& atoms) {
 #ifdef SYMBOLIZER_GROUND_COMMAND_LOGIC_ONLY
 
 TEST(GroundCommandTest, FlagSpellings) {
-  EXPECT_EQ(cli::CanonicalGroundArgs({"ground", "--num-examples=3", "--base-url",
-                                      "http://a-b/v1", "--image", "x-y.jpg", "--domain=d-e.pddl",
-                                      "--", "--model"}),
+  EXPECT_EQ(cli::CanonicalGroundArgs({"ground", "--num-examples=3", "--base-url", "http://a-b/v1",
+                                      "--image", "x-y.jpg", "--domain=d-e.pddl", "--", "--model"}),
             (std::vector<std::string>{"ground", "--vlm_num_examples=3", "--vlm_base_url",
                                       "http://a-b/v1", "--ground_image", "x-y.jpg",
                                       "--domain=d-e.pddl", "--", "--model"}));
@@ -182,11 +182,11 @@ TEST_P(GroundCliTest, GroundsProdgImagesEndToEnd) {
     ProdgCase truth = LoadCase(domain, ProdgDir(name), "problem3");
     FakeVlmServer server(TruthVlm(domain.vocabulary(), truth));
     std::string base = provider == "gemini" ? server.url() : server.url() + "/v1";
-    RunResult run = RunCli(absl::StrCat(
-        "--domain ", ProdgDir(name), "/domain.pddl --image ", ProdgDir(name),
-        "/observations/problem3.jpg --instruction '", truth.instruction, "' --examples ",
-        ProdgDir(name), " --num-examples 2 --provider ", provider, " --base-url ", base,
-        " --model fake --format json"));
+    RunResult run =
+        RunCli(absl::StrCat("--domain ", ProdgDir(name), "/domain.pddl --image ", ProdgDir(name),
+                            "/observations/problem3.jpg --instruction '", truth.instruction,
+                            "' --examples ", ProdgDir(name), " --num-examples 2 --provider ",
+                            provider, " --base-url ", base, " --model fake --format json"));
     ASSERT_EQ(run.exit_code, 0) << run.err;
     json out = json::parse(run.out, nullptr, false);
     ASSERT_FALSE(out.is_discarded()) << run.out;
@@ -213,9 +213,10 @@ TEST(GroundCliFailureTest, ExitsTwoWithTheReason) {
   FakeVlmServer server([](const ReceivedRequest&) {
     return FakeResponse{401, {}, R"({"error":{"message":"Incorrect API key provided"}})"};
   });
-  std::string common = absl::StrCat("--domain ", ProdgDir("hanoi"), "/domain.pddl --image ",
-                                    ProdgDir("hanoi"), "/observations/problem1.jpg --provider openai",
-                                    " --model fake --base-url ", server.url(), "/v1");
+  std::string common =
+      absl::StrCat("--domain ", ProdgDir("hanoi"), "/domain.pddl --image ", ProdgDir("hanoi"),
+                   "/observations/problem1.jpg --provider openai", " --model fake --base-url ",
+                   server.url(), "/v1");
   RunResult denied = RunCli(common);
   EXPECT_EQ(denied.exit_code, 2);
   EXPECT_THAT(denied.err, HasSubstr("UNAUTHENTICATED"));
@@ -239,22 +240,26 @@ TEST(EvalGroundingCliTest, ScoresAVlmOverGeminiPerDomain) {
   const std::string src = ProdgDir("blocksworld");
   pddl::Domain domain = LoadDomain(src + "/domain.pddl");
   ProdgCase truth = LoadCase(domain, src, "problem3");
-  const std::string dir = absl::StrCat(::testing::TempDir(), "/eval_grounding_cli_", getpid(), "/blocksworld");
+  const std::string dir =
+      absl::StrCat(::testing::TempDir(), "/eval_grounding_cli_", getpid(), "/blocksworld");
   std::filesystem::create_directories(dir + "/problems");
   std::filesystem::create_directories(dir + "/observations");
   std::filesystem::create_directories(dir + "/instructions");
   std::filesystem::copy_file(src + "/domain.pddl", dir + "/domain.pddl");
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"problem3", "problem3"},
-                                 {"problem5", "problem7"}}) {
-    std::filesystem::copy_file(src + "/problems/" + from + ".pddl", dir + "/problems/" + to + ".pddl");
-    std::filesystem::copy_file(src + "/observations/" + from + ".jpg", dir + "/observations/" + to + ".jpg");
-    std::filesystem::copy_file(src + "/instructions/" + from + ".txt", dir + "/instructions/" + to + ".txt");
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"problem3", "problem3"}, {"problem5", "problem7"}}) {
+    std::filesystem::copy_file(src + "/problems/" + from + ".pddl",
+                               dir + "/problems/" + to + ".pddl");
+    std::filesystem::copy_file(src + "/observations/" + from + ".jpg",
+                               dir + "/observations/" + to + ".jpg");
+    std::filesystem::copy_file(src + "/instructions/" + from + ".txt",
+                               dir + "/instructions/" + to + ".txt");
   }
   FakeVlmServer server(TruthVlm(domain.vocabulary(), truth));
-  std::string command = absl::StrCat(
-      SYMBOLIZER_CLI_PATH, " eval grounding --data ", dir, " --instances 1 --grounding vlm",
-      " --provider gemini --base-url ", server.url(), " --model fake --num-examples 1",
-      " --format json 2>/dev/null");
+  std::string command =
+      absl::StrCat(SYMBOLIZER_CLI_PATH, " eval grounding --data ", dir,
+                   " --instances 1 --grounding vlm", " --provider gemini --base-url ", server.url(),
+                   " --model fake --num-examples 1", " --format json 2>/dev/null");
   FILE* pipe = popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string out;

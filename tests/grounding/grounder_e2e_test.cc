@@ -21,8 +21,8 @@
 #include "core/grounding/vlm/vlm_grounder.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "tests/testing/fake_vlm_server.h"
 #include "tests/grounding/grounding_test_util.h"
+#include "tests/testing/fake_vlm_server.h"
 
 namespace symbolizer {
 namespace {
@@ -161,11 +161,13 @@ FakeResponse Answer(Scene* scene, const ReceivedRequest& r) {
   std::string text = answer.dump();
   std::string reply;
   if (gemini) {
-    reply = json{{"candidates",
-                  json::array({{{"content", {{"role", "model"}, {"parts", json::array({{{"text", text}}})}}},
-                                {"finishReason", "STOP"}}})},
-                 {"usageMetadata", {{"promptTokenCount", 100}, {"candidatesTokenCount", 10}}}}
-                .dump();
+    reply =
+        json{{"candidates",
+              json::array(
+                  {{{"content", {{"role", "model"}, {"parts", json::array({{{"text", text}}})}}},
+                    {"finishReason", "STOP"}}})},
+             {"usageMetadata", {{"promptTokenCount", 100}, {"candidatesTokenCount", 10}}}}
+            .dump();
   } else {
     reply = json{{"choices", json::array({{{"message", {{"role", "assistant"}, {"content", text}}},
                                            {"finish_reason", "stop"}}})},
@@ -219,8 +221,8 @@ TEST_P(ProdgEndToEnd, GroundsEveryProblemToItsGroundTruth) {
       VlmGrounderOptions options;
       options.exclude_problem = stem;
       options.retry_base_delay = absl::Milliseconds(1);
-      auto grounder = MakeVlmGrounder(ConfigFor(provider, server.url(), domain_name),
-                                      std::move(options));
+      auto grounder =
+          MakeVlmGrounder(ConfigFor(provider, server.url(), domain_name), std::move(options));
       ASSERT_TRUE(grounder.ok()) << grounder.status();
       Observation observation;
       observation.image = truth.image;
@@ -290,8 +292,9 @@ TEST(VlmGrounderTest, BadRepliesAndSettingsAreClearErrors) {
   Vocabulary vocabulary = domain.vocabulary();
   std::string content = "this is not JSON";
   FakeVlmServer server([&](const ReceivedRequest&) {
-    json reply = {{"choices", json::array({{{"message", {{"role", "assistant"}, {"content", content}}},
-                                            {"finish_reason", "stop"}}})}};
+    json reply = {
+        {"choices", json::array({{{"message", {{"role", "assistant"}, {"content", content}}},
+                                  {"finish_reason", "stop"}}})}};
     return FakeResponse{200, {}, reply.dump()};
   });
   VlmConfig config = ConfigFor("openai", server.url(), "blocksworld");
@@ -322,8 +325,9 @@ TEST(VlmGrounderTest, BadRepliesAndSettingsAreClearErrors) {
   VlmConfig other = ConfigFor("openai", server.url(), "hanoi");
   auto mismatched = MakeVlmGrounder(other);
   ASSERT_TRUE(mismatched.ok()) << mismatched.status();
-  EXPECT_EQ((*mismatched)->GroundObjects(vocabulary, text_obs, Deadline::Infinite()).status().code(),
-            absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(
+      (*mismatched)->GroundObjects(vocabulary, text_obs, Deadline::Infinite()).status().code(),
+      absl::StatusCode::kFailedPrecondition);
 
   VlmConfig bad = config;
   bad.provider = "nope";
@@ -353,8 +357,9 @@ TEST(VlmGrounderTest, SuccessorPredictionIsTextOnly) {
     EXPECT_THAT(text, HasSubstr("Action: (pick-up a robot)"));
     EXPECT_THAT(text, HasSubstr("(ontable a)"));
     json answer = {{"holding", {{{"a0", "a"}}}}, {"handfull", {{{"a0", "robot"}}}}};
-    json reply = {{"choices", json::array({{{"message", {{"role", "assistant"}, {"content", answer.dump()}}},
-                                            {"finish_reason", "stop"}}})}};
+    json reply = {
+        {"choices", json::array({{{"message", {{"role", "assistant"}, {"content", answer.dump()}}},
+                                  {"finish_reason", "stop"}}})}};
     return FakeResponse{200, {}, reply.dump()};
   });
   VlmConfig config = ConfigFor("openai", server.url(), "blocksworld");
@@ -363,12 +368,10 @@ TEST(VlmGrounderTest, SuccessorPredictionIsTextOnly) {
   ASSERT_TRUE(grounder.ok());
   std::vector<Object> objects = {{"a", "block"}, {"robot", "robot"}};
   std::vector<Atom> atoms = {{"ontable", {"a"}}, {"clear", {"a"}}, {"handempty", {"robot"}}};
-  auto next = (*grounder)->PredictSuccessor(vocabulary, objects, atoms,
-                                            GroundAction{"pick-up", {"a", "robot"}},
-                                            Deadline::Infinite());
+  auto next = (*grounder)->PredictSuccessor(
+      vocabulary, objects, atoms, GroundAction{"pick-up", {"a", "robot"}}, Deadline::Infinite());
   ASSERT_TRUE(next.ok()) << next.status();
-  EXPECT_THAT(Strings(next->atoms),
-              UnorderedElementsAreArray({"(holding a)", "(handfull robot)"}));
+  EXPECT_THAT(Strings(next->atoms), UnorderedElementsAreArray({"(holding a)", "(handfull robot)"}));
   EXPECT_EQ((*grounder)
                 ->PredictSuccessor(vocabulary, objects, atoms, GroundAction{"fly", {}},
                                    Deadline::Infinite())

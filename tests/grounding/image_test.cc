@@ -20,8 +20,8 @@ using image::SniffMimeType;
 std::string EncodePng(const cv::Mat& m) { return *image::EncodeImage(m, image::ImageFormat::kPng); }
 
 TEST(ImageTest, ProdgJpegStaysJpegAtItsSize) {
-  std::string raw = ReadTestFile(
-      ::symbolizer::testing::ProdgDir("hanoi") + "/observations/problem1.jpg");
+  std::string raw =
+      ReadTestFile(::symbolizer::testing::ProdgDir("hanoi") + "/observations/problem1.jpg");
   EXPECT_EQ(SniffMimeType(raw), "image/jpeg");
   auto prepared = PrepareImage(raw, 768);
   ASSERT_TRUE(prepared.ok()) << prepared.status();

@@ -2,6 +2,8 @@
 // the task's ground actions do not fit a dialect's limits, plan and score reply parsing, and
 // both requests over real HTTP in the OpenAI and Gemini wire formats (the server checks the
 // schema, the image, the goal and the actions in the prompt). Also MakeVlmClient's checks.
+#include "core/grounding/vlm/planning.h"
+
 #include <unistd.h>
 
 #include <fstream>
@@ -10,13 +12,12 @@
 
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
-#include "core/grounding/vlm/planning.h"
 #include "core/grounding/vlm/schema.h"
 #include "core/grounding/vlm/vlm_client.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "tests/testing/fake_vlm_server.h"
 #include "tests/grounding/grounding_test_util.h"
+#include "tests/testing/fake_vlm_server.h"
 #include "tests/testing/test_files.h"
 
 namespace symbolizer::vlm {
@@ -50,7 +51,9 @@ std::vector<GroundAction> BlockActions(const Vocabulary& v, int n) {
         continue;
       }
       for (int j = 0; j < n; ++j) {
-        if (i != j) out.push_back(GroundAction{a.name, {absl::StrCat("b", i), absl::StrCat("b", j), "robot"}});
+        if (i != j)
+          out.push_back(
+              GroundAction{a.name, {absl::StrCat("b", i), absl::StrCat("b", j), "robot"}});
       }
     }
   }
@@ -65,8 +68,9 @@ std::string OpenAiReply(const std::string& content) {
 }
 
 std::string GeminiReply(const std::string& text) {
-  return json{{"candidates", json::array({{{"content", {{"parts", json::array({{{"text", text}}})}}},
-                                           {"finishReason", "STOP"}}})}}
+  return json{
+      {"candidates", json::array({{{"content", {{"parts", json::array({{{"text", text}}})}}},
+                                   {"finishReason", "STOP"}}})}}
       .dump();
 }
 
@@ -143,8 +147,8 @@ TEST(PlanWireTest, OpenAiAndGeminiRequestsCarryImageGoalActionsAndTheEnum) {
   Vocabulary v = Blocks();
   std::vector<Object> objects = BlockObjects(3);
   std::vector<GroundAction> actions = BlockActions(v, 3);
-  const std::string image = ReadTestFile(
-      ::symbolizer::testing::ProdgDir("blocksworld") + "/observations/problem1.jpg");
+  const std::string image =
+      ReadTestFile(::symbolizer::testing::ProdgDir("blocksworld") + "/observations/problem1.jpg");
   Observation scene;
   scene.image = image;
   scene.mime_type = "image/jpeg";

@@ -46,8 +46,8 @@ TEST(ReplyParserTest, ObjectsAreNormalisedAndChecked) {
 }
 
 TEST(ReplyParserTest, MalformedRepliesAreInternalErrors) {
-  for (const char* text : {"", "not json", "{\"objects\": [", "[1,2]", "{\"things\": []}",
-                           "{\"objects\": {}}"}) {
+  for (const char* text :
+       {"", "not json", "{\"objects\": [", "[1,2]", "{\"things\": []}", "{\"objects\": {}}"}) {
     auto parsed = ParseObjectsReply(text, Blocks());
     EXPECT_EQ(parsed.status().code(), absl::StatusCode::kInternal) << text;
   }
@@ -56,8 +56,8 @@ TEST(ReplyParserTest, MalformedRepliesAreInternalErrors) {
 }
 
 TEST(ReplyParserTest, MarkdownFenceIsAccepted) {
-  auto parsed = ParseObjectsReply("```json\n{\"objects\":[{\"name\":\"a\",\"type\":\"block\"}]}\n```",
-                                  Blocks());
+  auto parsed = ParseObjectsReply(
+      "```json\n{\"objects\":[{\"name\":\"a\",\"type\":\"block\"}]}\n```", Blocks());
   ASSERT_TRUE(parsed.ok()) << parsed.status();
   EXPECT_THAT(parsed->objects, ElementsAre(Object{"a", "block"}));
 }
@@ -82,10 +82,10 @@ TEST(ReplyParserTest, AtomsAreRecheckedAgainstTheVocabulary) {
   EXPECT_THAT(all, HasSubstr("unknown predicate 'flying'"));
   EXPECT_THAT(all, HasSubstr("(on a a): names the same object twice"));
   EXPECT_THAT(all, HasSubstr("duplicate (on a b)"));
-  EXPECT_THAT(all, HasSubstr("predicate takes 2 arguments"));   // {"a0":"a"}
+  EXPECT_THAT(all, HasSubstr("predicate takes 2 arguments"));  // {"a0":"a"}
   EXPECT_THAT(all, HasSubstr("has type 'robot', expected 'block'"));
   EXPECT_THAT(all, HasSubstr("unknown object 'zz'"));
-  EXPECT_THAT(all, HasSubstr("predicate takes 1 arguments"));   // ontable with two
+  EXPECT_THAT(all, HasSubstr("predicate takes 1 arguments"));  // ontable with two
   EXPECT_THAT(all, HasSubstr("'holding': expected an array"));
   EXPECT_THAT(parsed->diagnostics, SizeIs(8));
 }

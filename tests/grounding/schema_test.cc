@@ -29,9 +29,8 @@ using ::testing::ElementsAre;
 using ::testing::UnorderedElementsAre;
 using ::testing::UnorderedElementsAreArray;
 
-constexpr Dialect kAllDialects[] = {Dialect::kOpenAiStrict, Dialect::kVllm,
-                                    Dialect::kLlamaCpp,     Dialect::kOllama,
-                                    Dialect::kMistral,      Dialect::kGeminiJson,
+constexpr Dialect kAllDialects[] = {Dialect::kOpenAiStrict, Dialect::kVllm,    Dialect::kLlamaCpp,
+                                    Dialect::kOllama,       Dialect::kMistral, Dialect::kGeminiJson,
                                     Dialect::kGeminiOpenApi};
 
 AtomsSchemaOptions Lit(bool literals) {
@@ -121,9 +120,9 @@ TEST(SchemaTest, PredicatesWithoutCandidatesAndActionLiteralsAreLeftOut) {
 }
 
 TEST(SchemaTest, ZeroArityPredicates) {
-  Vocabulary v = LoadDomain(::symbolizer::testing::SharedDir() +
-                            "/data/pddlgym/blocks_operator_actions.pddl")
-                     .vocabulary();
+  Vocabulary v =
+      LoadDomain(::symbolizer::testing::SharedDir() + "/data/pddlgym/blocks_operator_actions.pddl")
+          .vocabulary();
   std::vector<Object> objects = {{"a", "block"}};
   json state = AtomsSchema(v, objects, Dialect::kOpenAiStrict, {});
   EXPECT_EQ(state["properties"]["handempty"]["type"], "boolean");
@@ -266,11 +265,11 @@ TEST(SchemaTest, ReportSchemaSizes) {
   std::string shared = ::symbolizer::testing::SharedDir() + "/data";
   std::vector<Entry> entries;
   for (const char* d : {"blocksworld", "cooking", "hanoi"}) {
-    entries.push_back({absl::StrCat("prodg/", d), ProdgDir(d) + "/domain.pddl",
-                       ProdgDir(d) + "/problems"});
+    entries.push_back(
+        {absl::StrCat("prodg/", d), ProdgDir(d) + "/domain.pddl", ProdgDir(d) + "/problems"});
   }
-  for (const char* d : {"blocks", "blocks_operator_actions", "blocks_medium", "hanoi",
-                        "hanoi_operator_actions"}) {
+  for (const char* d :
+       {"blocks", "blocks_operator_actions", "blocks_medium", "hanoi", "hanoi_operator_actions"}) {
     entries.push_back({absl::StrCat("pddlgym/", d), absl::StrCat(shared, "/pddlgym/", d, ".pddl"),
                        absl::StrCat(shared, "/pddlgym/", d)});
   }
@@ -300,8 +299,7 @@ TEST(SchemaTest, ReportSchemaSizes) {
         ASSERT_TRUE(parts.ok()) << parts.status();
         ASSERT_FALSE(parts->empty());
         // Sizes of the whole (unsplit) schema; parts > 1 means it had to be split.
-        row(literals ? "goal" : "atoms",
-            AtomsSchema(v, largest, d, Lit(literals)), parts->size());
+        row(literals ? "goal" : "atoms", AtomsSchema(v, largest, d, Lit(literals)), parts->size());
         if (!absl::StartsWith(e.label, "pddlgym/blocks_medium")) {
           EXPECT_EQ(parts->size(), 1u) << e.label << " " << DialectName(d);
           EXPECT_FALSE((*parts)[0].string_args);

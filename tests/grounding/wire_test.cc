@@ -5,8 +5,8 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,8 +20,8 @@
 #include "core/grounding/vlm/vlm_client.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "tests/testing/fake_vlm_server.h"
 #include "tests/grounding/grounding_test_util.h"
+#include "tests/testing/fake_vlm_server.h"
 
 namespace symbolizer::vlm {
 namespace {
@@ -98,7 +98,8 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 }
 
 // A fake JPEG payload: the bytes only have to survive base64 unchanged.
-const std::string kImage = std::string("\xFF\xD8\xFF\xE0", 4) + std::string(300, '\x7F') + "\x01\x02";
+const std::string kImage =
+    std::string("\xFF\xD8\xFF\xE0", 4) + std::string(300, '\x7F') + "\x01\x02";
 
 TEST(WireTest, OpenAiRequestIsStrictMultiTurnWithDataUrlImages) {
   FakeVlmServer server([](const ReceivedRequest& r) {
@@ -175,8 +176,9 @@ TEST(WireTest, MistralAndLocalServerQuirks) {
     return FakeResponse{200, {}, OpenAiReply(kAnswer)};
   });
   auto local = MakeClient("llamacpp", server.url() + "/v1", nullptr, absl::Seconds(10), "");
-  EXPECT_TRUE(local->Complete(TestPrompt(Dialect::kLlamaCpp, std::nullopt, kImage),
-                              Deadline::In(absl::Seconds(10)))
+  EXPECT_TRUE(local
+                  ->Complete(TestPrompt(Dialect::kLlamaCpp, std::nullopt, kImage),
+                             Deadline::In(absl::Seconds(10)))
                   .ok());
 }
 
@@ -221,7 +223,8 @@ TEST(WireTest, GeminiFallsBackToResponseSchemaOnce) {
   FakeVlmServer server([](const ReceivedRequest& r) {
     json g = json::parse(r.body, nullptr, false)["generationConfig"];
     if (g.contains("responseJsonSchema")) {
-      return FakeResponse{400, {},
+      return FakeResponse{400,
+                          {},
                           R"({"error":{"code":400,"message":"Invalid JSON payload received. )"
                           R"(Unknown name \"responseJsonSchema\" at 'generation_config'",)"
                           R"("status":"INVALID_ARGUMENT"}})"};
@@ -257,7 +260,8 @@ TEST_P(ErrorTest, MapsToCodeAndRetriesOnlyWhatIsTransient) {
   bool gemini = c.provider == "gemini";
   auto client = MakeClient(c.provider, gemini ? server.url() : server.url() + "/v1");
   Dialect d = gemini ? Dialect::kGeminiJson : Dialect::kOpenAiStrict;
-  auto done = client->Complete(TestPrompt(d, std::nullopt, kImage), Deadline::In(absl::Seconds(20)));
+  auto done =
+      client->Complete(TestPrompt(d, std::nullopt, kImage), Deadline::In(absl::Seconds(20)));
   EXPECT_EQ(done.status().code(), c.code) << done.status();
   EXPECT_THAT(std::string(done.status().message()), HasSubstr(c.message));
   EXPECT_THAT(std::string(done.status().message()), ::testing::Not(HasSubstr(kKey)));
@@ -267,8 +271,10 @@ TEST_P(ErrorTest, MapsToCodeAndRetriesOnlyWhatIsTransient) {
 std::vector<ErrorCase> ErrorCases() {
   using C = absl::StatusCode;
   std::string openai_refusal =
-      json{{"choices", json::array({{{"message", {{"role", "assistant"}, {"content", nullptr},
-                                                  {"refusal", "I can't help with that."}}},
+      json{{"choices", json::array({{{"message",
+                                      {{"role", "assistant"},
+                                       {"content", nullptr},
+                                       {"refusal", "I can't help with that."}}},
                                      {"finish_reason", "stop"}}})}}
           .dump();
   std::string gemini_blocked = json{{"promptFeedback", {{"blockReason", "SAFETY"}}}}.dump();
@@ -280,34 +286,83 @@ std::vector<ErrorCase> ErrorCases() {
       R"({"@type":"type.googleapis.com/google.rpc.RetryInfo","retryDelay":"52758s"}]}})";
   return {
       {"openai_malformed", "openai", {200, {}, "<html>oops</html>"}, C::kInternal, 1, "not JSON"},
-      {"openai_content_not_json", "openai", {200, {}, OpenAiReply("{\"objects\": [")}, C::kOk, 1, ""},
-      {"openai_truncated", "openai", {200, {}, OpenAiReply("{\"obj", "length")}, C::kDataLoss, 1,
+      {"openai_content_not_json",
+       "openai",
+       {200, {}, OpenAiReply("{\"objects\": [")},
+       C::kOk,
+       1,
+       ""},
+      {"openai_truncated",
+       "openai",
+       {200, {}, OpenAiReply("{\"obj", "length")},
+       C::kDataLoss,
+       1,
        "truncated"},
-      {"openai_refused", "openai", {200, {}, openai_refusal}, C::kFailedPrecondition, 1,
+      {"openai_refused",
+       "openai",
+       {200, {}, openai_refusal},
+       C::kFailedPrecondition,
+       1,
        "refused: I can't help"},
-      {"openai_filtered", "openai", {200, {}, OpenAiReply("", "content_filter")},
-       C::kFailedPrecondition, 1, "content filter"},
-      {"gemini_truncated", "gemini", {200, {}, GeminiReply("{\"obj", "MAX_TOKENS")}, C::kDataLoss, 1,
+      {"openai_filtered",
+       "openai",
+       {200, {}, OpenAiReply("", "content_filter")},
+       C::kFailedPrecondition,
+       1,
+       "content filter"},
+      {"gemini_truncated",
+       "gemini",
+       {200, {}, GeminiReply("{\"obj", "MAX_TOKENS")},
+       C::kDataLoss,
+       1,
        "MAX_TOKENS"},
-      {"gemini_safety", "gemini", {200, {}, GeminiReply("", "SAFETY")}, C::kFailedPrecondition, 1,
+      {"gemini_safety",
+       "gemini",
+       {200, {}, GeminiReply("", "SAFETY")},
+       C::kFailedPrecondition,
+       1,
        "SAFETY"},
-      {"gemini_prompt_blocked", "gemini", {200, {}, gemini_blocked}, C::kFailedPrecondition, 1,
+      {"gemini_prompt_blocked",
+       "gemini",
+       {200, {}, gemini_blocked},
+       C::kFailedPrecondition,
+       1,
        "prompt blocked"},
       {"gemini_no_candidates", "gemini", {200, {}, "{}"}, C::kInternal, 1, "no candidates"},
-      {"openai_400", "openai", {400, {}, R"({"error":{"message":"bad schema"}})"},
-       C::kInvalidArgument, 1, "bad schema"},
-      {"openai_401", "openai", {401, {}, R"({"error":{"message":"bad key"}})"},
-       C::kUnauthenticated, 1, "HTTP 401"},
-      {"gemini_403", "gemini", {403, {}, R"({"error":{"code":403,"message":"denied"}})"},
-       C::kPermissionDenied, 1, "denied"},
+      {"openai_400",
+       "openai",
+       {400, {}, R"({"error":{"message":"bad schema"}})"},
+       C::kInvalidArgument,
+       1,
+       "bad schema"},
+      {"openai_401",
+       "openai",
+       {401, {}, R"({"error":{"message":"bad key"}})"},
+       C::kUnauthenticated,
+       1,
+       "HTTP 401"},
+      {"gemini_403",
+       "gemini",
+       {403, {}, R"({"error":{"code":403,"message":"denied"}})"},
+       C::kPermissionDenied,
+       1,
+       "denied"},
       {"openai_404", "openai", {404, {}, "{}"}, C::kNotFound, 1, "HTTP 404"},
       {"openai_quota", "openai", {429, {}, quota}, C::kResourceExhausted, 1, "not retried"},
       {"gemini_daily_quota", "gemini", {429, {}, daily}, C::kResourceExhausted, 1, "not retried"},
-      {"openai_rate_limited", "openai", {429, {}, R"({"error":{"message":"Rate limit reached"}})"},
-       C::kResourceExhausted, 3, "gave up after 3 attempts"},
+      {"openai_rate_limited",
+       "openai",
+       {429, {}, R"({"error":{"message":"Rate limit reached"}})"},
+       C::kResourceExhausted,
+       3,
+       "gave up after 3 attempts"},
       {"openai_500", "openai", {500, {}, "internal"}, C::kUnavailable, 3, "HTTP 500"},
-      {"gemini_503", "gemini", {503, {}, R"({"error":{"code":503,"message":"overloaded"}})"},
-       C::kUnavailable, 3, "overloaded"},
+      {"gemini_503",
+       "gemini",
+       {503, {}, R"({"error":{"code":503,"message":"overloaded"}})"},
+       C::kUnavailable,
+       3,
+       "overloaded"},
   };
 }
 
@@ -336,7 +391,8 @@ TEST(WireTest, GeminiRetryInfoDelayIsHonoured) {
   int calls = 0;
   FakeVlmServer server([&](const ReceivedRequest&) {
     if (calls++ == 0) {
-      return FakeResponse{429, {},
+      return FakeResponse{429,
+                          {},
                           R"({"error":{"code":429,"message":"rate","details":[{"@type":)"
                           R"("type.googleapis.com/google.rpc.RetryInfo","retryDelay":"0.4s"}]}})"};
     }
@@ -421,7 +477,9 @@ int CountFiles(const std::string& dir, const std::string& suffix) {
 
 TEST(CacheTest, RecordThenReplayWithZeroHttpCalls) {
   std::string dir = TempDir("record");
-  FakeVlmServer server([](const ReceivedRequest&) { return FakeResponse{200, {}, OpenAiReply(kAnswer)}; });
+  FakeVlmServer server([](const ReceivedRequest&) {
+    return FakeResponse{200, {}, OpenAiReply(kAnswer)};
+  });
   Prompt prompt = TestPrompt(Dialect::kOpenAiStrict, std::nullopt, kImage);
   {
     auto cache = ReplyCache::Open(dir, CacheMode::kRecord);
@@ -469,8 +527,9 @@ TEST(CacheTest, FailuresAreNotRecordedAndModesAreChecked) {
   auto cache = ReplyCache::Open(dir, CacheMode::kRecord);
   ASSERT_TRUE(cache.ok());
   auto client = MakeClient("openai", server.url() + "/v1", *std::move(cache));
-  EXPECT_FALSE(client->Complete(TestPrompt(Dialect::kOpenAiStrict, std::nullopt, kImage),
-                                Deadline::In(absl::Seconds(10)))
+  EXPECT_FALSE(client
+                   ->Complete(TestPrompt(Dialect::kOpenAiStrict, std::nullopt, kImage),
+                              Deadline::In(absl::Seconds(10)))
                    .ok());
   EXPECT_EQ(CountFiles(dir, ".json"), 0);
   EXPECT_EQ(ReplyCache::Open(TempDir("missing"), CacheMode::kReplay).status().code(),
@@ -479,9 +538,7 @@ TEST(CacheTest, FailuresAreNotRecordedAndModesAreChecked) {
   // A corrupt entry is reported, not served.
   std::string key = ReplyCache::Key("u", "b");
   std::filesystem::create_directories(dir + "/" + key.substr(0, 2));
-  {
-    std::ofstream(dir + "/" + key.substr(0, 2) + "/" + key + ".json") << "{truncated";
-  }
+  { std::ofstream(dir + "/" + key.substr(0, 2) + "/" + key + ".json") << "{truncated"; }
   auto replay = ReplyCache::Open(dir, CacheMode::kReplay);
   ASSERT_TRUE(replay.ok());
   EXPECT_EQ((*replay)->Lookup(key).status().code(), absl::StatusCode::kDataLoss);
@@ -525,11 +582,11 @@ TEST(ProviderTest, NegativeTemperatureIsNotSent) {
     ProviderSettings settings{name, "http://h/v1", "m", "k", -1, 3, 100};
     auto provider = MakeProvider(settings);
     ASSERT_TRUE(provider.ok());
-    json body = json::parse((*provider)->BuildRequest(TestPrompt(Dialect::kOpenAiStrict,
-                                                                 std::nullopt, kImage),
-                                                      false)
-                                .body,
-                            nullptr, false);
+    json body = json::parse(
+        (*provider)
+            ->BuildRequest(TestPrompt(Dialect::kOpenAiStrict, std::nullopt, kImage), false)
+            .body,
+        nullptr, false);
     json config = std::string(name) == "gemini" ? body["generationConfig"] : body;
     EXPECT_FALSE(config.contains("temperature")) << name;
     EXPECT_EQ(config["seed"], 3) << name;

@@ -64,14 +64,16 @@ void ExpectSolvedJson(const CliRun& run) {
   EXPECT_TRUE(j["stats"].contains("search_seconds"));
 }
 
-TEST(CliTest, PlanJsonEmbedded) { ExpectSolvedJson(Symbolizer("plan " + Blocks("problem1.pddl") + " --format json")); }
+TEST(CliTest, PlanJsonEmbedded) {
+  ExpectSolvedJson(Symbolizer("plan " + Blocks("problem1.pddl") + " --format json"));
+}
 
 TEST(CliTest, PlanJsonThroughAPlannerAddress) {
   absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
       server::EmbeddedServices::Start(server::EmbeddedOptions());
   ASSERT_TRUE(services.ok()) << services.status();
   CliRun run = Symbolizer("plan " + Blocks("problem3.pddl") + " --format=json --planner " +
-                       (*services)->planner_address() + " --progress");
+                          (*services)->planner_address() + " --progress");
   ExpectSolvedJson(run);
   nlohmann::json j = nlohmann::json::parse(run.out, nullptr, false);
   EXPECT_EQ(j.value("planner", ""), (*services)->planner_address());
@@ -85,9 +87,9 @@ TEST(CliTest, PlanWithLocalPlannerAndRemoteSimulatorAndGrounder) {
   ExpectSolvedJson(Symbolizer("plan " + Blocks("problem1.pddl") + " --format json --sim " + sim +
                               " --sim " + sim + " --grounder " + (*services)->grounder_address()));
   // A simulator nobody listens on is an error (exit 2), not a hang.
-  CliRun dead = Symbolizer("plan " + Blocks("problem1.pddl") +
-                           " --sim 127.0.0.1:1 --deadline 20 --grounder " +
-                           (*services)->grounder_address());
+  CliRun dead =
+      Symbolizer("plan " + Blocks("problem1.pddl") +
+                 " --sim 127.0.0.1:1 --deadline 20 --grounder " + (*services)->grounder_address());
   EXPECT_EQ(dead.exit_code, 2);
   EXPECT_THAT(dead.err, HasSubstr("UNAVAILABLE"));
 }
@@ -106,10 +108,11 @@ TEST(CliTest, TaskWithoutGroundActionsIsUnsolvableWithAWarning) {
   // The only action takes a robot; the problem has none: nothing can ever happen.
   const std::string domain = TempPath("robotless-domain.pddl");
   const std::string problem = TempPath("robotless-problem.pddl");
-  std::ofstream(domain) << "(define (domain d) (:requirements :typing :negative-preconditions)\n"
-                           "  (:types block robot) (:predicates (on ?b - block) (held ?r - robot))\n"
-                           "  (:action grab :parameters (?r - robot) :precondition (not (held ?r))\n"
-                           "    :effect (held ?r)))\n";
+  std::ofstream(domain)
+      << "(define (domain d) (:requirements :typing :negative-preconditions)\n"
+         "  (:types block robot) (:predicates (on ?b - block) (held ?r - robot))\n"
+         "  (:action grab :parameters (?r - robot) :precondition (not (held ?r))\n"
+         "    :effect (held ?r)))\n";
   std::ofstream(problem) << "(define (problem p) (:domain d) (:objects a - block)\n"
                             "  (:init (on a)) (:goal (not (on a))))\n";
   CliRun run = Symbolizer("plan --domain " + domain + " --problem " + problem);
@@ -125,7 +128,8 @@ TEST(CliTest, TaskWithoutGroundActionsIsUnsolvableWithAWarning) {
 TEST(CliTest, VersionSaysTheBuildType) {
   CliRun run = Symbolizer("--version");
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_THAT(run.out, HasSubstr(std::string("symbolizer ") + kVersion + " (" + kBuildType + " build"));
+  EXPECT_THAT(run.out,
+              HasSubstr(std::string("symbolizer ") + kVersion + " (" + kBuildType + " build"));
   for (const char* server : {"symbolizer-planner", "symbolizer-sim", "symbolizer-grounder"}) {
     const std::string binary = std::string(SYMBOLIZER_BINARY_DIR) + "/server/" + server;
     FILE* pipe = popen((binary + " --version 2>&1").c_str(), "r");
@@ -134,7 +138,8 @@ TEST(CliTest, VersionSaysTheBuildType) {
     char buffer[512];
     while (fgets(buffer, sizeof(buffer), pipe) != nullptr) out += buffer;
     pclose(pipe);
-    EXPECT_THAT(out, HasSubstr(std::string(server) + " " + kVersion + " (" + kBuildType + " build"));
+    EXPECT_THAT(out,
+                HasSubstr(std::string(server) + " " + kVersion + " (" + kBuildType + " build"));
     EXPECT_EQ(out.find("Debug build (NDEBUG"), std::string::npos) << out;
   }
 }
@@ -164,7 +169,7 @@ TEST(CliTest, MalformedPddlExitsTwoNamingTheFile) {
     out << "(define (domain blocks)\n  (:requirements :strips)\n  (:predicates (on ?x ?y)\n";
   }
   CliRun run = Symbolizer("plan --domain " + domain + " --problem " + kData +
-                       "blocks/problem1.pddl --format json");
+                          "blocks/problem1.pddl --format json");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_THAT(run.err, HasSubstr(domain + ":"));
   EXPECT_TRUE(run.out.empty()) << run.out;
@@ -418,9 +423,10 @@ TEST(CliTest, PicturesThroughAPlannerAddress) {
   absl::StatusOr<std::unique_ptr<server::EmbeddedServices>> services =
       server::EmbeddedServices::Start(server::EmbeddedOptions());
   ASSERT_TRUE(services.ok()) << services.status();
-  const std::string task = "plan --world sprite-blocks --problem " + kData +
-                           "blocks/problem1.pddl --format json --quiet --frame_width 64 --planner " +
-                           (*services)->planner_address();
+  const std::string task =
+      "plan --world sprite-blocks --problem " + kData +
+      "blocks/problem1.pddl --format json --quiet --frame_width 64 --planner " +
+      (*services)->planner_address();
   for (const std::string& sim : {" --sim " + (*services)->simulator_address(), std::string()}) {
     const std::string gif = TempPath("remote.gif");
     std::remove(gif.c_str());

@@ -26,7 +26,8 @@ namespace {
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
 
 TaskSpec BlocksSpec(const std::string& problem) {
-  return TaskSpec{"pddl", ReadTestFile(kData + "blocks.pddl"), ReadTestFile(kData + "blocks/" + problem), ""};
+  return TaskSpec{"pddl", ReadTestFile(kData + "blocks.pddl"),
+                  ReadTestFile(kData + "blocks/" + problem), ""};
 }
 
 class EmbeddedTest : public ::testing::Test {
@@ -102,11 +103,13 @@ TEST_F(EmbeddedTest, InProcessSimulatorPlansLikeRemoteReplicasWithoutExpandRpcs)
     client::PlannerClient fanned_out(client::MakeChannel((*remote)->planner_address()));
 
     const double expand_rpcs_before = ExpandRpcs(*services_);
-    absl::StatusOr<PlanResult> a = in_process.Plan(request, Budget(), Deadline::In(absl::Seconds(60)));
+    absl::StatusOr<PlanResult> a =
+        in_process.Plan(request, Budget(), Deadline::In(absl::Seconds(60)));
     ASSERT_TRUE(a.ok()) << a.status();
     EXPECT_EQ(ExpandRpcs(*services_), expand_rpcs_before) << "the in-process path sent Expand RPCs";
 
-    absl::StatusOr<PlanResult> b = fanned_out.Plan(request, Budget(), Deadline::In(absl::Seconds(60)));
+    absl::StatusOr<PlanResult> b =
+        fanned_out.Plan(request, Budget(), Deadline::In(absl::Seconds(60)));
     ASSERT_TRUE(b.ok()) << b.status();
     EXPECT_GT(ExpandRpcs(*services_), expand_rpcs_before) << "the remote path sent no Expand RPC";
 
@@ -165,7 +168,8 @@ TEST_F(EmbeddedTest, PlansFromASymbolicStartWithGoalAtoms) {
 
   // The predicted state after every step, on request; the goal holds in the last one.
   request.include_trajectory = true;
-  absl::StatusOr<PlanResult> with = planner.Plan(request, Budget(), Deadline::In(absl::Seconds(120)));
+  absl::StatusOr<PlanResult> with =
+      planner.Plan(request, Budget(), Deadline::In(absl::Seconds(120)));
   ASSERT_TRUE(with.ok()) << with.status();
   ASSERT_EQ(with->trajectory.size(), with->plan.size());
   for (const Atom& literal : request.goal) {
@@ -200,7 +204,8 @@ TEST_F(EmbeddedTest, ListsEnginesAndWorlds) {
   EXPECT_TRUE(has_default);
 
   client::SimulatorClient sim(client::MakeChannel(services_->simulator_address()));
-  absl::StatusOr<std::vector<client::WorldDescription>> worlds = sim.ListWorlds(Deadline::Infinite());
+  absl::StatusOr<std::vector<client::WorldDescription>> worlds =
+      sim.ListWorlds(Deadline::Infinite());
   ASSERT_TRUE(worlds.ok()) << worlds.status();
   bool has_pddl = false;
   for (const auto& w : *worlds) has_pddl |= w.name == "pddl";

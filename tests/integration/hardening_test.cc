@@ -35,20 +35,18 @@ const std::string kBin = std::string(SYMBOLIZER_BINARY_DIR);
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::string WriteTemp(const std::string &name, const std::string &bytes) {
-  const std::string path =
-      ::testing::TempDir() + "/hardening_" + std::to_string(getpid()) + name;
+std::string WriteTemp(const std::string& name, const std::string& bytes) {
+  const std::string path = ::testing::TempDir() + "/hardening_" + std::to_string(getpid()) + name;
   std::ofstream(path, std::ios::binary) << bytes;
   return path;
 }
 
 // Exit code and stderr of `symbolizer plan --domain blocks.pddl --problem
 // PROBLEM`.
-std::pair<int, std::string> PlanWithProblem(const std::string &problem) {
+std::pair<int, std::string> PlanWithProblem(const std::string& problem) {
   const std::string err = WriteTemp("stderr.txt", "");
   const std::string command =
       absl::StrCat(kBin, "/client/symbolizer plan --quiet --domain ", kData,
@@ -79,11 +77,9 @@ TEST(HardeningCliTest, BadFilesGiveClearErrorsAndOddLineEndingsPlan) {
   // Before: /dev/zero grew until std::bad_alloc aborted the CLI (signal 6).
   auto [code, err] = PlanWithProblem("/dev/zero");
   EXPECT_EQ(code, 2) << err;
-  EXPECT_THAT(
-      err, HasSubstr("problem file '/dev/zero' is larger than the limit of"));
+  EXPECT_THAT(err, HasSubstr("problem file '/dev/zero' is larger than the limit of"));
   // Before: "symbolizer plan:  [UNIMPLEMENTED]" with no message.
-  std::tie(code, err) =
-      PlanWithProblem(WriteTemp("latin1.pddl", "(define (problem caf\xe9))"));
+  std::tie(code, err) = PlanWithProblem(WriteTemp("latin1.pddl", "(define (problem caf\xe9))"));
   EXPECT_EQ(code, 2);
   EXPECT_THAT(err, HasSubstr("is not valid UTF-8 (line 1, byte 0xe9"));
   // Before: the empty file's error did not name it.
@@ -93,25 +89,21 @@ TEST(HardeningCliTest, BadFilesGiveClearErrorsAndOddLineEndingsPlan) {
   EXPECT_THAT(err, HasSubstr("problem file '" + empty + "' is empty"));
   // A UTF-8 byte order mark and old-Mac CR line endings plan like the original.
   std::string problem = ReadTestFile(kData + "blocks/problem1.pddl");
-  for (char &c : problem)
-    c = c == '\n' ? '\r' : c;
-  std::tie(code, err) =
-      PlanWithProblem(WriteTemp("cr.pddl", "\xEF\xBB\xBF" + problem));
+  for (char& c : problem) c = c == '\n' ? '\r' : c;
+  std::tie(code, err) = PlanWithProblem(WriteTemp("cr.pddl", "\xEF\xBB\xBF" + problem));
   EXPECT_EQ(code, 0) << err;
 }
 
 class HardeningSimTest : public ::testing::Test {
-protected:
-  std::unique_ptr<v1::SimulatorService::Stub>
-  Stub(const testing::ServerProcess &sim) {
+ protected:
+  std::unique_ptr<v1::SimulatorService::Stub> Stub(const testing::ServerProcess& sim) {
     return v1::SimulatorService::NewStub(client::MakeChannel(sim.address()));
   }
 };
 
 TEST_F(HardeningSimTest, LimitFlagsBoundExpand) {
   testing::ServerProcess sim;
-  ASSERT_TRUE(
-      sim.Start(kBin + "/server/symbolizer-sim", {"--max_expand_states", "10"}))
+  ASSERT_TRUE(sim.Start(kBin + "/server/symbolizer-sim", {"--max_expand_states", "10"}))
       << sim.log();
   v1::ExpandRequest request;
   convert::ToProto(testing::StackTask(3), request.mutable_spec());
@@ -121,19 +113,15 @@ TEST_F(HardeningSimTest, LimitFlagsBoundExpand) {
   grpc::ClientContext context;
   const grpc::Status status = Stub(sim)->Expand(&context, request, &response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_THAT(
-      status.error_message(),
-      HasSubstr(
-          "batch of 11 states exceeds the limit of 10 (--max_expand_states)"));
+  EXPECT_THAT(status.error_message(),
+              HasSubstr("batch of 11 states exceeds the limit of 10 (--max_expand_states)"));
 }
 
-TEST_F(HardeningSimTest,
-       SigtermMidCompilationEndsWithinTheGraceAndClientsSeeCancelled) {
+TEST_F(HardeningSimTest, SigtermMidCompilationEndsWithinTheGraceAndClientsSeeCancelled) {
   // Before: with a 5 s grace the process stayed alive for over 48 s; clients
   // saw UNAVAILABLE.
   testing::ServerProcess sim;
-  ASSERT_TRUE(sim.Start(kBin + "/server/symbolizer-sim",
-                        {"--shutdown_grace_seconds", "2"}))
+  ASSERT_TRUE(sim.Start(kBin + "/server/symbolizer-sim", {"--shutdown_grace_seconds", "2"}))
       << sim.log();
   grpc::Status status;
   std::thread call([&, stub = Stub(sim)] {
@@ -148,23 +136,19 @@ TEST_F(HardeningSimTest,
   EXPECT_EQ(sim.Terminate(), 0);
   const double seconds = SecondsSince(start);
   call.join();
-  EXPECT_LT(seconds, 3.5); // the grace is 2 s
-  EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED)
-      << status.error_message();
+  EXPECT_LT(seconds, 3.5);  // the grace is 2 s
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED) << status.error_message();
 }
 
 TEST_F(HardeningSimTest, AStalledReplicaCostsOneAttemptTimeoutNotThePlan) {
   // Before: the default --sim_attempt_timeout 0 let one stalled replica hold
   // every call until the plan's deadline.
   testing::ServerProcess stalled, healthy;
-  ASSERT_TRUE(stalled.Start(kBin + "/server/symbolizer-sim", {}))
-      << stalled.log();
-  ASSERT_TRUE(healthy.Start(kBin + "/server/symbolizer-sim", {}))
-      << healthy.log();
-  client::RemoteSimulatorOptions options; // the defaults
+  ASSERT_TRUE(stalled.Start(kBin + "/server/symbolizer-sim", {})) << stalled.log();
+  ASSERT_TRUE(healthy.Start(kBin + "/server/symbolizer-sim", {})) << healthy.log();
+  client::RemoteSimulatorOptions options;  // the defaults
   EXPECT_EQ(options.attempt_timeout, absl::Seconds(5));
-  auto remote = client::RemoteSimulator::Connect(
-      {stalled.address(), healthy.address()}, options);
+  auto remote = client::RemoteSimulator::Connect({stalled.address(), healthy.address()}, options);
   ASSERT_TRUE(remote.ok()) << remote.status();
   const TaskSpec spec = testing::StackTask(3);
   absl::StatusOr<ResetResult> reset =
@@ -172,10 +156,9 @@ TEST_F(HardeningSimTest, AStalledReplicaCostsOneAttemptTimeoutNotThePlan) {
   ASSERT_TRUE(reset.ok()) << reset.status();
   kill(stalled.pid(), SIGSTOP);
   const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < 2;
-       ++i) { // round robin: one of them starts on the stalled replica
-    absl::StatusOr<std::optional<State>> next = (*remote)->Step(
-        spec, reset->info.initial, 0, Deadline::In(absl::Seconds(30)));
+  for (int i = 0; i < 2; ++i) {  // round robin: one of them starts on the stalled replica
+    absl::StatusOr<std::optional<State>> next =
+        (*remote)->Step(spec, reset->info.initial, 0, Deadline::In(absl::Seconds(30)));
     EXPECT_TRUE(next.ok()) << next.status();
   }
   EXPECT_LT(SecondsSince(start), 12.0);
@@ -231,5 +214,5 @@ TEST_F(HardeningSimTest, FailOverNeverResendsACallWhoseDeadlinePassed) {
   EXPECT_EQ(Calls(healthy, "Step") - steps_before, 1);
 }
 
-} // namespace
-} // namespace symbolizer
+}  // namespace
+}  // namespace symbolizer

@@ -72,9 +72,9 @@ TEST(ReadinessTest, PlannerHealthFollowsItsUpstreamsAndPlansWaitForThem) {
   const std::string sim_address = absl::StrCat("127.0.0.1:", FreePort());
   const std::string grounder_address = absl::StrCat("127.0.0.1:", FreePort());
   testing::ServerProcess planner;
-  ASSERT_TRUE(planner.Start(kBin + "symbolizer-planner",
-                            {"--sim", sim_address, "--grounder", grounder_address,
-                             "--upstream_wait_seconds", "20"}))
+  ASSERT_TRUE(planner.Start(
+      kBin + "symbolizer-planner",
+      {"--sim", sim_address, "--grounder", grounder_address, "--upstream_wait_seconds", "20"}))
       << planner.log();
   const grpc::health::v1::HealthCheckResponse::ServingStatus kServing =
       grpc::health::v1::HealthCheckResponse::SERVING;

@@ -31,9 +31,9 @@ class ServicesTest : public ::testing::Test {
     ASSERT_TRUE(sim_->Start(kBin + "symbolizer-sim", {})) << sim_->log();
     ASSERT_TRUE(grounder_->Start(kBin + "symbolizer-grounder", {"--backend", "oracle"}))
         << grounder_->log();
-    ASSERT_TRUE(planner_->Start(kBin + "symbolizer-planner",
-                                {"--grounder", grounder_->address(), "--sim", sim_->address(),
-                                 "--sim", sim_->address()}))
+    ASSERT_TRUE(planner_->Start(
+        kBin + "symbolizer-planner",
+        {"--grounder", grounder_->address(), "--sim", sim_->address(), "--sim", sim_->address()}))
         << planner_->log();
   }
   static void TearDownTestSuite() {
@@ -89,9 +89,9 @@ TEST_F(ServicesTest, PlansBlocksThroughThreeServicesAndThePlanReplays) {
 TEST_F(ServicesTest, PlanStreamEndsWithTheResult) {
   client::PlannerClient planner(client::MakeChannel(planner_->address()));
   int events = 0;
-  absl::StatusOr<v1::PlanResponse> response = planner.PlanStream(
-      BlocksRequest("problem3.pddl"), Deadline::In(absl::Seconds(120)),
-      [&](const SearchProgress&) { ++events; });
+  absl::StatusOr<v1::PlanResponse> response =
+      planner.PlanStream(BlocksRequest("problem3.pddl"), Deadline::In(absl::Seconds(120)),
+                         [&](const SearchProgress&) { ++events; });
   ASSERT_TRUE(response.ok()) << response.status();
   EXPECT_EQ(response->outcome(), v1::OUTCOME_SOLVED);
   EXPECT_TRUE(response->validated());
@@ -127,7 +127,8 @@ TEST_F(ServicesTest, MalformedPddlIsInvalidArgumentWithPosition) {
   client::PlannerClient planner(client::MakeChannel(planner_->address()));
   v1::PlanRequest request = BlocksRequest("problem1.pddl");
   request.set_domain_pddl("(define (domain blocks)\n  (:predicates (on ?x ?y)\n");
-  absl::StatusOr<v1::PlanResponse> response = planner.Plan(request, Deadline::In(absl::Seconds(30)));
+  absl::StatusOr<v1::PlanResponse> response =
+      planner.Plan(request, Deadline::In(absl::Seconds(30)));
   ASSERT_FALSE(response.ok());
   EXPECT_EQ(response.status().code(), absl::StatusCode::kInvalidArgument) << response.status();
   EXPECT_THAT(std::string(response.status().message()), HasSubstr("domain:"));
@@ -137,7 +138,8 @@ TEST_F(ServicesTest, UnknownWorldIsInvalidArgumentAtThePlanner) {
   client::PlannerClient planner(client::MakeChannel(planner_->address()));
   v1::PlanRequest request = BlocksRequest("problem1.pddl");
   request.set_world("no-such-world");
-  absl::StatusOr<v1::PlanResponse> response = planner.Plan(request, Deadline::In(absl::Seconds(30)));
+  absl::StatusOr<v1::PlanResponse> response =
+      planner.Plan(request, Deadline::In(absl::Seconds(30)));
   ASSERT_FALSE(response.ok());
   EXPECT_EQ(response.status().code(), absl::StatusCode::kInvalidArgument) << response.status();
   EXPECT_THAT(std::string(response.status().message()), HasSubstr("no-such-world"));
@@ -147,7 +149,8 @@ TEST_F(ServicesTest, UnknownEngineIsInvalidArgument) {
   client::PlannerClient planner(client::MakeChannel(planner_->address()));
   v1::PlanRequest request = BlocksRequest("problem1.pddl");
   request.set_engine("no-such-engine");
-  absl::StatusOr<v1::PlanResponse> response = planner.Plan(request, Deadline::In(absl::Seconds(30)));
+  absl::StatusOr<v1::PlanResponse> response =
+      planner.Plan(request, Deadline::In(absl::Seconds(30)));
   ASSERT_FALSE(response.ok());
   EXPECT_EQ(response.status().code(), absl::StatusCode::kInvalidArgument) << response.status();
 }
@@ -156,7 +159,8 @@ TEST_F(ServicesTest, PlanWithoutStartIsInvalidArgument) {
   client::PlannerClient planner(client::MakeChannel(planner_->address()));
   v1::PlanRequest request;
   request.set_world("pddl");
-  absl::StatusOr<v1::PlanResponse> response = planner.Plan(request, Deadline::In(absl::Seconds(30)));
+  absl::StatusOr<v1::PlanResponse> response =
+      planner.Plan(request, Deadline::In(absl::Seconds(30)));
   EXPECT_EQ(response.status().code(), absl::StatusCode::kInvalidArgument) << response.status();
 }
 
@@ -165,7 +169,8 @@ TEST_F(ServicesTest, SimulatorRejectsBadInput) {
   TaskSpec unknown{"no-such-world", "", "", ""};
   EXPECT_EQ(sim.Reset(unknown, false, Deadline::In(absl::Seconds(30))).status().code(),
             absl::StatusCode::kNotFound);
-  TaskSpec spec{"pddl", ReadTestFile(kData + "blocks.pddl"), ReadTestFile(kData + "blocks/problem1.pddl"), ""};
+  TaskSpec spec{"pddl", ReadTestFile(kData + "blocks.pddl"),
+                ReadTestFile(kData + "blocks/problem1.pddl"), ""};
   absl::StatusOr<ResetResult> reset = sim.Reset(spec, false, Deadline::In(absl::Seconds(30)));
   ASSERT_TRUE(reset.ok()) << reset.status();
   // A state of the wrong size, and an action id outside the action space.

@@ -80,7 +80,6 @@ std::vector<Pair> PddlgymTrainPairs() {
   return out;
 }
 
-
 std::vector<GroundAction> Named(const sim::PddlTask& task, const std::vector<ActionId>& plan) {
   std::vector<GroundAction> out;
   for (ActionId a : plan) out.push_back(task.info().actions[a]);
@@ -209,8 +208,8 @@ TEST(PddlDataTest, ProdgAndPddlgymProblemsSolveByBfs) {
 }
 
 TEST(PddlDataTest, BlocksMediumCompiles) {
-  auto pairs = PairsOf(SharedDataPath("pddlgym/blocks_medium.pddl"), SharedDataPath("pddlgym/blocks_medium"),
-                       false);
+  auto pairs = PairsOf(SharedDataPath("pddlgym/blocks_medium.pddl"),
+                       SharedDataPath("pddlgym/blocks_medium"), false);
   ASSERT_EQ(pairs.size(), 40u);
   for (const Pair& p : pairs) {
     auto task = CompileOrFail(p);

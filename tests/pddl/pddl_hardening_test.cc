@@ -13,9 +13,9 @@
 #include "core/task/vocabulary.h"
 #include "core/util/file_io.h"
 #include "core/util/utf8.h"
-#include "sim/pddl/pddl_world.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "sim/pddl/pddl_world.h"
 
 namespace symbolizer::pddl {
 namespace {
@@ -36,12 +36,11 @@ std::string ManyObjects(int n) {
     absl::StrAppend(&objects, " b", i);
     absl::StrAppend(&init, " (clear b", i, ")");
   }
-  return absl::StrCat("(define (problem p) (:domain d) (:objects", objects,
-                      " - block)\n (:init", init, ")\n (:goal (clear b", n - 1,
-                      ")))\n");
+  return absl::StrCat("(define (problem p) (:domain d) (:objects", objects, " - block)\n (:init",
+                      init, ")\n (:goal (clear b", n - 1, ")))\n");
 }
 
-absl::StatusCode CodeOf(const absl::Status &s) { return s.code(); }
+absl::StatusCode CodeOf(const absl::Status& s) { return s.code(); }
 
 TEST(PddlHardeningTest, TwoHundredThousandObjectsParseInLinearTime) {
   // Before: Problem::FindObject was a linear scan per name, 200,000 objects
@@ -52,8 +51,7 @@ TEST(PddlHardeningTest, TwoHundredThousandObjectsParseInLinearTime) {
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<Problem> p = ParseProblem(text, *d);
   const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(p.ok()) << p.status();
   EXPECT_EQ(p->objects.size(), 200'000u);
   EXPECT_EQ(p->init.size(), 200'000u);
@@ -74,8 +72,7 @@ TEST(PddlHardeningTest, ByteOrderMarkAndCrLineEndingsAreAccepted) {
   // Lines counted by CR, CRLF and LF alike.
   absl::StatusOr<Problem> bad =
       ParseProblem("(define (problem p)\r(:domain d)\r\n(:goal (x)))", *d);
-  EXPECT_THAT(std::string(bad.status().message()),
-              HasSubstr("problem:3:9: unknown predicate"));
+  EXPECT_THAT(std::string(bad.status().message()), HasSubstr("problem:3:9: unknown predicate"));
 }
 
 TEST(PddlHardeningTest, ParsingAndGroundingHonourDeadlineAndCancellation) {
@@ -87,10 +84,10 @@ TEST(PddlHardeningTest, ParsingAndGroundingHonourDeadlineAndCancellation) {
             absl::StatusCode::kDeadlineExceeded);
   CancellationFlag flag;
   flag.Cancel();
-  EXPECT_EQ(CodeOf(ParseProblem(text, *d, "problem",
-                                StopToken::Of(Deadline::Infinite(), &flag))
-                       .status()),
-            absl::StatusCode::kCancelled);
+  EXPECT_EQ(
+      CodeOf(
+          ParseProblem(text, *d, "problem", StopToken::Of(Deadline::Infinite(), &flag)).status()),
+      absl::StatusCode::kCancelled);
 
   // Grounding 3,000 x 3,000 stack bindings is the slow part: it stops at the
   // deadline.
@@ -101,33 +98,24 @@ TEST(PddlHardeningTest, ParsingAndGroundingHonourDeadlineAndCancellation) {
   options.stop.deadline = Deadline::In(absl::Milliseconds(200));
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<GroundedTask> grounded = Ground(*d, *p, options);
-  EXPECT_EQ(CodeOf(grounded.status()), absl::StatusCode::kDeadlineExceeded)
-      << grounded.status();
-  EXPECT_LT(
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count(),
-      10.0);
+  EXPECT_EQ(CodeOf(grounded.status()), absl::StatusCode::kDeadlineExceeded) << grounded.status();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
 }
 
 TEST(PddlHardeningTest, TaskLimitsFailWithResourceExhaustedNamingTheLimit) {
   sim::CompileBudget budget;
   budget.limits.max_objects = 100;
   absl::StatusOr<std::shared_ptr<const sim::PddlTask>> task =
-      sim::PddlTask::Compile(TaskSpec{"pddl", kDomain, ManyObjects(101), ""},
-                             budget);
+      sim::PddlTask::Compile(TaskSpec{"pddl", kDomain, ManyObjects(101), ""}, budget);
   EXPECT_EQ(CodeOf(task.status()), absl::StatusCode::kResourceExhausted);
   EXPECT_THAT(std::string(task.status().message()),
               HasSubstr("101 objects, more than the limit of 100"));
   budget.limits = TaskLimits{};
-  budget.limits.max_actions = 50; // 10 blocks: 90 stack actions
-  task = sim::PddlTask::Compile(TaskSpec{"pddl", kDomain, ManyObjects(10), ""},
-                                budget);
-  EXPECT_THAT(std::string(task.status().message()),
-              HasSubstr("more than the limit of 50"));
+  budget.limits.max_actions = 50;  // 10 blocks: 90 stack actions
+  task = sim::PddlTask::Compile(TaskSpec{"pddl", kDomain, ManyObjects(10), ""}, budget);
+  EXPECT_THAT(std::string(task.status().message()), HasSubstr("more than the limit of 50"));
   budget.limits = TaskLimits{};
-  EXPECT_TRUE(sim::PddlTask::Compile(
-                  TaskSpec{"pddl", kDomain, ManyObjects(10), ""}, budget)
-                  .ok());
+  EXPECT_TRUE(sim::PddlTask::Compile(TaskSpec{"pddl", kDomain, ManyObjects(10), ""}, budget).ok());
 }
 
 Vocabulary Blocks() {
@@ -142,40 +130,31 @@ Vocabulary Blocks() {
 TEST(PddlHardeningTest, VocabularyValidationRejectsWhatTheParserRejects) {
   EXPECT_TRUE(Blocks().Validate().ok());
   Vocabulary cyclic = Blocks();
-  cyclic.types = {TypeDef{"a", {"b"}}, TypeDef{"b", {"c"}},
-                  TypeDef{"c", {"a"}}};
-  EXPECT_THAT(std::string(cyclic.Validate().message()),
-              HasSubstr("cyclic type hierarchy"));
+  cyclic.types = {TypeDef{"a", {"b"}}, TypeDef{"b", {"c"}}, TypeDef{"c", {"a"}}};
+  EXPECT_THAT(std::string(cyclic.Validate().message()), HasSubstr("cyclic type hierarchy"));
   Vocabulary self = Blocks();
   self.types.push_back(TypeDef{"loop", {"loop"}});
-  EXPECT_THAT(std::string(self.Validate().message()),
-              HasSubstr("cyclic type hierarchy"));
+  EXPECT_THAT(std::string(self.Validate().message()), HasSubstr("cyclic type hierarchy"));
   Vocabulary undeclared = Blocks();
   undeclared.types.push_back(TypeDef{"ball", {"sphere"}});
   EXPECT_THAT(std::string(undeclared.Validate().message()),
               HasSubstr("undeclared parent 'sphere'"));
   Vocabulary unknown_param = Blocks();
-  unknown_param.predicates.push_back(
-      PredicateDef{"on", {Parameter{"?x", "plate"}}});
-  EXPECT_THAT(std::string(unknown_param.Validate().message()),
-              HasSubstr("unknown type 'plate'"));
+  unknown_param.predicates.push_back(PredicateDef{"on", {Parameter{"?x", "plate"}}});
+  EXPECT_THAT(std::string(unknown_param.Validate().message()), HasSubstr("unknown type 'plate'"));
   Vocabulary duplicate = Blocks();
   duplicate.predicates.push_back(duplicate.predicates[0]);
   EXPECT_THAT(std::string(duplicate.Validate().message()),
               HasSubstr("duplicate predicate 'clear'"));
 
   const Vocabulary v = Blocks();
-  EXPECT_TRUE(
-      v.ValidateObjects({Object{"a", "cube"}, Object{"table", "object"}}).ok());
+  EXPECT_TRUE(v.ValidateObjects({Object{"a", "cube"}, Object{"table", "object"}}).ok());
   EXPECT_THAT(std::string(v.ValidateObjects({Object{"a", "plate"}}).message()),
               HasSubstr("object 'a' has an unknown type 'plate'"));
-  EXPECT_THAT(
-      std::string(v.ValidateObjects({Object{"a", "cube"}, Object{"a", "block"}})
-                      .message()),
-      HasSubstr("duplicate object 'a'"));
-  EXPECT_THAT(
-      std::string(v.ValidateObjects({Object{"table", "block"}}).message()),
-      HasSubstr("redeclares a constant"));
+  EXPECT_THAT(std::string(v.ValidateObjects({Object{"a", "cube"}, Object{"a", "block"}}).message()),
+              HasSubstr("duplicate object 'a'"));
+  EXPECT_THAT(std::string(v.ValidateObjects({Object{"table", "block"}}).message()),
+              HasSubstr("redeclares a constant"));
 }
 
 TEST(PddlHardeningTest, FileReadsAreBoundedAndTextIsUtf8) {
@@ -187,16 +166,15 @@ TEST(PddlHardeningTest, FileReadsAreBoundedAndTextIsUtf8) {
                         "1048576 bytes"));
 
   EXPECT_EQ(FirstInvalidUtf8("plain ascii"), absl::string_view::npos);
-  EXPECT_EQ(FirstInvalidUtf8("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80"),
-            absl::string_view::npos);
+  EXPECT_EQ(FirstInvalidUtf8("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80"), absl::string_view::npos);
   EXPECT_EQ(FirstInvalidUtf8("ab\xFF"), 2u);
-  EXPECT_EQ(FirstInvalidUtf8("\xC0\xAF"), 0u);      // overlong '/'
-  EXPECT_EQ(FirstInvalidUtf8("x\xED\xA0\x80"), 1u); // a surrogate
-  EXPECT_EQ(FirstInvalidUtf8("x\xE2\x82"), 1u);     // truncated
+  EXPECT_EQ(FirstInvalidUtf8("\xC0\xAF"), 0u);       // overlong '/'
+  EXPECT_EQ(FirstInvalidUtf8("x\xED\xA0\x80"), 1u);  // a surrogate
+  EXPECT_EQ(FirstInvalidUtf8("x\xE2\x82"), 1u);      // truncated
   EXPECT_THAT(std::string(CheckUtf8("ok\n\xFE", "problem file 'p'").message()),
               HasSubstr("problem file 'p' is not valid UTF-8 (line 2, byte "
                         "0xfe at offset 3)"));
 }
 
-} // namespace
-} // namespace symbolizer::pddl
+}  // namespace
+}  // namespace symbolizer::pddl

@@ -24,8 +24,8 @@ constexpr char kDomain[] = R"(
 
 TEST(PddlWriterTest, WritesGroupedObjectsAndNegatedGoals) {
   std::vector<Object> objects = {{"c1", "crate"}, {"c2", "crate"}, {"t", "truck"}, {"x", "object"}};
-  std::vector<Atom> init = {{"at", {"c1", "depot"}, false}, {"ready", {}, false},
-                            {"at", {"c2", "depot"}, true}};
+  std::vector<Atom> init = {
+      {"at", {"c1", "depot"}, false}, {"ready", {}, false}, {"at", {"c2", "depot"}, true}};
   std::vector<Atom> goal = {{"in", {"c1", "t"}, false}, {"at", {"c2", "depot"}, true}};
   std::string text = WriteProblem("depot", "p1", objects, init, goal);
   EXPECT_EQ(text,
@@ -74,7 +74,8 @@ TEST(PddlWriterTest, PddlNames) {
 TEST(PddlJsonTest, RoundTripAndExactText) {
   absl::StatusOr<Domain> d = ParseDomain(kDomain);
   ASSERT_TRUE(d.ok());
-  NamedState s{{{"c1", "crate"}, {"t", "truck"}}, {{"in", {"c1", "t"}, false}, {"at", {"t", "depot"}, false}}};
+  NamedState s{{{"c1", "crate"}, {"t", "truck"}},
+               {{"in", {"c1", "t"}, false}, {"at", {"t", "depot"}, false}}};
   std::string text = StateToJsonText(s);
   EXPECT_EQ(text,
             R"j({"atoms":["(in c1 t)","(at t depot)"],"objects":[{"name":"c1","type":"crate"},)j"
@@ -111,7 +112,8 @@ TEST(PddlJsonTest, RejectsBadStates) {
            {R"j({"atoms":["(ready)", 3]})j", "each atom must be a string"},
            {R"j({"atoms":["(not (ready))"]})j", "negated atom"},
            {R"j({"atoms":["(flying)"]})j", "unknown predicate 'flying'"},
-           {R"j({"objects":[{"name":"c","type":"crate"}],"atoms":["(in c depot)"]})j", "expected 'vehicle'"},
+           {R"j({"objects":[{"name":"c","type":"crate"}],"atoms":["(in c depot)"]})j",
+            "expected 'vehicle'"},
            {R"j({"atoms":["(at q depot)"]})j", "unknown object 'q'"},
            {R"j({"atoms":["(ready extra)"]})j", "takes 0 arguments"},
        }) {

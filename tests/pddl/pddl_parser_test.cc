@@ -69,8 +69,8 @@ TEST(PddlParserTest, ProblemGoalLiteralsAndClosedWorldInit) {
   EXPECT_EQ(p->init, (std::vector<Atom>{{"at", {"c1", "depot"}, false}}));
   auto goal = p->GoalLiterals();
   ASSERT_TRUE(goal.has_value());
-  EXPECT_EQ(*goal, (std::vector<Atom>{{"loaded", {"c1", "t"}, false},
-                                      {"at", {"c2", "depot"}, true}}));
+  EXPECT_EQ(*goal,
+            (std::vector<Atom>{{"loaded", {"c1", "t"}, false}, {"at", {"c2", "depot"}, true}}));
   absl::StatusOr<Problem> q = ParseProblem(
       "(define (problem q) (:domain shop) (:objects c - crate t - truck)"
       " (:goal (or (loaded c t) (empty t))))",
@@ -82,8 +82,8 @@ TEST(PddlParserTest, ProblemGoalLiteralsAndClosedWorldInit) {
       " (:goal (and (and (loaded c t)) () (not (empty t)))))",
       *d);
   ASSERT_TRUE(nested.ok()) << nested.status();
-  EXPECT_EQ(nested->GoalLiterals(), (std::vector<Atom>{{"loaded", {"c", "t"}, false},
-                                                       {"empty", {"t"}, true}}));
+  EXPECT_EQ(nested->GoalLiterals(),
+            (std::vector<Atom>{{"loaded", {"c", "t"}, false}, {"empty", {"t"}, true}}));
   absl::StatusOr<Problem> single = ParseProblem(
       "(define (problem s) (:domain shop) (:objects t - truck) (:goal (not (empty t))))", *d);
   ASSERT_TRUE(single.ok()) << single.status();
@@ -117,16 +117,16 @@ const std::string kUnknownPred = std::string(kTinyHead) +
 const std::string kArity = std::string(kTinyHead) +
                            "  (:action a :parameters (?x - block)\n"
                            "    :effect (on ?x)))\n";
-const std::string kUnknownType = std::string(kTinyHead) +
-                                 "  (:action a :parameters (?x - blok)))\n";
+const std::string kUnknownType =
+    std::string(kTinyHead) + "  (:action a :parameters (?x - blok)))\n";
 const std::string kUnknownVar = std::string(kTinyHead) +
                                 "  (:action a :parameters (?x - block)\n"
                                 "    :effect (and (clear ?x) (clear ?y))))\n";
 const std::string kDupAction = std::string(kTinyHead) +
                                "  (:action a :parameters ())\n"
                                "  (:action a :parameters ()))\n";
-const std::string kDupParam = std::string(kTinyHead) +
-                              "  (:action a :parameters (?x ?x - block)))\n";
+const std::string kDupParam =
+    std::string(kTinyHead) + "  (:action a :parameters (?x ?x - block)))\n";
 const std::string kDurative = std::string(kTinyHead) + "  (:durative-action a))\n";
 const std::string kDerived = std::string(kTinyHead) + "  (:derived (clear ?x) (on ?x ?x)))\n";
 const std::string kNumericEffect = std::string(kTinyHead) +
@@ -139,9 +139,11 @@ const std::string kUnknownConstant = std::string(kTinyHead) +
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadDomainTest,
     ::testing::Values(
-        BadCase{"Unbalanced", "(define (domain d)\n  (:predicates (p ?x)\n", "d.pddl:2:3: unbalanced"},
+        BadCase{"Unbalanced", "(define (domain d)\n  (:predicates (p ?x)\n",
+                "d.pddl:2:3: unbalanced"},
         BadCase{"Empty", "  ; nothing\n", "d.pddl:2:1: empty input"},
-        BadCase{"StrayChar", "(define (domain d)\n  (:predicates {p}))", "d.pddl:2:16: unexpected character '{'"},
+        BadCase{"StrayChar", "(define (domain d)\n  (:predicates {p}))",
+                "d.pddl:2:16: unexpected character '{'"},
         BadCase{"Trailing", "(define (domain d))\n)", "d.pddl:2:1: unexpected text"},
         BadCase{"NotDefine", "(domain d)", "d.pddl:1:1: expected '(define"},
         BadCase{"BadRequirement", "(define (domain d)\n (:requirements :strips :fluents))",
@@ -150,7 +152,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "d.pddl:2:14: unsupported construct 'either'"},
         BadCase{"DupPredicate", "(define (domain d)\n (:predicates (p) (q)\n   (p ?x)))",
                 "d.pddl:3:5: duplicate predicate 'p'"},
-        BadCase{"DupType", "(define (domain d)\n (:types a b a))", "d.pddl:2:14: duplicate type 'a'"},
+        BadCase{"DupType", "(define (domain d)\n (:types a b a))",
+                "d.pddl:2:14: duplicate type 'a'"},
         BadCase{"Functions", "(define (domain d)\n (:functions (fuel ?x)))",
                 "d.pddl:2:14: unsupported construct: numeric fluents"},
         BadCase{"UnknownPredicate", kUnknownPred.c_str(), "d.pddl:5:36: unknown predicate 'onn'"},
@@ -159,10 +162,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"UnknownVariable", kUnknownVar.c_str(), "d.pddl:5:36: unknown variable '?y'"},
         BadCase{"DupAction", kDupAction.c_str(), "d.pddl:5:12: duplicate action 'a'"},
         BadCase{"DupParameter", kDupParam.c_str(), "d.pddl:4:30: duplicate parameter '?x'"},
-        BadCase{"Durative", kDurative.c_str(), "d.pddl:4:4: unsupported construct ':durative-action'"},
+        BadCase{"Durative", kDurative.c_str(),
+                "d.pddl:4:4: unsupported construct ':durative-action'"},
         BadCase{"Derived", kDerived.c_str(), "d.pddl:4:4: unsupported construct ':derived'"},
-        BadCase{"NumericEffect", kNumericEffect.c_str(), "d.pddl:5:14: unsupported construct: numeric effect"},
-        BadCase{"UnknownConstant", kUnknownConstant.c_str(), "d.pddl:5:20: unknown constant 'table'"}),
+        BadCase{"NumericEffect", kNumericEffect.c_str(),
+                "d.pddl:5:14: unsupported construct: numeric effect"},
+        BadCase{"UnknownConstant", kUnknownConstant.c_str(),
+                "d.pddl:5:20: unknown constant 'table'"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
 
 class BadProblemTest : public ::testing::TestWithParam<BadCase> {};
@@ -181,17 +187,23 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, BadProblemTest,
     ::testing::Values(
         BadCase{"UnknownObject",
-                "(define (problem p) (:domain t)\n (:objects a - block)\n (:init (on a b))\n (:goal (clear a)))",
+                "(define (problem p) (:domain t)\n (:objects a - block)\n (:init (on a b))\n "
+                "(:goal (clear a)))",
                 "p.pddl:3:15: unknown object 'b'"},
         BadCase{"WrongType",
-                "(define (problem p) (:domain t)\n (:objects a - block x)\n (:init (clear x))\n (:goal (clear a)))",
+                "(define (problem p) (:domain t)\n (:objects a - block x)\n (:init (clear x))\n "
+                "(:goal (clear a)))",
                 "p.pddl:3:16: argument 1 'x' of 'clear' has type 'object', expected 'block'"},
         BadCase{"UnknownGoalPredicate",
-                "(define (problem p) (:domain t)\n (:objects a - block)\n (:goal (and (clear a)\n   (holding a))))",
+                "(define (problem p) (:domain t)\n (:objects a - block)\n (:goal (and (clear a)\n  "
+                " (holding a))))",
                 "p.pddl:4:5: unknown predicate 'holding'"},
-        BadCase{"DupObject", "(define (problem p) (:domain t)\n (:objects a b - block a - block)\n (:goal (and)))",
-                "p.pddl:2:24: duplicate object 'a'"},
-        BadCase{"UnknownObjectType", "(define (problem p) (:domain t)\n (:objects a - cube)\n (:goal (and)))",
+        BadCase{
+            "DupObject",
+            "(define (problem p) (:domain t)\n (:objects a b - block a - block)\n (:goal (and)))",
+            "p.pddl:2:24: duplicate object 'a'"},
+        BadCase{"UnknownObjectType",
+                "(define (problem p) (:domain t)\n (:objects a - cube)\n (:goal (and)))",
                 "p.pddl:2:16: unknown type 'cube'"},
         BadCase{"NoGoal", "(define (problem p) (:domain t)\n (:objects a - block))",
                 "p.pddl:1:1: problem has no ':goal'"},
@@ -214,8 +226,8 @@ TEST(PddlParserTest, DeepNestingIsAnErrorNotACrash) {
 TEST(PddlParserTest, ProblemNamingAnotherDomainIsRejected) {
   absl::StatusOr<Domain> d = ParseDomain(std::string(kTinyHead) + ")");
   ASSERT_TRUE(d.ok());
-  absl::StatusOr<Problem> p =
-      ParseProblem("(define (problem p) (:domain other) (:objects a - block) (:goal (clear a)))", *d);
+  absl::StatusOr<Problem> p = ParseProblem(
+      "(define (problem p) (:domain other) (:objects a - block) (:goal (clear a)))", *d);
   EXPECT_EQ(p.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(p.status().message()),
               HasSubstr("problem:1:30: the problem is for domain 'other', but the domain is 't'"));

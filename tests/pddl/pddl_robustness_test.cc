@@ -24,14 +24,20 @@ std::string Mutate(std::string text, std::mt19937& rng) {
   for (int e = 0; e < edits && !text.empty(); ++e) {
     size_t at = rng() % text.size();
     switch (rng() % 4) {
-      case 0: text.erase(at, 1 + rng() % 8); break;
-      case 1: text.insert(at, 1, kAlphabet[rng() % (sizeof(kAlphabet) - 1)]); break;
+      case 0:
+        text.erase(at, 1 + rng() % 8);
+        break;
+      case 1:
+        text.insert(at, 1, kAlphabet[rng() % (sizeof(kAlphabet) - 1)]);
+        break;
       case 2: {
         size_t len = std::min<size_t>(1 + rng() % 40, text.size() - at);
         text.insert(rng() % text.size(), text.substr(at, len));
         break;
       }
-      default: text[at] = kAlphabet[rng() % (sizeof(kAlphabet) - 1)]; break;
+      default:
+        text[at] = kAlphabet[rng() % (sizeof(kAlphabet) - 1)];
+        break;
     }
   }
   return text;
@@ -44,7 +50,8 @@ TEST(PddlRobustnessTest, MutatedFilesCompileOrFailCleanly) {
   std::vector<Source> sources = {
       {"prodg/cooking/domain.pddl", "prodg/cooking/problems/problem3.pddl"},
       {"prodg/hanoi/domain.pddl", "prodg/hanoi/problems/problem2.pddl"},
-      {"viplan/blocksworld/domain.pddl", "viplan/blocksworld/problems/simple/simple_problem_3.pddl"},
+      {"viplan/blocksworld/domain.pddl",
+       "viplan/blocksworld/problems/simple/simple_problem_3.pddl"},
       {"viplan/household/domain.pddl", "viplan/household/simple/cleaning_out_drawers_simple.pddl"},
       {"pddlgym/blocks.pddl", "pddlgym/blocks/problem1.pddl"},
   };
@@ -82,8 +89,7 @@ TEST(PddlRobustnessTest, CombinatorialGroundingHitsTheBudget) {
       (:action a :parameters (?a ?b ?c ?d ?e) :effect (p ?a ?b ?c ?d ?e))))");
   ASSERT_TRUE(d.ok()) << d.status();
   absl::StatusOr<Problem> p = ParseProblem(
-      "(define (problem p) (:domain wide) (:objects o1 o2 o3 o4 o5 o6 o7 o8) (:goal (and)))",
-      *d);
+      "(define (problem p) (:domain wide) (:objects o1 o2 o3 o4 o5 o6 o7 o8) (:goal (and)))", *d);
   ASSERT_TRUE(p.ok()) << p.status();
   GroundOptions options;
   options.max_bindings = 5000;  // 8^5 = 32768 bindings needed

@@ -1,5 +1,7 @@
 // PddlTask semantics on small hand-written domains: PDDL effect semantics, equality and static
 // folding, residual preconditions, Expand/Step contracts, Render, registry and examples.
+#include "sim/pddl/pddl_world.h"
+
 #include <string>
 #include <thread>
 #include <vector>
@@ -9,7 +11,6 @@
 #include "core/pddl/validate.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "sim/pddl/pddl_world.h"
 #include "tests/pddl/test_util.h"
 
 namespace symbolizer::sim {
@@ -138,7 +139,8 @@ TEST(PddlWorldTest, ExpandContract) {
   EXPECT_EQ(out.words_per_state, info.words_per_state());
   for (size_t p = 0; p < 3; ++p) {
     std::vector<ActionId> expected = task->ApplicableActions(batch[p]);
-    std::vector<ActionId> got(out.action.begin() + out.begin[p], out.action.begin() + out.begin[p + 1]);
+    std::vector<ActionId> got(out.action.begin() + out.begin[p],
+                              out.action.begin() + out.begin[p + 1]);
     EXPECT_EQ(got, expected);
     for (uint32_t j = out.begin[p]; j < out.begin[p + 1]; ++j) {
       auto next = task->Step(batch[p], out.action[j]);
@@ -177,8 +179,10 @@ TEST(PddlWorldTest, RenderIsDeterministicTextWithTruth) {
 TEST(PddlWorldTest, CompileErrorsCarryPositions) {
   auto no_domain = PddlTask::Compile(TaskSpec{"pddl", "", kSwitchProblem, ""});
   EXPECT_EQ(no_domain.status().code(), absl::StatusCode::kInvalidArgument);
-  auto bad = PddlTask::Compile(TaskSpec{"pddl", kSwitchDomain, "(define (problem p)\n (:domain switches)\n (:goal (on x)))", ""},
-                               "d.pddl", "p.pddl");
+  auto bad =
+      PddlTask::Compile(TaskSpec{"pddl", kSwitchDomain,
+                                 "(define (problem p)\n (:domain switches)\n (:goal (on x)))", ""},
+                        "d.pddl", "p.pddl");
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(bad.status().message()), HasSubstr("p.pddl:3:13: unknown object 'x'"));
@@ -186,7 +190,8 @@ TEST(PddlWorldTest, CompileErrorsCarryPositions) {
       "pddl", kSwitchDomain,
       "(define (problem p) (:domain switches) (:objects a) (:goal (or (on a) (lit))))", ""});
   EXPECT_EQ(disjunctive_goal.status().code(), absl::StatusCode::kInvalidArgument);
-  auto bad_options = PddlTask::Compile(TaskSpec{"pddl", kSwitchDomain, kSwitchProblem, "{\"x\":1}"});
+  auto bad_options =
+      PddlTask::Compile(TaskSpec{"pddl", kSwitchDomain, kSwitchProblem, "{\"x\":1}"});
   EXPECT_EQ(bad_options.status().code(), absl::StatusCode::kInvalidArgument);
 }
 

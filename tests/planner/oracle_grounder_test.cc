@@ -62,7 +62,8 @@ TEST(OracleGrounderTest, ReturnsTheGroundTruth) {
   ASSERT_TRUE(state.ok()) << state.status();
   EXPECT_EQ(state->objects, o.truth->objects);
   EXPECT_EQ(state->atoms, o.truth->atoms);
-  auto goal = oracle.GroundGoal(v, state->objects, " reverse  the\ttower\n", o, Deadline::Infinite());
+  auto goal =
+      oracle.GroundGoal(v, state->objects, " reverse  the\ttower\n", o, Deadline::Infinite());
   ASSERT_TRUE(goal.ok()) << goal.status();
   EXPECT_EQ(goal->literals, o.truth->goal);
   EXPECT_EQ(goal->usage.vlm_calls, 0);
@@ -116,8 +117,7 @@ TEST(OracleGrounderTest, ErrorsWithoutTruthOrGoal) {
                 .status()
                 .code(),
             absl::StatusCode::kFailedPrecondition);
-  EXPECT_EQ(oracle.PredictSuccessor(v, {}, {}, GroundAction{"pickup", {"b0"}},
-                                    Deadline::Infinite())
+  EXPECT_EQ(oracle.PredictSuccessor(v, {}, {}, GroundAction{"pickup", {"b0"}}, Deadline::Infinite())
                 .status()
                 .code(),
             absl::StatusCode::kUnimplemented);

@@ -24,20 +24,22 @@ std::string DataPath(const std::string& rel) {
 }
 
 struct Case {
-  std::string domain;   // relative to data/
-  std::string problem;  // relative to data/
+  std::string domain;       // relative to data/
+  std::string problem;      // relative to data/
   std::string instruction;  // relative to data/, may be empty
 };
 
 std::vector<Case> DataCases() {
   std::vector<Case> cases;
   for (int i : {1, 3, 5, 7, 9}) {
-    cases.push_back({"pddlgym/blocks.pddl", "pddlgym/blocks/problem" + std::to_string(i) + ".pddl", ""});
+    cases.push_back(
+        {"pddlgym/blocks.pddl", "pddlgym/blocks/problem" + std::to_string(i) + ".pddl", ""});
     cases.push_back({"pddlgym/blocks_operator_actions.pddl",
                      "pddlgym/blocks_operator_actions/problem" + std::to_string(i) + ".pddl", ""});
   }
   for (int i = 0; i < 4; ++i) {
-    cases.push_back({"pddlgym/hanoi.pddl", "pddlgym/hanoi/problem" + std::to_string(i) + ".pddl", ""});
+    cases.push_back(
+        {"pddlgym/hanoi.pddl", "pddlgym/hanoi/problem" + std::to_string(i) + ".pddl", ""});
   }
   for (int i = 0; i < 6; ++i) {
     cases.push_back({"pddlgym/hanoi_operator_actions.pddl",
@@ -199,8 +201,8 @@ TEST_F(PlannerTest, SceneWithGoalTextTheOracleCannotReadIsInvalid) {
 TEST_F(PlannerTest, NoisyGroundingIsDeterministic) {
   OracleGrounder noisy(NoiseConfig{0.2, 0.2, 11});
   Planner planner(simulator_, noisy);
-  PlanRequest request = Request({"prodg/blocksworld/domain.pddl",
-                                 "prodg/blocksworld/problems/problem5.pddl", ""});
+  PlanRequest request =
+      Request({"prodg/blocksworld/domain.pddl", "prodg/blocksworld/problems/problem5.pddl", ""});
   auto first = planner.Plan(request, Control());
   auto second = planner.Plan(request, Control());
   ASSERT_TRUE(first.ok()) << first.status();
@@ -263,7 +265,8 @@ TEST_F(PlannerTest, PlanThatDoesNotReplayIsNotValidated) {
 
 TEST_F(PlannerTest, CancelledPlanStops) {
   // ProDG hanoi 7 has nine disks (a 511-step plan): not solved before the first Expand.
-  PlanRequest request = Request({"prodg/hanoi/domain.pddl", "prodg/hanoi/problems/problem7.pddl", ""});
+  PlanRequest request =
+      Request({"prodg/hanoi/domain.pddl", "prodg/hanoi/problems/problem7.pddl", ""});
   CancellationFlag cancel;
   cancel.Cancel();
   SearchControl control = Control();
@@ -292,7 +295,8 @@ TEST_F(PlannerTest, ErrorCodes) {
   }
   {
     PlanRequest request = Request(c);
-    request.problem_pddl = "(define (problem p) (:domain blocks) (:objects a - block) (:init (on a)";
+    request.problem_pddl =
+        "(define (problem p) (:domain blocks) (:objects a - block) (:init (on a)";
     EXPECT_EQ(planner_.Plan(request, Control()).status().code(),
               absl::StatusCode::kInvalidArgument);
   }

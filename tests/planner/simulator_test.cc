@@ -210,8 +210,7 @@ TEST_F(SimulatorTest, ErrorCodes) {
   EXPECT_EQ(sim.Step(Spec(3), State(200), 0, Deadline::Infinite()).status().code(),
             absl::StatusCode::kInvalidArgument);
   Deadline past = Deadline::In(absl::ZeroDuration());
-  EXPECT_EQ(sim.Reset(Spec(3), false, past).status().code(),
-            absl::StatusCode::kDeadlineExceeded);
+  EXPECT_EQ(sim.Reset(Spec(3), false, past).status().code(), absl::StatusCode::kDeadlineExceeded);
   EXPECT_EQ(sim.Step(Spec(3), reset->info.initial, 0, past).status().code(),
             absl::StatusCode::kDeadlineExceeded);
 }

@@ -226,9 +226,9 @@ TEST(ConvertTest, TaskKeyIsAStableContentHash) {
 }
 
 TEST(ConvertTest, OutcomesMirrorSearchOutcome) {
-  for (SearchOutcome o : {SearchOutcome::kSolved, SearchOutcome::kUnsolvable,
-                          SearchOutcome::kBudgetExhausted, SearchOutcome::kTimeLimit,
-                          SearchOutcome::kCancelled, SearchOutcome::kIncomplete}) {
+  for (SearchOutcome o :
+       {SearchOutcome::kSolved, SearchOutcome::kUnsolvable, SearchOutcome::kBudgetExhausted,
+        SearchOutcome::kTimeLimit, SearchOutcome::kCancelled, SearchOutcome::kIncomplete}) {
     v1::Outcome wire = ToProto(o);
     EXPECT_NE(wire, v1::OUTCOME_UNSPECIFIED);
     absl::StatusOr<SearchOutcome> back = FromProto(wire);
@@ -277,8 +277,10 @@ TEST(ConvertTest, ObservationKeepsGroundTruth) {
   Observation o;
   o.image = std::string("\x89PNG\0\1", 6);
   o.mime_type = "image/png";
-  o.truth = GroundTruth{{Object{"a", "block"}}, {Atom{"clear", {"a"}, false}},
-                        {Atom{"on", {"a", "b"}, true}}, "put a on b"};
+  o.truth = GroundTruth{{Object{"a", "block"}},
+                        {Atom{"clear", {"a"}, false}},
+                        {Atom{"on", {"a", "b"}, true}},
+                        "put a on b"};
   v1::Observation wire;
   ToProto(o, &wire);
   Observation back = FromProto(wire);

@@ -20,7 +20,8 @@ using testing_search::Maze;
 // Evaluates grid states with a function of (x, y); records every batch it gets.
 class GridEvaluator : public StateEvaluator {
  public:
-  GridEvaluator(const Grid& grid, std::function<int64_t(int, int)> f) : grid_(grid), f_(std::move(f)) {}
+  GridEvaluator(const Grid& grid, std::function<int64_t(int, int)> f)
+      : grid_(grid), f_(std::move(f)) {}
 
   absl::Status Evaluate(const TaskInfo& task, absl::Span<const StateView> states,
                         std::vector<int64_t>& values) override {
@@ -28,8 +29,10 @@ class GridEvaluator : public StateEvaluator {
     batches_.push_back(states.size());
     for (const StateView& s : states) {
       int x = 0, y = 0;
-      for (int i = 0; i < grid_.W(); ++i) if (s.Has(static_cast<AtomId>(i))) x = i;
-      for (int j = 0; j < grid_.H(); ++j) if (s.Has(static_cast<AtomId>(grid_.W() + j))) y = j;
+      for (int i = 0; i < grid_.W(); ++i)
+        if (s.Has(static_cast<AtomId>(i))) x = i;
+      for (int j = 0; j < grid_.H(); ++j)
+        if (s.Has(static_cast<AtomId>(grid_.W() + j))) y = j;
       if (task.IsGoal(s)) ++goal_states_seen_;
       values.push_back(f_(x, y));
     }

@@ -27,7 +27,7 @@ using testing_search::Switches;
 const std::vector<std::string> kAllEngines = search::EngineRegistry().Names();
 
 SearchResult Search(const std::string& engine, const TaskInfo& task, FnSuccessors& succ,
-                 const SearchControl& control = {}, const EngineOptions& options = {}) {
+                    const SearchControl& control = {}, const EngineOptions& options = {}) {
   absl::StatusOr<SearchResult> r = RunSearch(engine, options, task, succ, control);
   EXPECT_TRUE(r.ok()) << engine << ": " << r.status();
   return r.ok() ? *r : SearchResult{};
@@ -166,8 +166,7 @@ TEST(Engines, OptimalEnginesFindShortestPathInMaze) {
     EXPECT_EQ(r.stats.successor_calls, succ.calls()) << engine;
   }
   // Engines that can tell say the plan is optimal; goal-count A* cannot.
-  for (auto [engine, options, proven] :
-       std::vector<std::tuple<std::string, EngineOptions, bool>>{
+  for (auto [engine, options, proven] : std::vector<std::tuple<std::string, EngineOptions, bool>>{
            {"bfs", {}, true},
            {"astar", {{"heuristic", "blind"}}, true},
            {"astar", {}, false},
@@ -240,7 +239,8 @@ TEST(Engines, UnreachableGoalIsUnsolvableOrIncomplete) {
     FnSuccessors succ(g.Fn());
     SearchResult r = Search(engine, task, succ);
     const bool incomplete_engine = engine == "iw1" || engine == "iw2" || engine == "siw";
-    EXPECT_EQ(r.outcome, incomplete_engine ? SearchOutcome::kIncomplete : SearchOutcome::kUnsolvable)
+    EXPECT_EQ(r.outcome,
+              incomplete_engine ? SearchOutcome::kIncomplete : SearchOutcome::kUnsolvable)
         << engine;
     EXPECT_TRUE(r.plan.empty()) << engine;
   }
@@ -248,7 +248,8 @@ TEST(Engines, UnreachableGoalIsUnsolvableOrIncomplete) {
   FnSuccessors succ(g.Fn());
   SearchResult r = Search("bfs", task, succ);
   int free_cells = 0;
-  for (const std::string& row : g.rows) free_cells += static_cast<int>(std::count(row.begin(), row.end(), '.'));
+  for (const std::string& row : g.rows)
+    free_cells += static_cast<int>(std::count(row.begin(), row.end(), '.'));
   EXPECT_EQ(r.stats.stored_states, free_cells - 1);
   EXPECT_EQ(r.stats.expanded, free_cells - 1);
 }

@@ -92,14 +92,17 @@ struct Grid {
 
   int W() const { return static_cast<int>(rows[0].size()); }
   int H() const { return static_cast<int>(rows.size()); }
-  bool Free(int x, int y) const { return x >= 0 && y >= 0 && x < W() && y < H() && rows[y][x] != '#'; }
+  bool Free(int x, int y) const {
+    return x >= 0 && y >= 0 && x < W() && y < H() && rows[y][x] != '#';
+  }
 
   TaskInfo Task() const {
     TaskInfo t;
     t.problem_name = "grid";
     for (int x = 0; x < W(); ++x) t.atoms.push_back(Atom{"x", {absl::StrCat(x)}});
     for (int y = 0; y < H(); ++y) t.atoms.push_back(Atom{"y", {absl::StrCat(y)}});
-    for (const char* name : {"up", "down", "left", "right"}) t.actions.push_back(GroundAction{name, {}});
+    for (const char* name : {"up", "down", "left", "right"})
+      t.actions.push_back(GroundAction{name, {}});
     t.initial = Encode(sx, sy);
     t.goal = {GoalLiteral{static_cast<AtomId>(gx)}, GoalLiteral{static_cast<AtomId>(W() + gy)}};
     t.BuildIndex();
@@ -115,8 +118,10 @@ struct Grid {
     Grid g = *this;
     return [g](const State& s, std::vector<std::pair<ActionId, State>>& out) {
       int x = 0, y = 0;
-      for (int i = 0; i < g.W(); ++i) if (s.Has(static_cast<AtomId>(i))) x = i;
-      for (int j = 0; j < g.H(); ++j) if (s.Has(static_cast<AtomId>(g.W() + j))) y = j;
+      for (int i = 0; i < g.W(); ++i)
+        if (s.Has(static_cast<AtomId>(i))) x = i;
+      for (int j = 0; j < g.H(); ++j)
+        if (s.Has(static_cast<AtomId>(g.W() + j))) y = j;
       const int dx[] = {0, 0, -1, 1}, dy[] = {-1, 1, 0, 0};
       for (ActionId a = 0; a < 4; ++a) {
         if (g.Free(x + dx[a], y + dy[a])) out.emplace_back(a, g.Encode(x + dx[a], y + dy[a]));
@@ -155,8 +160,10 @@ struct Switches {
     TaskInfo t;
     t.problem_name = "switches";
     for (int i = 0; i < n; ++i) t.atoms.push_back(Atom{"on", {absl::StrCat("s", i)}});
-    for (int i = 0; i < n; ++i) t.actions.push_back(GroundAction{"turn-on", {absl::StrCat("s", i)}});
-    for (int i = 0; i < n; ++i) t.actions.push_back(GroundAction{"turn-off", {absl::StrCat("s", i)}});
+    for (int i = 0; i < n; ++i)
+      t.actions.push_back(GroundAction{"turn-on", {absl::StrCat("s", i)}});
+    for (int i = 0; i < n; ++i)
+      t.actions.push_back(GroundAction{"turn-off", {absl::StrCat("s", i)}});
     t.initial = State(static_cast<size_t>(n));
     for (int i : initially_on) t.initial.Set(static_cast<AtomId>(i));
     for (int i : want_on) t.goal.push_back(GoalLiteral{static_cast<AtomId>(i), true});
@@ -188,16 +195,8 @@ struct Switches {
 inline Grid Maze() {
   Grid g;
   g.rows = {
-      "..........",
-      ".########.",
-      ".#......#.",
-      ".#.####.#.",
-      ".#.#..#.#.",
-      ".#.#.##.#.",
-      ".#.#....#.",
-      ".#.######.",
-      ".#........",
-      ".#########",
+      "..........", ".########.", ".#......#.", ".#.####.#.", ".#.#..#.#.",
+      ".#.#.##.#.", ".#.#....#.", ".#.######.", ".#........", ".#########",
   };
   g.sx = 0;
   g.sy = 9;

@@ -19,8 +19,8 @@ inline std::string Pddlgym(const std::string& rel) {
   return std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/" + rel;
 }
 
-inline absl::StatusOr<std::shared_ptr<const sim::PddlTask>> CompileText(const std::string& domain,
-                                                                       const std::string& problem) {
+inline absl::StatusOr<std::shared_ptr<const sim::PddlTask>> CompileText(
+    const std::string& domain, const std::string& problem) {
   TaskSpec spec;
   spec.world = "pddl";
   spec.domain_pddl = domain;

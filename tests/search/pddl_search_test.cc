@@ -81,7 +81,8 @@ TEST(PddlSearch, EveryEngineSolvesEverySmallPddlgymProblemWithValidPlans) {
     EXPECT_TRUE(ValidatesByReplay(**task, blind->plan));
     EXPECT_EQ(blind->plan.size(), length["bfs"]) << p.name;
     EXPECT_EQ(length["astar"], length["bfs"]) << p.name;
-    for (const auto& [engine, len] : length) EXPECT_GE(len, length["bfs"]) << p.name << " " << engine;
+    for (const auto& [engine, len] : length)
+      EXPECT_GE(len, length["bfs"]) << p.name << " " << engine;
     if (p.name.rfind("hanoi", 0) == 0) {
       const size_t disks = info.goal.size();
       EXPECT_EQ(length["bfs"], (size_t{1} << disks) - 1) << p.name;
@@ -113,7 +114,8 @@ TEST(PddlSearch, BfwsSolvesBlocksMedium) {
 }
 
 TEST(PddlSearch, SameResultRunToRun) {
-  auto task = CompileText(ReadTestFile(Pddlgym("blocks.pddl")), ReadTestFile(Pddlgym("blocks/problem9.pddl")));
+  auto task = CompileText(ReadTestFile(Pddlgym("blocks.pddl")),
+                          ReadTestFile(Pddlgym("blocks/problem9.pddl")));
   ASSERT_TRUE(task.ok());
   for (const EngineInfo& e : ListEngines()) {
     WorldSuccessors a(*task, 4), b(*task, 4);

@@ -31,7 +31,8 @@ std::vector<Instance> Instances() {
   return {
       {"pddlgym/blocks/problem5",
        TaskSpec{"pddl", blocks, ReadTestFile(kData + "blocks/problem5.pddl"), ""}},
-      {"pddlgym/hanoi/problem1", TaskSpec{"pddl", hanoi, ReadTestFile(kData + "hanoi/problem1.pddl"), ""}},
+      {"pddlgym/hanoi/problem1",
+       TaskSpec{"pddl", hanoi, ReadTestFile(kData + "hanoi/problem1.pddl"), ""}},
       {"gen-blocks-6-s3", TaskSpec{"pddl", blocks, *sim::GenerateBlocksProblem(6, 3), ""}},
       {"gen-hanoi-4", TaskSpec{"pddl", hanoi, *sim::GenerateHanoiProblem(4), ""}},
   };
@@ -158,8 +159,8 @@ TEST(BatchedRemoteSearch, SameRunInProcessAndOverOneOrTwoReplicas) {
       SearchControl control;
       control.budget.max_expansions = 200'000;
       std::vector<SearchResult> runs;
-      for (client::RemoteSimulator* source : {static_cast<client::RemoteSimulator*>(nullptr),
-                                              one->get(), two->get()}) {
+      for (client::RemoteSimulator* source :
+           {static_cast<client::RemoteSimulator*>(nullptr), one->get(), two->get()}) {
         absl::StatusOr<std::unique_ptr<SuccessorGenerator>> successors =
             source == nullptr ? local.Successors(inst.spec, deadline, nullptr)
                               : source->Successors(inst.spec, deadline, nullptr);

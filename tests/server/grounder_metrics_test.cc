@@ -18,8 +18,8 @@
 #include "server/common/metrics.h"
 #include "server/common/server_runner.h"
 #include "server/grounding/grounding_service.h"
-#include "tests/testing/fake_vlm_server.h"
 #include "tests/grounding/grounding_test_util.h"
+#include "tests/testing/fake_vlm_server.h"
 #include "tests/testing/metrics.h"
 
 namespace symbolizer {

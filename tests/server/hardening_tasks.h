@@ -18,16 +18,15 @@ inline TaskSpec StackTask(int n) {
     absl::StrAppend(&objects, " b", i);
     absl::StrAppend(&init, " (clear b", i, ")");
   }
-  return TaskSpec{
-      "pddl",
-      "(define (domain d) (:types block)\n"
-      " (:predicates (clear ?x - block) (on ?x - block ?y - block))\n"
-      " (:action stack :parameters (?x - block ?y - block)\n"
-      "  :precondition (and (clear ?x) (clear ?y))\n"
-      "  :effect (and (on ?x ?y) (not (clear ?y)))))",
-      absl::StrCat("(define (problem p) (:domain d) (:objects", objects,
-                   " - block) (:init", init, ") (:goal (on b0 b1)))"),
-      ""};
+  return TaskSpec{"pddl",
+                  "(define (domain d) (:types block)\n"
+                  " (:predicates (clear ?x - block) (on ?x - block ?y - block))\n"
+                  " (:action stack :parameters (?x - block ?y - block)\n"
+                  "  :precondition (and (clear ?x) (clear ?y))\n"
+                  "  :effect (and (on ?x ?y) (not (clear ?y)))))",
+                  absl::StrCat("(define (problem p) (:domain d) (:objects", objects,
+                               " - block) (:init", init, ") (:goal (on b0 b1)))"),
+                  ""};
 }
 
 // A chain o0 <- o1 <- ... <- o(n-1): grounding enumerates n * n (?x, ?y) pairs
@@ -35,21 +34,18 @@ inline TaskSpec StackTask(int n) {
 // interruptible).
 inline TaskSpec ChainTask(int n) {
   std::string objects, init;
-  for (int i = 0; i < n; ++i)
-    absl::StrAppend(&objects, " o", i);
-  for (int i = 0; i + 1 < n; ++i)
-    absl::StrAppend(&init, " (next o", i + 1, " o", i, ")");
+  for (int i = 0; i < n; ++i) absl::StrAppend(&objects, " o", i);
+  for (int i = 0; i + 1 < n; ++i) absl::StrAppend(&init, " (next o", i + 1, " o", i, ")");
   return TaskSpec{"pddl",
                   "(define (domain chain) (:predicates (at ?x) (next ?x ?y))\n"
                   " (:action step :parameters (?x ?y) :precondition (and (at "
                   "?x) (next ?x ?y))\n"
                   "  :effect (and (at ?y) (not (at ?x)))))",
-                  absl::StrCat("(define (problem p) (:domain chain) (:objects",
-                               objects, ") (:init (at o", n - 1, ")", init,
-                               ") (:goal (at o0)))"),
+                  absl::StrCat("(define (problem p) (:domain chain) (:objects", objects,
+                               ") (:init (at o", n - 1, ")", init, ") (:goal (at o0)))"),
                   ""};
 }
 
-} // namespace symbolizer::testing
+}  // namespace symbolizer::testing
 
-#endif // SYMBOLIZER_TESTS_SERVER_HARDENING_TASKS_H_
+#endif  // SYMBOLIZER_TESTS_SERVER_HARDENING_TASKS_H_

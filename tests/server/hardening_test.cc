@@ -14,8 +14,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "core/grounding/oracle_grounder.h"
+#include "gmock/gmock.h"
 #include "grpcpp/generic/generic_stub.h"
 #include "grpcpp/grpcpp.h"
+#include "gtest/gtest.h"
 #include "proto/convert/convert.h"
 #include "server/common/metrics.h"
 #include "server/common/server_runner.h"
@@ -26,8 +28,6 @@
 #include "symbolizer/v1/grounding.grpc.pb.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 #include "tests/server/hardening_tasks.h"
-#include "gmock/gmock.h"
-#include "gtest/gtest.h"
 
 namespace symbolizer {
 namespace {
@@ -37,7 +37,7 @@ using ::testing::HasSubstr;
 using testing::StackTask;
 
 class HardeningTest : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
     sim::RegisterBuiltinWorlds(registry_);
     simulator_ = std::make_unique<sim::Simulator>(registry_);
@@ -56,8 +56,7 @@ protected:
     runner_->AddService(sim_service_.get(), server::kSimulatorServiceName);
     runner_->AddService(&grounding_service_, "symbolizer.v1.GroundingService");
     ASSERT_TRUE(runner_->Start().ok());
-    channel_ = grpc::CreateChannel(runner_->address(),
-                                   grpc::InsecureChannelCredentials());
+    channel_ = grpc::CreateChannel(runner_->address(), grpc::InsecureChannelCredentials());
     sim_ = v1::SimulatorService::NewStub(channel_);
   }
 
@@ -65,14 +64,12 @@ protected:
   std::string LastLogLine(absl::string_view method) {
     absl::MutexLock lock(&mu_);
     for (auto it = log_.rbegin(); it != log_.rend(); ++it) {
-      if (absl::StrContains(*it, absl::StrCat("\"method\":\"", method, "\"")))
-        return *it;
+      if (absl::StrContains(*it, absl::StrCat("\"method\":\"", method, "\""))) return *it;
     }
     return "";
   }
 
-  v1::ExpandRequest ExpandAllBitsSet(const TaskSpec &spec, int states,
-                                     bool padding) {
+  v1::ExpandRequest ExpandAllBitsSet(const TaskSpec& spec, int states, bool padding) {
     v1::ResetRequest reset;
     convert::ToProto(spec, reset.mutable_spec());
     v1::ResetResponse info;
@@ -80,35 +77,29 @@ protected:
     EXPECT_TRUE(sim_->Reset(&context, reset, &info).ok());
     const size_t atoms = static_cast<size_t>(info.info().atoms_size());
     State all(atoms);
-    for (AtomId a = 0; a < atoms; ++a)
-      all.Set(a);
-    if (padding)
-      all.bits.back() = ~uint64_t{0};
+    for (AtomId a = 0; a < atoms; ++a) all.Set(a);
+    if (padding) all.bits.back() = ~uint64_t{0};
     v1::ExpandRequest request;
     convert::ToProto(spec, request.mutable_spec());
     request.set_num_states(static_cast<uint32_t>(states));
-    for (int i = 0; i < states; ++i)
-      convert::AppendBits(all.bits, request.mutable_bits());
+    for (int i = 0; i < states; ++i) convert::AppendBits(all.bits, request.mutable_bits());
     return request;
   }
 
-  grpc::Status Raw(const std::string &method, const std::string &bytes,
-                   grpc::ByteBuffer *reply) {
+  grpc::Status Raw(const std::string& method, const std::string& bytes, grpc::ByteBuffer* reply) {
     grpc::GenericStub stub(channel_);
     grpc::Slice slice(bytes);
     grpc::ByteBuffer request(&slice, 1);
     grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() +
-                         std::chrono::seconds(10));
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
     grpc::Status status;
     bool done = false;
     absl::Mutex mu;
-    stub.UnaryCall(&context, method, grpc::StubOptions(), &request, reply,
-                   [&](grpc::Status s) {
-                     absl::MutexLock lock(&mu);
-                     status = std::move(s);
-                     done = true;
-                   });
+    stub.UnaryCall(&context, method, grpc::StubOptions(), &request, reply, [&](grpc::Status s) {
+      absl::MutexLock lock(&mu);
+      status = std::move(s);
+      done = true;
+    });
     absl::MutexLock lock(&mu);
     mu.Await(absl::Condition(&done));
     return status;
@@ -131,8 +122,7 @@ protected:
 TEST_F(HardeningTest, ExpandBeyondTheSuccessorLimitFailsEarlyAndTheLogSaysSo) {
   // Before: 20,000 all-true states of a 306-atom task cost 18.6 s and 1.27 GB,
   // then a reply the client refused while the server logged OK.
-  v1::ExpandRequest request =
-      ExpandAllBitsSet(StackTask(12), 2000, false); // 144 per state
+  v1::ExpandRequest request = ExpandAllBitsSet(StackTask(12), 2000, false);  // 144 per state
   v1::ExpandResponse response;
   grpc::ClientContext context;
   const grpc::Status status = sim_->Expand(&context, request, &response);
@@ -140,8 +130,7 @@ TEST_F(HardeningTest, ExpandBeyondTheSuccessorLimitFailsEarlyAndTheLogSaysSo) {
   EXPECT_THAT(status.error_message(),
               HasSubstr("exceeds the limit of 1000 (--max_expand_successors)"));
   EXPECT_THAT(status.error_message(), HasSubstr("after 64 of 2000 states"));
-  EXPECT_THAT(LastLogLine("Expand"),
-              HasSubstr("\"code\":\"RESOURCE_EXHAUSTED\""));
+  EXPECT_THAT(LastLogLine("Expand"), HasSubstr("\"code\":\"RESOURCE_EXHAUSTED\""));
 
   v1::ExpandRequest small = ExpandAllBitsSet(StackTask(12), 5, false);
   grpc::ClientContext ok_context;
@@ -161,21 +150,19 @@ TEST_F(HardeningTest, PaddingBitsBeyondTheLastAtomAreRejected) {
 TEST_F(HardeningTest, UnparseableRequestGetsInvalidArgumentWithAMessage) {
   // Before: INTERNAL (UNIMPLEMENTED from the planner) with an empty message.
   grpc::ByteBuffer reply;
-  const grpc::Status status =
-      Raw("/symbolizer.v1.SimulatorService/Reset",
-          std::string("\x0a\xff\xff\xff\xff\x0f", 6), &reply);
+  const grpc::Status status = Raw("/symbolizer.v1.SimulatorService/Reset",
+                                  std::string("\x0a\xff\xff\xff\xff\x0f", 6), &reply);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(
-      status.error_message(),
-      HasSubstr("not a valid /symbolizer.v1.SimulatorService/Reset message"));
+  EXPECT_THAT(status.error_message(),
+              HasSubstr("not a valid /symbolizer.v1.SimulatorService/Reset message"));
   EXPECT_THAT(LastLogLine("Reset"), HasSubstr("\"code\":\"INVALID_ARGUMENT\""));
 
   // A spec whose PDDL is not UTF-8, as a careless client would serialise it.
   v1::ResetRequest reset;
   reset.mutable_spec()->set_world("pddl");
   reset.mutable_spec()->set_domain_pddl("(define (domain caf\xe9))");
-  const grpc::Status utf8 = Raw("/symbolizer.v1.SimulatorService/Reset",
-                                reset.SerializeAsString(), &reply);
+  const grpc::Status utf8 =
+      Raw("/symbolizer.v1.SimulatorService/Reset", reset.SerializeAsString(), &reply);
   EXPECT_EQ(utf8.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(utf8.error_message(), HasSubstr("not UTF-8"));
 }
@@ -185,17 +172,16 @@ TEST_F(HardeningTest, InventedMethodNamesShareOneMetricLabel) {
   // MB.
   grpc::ByteBuffer reply;
   for (int i = 0; i < 200; ++i) {
-    const grpc::Status s =
-        Raw(absl::StrCat("/evil.Service", i, "/Method", i), "", &reply);
+    const grpc::Status s = Raw(absl::StrCat("/evil.Service", i, "/Method", i), "", &reply);
     EXPECT_EQ(s.error_code(), grpc::StatusCode::UNIMPLEMENTED);
   }
   size_t series = 0;
   bool unknown = false;
   for (const prometheus::MetricFamily& family : metrics_->registry()->Collect()) {
     if (family.name != "grpc_server_call_duration_seconds") continue;
-    for (const prometheus::ClientMetric &metric : family.metric) {
+    for (const prometheus::ClientMetric& metric : family.metric) {
       ++series;
-      for (const prometheus::ClientMetric::Label &label : metric.label) {
+      for (const prometheus::ClientMetric::Label& label : metric.label) {
         EXPECT_THAT(label.value, ::testing::Not(HasSubstr("evil")));
         unknown |= label.name == "grpc_method" && label.value == "other";
       }
@@ -203,21 +189,18 @@ TEST_F(HardeningTest, InventedMethodNamesShareOneMetricLabel) {
   }
   EXPECT_TRUE(unknown);
   EXPECT_LT(series, 50u);
-  EXPECT_EQ(
-      server::MethodLabels("/symbolizer.v1.SimulatorService/Expand").second,
-      "Expand");
-  EXPECT_EQ(server::MethodLabels("/grpc.health.v1.Health/Check").first,
-            "grpc.health.v1.Health");
+  EXPECT_EQ(server::MethodLabels("/symbolizer.v1.SimulatorService/Expand").second, "Expand");
+  EXPECT_EQ(server::MethodLabels("/grpc.health.v1.Health/Check").first, "grpc.health.v1.Health");
 }
 
 TEST_F(HardeningTest, GroundingRpcsRejectWhatTheParserRejects) {
   auto grounding = v1::GroundingService::NewStub(channel_);
   v1::GroundGoalRequest request;
-  v1::Vocabulary *vocabulary = request.mutable_vocabulary();
-  v1::TypeDef *a = vocabulary->add_types();
+  v1::Vocabulary* vocabulary = request.mutable_vocabulary();
+  v1::TypeDef* a = vocabulary->add_types();
   a->set_name("a");
   a->add_parents("b");
-  v1::TypeDef *b = vocabulary->add_types();
+  v1::TypeDef* b = vocabulary->add_types();
   b->set_name("b");
   b->add_parents("a");
   request.set_goal_text("anything");
@@ -229,14 +212,13 @@ TEST_F(HardeningTest, GroundingRpcsRejectWhatTheParserRejects) {
 
   vocabulary->clear_types();
   vocabulary->add_types()->set_name("block");
-  v1::Object *x = request.add_objects();
+  v1::Object* x = request.add_objects();
   x->set_name("x");
   x->set_type("plate");
   grpc::ClientContext unknown_type;
   status = grounding->GroundGoal(&unknown_type, request, &response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(status.error_message(),
-              HasSubstr("object 'x' has an unknown type 'plate'"));
+  EXPECT_THAT(status.error_message(), HasSubstr("object 'x' has an unknown type 'plate'"));
 
   x->set_type("block");
   *request.add_objects() = *x;
@@ -246,8 +228,7 @@ TEST_F(HardeningTest, GroundingRpcsRejectWhatTheParserRejects) {
   EXPECT_THAT(status.error_message(), HasSubstr("duplicate object 'x'"));
 }
 
-TEST_F(HardeningTest,
-       ShutdownMidCompilationEndsWithinTheGraceAndClientsSeeCancelled) {
+TEST_F(HardeningTest, ShutdownMidCompilationEndsWithinTheGraceAndClientsSeeCancelled) {
   // Before: SIGTERM with a 5 s grace left a compiling process alive for over 48
   // s, and its clients saw UNAVAILABLE.
   grpc::Status status;
@@ -263,12 +244,11 @@ TEST_F(HardeningTest,
   runner_->Shutdown();
   runner_->Wait();
   const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   call.join();
   EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED)
       << status.error_message() << " " << LastLogLine("Reset");
-  EXPECT_LT(seconds, 2.5); // the grace is 2 s
+  EXPECT_LT(seconds, 2.5);  // the grace is 2 s
   EXPECT_THAT(LastLogLine("Reset"), HasSubstr("\"code\":\"CANCELLED\""));
 }
 
@@ -279,8 +259,7 @@ TEST_F(HardeningTest, CompilationStopsAtTheDeadlineAndAtTheCompileTimeLimit) {
   convert::ToProto(ChainTask(20'000), reset.mutable_spec());
   v1::ResetResponse response;
   grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() +
-                       std::chrono::milliseconds(500));
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(500));
   const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ(sim_->Reset(&context, reset, &response).error_code(),
             grpc::StatusCode::DEADLINE_EXCEEDED);
@@ -290,20 +269,14 @@ TEST_F(HardeningTest, CompilationStopsAtTheDeadlineAndAtTheCompileTimeLimit) {
          std::chrono::steady_clock::now() - start < std::chrono::seconds(10)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  EXPECT_LT(
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count(),
-      2.0);
-  EXPECT_THAT(LastLogLine("Reset"),
-              HasSubstr("\"code\":\"DEADLINE_EXCEEDED\""));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+  EXPECT_THAT(LastLogLine("Reset"), HasSubstr("\"code\":\"DEADLINE_EXCEEDED\""));
 
   sim::Simulator limited(registry_, 1, TaskLimits{}, absl::Milliseconds(300));
-  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
-      limited.Task(ChainTask(20'000));
+  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task = limited.Task(ChainTask(20'000));
   EXPECT_EQ(task.status().code(), absl::StatusCode::kResourceExhausted);
-  EXPECT_THAT(std::string(task.status().message()),
-              HasSubstr("--max_compile_seconds"));
+  EXPECT_THAT(std::string(task.status().message()), HasSubstr("--max_compile_seconds"));
 }
 
-} // namespace
-} // namespace symbolizer
+}  // namespace
+}  // namespace symbolizer

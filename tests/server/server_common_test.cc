@@ -20,7 +20,8 @@ TEST(ToGrpcStatusTest, KeepsCodeAndMessageAndTruncates) {
   grpc::Status s = server::ToGrpcStatus(absl::InvalidArgumentError("domain:1:2: bad"));
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(s.error_message(), "domain:1:2: bad");
-  EXPECT_EQ(server::ToGrpcStatus(absl::NotFoundError("x")).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(server::ToGrpcStatus(absl::NotFoundError("x")).error_code(),
+            grpc::StatusCode::NOT_FOUND);
   EXPECT_EQ(server::ToGrpcStatus(absl::ResourceExhaustedError("x")).error_code(),
             grpc::StatusCode::RESOURCE_EXHAUSTED);
   grpc::Status long_one = server::ToGrpcStatus(absl::InternalError(std::string(100000, 'x')));
@@ -28,8 +29,8 @@ TEST(ToGrpcStatusTest, KeepsCodeAndMessageAndTruncates) {
 }
 
 TEST(MergeRepeatedFlagTest, JoinsEveryOccurrenceIntoTheFirst) {
-  std::vector<std::string> args = {"bin", "--sim", "a:1", "--listen", "x:2", "--sim=b:2",
-                                   "--sim", "c:3"};
+  std::vector<std::string> args = {"bin", "--sim",     "a:1",   "--listen",
+                                   "x:2", "--sim=b:2", "--sim", "c:3"};
   std::vector<std::string> merged = MergeRepeatedFlag(args, "sim");
   EXPECT_EQ(merged, (std::vector<std::string>{"bin", "--sim=a:1,b:2,c:3", "--listen", "x:2"}));
   std::vector<std::string> none = {"bin", "--similar=1"};

@@ -56,12 +56,14 @@ Decoded Decode(const std::string& bytes) {
       if (b.Function == APPLICATION_EXT_FUNC_CODE && b.ByteCount == 11 &&
           std::memcmp(b.Bytes, "NETSCAPE2.0", 11) == 0) {
         const ExtensionBlock& sub = image.ExtensionBlocks[e + 1];
-        if (sub.ByteCount >= 3 && sub.Bytes[0] == 1) d.loop_count = sub.Bytes[1] | sub.Bytes[2] << 8;
+        if (sub.ByteCount >= 3 && sub.Bytes[0] == 1)
+          d.loop_count = sub.Bytes[1] | sub.Bytes[2] << 8;
       }
     }
     GraphicsControlBlock gcb;
     d.delays_cs.push_back(DGifSavedExtensionToGCB(gif, i, &gcb) == GIF_OK ? gcb.DelayTime : -1);
-    const ColorMapObject* map = image.ImageDesc.ColorMap ? image.ImageDesc.ColorMap : gif->SColorMap;
+    const ColorMapObject* map =
+        image.ImageDesc.ColorMap ? image.ImageDesc.ColorMap : gif->SColorMap;
     const GifImageDesc& desc = image.ImageDesc;
     for (int y = 0; y < desc.Height; ++y) {
       for (int x = 0; x < desc.Width; ++x) {

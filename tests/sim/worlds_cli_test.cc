@@ -28,22 +28,22 @@ using ::testing::HasSubstr;
 
 const std::string kData = std::string(SYMBOLIZER_SHARED_DIR) + "/data/";
 
-std::string TempPath(const std::string &name) {
+std::string TempPath(const std::string& name) {
   return absl::StrCat(::testing::TempDir(), "/worlds_cli_test_", getpid(), "_", name);
 }
 
-CommandRun Symbolizer(const std::string &args) {
+CommandRun Symbolizer(const std::string& args) {
   return RunCommand(absl::StrCat(SYMBOLIZER_BINARY_DIR, "/client/symbolizer ", args));
 }
 
-std::string WriteTemp(const std::string &name, const std::string &text) {
+std::string WriteTemp(const std::string& name, const std::string& text) {
   const std::string path = TempPath(name);
   EXPECT_TRUE(WriteFile(path, text).ok());
   return path;
 }
 
 // Plans `problem` in `world` (built-in domain) and returns the JSON answer.
-nlohmann::json PlanJson(const std::string &world, const std::string &problem_path) {
+nlohmann::json PlanJson(const std::string& world, const std::string& problem_path) {
   CommandRun run = Symbolizer(
       absl::StrCat("plan --world ", world, " --problem ", problem_path, " --format json"));
   EXPECT_EQ(run.exit_code, 0) << run.err;
@@ -53,7 +53,7 @@ nlohmann::json PlanJson(const std::string &world, const std::string &problem_pat
 }
 
 // Blocks b1..bN: towers of the given heights, bottom block first.
-std::string TowersProblem(const std::vector<int> &heights, const std::string &goal) {
+std::string TowersProblem(const std::vector<int>& heights, const std::string& goal) {
   std::vector<std::string> names, init = {"(handempty)"};
   for (int height : heights) {
     for (int level = 0; level < height; ++level) {
@@ -84,7 +84,7 @@ TEST(WorldsCliTest, PhysicsPlansOnTallTowersAndLargeScenes) {
   std::vector<std::string> disks, init;
   for (int d = 1; d <= 15; ++d) disks.push_back(absl::StrCat("d", d));
   for (int a = 0; a < 15; ++a) {
-    for (const char *peg : {"peg1", "peg2", "peg3"})
+    for (const char* peg : {"peg1", "peg2", "peg3"})
       init.push_back(absl::StrCat("(smaller ", peg, " ", disks[a], ")"));
     for (int b = 0; b < a; ++b)
       init.push_back(absl::StrCat("(smaller ", disks[a], " ", disks[b], ")"));
@@ -120,9 +120,9 @@ TEST(WorldsCliTest, SceneWorldsOfADomainRefuseTheSameInitWithTheSameMessage) {
        kData + "pddlgym/hanoi_operator_actions.pddl",
        {"sprite-hanoi", "sprite-hanoi-color", "bullet-hanoi"}},
   };
-  for (const Case &c : cases) {
+  for (const Case& c : cases) {
     const std::string problem = WriteTemp("bad_init.pddl", c.problem);
-    for (const std::string &world : c.worlds) {
+    for (const std::string& world : c.worlds) {
       CommandRun run = Symbolizer(absl::StrCat("render --world ", world, " --problem ", problem,
                                                " --out ", TempPath("bad.png")));
       EXPECT_EQ(run.exit_code, 1) << world;
@@ -176,7 +176,7 @@ TEST(WorldsCliTest, HouseholdCompletedInitialStateAsPddl) {
   nlohmann::json household = PlanJson("viplan-household", task);
   ASSERT_EQ(household.value("outcome", ""), "SOLVED") << household.dump();
   std::vector<std::string> steps;
-  for (const auto &step : household["plan"]) steps.push_back(step.get<std::string>());
+  for (const auto& step : household["plan"]) steps.push_back(step.get<std::string>());
   const std::string plan = WriteTemp("household_plan.txt", absl::StrJoin(steps, "\n"));
   CommandRun replay =
       Symbolizer(absl::StrCat("render --world pddl --domain ", domain, " --problem ", out,

@@ -16,7 +16,8 @@
 namespace symbolizer::sim::bullet {
 namespace {
 
-std::shared_ptr<const PhysicsTask> Blocks(const std::string& problem, const std::string& options = "{}") {
+std::shared_ptr<const PhysicsTask> Blocks(const std::string& problem,
+                                          const std::string& options = "{}") {
   absl::StatusOr<std::shared_ptr<const PhysicsTask>> t =
       CompileBulletBlocks(TaskSpec{"bullet-blocks", "", problem, options});
   EXPECT_TRUE(t.ok()) << t.status();
@@ -138,7 +139,8 @@ TEST(BulletBlocksTest, RandomWalkReadBackEqualsPddl) {
 }
 
 TEST(BulletBlocksTest, PddlgymProblemWithRobotAndActionLiterals) {
-  std::string problem = ReadTestFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/blocks/problem1.pddl");
+  std::string problem =
+      ReadTestFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/blocks/problem1.pddl");
   ASSERT_FALSE(problem.empty());
   auto t = Blocks(problem);
   ASSERT_NE(t, nullptr);
@@ -154,8 +156,10 @@ TEST(BulletBlocksTest, RejectsScenesItCannotBuild) {
       {"(on a b) (on a c) (ontable b) (ontable c) (clear a) (clear c) (handempty)", "at once"},
       {"(on a b) (on b a) (ontable c) (clear c) (handempty)", "cycle"},
       {"(on a c) (on b c) (ontable c) (clear a) (clear b) (handempty)", "cannot both be on"},
-      {"(ontable a) (ontable b) (ontable c) (clear a) (clear b) (handempty)", "(clear c) is missing"},
-      {"(on a b) (ontable b) (ontable c) (clear a) (clear b) (clear c) (handempty)", "(clear b) is stated"},
+      {"(ontable a) (ontable b) (ontable c) (clear a) (clear b) (handempty)",
+       "(clear c) is missing"},
+      {"(on a b) (ontable b) (ontable c) (clear a) (clear b) (clear c) (handempty)",
+       "(clear b) is stated"},
       {"(ontable a) (ontable b) (clear a) (clear b) (handempty)", "neither"},
       {"(holding a) (holding b) (ontable c) (clear c) (handfull)", "hold both"},
       {"(ontable a) (ontable b) (ontable c) (clear a) (clear b) (clear c)", "handempty"},
@@ -170,7 +174,9 @@ TEST(BulletBlocksTest, RejectsScenesItCannotBuild) {
     EXPECT_NE(t.status().message().find(c.needle), std::string::npos)
         << c.init << " -> " << t.status().message();
   }
-  EXPECT_FALSE(CompileBulletBlocks(TaskSpec{"bullet-blocks", "", BlocksProblem(3, 1), "{\"nope\": 1}"}).ok());
+  EXPECT_FALSE(
+      CompileBulletBlocks(TaskSpec{"bullet-blocks", "", BlocksProblem(3, 1), "{\"nope\": 1}"})
+          .ok());
   EXPECT_FALSE(CompileBulletBlocks(TaskSpec{"bullet-blocks", "", BlocksProblem(3, 1), "[1"}).ok());
   EXPECT_FALSE(CompileBulletBlocks(TaskSpec{"bullet-blocks", "", "(define", "{}"}).ok());
 }
@@ -212,9 +218,11 @@ TEST(BulletBlocksTest, SloppyStackingTopplesAndIsRejected) {
   // Without the offset the same stack stands.
   auto neat = Blocks(problem);
   State n = neat->info().initial;
-  for (const char* a : {"(pick-up blue)", "(stack blue red)", "(pick-up green)", "(stack green blue)"}) {
+  for (const char* a :
+       {"(pick-up blue)", "(stack blue red)", "(pick-up green)", "(stack green blue)"}) {
     absl::StatusOr<std::optional<State>> step = neat->Step(n.view(), Action(*neat, a));
-    ASSERT_TRUE(step.ok() && step->has_value()) << a << " " << neat->Try(n.view(), Action(*neat, a))->detail;
+    ASSERT_TRUE(step.ok() && step->has_value())
+        << a << " " << neat->Try(n.view(), Action(*neat, a))->detail;
     n = **step;
   }
   EXPECT_TRUE(neat->info().IsGoal(n.view()));
@@ -228,15 +236,16 @@ TEST(BulletBlocksTest, TallTowersStandAndTakeMoreBlocks) {
     objects += " b" + std::to_string(i);
     init += " (on b" + std::to_string(i) + " b" + std::to_string(i - 1) + ")";
   }
-  const std::string problem = "(define (problem tall) (:domain blocks) (:objects " + objects +
-                              " b25 - block) (:init " + init +
-                              " (ontable b25) (clear b24) (clear b25) (handempty)) (:goal (on b25 b24)))";
+  const std::string problem =
+      "(define (problem tall) (:domain blocks) (:objects " + objects + " b25 - block) (:init " +
+      init + " (ontable b25) (clear b24) (clear b25) (handempty)) (:goal (on b25 b24)))";
   auto t = Blocks(problem);
   ASSERT_NE(t, nullptr);
   State s = t->info().initial;
   for (const char* a : {"(pick-up b25)", "(stack b25 b24)"}) {
     absl::StatusOr<std::optional<State>> next = t->Step(s.view(), Action(*t, a));
-    ASSERT_TRUE(next.ok() && next->has_value()) << a << ": " << t->Try(s.view(), Action(*t, a))->detail;
+    ASSERT_TRUE(next.ok() && next->has_value())
+        << a << ": " << t->Try(s.view(), Action(*t, a))->detail;
     s = **next;
   }
   EXPECT_TRUE(t->info().IsGoal(s.view()));
@@ -420,12 +429,13 @@ TEST(BulletBlocksTest, RendersPngAndJpegWithGroundTruth) {
 TEST(BulletWorldsTest, EveryPddlgymTrainProblemLoads) {
   const std::string root = std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/";
   int loaded = 0;
-  for (const char* folder : {"blocks", "blocks_operator_actions", "blocks_medium", "hanoi",
-                             "hanoi_operator_actions"}) {
+  for (const char* folder :
+       {"blocks", "blocks_operator_actions", "blocks_medium", "hanoi", "hanoi_operator_actions"}) {
     const std::string domain = ReadTestFile(root + folder + ".pddl");
     ASSERT_FALSE(domain.empty()) << folder;
     std::vector<std::string> files;
-    for (const auto& e : std::filesystem::directory_iterator(root + folder)) files.push_back(e.path());
+    for (const auto& e : std::filesystem::directory_iterator(root + folder))
+      files.push_back(e.path());
     std::sort(files.begin(), files.end());
     for (const std::string& file : files) {
       const bool hanoi = std::string(folder).rfind("hanoi", 0) == 0;
@@ -449,9 +459,11 @@ TEST(BulletHanoiTest, RandomWalkReadBackEqualsPddl) {
 
 TEST(BulletHanoiTest, PddlgymProblemsCompileAndWalk) {
   for (const char* name : {"problem0.pddl", "problem1.pddl"}) {
-    std::string problem = ReadTestFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/hanoi/" + name);
+    std::string problem =
+        ReadTestFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/hanoi/" + name);
     ASSERT_FALSE(problem.empty());
-    std::string domain = ReadTestFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/hanoi.pddl");
+    std::string domain =
+        ReadTestFile(std::string(SYMBOLIZER_SHARED_DIR) + "/data/pddlgym/hanoi.pddl");
     absl::StatusOr<std::shared_ptr<const PhysicsTask>> t =
         CompileBulletHanoi(TaskSpec{"bullet-hanoi", domain, problem, "{}"});
     ASSERT_TRUE(t.ok()) << t.status();
@@ -474,7 +486,8 @@ TEST(BulletHanoiTest, RejectsScenesItCannotBuild) {
   auto make = [](const std::string& init) {
     return "(define (problem h) (:domain hanoi) (:objects p1 p2 p3 d1 d2) (:init (smaller p1 d1) "
            "(smaller p1 d2) (smaller p2 d1) (smaller p2 d2) (smaller p3 d1) (smaller p3 d2) "
-           "(smaller d2 d1) " + init + ") (:goal (on d2 p3)))";
+           "(smaller d2 d1) " +
+           init + ") (:goal (on d2 p3)))";
   };
   struct Case {
     std::string init, needle;
@@ -494,11 +507,11 @@ TEST(BulletHanoiTest, RejectsScenesItCannotBuild) {
         << c.init << " -> " << t.status().message();
   }
   // Unordered disk sizes.
-  auto t = CompileBulletHanoi(TaskSpec{
-      "bullet-hanoi", "",
-      "(define (problem h) (:domain hanoi) (:objects p1 d1 d2) (:init (smaller p1 d1) (smaller p1 d2)"
-      " (on d1 p1) (on d2 d1) (clear d2)) (:goal (on d1 p1)))",
-      "{}"});
+  auto t = CompileBulletHanoi(TaskSpec{"bullet-hanoi", "",
+                                       "(define (problem h) (:domain hanoi) (:objects p1 d1 d2) "
+                                       "(:init (smaller p1 d1) (smaller p1 d2)"
+                                       " (on d1 p1) (on d2 d1) (clear d2)) (:goal (on d1 p1)))",
+                                       "{}"});
   ASSERT_FALSE(t.ok());
   EXPECT_NE(t.status().message().find("order"), std::string::npos) << t.status().message();
 }
@@ -507,7 +520,7 @@ TEST(BulletHanoiTest, SolvesThreeDisksAndRenders) {
   auto t = Hanoi(HanoiProblem(3));
   ASSERT_NE(t, nullptr);
   // The classic 7-move solution, disks d1 (smallest) .. d3 from peg1 to peg3.
-  const char* plan[] = {"(move d1 d2 peg3)", "(move d2 d3 peg2)", "(move d1 peg3 d2)",
+  const char* plan[] = {"(move d1 d2 peg3)",   "(move d2 d3 peg2)", "(move d1 peg3 d2)",
                         "(move d3 peg1 peg3)", "(move d1 d2 peg1)", "(move d2 peg2 d3)",
                         "(move d1 peg1 d2)"};
   State s = t->info().initial;

@@ -87,16 +87,18 @@ TEST(KitchenWorldTest, RejectsScenesItCannotBuild) {
   const std::vector<Case> cases = {
       {"(handempty) (closed braiser) (open pot) (on carrot counter) (in carrot pot)", "at once"},
       {"(handempty) (open braiser) (open pot) (on carrot counter)", "braiserlid is nowhere"},
-      {"(handempty) (closed braiser) (on braiserlid counter) (open pot) (on carrot counter)", "at once"},
+      {"(handempty) (closed braiser) (on braiserlid counter) (open pot) (on carrot counter)",
+       "at once"},
       {"(handempty) (closed braiser) (closed pot) (on carrot counter)", "no lid"},
       {"(handempty) (closed braiser) (open pot) (holding carrot)", "handempty"},
       {"(handempty) (closed braiser) (on carrot counter)", "pot must be either open or closed"},
   };
   for (const Case& c : cases) {
     std::string problem =
-        "(define (problem k) (:domain kitchen) (:objects counter stove - surface braiser pot - vessel"
-        " braiserlid - lid carrot - food) (:init (lidof braiserlid braiser) " + c.init +
-        ") (:goal (in carrot pot)))";
+        "(define (problem k) (:domain kitchen) (:objects counter stove - surface braiser pot - "
+        "vessel"
+        " braiserlid - lid carrot - food) (:init (lidof braiserlid braiser) " +
+        c.init + ") (:goal (in carrot pot)))";
     auto t = CompileKitchen(TaskSpec{"kitchen", "", problem, "{}"});
     ASSERT_FALSE(t.ok()) << c.init;
     EXPECT_EQ(t.status().code(), absl::StatusCode::kInvalidArgument);

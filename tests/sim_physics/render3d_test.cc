@@ -95,7 +95,7 @@ TEST(Render3dTest, CameraMovesTheImage) {
   auto ib = Render(scene, b, rs);
   ASSERT_TRUE(ia.ok() && ib.ok());
   EXPECT_NE(ia->rgb, ib->rgb);
-  EXPECT_EQ(ia->At(32, 32).b, 0);        // box under the centre in a
+  EXPECT_EQ(ia->At(32, 32).b, 0);            // box under the centre in a
   EXPECT_EQ(ib->At(32, 32), rs.background);  // moved out of the centre in b
 }
 

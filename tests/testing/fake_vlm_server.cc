@@ -129,13 +129,13 @@ void FakeVlmServer::HandleConnection(int fd) {
   FakeResponse response = handler(request);
   if (response.delay > absl::ZeroDuration()) {
     std::unique_lock<std::mutex> lock(mu_);
-    stop_cv_.wait_for(lock, absl::ToChronoNanoseconds(response.delay), [this] { return stop_.load(); });
+    stop_cv_.wait_for(lock, absl::ToChronoNanoseconds(response.delay),
+                      [this] { return stop_.load(); });
     if (stop_) return;
   }
-  std::string out = absl::StrCat("HTTP/1.1 ", response.status, " Fake\r\n",
-                                 "Content-Type: application/json\r\n",
-                                 "Content-Length: ", response.body.size(), "\r\n",
-                                 "Connection: close\r\n");
+  std::string out =
+      absl::StrCat("HTTP/1.1 ", response.status, " Fake\r\n", "Content-Type: application/json\r\n",
+                   "Content-Length: ", response.body.size(), "\r\n", "Connection: close\r\n");
   for (const auto& [k, v] : response.headers) absl::StrAppend(&out, k, ": ", v, "\r\n");
   absl::StrAppend(&out, "\r\n", response.body);
   size_t sent = 0;

@@ -122,8 +122,8 @@ std::vector<const Example*> SelectExamples(const ExampleSet& set, int k, const O
   std::string digest = Sha256Hex(absl::StrCat(query_sha, "\n", query.text));
   uint64_t mix = 0;
   for (size_t i = 0; i < 16 && i < digest.size(); ++i) {
-    mix = mix * 16 + static_cast<uint64_t>(std::isdigit(digest[i]) ? digest[i] - '0'
-                                                                    : digest[i] - 'a' + 10);
+    mix = mix * 16 +
+          static_cast<uint64_t>(std::isdigit(digest[i]) ? digest[i] - '0' : digest[i] - 'a' + 10);
   }
   std::mt19937_64 rng(seed ^ mix);
   // Fisher-Yates with our own index draws: std::shuffle's sequence differs between libraries.

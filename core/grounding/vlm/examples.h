@@ -20,10 +20,10 @@ struct Example {
   std::string problem_name;  // file stem, e.g. "problem3"
   std::string image;         // prepared (decoded, resized, re-encoded) bytes; empty for text
   std::string mime_type;
-  std::string image_base64;  // of `image`, computed once
-  std::string image_sha256;  // of the original file, to recognise the query's own image
-  std::string text;          // text observation, when there is no image
-  std::string instruction;   // goal sentence, may be empty
+  std::string image_base64;     // of `image`, computed once
+  std::string image_sha256;     // of the original file, to recognise the query's own image
+  std::string text;             // text observation, when there is no image
+  std::string instruction;      // goal sentence, may be empty
   std::vector<Object> objects;  // problem objects (domain constants are left out)
   std::vector<Atom> atoms;      // initial state
   std::vector<Atom> goal;       // goal literals; empty when the goal is not a conjunction

@@ -58,8 +58,7 @@ class CurlTransport : public HttpTransport {
   CurlTransport() { curl_global_init(CURL_GLOBAL_DEFAULT); }
   ~CurlTransport() override { curl_global_cleanup(); }
 
-  absl::StatusOr<HttpResponse> Post(const HttpRequest& request,
-                                    absl::Duration timeout) override {
+  absl::StatusOr<HttpResponse> Post(const HttpRequest& request, absl::Duration timeout) override {
     std::unique_ptr<CURL, EasyDeleter> curl(curl_easy_init());
     if (curl == nullptr) return absl::InternalError("curl_easy_init failed");
     curl_slist* raw_list = nullptr;
@@ -85,8 +84,8 @@ class CurlTransport : public HttpTransport {
     curl_easy_setopt(h, CURLOPT_ACCEPT_ENCODING, "");
     if (timeout != absl::InfiniteDuration()) {
       // At least 1 ms: 0 would mean "no timeout" to curl.
-      long ms = static_cast<long>(std::clamp<int64_t>(absl::ToInt64Milliseconds(timeout), 1,
-                                                      int64_t{24} * 3600 * 1000));
+      long ms = static_cast<long>(
+          std::clamp<int64_t>(absl::ToInt64Milliseconds(timeout), 1, int64_t{24} * 3600 * 1000));
       curl_easy_setopt(h, CURLOPT_TIMEOUT_MS, ms);
       curl_easy_setopt(h, CURLOPT_CONNECTTIMEOUT_MS, std::min(ms, 10000L));
     }

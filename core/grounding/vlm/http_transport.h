@@ -37,8 +37,7 @@ class HttpTransport {
   // POSTs `request`. An HTTP error status is a successful call (the caller maps it); the Status
   // is an error only when no response arrived: UNAVAILABLE for connection failures,
   // DEADLINE_EXCEEDED when `timeout` passed, INVALID_ARGUMENT for a malformed URL.
-  virtual absl::StatusOr<HttpResponse> Post(const HttpRequest& request,
-                                            absl::Duration timeout) = 0;
+  virtual absl::StatusOr<HttpResponse> Post(const HttpRequest& request, absl::Duration timeout) = 0;
 };
 
 // libcurl-backed transport. Thread-safe: every call uses its own easy handle.

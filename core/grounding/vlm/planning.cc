@@ -20,7 +20,8 @@ GroundAction ActionFromText(absl::string_view text) {
   absl::ConsumePrefix(&text, "(");
   absl::ConsumeSuffix(&text, ")");
   GroundAction action;
-  for (absl::string_view word : absl::StrSplit(text, absl::ByAnyChar(" \t\n,"), absl::SkipEmpty())) {
+  for (absl::string_view word :
+       absl::StrSplit(text, absl::ByAnyChar(" \t\n,"), absl::SkipEmpty())) {
     std::string w = absl::AsciiStrToLower(word);
     if (action.name.empty()) {
       action.name = std::move(w);
@@ -72,8 +73,8 @@ absl::StatusOr<std::vector<GroundAction>> ParsePlanReply(absl::string_view text)
     }
     if (item.is_object() && item.contains("name") && item["name"].is_string()) {
       GroundAction action;
-      action.name = absl::AsciiStrToLower(
-          absl::StripAsciiWhitespace(item["name"].get<std::string>()));
+      action.name =
+          absl::AsciiStrToLower(absl::StripAsciiWhitespace(item["name"].get<std::string>()));
       bool ok = true;
       if (item.contains("args")) {
         if (!item["args"].is_array()) ok = false;
@@ -82,7 +83,8 @@ absl::StatusOr<std::vector<GroundAction>> ParsePlanReply(absl::string_view text)
             ok = false;
             break;
           }
-          action.args.push_back(absl::AsciiStrToLower(absl::StripAsciiWhitespace(a.get<std::string>())));
+          action.args.push_back(
+              absl::AsciiStrToLower(absl::StripAsciiWhitespace(a.get<std::string>())));
         }
       }
       if (ok) {

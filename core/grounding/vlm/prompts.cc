@@ -83,7 +83,8 @@ std::string AtomsTaskText(const Vocabulary& v, const std::vector<Object>& object
 }
 
 std::string GoalTaskText(const Vocabulary& v, const std::vector<Object>& objects,
-                         const std::vector<std::string>& predicates, const std::string& instruction) {
+                         const std::vector<std::string>& predicates,
+                         const std::string& instruction) {
   return absl::StrCat(
       "Task: turn the instruction into goal literals.\nInstruction: ", instruction,
       "\nObjects: ", ObjectList(objects, v), "\nPredicates:\n", PredicateList(v, predicates),
@@ -94,11 +95,10 @@ std::string GoalTaskText(const Vocabulary& v, const std::vector<Object>& objects
 std::string SuccessorTaskText(const Vocabulary& v, const std::vector<Object>& objects,
                               const std::vector<std::string>& predicates,
                               const std::vector<Atom>& atoms, const GroundAction& action) {
-  return absl::StrCat(
-      "Task: predict the state after an action.\nObjects: ", ObjectList(objects, v),
-      "\nPredicates:\n", PredicateList(v, predicates), "\nCurrent state: ", AtomsLine(atoms),
-      "\nAction: ", action.ToString(),
-      "\nList every atom that holds after the action, in the same form as above.");
+  return absl::StrCat("Task: predict the state after an action.\nObjects: ", ObjectList(objects, v),
+                      "\nPredicates:\n", PredicateList(v, predicates),
+                      "\nCurrent state: ", AtomsLine(atoms), "\nAction: ", action.ToString(),
+                      "\nList every atom that holds after the action, in the same form as above.");
 }
 
 std::string PlanTaskText(const Vocabulary& v, const std::vector<Object>& objects,

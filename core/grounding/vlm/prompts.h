@@ -37,7 +37,8 @@ std::string ObjectsTaskText(const Vocabulary& vocabulary);
 std::string AtomsTaskText(const Vocabulary& vocabulary, const std::vector<Object>& objects,
                           const std::vector<std::string>& predicates);
 std::string GoalTaskText(const Vocabulary& vocabulary, const std::vector<Object>& objects,
-                         const std::vector<std::string>& predicates, const std::string& instruction);
+                         const std::vector<std::string>& predicates,
+                         const std::string& instruction);
 std::string SuccessorTaskText(const Vocabulary& vocabulary, const std::vector<Object>& objects,
                               const std::vector<std::string>& predicates,
                               const std::vector<Atom>& atoms, const GroundAction& action);

@@ -104,8 +104,7 @@ class OpenAiProvider : public Provider {
       json content = json::array();
       for (const Part& p : m.parts) {
         if (!p.image.empty()) {
-          std::string url =
-              absl::StrCat("data:", p.mime_type, ";base64,", Base64Of(p));
+          std::string url = absl::StrCat("data:", p.mime_type, ";base64,", Base64Of(p));
           // Mistral documents the bare-string form; everyone else the object form.
           json image_url = dialect_ == Dialect::kMistral ? json(url) : json{{"url", url}};
           content.push_back({{"type", "image_url"}, {"image_url", image_url}});
@@ -118,7 +117,8 @@ class OpenAiProvider : public Provider {
     json body = {{"model", settings_.model}, {"messages", messages}};
     body["response_format"] = {
         {"type", "json_schema"},
-        {"json_schema", {{"name", prompt.schema_name}, {"strict", true}, {"schema", prompt.schema}}}};
+        {"json_schema",
+         {{"name", prompt.schema_name}, {"strict", true}, {"schema", prompt.schema}}}};
     // Negative: leave it to the provider (reasoning models reject anything but their default).
     if (settings_.temperature >= 0) body["temperature"] = settings_.temperature;
     // Mistral names the seed random_seed; api.openai.com deprecates max_tokens.
@@ -160,9 +160,9 @@ class OpenAiProvider : public Provider {
       out.status = absl::FailedPreconditionError(
           absl::StrCat(name(), ": the model refused: ", Trimmed(refusal)));
     } else if (finish == "length") {
-      out.status = absl::DataLossError(absl::StrCat(
-          name(), ": reply truncated at max_tokens=", settings_.max_tokens,
-          " (finish_reason length); raise the token limit"));
+      out.status = absl::DataLossError(
+          absl::StrCat(name(), ": reply truncated at max_tokens=", settings_.max_tokens,
+                       " (finish_reason length); raise the token limit"));
     } else if (finish == "content_filter") {
       out.status = absl::FailedPreconditionError(
           absl::StrCat(name(), ": reply blocked by the content filter"));
@@ -205,8 +205,7 @@ class GeminiProvider : public Provider {
       json parts = json::array();
       for (const Part& p : m.parts) {
         if (!p.image.empty()) {
-          parts.push_back({{"inline_data",
-                            {{"mime_type", p.mime_type}, {"data", Base64Of(p)}}}});
+          parts.push_back({{"inline_data", {{"mime_type", p.mime_type}, {"data", Base64Of(p)}}}});
         } else {
           parts.push_back({{"text", p.text}});
         }
@@ -226,10 +225,11 @@ class GeminiProvider : public Provider {
       body["systemInstruction"] = {{"parts", json::array({{{"text", prompt.system}}})}};
     }
     HttpRequest request;
-    request.url = JoinUrl(settings_.base_url, absl::StrCat("/v1beta/models/", model_,
-                                                           ":generateContent"));
+    request.url =
+        JoinUrl(settings_.base_url, absl::StrCat("/v1beta/models/", model_, ":generateContent"));
     request.headers.emplace_back("Content-Type", "application/json");
-    if (!settings_.api_key.empty()) request.headers.emplace_back("x-goog-api-key", settings_.api_key);
+    if (!settings_.api_key.empty())
+      request.headers.emplace_back("x-goog-api-key", settings_.api_key);
     request.body = body.dump();
     return request;
   }
@@ -259,8 +259,8 @@ class GeminiProvider : public Provider {
     if (const json* feedback = Get(body, "promptFeedback")) {
       std::string reason = GetString(*feedback, "blockReason");
       if (!reason.empty()) {
-        out.status = absl::FailedPreconditionError(
-            absl::StrCat(name(), ": prompt blocked (", reason, ")"));
+        out.status =
+            absl::FailedPreconditionError(absl::StrCat(name(), ": prompt blocked (", reason, ")"));
         return out;
       }
     }
@@ -272,9 +272,9 @@ class GeminiProvider : public Provider {
     const json& candidate = (*candidates)[0];
     std::string finish = GetString(candidate, "finishReason");
     if (finish == "MAX_TOKENS") {
-      out.status = absl::DataLossError(absl::StrCat(
-          name(), ": reply truncated at maxOutputTokens=", settings_.max_tokens,
-          " (finishReason MAX_TOKENS); raise the token limit"));
+      out.status = absl::DataLossError(
+          absl::StrCat(name(), ": reply truncated at maxOutputTokens=", settings_.max_tokens,
+                       " (finishReason MAX_TOKENS); raise the token limit"));
       return out;
     }
     if (!finish.empty() && finish != "STOP" && finish != "FINISH_REASON_UNSPECIFIED") {
@@ -348,8 +348,8 @@ CallOutcome ClassifyHttpError(absl::string_view provider, const HttpResponse& re
   }
   std::string detail = GetString(error, "message");
   if (detail.empty()) detail = Trimmed(response.body, 200);
-  std::string what = absl::StrCat(provider, ": HTTP ", response.status,
-                                  detail.empty() ? "" : ": ", Trimmed(detail));
+  std::string what = absl::StrCat(provider, ": HTTP ", response.status, detail.empty() ? "" : ": ",
+                                  Trimmed(detail));
   CallOutcome out;
   int s = response.status;
   if (s == 400 || s == 413 || s == 422) {
@@ -482,8 +482,8 @@ absl::StatusOr<std::string> ResolveApiKey(const VlmConfig& config) {
                       (!e.hosted_host.empty() && absl::StrContains(config.base_url, e.hosted_host));
   }
   if (key.empty() && !provider.hosted_host.empty() && hosted_endpoint) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "no API key for provider ", *name, ": set ", env, " or give a key file"));
+    return absl::FailedPreconditionError(
+        absl::StrCat("no API key for provider ", *name, ": set ", env, " or give a key file"));
   }
   return key;
 }

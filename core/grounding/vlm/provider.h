@@ -56,7 +56,7 @@ struct Prompt {
   std::vector<Message> messages;
   std::string schema_name;  // [A-Za-z0-9_-], at most 64 characters (OpenAI's rule)
   json schema;
-  json fallback_schema;     // null unless the provider has a fallback dialect
+  json fallback_schema;  // null unless the provider has a fallback dialect
 };
 
 // What one HTTP exchange amounted to.

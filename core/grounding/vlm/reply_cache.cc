@@ -31,8 +31,7 @@ std::string Sha256Hex(absl::string_view data) {
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
   EVP_Digest(data.data(), data.size(), digest, &length, EVP_sha256(), nullptr);
-  return absl::BytesToHexString(
-      absl::string_view(reinterpret_cast<const char*>(digest), length));
+  return absl::BytesToHexString(absl::string_view(reinterpret_cast<const char*>(digest), length));
 }
 
 absl::StatusOr<std::unique_ptr<ReplyCache>> ReplyCache::Open(const std::string& dir,
@@ -83,12 +82,13 @@ absl::Status ReplyCache::Store(const std::string& key, absl::string_view url,
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) return absl::InternalError(absl::StrCat("cannot create ", folder, ": ", ec.message()));
-  std::string text = json{{"url", std::string(url)}, {"key", key}, {"reply", std::string(reply_body)}}
-                         .dump();
+  std::string text =
+      json{{"url", std::string(url)}, {"key", key}, {"reply", std::string(reply_body)}}.dump();
   // Unique per process and call, in the entry's own folder so rename() stays on one filesystem.
   std::string temp = absl::StrCat(final_path, ".tmp.", getpid(), ".", temp_counter_.fetch_add(1));
   int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) return absl::InternalError(absl::StrCat("cannot write ", temp, ": ", std::strerror(errno)));
+  if (fd < 0)
+    return absl::InternalError(absl::StrCat("cannot write ", temp, ": ", std::strerror(errno)));
   size_t done = 0;
   while (done < text.size()) {
     ssize_t n = ::write(fd, text.data() + done, text.size() - done);

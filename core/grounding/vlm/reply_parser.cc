@@ -75,8 +75,8 @@ absl::StatusOr<ParsedObjects> ParseObjectsReply(absl::string_view text,
   for (const json& item : *it) {
     if (!item.is_object() || !item.contains("name") || !item["name"].is_string() ||
         !item.contains("type") || !item["type"].is_string()) {
-      out.diagnostics.push_back(absl::StrCat("dropped object item ", item.dump(),
-                                             ": needs string 'name' and 'type'"));
+      out.diagnostics.push_back(
+          absl::StrCat("dropped object item ", item.dump(), ": needs string 'name' and 'type'"));
       continue;
     }
     std::string raw = item["name"].get<std::string>();

@@ -5,8 +5,8 @@
 #include <limits>
 #include <utility>
 
-#include "absl/strings/str_cat.h"
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 
 namespace symbolizer::vlm {
@@ -61,8 +61,7 @@ std::vector<std::string> Candidates(const Vocabulary& v, const std::vector<Objec
                                     const std::string& type) {
   std::vector<std::string> names;
   auto add = [&](const Object& o) {
-    if (v.IsSubtype(o.type, type) &&
-        std::find(names.begin(), names.end(), o.name) == names.end()) {
+    if (v.IsSubtype(o.type, type) && std::find(names.begin(), names.end(), o.name) == names.end()) {
       names.push_back(o.name);
     }
   };
@@ -91,8 +90,7 @@ struct Walker {
       absl::string_view path = ref->get_ref<const std::string&>();
       constexpr absl::string_view kPrefix = "#/$defs/";
       auto defs = root.find("$defs");
-      if (refs < 32 && absl::StartsWith(path, kPrefix) && defs != root.end() &&
-          defs->is_object()) {
+      if (refs < 32 && absl::StartsWith(path, kPrefix) && defs != root.end() && defs->is_object()) {
         auto target = defs->find(std::string(path.substr(kPrefix.size())));
         if (target != defs->end()) Walk(*target, depth, refs + 1);
       }
@@ -134,13 +132,20 @@ struct Walker {
 
 absl::string_view DialectName(Dialect dialect) {
   switch (dialect) {
-    case Dialect::kOpenAiStrict: return "openai";
-    case Dialect::kVllm: return "vllm";
-    case Dialect::kLlamaCpp: return "llamacpp";
-    case Dialect::kOllama: return "ollama";
-    case Dialect::kMistral: return "mistral";
-    case Dialect::kGeminiJson: return "gemini";
-    case Dialect::kGeminiOpenApi: return "gemini-openapi";
+    case Dialect::kOpenAiStrict:
+      return "openai";
+    case Dialect::kVllm:
+      return "vllm";
+    case Dialect::kLlamaCpp:
+      return "llamacpp";
+    case Dialect::kOllama:
+      return "ollama";
+    case Dialect::kMistral:
+      return "mistral";
+    case Dialect::kGeminiJson:
+      return "gemini";
+    case Dialect::kGeminiOpenApi:
+      return "gemini-openapi";
   }
   return "unknown";
 }
@@ -204,8 +209,8 @@ json ObjectsSchema(const Vocabulary& vocabulary, Dialect dialect) {
   for (const std::string& t : vocabulary.TypeNames()) {
     if (t != kRootType || vocabulary.types.empty()) types.push_back(t);
   }
-  json item = ObjectNode(dialect, {{"name", Leaf(dialect, "string")},
-                                   {"type", StringEnum(dialect, types)}});
+  json item = ObjectNode(dialect,
+                         {{"name", Leaf(dialect, "string")}, {"type", StringEnum(dialect, types)}});
   return ObjectNode(dialect, {{"objects", ArrayOf(dialect, std::move(item))}});
 }
 
@@ -238,8 +243,8 @@ std::vector<std::string> GroundablePredicates(const Vocabulary& vocabulary,
   return names;
 }
 
-json AtomsSchema(const Vocabulary& vocabulary, const std::vector<Object>& objects,
-                 Dialect dialect, const AtomsSchemaOptions& options) {
+json AtomsSchema(const Vocabulary& vocabulary, const std::vector<Object>& objects, Dialect dialect,
+                 const AtomsSchemaOptions& options) {
   std::vector<std::string> predicates =
       options.predicates.empty() ? GroundablePredicates(vocabulary, objects) : options.predicates;
   json defs = json::object();
@@ -283,8 +288,8 @@ absl::StatusOr<std::vector<AtomsSchemaPart>> PlanAtomsSchemas(const Vocabulary& 
     AtomsSchemaPart part;
     part.predicates = preds;
     part.string_args = string_args;
-    part.schema = AtomsSchema(vocabulary, objects, dialect,
-                              AtomsSchemaOptions{literals, string_args, preds});
+    part.schema =
+        AtomsSchema(vocabulary, objects, dialect, AtomsSchemaOptions{literals, string_args, preds});
     part.size = MeasureSchema(part.schema);
     return part;
   };
@@ -319,10 +324,9 @@ absl::StatusOr<std::vector<AtomsSchemaPart>> PlanAtomsSchemas(const Vocabulary& 
     }
     AtomsSchemaPart loose = build({p}, true);
     if (!fits(loose)) {
-      return absl::ResourceExhaustedError(
-          absl::StrCat("schema for predicate '", p, "' exceeds the ", DialectName(dialect),
-                       " limits even with free-string arguments: ",
-                       ExceededLimits(loose.size, limits)));
+      return absl::ResourceExhaustedError(absl::StrCat(
+          "schema for predicate '", p, "' exceeds the ", DialectName(dialect),
+          " limits even with free-string arguments: ", ExceededLimits(loose.size, limits)));
     }
     parts.push_back(std::move(loose));
   }
@@ -332,9 +336,12 @@ absl::StatusOr<std::vector<AtomsSchemaPart>> PlanAtomsSchemas(const Vocabulary& 
 
 absl::string_view PlanFormName(PlanForm form) {
   switch (form) {
-    case PlanForm::kGroundActions: return "ground-actions";
-    case PlanForm::kLiftedActions: return "lifted-actions";
-    case PlanForm::kFreeText: return "free-text";
+    case PlanForm::kGroundActions:
+      return "ground-actions";
+    case PlanForm::kLiftedActions:
+      return "lifted-actions";
+    case PlanForm::kFreeText:
+      return "free-text";
   }
   return "unknown";
 }

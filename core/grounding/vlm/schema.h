@@ -39,12 +39,12 @@ absl::string_view DialectName(Dialect dialect);
 // What a schema costs, measured the way providers count (VLM_APIS.md §2.2): enum values and
 // properties are counted with every $ref expanded, since no provider says they count once.
 struct SchemaSize {
-  size_t bytes = 0;           // compact serialization
-  int enum_values = 0;        // total, $refs expanded
-  int properties = 0;         // object properties, $refs expanded
-  int depth = 0;              // object/array nesting, $refs expanded
-  size_t string_chars = 0;    // property names + enum values, $refs expanded
-  int largest_enum = 0;       // values in the largest single enum
+  size_t bytes = 0;         // compact serialization
+  int enum_values = 0;      // total, $refs expanded
+  int properties = 0;       // object properties, $refs expanded
+  int depth = 0;            // object/array nesting, $refs expanded
+  size_t string_chars = 0;  // property names + enum values, $refs expanded
+  int largest_enum = 0;     // values in the largest single enum
   size_t largest_enum_chars = 0;
 };
 SchemaSize MeasureSchema(const json& schema);
@@ -58,8 +58,8 @@ struct SchemaLimits {
   int max_properties = 0;
   int max_depth = 0;
   size_t max_string_chars = 0;
-  int max_single_enum = 0;           // beyond this many values in one enum ...
-  size_t max_large_enum_chars = 0;   // ... that enum's strings may total at most this
+  int max_single_enum = 0;          // beyond this many values in one enum ...
+  size_t max_large_enum_chars = 0;  // ... that enum's strings may total at most this
 };
 SchemaLimits LimitsFor(Dialect dialect);
 // Empty when `size` fits `limits`, else what is exceeded.
@@ -73,8 +73,8 @@ struct AtomsSchemaOptions {
   // Restrict to these predicates (in this order); empty means every predicate.
   std::vector<std::string> predicates;
 };
-json AtomsSchema(const Vocabulary& vocabulary, const std::vector<Object>& objects,
-                 Dialect dialect, const AtomsSchemaOptions& options);
+json AtomsSchema(const Vocabulary& vocabulary, const std::vector<Object>& objects, Dialect dialect,
+                 const AtomsSchemaOptions& options);
 
 // PDDLGym "action literals": predicates named like an action ('-' and '_' ignored), such as
 // (pickup ?x) for action pick-up. They describe choices, not the scene, so are never asked for.

@@ -39,8 +39,8 @@ absl::Duration VlmClient::Backoff(int retry) {
 
 absl::StatusOr<Completion> VlmClient::Complete(const Prompt& prompt, const Deadline& deadline) {
   Completion result;
-  bool can_fall_back = provider_->fallback_dialect().has_value() &&
-                       !prompt.fallback_schema.is_null();
+  bool can_fall_back =
+      provider_->fallback_dialect().has_value() && !prompt.fallback_schema.is_null();
   bool fallback = can_fall_back && use_fallback_.load();
   HttpRequest request = provider_->BuildRequest(prompt, fallback);
 
@@ -112,8 +112,8 @@ absl::StatusOr<Completion> VlmClient::Complete(const Prompt& prompt, const Deadl
     }
     absl::Duration wait = outcome.retry_after.has_value() ? *outcome.retry_after : Backoff(attempt);
     if (wait > retry_.max_retry_after) {
-      return Annotate(last, absl::StrCat("server asks to wait ", absl::FormatDuration(wait),
-                                         "; not retried"));
+      return Annotate(
+          last, absl::StrCat("server asks to wait ", absl::FormatDuration(wait), "; not retried"));
     }
     if (wait >= deadline.Remaining()) {
       return Annotate(last, absl::StrCat("not retried: waiting ", absl::FormatDuration(wait),
@@ -149,7 +149,7 @@ absl::StatusOr<std::unique_ptr<VlmClient>> MakeVlmClient(const VlmConfig& config
   if (cache_mode != CacheMode::kReplay) {
     SYM_ASSIGN_OR_RETURN(key, ResolveApiKey(config));
   }
-  ProviderSettings settings{provider_name,      config.base_url, config.model, key,
+  ProviderSettings settings{provider_name,      config.base_url, config.model,     key,
                             config.temperature, config.seed,     config.max_tokens};
   SYM_ASSIGN_OR_RETURN(std::unique_ptr<Provider> provider, MakeProvider(settings));
   std::unique_ptr<HttpTransport> transport = std::move(options.transport);

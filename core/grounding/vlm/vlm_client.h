@@ -25,7 +25,7 @@
 namespace symbolizer::vlm {
 
 struct RetryPolicy {
-  int max_retries = 4;                          // retries after the first attempt
+  int max_retries = 4;  // retries after the first attempt
   absl::Duration base_delay = absl::Milliseconds(500);
   absl::Duration max_delay = absl::Seconds(30);
   // A server asking for a longer wait than this (e.g. a per-day quota) is not retried.

@@ -23,11 +23,11 @@ namespace {
 using vlm::Dialect;
 using vlm::Example;
 using vlm::ImagePart;
-using vlm::TextPart;
 using vlm::json;
 using vlm::Message;
 using vlm::Part;
 using vlm::Prompt;
+using vlm::TextPart;
 
 void AddUsage(GroundingUsage* total, const GroundingUsage& u) {
   total->vlm_calls += u.vlm_calls;
@@ -88,8 +88,8 @@ class VlmGrounder : public Grounder {
             messages.push_back(
                 vlm::AssistantJson(vlm::AtomsAnswer(vocabulary, predicates, ex->atoms, false)));
           }
-          messages.push_back(vlm::UserWithObservation(
-              vlm::AtomsTaskText(vocabulary, objects, predicates), query));
+          messages.push_back(
+              vlm::UserWithObservation(vlm::AtomsTaskText(vocabulary, objects, predicates), query));
           return messages;
         },
         &state.atoms, &state.diagnostics, &state.usage));
@@ -199,9 +199,9 @@ class VlmGrounder : public Grounder {
     }
     if (!vocabulary.domain_name.empty() && !examples_->domain_name.empty() &&
         vocabulary.domain_name != examples_->domain_name) {
-      return absl::FailedPreconditionError(
-          absl::StrCat("the examples in ", config_.examples_dir, " are for domain '",
-                       examples_->domain_name, "', not '", vocabulary.domain_name, "'"));
+      return absl::FailedPreconditionError(absl::StrCat("the examples in ", config_.examples_dir,
+                                                        " are for domain '", examples_->domain_name,
+                                                        "', not '", vocabulary.domain_name, "'"));
     }
     return vlm::SelectExamples(*examples_, config_.num_examples, observation,
                                options_.exclude_problem, static_cast<uint64_t>(config_.seed),

@@ -21,8 +21,8 @@ struct VlmGrounderOptions {
   std::unique_ptr<vlm::HttpTransport> transport;  // null: libcurl
   absl::Duration retry_base_delay = absl::Milliseconds(500);
   absl::Duration retry_max_delay = absl::Seconds(30);
-  int max_image_side = 768;       // longer image sides are scaled down to this
-  std::string exclude_problem;    // example problem stem never to use (the query's own)
+  int max_image_side = 768;     // longer image sides are scaled down to this
+  std::string exclude_problem;  // example problem stem never to use (the query's own)
 };
 
 // INVALID_ARGUMENT for bad settings (provider, URL, model, cache mode), FAILED_PRECONDITION for
