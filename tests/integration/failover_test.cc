@@ -163,10 +163,10 @@ TEST_F(FailoverTest, HungReplicaIsPassedOverAfterTheAttemptTimeout) {
       request, Deadline::In(absl::Seconds(120)), [&](const SearchProgress& progress) {
         if (expanded_at_stop < 0 && progress.expanded > 0) {
           expanded_at_stop = progress.expanded;
-          kill(sim_b_.pid(), SIGSTOP);
+          EXPECT_TRUE(sim_b_.Pause());
         }
       });
-  kill(sim_b_.pid(), SIGCONT);
+  sim_b_.Resume();
   ASSERT_GT(expanded_at_stop, 0);
   ASSERT_TRUE(response.ok()) << response.status();
   EXPECT_LT(expanded_at_stop, response->stats().expanded()) << "stopped after the search ended";

@@ -154,7 +154,7 @@ TEST_F(HardeningSimTest, AStalledReplicaCostsOneAttemptTimeoutNotThePlan) {
   absl::StatusOr<ResetResult> reset =
       (*remote)->Reset(spec, false, Deadline::In(absl::Seconds(30)));
   ASSERT_TRUE(reset.ok()) << reset.status();
-  kill(stalled.pid(), SIGSTOP);
+  ASSERT_TRUE(stalled.Pause());
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < 2; ++i) {  // round robin: one of them starts on the stalled replica
     absl::StatusOr<std::optional<State>> next =
@@ -162,7 +162,7 @@ TEST_F(HardeningSimTest, AStalledReplicaCostsOneAttemptTimeoutNotThePlan) {
     EXPECT_TRUE(next.ok()) << next.status();
   }
   EXPECT_LT(SecondsSince(start), 12.0);
-  kill(stalled.pid(), SIGCONT);
+  stalled.Resume();
 }
 
 // The calls of `method` (e.g. "Step") `simulator` has received.
@@ -194,7 +194,7 @@ TEST_F(HardeningSimTest, FailOverNeverResendsACallWhoseDeadlinePassed) {
     ASSERT_TRUE(
         (*remote)->Step(spec, reset->info.initial, 0, Deadline::In(absl::Seconds(30))).ok());
   }
-  kill(stalled.pid(), SIGSTOP);
+  ASSERT_TRUE(stalled.Pause());
   const double steps_before = Calls(healthy, "Step");
   int expired = 0;
   for (int i = 0; i < 2; ++i) {  // round robin: one of the two starts on the stalled replica
@@ -208,7 +208,7 @@ TEST_F(HardeningSimTest, FailOverNeverResendsACallWhoseDeadlinePassed) {
       ++expired;
     }
   }
-  kill(stalled.pid(), SIGCONT);
+  stalled.Resume();
   EXPECT_EQ(expired, 1);
   // Only the call that started on the healthy replica reached it.
   EXPECT_EQ(Calls(healthy, "Step") - steps_before, 1);

@@ -10,6 +10,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -70,6 +72,23 @@ class ServerProcess {
   const std::string& log() const { return log_; }
   pid_t pid() const { return pid_; }
 
+  // Hangs the process (SIGSTOP: its connections stay up, nothing answers) and returns once every
+  // thread of it has stopped. kill() only queues the signal: a thread busy on another core can
+  // still answer a call for a few milliseconds, which made "the stalled replica" reply on a
+  // loaded machine.
+  bool Pause() {
+    if (pid_ <= 0 || kill(pid_, SIGSTOP) != 0) return false;
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < give_up) {
+      if (AllThreadsStopped()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return false;
+  }
+  void Resume() {
+    if (pid_ > 0) kill(pid_, SIGCONT);
+  }
+
   // SIGTERM, then the exit code (or -1 if it did not exit within 20 s, after which it is killed).
   int Terminate() {
     if (pid_ <= 0) return -1;
@@ -99,6 +118,21 @@ class ServerProcess {
   }
 
  private:
+  // Whether /proc says every thread is stopped ("T" in its stat line, after the command name).
+  bool AllThreadsStopped() const {
+    std::error_code error;
+    const std::filesystem::path tasks = "/proc/" + std::to_string(pid_) + "/task";
+    for (const auto& task : std::filesystem::directory_iterator(tasks, error)) {
+      std::ifstream stat(task.path() / "stat");
+      std::string line;
+      std::getline(stat, line);
+      const size_t name_end = line.rfind(')');
+      if (name_end == std::string::npos || name_end + 2 >= line.size()) continue;  // thread gone
+      if (line[name_end + 2] != 'T' && line[name_end + 2] != 't') return false;
+    }
+    return !error;
+  }
+
   void Close() {
     if (drain_.joinable()) drain_.join();
     if (stderr_ != nullptr) {
