@@ -71,14 +71,19 @@ absl::StatusOr<Completion> VlmClient::Complete(const Prompt& prompt, const Deadl
       return last.ok() ? absl::DeadlineExceededError("deadline passed before the VLM call")
                        : Annotate(last, "deadline passed before a retry");
     }
-    absl::Duration timeout = std::min(call_timeout_, deadline.Remaining());
-    absl::StatusOr<HttpResponse> response = transport_->Post(request, timeout);
+    const absl::Duration remaining = deadline.Remaining();
+    // Whether the caller's deadline, not the per-call timeout, bounds this attempt.
+    const bool bounded_by_deadline = remaining < call_timeout_;
+    absl::StatusOr<HttpResponse> response =
+        transport_->Post(request, std::min(call_timeout_, remaining));
     ++result.usage.vlm_calls;
     ++http_requests_;
     CallOutcome outcome;
     if (!response.ok()) {
       outcome.status = response.status();
-      if (absl::IsDeadlineExceeded(outcome.status) && deadline.Expired()) {
+      // The transport may time out a hair before the deadline does (millisecond timers), so
+      // an attempt the deadline bounded is never retried on its timeout.
+      if (absl::IsDeadlineExceeded(outcome.status) && (bounded_by_deadline || deadline.Expired())) {
         return Annotate(outcome.status, "the caller's deadline passed");
       }
       // Connection failures and a per-call timeout inside the deadline are transient.
