@@ -14,12 +14,16 @@
 //
 //   bench_search [--engines=gbfs,astar,...] [--instances=SUBSTR,...] [--time-limit=SECONDS]
 //                [--cpu-time-limit=SECONDS] [--max-expansions=N] [--batch=N] [--remote]
-//                [--remote-batch=N] [--fd=PATH] [--coverage-table=FILE]
+//                [--remote-batch=N] [--fd=PATH] [--cli=PATH] [--coverage-table=FILE]
 //                [--json=FILE] [--list]
 // --fd (or $FAST_DOWNWARD): Fast Downward's fast-downward.py, built outside the repository as a
 // measuring instrument; gbfs and astar rows then come with its same search beside them and the
 // ratio of rates, and fd-gbfs / fd-astar / fd-lama-first can be named as engines. Skipped when
-// absent. --coverage-table writes solved / instances per engine and instance group as markdown.
+// absent. --cli: the symbolizer CLI; every in-process row is followed by `symbolizer plan` on
+// the same files with the same engine and limit (mode "cli": the path users take, its own
+// process with the embedded services), whose figures come from its JSON answer; beside Fast
+// Downward its ratio is its expansions per second of search over Fast Downward's.
+// --coverage-table writes solved / instances per engine and instance group as markdown.
 // --cpu-time-limit stops a search after that much CPU time (outcome CPU_LIMIT), for shared
 // machines where other processes eat the wall-clock budget: the searching thread's CPU time
 // in-process, the whole process's (search plus the server's threads) in remote mode.
@@ -44,6 +48,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -156,47 +161,70 @@ struct FdRun {
   int64_t peak_memory_kb = 0;
 };
 
-const char* FdSearchArgs(const std::string& engine) {
-  if (engine == "fd-gbfs") return "--search 'eager_greedy([goalcount()])'";
-  if (engine == "fd-astar") return "--search 'astar(goalcount())'";
+// The search's own max_time, not only the driver's --search-time-limit: the driver's limit is
+// a CPU rlimit that kills the search before it prints its statistics, while max_time ends it
+// with "Time limit reached" and the figures of the states it expanded.
+std::optional<std::string> FdSearchArgs(const std::string& engine, double time_limit) {
+  const std::string max_time = absl::StrCat("max_time=", static_cast<int>(time_limit));
+  if (engine == "fd-gbfs")
+    return absl::StrCat("--search 'eager_greedy([goalcount()], ", max_time, ")'");
+  if (engine == "fd-astar") return absl::StrCat("--search 'astar(goalcount(), ", max_time, ")'");
   if (engine == "fd-lama-first") return "";  // an alias, given before the files
-  return nullptr;
+  return std::nullopt;
 }
 
-// The number after `label` in `log` (its last occurrence), or -1.
+// The number right after `label` in `log` (its last such occurrence), or -1: "Expanded " is
+// also the start of "Expanded until last jump: ", which must not match.
 double FdFigure(const std::string& log, const std::string& label) {
-  const size_t at = log.rfind(label);
-  if (at == std::string::npos) return -1;
-  double value = -1;
-  const std::string rest = log.substr(at + label.size(), 32);
-  std::sscanf(rest.c_str(), "%lf", &value);
-  return value;
+  for (size_t at = log.rfind(label); at != std::string::npos;
+       at = at == 0 ? std::string::npos : log.rfind(label, at - 1)) {
+    double value = -1;
+    const std::string rest = log.substr(at + label.size(), 32);
+    if (std::sscanf(rest.c_str(), "%lf", &value) == 1) return value;
+  }
+  return -1;
+}
+
+// An outside program run on the instance's files: `command(dir)` is the shell command, given
+// the scratch folder that holds domain.pddl and problem.pddl; returns its standard output and
+// the wall seconds it took.
+struct OutsideRun {
+  std::string output;
+  double wall_seconds = 0;
+};
+OutsideRun RunOnInstanceFiles(const Instance& inst, const std::string& tag,
+                              const std::function<std::string(const std::string&)>& command) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / absl::StrCat("bench_search_", tag, "_", ::getpid());
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "domain.pddl") << inst.domain;
+  std::ofstream(dir / "problem.pddl") << inst.problem;
+  OutsideRun run;
+  const auto start = std::chrono::steady_clock::now();
+  if (FILE* pipe = ::popen(command(dir.string()).c_str(), "r")) {
+    char buffer[4096];
+    while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) run.output.append(buffer, n);
+    ::pclose(pipe);
+  }
+  run.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::filesystem::remove_all(dir);
+  return run;
 }
 
 FdRun RunFastDownward(const std::string& fd, const Instance& inst, const std::string& engine,
                       double time_limit) {
   FdRun run;
-  const char* search = FdSearchArgs(engine);
-  if (search == nullptr) return run;
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / absl::StrCat("bench_search_fd_", ::getpid());
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "domain.pddl") << inst.domain;
-  std::ofstream(dir / "problem.pddl") << inst.problem;
+  const std::optional<std::string> search = FdSearchArgs(engine, time_limit);
+  if (!search.has_value()) return run;
   const std::string alias = engine == "fd-lama-first" ? "--alias lama-first " : "";
-  const std::string command =
-      absl::StrCat("cd '", dir.string(), "' && rm -f sas_plan* && python3 '", fd, "' ", alias,
-                   "--search-time-limit ", static_cast<int>(time_limit),
-                   " domain.pddl problem.pddl ", search, " 2>&1");
-  const auto start = std::chrono::steady_clock::now();
-  std::string log;
-  if (FILE* pipe = ::popen(command.c_str(), "r")) {
-    char buffer[4096];
-    while (size_t n = std::fread(buffer, 1, sizeof(buffer), pipe)) log.append(buffer, n);
-    ::pclose(pipe);
-  }
-  run.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const OutsideRun outside = RunOnInstanceFiles(inst, "fd", [&](const std::string& dir) {
+    return absl::StrCat("cd '", dir, "' && python3 '", fd, "' ", alias, "--search-time-limit ",
+                        static_cast<int>(time_limit) + 30, " domain.pddl problem.pddl ", *search,
+                        " 2>&1");
+  });
+  const std::string& log = outside.output;
+  run.wall_seconds = outside.wall_seconds;
   run.ran = log.find("search") != std::string::npos;
   run.solved = log.find("Solution found") != std::string::npos;
   run.expanded = static_cast<int64_t>(FdFigure(log, "Expanded "));
@@ -204,7 +232,6 @@ FdRun RunFastDownward(const std::string& fd, const Instance& inst, const std::st
   run.registered_states = static_cast<int64_t>(FdFigure(log, "Number of registered states: "));
   run.search_seconds = FdFigure(log, "Search time: ");
   run.peak_memory_kb = static_cast<int64_t>(FdFigure(log, "Peak memory: "));
-  std::filesystem::remove_all(dir);
   return run;
 }
 
@@ -239,6 +266,7 @@ struct Flags {
   size_t remote_batch = 64;
   std::string json_path;
   std::string fd;             // Fast Downward's fast-downward.py (--fd or $FAST_DOWNWARD)
+  std::string cli;            // the symbolizer CLI (--cli): its `plan` as a row of its own
   std::string coverage_path;  // --coverage-table=FILE: a markdown coverage table
   bool list = false;
 };
@@ -270,6 +298,8 @@ bool ParseFlags(int argc, char** argv, Flags& f) {
       f.json_path = v;
     } else if (const char* v = value("fd")) {
       f.fd = v;
+    } else if (const char* v = value("cli")) {
+      f.cli = v;
     } else if (const char* v = value("coverage-table")) {
       f.coverage_path = v;
     } else if (arg == "--list") {
@@ -408,6 +438,60 @@ nlohmann::json FdRow(const Instance& inst, const std::string& engine, const Flag
           {"peak_memory_bytes", peak},
           {"bytes_per_state",
            fd.registered_states > 0 ? static_cast<double>(peak) / fd.registered_states : 0}};
+}
+
+// `symbolizer plan` on the instance's files, as a row with the keys of ours: expansions per
+// second of its search (stats.search_seconds), the whole process's wall time as process time.
+nlohmann::json CliRow(const Instance& inst, const std::string& engine, const Flags& flags) {
+  const OutsideRun outside = RunOnInstanceFiles(inst, "cli", [&](const std::string& dir) {
+    return absl::StrCat(
+        "'", flags.cli, "' plan --quiet --format json --engine '", engine, "' --time_limit ",
+        flags.time_limit,
+        flags.max_expansions > 0 ? absl::StrCat(" --max_expansions ", flags.max_expansions) : "",
+        " --domain '", dir, "/domain.pddl' --problem '", dir, "/problem.pddl' 2>/dev/null");
+  });
+  const std::string& out = outside.output;
+  const double wall = outside.wall_seconds;
+  const nlohmann::json answer = nlohmann::json::parse(out, nullptr, false);
+  if (answer.is_discarded() || !answer.contains("stats")) {
+    std::fprintf(stderr, "%s %s: symbolizer plan gave no JSON answer\n", inst.name.c_str(),
+                 engine.c_str());
+    return nullptr;
+  }
+  const nlohmann::json& st = answer["stats"];
+  const bool solved = answer.value("outcome", "") == "SOLVED";
+  const double seconds = st.value("search_seconds", 0.0);
+  const int64_t expanded = st.value("expanded", int64_t{0});
+  const int64_t stored = st.value("stored_states", int64_t{0});
+  const int64_t peak = st.value("peak_memory_bytes", int64_t{0});
+  const double rate = seconds > 0 ? expanded / seconds : 0;
+  return {{"instance", inst.name},
+          {"engine", engine},
+          {"mode", "cli"},
+          {"batch", 0},  // the embedded planner's own
+          {"outcome", answer.value("outcome", "")},
+          {"solved", solved},
+          {"valid", solved && answer.value("validated", false)},
+          {"plan_length", answer.value("plan_length", int64_t{-1})},
+          {"plans_found", answer.contains("plan_lengths_found")
+                              ? static_cast<int64_t>(answer["plan_lengths_found"].size())
+                              : 0},
+          {"proven_optimal", answer.value("proven_optimal", false)},
+          {"expanded", expanded},
+          {"generated", st.value("generated", int64_t{0})},
+          {"duplicates", st.value("duplicates", int64_t{0})},
+          {"pruned_by_novelty", st.value("pruned_by_novelty", int64_t{0})},
+          {"successor_calls", st.value("successor_calls", int64_t{0})},
+          {"stored_states", stored},
+          {"expansions_per_second", rate},
+          {"search_seconds", seconds},
+          {"cpu_seconds", seconds},
+          {"expansions_per_cpu_second", rate},
+          {"process_cpu_seconds", wall},
+          {"process_wall_seconds", wall},
+          {"expansions_per_process_cpu_second", wall > 0 ? expanded / wall : 0},
+          {"peak_memory_bytes", peak},
+          {"bytes_per_state", stored > 0 ? static_cast<double>(peak) / stored : 0}};
 }
 
 void PrintRow(const nlohmann::json& row, const nlohmann::json* in_process) {
@@ -587,7 +671,7 @@ int Main(int argc, char** argv) {
       continue;
     }
     for (const std::string& engine : flags.engines) {
-      if (FdSearchArgs(engine) != nullptr) {  // a Fast Downward configuration
+      if (FdSearchArgs(engine, flags.time_limit).has_value()) {  // a Fast Downward configuration
         if (flags.fd.empty()) continue;
         nlohmann::json row = FdRow(inst, engine, flags);
         if (row.is_null()) continue;
@@ -616,27 +700,41 @@ int Main(int argc, char** argv) {
         // gbfs and A* beside Fast Downward's same search: its row, then ours with the ratio of
         // our expansions per CPU second to its expansions per second.
         const std::string fd_twin = absl::StrCat("fd-", engine);
+        double fd_rate = 0;
+        nlohmann::json fd_bytes = nullptr;
         if (mode == "local" && !flags.fd.empty() && (engine == "gbfs" || engine == "astar")) {
           nlohmann::json fd = FdRow(inst, fd_twin, flags);
           if (!fd.is_null()) {
             PrintRow(fd, nullptr);
-            const double fd_rate = fd["expansions_per_second"].get<double>();
-            if (fd_rate > 0)
-              row["ours_vs_fd"] = row["expansions_per_cpu_second"].get<double>() / fd_rate;
-            row["fd_bytes_per_state"] = fd["bytes_per_state"];
+            fd_rate = fd["expansions_per_second"].get<double>();
+            fd_bytes = fd["bytes_per_state"];
             rows.push_back(std::move(fd));
           }
         }
+        auto beside_fd = [&](nlohmann::json& r, const char* rate_key) {
+          if (fd_rate > 0) r["ours_vs_fd"] = r[rate_key].get<double>() / fd_rate;
+          if (!fd_bytes.is_null()) r["fd_bytes_per_state"] = fd_bytes;
+        };
+        beside_fd(row, "expansions_per_cpu_second");
         PrintRow(row, has_base ? &in_process : nullptr);
         if (mode == "local") in_process = row;
         rows.push_back(std::move(row));
+        if (mode == "local" && !flags.cli.empty()) {
+          nlohmann::json cli = CliRow(inst, engine, flags);
+          if (!cli.is_null()) {
+            beside_fd(cli, "expansions_per_second");
+            PrintRow(cli, nullptr);
+            rows.push_back(std::move(cli));
+          }
+        }
       }
     }
   }
   if (!flags.coverage_path.empty()) WriteCoverageTable(rows, flags);
   // Coverage per engine and mode.
   std::printf("\ncoverage (solved and validated / instances):\n");
-  sources["fd"] = nullptr;  // Fast Downward's rows, when it ran
+  sources["fd"] = nullptr;   // Fast Downward's rows, when it ran
+  sources["cli"] = nullptr;  // symbolizer plan's rows, with --cli
   for (const auto& [mode, source] : sources) {
     for (const std::string& engine : flags.engines) {
       int solved = 0, total = 0;
