@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/strip.h"
+#include "core/grounding/grounder_config.h"
 #include "core/pddl/pddl.h"
 #include "core/util/file_io.h"
 #include "core/util/status_macros.h"
@@ -117,25 +118,13 @@ std::string FormatGroundResult(const GroundResult& result, absl::string_view for
 }
 
 std::vector<std::string> CanonicalGroundArgs(const std::vector<std::string>& args) {
-  // Short spellings of the command line -> the registered flag names.
+  // Short spellings of the command line -> the registered flag names (and the VLM
+  // settings' short spellings, shared with symbolizer-eval).
   constexpr std::pair<absl::string_view, absl::string_view> kAliases[] = {
       {"image", "ground_image"},
       {"text", "ground_text"},
       {"instruction", "ground_instruction"},
-      {"examples", "vlm_examples_dir"},
-      {"num_examples", "vlm_num_examples"},
-      {"provider", "vlm_provider"},
-      {"base_url", "vlm_base_url"},
-      {"model", "vlm_model"},
-      {"temperature", "vlm_temperature"},
-      {"seed", "vlm_seed"},
-      {"timeout", "vlm_timeout"},
-      {"max_tokens", "vlm_max_tokens"},
-      {"max_retries", "vlm_max_retries"},
-      {"cache_dir", "vlm_cache_dir"},
-      {"cache_mode", "vlm_cache_mode"},
-      {"api_key_env", "vlm_api_key_env"},
-      {"api_key_file", "vlm_api_key_file"}};
+      {"seed", "vlm_seed"}};
   std::vector<std::string> out;
   bool positional_only = false;
   for (const std::string& arg : args) {
@@ -151,6 +140,9 @@ std::vector<std::string> CanonicalGroundArgs(const std::vector<std::string>& arg
     }
     for (const auto& [alias, flag] : kAliases) {
       if (name == alias) name = std::string(flag);
+    }
+    if (absl::string_view vlm = VlmFlagForShortName(name); !vlm.empty()) {
+      name = std::string(vlm);
     }
     out.push_back(absl::StrCat("--", name, eq == std::string::npos ? "" : arg.substr(eq)));
   }

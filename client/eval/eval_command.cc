@@ -22,6 +22,7 @@
 #include "client/eval/report.h"
 #include "client/eval/runner.h"
 #include "client/eval/suites.h"
+#include "core/grounding/grounder_config.h"
 #include "core/grounding/grounder_factory.h"
 #include "core/grounding/vlm/provider.h"
 #include "core/util/file_io.h"
@@ -124,22 +125,13 @@ std::string FlagAlias(std::string name) {
       {"disturbances", "eval_disturbances"},
       {"max_looks", "eval_max_looks"},
       {"look_margin", "eval_look_margin"},
-      // The VLM settings, spelled as `symbolizer ground` spells them.
-      {"examples", "vlm_examples_dir"},
-      {"num_examples", "vlm_num_examples"},
-      {"provider", "vlm_provider"},
-      {"base_url", "vlm_base_url"},
-      {"model", "vlm_model"},
-      {"temperature", "vlm_temperature"},
-      {"timeout", "vlm_timeout"},
-      {"max_tokens", "vlm_max_tokens"},
-      {"max_retries", "vlm_max_retries"},
-      {"cache_dir", "vlm_cache_dir"},
-      {"cache_mode", "vlm_cache_mode"},
-      {"api_key_env", "vlm_api_key_env"},
-      {"api_key_file", "vlm_api_key_file"}};
+  };
   for (const auto& [from, to] : kAliases) {
     if (name == from) return to;
+  }
+  // The VLM settings, spelled as `symbolizer ground` spells them.
+  if (absl::string_view vlm = VlmFlagForShortName(name); !vlm.empty()) {
+    return std::string(vlm);
   }
   return name;
 }

@@ -5,6 +5,9 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
+
+#include "absl/strings/string_view.h"
 
 namespace symbolizer {
 
@@ -33,9 +36,33 @@ struct VlmConfig {
   std::string examples_dir;  // ProDG-layout folder of in-context examples
   int num_examples = 0;
   std::string cache_dir;  // content-addressed reply cache; empty: off
-  std::string cache_mode =
-      "off";  // "off", "record" (read+write), "replay" (read only; miss = error)
+  // "off", "record" (read+write), "replay" (read only; miss = error)
+  std::string cache_mode = "off";
 };
+
+// The --vlm_* flag (one a VlmConfig field) a short spelling stands for, as `symbolizer ground`
+// and `symbolizer-eval` take them ("base_url" for vlm_base_url), or "" for any other name. The
+// seed has none here: eval's --seed is its own.
+inline absl::string_view VlmFlagForShortName(absl::string_view name) {
+  static constexpr std::pair<absl::string_view, absl::string_view> kShortNames[] = {
+      {"examples", "vlm_examples_dir"},
+      {"num_examples", "vlm_num_examples"},
+      {"provider", "vlm_provider"},
+      {"base_url", "vlm_base_url"},
+      {"model", "vlm_model"},
+      {"temperature", "vlm_temperature"},
+      {"timeout", "vlm_timeout"},
+      {"max_tokens", "vlm_max_tokens"},
+      {"max_retries", "vlm_max_retries"},
+      {"cache_dir", "vlm_cache_dir"},
+      {"cache_mode", "vlm_cache_mode"},
+      {"api_key_env", "vlm_api_key_env"},
+      {"api_key_file", "vlm_api_key_file"}};
+  for (const auto& [short_name, flag] : kShortNames) {
+    if (name == short_name) return flag;
+  }
+  return "";
+}
 
 struct GrounderConfig {
   std::string backend = "oracle";  // a name in GrounderBackends()
