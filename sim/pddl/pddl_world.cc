@@ -28,6 +28,17 @@ absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(const TaskSpec
   return std::static_pointer_cast<const PddlTask>(std::move(task));
 }
 
+absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::CompileWithBuiltinDomain(
+    const TaskSpec& spec, absl::string_view builtin_domain, const Options& options,
+    const CompileBudget& budget) {
+  if (!spec.domain_pddl.empty()) {
+    return Compile(spec, "domain", "problem", PddlWorldOptions::From(options), budget);
+  }
+  TaskSpec with_domain = spec;
+  with_domain.domain_pddl = std::string(builtin_domain);
+  return Compile(with_domain, "domain", "problem", PddlWorldOptions::From(options), budget);
+}
+
 absl::StatusOr<std::shared_ptr<const PddlTask>> PddlTask::Compile(const TaskSpec& spec,
                                                                   absl::string_view domain_source,
                                                                   absl::string_view problem_source,

@@ -39,6 +39,11 @@ class PddlTask final : public WorldTask {  // immutable, thread-safe
   static absl::StatusOr<std::shared_ptr<const PddlTask>> Compile(
       const TaskSpec& spec, absl::string_view domain_source, absl::string_view problem_source,
       const PddlWorldOptions& options = {}, const CompileBudget& budget = {});
+  // For a world with a built-in domain: `spec` compiled with `builtin_domain` when it names none,
+  // its options read as world "pddl" reads them (sources "domain" and "problem").
+  static absl::StatusOr<std::shared_ptr<const PddlTask>> CompileWithBuiltinDomain(
+      const TaskSpec& spec, absl::string_view builtin_domain, const Options& options,
+      const CompileBudget& budget);
   // From an already parsed domain and problem (wrapping worlds that edit the problem first).
   static absl::StatusOr<std::shared_ptr<const PddlTask>> FromParsed(
       pddl::Domain domain, pddl::Problem problem, const PddlWorldOptions& options = {},

@@ -122,11 +122,8 @@ absl::string_view SpriteWorld::BuiltinDomain() const {
 
 absl::StatusOr<std::shared_ptr<const WorldTask>> SpriteWorld::DoCompile(
     const TaskSpec& spec, const Options& options, const CompileBudget& budget) const {
-  TaskSpec pddl_spec = spec;
-  if (pddl_spec.domain_pddl.empty()) pddl_spec.domain_pddl = std::string(BuiltinDomain());
-  SYM_ASSIGN_OR_RETURN(
-      std::shared_ptr<const PddlTask> pddl,
-      PddlTask::Compile(pddl_spec, "domain", "problem", PddlWorldOptions::From(options), budget));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl,
+                       PddlTask::CompileWithBuiltinDomain(spec, BuiltinDomain(), options, budget));
   SYM_RETURN_IF_ERROR(CheckRenderable(kind_, pddl->info().vocabulary));
   SYM_RETURN_IF_ERROR(CheckScene(kind_, *pddl));
   return std::make_shared<const SpriteTask>(kind_, std::move(pddl));

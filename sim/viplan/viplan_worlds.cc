@@ -92,11 +92,8 @@ absl::string_view ViplanBlocksWorld::BuiltinDomain() const { return viplan::Vipl
 
 absl::StatusOr<std::shared_ptr<const WorldTask>> ViplanBlocksWorld::DoCompile(
     const TaskSpec& spec, const Options& options, const CompileBudget& budget) const {
-  TaskSpec pddl_spec = spec;
-  if (pddl_spec.domain_pddl.empty()) pddl_spec.domain_pddl = std::string(BuiltinDomain());
-  SYM_ASSIGN_OR_RETURN(
-      std::shared_ptr<const PddlTask> pddl,
-      PddlTask::Compile(pddl_spec, "domain", "problem", PddlWorldOptions::From(options), budget));
+  SYM_ASSIGN_OR_RETURN(std::shared_ptr<const PddlTask> pddl,
+                       PddlTask::CompileWithBuiltinDomain(spec, BuiltinDomain(), options, budget));
   const Vocabulary& v = pddl->info().vocabulary;
   SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-blocks", "on", 2));
   SYM_RETURN_IF_ERROR(NeedPredicate(v, "viplan-blocks", "incolumn", 2));
