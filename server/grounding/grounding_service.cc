@@ -29,6 +29,13 @@ absl::StatusOr<Vocabulary> VocabularyOf(const v1::Vocabulary& wire) {
   return vocabulary;
 }
 
+// The vocabulary of a request that carries an observation, once the observation is checked.
+template <typename Request>
+absl::StatusOr<Vocabulary> ObservedVocabulary(const Request& request) {
+  if (absl::Status ok = CheckObservation(request.observation()); !ok.ok()) return ok;
+  return VocabularyOf(request.vocabulary());
+}
+
 absl::StatusOr<std::vector<Object>> ObjectsOf(
     const Vocabulary& vocabulary, const google::protobuf::RepeatedPtrField<v1::Object>& wire) {
   std::vector<Object> objects = convert::ObjectsFromProto(wire);
@@ -52,51 +59,71 @@ grpc::Status Answer(GrounderMetrics& metrics, const absl::StatusOr<Grounded>& gr
   return grpc::Status::OK;
 }
 
+// `fill`s for Answer: copy a grounded state's objects, atoms or both into `response`.
+template <typename Response>
+auto ObjectsInto(Response* response) {
+  return [response](const GroundedState& state) {
+    convert::ToProtoList(state.objects, response->mutable_objects());
+  };
+}
+template <typename Response>
+auto AtomsInto(Response* response) {
+  return [response](const GroundedState& state) {
+    convert::ToProtoList(state.atoms, response->mutable_atoms());
+  };
+}
+template <typename Response>
+auto ObjectsAndAtomsInto(Response* response) {
+  return [response](const GroundedState& state) {
+    convert::ToProtoList(state.objects, response->mutable_objects());
+    convert::ToProtoList(state.atoms, response->mutable_atoms());
+  };
+}
+
+// GroundObjects and GroundState: an observation alone grounded by `method`, once the request's
+// observation and vocabulary pass their checks.
+using ObservationMethod = absl::StatusOr<GroundedState> (Grounder::*)(const Vocabulary&,
+                                                                      const Observation&,
+                                                                      const CallContext&);
+template <typename Request, typename Response, typename Fill>
+grpc::Status GroundObservation(Grounder& grounder, ObservationMethod method,
+                               GrounderMetrics& metrics, const grpc::ServerContext& context,
+                               const Request& request, Response* response, Fill fill) {
+  absl::StatusOr<Vocabulary> vocabulary = ObservedVocabulary(request);
+  if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
+  return Answer(metrics,
+                (grounder.*method)(*vocabulary, convert::FromProto(request.observation()),
+                                   CallContextOf(context)),
+                response, fill);
+}
+
 }  // namespace
 
 grpc::Status GroundingServiceImpl::GroundObjects(grpc::ServerContext* context,
                                                  const v1::GroundObjectsRequest* request,
                                                  v1::GroundObjectsResponse* response) {
-  if (absl::Status ok = CheckObservation(request->observation()); !ok.ok()) return ToGrpcStatus(ok);
-  absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
-  if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
-  return Answer(metrics_,
-                grounder_.GroundObjects(*vocabulary, convert::FromProto(request->observation()),
-                                        CallContextOf(*context)),
-                response, [response](const GroundedState& state) {
-                  convert::ToProtoList(state.objects, response->mutable_objects());
-                });
+  return GroundObservation(grounder_, &Grounder::GroundObjects, metrics_, *context, *request,
+                           response, ObjectsInto(response));
 }
 
 grpc::Status GroundingServiceImpl::GroundPredicates(grpc::ServerContext* context,
                                                     const v1::GroundPredicatesRequest* request,
                                                     v1::GroundPredicatesResponse* response) {
-  if (absl::Status ok = CheckObservation(request->observation()); !ok.ok()) return ToGrpcStatus(ok);
-  absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
+  absl::StatusOr<Vocabulary> vocabulary = ObservedVocabulary(*request);
   if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
   absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
   if (!objects.ok()) return ToGrpcStatus(objects.status());
   return Answer(metrics_,
                 grounder_.GroundAtoms(*vocabulary, convert::FromProto(request->observation()),
                                       *objects, CallContextOf(*context)),
-                response, [response](const GroundedState& state) {
-                  convert::ToProtoList(state.atoms, response->mutable_atoms());
-                });
+                response, AtomsInto(response));
 }
 
 grpc::Status GroundingServiceImpl::GroundState(grpc::ServerContext* context,
                                                const v1::GroundStateRequest* request,
                                                v1::GroundStateResponse* response) {
-  if (absl::Status ok = CheckObservation(request->observation()); !ok.ok()) return ToGrpcStatus(ok);
-  absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
-  if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
-  return Answer(metrics_,
-                grounder_.GroundState(*vocabulary, convert::FromProto(request->observation()),
-                                      CallContextOf(*context)),
-                response, [response](const GroundedState& state) {
-                  convert::ToProtoList(state.objects, response->mutable_objects());
-                  convert::ToProtoList(state.atoms, response->mutable_atoms());
-                });
+  return GroundObservation(grounder_, &Grounder::GroundState, metrics_, *context, *request,
+                           response, ObjectsAndAtomsInto(response));
 }
 
 grpc::Status GroundingServiceImpl::GroundGoal(grpc::ServerContext* context,
@@ -129,10 +156,7 @@ grpc::Status GroundingServiceImpl::PredictSuccessor(grpc::ServerContext* context
       metrics_,
       grounder_.PredictSuccessor(*vocabulary, *objects, convert::AtomsFromProto(request->atoms()),
                                  convert::FromProto(request->action()), CallContextOf(*context)),
-      response, [response](const GroundedState& state) {
-        convert::ToProtoList(state.objects, response->mutable_objects());
-        convert::ToProtoList(state.atoms, response->mutable_atoms());
-      });
+      response, ObjectsAndAtomsInto(response));
 }
 
 grpc::Status GroundingServiceImpl::Describe(grpc::ServerContext* context,
