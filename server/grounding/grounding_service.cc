@@ -45,6 +45,21 @@ absl::StatusOr<std::vector<Object>> ObjectsOf(
   return objects;
 }
 
+// A request's vocabulary (checked by the caller's choice of `vocabulary`) and its objects,
+// checked against it: what GroundPredicates, GroundGoal and PredictSuccessor ground over.
+struct VocabularyAndObjects {
+  Vocabulary vocabulary;
+  std::vector<Object> objects;
+};
+template <typename Request>
+absl::StatusOr<VocabularyAndObjects> WithObjects(const Request& request,
+                                                 absl::StatusOr<Vocabulary> vocabulary) {
+  if (!vocabulary.ok()) return vocabulary.status();
+  absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request.objects());
+  if (!objects.ok()) return objects.status();
+  return VocabularyAndObjects{std::move(*vocabulary), std::move(*objects)};
+}
+
 // What every RPC does with the backend's answer: the error as a gRPC status, or the usage
 // counted in the metrics and written to the reply along with what `fill` copies.
 template <typename Grounded, typename Response, typename Fill>
@@ -109,13 +124,11 @@ grpc::Status GroundingServiceImpl::GroundObjects(grpc::ServerContext* context,
 grpc::Status GroundingServiceImpl::GroundPredicates(grpc::ServerContext* context,
                                                     const v1::GroundPredicatesRequest* request,
                                                     v1::GroundPredicatesResponse* response) {
-  absl::StatusOr<Vocabulary> vocabulary = ObservedVocabulary(*request);
-  if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
-  absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
-  if (!objects.ok()) return ToGrpcStatus(objects.status());
+  absl::StatusOr<VocabularyAndObjects> in = WithObjects(*request, ObservedVocabulary(*request));
+  if (!in.ok()) return ToGrpcStatus(in.status());
   return Answer(metrics_,
-                grounder_.GroundAtoms(*vocabulary, convert::FromProto(request->observation()),
-                                      *objects, CallContextOf(*context)),
+                grounder_.GroundAtoms(in->vocabulary, convert::FromProto(request->observation()),
+                                      in->objects, CallContextOf(*context)),
                 response, AtomsInto(response));
 }
 
@@ -129,13 +142,12 @@ grpc::Status GroundingServiceImpl::GroundState(grpc::ServerContext* context,
 grpc::Status GroundingServiceImpl::GroundGoal(grpc::ServerContext* context,
                                               const v1::GroundGoalRequest* request,
                                               v1::GroundGoalResponse* response) {
-  absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
-  if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
-  absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
-  if (!objects.ok()) return ToGrpcStatus(objects.status());
+  absl::StatusOr<VocabularyAndObjects> in =
+      WithObjects(*request, VocabularyOf(request->vocabulary()));
+  if (!in.ok()) return ToGrpcStatus(in.status());
   return Answer(
       metrics_,
-      grounder_.GroundGoal(*vocabulary, *objects, request->goal_text(),
+      grounder_.GroundGoal(in->vocabulary, in->objects, request->goal_text(),
                            convert::FromProto(request->observation()), CallContextOf(*context)),
       response, [response](const GroundedGoal& goal) {
         convert::ToProtoList(goal.literals, response->mutable_literals());
@@ -148,15 +160,14 @@ grpc::Status GroundingServiceImpl::PredictSuccessor(grpc::ServerContext* context
   if (request->action().name().empty()) {
     return ToGrpcStatus(absl::InvalidArgumentError("predict-successor request has no action"));
   }
-  absl::StatusOr<Vocabulary> vocabulary = VocabularyOf(request->vocabulary());
-  if (!vocabulary.ok()) return ToGrpcStatus(vocabulary.status());
-  absl::StatusOr<std::vector<Object>> objects = ObjectsOf(*vocabulary, request->objects());
-  if (!objects.ok()) return ToGrpcStatus(objects.status());
-  return Answer(
-      metrics_,
-      grounder_.PredictSuccessor(*vocabulary, *objects, convert::AtomsFromProto(request->atoms()),
-                                 convert::FromProto(request->action()), CallContextOf(*context)),
-      response, ObjectsAndAtomsInto(response));
+  absl::StatusOr<VocabularyAndObjects> in =
+      WithObjects(*request, VocabularyOf(request->vocabulary()));
+  if (!in.ok()) return ToGrpcStatus(in.status());
+  return Answer(metrics_,
+                grounder_.PredictSuccessor(
+                    in->vocabulary, in->objects, convert::AtomsFromProto(request->atoms()),
+                    convert::FromProto(request->action()), CallContextOf(*context)),
+                response, ObjectsAndAtomsInto(response));
 }
 
 grpc::Status GroundingServiceImpl::Describe(grpc::ServerContext* context,
