@@ -170,8 +170,10 @@ absl::StatusOr<Options> Options::FromText(const OptionSchema& schema,
           names.empty() ? std::string(" (it takes none)")
                         : absl::StrCat(" (options: ", absl::StrJoin(names, ", "), ")")));
     }
-    const OptionSpec& spec = *std::find_if(schema.begin(), schema.end(),
-                                           [&](const OptionSpec& s) { return s.name == name; });
+    // A structured binding cannot be captured before C++20 (clang 14 refuses it).
+    const std::string& given_name = name;
+    const OptionSpec& spec = *std::find_if(
+        schema.begin(), schema.end(), [&](const OptionSpec& s) { return s.name == given_name; });
     Value& v = it->second;
     if (absl::Status s = ReadValue(spec, text, v.integer, v.number); !s.ok()) {
       return absl::InvalidArgumentError(
