@@ -33,6 +33,8 @@ ABSL_FLAG(int64_t, max_expansions, 0, "expansion budget; 0: unlimited");
 ABSL_FLAG(int64_t, max_generated, 0, "generated-states budget; 0: unlimited");
 ABSL_FLAG(int64_t, max_successor_calls, 0, "successor-call budget; 0: unlimited");
 ABSL_FLAG(double, time_limit, 0, "search time limit in seconds; 0: unlimited");
+ABSL_FLAG(int64_t, max_memory_mb, 0,
+          "memory budget of the search's own data structures in MiB; 0: unlimited");
 ABSL_FLAG(double, deadline, 0, "deadline of the whole call in seconds; 0: none");
 ABSL_FLAG(bool, progress, false,
           "plan: a progress line for every event the planner streams (default: see --help)");
@@ -53,6 +55,7 @@ Budget BudgetFromFlags() {
   budget.max_expansions = absl::GetFlag(FLAGS_max_expansions);
   budget.max_generated = absl::GetFlag(FLAGS_max_generated);
   budget.max_successor_calls = absl::GetFlag(FLAGS_max_successor_calls);
+  budget.max_memory_bytes = absl::GetFlag(FLAGS_max_memory_mb) * (int64_t{1} << 20);
   const double limit = absl::GetFlag(FLAGS_time_limit);
   budget.max_time = limit > 0 ? absl::Seconds(limit) : absl::InfiniteDuration();
   return budget;

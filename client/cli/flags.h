@@ -31,6 +31,7 @@ ABSL_DECLARE_FLAG(bool, ground_observation);  // ground the problem's rendered v
 ABSL_DECLARE_FLAG(int64_t, max_expansions);
 ABSL_DECLARE_FLAG(int64_t, max_generated);
 ABSL_DECLARE_FLAG(int64_t, max_successor_calls);
+ABSL_DECLARE_FLAG(int64_t, max_memory_mb);
 ABSL_DECLARE_FLAG(double, time_limit);  // search seconds; 0: none
 ABSL_DECLARE_FLAG(double, deadline);    // seconds for the whole call; 0: none
 ABSL_DECLARE_FLAG(bool, progress);      // every progress event to stderr
@@ -38,7 +39,7 @@ ABSL_DECLARE_FLAG(std::string, out);    // output file (render, eval, ...)
 
 namespace symbolizer::cli {
 
-// --max_expansions, --max_generated, --max_successor_calls, --time_limit.
+// --max_expansions, --max_generated, --max_successor_calls, --max_memory_mb, --time_limit.
 Budget BudgetFromFlags();
 // --deadline.
 Deadline DeadlineFromFlags();

@@ -47,7 +47,8 @@ std::string Usage() {
   return absl::StrCat(
       "usage: symbolizer plan --domain FILE --problem FILE [--engine NAME] [--planner ADDR]\n"
       "                       [--format text|json] [--world NAME] [--goal TEXT]\n"
-      "                       [--max_expansions N] [--max_generated N] [--time_limit S]\n"
+      "                       [--max_expansions N] [--max_generated N] [--max_memory_mb MB]\n"
+      "                       [--time_limit S]\n"
       "                       [--engine_options k=v,...] [--backend ",
       Alternatives(GrounderBackends().Names()),
       "]\n"

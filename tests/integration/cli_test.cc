@@ -162,6 +162,26 @@ TEST(CliTest, BudgetExhaustedExitsOne) {
   EXPECT_TRUE(j["plan"].empty());
 }
 
+TEST(CliTest, AMemoryBudgetBoundsTheSearch) {
+  // blocks_medium/problem10: A* on goal count stores millions of states (gigabytes) without a
+  // bound; with --max_memory_mb it stops at the budget, and the default engine answers with
+  // the plan it had.
+  const std::string files = "--domain " + kData + "blocks_medium.pddl --problem " + kData +
+                            "blocks_medium/problem10.pddl --format json --max_memory_mb 64";
+  constexpr int64_t kSlack = int64_t{16} << 20;  // the budget is checked with the clock
+  CliRun astar = Symbolizer("plan " + files + " --engine astar");
+  EXPECT_EQ(astar.exit_code, 1) << astar.err;
+  nlohmann::json a = nlohmann::json::parse(astar.out, nullptr, false);
+  ASSERT_FALSE(a.is_discarded()) << astar.out;
+  EXPECT_EQ(a.value("outcome", ""), "BUDGET_EXHAUSTED");
+  EXPECT_GT(a["stats"].value("peak_memory_bytes", int64_t{0}), int64_t{32} << 20);
+  EXPECT_LE(a["stats"].value("peak_memory_bytes", int64_t{0}), (int64_t{64} << 20) + kSlack);
+  CliRun anytime = Symbolizer("plan " + files);
+  ExpectSolvedJson(anytime);
+  nlohmann::json b = nlohmann::json::parse(anytime.out, nullptr, false);
+  EXPECT_LE(b["stats"].value("peak_memory_bytes", int64_t{0}), (int64_t{64} << 20) + kSlack);
+}
+
 TEST(CliTest, MalformedPddlExitsTwoNamingTheFile) {
   const std::string domain = TempPath("broken_domain.pddl");
   {
