@@ -848,6 +848,16 @@ std::string GroundedTask::DescribeUnmet(absl::Span<const uint64_t> bits, ActionI
   return absl::StrJoin(unmet, ", ");
 }
 
+std::vector<AtomId> GroundedTask::StaticAtoms() const {
+  std::vector<char> changed(atoms_.size(), 0);
+  for (AtomId a : effect_atoms_) changed[a] = 1;  // every action's and conditional effect's
+  std::vector<AtomId> out;
+  for (AtomId a = 0; a < atoms_.size(); ++a) {
+    if (!changed[a]) out.push_back(a);
+  }
+  return out;
+}
+
 absl::StatusOr<GroundedTask> Ground(const Domain& domain, const Problem& problem,
                                     const GroundOptions& options) {
   Grounder g(domain, problem, options);
@@ -869,6 +879,7 @@ absl::StatusOr<TaskInfo> MakeTaskInfo(const Domain& domain, const Problem& probl
   info.actions = task.actions();
   info.goal = *task.goal_literals();
   info.initial = task.initial();
+  info.static_atoms = task.StaticAtoms();
   info.BuildIndex();
   return info;
 }

@@ -57,6 +57,8 @@ class GroundedTask {
   const std::vector<GroundAction>& actions() const { return actions_; }
   size_t words() const { return words_; }
   const State& initial() const { return initial_; }
+  // The atoms no action adds or deletes, ascending.
+  std::vector<AtomId> StaticAtoms() const;
   // Goal literals when the goal is (or grounds to) a conjunction of literals.
   const std::optional<std::vector<GoalLiteral>>& goal_literals() const { return goal_literals_; }
   // The goal test for any goal formula.

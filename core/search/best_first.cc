@@ -18,7 +18,7 @@ namespace {
 class BestFirst : public Engine {
  public:
   BestFirst(const EngineEnv& env, BestFirstConfig config)
-      : Engine(env), c_(std::move(config)), registry_(words(), StateRegistry::StorageFor(words())) {
+      : Engine(env), c_(std::move(config)), registry_(StateRegistry::ForTask(task())) {
     if (c_.bound != kNoBound) c_.reopen = true;
     for (const EvaluatorPtr& e : c_.key) {
       if (e->observes_expansions()) observers_.push_back(e.get());
@@ -30,7 +30,7 @@ class BestFirst : public Engine {
   absl::Status Initialize() override {
     const State& init = task().initial;
     const uint64_t* bits = init.bits.data();
-    registry_.Insert(bits, HashBits(bits, words()));
+    registry_.Insert(bits);
     Node root;
     root.h = static_cast<uint32_t>(GoalCount(bits));
     nodes_.push_back(root);
@@ -154,10 +154,9 @@ class BestFirst : public Engine {
   bool Generate(const EvalState& parent, const ExpandResult& r, uint32_t j) {
     const size_t w = words();
     const uint64_t* child = r.bits.data() + size_t{j} * w;
-    const uint64_t hash = HashBits(child, w);
     const uint32_t g = parent.g + 1;
     if (g >= c_.bound && (g > c_.bound || GoalCount(child) != 0)) return false;
-    StateId id = registry_.Find(child, hash, parent.id);
+    StateId id = registry_.Find(child, parent.id);
     if (id != kNoState) {
       Node& n = nodes_[id];
       if (c_.reopen && g < n.g) {
@@ -178,7 +177,7 @@ class BestFirst : public Engine {
     n.h = static_cast<uint32_t>(GoalCount(child));
     NoteGoalCount(n.h);
     const EvalState s{static_cast<StateId>(nodes_.size()), child, g, n.h, &parent};
-    id = registry_.Insert(child, hash, parent.id);
+    id = registry_.InsertMissed();
     nodes_.push_back(n);
     if (!r.snapshots.empty() || !snapshots_.empty()) {
       snapshots_.resize(id);

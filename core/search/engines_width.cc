@@ -71,8 +71,7 @@ class BreadthFirst : public Engine {
       const uint64_t* pbits = batch_bits_.data() + i * w;
       for (uint32_t j = r.begin[i]; j < r.begin[i + 1]; ++j) {
         const uint64_t* child = r.bits.data() + size_t{j} * w;
-        const uint64_t hash = HashBits(child, w);
-        if (registry_->Find(child, hash, parent) != kNoState) {
+        if (registry_->Find(child, parent) != kNoState) {
           ++stats_.duplicates;
           continue;
         }
@@ -86,7 +85,7 @@ class BreadthFirst : public Engine {
             continue;
           }
         }
-        const StateId id = registry_->Insert(child, hash, parent);
+        const StateId id = registry_->InsertMissed();
         nodes_.push_back(Node{parent, r.action[j], nodes_[parent].g + 1});
         if (!r.snapshots.empty() || !snapshots_.empty()) {
           snapshots_.resize(id);
@@ -125,8 +124,8 @@ class BreadthFirst : public Engine {
     root_h_ = h;
     width_ = width;
     target_ = c_.serialized ? h : 1;
-    registry_ = std::make_unique<StateRegistry>(words(), StateRegistry::StorageFor(words()));
-    registry_->Insert(root_bits_.data(), HashBits(root_bits_.data(), words()));
+    registry_ = std::make_unique<StateRegistry>(StateRegistry::ForTask(task()));
+    registry_->Insert(root_bits_.data());
     nodes_.clear();
     nodes_.push_back(Node{});
     snapshots_.clear();

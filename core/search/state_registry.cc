@@ -3,6 +3,7 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cstdlib>
 
 namespace symbolizer::search {
@@ -66,9 +67,18 @@ size_t StateRegistry::BlockTable::MemoryBytes() const {
   return blocks * kBlockWords * sizeof(uint64_t) + ids.MemoryBytes();
 }
 
-StateRegistry::StateRegistry(size_t words_per_state, StateStorage storage)
-    : words_(words_per_state) {
+StateRegistry::StateRegistry(size_t words_per_state, StateStorage storage,
+                             absl::Span<const uint64_t> static_mask)
+    : state_words_(words_per_state) {
   std::fill(std::begin(recent_ids_), std::end(recent_ids_), kNoState);
+  if (!static_mask.empty()) {
+    for (size_t w = 0; w < words_per_state; ++w) {
+      if (static_mask[w] != ~uint64_t{0}) stored_.push_back(static_cast<uint32_t>(w));
+    }
+    if (stored_.size() == words_per_state) stored_.clear();  // nothing to leave out
+  }
+  words_ = stored_.empty() ? words_per_state : stored_.size();
+  query_.assign(words_, 0);
   if (storage == StateStorage::kInterned && words_ > 0) {
     blocks_ = (words_ + kBlockWords - 1) / kBlockWords;
     block_tables_.resize(blocks_);
@@ -77,6 +87,19 @@ StateRegistry::StateRegistry(size_t words_per_state, StateStorage storage)
     pending_hash_.resize(blocks_);
     recent_bits_.assign(kRecent * blocks_ * kBlockWords, 0);
   }
+}
+
+StateRegistry StateRegistry::ForTask(const TaskInfo& task) {
+  const size_t words = task.words_per_state();
+  std::vector<uint64_t> mask(words, 0);
+  for (AtomId a : task.static_atoms) mask[a >> 6] |= uint64_t{1} << (a & 63);
+  // Padding past the last atom is 0 in every state.
+  for (size_t bit = task.atoms.size(); bit < words * 64; ++bit) {
+    mask[bit >> 6] |= uint64_t{1} << (bit & 63);
+  }
+  size_t stored = 0;
+  for (uint64_t m : mask) stored += m != ~uint64_t{0};
+  return StateRegistry(words, StorageFor(stored), mask);
 }
 
 const uint64_t* StateRegistry::RecentBits(StateId id) const {
@@ -93,7 +116,8 @@ const uint64_t* StateRegistry::Block(const uint64_t* bits, size_t p, uint64_t* p
   return pad;
 }
 
-bool StateRegistry::Encode(const uint64_t* bits, StateId similar, bool insert) {
+bool StateRegistry::Encode(StateId similar, bool insert) {
+  const uint64_t* bits = query_.data();
   const uint32_t* like = similar != kNoState ? key(similar) : nullptr;
   const uint64_t* like_bits = like != nullptr ? RecentBits(similar) : nullptr;
   constexpr size_t kBlockBytes = kBlockWords * sizeof(uint64_t);
@@ -138,23 +162,40 @@ bool StateRegistry::Encode(const uint64_t* bits, StateId similar, bool insert) {
   return true;
 }
 
-bool StateRegistry::Equal(StateId id, const uint64_t* bits) const {
-  if (blocks_ == 0) return std::memcmp(this->bits(id), bits, words_ * sizeof(uint64_t)) == 0;
+bool StateRegistry::Equal(StateId id) const {
+  if (blocks_ == 0) return std::memcmp(raw(id), query_.data(), words_ * sizeof(uint64_t)) == 0;
   return std::memcmp(key(id), key_.data(), blocks_ * sizeof(uint32_t)) == 0;
 }
 
-StateId StateRegistry::Find(const uint64_t* bits, uint64_t hash, StateId similar) {
-  table_.Prefetch(hash);
-  if (blocks_ != 0) {
-    encoded_bits_ = bits;
-    encoded_hash_ = hash;
-    encoded_ = 0;
-    if (!Encode(bits, similar, false)) return kNoState;
+StateId StateRegistry::Find(const uint64_t* bits, StateId similar) {
+  if (stored_.empty()) {
+    std::memcpy(query_.data(), bits, words_ * sizeof(uint64_t));
+  } else {
+    for (size_t i = 0; i < words_; ++i) query_[i] = bits[stored_[i]];
+    // A static word differing from the first state's: the world changed an atom it called
+    // static, and this registry would confuse the state with another.
+    assert(size_ == 0 || UnstoredWordsMatch(bits));
   }
-  return table_.Find(hash, [&](StateId id) { return Equal(id, bits); });
+  if (size_ == 0) fixed_.assign(bits, bits + state_words_);
+  query_hash_ = HashBits(query_.data(), words_);
+  query_similar_ = similar;
+  query_missed_ = false;
+  table_.Prefetch(query_hash_);
+  if (blocks_ != 0) {
+    encoded_ = 0;
+    if (!Encode(similar, false)) {
+      query_missed_ = true;
+      return kNoState;
+    }
+  }
+  const StateId id = table_.Find(query_hash_, [&](StateId id) { return Equal(id); });
+  query_missed_ = id == kNoState;
+  return id;
 }
 
-StateId StateRegistry::Insert(const uint64_t* bits, uint64_t hash, StateId similar) {
+StateId StateRegistry::InsertMissed() {
+  assert(query_missed_);
+  query_missed_ = false;
   const StateId id = static_cast<StateId>(size_);
   if (blocks_ == 0) {
     const size_t slot = size_ & (kRawChunkStates - 1);
@@ -162,33 +203,56 @@ StateId StateRegistry::Insert(const uint64_t* bits, uint64_t hash, StateId simil
       raw_chunks_.push_back(
           MakeArenaBlock<uint64_t>(kRawChunkStates * words_, /*huge_pages=*/!raw_chunks_.empty()));
     }
-    std::memcpy(raw_chunks_.back().get() + slot * words_, bits, words_ * sizeof(uint64_t));
+    std::memcpy(raw_chunks_.back().get() + slot * words_, query_.data(), words_ * sizeof(uint64_t));
   } else {
-    if (bits != encoded_bits_ || hash != encoded_hash_) encoded_ = 0;
-    Encode(bits, similar, true);
+    Encode(query_similar_, true);
     if (size_ == 0) key_chunks_.push_back(MakeArenaBlock<uint32_t>(kFirstKeyStates * blocks_));
     if (size_ >= kFirstKeyStates && ((size_ - kFirstKeyStates) & (kKeyChunkStates - 1)) == 0) {
       key_chunks_.push_back(MakeArenaBlock<uint32_t>(kKeyChunkStates * blocks_));
     }
     std::memcpy(KeySlot(id), key_.data(), blocks_ * sizeof(uint32_t));
-    encoded_bits_ = nullptr;
   }
   ++size_;
-  table_.Insert(hash, id, size_);
+  table_.Insert(query_hash_, id, size_);
   return id;
 }
 
-StateId StateRegistry::FindOrInsert(const uint64_t* bits, uint64_t hash, bool& inserted,
-                                    StateId similar) {
-  StateId id = Find(bits, hash, similar);
+StateId StateRegistry::Insert(const uint64_t* bits, StateId similar) {
+  [[maybe_unused]] const StateId found = Find(bits, similar);
+  assert(found == kNoState);
+  return InsertMissed();
+}
+
+StateId StateRegistry::FindOrInsert(const uint64_t* bits, bool& inserted, StateId similar) {
+  StateId id = Find(bits, similar);
   inserted = id == kNoState;
-  if (inserted) id = Insert(bits, hash, similar);
+  if (inserted) id = InsertMissed();
   return id;
+}
+
+bool StateRegistry::UnstoredWordsMatch(const uint64_t* bits) const {
+  for (size_t w = 0, i = 0; w < state_words_; ++w) {
+    if (i < words_ && stored_[i] == w) {
+      ++i;
+    } else if (bits[w] != fixed_[w]) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void StateRegistry::Expand(const uint64_t* stored, uint64_t* out) const {
+  if (stored_.empty()) {
+    std::memcpy(out, stored, words_ * sizeof(uint64_t));
+    return;
+  }
+  std::memcpy(out, fixed_.data(), state_words_ * sizeof(uint64_t));
+  for (size_t i = 0; i < words_; ++i) out[stored_[i]] = stored[i];
 }
 
 void StateRegistry::Unpack(StateId id, uint64_t* out) const {
   if (blocks_ == 0) {
-    std::memcpy(out, bits(id), words_ * sizeof(uint64_t));
+    Expand(raw(id), out);
     return;
   }
   const uint32_t* k = key(id);
@@ -199,7 +263,7 @@ void StateRegistry::Unpack(StateId id, uint64_t* out) const {
     std::memcpy(recent + p * kBlockWords, block_tables_[p].value(k[p]),
                 kBlockWords * sizeof(uint64_t));
   }
-  std::memcpy(out, recent, words_ * sizeof(uint64_t));
+  Expand(recent, out);
 }
 
 size_t StateRegistry::MemoryBytes() const {

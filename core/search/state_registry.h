@@ -1,14 +1,16 @@
 // StateRegistry: the set of states a search has stored, with an open-addressing hash table of
-// state ids. Two storage forms:
-//  - raw: packed bits in a chunked arena (large contiguous blocks that never move, so growing
-//    never copies states and pointers to stored bits stay valid): words_per_state * 8 bytes per
-//    state;
-//  - interned: the state cut into blocks of 4 words, each block position with its own table of
-//    the distinct blocks seen there; a state is its block ids (4 bytes per block). PDDLGym
-//    states are mostly static "action literals" and the varying atoms take few values per
-//    block, so a 40-block state (53 words, 424 bytes raw) costs 56 bytes of ids plus its share
-//    of the block tables. Encoding a successor reuses its parent's ids for the blocks it shares
-//    with it, so only the blocks an action changed are looked up.
+// state ids. Only the words of a state that can change are stored: a task's static atoms (no
+// action changes them; PDDLGym's action literals are half of a Blocksworld state) are the same
+// in every state a search reaches from its start, so the words holding nothing else are kept
+// once, from the first state stored, and put back by Unpack. Two storage forms:
+//  - raw: the stored words in a chunked arena (large contiguous blocks that never move, so
+//    growing never copies states): 8 bytes per stored word per state;
+//  - interned: the stored words cut into blocks of 4 words, each block position with its own
+//    table of the distinct blocks seen there; a state is its block ids (4 bytes per block). The
+//    varying atoms take few values per block, so a 40-block state (27 stored words, 216 bytes
+//    raw) costs 28 bytes of ids plus its share of the block tables. Encoding a successor reuses
+//    its parent's ids for the blocks it shares with it, so only the blocks an action changed are
+//    looked up.
 // Plus 8 bytes per table slot (load factor at most 1/2). The engines keep their per-node
 // information (parent, action, g, ...) in ChunkedVectors indexed by the same dense ids, handed
 // out in insertion order, so iteration order never depends on hash values.
@@ -23,6 +25,7 @@
 #include <vector>
 
 #include "absl/types/span.h"
+#include "core/task/task.h"
 
 namespace symbolizer::search {
 
@@ -156,43 +159,46 @@ class IdTable {
 };
 
 enum class StateStorage {
-  kRaw,       // packed bits; bits(id) points at them
+  kRaw,       // the stored words as they are
   kInterned,  // block ids; read a state with Unpack
 };
 
 class StateRegistry {
  public:
-  explicit StateRegistry(size_t words_per_state, StateStorage storage = StateStorage::kRaw);
-  // Interned for states of 16 words (128 bytes) or more, raw below: interning costs a block
-  // table lookup per changed block, which smaller states do not repay (A* on 15 PDDLGym blocks,
-  // 8 words: half the expansions per second interned, and no less memory).
-  static StateStorage StorageFor(size_t words_per_state) {
-    return words_per_state >= 16 ? StateStorage::kInterned : StateStorage::kRaw;
+  // States of `words_per_state` words. `static_mask` (empty, or words_per_state words): the bits
+  // that are the same in every state stored, those of atoms no action changes; the words it
+  // covers whole are not stored.
+  StateRegistry(size_t words_per_state, StateStorage storage,
+                absl::Span<const uint64_t> static_mask = {});
+  // The registry for a search on `task`: its static atoms (and the padding past its last atom)
+  // left out, storage by StorageFor the words left.
+  static StateRegistry ForTask(const TaskInfo& task);
+  // Interned for states of 16 stored words (128 bytes) or more, raw below: interning costs a
+  // block table lookup per changed block, which smaller states do not repay (A* on 15 PDDLGym
+  // blocks, 8 words: half the expansions per second interned, and no less memory).
+  static StateStorage StorageFor(size_t stored_words) {
+    return stored_words >= 16 ? StateStorage::kInterned : StateStorage::kRaw;
   }
 
-  size_t words_per_state() const { return words_; }
+  size_t words_per_state() const { return state_words_; }
+  size_t stored_words() const { return words_; }
   size_t size() const { return size_; }
   bool interned() const { return blocks_ != 0; }
 
-  // The id of the stored state equal to `bits`, or kNoState. `hash` is HashBits(bits).
-  // `similar`: a stored state likely to share most blocks with `bits` (its parent), which makes
-  // interned encoding cheaper; kNoState for none.
-  StateId Find(const uint64_t* bits, uint64_t hash, StateId similar = kNoState);
-  // Stores `bits` (which must not be stored yet) and returns its new id. Right after a Find of
-  // the same `bits` and `hash`, the encoding Find computed is reused.
-  StateId Insert(const uint64_t* bits, uint64_t hash, StateId similar = kNoState);
-  // Find, then Insert when absent; `inserted` tells which happened.
-  StateId FindOrInsert(const uint64_t* bits, uint64_t hash, bool& inserted,
-                       StateId similar = kNoState);
+  // The id of the stored state equal to `bits`, or kNoState. `similar`: a stored state likely to
+  // share most blocks with `bits` (its parent), which makes interned encoding cheaper; kNoState
+  // for none. Keeps a copy of the state's stored words for InsertMissed.
+  StateId Find(const uint64_t* bits, StateId similar = kNoState);
+  // Stores the state the last Find did not find (nothing stored since) and returns its new id,
+  // reusing that Find's hash and encoding.
+  StateId InsertMissed();
+  // Stores `bits`, which must not be stored yet, and returns its new id.
+  StateId Insert(const uint64_t* bits, StateId similar = kNoState);
+  // Find, then InsertMissed when absent; `inserted` tells which happened.
+  StateId FindOrInsert(const uint64_t* bits, bool& inserted, StateId similar = kNoState);
 
   // Writes the words_per_state words of state `id` to `out`.
   void Unpack(StateId id, uint64_t* out) const;
-
-  // Raw storage only: the packed bits of state `id`, stable for the registry's lifetime.
-  const uint64_t* bits(StateId id) const {
-    return raw_chunks_[id >> kRawChunkBits].get() + size_t{id & (kRawChunkStates - 1)} * words_;
-  }
-  absl::Span<const uint64_t> span(StateId id) const { return {bits(id), words_}; }
 
   // Bytes held by the arena, the block tables and the state table (allocated, not just used).
   size_t MemoryBytes() const;
@@ -234,14 +240,30 @@ class StateRegistry {
     const size_t i = id - kFirstKeyStates;
     return key_chunks_[1 + (i >> kKeyChunkBits)].get() + (i & (kKeyChunkStates - 1)) * blocks_;
   }
-  // Block p of `bits`, zero-padded past the last word.
+  const uint64_t* raw(StateId id) const {
+    return raw_chunks_[id >> kRawChunkBits].get() + size_t{id & (kRawChunkStates - 1)} * words_;
+  }
+  // Block p of the stored words `bits`, zero-padded past the last word.
   const uint64_t* Block(const uint64_t* bits, size_t p, uint64_t* pad) const;
-  // Block ids of `bits` into key_, blocks [encoded_, blocks_). Without `insert`, stops and
-  // returns false at a block never stored at its position (then no stored state equals bits).
-  bool Encode(const uint64_t* bits, StateId similar, bool insert);
-  bool Equal(StateId id, const uint64_t* bits) const;
+  // Block ids of query_ into key_, blocks [encoded_, blocks_). Without `insert`, stops and
+  // returns false at a block never stored at its position (then no stored state equals it).
+  bool Encode(StateId similar, bool insert);
+  bool Equal(StateId id) const;
+  bool UnstoredWordsMatch(const uint64_t* bits) const;  // with fixed_
+  // Writes the stored words `stored` of a state into its full words `out`.
+  void Expand(const uint64_t* stored, uint64_t* out) const;
 
-  size_t words_;
+  size_t state_words_;  // words of a state
+  size_t words_;        // words of it stored
+  // Which words are stored (empty: all, in order), and the others' values, from the first state
+  // stored.
+  std::vector<uint32_t> stored_;
+  std::vector<uint64_t> fixed_;
+  // The state of the last Find: its stored words, hash and whether InsertMissed may store it.
+  std::vector<uint64_t> query_;
+  uint64_t query_hash_ = 0;
+  StateId query_similar_ = kNoState;
+  bool query_missed_ = false;
   size_t blocks_ = 0;  // 0: raw storage
   size_t size_ = 0;
   IdTable table_;
@@ -258,9 +280,7 @@ class StateRegistry {
   mutable size_t recent_next_ = 0;
   std::vector<uint32_t> pending_;  // Encode's scratch: blocks to look up and their hashes
   std::vector<uint64_t> pending_hash_;
-  std::vector<uint32_t> key_;  // the encoding of `encoded_bits_`, its first `encoded_` blocks
-  const uint64_t* encoded_bits_ = nullptr;
-  uint64_t encoded_hash_ = 0;
+  std::vector<uint32_t> key_;  // the encoding of query_, its first `encoded_` blocks
   size_t encoded_ = 0;
 };
 

@@ -58,6 +58,10 @@ struct TaskInfo {
   std::vector<GroundAction> actions;  // the action space, no duplicates
   std::vector<GoalLiteral> goal;
   State initial;
+  // Atoms no action of the world changes, ascending (empty when the world does not say): in
+  // every state reached from a start they hold as they do there. A search stores only the words
+  // holding other atoms.
+  std::vector<AtomId> static_atoms;
 
   size_t words_per_state() const { return WordsForAtoms(atoms.size()); }
 

@@ -280,6 +280,7 @@ void ToProto(const TaskInfo& in, v1::TaskInfo* out) {
     p->set_positive(g.positive);
   }
   ToProto(in.initial.view(), out->mutable_initial());
+  out->mutable_static_atoms()->Add(in.static_atoms.begin(), in.static_atoms.end());
 }
 
 absl::StatusOr<TaskInfo> FromProto(const v1::TaskInfo& in) {
@@ -297,6 +298,14 @@ absl::StatusOr<TaskInfo> FromProto(const v1::TaskInfo& in) {
     out.goal.push_back(GoalLiteral{g.atom(), g.positive()});
   }
   SYM_ASSIGN_OR_RETURN(out.initial, FromProto(in.initial(), out.words_per_state()));
+  for (uint32_t a : in.static_atoms()) {
+    if (a >= out.atoms.size() || (!out.static_atoms.empty() && a <= out.static_atoms.back())) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("static atom id ", a, " is outside the ", out.atoms.size(),
+                       " atoms of the task or not above the one before it (they are ascending)"));
+    }
+    out.static_atoms.push_back(a);
+  }
   out.BuildIndex();
   return out;
 }

@@ -106,6 +106,9 @@ absl::Status PhysicsTask::Init(std::shared_ptr<const PddlTask> symbolic, ViewOpt
   for (int atom : geometric_atoms) {
     if (atom >= 0) geometric_mask_[atom >> 6] |= uint64_t{1} << (atom & 63);
   }
+  // Atoms measured on the scene change with it, whatever the domain's actions say.
+  std::erase_if(info_.static_atoms,
+                [&](AtomId a) { return (geometric_mask_[a >> 6] >> (a & 63)) & 1; });
   SYM_ASSIGN_OR_RETURN(Layout initial, CanonicalLayout(info_.initial.bits));
   // Settle the canonical layout so the initial state is a physical rest pose.
   {

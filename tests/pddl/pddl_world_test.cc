@@ -85,6 +85,11 @@ TEST(PddlWorldTest, EqualityAndStaticsPruneTheActionSpace) {
   auto linked = info.FindAtom(Atom{"linked", {"s2", "s2"}});
   ASSERT_TRUE(linked.has_value());
   EXPECT_TRUE(info.initial.Has(*linked));
+  // Static: the atoms no effect touches (linked), not those only conditional effects change (on)
+  // nor one an action deletes and adds (lit).
+  std::vector<std::string> statics;
+  for (AtomId a : info.static_atoms) statics.push_back(info.atoms[a].ToString());
+  EXPECT_THAT(statics, ElementsAre("(linked s1 s2)", "(linked s2 s2)", "(linked s3 s1)"));
   // Schema order, then argument order.
   std::vector<std::string> actions;
   for (const GroundAction& a : info.actions) actions.push_back(a.ToString());

@@ -35,6 +35,7 @@ TaskInfo BigTask() {
   info.initial.Set(64);
   info.initial.Set(129);
   info.initial.snapshot = std::string("\x00\x01snap", 6);
+  info.static_atoms = {1, 70, 128};
   info.BuildIndex();
   return info;
 }
@@ -121,6 +122,7 @@ TEST(ConvertTest, TaskInfoRoundTrip) {
   EXPECT_EQ(back->actions, info.actions);
   EXPECT_EQ(back->goal, info.goal);
   EXPECT_EQ(back->initial, info.initial);
+  EXPECT_EQ(back->static_atoms, info.static_atoms);
   // The name index is rebuilt.
   EXPECT_EQ(back->FindAction(GroundAction{"stack", {"b", "a"}}), std::optional<ActionId>(1));
   EXPECT_EQ(back->FindAtom(Atom{"p129", {"a"}, false}), std::optional<AtomId>(129));
@@ -136,6 +138,12 @@ TEST(ConvertTest, TaskInfoRejectsBadGoalAndState) {
   v1::TaskInfo bad_state = wire;
   bad_state.mutable_initial()->mutable_bits()->resize(8);
   EXPECT_EQ(FromProto(bad_state).status().code(), absl::StatusCode::kInvalidArgument);
+  v1::TaskInfo bad_static = wire;
+  bad_static.set_static_atoms(2, 130);
+  EXPECT_THAT(std::string(FromProto(bad_static).status().message()),
+              HasSubstr("static atom id 130"));
+  bad_static.set_static_atoms(2, 70);  // not ascending
+  EXPECT_EQ(FromProto(bad_static).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 ExpandResult TwoParents() {

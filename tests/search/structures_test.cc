@@ -191,14 +191,14 @@ TEST(Novelty, PartitionsAreIndependent) {
 TEST(StateRegistry, InsertFindAcrossGrowth) {
   std::mt19937_64 rng(11);
   const size_t words = 3;
-  StateRegistry reg(words);
+  StateRegistry reg(words, StateStorage::kRaw);
   ASSERT_FALSE(reg.interned());
   std::vector<Bits> states;
   std::set<Bits> unique;
   for (int i = 0; i < 20000; ++i) {
     Bits s{rng() & 0xff, rng() & 0x3, rng() & 0x1f};  // many collisions in value space
     bool inserted = false;
-    const StateId id = reg.FindOrInsert(s.data(), HashBits(s.data(), words), inserted);
+    const StateId id = reg.FindOrInsert(s.data(), inserted);
     EXPECT_EQ(inserted, unique.insert(s).second);
     if (inserted) {
       EXPECT_EQ(id, states.size());
@@ -209,13 +209,14 @@ TEST(StateRegistry, InsertFindAcrossGrowth) {
   }
   EXPECT_EQ(reg.size(), states.size());
   EXPECT_GT(reg.size(), 10000u);
+  Bits out(words);
   for (size_t id = 0; id < states.size(); ++id) {
-    ASSERT_EQ(reg.Find(states[id].data(), HashBits(states[id].data(), words)), id);
-    ASSERT_TRUE(
-        std::equal(states[id].begin(), states[id].end(), reg.bits(static_cast<StateId>(id))));
+    ASSERT_EQ(reg.Find(states[id].data()), id);
+    reg.Unpack(static_cast<StateId>(id), out.data());
+    ASSERT_EQ(out, states[id]);
   }
   Bits absent{0x100, 0, 0};
-  EXPECT_EQ(reg.Find(absent.data(), HashBits(absent.data(), words)), kNoState);
+  EXPECT_EQ(reg.Find(absent.data()), kNoState);
   // Bytes per state: the arena's words plus the table's slots, amortised.
   EXPECT_LT(static_cast<double>(reg.MemoryBytes()) / reg.size(), words * 8 * 2 + 8 * 4 + 1);
 }
@@ -231,13 +232,13 @@ TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
   StateRegistry reg(words, StateStorage::kInterned);
   ASSERT_TRUE(reg.interned());
   std::mt19937_64 rng(12);
-  StateRegistry raw(words);
+  StateRegistry raw(words, StateStorage::kRaw);
   Bits root(words, 0);
   for (size_t w = 1; w < words; ++w) root[w] = rng();  // only words 0, 4 and 9 ever change
   std::vector<Bits> states;
   std::map<Bits, StateId> ids;
-  reg.Insert(root.data(), HashBits(root.data(), words));
-  raw.Insert(root.data(), HashBits(root.data(), words));
+  reg.Insert(root.data());
+  raw.Insert(root.data());
   states.push_back(root);
   ids[root] = 0;
   for (int i = 0; i < 30000; ++i) {
@@ -245,7 +246,6 @@ TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
     Bits s = states[parent];
     for (int f = 0; f < 2; ++f) s[rng() % 2 == 0 ? 0 : 4] ^= uint64_t{1} << (rng() % 5);
     if (rng() % 50 == 0) s[words - 1] ^= 1;  // now and then the partial block changes too
-    const uint64_t hash = HashBits(s.data(), words);
     const StateId hint = rng() % 3 == 0 ? kNoState : parent;
     // Half the time the parent was just unpacked, as an engine does before expanding it: the
     // registry then compares with its cached bits instead of its block ids.
@@ -254,7 +254,7 @@ TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
       reg.Unpack(parent, unpacked.data());
       ASSERT_EQ(unpacked, states[parent]);
     }
-    const StateId found = reg.Find(s.data(), hash, hint);
+    const StateId found = reg.Find(s.data(), hint);
     auto it = ids.find(s);
     if (it != ids.end()) {
       ASSERT_EQ(found, it->second) << "step " << i;
@@ -263,10 +263,15 @@ TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
     ASSERT_EQ(found, kNoState) << "step " << i;
     // Insert sometimes straight after the Find (reusing its encoding), sometimes after an
     // unrelated Find (encoding again).
-    if (rng() % 4 == 0) reg.Find(root.data(), HashBits(root.data(), words));
-    const StateId id = reg.Insert(s.data(), hash, rng() % 2 == 0 ? hint : kNoState);
+    StateId id;
+    if (rng() % 4 == 0) {
+      reg.Find(root.data());
+      id = reg.Insert(s.data(), rng() % 2 == 0 ? hint : kNoState);
+    } else {
+      id = reg.InsertMissed();
+    }
     ASSERT_EQ(id, states.size());
-    raw.Insert(s.data(), hash);
+    raw.Insert(s.data());
     states.push_back(s);
     ids[s] = id;
   }
@@ -275,10 +280,54 @@ TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
   for (size_t id = 0; id < states.size(); ++id) {
     reg.Unpack(static_cast<StateId>(id), out.data());
     ASSERT_EQ(out, states[id]) << id;
-    ASSERT_EQ(reg.Find(states[id].data(), HashBits(states[id].data(), words)), id);
+    ASSERT_EQ(reg.Find(states[id].data()), id);
   }
   // 3 block ids of 4 bytes per state instead of 80 bytes of bits.
   EXPECT_LT(reg.MemoryBytes() * 3, raw.MemoryBytes());
+}
+
+// Words of static atoms are stored once: 10-word states whose words 1-3 and 5-8 are static and
+// word 9 half static, in both storage forms. Every state found as a set finds it, unpacks to its
+// full bits (static words included).
+TEST(StateRegistry, LeavesOutWordsOfStaticAtoms) {
+  const size_t words = 10;
+  Bits mask(words, ~uint64_t{0});
+  mask[0] = 0;
+  mask[4] = 0;
+  mask[9] = 0xffffffff00000000ull;
+  std::mt19937_64 rng(13);
+  Bits root(words);
+  for (uint64_t& w : root) w = rng();
+  for (StateStorage storage : {StateStorage::kRaw, StateStorage::kInterned}) {
+    StateRegistry reg(words, storage, mask);
+    StateRegistry all(words, storage);
+    EXPECT_EQ(reg.stored_words(), 3u);
+    EXPECT_EQ(reg.words_per_state(), words);
+    std::vector<Bits> states;
+    std::map<Bits, StateId> ids;
+    for (int i = 0; i < 20000; ++i) {
+      Bits s = states.empty() ? root : states[rng() % states.size()];
+      for (size_t w : {0, 4, 9}) s[w] ^= (uint64_t{1} << (rng() % 8)) & ~mask[w];
+      bool inserted = false, inserted_all = false;
+      const StateId id = reg.FindOrInsert(s.data(), inserted);
+      ASSERT_EQ(all.FindOrInsert(s.data(), inserted_all), id);
+      const bool fresh = ids.emplace(s, static_cast<StateId>(states.size())).second;
+      ASSERT_EQ(inserted, fresh) << i;
+      ASSERT_EQ(id, ids[s]) << i;
+      if (fresh) states.push_back(s);
+    }
+    ASSERT_GT(states.size(), 1000u);
+    Bits out(words);
+    for (size_t id = 0; id < states.size(); ++id) {
+      reg.Unpack(static_cast<StateId>(id), out.data());
+      ASSERT_EQ(out, states[id]) << id;
+    }
+    // Raw: 3 words a state instead of 10. (Interned, the three varying words now share a block,
+    // which has more distinct values than each had alone.)
+    if (storage == StateStorage::kRaw) {
+      EXPECT_LT(reg.MemoryBytes() * 2, all.MemoryBytes());
+    }
+  }
 }
 
 TEST(OpenList, LowestKeyFirstFifoWithinKey) {

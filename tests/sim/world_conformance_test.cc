@@ -3,7 +3,9 @@
 // Expand leave their input alone; Expand agrees with Step for every action), safe to call from
 // 4 threads at once with identical results, render in a valid format at the requested size, and
 // agree with its PDDL model: along a seeded random walk the world's ground truth after each
-// legal action equals the PDDL successor of the PDDL state with the same atoms.
+// legal action equals the PDDL successor of the PDDL state with the same atoms. The atoms a world
+// calls static keep their initial value in every successor along the walk (a search stores them
+// once).
 #include <algorithm>
 #include <cstring>
 #include <set>
@@ -107,6 +109,7 @@ TEST_P(WorldConformanceTest, CompileIsDeterministic) {
   EXPECT_EQ(a.actions, b.actions);
   EXPECT_EQ(a.goal, b.goal);
   EXPECT_EQ(a.initial, b.initial);
+  EXPECT_EQ(a.static_atoms, b.static_atoms);
   EXPECT_EQ(a.initial.bits.size(), a.words_per_state());
   EXPECT_FALSE(a.actions.empty());
 }
@@ -158,6 +161,22 @@ TEST_P(WorldConformanceTest, ExpandAgreesWithStepAndIsPure) {
     for (size_t k = 0; k < one.num_successors(); ++k) {
       EXPECT_EQ(batch.action[batch.begin[i] + k], one.action[k]);
       EXPECT_EQ(SuccessorState(batch, batch.begin[i] + k), SuccessorState(one, k));
+    }
+  }
+}
+
+TEST_P(WorldConformanceTest, StaticAtomsNeverChange) {
+  const TaskInfo& info = task_->info();
+  EXPECT_TRUE(std::is_sorted(info.static_atoms.begin(), info.static_atoms.end()));
+  for (AtomId a : info.static_atoms) ASSERT_LT(a, info.atoms.size());
+  for (const State& s : walk_) {
+    const ExpandResult r = ExpandOne(s);
+    for (size_t j = 0; j < r.num_successors(); ++j) {
+      const State next = SuccessorState(r, j);
+      for (AtomId a : info.static_atoms) {
+        ASSERT_EQ(next.Has(a), info.initial.Has(a))
+            << info.atoms[a].ToString() << " after " << info.actions[r.action[j]].ToString();
+      }
     }
   }
 }
