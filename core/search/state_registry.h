@@ -11,7 +11,7 @@
 //    raw) costs 28 bytes of ids plus its share of the block tables. Encoding a successor reuses
 //    its parent's ids for the blocks it shares with it, so only the blocks an action changed are
 //    looked up.
-// Plus 8 bytes per table slot (load factor at most 1/2). The engines keep their per-node
+// Plus 8 bytes per table slot (load factor at most 3/4). The engines keep their per-node
 // information (parent, action, g, ...) in ChunkedVectors indexed by the same dense ids, handed
 // out in insertion order, so iteration order never depends on hash values.
 #ifndef SYMBOLIZER_CORE_SEARCH_STATE_REGISTRY_H_
@@ -119,7 +119,10 @@ class ChunkedVector {
 
 // Dense ids in an open-addressing table: a slot holds (id + 1) in the low 32 bits and the hash's
 // high 32 bits above (0 is empty); the index comes from those same bits, so growing never
-// rereads the stored items. Load factor at most 1/2.
+// rereads the stored items. Load factor at most 3/4: the slots' tags make the longer probes of
+// linear probing cheap (8 slots a cache line), and at most 1/2 (a 2-4x table) cost 6-15 bytes
+// per stored state more for no speed measured (blocks-40-s2 gbfs: 104.6 -> 89.6 B at 400 k
+// expansions; expansions per second within noise on Blocks 20-40 and Hanoi 12).
 class IdTable {
  public:
   IdTable() { Allocate(1024); }
@@ -140,7 +143,7 @@ class IdTable {
   void Prefetch(uint64_t hash) const { __builtin_prefetch(slots_.get() + Index(hash & kHigh)); }
   // Adds `id` (the table's `count`-th item, counting from 1) under `hash`.
   void Insert(uint64_t hash, StateId id, size_t count) {
-    if (count * 2 > mask_ + 1) Grow();
+    if (count * 4 > (mask_ + 1) * 3) Grow();
     uint64_t* slots = slots_.get();
     size_t i = Index(hash);
     while (slots[i] != 0) i = (i + 1) & mask_;
