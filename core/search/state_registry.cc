@@ -79,6 +79,7 @@ StateRegistry::StateRegistry(size_t words_per_state, StateStorage storage,
   }
   words_ = stored_.empty() ? words_per_state : stored_.size();
   query_.assign(words_, 0);
+  prefetch_.assign(words_, 0);
   if (storage == StateStorage::kInterned && words_ > 0) {
     blocks_ = (words_ + kBlockWords - 1) / kBlockWords;
     block_tables_.resize(blocks_);
@@ -191,6 +192,27 @@ StateId StateRegistry::Find(const uint64_t* bits, StateId similar) {
   const StateId id = table_.Find(query_hash_, [&](StateId id) { return Equal(id); });
   query_missed_ = id == kNoState;
   return id;
+}
+
+void StateRegistry::Prefetch(const uint64_t* bits, StateId similar) const {
+  const uint64_t* stored = bits;
+  if (!stored_.empty()) {
+    for (size_t i = 0; i < words_; ++i) prefetch_[i] = bits[stored_[i]];
+    stored = prefetch_.data();
+  }
+  table_.Prefetch(HashBits(stored, words_));
+  if (blocks_ == 0) return;
+  const uint32_t* like = similar != kNoState ? key(similar) : nullptr;
+  const uint64_t* like_bits = like != nullptr ? RecentBits(similar) : nullptr;
+  uint64_t pad[kBlockWords];
+  for (size_t p = 0; p < blocks_; ++p) {
+    const uint64_t* block = Block(stored, p, pad);
+    if (like_bits != nullptr &&
+        std::memcmp(like_bits + p * kBlockWords, block, kBlockWords * sizeof(uint64_t)) == 0) {
+      continue;
+    }
+    block_tables_[p].ids.Prefetch(HashBits(block, kBlockWords));
+  }
 }
 
 StateId StateRegistry::InsertMissed() {

@@ -192,6 +192,9 @@ class StateRegistry {
   // share most blocks with `bits` (its parent), which makes interned encoding cheaper; kNoState
   // for none. Keeps a copy of the state's stored words for InsertMissed.
   StateId Find(const uint64_t* bits, StateId similar = kNoState);
+  // Starts loading the table slots a Find of `bits` (with `similar`) will probe first, so that
+  // an engine can overlap the cache misses of a parent's successors before looking them up.
+  void Prefetch(const uint64_t* bits, StateId similar = kNoState) const;
   // Stores the state the last Find did not find (nothing stored since) and returns its new id,
   // reusing that Find's hash and encoding.
   StateId InsertMissed();
@@ -267,7 +270,8 @@ class StateRegistry {
   uint64_t query_hash_ = 0;
   StateId query_similar_ = kNoState;
   bool query_missed_ = false;
-  size_t blocks_ = 0;  // 0: raw storage
+  mutable std::vector<uint64_t> prefetch_;  // Prefetch's copy of the stored words
+  size_t blocks_ = 0;                       // 0: raw storage
   size_t size_ = 0;
   IdTable table_;
   std::vector<ArenaBlock<uint64_t>> raw_chunks_;
