@@ -202,8 +202,8 @@ void StateRegistry::Prefetch(const uint64_t* bits, StateId similar) const {
   }
   table_.Prefetch(HashBits(stored, words_));
   if (blocks_ == 0) return;
-  const uint32_t* like = similar != kNoState ? key(similar) : nullptr;
-  const uint64_t* like_bits = like != nullptr ? RecentBits(similar) : nullptr;
+  // Blocks equal to the just-unpacked parent's are not looked up; the others are.
+  const uint64_t* like_bits = similar != kNoState ? RecentBits(similar) : nullptr;
   uint64_t pad[kBlockWords];
   for (size_t p = 0; p < blocks_; ++p) {
     const uint64_t* block = Block(stored, p, pad);
