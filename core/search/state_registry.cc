@@ -93,7 +93,9 @@ StateRegistry::StateRegistry(size_t words_per_state, StateStorage storage,
 StateRegistry StateRegistry::ForTask(const TaskInfo& task) {
   const size_t words = task.words_per_state();
   std::vector<uint64_t> mask(words, 0);
-  for (AtomId a : task.static_atoms) mask[a >> 6] |= uint64_t{1} << (a & 63);
+  for (AtomId a : task.static_atoms) {
+    if (a < task.atoms.size()) mask[a >> 6] |= uint64_t{1} << (a & 63);
+  }
   // Padding past the last atom is 0 in every state.
   for (size_t bit = task.atoms.size(); bit < words * 64; ++bit) {
     mask[bit >> 6] |= uint64_t{1} << (bit & 63);
