@@ -89,7 +89,8 @@ absl::Status PddlTask::Expand(absl::Span<const StateView> states, ExpandResult& 
   const size_t words = grounded_.words();
   for (const StateView& s : states) SYM_RETURN_IF_ERROR(CheckState(s));
   out.Clear(words);
-  std::vector<ActionId> applicable;
+  // Per thread, so a search's thousands of calls a second do not each allocate it.
+  thread_local std::vector<ActionId> applicable;
   for (const StateView& s : states) {
     applicable.clear();
     grounded_.ApplicableActions(s.bits, applicable);
