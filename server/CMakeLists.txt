@@ -5,7 +5,8 @@ if(NOT SYMBOLIZER_WITH_GRPC)
 endif()
 
 add_library(sym_server_common common/status.cc common/server_runner.cc common/worker_pool.cc
-  common/credentials.cc common/metrics.cc common/rpc_observer.cc common/shutdown.cc)
+  common/credentials.cc common/memory.cc common/metrics.cc common/rpc_observer.cc
+  common/shutdown.cc)
 target_link_libraries(sym_server_common PUBLIC gRPC::grpc++ gRPC::grpc++_reflection sym_util
   sym_health_proto
   prometheus-cpp::core prometheus-cpp::pull nlohmann_json::nlohmann_json absl::strings

@@ -31,6 +31,16 @@ struct Budget {
   // Memory of the search's own data structures (SearchStats::peak_memory_bytes), checked with
   // the clock; exceeding it ends the search with kBudgetExhausted.
   int64_t max_memory_bytes = 0;
+
+  // This budget with its memory bound lowered to `bytes` when that is tighter (`bytes` <= 0:
+  // unchanged): how a service holds every request to its own bound.
+  Budget WithMemoryAtMost(int64_t bytes) const {
+    Budget b = *this;
+    if (bytes > 0 && (b.max_memory_bytes <= 0 || b.max_memory_bytes > bytes)) {
+      b.max_memory_bytes = bytes;
+    }
+    return b;
+  }
 };
 
 enum class SearchOutcome {

@@ -16,6 +16,7 @@
 #include "proto/convert/convert.h"
 #include "proto/convert/execution_convert.h"
 #include "server/common/deadline.h"
+#include "server/common/memory.h"
 #include "server/common/metrics.h"
 #include "server/common/rpc_observer.h"
 #include "server/common/status.h"
@@ -169,8 +170,11 @@ class ExecuteReactor final
         SYM_ASSIGN_OR_RETURN(PlanRequest plan, convert::FromProto(request.start().plan()));
         SYM_ASSIGN_OR_RETURN(execution::MonitorOptions monitor,
                              convert::FromProto(request.start().monitor()));
+        const int64_t memory = service_.max_plan_memory_bytes_;
+        monitor.replan_budget = monitor.replan_budget.WithMemoryAtMost(memory);
         SearchControl control;
-        control.budget = convert::FromProto(request.start().plan().budget());
+        control.budget =
+            convert::FromProto(request.start().plan().budget()).WithMemoryAtMost(memory);
         control.deadline = call_.deadline;
         control.request_id = call_.request_id;  // child calls carry the session's id
         control.cancel = &cancel_;
@@ -230,6 +234,8 @@ ExecutionServiceImpl::ExecutionServiceImpl(SimulatorPort& simulator, Grounder& g
       metrics_(metrics),
       plan_metrics_(metrics),
       options_(options),
+      max_plan_memory_bytes_(
+          SearchMemoryBound(options.max_plan_memory_bytes, options.max_concurrent_steps)),
       pool_(std::max(1, options.max_concurrent_steps), std::max(0, options.max_queued_steps)) {
   reaper_ = std::thread([this] { ReapIdle(); });
 }

@@ -33,6 +33,9 @@ struct ExecutionServiceOptions {
   // Session messages (plans, groundings, replans) handled at once, and waiting.
   int max_concurrent_steps = 4;
   int max_queued_steps = 64;
+  // Every search's memory bound (the first plan and each replan): the request's own, at most
+  // this. -1: half of the memory this process may use over max_concurrent_steps; 0: none.
+  int64_t max_plan_memory_bytes = -1;
 };
 
 class ExecuteReactor;
@@ -62,6 +65,7 @@ class ExecutionServiceImpl final : public v1::ExecutionService::CallbackService 
   ExecutionMetrics metrics_;
   PlannerMetrics plan_metrics_;
   const ExecutionServiceOptions options_;
+  const int64_t max_plan_memory_bytes_;  // resolved: 0 is none
   absl::Mutex mu_;
   absl::flat_hash_map<ExecuteReactor*, std::shared_ptr<ExecuteReactor>> calls_ ABSL_GUARDED_BY(mu_);
   int active_ ABSL_GUARDED_BY(mu_) = 0;

@@ -37,6 +37,10 @@ ABSL_FLAG(double, upstream_wait_seconds, 30,
           "long (within its deadline) for them before it fails UNAVAILABLE");
 ABSL_FLAG(int, max_concurrent_plans, 4, "plans that run at once");
 ABSL_FLAG(int, max_queued_plans, 16, "plans that may wait; more get RESOURCE_EXHAUSTED");
+ABSL_FLAG(int64_t, max_plan_memory_mb, -1,
+          "bound on each plan's search memory (a request's own bound applies when lower): -1, "
+          "half of the memory this process may use (its cgroup's limit in a container) over "
+          "--max_concurrent_plans; 0, none");
 ABSL_FLAG(int, max_sessions, 64, "execution sessions open at once; more get RESOURCE_EXHAUSTED");
 ABSL_FLAG(double, session_idle_timeout, 300,
           "seconds an execution session may wait for the controller before it is reaped");
@@ -135,6 +139,8 @@ int main(int argc, char** argv) {
   server::PlannerServiceOptions options;
   options.max_concurrent_plans = absl::GetFlag(FLAGS_max_concurrent_plans);
   options.max_queued_plans = absl::GetFlag(FLAGS_max_queued_plans);
+  const int64_t memory_mb = absl::GetFlag(FLAGS_max_plan_memory_mb);
+  options.max_plan_memory_bytes = memory_mb > 0 ? memory_mb << 20 : memory_mb;
   options.await_upstreams = [&upstreams](const Deadline& deadline, const CancellationFlag* cancel) {
     return upstreams.AwaitReady(deadline, cancel);
   };
@@ -143,6 +149,7 @@ int main(int argc, char** argv) {
   execution.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   execution.idle_timeout = absl::Seconds(absl::GetFlag(FLAGS_session_idle_timeout));
   execution.max_concurrent_steps = options.max_concurrent_plans;
+  execution.max_plan_memory_bytes = options.max_plan_memory_bytes;
   server::ExecutionServiceImpl execution_service(*simulator, grounder, runner.metrics(), execution);
   // The grounding service proxied, so a controller needs only this address.
   server::GroundingServiceImpl grounding_proxy(

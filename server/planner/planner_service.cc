@@ -11,6 +11,7 @@
 #include "proto/convert/convert.h"
 #include "proto/convert/execution_convert.h"
 #include "server/common/deadline.h"
+#include "server/common/memory.h"
 #include "server/common/metrics.h"
 #include "server/common/rpc_observer.h"
 #include "server/common/status.h"
@@ -28,12 +29,12 @@ absl::Status AsArgumentError(absl::Status status) {
 absl::StatusOr<PlanResult> RunPlan(
     SimulatorPort& simulator, Grounder& grounder, PlannerMetrics& metrics,
     const std::function<absl::Status(const Deadline&, const CancellationFlag*)>& await_upstreams,
-    const v1::PlanRequest& wire, const CallContext& call, const CancellationFlag* cancel,
-    std::function<void(const SearchProgress&)> on_progress) {
+    int64_t max_memory_bytes, const v1::PlanRequest& wire, const CallContext& call,
+    const CancellationFlag* cancel, std::function<void(const SearchProgress&)> on_progress) {
   SYM_ASSIGN_OR_RETURN(PlanRequest request, convert::FromProto(wire));
   if (await_upstreams) SYM_RETURN_IF_ERROR(await_upstreams(call.deadline, cancel));
   SearchControl control;
-  control.budget = convert::FromProto(wire.budget());
+  control.budget = convert::FromProto(wire.budget()).WithMemoryAtMost(max_memory_bytes);
   control.deadline = call.deadline;
   control.request_id = call.request_id;  // child calls carry this call's id
   control.cancel = cancel;
@@ -175,6 +176,8 @@ PlannerServiceImpl::PlannerServiceImpl(SimulatorPort& simulator, Grounder& groun
       grounder_(grounder),
       metrics_(metrics),
       await_upstreams_(std::move(options.await_upstreams)),
+      max_plan_memory_bytes_(
+          SearchMemoryBound(options.max_plan_memory_bytes, options.max_concurrent_plans)),
       pool_(options.max_concurrent_plans, options.max_queued_plans) {}
 
 PlannerServiceImpl::~PlannerServiceImpl() = default;
@@ -206,8 +209,8 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* 
   const bool queued =
       pool_.TrySubmit([this, reactor, request, response, call = CallContextOf(*context)] {
         absl::StatusOr<PlanResult> result =
-            RunPlan(simulator_, grounder_, metrics_, await_upstreams_, *request, call,
-                    &reactor->cancel(), nullptr);
+            RunPlan(simulator_, grounder_, metrics_, await_upstreams_, max_plan_memory_bytes_,
+                    *request, call, &reactor->cancel(), nullptr);
         if (result.ok()) convert::ToProto(*result, response);
         reactor->Finish(ToGrpcStatus(result.status()));
       });
@@ -219,8 +222,8 @@ grpc::ServerWriteReactor<v1::PlanStreamResponse>* PlannerServiceImpl::PlanStream
     grpc::CallbackServerContext* context, const v1::PlanRequest* request) {
   PlanStreamReactor* reactor = Track(std::make_unique<PlanStreamReactor>(*this));
   const bool queued = pool_.TrySubmit([this, reactor, request, call = CallContextOf(*context)] {
-    reactor->Complete(RunPlan(simulator_, grounder_, metrics_, await_upstreams_, *request, call,
-                              &reactor->cancel(),
+    reactor->Complete(RunPlan(simulator_, grounder_, metrics_, await_upstreams_,
+                              max_plan_memory_bytes_, *request, call, &reactor->cancel(),
                               [reactor](const SearchProgress& p) { reactor->Progress(p); }));
   });
   if (!queued) reactor->Complete(Overloaded());

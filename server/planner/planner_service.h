@@ -27,6 +27,9 @@ struct PlannerServiceOptions {
   int max_concurrent_plans = 4;
   // Plans that may wait for a worker; more get RESOURCE_EXHAUSTED.
   int max_queued_plans = 16;
+  // Every plan's bound on its search's memory: the request's own max_memory_bytes, at most this.
+  // -1: half of the memory this process may use over max_concurrent_plans; 0: none.
+  int64_t max_plan_memory_bytes = -1;
   // Before each plan, on its worker: returns once the upstreams can serve it (waiting within
   // the plan's deadline) or the error the plan fails with. Empty: no wait.
   std::function<absl::Status(const Deadline&, const CancellationFlag*)> await_upstreams;
@@ -69,6 +72,7 @@ class PlannerServiceImpl final : public v1::PlannerService::CallbackService {
   Grounder& grounder_;
   PlannerMetrics metrics_;
   const std::function<absl::Status(const Deadline&, const CancellationFlag*)> await_upstreams_;
+  const int64_t max_plan_memory_bytes_;  // resolved: 0 is none
   absl::Mutex mu_;
   absl::flat_hash_map<Call*, std::unique_ptr<Call>> calls_ ABSL_GUARDED_BY(mu_);
   // Declared last: destroyed (joined) first, while everything it uses is alive.

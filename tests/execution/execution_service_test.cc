@@ -522,6 +522,22 @@ TEST_F(ExecutionServiceTest, IdleSessionIsReaped) {
   EXPECT_TRUE(own.Drained());
 }
 
+// The service holds a session's searches to its memory bound: A* on blocks_medium/problem10
+// (gigabytes unbounded) ends BUDGET_EXHAUSTED near 64 MiB and the session fails with no plan.
+TEST_F(ExecutionServiceTest, SearchesStayWithinTheServicesMemoryBound) {
+  server::ExecutionServiceOptions options;
+  options.max_plan_memory_bytes = int64_t{64} << 20;
+  OwnExecutionServer own(*services_, options);
+  v1::ExecuteRequest start =
+      Start(TaskSpec{"pddl", ReadTestFile(SharedDataPath("pddlgym/blocks_medium.pddl")),
+                     ReadTestFile(SharedDataPath("pddlgym/blocks_medium/problem10.pddl")), ""});
+  start.mutable_start()->mutable_plan()->set_engine("astar");
+  OpenSession session(own.stub(), start);
+  EXPECT_EQ(session.first.initial().outcome(), v1::OUTCOME_BUDGET_EXHAUSTED);
+  EXPECT_LE(session.first.initial().stats().peak_memory_bytes(), int64_t{80} << 20);
+  EXPECT_EQ(session.first.status(), v1::SESSION_STATUS_FAILED);
+}
+
 TEST_F(ExecutionServiceTest, SessionLimitIsResourceExhausted) {
   server::ExecutionServiceOptions options;
   options.max_sessions = 2;

@@ -1,7 +1,8 @@
 // The three services in one process (EmbeddedServices, the CLI's default), over real loopback
 // gRPC: remote Expand is byte-identical to in-process Expand, a plan through the in-process
 // simulator sends no Expand RPC and equals the plan through remote replicas, symbolic starts and
-// goal atoms plan, budgets end as outcomes, and engines are listed.
+// goal atoms plan, budgets end as outcomes (the planner's own memory bound too), and engines
+// are listed.
 #include "tests/testing/embedded.h"
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "gtest/gtest.h"
 #include "prometheus/metric_family.h"
 #include "proto/convert/convert.h"
+#include "server/common/memory.h"
 #include "server/common/metrics.h"
 #include "server/embedded/embedded_services.h"
 #include "sim/simulator.h"
@@ -193,6 +195,38 @@ TEST_F(EmbeddedTest, ExpansionBudgetIsAnOutcomeNotAnError) {
   EXPECT_EQ(result->outcome, SearchOutcome::kBudgetExhausted);
   EXPECT_TRUE(result->plan.empty());
   EXPECT_LE(result->stats.expanded, 1);
+}
+
+// The planner holds every plan to its own memory bound (PlannerServiceOptions): a request with no
+// bound of its own stops there, a request with a tighter one at its own, and the default is a
+// share of the machine's memory, not none.
+TEST(EmbeddedMemoryTest, ThePlannerBoundsEverySearchsMemory) {
+  constexpr int64_t kMiB = int64_t{1} << 20;
+  constexpr int64_t kSlack = 16 * kMiB;  // the budget is checked with the clock
+  server::EmbeddedOptions options;
+  options.planner.max_plan_memory_bytes = 64 * kMiB;
+  std::unique_ptr<server::EmbeddedServices> services = testing::StartEmbedded(options);
+  ASSERT_NE(services, nullptr);
+  PlanRequest request;  // A* on blocks_medium/problem10 stores gigabytes without a bound
+  request.domain_pddl = ReadTestFile(kData + "blocks_medium.pddl");
+  request.problem_pddl = ReadTestFile(kData + "blocks_medium/problem10.pddl");
+  request.engine = "astar";
+  client::PlannerClient planner(client::MakeChannel(services->planner_address()));
+  for (const int64_t own : {int64_t{0}, 32 * kMiB, 512 * kMiB}) {
+    Budget budget;
+    budget.max_memory_bytes = own;
+    absl::StatusOr<PlanResult> result =
+        planner.Plan(request, budget, Deadline::In(absl::Seconds(120)));
+    ASSERT_TRUE(result.ok()) << result.status();
+    EXPECT_EQ(result->outcome, SearchOutcome::kBudgetExhausted) << own;
+    const int64_t bound = own > 0 && own < 64 * kMiB ? own : 64 * kMiB;
+    EXPECT_GT(result->stats.peak_memory_bytes, bound / 2) << own;
+    EXPECT_LE(result->stats.peak_memory_bytes, bound + kSlack) << own;
+  }
+  EXPECT_GT(server::SearchMemoryBound(-1, 4), 0);
+  EXPECT_EQ(server::SearchMemoryBound(-1, 4), server::UsableMemoryBytes() / 8);
+  EXPECT_EQ(server::SearchMemoryBound(0, 4), 0);
+  EXPECT_EQ(server::SearchMemoryBound(5 * kMiB, 4), 5 * kMiB);
 }
 
 TEST_F(EmbeddedTest, ListsEnginesAndWorlds) {
