@@ -86,9 +86,8 @@ class BestFirst : public Engine {
       const EvalState parent{batch_[i], batch_bits_.data() + i * w, p.g, p.h, nullptr};
       // The children's table slots first, so that their cache misses overlap (6-9 % faster on
       // Blocks 10-40 and Hanoi 11-12).
-      for (uint32_t j = r.begin[i]; j < r.begin[i + 1]; ++j) {
-        registry_.Prefetch(r.bits.data() + size_t{j} * w, parent.id);
-      }
+      registry_.Prefetch(r.bits.data() + size_t{r.begin[i]} * w, r.begin[i + 1] - r.begin[i],
+                         parent.id);
       for (uint32_t j = r.begin[i]; j < r.begin[i + 1]; ++j) {
         if (Generate(parent, r, j)) return absl::OkStatus();
       }

@@ -69,9 +69,8 @@ class BreadthFirst : public Engine {
     for (size_t i = 0; i < batch; ++i) {
       const StateId parent = first + static_cast<StateId>(i);
       const uint64_t* pbits = batch_bits_.data() + i * w;
-      for (uint32_t j = r.begin[i]; j < r.begin[i + 1]; ++j) {
-        registry_->Prefetch(r.bits.data() + size_t{j} * w, parent);
-      }
+      registry_->Prefetch(r.bits.data() + size_t{r.begin[i]} * w, r.begin[i + 1] - r.begin[i],
+                          parent);
       for (uint32_t j = r.begin[i]; j < r.begin[i + 1]; ++j) {
         const uint64_t* child = r.bits.data() + size_t{j} * w;
         if (registry_->Find(child, parent) != kNoState) {

@@ -170,19 +170,22 @@ bool StateRegistry::Equal(StateId id) const {
   return std::memcmp(key(id), key_.data(), blocks_ * sizeof(uint32_t)) == 0;
 }
 
-StateId StateRegistry::Find(const uint64_t* bits, StateId similar) {
+void StateRegistry::StoredWords(const uint64_t* bits, uint64_t* out) const {
   if (stored_.empty()) {
-    std::memcpy(query_.data(), bits, words_ * sizeof(uint64_t));
-  } else {
-    for (size_t i = 0; i < words_; ++i) query_[i] = bits[stored_[i]];
-    // A static word differing from the first state's: the world changed an atom it called
-    // static, and this registry would confuse the state with another.
-    assert(size_ == 0 || UnstoredWordsMatch(bits));
+    std::memcpy(out, bits, words_ * sizeof(uint64_t));
+    return;
   }
+  for (size_t i = 0; i < words_; ++i) out[i] = bits[stored_[i]];
+}
+
+StateId StateRegistry::Find(const uint64_t* bits, StateId similar) {
+  StoredWords(bits, query_.data());
+  // A static word differing from the first state's: the world changed an atom it called
+  // static, and this registry would confuse the state with another.
+  assert(size_ == 0 || UnstoredWordsMatch(bits));
   if (size_ == 0) fixed_.assign(bits, bits + state_words_);
   query_hash_ = HashBits(query_.data(), words_);
   query_similar_ = similar;
-  query_missed_ = false;
   table_.Prefetch(query_hash_);
   if (blocks_ != 0) {
     encoded_ = 0;
@@ -196,24 +199,22 @@ StateId StateRegistry::Find(const uint64_t* bits, StateId similar) {
   return id;
 }
 
-void StateRegistry::Prefetch(const uint64_t* bits, StateId similar) const {
-  const uint64_t* stored = bits;
-  if (!stored_.empty()) {
-    for (size_t i = 0; i < words_; ++i) prefetch_[i] = bits[stored_[i]];
-    stored = prefetch_.data();
-  }
-  table_.Prefetch(HashBits(stored, words_));
-  if (blocks_ == 0) return;
+void StateRegistry::Prefetch(const uint64_t* states, size_t count, StateId similar) const {
   // Blocks equal to the just-unpacked parent's are not looked up; the others are.
-  const uint64_t* like_bits = similar != kNoState ? RecentBits(similar) : nullptr;
+  const uint64_t* like_bits = blocks_ != 0 && similar != kNoState ? RecentBits(similar) : nullptr;
+  const uint64_t* stored = prefetch_.data();
   uint64_t pad[kBlockWords];
-  for (size_t p = 0; p < blocks_; ++p) {
-    const uint64_t* block = Block(stored, p, pad);
-    if (like_bits != nullptr &&
-        std::memcmp(like_bits + p * kBlockWords, block, kBlockWords * sizeof(uint64_t)) == 0) {
-      continue;
+  for (size_t s = 0; s < count; ++s) {
+    StoredWords(states + s * state_words_, prefetch_.data());
+    table_.Prefetch(HashBits(stored, words_));
+    for (size_t p = 0; p < blocks_; ++p) {
+      const uint64_t* block = Block(stored, p, pad);
+      if (like_bits != nullptr &&
+          std::memcmp(like_bits + p * kBlockWords, block, kBlockWords * sizeof(uint64_t)) == 0) {
+        continue;
+      }
+      block_tables_[p].ids.Prefetch(HashBits(block, kBlockWords));
     }
-    block_tables_[p].ids.Prefetch(HashBits(block, kBlockWords));
   }
 }
 
@@ -255,6 +256,7 @@ StateId StateRegistry::FindOrInsert(const uint64_t* bits, bool& inserted, StateI
 }
 
 bool StateRegistry::UnstoredWordsMatch(const uint64_t* bits) const {
+  if (stored_.empty()) return true;  // every word is stored
   for (size_t w = 0, i = 0; w < state_words_; ++w) {
     if (i < words_ && stored_[i] == w) {
       ++i;

@@ -192,9 +192,10 @@ class StateRegistry {
   // share most blocks with `bits` (its parent), which makes interned encoding cheaper; kNoState
   // for none. Keeps a copy of the state's stored words for InsertMissed.
   StateId Find(const uint64_t* bits, StateId similar = kNoState);
-  // Starts loading the table slots a Find of `bits` (with `similar`) will probe first, so that
-  // an engine can overlap the cache misses of a parent's successors before looking them up.
-  void Prefetch(const uint64_t* bits, StateId similar = kNoState) const;
+  // Starts loading the table slots a Find of each of the `count` states at `states` (one after
+  // another, words_per_state words each; with `similar`) will probe first, so that an engine
+  // can overlap the cache misses of a parent's successors before looking them up.
+  void Prefetch(const uint64_t* states, size_t count, StateId similar = kNoState) const;
   // Stores the state the last Find did not find (nothing stored since) and returns its new id,
   // reusing that Find's hash and encoding.
   StateId InsertMissed();
@@ -255,6 +256,8 @@ class StateRegistry {
   // returns false at a block never stored at its position (then no stored state equals it).
   bool Encode(StateId similar, bool insert);
   bool Equal(StateId id) const;
+  // Writes the stored words of the state `bits` to `out` (stored_words() words).
+  void StoredWords(const uint64_t* bits, uint64_t* out) const;
   bool UnstoredWordsMatch(const uint64_t* bits) const;  // with fixed_
   // Writes the stored words `stored` of a state into its full words `out`.
   void Expand(const uint64_t* stored, uint64_t* out) const;

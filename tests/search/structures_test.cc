@@ -254,7 +254,7 @@ TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
       reg.Unpack(parent, unpacked.data());
       ASSERT_EQ(unpacked, states[parent]);
     }
-    if (rng() % 2 == 0) reg.Prefetch(s.data(), hint);  // changes nothing a Find sees
+    if (rng() % 2 == 0) reg.Prefetch(s.data(), 1, hint);  // changes nothing a Find sees
     const StateId found = reg.Find(s.data(), hint);
     auto it = ids.find(s);
     if (it != ids.end()) {
@@ -310,7 +310,7 @@ TEST(StateRegistry, LeavesOutWordsOfStaticAtoms) {
       Bits s = states.empty() ? root : states[rng() % states.size()];
       for (size_t w : {0, 4, 9}) s[w] ^= (uint64_t{1} << (rng() % 8)) & ~mask[w];
       bool inserted = false, inserted_all = false;
-      reg.Prefetch(s.data());
+      reg.Prefetch(s.data(), 1);
       const StateId id = reg.FindOrInsert(s.data(), inserted);
       ASSERT_EQ(all.FindOrInsert(s.data(), inserted_all), id);
       const bool fresh = ids.emplace(s, static_cast<StateId>(states.size())).second;
