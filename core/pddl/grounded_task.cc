@@ -880,6 +880,7 @@ absl::StatusOr<TaskInfo> MakeTaskInfo(const Domain& domain, const Problem& probl
   info.goal = *task.goal_literals();
   info.initial = task.initial();
   info.static_atoms = task.StaticAtoms();
+  info.mutex_groups = task.MutexGroups();
   info.BuildIndex();
   return info;
 }

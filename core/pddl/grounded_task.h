@@ -59,6 +59,9 @@ class GroundedTask {
   const State& initial() const { return initial_; }
   // The atoms no action adds or deletes, ascending.
   std::vector<AtomId> StaticAtoms() const;
+  // Disjoint sets of atoms of which at most one holds in every state reachable from the initial
+  // state (mutex_groups.cc), found within `max_checks` checks of an action against a candidate.
+  std::vector<std::vector<AtomId>> MutexGroups(uint64_t max_checks = 20'000'000) const;
   // Goal literals when the goal is (or grounds to) a conjunction of literals.
   const std::optional<std::vector<GoalLiteral>>& goal_literals() const { return goal_literals_; }
   // The goal test for any goal formula.

@@ -62,6 +62,10 @@ struct TaskInfo {
   // every state reached from a start they hold as they do there. A search stores only the words
   // holding other atoms.
   std::vector<AtomId> static_atoms;
+  // Disjoint sets of atoms of which at most one holds in any state the world reaches from the
+  // initial state (empty when the world does not say). A search packs each group into one
+  // small field; a state that breaks one costs speed, never correctness.
+  std::vector<std::vector<AtomId>> mutex_groups;
 
   size_t words_per_state() const { return WordsForAtoms(atoms.size()); }
 

@@ -281,6 +281,9 @@ void ToProto(const TaskInfo& in, v1::TaskInfo* out) {
   }
   ToProto(in.initial.view(), out->mutable_initial());
   out->mutable_static_atoms()->Add(in.static_atoms.begin(), in.static_atoms.end());
+  for (const std::vector<AtomId>& g : in.mutex_groups) {
+    out->add_mutex_groups()->mutable_atoms()->Add(g.begin(), g.end());
+  }
 }
 
 absl::StatusOr<TaskInfo> FromProto(const v1::TaskInfo& in) {
@@ -305,6 +308,19 @@ absl::StatusOr<TaskInfo> FromProto(const v1::TaskInfo& in) {
                        " atoms of the task or not above the one before it (they are ascending)"));
     }
     out.static_atoms.push_back(a);
+  }
+  std::vector<char> grouped(out.atoms.size(), 0);
+  for (const v1::AtomGroup& g : in.mutex_groups()) {
+    std::vector<AtomId>& group = out.mutex_groups.emplace_back();
+    for (uint32_t a : g.atoms()) {
+      if (a >= out.atoms.size() || grouped[a]) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("mutex group atom id ", a, " is outside the ", out.atoms.size(),
+                         " atoms of the task or in a group already (groups are disjoint)"));
+      }
+      grouped[a] = 1;
+      group.push_back(a);
+    }
   }
   out.BuildIndex();
   return out;

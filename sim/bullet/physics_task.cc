@@ -107,8 +107,12 @@ absl::Status PhysicsTask::Init(std::shared_ptr<const PddlTask> symbolic, ViewOpt
     if (atom >= 0) geometric_mask_[atom >> 6] |= uint64_t{1} << (atom & 63);
   }
   // Atoms measured on the scene change with it, whatever the domain's actions say.
-  std::erase_if(info_.static_atoms,
-                [&](AtomId a) { return (geometric_mask_[a >> 6] >> (a & 63)) & 1; });
+  auto geometric = [&](AtomId a) { return ((geometric_mask_[a >> 6] >> (a & 63)) & 1) != 0; };
+  std::erase_if(info_.static_atoms, geometric);
+  // The scene, not the domain's actions, says which of them hold.
+  std::erase_if(info_.mutex_groups, [&](const std::vector<AtomId>& g) {
+    return std::any_of(g.begin(), g.end(), geometric);
+  });
   SYM_ASSIGN_OR_RETURN(Layout initial, CanonicalLayout(info_.initial.bits));
   // Settle the canonical layout so the initial state is a physical rest pose.
   {

@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <numeric>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "absl/container/flat_hash_set.h"
 #include "absl/strings/str_cat.h"
 #include "core/pddl/pddl.h"
 #include "core/pddl/state_json.h"
@@ -205,6 +207,74 @@ TEST(PddlDataTest, ProdgAndPddlgymProblemsSolveByBfs) {
     EXPECT_GT(plan->size(), 0u) << p.problem;
     CheckValidator(*task, *plan);
   }
+}
+
+// Every state reachable (up to 20,000 of them, breadth first) from the start of the ProDG,
+// PDDLGym and ViPlan simple problems has at most one atom of each mutex group the world names.
+TEST(PddlDataTest, MutexGroupsHoldInReachableStates) {
+  std::vector<Pair> pairs = ProdgPairs();
+  std::vector<Pair> gym = PddlgymTrainPairs();
+  pairs.insert(pairs.end(), gym.begin(), gym.end());
+  const size_t strips = pairs.size();
+  // ViPlan's moves delete only conditionally, which the synthesis does not prove invariants
+  // from: no groups there, but whatever is named must hold.
+  const std::string viplan = SharedDataPath("viplan/blocksworld");
+  std::vector<Pair> vp = PairsOf(viplan + "/domain.pddl", viplan + "/problems/simple", false);
+  pairs.insert(pairs.end(), vp.begin(), vp.end());
+  size_t with_groups = 0;
+  for (const Pair& p : pairs) {
+    auto task = CompileOrFail(p);
+    if (task == nullptr) continue;
+    const TaskInfo& info = task->info();
+    with_groups += !info.mutex_groups.empty();
+    std::vector<std::vector<uint64_t>> states{info.initial.bits};
+    absl::flat_hash_set<std::vector<uint64_t>> seen{info.initial.bits};
+    ExpandResult out;
+    for (size_t head = 0; head < states.size() && states.size() < 20'000; ++head) {
+      const std::vector<uint64_t> current = states[head];
+      for (const std::vector<AtomId>& g : info.mutex_groups) {
+        size_t holding = 0;
+        for (AtomId a : g) holding += TestBit(current, a);
+        ASSERT_LE(holding, 1u) << p.problem << ": a group starting "
+                               << info.atoms[g.front()].ToString();
+      }
+      StateView view{current, {}};
+      ASSERT_TRUE(task->Expand({&view, 1}, out).ok());
+      for (size_t j = 0; j < out.num_successors(); ++j) {
+        std::vector<uint64_t> bits(out.successor(j).bits.begin(), out.successor(j).bits.end());
+        if (seen.insert(bits).second) states.push_back(std::move(bits));
+      }
+    }
+  }
+  EXPECT_GE(with_groups, strips);  // every STRIPS domain here has some
+}
+
+// PDDLGym Blocksworld: every block's position (on another, on the table or held) is one group,
+// so its 441 fluent atoms with 20 blocks pack into 20 fields of 5 bits and 21 single bits.
+TEST(PddlDataTest, BlocksworldGroupsAreTheBlocksPositions) {
+  auto pairs = PairsOf(SharedDataPath("pddlgym/blocks_medium.pddl"),
+                       SharedDataPath("pddlgym/blocks_medium"), false);
+  ASSERT_FALSE(pairs.empty());
+  auto task = CompileOrFail(pairs.front());
+  ASSERT_NE(task, nullptr);
+  const TaskInfo& info = task->info();
+  std::vector<std::string> blocks;
+  for (const Object& o : info.objects) blocks.push_back(o.name);
+  // Each group holds every on atom of one block, above or below it, or (on a holding and
+  // handempty group) none; together they hold every on atom.
+  size_t on_atoms = 0, grouped_on = 0;
+  for (const Atom& a : info.atoms) on_atoms += a.predicate == "on";
+  for (const std::vector<AtomId>& g : info.mutex_groups) {
+    std::set<std::string> predicates;
+    for (AtomId a : g) predicates.insert(info.atoms[a].predicate);
+    grouped_on += std::count_if(g.begin(), g.end(),
+                                [&](AtomId a) { return info.atoms[a].predicate == "on"; });
+    if (predicates.count("on") != 0) {
+      EXPECT_GE(g.size(), blocks.size() - 1) << info.atoms[g.front()].ToString();
+    }
+  }
+  EXPECT_EQ(grouped_on, on_atoms);
+  EXPECT_GE(info.mutex_groups.size(), blocks.size());
 }
 
 TEST(PddlDataTest, BlocksMediumCompiles) {

@@ -36,6 +36,7 @@ TaskInfo BigTask() {
   info.initial.Set(129);
   info.initial.snapshot = std::string("\x00\x01snap", 6);
   info.static_atoms = {1, 70, 128};
+  info.mutex_groups = {{2, 3, 4}, {100, 5}};
   info.BuildIndex();
   return info;
 }
@@ -123,6 +124,7 @@ TEST(ConvertTest, TaskInfoRoundTrip) {
   EXPECT_EQ(back->goal, info.goal);
   EXPECT_EQ(back->initial, info.initial);
   EXPECT_EQ(back->static_atoms, info.static_atoms);
+  EXPECT_EQ(back->mutex_groups, info.mutex_groups);
   // The name index is rebuilt.
   EXPECT_EQ(back->FindAction(GroundAction{"stack", {"b", "a"}}), std::optional<ActionId>(1));
   EXPECT_EQ(back->FindAtom(Atom{"p129", {"a"}, false}), std::optional<AtomId>(129));
@@ -144,6 +146,12 @@ TEST(ConvertTest, TaskInfoRejectsBadGoalAndState) {
               HasSubstr("static atom id 130"));
   bad_static.set_static_atoms(2, 70);  // not ascending
   EXPECT_EQ(FromProto(bad_static).status().code(), absl::StatusCode::kInvalidArgument);
+  v1::TaskInfo bad_group = wire;
+  bad_group.mutable_mutex_groups(1)->set_atoms(0, 130);
+  EXPECT_THAT(std::string(FromProto(bad_group).status().message()),
+              HasSubstr("mutex group atom id 130"));
+  bad_group.mutable_mutex_groups(1)->set_atoms(0, 3);  // in the first group too
+  EXPECT_EQ(FromProto(bad_group).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 ExpandResult TwoParents() {

@@ -181,6 +181,36 @@ TEST_P(WorldConformanceTest, StaticAtomsNeverChange) {
   }
 }
 
+// The mutex groups a world names are disjoint and hold (at most one atom each) in its initial
+// state and every successor along the walk.
+TEST_P(WorldConformanceTest, MutexGroupsHold) {
+  const TaskInfo& info = task_->info();
+  std::vector<char> grouped(info.atoms.size(), 0);
+  for (const std::vector<AtomId>& g : info.mutex_groups) {
+    for (AtomId a : g) {
+      ASSERT_LT(a, info.atoms.size());
+      ASSERT_FALSE(grouped[a]) << info.atoms[a].ToString() << " is in two groups";
+      grouped[a] = 1;
+    }
+  }
+  auto check = [&](const State& s, absl::string_view after) {
+    for (const std::vector<AtomId>& g : info.mutex_groups) {
+      std::vector<std::string> holding;
+      for (AtomId a : g) {
+        if (s.Has(a)) holding.push_back(info.atoms[a].ToString());
+      }
+      ASSERT_LE(holding.size(), 1u) << absl::StrJoin(holding, " ") << " after " << after;
+    }
+  };
+  check(info.initial, "the start");
+  for (const State& s : walk_) {
+    const ExpandResult r = ExpandOne(s);
+    for (size_t j = 0; j < r.num_successors(); ++j) {
+      check(SuccessorState(r, j), info.actions[r.action[j]].ToString());
+    }
+  }
+}
+
 TEST_P(WorldConformanceTest, RejectsMalformedInput) {
   const TaskInfo& info = task_->info();
   const State& s = info.initial;
