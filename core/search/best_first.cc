@@ -89,7 +89,7 @@ class BestFirst : public Engine {
       registry_.Prefetch(r.bits.data() + size_t{r.begin[i]} * w, r.begin[i + 1] - r.begin[i],
                          parent.id);
       for (uint32_t j = r.begin[i]; j < r.begin[i + 1]; ++j) {
-        if (Generate(parent, r, j)) return absl::OkStatus();
+        if (Generate(parent, r, j, r.begin[i])) return absl::OkStatus();
       }
     }
     return batched_ ? PushPending() : absl::OkStatus();
@@ -154,13 +154,14 @@ class BestFirst : public Engine {
     return snapshots_.empty() ? absl::string_view() : absl::string_view(snapshots_[id]);
   }
 
-  // Handles successor j of `parent`; true when it ends the search (a goal).
-  bool Generate(const EvalState& parent, const ExpandResult& r, uint32_t j) {
+  // Handles successor j of `parent`, whose successors (prefetched) begin at `first`; true when
+  // it ends the search (a goal).
+  bool Generate(const EvalState& parent, const ExpandResult& r, uint32_t j, uint32_t first) {
     const size_t w = words();
     const uint64_t* child = r.bits.data() + size_t{j} * w;
     const uint32_t g = parent.g + 1;
     if (g >= c_.bound && (g > c_.bound || GoalCount(child) != 0)) return false;
-    StateId id = registry_.Find(child, parent.id);
+    StateId id = registry_.FindPrefetched(j - first);
     if (id != kNoState) {
       Node& n = nodes_[id];
       if (c_.reopen && g < n.g) {

@@ -73,7 +73,7 @@ class BreadthFirst : public Engine {
                           parent);
       for (uint32_t j = r.begin[i]; j < r.begin[i + 1]; ++j) {
         const uint64_t* child = r.bits.data() + size_t{j} * w;
-        if (registry_->Find(child, parent) != kNoState) {
+        if (registry_->FindPrefetched(j - r.begin[i]) != kNoState) {
           ++stats_.duplicates;
           continue;
         }

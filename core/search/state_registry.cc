@@ -3,10 +3,47 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cstdlib>
 
 namespace symbolizer::search {
+namespace {
+
+// Copies and compares of a few words, inlined: the library calls cost more than the work for
+// the 2-5 words of a packed state.
+void CopyWords(uint64_t* out, const uint64_t* in, size_t n) {
+  switch (n) {
+    case 1:
+      std::memcpy(out, in, 8);
+      return;
+    case 2:
+      std::memcpy(out, in, 16);
+      return;
+    case 3:
+      std::memcpy(out, in, 24);
+      return;
+    case 4:
+      std::memcpy(out, in, 32);
+      return;
+    case 5:
+      std::memcpy(out, in, 40);
+      return;
+    case 6:
+      std::memcpy(out, in, 48);
+      return;
+    default:
+      std::memcpy(out, in, n * sizeof(uint64_t));
+  }
+}
+bool EqualWords(const uint64_t* a, const uint64_t* b, size_t n) {
+  if (n > 6) return std::memcmp(a, b, n * sizeof(uint64_t)) == 0;
+  uint64_t diff = 0;
+  for (size_t i = 0; i < n; ++i) diff |= a[i] ^ b[i];
+  return diff == 0;
+}
+
+}  // namespace
 
 void* AllocateArenaBlock(size_t bytes, bool huge_pages) {
   constexpr size_t kHugePage = size_t{2} << 20;
@@ -68,18 +105,22 @@ size_t StateRegistry::BlockTable::MemoryBytes() const {
 }
 
 StateRegistry::StateRegistry(size_t words_per_state, StateStorage storage,
-                             absl::Span<const uint64_t> static_mask)
+                             absl::Span<const uint64_t> static_mask,
+                             absl::Span<const std::vector<AtomId>> groups)
     : state_words_(words_per_state) {
   std::fill(std::begin(recent_ids_), std::end(recent_ids_), kNoState);
+  varying_.assign(words_per_state, ~uint64_t{0});
   if (!static_mask.empty()) {
     for (size_t w = 0; w < words_per_state; ++w) {
-      if (static_mask[w] != ~uint64_t{0}) stored_.push_back(static_cast<uint32_t>(w));
+      varying_[w] = ~static_mask[w];
+      if (varying_[w] != 0) stored_.push_back(static_cast<uint32_t>(w));
     }
     if (stored_.size() == words_per_state) stored_.clear();  // nothing to leave out
   }
   words_ = stored_.empty() ? words_per_state : stored_.size();
+  if (!groups.empty()) Pack(groups, words_);
+  if (storage == StateStorage::kAuto) storage = StorageFor(words_);
   query_.assign(words_, 0);
-  prefetch_.assign(words_, 0);
   if (storage == StateStorage::kInterned && words_ > 0) {
     blocks_ = (words_ + kBlockWords - 1) / kBlockWords;
     block_tables_.resize(blocks_);
@@ -88,6 +129,62 @@ StateRegistry::StateRegistry(size_t words_per_state, StateStorage storage,
     pending_hash_.resize(blocks_);
     recent_bits_.assign(kRecent * blocks_ * kBlockWords, 0);
   }
+}
+
+void StateRegistry::Pack(absl::Span<const std::vector<AtomId>> groups, size_t selected) {
+  const size_t bits = state_words_ * 64;
+  auto varying = [&](AtomId a) { return a < bits && ((varying_[a >> 6] >> (a & 63)) & 1) != 0; };
+  // Fields: the groups (their varying atoms not in an earlier group, if two or more), then the
+  // other varying bits alone.
+  std::vector<char> grouped(bits, 0);
+  std::vector<std::vector<AtomId>> fields;
+  for (const std::vector<AtomId>& g : groups) {
+    std::vector<AtomId> atoms;
+    for (AtomId a : g) {
+      if (varying(a) && !grouped[a]) atoms.push_back(a);
+    }
+    if (atoms.size() < 2) continue;
+    for (AtomId a : atoms) grouped[a] = 1;
+    fields.push_back(std::move(atoms));
+  }
+  if (fields.empty()) return;
+  for (AtomId a = 0; a < bits; ++a) {
+    if (varying(a) && !grouped[a]) fields.push_back({a});
+  }
+  // First fit, widest first, into whole words (a field never straddles two).
+  auto width = [](const std::vector<AtomId>& f) {
+    return static_cast<uint8_t>(std::bit_width(f.size()));  // values 0 (none) to size
+  };
+  std::vector<size_t> order(fields.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t x, size_t y) { return width(fields[x]) > width(fields[y]); });
+  std::vector<uint32_t> used;  // bits used per word
+  std::vector<Field> placed(fields.size());
+  for (size_t i : order) {
+    const uint8_t wd = width(fields[i]);
+    size_t w = 0;
+    while (w < used.size() && used[w] + wd > 64) ++w;
+    if (w == used.size()) used.push_back(0);
+    placed[i] = Field{static_cast<uint32_t>(w), static_cast<uint8_t>(used[w]), wd, 0};
+    used[w] += wd;
+  }
+  if (used.size() >= selected) return;  // packing stores no fewer words
+  codes_.assign(bits, AtomCode{});
+  for (size_t i = 0; i < fields.size(); ++i) {
+    Field f = placed[i];
+    f.first = static_cast<uint32_t>(field_atoms_.size());
+    for (size_t v = 0; v < fields[i].size(); ++v) {
+      const AtomId a = fields[i][v];
+      codes_[a] = AtomCode{f.word, f.shift, f.width, static_cast<uint32_t>(v + 1)};
+      field_atoms_.push_back(a);
+    }
+    fields_.push_back(f);
+  }
+  words_ = used.size();
+  stored_.clear();
+  ref_bits_.assign(state_words_, 0);
+  ref_stored_.assign(words_, 0);
 }
 
 StateRegistry StateRegistry::ForTask(const TaskInfo& task) {
@@ -100,9 +197,14 @@ StateRegistry StateRegistry::ForTask(const TaskInfo& task) {
   for (size_t bit = task.atoms.size(); bit < words * 64; ++bit) {
     mask[bit >> 6] |= uint64_t{1} << (bit & 63);
   }
-  size_t stored = 0;
-  for (uint64_t m : mask) stored += m != ~uint64_t{0};
-  return StateRegistry(words, StorageFor(stored), mask);
+  // A group the start breaks would send every state it reaches apart.
+  std::vector<std::vector<AtomId>> groups;
+  for (const std::vector<AtomId>& g : task.mutex_groups) {
+    size_t holding = 0;
+    for (AtomId a : g) holding += a < task.atoms.size() && task.initial.Has(a);
+    if (holding <= 1) groups.push_back(g);
+  }
+  return StateRegistry(words, StateStorage::kAuto, mask, groups);
 }
 
 const uint64_t* StateRegistry::RecentBits(StateId id) const {
@@ -166,30 +268,107 @@ bool StateRegistry::Encode(StateId similar, bool insert) {
 }
 
 bool StateRegistry::Equal(StateId id) const {
-  if (blocks_ == 0) return std::memcmp(raw(id), query_.data(), words_ * sizeof(uint64_t)) == 0;
+  if (blocks_ == 0) return EqualWords(raw(id), query_.data(), words_);
   return std::memcmp(key(id), key_.data(), blocks_ * sizeof(uint32_t)) == 0;
 }
 
-void StateRegistry::StoredWords(const uint64_t* bits, uint64_t* out) const {
+bool StateRegistry::StoredWords(const uint64_t* bits, StateId similar, uint64_t* out) const {
+  if (packed()) {
+    return similar != kNoState && LoadReference(similar) ? PackFromReference(bits, out)
+                                                         : PackWhole(bits, out);
+  }
   if (stored_.empty()) {
     std::memcpy(out, bits, words_ * sizeof(uint64_t));
-    return;
+  } else {
+    for (size_t i = 0; i < words_; ++i) out[i] = bits[stored_[i]];
   }
-  for (size_t i = 0; i < words_; ++i) out[i] = bits[stored_[i]];
+  return true;
+}
+
+bool StateRegistry::PackWhole(const uint64_t* bits, uint64_t* out) const {
+  std::memset(out, 0, words_ * sizeof(uint64_t));
+  for (size_t w = 0; w < state_words_; ++w) {
+    if ((bits[w] & ~varying_[w]) != fixed_[w]) return false;
+    for (uint64_t m = bits[w] & varying_[w]; m != 0; m &= m - 1) {
+      const AtomCode& c = codes_[w * 64 + std::countr_zero(m)];
+      if (((out[c.word] >> c.shift) & FieldMask(c.width)) != 0) return false;  // a second atom
+      out[c.word] |= uint64_t{c.value} << c.shift;
+    }
+  }
+  return true;
+}
+
+// From the reference's packing: the fields of the atoms that stopped holding cleared, then those
+// of the atoms that started holding set (an action moves an atom within a group).
+bool StateRegistry::PackFromReference(const uint64_t* bits, uint64_t* out) const {
+  const uint64_t* ref = ref_bits_.data();
+  CopyWords(out, ref_stored_.data(), words_);
+  constexpr size_t kMaxStarted = 32;  // more, and packing it whole is as cheap
+  AtomId started[kMaxStarted];
+  size_t num_started = 0;
+  for (size_t w = 0; w < state_words_; ++w) {
+    const uint64_t changed = bits[w] ^ ref[w];
+    if (changed == 0) continue;
+    if ((changed & ~varying_[w]) != 0) return false;
+    for (uint64_t m = changed & ref[w]; m != 0; m &= m - 1) {
+      const AtomCode& c = codes_[w * 64 + std::countr_zero(m)];
+      out[c.word] &= ~(FieldMask(c.width) << c.shift);
+    }
+    for (uint64_t m = changed & bits[w]; m != 0; m &= m - 1) {
+      if (num_started == kMaxStarted) return PackWhole(bits, out);
+      started[num_started++] = static_cast<AtomId>(w * 64 + std::countr_zero(m));
+    }
+  }
+  for (size_t i = 0; i < num_started; ++i) {
+    const AtomCode& c = codes_[started[i]];
+    if (((out[c.word] >> c.shift) & FieldMask(c.width)) != 0) return false;  // a second atom
+    out[c.word] |= uint64_t{c.value} << c.shift;
+  }
+  return true;
+}
+
+bool StateRegistry::LoadReference(StateId id) const {
+  if (id == ref_id_) return true;
+  if (IsApart(id)) return false;
+  const uint64_t* stored = Stored(id);
+  std::memcpy(ref_stored_.data(), stored, words_ * sizeof(uint64_t));
+  Expand(stored, ref_bits_.data());
+  ref_id_ = id;
+  return true;
+}
+
+void StateRegistry::FixStatics(const uint64_t* bits) {
+  fixed_.resize(state_words_);
+  for (size_t w = 0; w < state_words_; ++w) fixed_[w] = bits[w] & ~varying_[w];
 }
 
 StateId StateRegistry::Find(const uint64_t* bits, StateId similar) {
-  StoredWords(bits, query_.data());
-  // A static word differing from the first state's: the world changed an atom it called
-  // static, and this registry would confuse the state with another.
-  assert(size_ == 0 || UnstoredWordsMatch(bits));
-  if (size_ == 0) fixed_.assign(bits, bits + state_words_);
-  query_hash_ = HashBits(query_.data(), words_);
+  if (size_ == 0) FixStatics(bits);
   query_similar_ = similar;
+  query_apart_ = false;
+  if (!StoredWords(bits, similar, query_.data())) return FindApart(bits);
+  // A static word differing from the first state's: the world changed an atom it called
+  // static, and this registry would confuse the state with another. (Packed, such a state is
+  // stored apart.)
+  assert(packed() || UnstoredWordsMatch(bits));
+  query_hash_ = HashBits(query_.data(), words_);
   table_.Prefetch(query_hash_);
+  return Lookup();
+}
+
+StateId StateRegistry::FindPrefetched(size_t i) {
+  query_similar_ = prefetched_similar_;
+  query_apart_ = false;
+  if (!prefetched_fits_[i]) return FindApart(prefetched_states_ + i * state_words_);
+  CopyWords(query_.data(), prefetched_.data() + i * words_, words_);
+  query_hash_ = prefetched_hash_[i];
+  return Lookup();
+}
+
+StateId StateRegistry::Lookup() {
   if (blocks_ != 0) {
     encoded_ = 0;
-    if (!Encode(similar, false)) {
+    if (!Encode(query_similar_, false)) {
       query_missed_ = true;
       return kNoState;
     }
@@ -199,14 +378,38 @@ StateId StateRegistry::Find(const uint64_t* bits, StateId similar) {
   return id;
 }
 
-void StateRegistry::Prefetch(const uint64_t* states, size_t count, StateId similar) const {
+StateId StateRegistry::FindApart(const uint64_t* bits) {
+  if (apart_ == nullptr) apart_ = std::make_unique<Apart>();
+  Apart& a = *apart_;
+  const size_t bytes = state_words_ * sizeof(uint64_t);
+  a.query.assign(bits, bits + state_words_);
+  a.query_hash = HashBits(bits, state_words_);
+  const StateId i = a.table.Find(a.query_hash, [&](StateId i) {
+    return std::memcmp(a.bits.data() + size_t{i} * state_words_, bits, bytes) == 0;
+  });
+  query_apart_ = true;
+  query_missed_ = i == kNoState;
+  return i == kNoState ? kNoState : a.ids[i];
+}
+
+void StateRegistry::Prefetch(const uint64_t* states, size_t count, StateId similar) {
+  if (size_ == 0 && count > 0) FixStatics(states);
+  prefetched_states_ = states;
+  prefetched_similar_ = similar;
+  prefetched_.resize(count * words_);
+  prefetched_fits_.resize(count);
+  prefetched_hash_.resize(count);
   // Blocks equal to the just-unpacked parent's are not looked up; the others are.
   const uint64_t* like_bits = blocks_ != 0 && similar != kNoState ? RecentBits(similar) : nullptr;
-  const uint64_t* stored = prefetch_.data();
   uint64_t pad[kBlockWords];
   for (size_t s = 0; s < count; ++s) {
-    StoredWords(states + s * state_words_, prefetch_.data());
-    table_.Prefetch(HashBits(stored, words_));
+    const uint64_t* bits = states + s * state_words_;
+    uint64_t* stored = prefetched_.data() + s * words_;
+    prefetched_fits_[s] = StoredWords(bits, similar, stored);
+    if (!prefetched_fits_[s]) continue;
+    assert(packed() || UnstoredWordsMatch(bits));  // as in Find
+    prefetched_hash_[s] = HashBits(stored, words_);
+    table_.Prefetch(prefetched_hash_[s]);
     for (size_t p = 0; p < blocks_; ++p) {
       const uint64_t* block = Block(stored, p, pad);
       if (like_bits != nullptr &&
@@ -222,13 +425,23 @@ StateId StateRegistry::InsertMissed() {
   assert(query_missed_);
   query_missed_ = false;
   const StateId id = static_cast<StateId>(size_);
+  if (query_apart_) {
+    // Whole, beside the others; its slot in the storage below holds zeros no Find compares.
+    Apart& a = *apart_;
+    a.ids.push_back(id);
+    a.bits.insert(a.bits.end(), a.query.begin(), a.query.end());
+    a.table.Insert(a.query_hash, static_cast<StateId>(a.ids.size() - 1), a.ids.size());
+    std::fill(query_.begin(), query_.end(), 0);
+    encoded_ = 0;
+    query_similar_ = kNoState;
+  }
   if (blocks_ == 0) {
     const size_t slot = size_ & (kRawChunkStates - 1);
     if (slot == 0) {
       raw_chunks_.push_back(
           MakeArenaBlock<uint64_t>(kRawChunkStates * words_, /*huge_pages=*/!raw_chunks_.empty()));
     }
-    std::memcpy(raw_chunks_.back().get() + slot * words_, query_.data(), words_ * sizeof(uint64_t));
+    CopyWords(raw_chunks_.back().get() + slot * words_, query_.data(), words_);
   } else {
     Encode(query_similar_, true);
     if (size_ == 0) key_chunks_.push_back(MakeArenaBlock<uint32_t>(kFirstKeyStates * blocks_));
@@ -238,7 +451,8 @@ StateId StateRegistry::InsertMissed() {
     std::memcpy(KeySlot(id), key_.data(), blocks_ * sizeof(uint32_t));
   }
   ++size_;
-  table_.Insert(query_hash_, id, size_);
+  if (!query_apart_) table_.Insert(query_hash_, id, size_);
+  query_apart_ = false;
   return id;
 }
 
@@ -268,6 +482,16 @@ bool StateRegistry::UnstoredWordsMatch(const uint64_t* bits) const {
 }
 
 void StateRegistry::Expand(const uint64_t* stored, uint64_t* out) const {
+  if (packed()) {
+    std::memcpy(out, fixed_.data(), state_words_ * sizeof(uint64_t));
+    for (const Field& f : fields_) {
+      const uint64_t v = (stored[f.word] >> f.shift) & FieldMask(f.width);
+      if (v == 0) continue;
+      const AtomId a = field_atoms_[f.first + v - 1];
+      out[a >> 6] |= uint64_t{1} << (a & 63);
+    }
+    return;
+  }
   if (stored_.empty()) {
     std::memcpy(out, stored, words_ * sizeof(uint64_t));
     return;
@@ -276,11 +500,8 @@ void StateRegistry::Expand(const uint64_t* stored, uint64_t* out) const {
   for (size_t i = 0; i < words_; ++i) out[stored_[i]] = stored[i];
 }
 
-void StateRegistry::Unpack(StateId id, uint64_t* out) const {
-  if (blocks_ == 0) {
-    Expand(raw(id), out);
-    return;
-  }
+const uint64_t* StateRegistry::Stored(StateId id) const {
+  if (blocks_ == 0) return raw(id);
   const uint32_t* k = key(id);
   uint64_t* recent = recent_bits_.data() + recent_next_ * blocks_ * kBlockWords;
   recent_ids_[recent_next_] = id;
@@ -289,7 +510,25 @@ void StateRegistry::Unpack(StateId id, uint64_t* out) const {
     std::memcpy(recent + p * kBlockWords, block_tables_[p].value(k[p]),
                 kBlockWords * sizeof(uint64_t));
   }
-  Expand(recent, out);
+  return recent;
+}
+
+void StateRegistry::Unpack(StateId id, uint64_t* out) const {
+  if (apart_ != nullptr) {
+    auto it = std::lower_bound(apart_->ids.begin(), apart_->ids.end(), id);
+    if (it != apart_->ids.end() && *it == id) {
+      const uint64_t* bits = apart_->bits.data() + size_t(it - apart_->ids.begin()) * state_words_;
+      std::memcpy(out, bits, state_words_ * sizeof(uint64_t));
+      return;
+    }
+  }
+  if (packed()) {
+    // Its successors are packed from it next.
+    LoadReference(id);
+    std::memcpy(out, ref_bits_.data(), state_words_ * sizeof(uint64_t));
+    return;
+  }
+  Expand(Stored(id), out);
 }
 
 size_t StateRegistry::MemoryBytes() const {
@@ -299,6 +538,10 @@ size_t StateRegistry::MemoryBytes() const {
                  raw_chunks_.size() * kRawChunkStates * words_ * sizeof(uint64_t) +
                  key_states * blocks_ * sizeof(uint32_t);
   for (const BlockTable& t : block_tables_) bytes += t.MemoryBytes();
+  if (apart_ != nullptr) {
+    bytes += apart_->ids.capacity() * sizeof(StateId) + apart_->bits.capacity() * sizeof(uint64_t) +
+             apart_->table.MemoryBytes();
+  }
   return bytes;
 }
 

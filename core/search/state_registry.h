@@ -1,22 +1,28 @@
 // StateRegistry: the set of states a search has stored, with an open-addressing hash table of
-// state ids. Only the words of a state that can change are stored: a task's static atoms (no
-// action changes them; PDDLGym's action literals are half of a Blocksworld state) are the same
-// in every state a search reaches from its start, so the words holding nothing else are kept
-// once, from the first state stored, and put back by Unpack. Two storage forms:
-//  - raw: the stored words in a chunked arena (large contiguous blocks that never move, so
-//    growing never copies states): 8 bytes per stored word per state;
-//  - interned: the stored words cut into blocks of 4 words, each block position with its own
-//    table of the distinct blocks seen there; a state is its block ids (4 bytes per block). The
-//    varying atoms take few values per block, so a 40-block state (27 stored words, 216 bytes
-//    raw) costs 28 bytes of ids plus its share of the block tables. Encoding a successor reuses
-//    its parent's ids for the blocks it shares with it, so only the blocks an action changed are
-//    looked up.
+// state ids. Only what can change in a state is stored:
+//  - a task's static atoms (no action changes them; PDDLGym's action literals are half of a
+//    Blocksworld state) are the same in every state a search reaches from its start, so they
+//    are kept once, from the first state stored, and put back by Unpack;
+//  - when the world names mutex groups (sets of atoms of which at most one holds), each group
+//    is packed into one field of as few bits as its atoms need (a 20-block state's 441 fluent
+//    atoms in 121 bits, 2 words instead of 7), with the other atoms one bit each; otherwise the
+//    words holding varying atoms are stored as they are.
+// A state that does not fit the packing (it breaks a group or changes a static atom: a world
+// that misstated them) is stored apart, whole, so nothing is lost or confused. Two storage
+// forms for the stored words:
+//  - raw: in a chunked arena (large contiguous blocks that never move, so growing never copies
+//    states): 8 bytes per stored word per state;
+//  - interned: cut into blocks of 4 words, each block position with its own table of the
+//    distinct blocks seen there; a state is its block ids (4 bytes per block). Encoding a
+//    successor reuses its parent's ids for the blocks it shares with it, so only the blocks an
+//    action changed are looked up.
 // Plus 8 bytes per table slot (load factor at most 3/4). The engines keep their per-node
 // information (parent, action, g, ...) in ChunkedVectors indexed by the same dense ids, handed
 // out in insertion order, so iteration order never depends on hash values.
 #ifndef SYMBOLIZER_CORE_SEARCH_STATE_REGISTRY_H_
 #define SYMBOLIZER_CORE_SEARCH_STATE_REGISTRY_H_
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -164,17 +170,22 @@ class IdTable {
 enum class StateStorage {
   kRaw,       // the stored words as they are
   kInterned,  // block ids; read a state with Unpack
+  kAuto,      // by StorageFor the number of stored words
 };
 
 class StateRegistry {
  public:
   // States of `words_per_state` words. `static_mask` (empty, or words_per_state words): the bits
-  // that are the same in every state stored, those of atoms no action changes; the words it
-  // covers whole are not stored.
+  // that are the same in every state stored, those of atoms no action changes; they are not
+  // stored. `groups`: atoms (state bits) of which at most one holds in a state; packed when that
+  // stores fewer words (a group's static atoms and atoms already in an earlier group are left
+  // out of it).
   StateRegistry(size_t words_per_state, StateStorage storage,
-                absl::Span<const uint64_t> static_mask = {});
+                absl::Span<const uint64_t> static_mask = {},
+                absl::Span<const std::vector<AtomId>> groups = {});
   // The registry for a search on `task`: its static atoms (and the padding past its last atom)
-  // left out, storage by StorageFor the words left.
+  // left out, its mutex groups packed (those its initial state breaks left out), storage by
+  // StorageFor the words left.
   static StateRegistry ForTask(const TaskInfo& task);
   // Interned for states of 16 stored words (128 bytes) or more, raw below: interning costs a
   // block table lookup per changed block, which smaller states do not repay (A* on 15 PDDLGym
@@ -187,15 +198,21 @@ class StateRegistry {
   size_t stored_words() const { return words_; }
   size_t size() const { return size_; }
   bool interned() const { return blocks_ != 0; }
+  bool packed() const { return !fields_.empty(); }
+  // States stored apart, whole, as they did not fit the packing.
+  size_t stored_apart() const { return apart_ != nullptr ? apart_->ids.size() : 0; }
 
   // The id of the stored state equal to `bits`, or kNoState. `similar`: a stored state likely to
   // share most blocks with `bits` (its parent), which makes interned encoding cheaper; kNoState
   // for none. Keeps a copy of the state's stored words for InsertMissed.
   StateId Find(const uint64_t* bits, StateId similar = kNoState);
-  // Starts loading the table slots a Find of each of the `count` states at `states` (one after
-  // another, words_per_state words each; with `similar`) will probe first, so that an engine
-  // can overlap the cache misses of a parent's successors before looking them up.
-  void Prefetch(const uint64_t* states, size_t count, StateId similar = kNoState) const;
+  // Prepares a Find of each of the `count` states at `states` (one after another,
+  // words_per_state words each; with `similar`): packs and hashes them and starts loading the
+  // table slots they probe first, so that an engine overlaps the cache misses of a parent's
+  // successors before looking them up with FindPrefetched.
+  void Prefetch(const uint64_t* states, size_t count, StateId similar = kNoState);
+  // Find of state `i` of the last Prefetch, whose states must not have changed since.
+  StateId FindPrefetched(size_t i);
   // Stores the state the last Find did not find (nothing stored since) and returns its new id,
   // reusing that Find's hash and encoding.
   StateId InsertMissed();
@@ -250,31 +267,88 @@ class StateRegistry {
   const uint64_t* raw(StateId id) const {
     return raw_chunks_[id >> kRawChunkBits].get() + size_t{id & (kRawChunkStates - 1)} * words_;
   }
+  // Where a packed atom's field is, and the value in it that says the atom holds.
+  struct AtomCode {
+    uint32_t word = 0;
+    uint8_t shift = 0;
+    uint8_t width = 0;
+    uint32_t value = 0;
+  };
+  // A packed field: value v > 0 says atom field_atoms_[first + v - 1] holds.
+  struct Field {
+    uint32_t word = 0;
+    uint8_t shift = 0;
+    uint8_t width = 0;
+    uint32_t first = 0;
+  };
+  static uint64_t FieldMask(uint8_t width) { return (uint64_t{1} << width) - 1; }
+  // Lays out the packing when it stores fewer than `selected` words.
+  void Pack(absl::Span<const std::vector<AtomId>> groups, size_t selected);
+  // States stored apart: their ids (ascending), whole bits and a table of them by hash.
+  struct Apart {
+    std::vector<StateId> ids;
+    std::vector<uint64_t> bits;
+    IdTable table;
+    std::vector<uint64_t> query;  // the last Find's state
+    uint64_t query_hash = 0;
+  };
+  bool IsApart(StateId id) const {
+    return apart_ != nullptr && std::binary_search(apart_->ids.begin(), apart_->ids.end(), id);
+  }
+  StateId FindApart(const uint64_t* bits);
   // Block p of the stored words `bits`, zero-padded past the last word.
   const uint64_t* Block(const uint64_t* bits, size_t p, uint64_t* pad) const;
   // Block ids of query_ into key_, blocks [encoded_, blocks_). Without `insert`, stops and
   // returns false at a block never stored at its position (then no stored state equals it).
   bool Encode(StateId similar, bool insert);
+  // The rest of a Find once query_ and query_hash_ hold the state's stored words and hash.
+  StateId Lookup();
+  void FixStatics(const uint64_t* bits);  // fixed_ from the first state
   bool Equal(StateId id) const;
-  // Writes the stored words of the state `bits` to `out` (stored_words() words).
-  void StoredWords(const uint64_t* bits, uint64_t* out) const;
+  // Writes the stored words of the state `bits` to `out` (stored_words() words); false when it
+  // does not fit the packing. `similar`: as for Find (packing then changes only the fields of
+  // the atoms that differ from it).
+  bool StoredWords(const uint64_t* bits, StateId similar, uint64_t* out) const;
+  bool PackWhole(const uint64_t* bits, uint64_t* out) const;
+  bool PackFromReference(const uint64_t* bits, uint64_t* out) const;
+  // Makes stored state `id` the reference the packing of its successors starts from; false
+  // when it is stored apart.
+  bool LoadReference(StateId id) const;
   bool UnstoredWordsMatch(const uint64_t* bits) const;  // with fixed_
+  // The stored words of state `id` (interned: written to the recent ring).
+  const uint64_t* Stored(StateId id) const;
   // Writes the stored words `stored` of a state into its full words `out`.
   void Expand(const uint64_t* stored, uint64_t* out) const;
 
   size_t state_words_;  // words of a state
   size_t words_;        // words of it stored
-  // Which words are stored (empty: all, in order), and the others' values, from the first state
-  // stored.
-  std::vector<uint32_t> stored_;
+  // Per word, the bits that may change; the others' values, from the first state stored.
+  std::vector<uint64_t> varying_;
   std::vector<uint64_t> fixed_;
-  // The state of the last Find: its stored words, hash and whether InsertMissed may store it.
+  // Not packed: which words are stored (empty: all, in order).
+  std::vector<uint32_t> stored_;
+  // Packed: each varying bit's code, the fields and their atoms.
+  std::vector<AtomCode> codes_;
+  std::vector<Field> fields_;
+  std::vector<AtomId> field_atoms_;
+  // Packed: the state the packing of a successor starts from (its id, bits and stored words).
+  mutable StateId ref_id_ = kNoState;
+  mutable std::vector<uint64_t> ref_bits_, ref_stored_;
+  std::unique_ptr<Apart> apart_;  // made by the first state stored apart
+  // The state of the last Find: its stored words, hash and whether InsertMissed may store it
+  // (and whether apart).
   std::vector<uint64_t> query_;
   uint64_t query_hash_ = 0;
   StateId query_similar_ = kNoState;
   bool query_missed_ = false;
-  mutable std::vector<uint64_t> prefetch_;  // Prefetch's copy of the stored words
-  size_t blocks_ = 0;                       // 0: raw storage
+  bool query_apart_ = false;
+  // The last Prefetch: its states, their stored words (whether they fit) and hashes.
+  const uint64_t* prefetched_states_ = nullptr;
+  StateId prefetched_similar_ = kNoState;
+  std::vector<uint64_t> prefetched_;
+  std::vector<char> prefetched_fits_;
+  std::vector<uint64_t> prefetched_hash_;
+  size_t blocks_ = 0;  // 0: raw storage
   size_t size_ = 0;
   IdTable table_;
   std::vector<ArenaBlock<uint64_t>> raw_chunks_;

@@ -129,5 +129,53 @@ TEST(PddlSearch, SameResultRunToRun) {
   }
 }
 
+// The world's mutex groups only change how states are stored: every engine finds the same plan
+// after the same expansions with them, without them, and with a false group added (two clear
+// atoms: many reachable states break it, and the registry stores those apart), at batch 1 and
+// 16, on every small PDDLGym problem.
+TEST(PddlSearch, MutexGroupsChangeNoResult) {
+  size_t broken_groups = 0;
+  for (const Problem& p : SmallProblems()) {
+    auto task = CompileText(p.domain, p.problem);
+    ASSERT_TRUE(task.ok()) << p.name << ": " << task.status();
+    const TaskInfo& info = (*task)->info();
+    ASSERT_FALSE(info.mutex_groups.empty()) << p.name;
+    TaskInfo none = info;
+    none.mutex_groups.clear();
+    TaskInfo lying = info;
+    std::vector<AtomId> clear;
+    for (AtomId a = 0; a < info.atoms.size(); ++a) {
+      if (info.atoms[a].predicate == "clear" && clear.size() < 2) clear.push_back(a);
+    }
+    if (clear.size() == 2 && !(info.initial.Has(clear[0]) && info.initial.Has(clear[1]))) {
+      for (std::vector<AtomId>& g : lying.mutex_groups)
+        std::erase(g, clear[0]), std::erase(g, clear[1]);
+      lying.mutex_groups.push_back(clear);
+      ++broken_groups;
+    }
+    for (const char* engine : {"gbfs", "astar", "bfs", "bfws", "iw2", "symbolizer"}) {
+      for (size_t batch : {1u, 16u}) {
+        std::vector<SearchResult> results;
+        for (const TaskInfo* t : std::vector<const TaskInfo*>{&info, &none, &lying}) {
+          WorldSuccessors succ(*task, batch);
+          SearchControl control;
+          control.budget.max_expansions = 200'000;
+          auto r = RunSearch(engine, {}, *t, succ, control);
+          ASSERT_TRUE(r.ok()) << p.name << " " << engine << ": " << r.status();
+          results.push_back(*std::move(r));
+        }
+        for (size_t k = 1; k < results.size(); ++k) {
+          EXPECT_EQ(results[k].outcome, results[0].outcome) << p.name << " " << engine << " " << k;
+          EXPECT_EQ(results[k].plan, results[0].plan) << p.name << " " << engine << " " << k;
+          EXPECT_EQ(results[k].stats.expanded, results[0].stats.expanded)
+              << p.name << " " << engine;
+          EXPECT_EQ(results[k].stats.stored_states, results[0].stats.stored_states) << p.name;
+        }
+      }
+    }
+  }
+  EXPECT_GT(broken_groups, 10u);
+}
+
 }  // namespace
 }  // namespace symbolizer

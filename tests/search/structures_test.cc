@@ -332,6 +332,101 @@ TEST(StateRegistry, LeavesOutWordsOfStaticAtoms) {
   }
 }
 
+// Mutex groups packed: 3-word states whose atoms 0-99 form ten groups of ten (at most one atom
+// each), 100-149 vary alone and 150-191 are static, so 2 words are stored instead of 3. A walk
+// moves atoms within groups; now and then a state breaks a group or changes a static atom,
+// which the registry stores apart. In both storage forms, through Find and FindPrefetched, with
+// and without the parent as the hint: every state is found as a set finds it and unpacks to its
+// bits.
+TEST(StateRegistry, PacksMutexGroupsAndStoresTheRestApart) {
+  const size_t words = 3;
+  Bits mask(words, 0);
+  for (size_t bit = 150; bit < 192; ++bit) mask[bit >> 6] |= uint64_t{1} << (bit & 63);
+  std::vector<std::vector<AtomId>> groups(10);
+  for (AtomId a = 0; a < 100; ++a) groups[a / 10].push_back(a);
+  groups.push_back({150, 151});  // static: left out
+  std::mt19937_64 rng(14);
+  auto set = [](Bits& s, size_t bit, bool v) {
+    if (v) {
+      s[bit >> 6] |= uint64_t{1} << (bit & 63);
+    } else {
+      s[bit >> 6] &= ~(uint64_t{1} << (bit & 63));
+    }
+  };
+  Bits root(words, 0);
+  for (size_t g = 0; g < 10; ++g) set(root, g * 10 + rng() % 10, g % 3 != 0);
+  for (size_t bit = 100; bit < 192; ++bit) set(root, bit, rng() % 2 == 0);
+  for (StateStorage storage : {StateStorage::kRaw, StateStorage::kInterned}) {
+    StateRegistry reg(words, storage, mask, groups);
+    EXPECT_TRUE(reg.packed());
+    EXPECT_EQ(reg.stored_words(), 2u);
+    EXPECT_EQ(reg.interned(), storage == StateStorage::kInterned);
+    std::vector<Bits> states{root};
+    std::map<Bits, StateId> ids{{root, 0}};
+    reg.Insert(root.data());
+    size_t broken = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const StateId parent = static_cast<StateId>(rng() % states.size());
+      if (rng() % 2 == 0) {
+        Bits unpacked(words);
+        reg.Unpack(parent, unpacked.data());
+        ASSERT_EQ(unpacked, states[parent]);
+      }
+      // Three successors of `parent`, prefetched together.
+      Bits children(3 * words);
+      for (size_t c = 0; c < 3; ++c) {
+        Bits s = states[parent];
+        const size_t g = rng() % 10;
+        for (size_t a = g * 10; a < g * 10 + 10; ++a) set(s, a, false);
+        if (rng() % 4 != 0) set(s, g * 10 + rng() % 10, true);
+        set(s, 100 + rng() % 50, rng() % 2 == 0);
+        if (rng() % 200 == 0) {
+          set(s, g * 10 + rng() % 10, true);  // perhaps a second atom of g
+          set(s, (g + 1) % 10 * 10 + rng() % 10, true);
+        }
+        if (rng() % 400 == 0) set(s, 150 + rng() % 42, rng() % 2 == 0);  // a static atom
+        std::copy(s.begin(), s.end(), children.begin() + c * words);
+      }
+      const StateId hint = rng() % 3 == 0 ? kNoState : parent;
+      const bool prefetched = rng() % 2 == 0;
+      if (prefetched) reg.Prefetch(children.data(), 3, hint);
+      for (size_t c = 0; c < 3; ++c) {
+        const Bits s(children.begin() + c * words, children.begin() + (c + 1) * words);
+        const StateId found = prefetched ? reg.FindPrefetched(c) : reg.Find(s.data(), hint);
+        auto it = ids.find(s);
+        if (it != ids.end()) {
+          ASSERT_EQ(found, it->second) << "step " << i;
+          continue;
+        }
+        ASSERT_EQ(found, kNoState) << "step " << i;
+        const StateId id = reg.InsertMissed();
+        ASSERT_EQ(id, states.size());
+        states.push_back(s);
+        ids[s] = id;
+        for (size_t g = 0; g < 10; ++g) {
+          size_t holding = 0;
+          for (size_t a = g * 10; a < g * 10 + 10; ++a) holding += (s[a >> 6] >> (a & 63)) & 1;
+          broken += holding > 1;
+        }
+      }
+    }
+    EXPECT_GT(states.size(), 1000u);
+    EXPECT_GT(broken, 0u);
+    EXPECT_GT(reg.stored_apart(), 0u);
+    EXPECT_LT(reg.stored_apart(), states.size() / 20);
+    Bits out(words);
+    for (size_t id = 0; id < states.size(); ++id) {
+      reg.Unpack(static_cast<StateId>(id), out.data());
+      ASSERT_EQ(out, states[id]) << id;
+      ASSERT_EQ(reg.Find(states[id].data()), id);
+    }
+  }
+  // A group the packing cannot shrink (single atoms, or fewer words): stored as words.
+  StateRegistry unpacked(words, StateStorage::kRaw, mask, {{0}, {64, 65}});
+  EXPECT_FALSE(unpacked.packed());
+  EXPECT_EQ(unpacked.stored_words(), 3u);
+}
+
 TEST(OpenList, LowestKeyFirstFifoWithinKey) {
   BucketOpenList open;
   open.Push(PackKey(2, 0), {1, 0});
