@@ -36,10 +36,21 @@ void CopyWords(uint64_t* out, const uint64_t* in, size_t n) {
       std::memcpy(out, in, n * sizeof(uint64_t));
   }
 }
-bool EqualWords(const uint64_t* a, const uint64_t* b, size_t n) {
-  if (n > 6) return std::memcmp(a, b, n * sizeof(uint64_t)) == 0;
+// Whether the `bytes` bytes at `a` (a multiple of 4) equal the first bytes of the words `b`.
+bool EqualBytes(const uint8_t* a, const uint64_t* b, size_t bytes) {
+  if (bytes > 48) return std::memcmp(a, b, bytes) == 0;
   uint64_t diff = 0;
-  for (size_t i = 0; i < n; ++i) diff |= a[i] ^ b[i];
+  size_t i = 0;
+  for (; i + 8 <= bytes; i += 8) {
+    uint64_t x;
+    std::memcpy(&x, a + i, 8);
+    diff |= x ^ b[i / 8];
+  }
+  if (i < bytes) {
+    uint32_t x;
+    std::memcpy(&x, a + i, 4);
+    diff |= x ^ static_cast<uint32_t>(b[i / 8]);
+  }
   return diff == 0;
 }
 
@@ -66,19 +77,19 @@ void ArenaBlockFree::operator()(void* p) const { std::free(p); }
 void IdTable::Allocate(size_t num_slots) {
   slots_ = MakeArenaBlock<uint64_t>(num_slots);
   std::memset(slots_.get(), 0, num_slots * sizeof(uint64_t));
-  mask_ = num_slots - 1;
+  size_ = num_slots;
 }
 
 void IdTable::Grow() {
   ArenaBlock<uint64_t> old = std::move(slots_);
-  const size_t old_slots = mask_ + 1;
-  Allocate(old_slots * 2);
+  const size_t old_slots = size_;
+  Allocate(old_slots + old_slots / 2);
   uint64_t* slots = slots_.get();
   for (size_t j = 0; j < old_slots; ++j) {
     const uint64_t slot = old.get()[j];
     if (slot == 0) continue;
     size_t i = Index(slot);
-    while (slots[i] != 0) i = (i + 1) & mask_;
+    while (slots[i] != 0) i = Next(i);
     slots[i] = slot;
   }
 }
@@ -120,6 +131,8 @@ StateRegistry::StateRegistry(size_t words_per_state, StateStorage storage,
   words_ = stored_.empty() ? words_per_state : stored_.size();
   if (!groups.empty()) Pack(groups, words_);
   if (storage == StateStorage::kAuto) storage = StorageFor(words_);
+  if (raw_bytes_ == 0) raw_bytes_ = words_ * sizeof(uint64_t);
+  raw_words_.assign(words_, 0);
   query_.assign(words_, 0);
   if (storage == StateStorage::kInterned && words_ > 0) {
     blocks_ = (words_ + kBlockWords - 1) / kBlockWords;
@@ -151,7 +164,8 @@ void StateRegistry::Pack(absl::Span<const std::vector<AtomId>> groups, size_t se
   for (AtomId a = 0; a < bits; ++a) {
     if (varying(a) && !grouped[a]) fields.push_back({a});
   }
-  // First fit, widest first, into whole words (a field never straddles two).
+  // First fit, widest first, into 4-byte units (a field never straddles two; a 40-block state
+  // takes 9 units, 36 bytes, where whole words would take 40).
   auto width = [](const std::vector<AtomId>& f) {
     return static_cast<uint8_t>(std::bit_width(f.size()));  // values 0 (none) to size
   };
@@ -159,17 +173,19 @@ void StateRegistry::Pack(absl::Span<const std::vector<AtomId>> groups, size_t se
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t x, size_t y) { return width(fields[x]) > width(fields[y]); });
-  std::vector<uint32_t> used;  // bits used per word
+  std::vector<uint32_t> used;  // bits used per unit
   std::vector<Field> placed(fields.size());
   for (size_t i : order) {
     const uint8_t wd = width(fields[i]);
-    size_t w = 0;
-    while (w < used.size() && used[w] + wd > 64) ++w;
-    if (w == used.size()) used.push_back(0);
-    placed[i] = Field{static_cast<uint32_t>(w), static_cast<uint8_t>(used[w]), wd, 0};
-    used[w] += wd;
+    size_t u = 0;
+    while (u < used.size() && used[u] + wd > 32) ++u;
+    if (u == used.size()) used.push_back(0);
+    placed[i] =
+        Field{static_cast<uint32_t>(u / 2), static_cast<uint8_t>(u % 2 * 32 + used[u]), wd, 0};
+    used[u] += wd;
   }
-  if (used.size() >= selected) return;  // packing stores no fewer words
+  const size_t units = used.size();
+  if (units * 4 >= selected * sizeof(uint64_t)) return;  // packing stores no fewer bytes
   codes_.assign(bits, AtomCode{});
   for (size_t i = 0; i < fields.size(); ++i) {
     Field f = placed[i];
@@ -181,7 +197,8 @@ void StateRegistry::Pack(absl::Span<const std::vector<AtomId>> groups, size_t se
     }
     fields_.push_back(f);
   }
-  words_ = used.size();
+  words_ = (units + 1) / 2;
+  raw_bytes_ = units * 4;
   stored_.clear();
   ref_bits_.assign(state_words_, 0);
   ref_stored_.assign(words_, 0);
@@ -268,7 +285,7 @@ bool StateRegistry::Encode(StateId similar, bool insert) {
 }
 
 bool StateRegistry::Equal(StateId id) const {
-  if (blocks_ == 0) return EqualWords(raw(id), query_.data(), words_);
+  if (blocks_ == 0) return EqualBytes(raw(id), query_.data(), raw_bytes_);
   return std::memcmp(key(id), key_.data(), blocks_ * sizeof(uint32_t)) == 0;
 }
 
@@ -438,10 +455,10 @@ StateId StateRegistry::InsertMissed() {
   if (blocks_ == 0) {
     const size_t slot = size_ & (kRawChunkStates - 1);
     if (slot == 0) {
-      raw_chunks_.push_back(
-          MakeArenaBlock<uint64_t>(kRawChunkStates * words_, /*huge_pages=*/!raw_chunks_.empty()));
+      raw_chunks_.push_back(MakeArenaBlock<uint64_t>((kRawChunkStates * raw_bytes_ + 7) / 8,
+                                                     /*huge_pages=*/!raw_chunks_.empty()));
     }
-    CopyWords(raw_chunks_.back().get() + slot * words_, query_.data(), words_);
+    std::memcpy(raw(id), query_.data(), raw_bytes_);
   } else {
     Encode(query_similar_, true);
     if (size_ == 0) key_chunks_.push_back(MakeArenaBlock<uint32_t>(kFirstKeyStates * blocks_));
@@ -501,7 +518,12 @@ void StateRegistry::Expand(const uint64_t* stored, uint64_t* out) const {
 }
 
 const uint64_t* StateRegistry::Stored(StateId id) const {
-  if (blocks_ == 0) return raw(id);
+  if (blocks_ == 0) {
+    if (raw_bytes_ % 8 == 0) return reinterpret_cast<const uint64_t*>(raw(id));
+    raw_words_[words_ - 1] = 0;
+    std::memcpy(raw_words_.data(), raw(id), raw_bytes_);
+    return raw_words_.data();
+  }
   const uint32_t* k = key(id);
   uint64_t* recent = recent_bits_.data() + recent_next_ * blocks_ * kBlockWords;
   recent_ids_[recent_next_] = id;
@@ -535,7 +557,7 @@ size_t StateRegistry::MemoryBytes() const {
   const size_t key_states =
       key_chunks_.empty() ? 0 : kFirstKeyStates + (key_chunks_.size() - 1) * kKeyChunkStates;
   size_t bytes = table_.MemoryBytes() +
-                 raw_chunks_.size() * kRawChunkStates * words_ * sizeof(uint64_t) +
+                 raw_chunks_.size() * ((kRawChunkStates * raw_bytes_ + 7) / 8) * sizeof(uint64_t) +
                  key_states * blocks_ * sizeof(uint32_t);
   for (const BlockTable& t : block_tables_) bytes += t.MemoryBytes();
   if (apart_ != nullptr) {

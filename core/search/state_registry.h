@@ -124,11 +124,13 @@ class ChunkedVector {
 };
 
 // Dense ids in an open-addressing table: a slot holds (id + 1) in the low 32 bits and the hash's
-// high 32 bits above (0 is empty); the index comes from those same bits, so growing never
-// rereads the stored items. Load factor at most 3/4: the slots' tags make the longer probes of
-// linear probing cheap (8 slots a cache line), and at most 1/2 (a 2-4x table) cost 6-15 bytes
-// per stored state more for no speed measured (blocks-40-s2 gbfs: 104.6 -> 89.6 B at 400 k
-// expansions; expansions per second within noise on Blocks 20-40 and Hanoi 12).
+// high 32 bits above (0 is empty); the index comes from those same bits (scaled to the table's
+// size, so the order of slots follows the hash's), so growing never rereads the stored items.
+// Load factor at most 3/4: the slots' tags make the longer probes of linear probing cheap (8
+// slots a cache line), and at most 1/2 (a 2-4x table) cost 6-15 bytes per stored state more for
+// no speed measured (blocks-40-s2 gbfs: 104.6 -> 89.6 B at 400 k expansions; expansions per
+// second within noise on Blocks 20-40 and Hanoi 12). Growing by half keeps the load above 1/2,
+// where doubling let it fall to 3/8 (21 bytes per state just after).
 class IdTable {
  public:
   IdTable() { Allocate(1024); }
@@ -136,7 +138,7 @@ class IdTable {
   template <typename Eq>
   StateId Find(uint64_t hash, Eq&& is_equal) const {
     const uint64_t tag = hash & kHigh;
-    for (size_t i = Index(tag);; i = (i + 1) & mask_) {
+    for (size_t i = Index(tag);; i = Next(i)) {
       const uint64_t slot = slots_.get()[i];
       if (slot == 0) return kNoState;
       if ((slot & kHigh) == tag) {
@@ -149,22 +151,25 @@ class IdTable {
   void Prefetch(uint64_t hash) const { __builtin_prefetch(slots_.get() + Index(hash & kHigh)); }
   // Adds `id` (the table's `count`-th item, counting from 1) under `hash`.
   void Insert(uint64_t hash, StateId id, size_t count) {
-    if (count * 4 > (mask_ + 1) * 3) Grow();
+    if (count * 4 > size_ * 3) Grow();
     uint64_t* slots = slots_.get();
     size_t i = Index(hash);
-    while (slots[i] != 0) i = (i + 1) & mask_;
+    while (slots[i] != 0) i = Next(i);
     slots[i] = (hash & kHigh) | (uint64_t{id} + 1);
   }
-  size_t MemoryBytes() const { return (mask_ + 1) * sizeof(uint64_t); }
+  size_t MemoryBytes() const { return size_ * sizeof(uint64_t); }
 
  private:
   static constexpr uint64_t kHigh = 0xffffffff00000000ull;
-  size_t Index(uint64_t hash_high) const { return (hash_high >> 32) & mask_; }
-  void Allocate(size_t num_slots);  // zeroed; num_slots a power of two
+  size_t Index(uint64_t hash_high) const {
+    return static_cast<size_t>((static_cast<unsigned __int128>(hash_high >> 32) * size_) >> 32);
+  }
+  size_t Next(size_t i) const { return i + 1 == size_ ? 0 : i + 1; }
+  void Allocate(size_t num_slots);  // zeroed
   void Grow();
 
   ArenaBlock<uint64_t> slots_;  // large tables on huge pages, like the arena
-  size_t mask_ = 0;
+  size_t size_ = 0;
 };
 
 enum class StateStorage {
@@ -264,8 +269,10 @@ class StateRegistry {
     const size_t i = id - kFirstKeyStates;
     return key_chunks_[1 + (i >> kKeyChunkBits)].get() + (i & (kKeyChunkStates - 1)) * blocks_;
   }
-  const uint64_t* raw(StateId id) const {
-    return raw_chunks_[id >> kRawChunkBits].get() + size_t{id & (kRawChunkStates - 1)} * words_;
+  // Raw storage: raw_bytes_ bytes a state (stored words, or the 4-byte units packing fills).
+  uint8_t* raw(StateId id) const {  // the chunks' memory, not the registry's members
+    return reinterpret_cast<uint8_t*>(raw_chunks_[id >> kRawChunkBits].get()) +
+           size_t{id & (kRawChunkStates - 1)} * raw_bytes_;
   }
   // Where a packed atom's field is, and the value in it that says the atom holds.
   struct AtomCode {
@@ -315,7 +322,8 @@ class StateRegistry {
   // when it is stored apart.
   bool LoadReference(StateId id) const;
   bool UnstoredWordsMatch(const uint64_t* bits) const;  // with fixed_
-  // The stored words of state `id` (interned: written to the recent ring).
+  // The stored words of state `id` (interned: written to the recent ring; raw ending mid-word:
+  // copied, zero-padded).
   const uint64_t* Stored(StateId id) const;
   // Writes the stored words `stored` of a state into its full words `out`.
   void Expand(const uint64_t* stored, uint64_t* out) const;
@@ -352,6 +360,8 @@ class StateRegistry {
   size_t size_ = 0;
   IdTable table_;
   std::vector<ArenaBlock<uint64_t>> raw_chunks_;
+  size_t raw_bytes_ = 0;
+  mutable std::vector<uint64_t> raw_words_;  // Stored's copy of a state whose bytes end mid-word
   std::vector<ArenaBlock<uint32_t>> key_chunks_;
   std::vector<BlockTable> block_tables_;
   // The states last unpacked (ids and bits, a small ring): an engine passes a just-expanded

@@ -421,8 +421,9 @@ TEST(StateRegistry, PacksMutexGroupsAndStoresTheRestApart) {
       ASSERT_EQ(reg.Find(states[id].data()), id);
     }
   }
-  // A group the packing cannot shrink (single atoms, or fewer words): stored as words.
-  StateRegistry unpacked(words, StateStorage::kRaw, mask, {{0}, {64, 65}});
+  // Groups that shrink nothing (a single atom; every bit varying, so one 2-atom group saves one
+  // bit of 192): stored as words.
+  StateRegistry unpacked(words, StateStorage::kRaw, {}, {{0}, {64, 65}});
   EXPECT_FALSE(unpacked.packed());
   EXPECT_EQ(unpacked.stored_words(), 3u);
 }
