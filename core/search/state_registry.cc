@@ -296,10 +296,10 @@ bool StateRegistry::StoredWords(const uint64_t* bits, StateId similar, uint64_t*
   }
   if (stored_.empty()) {
     std::memcpy(out, bits, words_ * sizeof(uint64_t));
-  } else {
-    for (size_t i = 0; i < words_; ++i) out[i] = bits[stored_[i]];
+    return true;
   }
-  return true;
+  for (size_t i = 0; i < words_; ++i) out[i] = bits[stored_[i]];
+  return UnstoredWordsMatch(bits);
 }
 
 bool StateRegistry::PackWhole(const uint64_t* bits, uint64_t* out) const {
@@ -364,10 +364,6 @@ StateId StateRegistry::Find(const uint64_t* bits, StateId similar) {
   query_similar_ = similar;
   query_apart_ = false;
   if (!StoredWords(bits, similar, query_.data())) return FindApart(bits);
-  // A static word differing from the first state's: the world changed an atom it called
-  // static, and this registry would confuse the state with another. (Packed, such a state is
-  // stored apart.)
-  assert(packed() || UnstoredWordsMatch(bits));
   query_hash_ = HashBits(query_.data(), words_);
   table_.Prefetch(query_hash_);
   return Lookup();
@@ -424,7 +420,6 @@ void StateRegistry::Prefetch(const uint64_t* states, size_t count, StateId simil
     uint64_t* stored = prefetched_.data() + s * words_;
     prefetched_fits_[s] = StoredWords(bits, similar, stored);
     if (!prefetched_fits_[s]) continue;
-    assert(packed() || UnstoredWordsMatch(bits));  // as in Find
     prefetched_hash_[s] = HashBits(stored, words_);
     table_.Prefetch(prefetched_hash_[s]);
     for (size_t p = 0; p < blocks_; ++p) {
@@ -487,7 +482,6 @@ StateId StateRegistry::FindOrInsert(const uint64_t* bits, bool& inserted, StateI
 }
 
 bool StateRegistry::UnstoredWordsMatch(const uint64_t* bits) const {
-  if (stored_.empty()) return true;  // every word is stored
   for (size_t w = 0, i = 0; w < state_words_; ++w) {
     if (i < words_ && stored_[i] == w) {
       ++i;

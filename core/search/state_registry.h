@@ -7,16 +7,15 @@
 //    is packed into one field of as few bits as its atoms need (a 20-block state's 441 fluent
 //    atoms in 121 bits, 2 words instead of 7), with the other atoms one bit each; otherwise the
 //    words holding varying atoms are stored as they are.
-// A state that does not fit the packing (it breaks a group or changes a static atom: a world
-// that misstated them) is stored apart, whole, so nothing is lost or confused. Two storage
-// forms for the stored words:
+// A state that breaks a group or changes a static atom (a world that misstated them) is stored
+// apart, whole, so nothing is lost or confused. Two storage forms for the stored words:
 //  - raw: in a chunked arena (large contiguous blocks that never move, so growing never copies
-//    states): 8 bytes per stored word per state;
+//    states): 8 bytes per stored word per state (packed: per 4-byte unit it fills, 4);
 //  - interned: cut into blocks of 4 words, each block position with its own table of the
 //    distinct blocks seen there; a state is its block ids (4 bytes per block). Encoding a
 //    successor reuses its parent's ids for the blocks it shares with it, so only the blocks an
 //    action changed are looked up.
-// Plus 8 bytes per table slot (load factor at most 3/4). The engines keep their per-node
+// Plus 8 bytes per table slot (load factor 1/2 to 3/4). The engines keep their per-node
 // information (parent, action, g, ...) in ChunkedVectors indexed by the same dense ids, handed
 // out in insertion order, so iteration order never depends on hash values.
 #ifndef SYMBOLIZER_CORE_SEARCH_STATE_REGISTRY_H_
@@ -204,7 +203,7 @@ class StateRegistry {
   size_t size() const { return size_; }
   bool interned() const { return blocks_ != 0; }
   bool packed() const { return !fields_.empty(); }
-  // States stored apart, whole, as they did not fit the packing.
+  // States stored apart, whole: they broke a group or changed a static atom.
   size_t stored_apart() const { return apart_ != nullptr ? apart_->ids.size() : 0; }
 
   // The id of the stored state equal to `bits`, or kNoState. `similar`: a stored state likely to
@@ -312,9 +311,9 @@ class StateRegistry {
   StateId Lookup();
   void FixStatics(const uint64_t* bits);  // fixed_ from the first state
   bool Equal(StateId id) const;
-  // Writes the stored words of the state `bits` to `out` (stored_words() words); false when it
-  // does not fit the packing. `similar`: as for Find (packing then changes only the fields of
-  // the atoms that differ from it).
+  // Writes the stored words of the state `bits` to `out` (stored_words() words); false when they
+  // cannot stand for it (it breaks a group or changes a static atom: store it apart). `similar`: as
+  // for Find (packing then changes only the fields of the atoms that differ from it).
   bool StoredWords(const uint64_t* bits, StateId similar, uint64_t* out) const;
   bool PackWhole(const uint64_t* bits, uint64_t* out) const;
   bool PackFromReference(const uint64_t* bits, uint64_t* out) const;

@@ -289,7 +289,7 @@ TEST(StateRegistry, InternedMatchesASetAndUnpacks) {
 
 // Words of static atoms are stored once: 10-word states whose words 1-3 and 5-8 are static and
 // word 9 half static, in both storage forms. Every state found as a set finds it, unpacks to its
-// full bits (static words included).
+// full bits (static words included); the few that change a static atom are stored apart.
 TEST(StateRegistry, LeavesOutWordsOfStaticAtoms) {
   const size_t words = 10;
   Bits mask(words, ~uint64_t{0});
@@ -309,6 +309,7 @@ TEST(StateRegistry, LeavesOutWordsOfStaticAtoms) {
     for (int i = 0; i < 20000; ++i) {
       Bits s = states.empty() ? root : states[rng() % states.size()];
       for (size_t w : {0, 4, 9}) s[w] ^= (uint64_t{1} << (rng() % 8)) & ~mask[w];
+      if (rng() % 300 == 0) s[2 + rng() % 2 * 5] ^= uint64_t{1} << (rng() % 64);  // a static atom
       bool inserted = false, inserted_all = false;
       reg.Prefetch(s.data(), 1);
       const StateId id = reg.FindOrInsert(s.data(), inserted);
@@ -319,10 +320,12 @@ TEST(StateRegistry, LeavesOutWordsOfStaticAtoms) {
       if (fresh) states.push_back(s);
     }
     ASSERT_GT(states.size(), 1000u);
+    EXPECT_GT(reg.stored_apart(), 0u);  // the states that changed a static atom
     Bits out(words);
     for (size_t id = 0; id < states.size(); ++id) {
       reg.Unpack(static_cast<StateId>(id), out.data());
       ASSERT_EQ(out, states[id]) << id;
+      ASSERT_EQ(reg.Find(states[id].data()), id);
     }
     // Raw: 3 words a state instead of 10. (Interned, the three varying words now share a block,
     // which has more distinct values than each had alone.)
