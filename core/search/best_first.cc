@@ -18,7 +18,10 @@ namespace {
 class BestFirst : public Engine {
  public:
   BestFirst(const EngineEnv& env, BestFirstConfig config)
-      : Engine(env), c_(std::move(config)), registry_(StateRegistry::ForTask(task())) {
+      : Engine(env),
+        c_(std::move(config)),
+        registry_(StateRegistry::ForTask(task())),
+        open_(/*keep_g=*/(c_.reopen || c_.bound != kNoBound) && !c_.reopened_key_is_lower) {
     if (c_.bound != kNoBound) c_.reopen = true;
     for (const EvaluatorPtr& e : c_.key) {
       if (e->observes_expansions()) observers_.push_back(e.get());
@@ -54,7 +57,8 @@ class BestFirst : public Engine {
     BucketOpenList::Entry e;
     while (batch_.size() < batch && open_.Pop(e)) {
       Node& n = nodes_[e.id];
-      if (n.closed || e.g != n.g) continue;  // stale after a reopening, or expanded already
+      // Expanded already, or stale after a reopening.
+      if (n.closed || (open_.keeps_g() && e.g != n.g)) continue;
       if (!c_.goal_at_generation && n.h == 0) {
         plan() = ExtractPlan(nodes_, e.id);
         if (c_.first_goal_optimal) set_proven_optimal();

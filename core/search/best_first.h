@@ -23,6 +23,10 @@ struct BestFirstConfig {
   // when it is expanded (A*: the first goal expanded is the cheapest under an admissible h).
   bool goal_at_generation = false;
   bool reopen = false;  // a stored state reached on a shorter path is opened again
+  // A reopened state always gets a lower key than it had (A*: f = g + w * h with h a function
+  // of the state), so it is expanded before any older entry of it comes up, and those are
+  // told stale by its closed flag alone: open-list entries need not keep g.
+  bool reopened_key_is_lower = false;
   // Only plans of at most `bound` steps: a child deeper than that, or at that depth and not a
   // goal, is dropped. Under a bound the engine always reopens: otherwise a state first reached
   // too deep would hide the plans through it, and "no plan within the bound" would be wrong.

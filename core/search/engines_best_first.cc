@@ -79,6 +79,7 @@ BestFirstConfig AstarConfig(EvaluatorPtr h, uint64_t weight, bool blind) {
   BestFirstConfig c;
   c.key = {SumEvaluator({{GEvaluator(), 1}, {h, weight}}), h};
   c.reopen = true;
+  c.reopened_key_is_lower = true;
   c.first_goal_optimal = blind;
   return c;
 }
@@ -112,6 +113,7 @@ void RegisterBestFirstEngines(Engines& engines) {
                  o.String("g_ties") == "high" ? LargerFirstEvaluator(g) : g,
                  NoveltyEvaluator(Novelty(o, env, NoveltyRecord::kOnExpansion))};
         c.reopen = true;
+        c.reopened_key_is_lower = true;  // f first
         return Configured(o, env, std::move(c));
       });
   Add(engines, "gbfs-novelty", "greedy best-first on h, ties by novelty rank (width 1, then 2)",

@@ -28,31 +28,46 @@ class BucketOpenList {
     uint32_t g;  // g when pushed, to recognise stale entries after a reopening
   };
 
+  // `keep_g`: entries keep their g (8 bytes an entry); without, Pop gives g = 0 (4 bytes: an
+  // engine that never reopens, or whose reopened states always get a lower key, has no use for
+  // it; about half of A*'s stored states sit in its open list).
+  explicit BucketOpenList(bool keep_g = true) : keep_g_(keep_g) {}
+  bool keeps_g() const { return keep_g_; }
+
   void Push(uint64_t key, Entry e) {
-    buckets_[key].push_back(e);
+    std::deque<uint32_t>& q = buckets_[key];
+    q.push_back(e.id);
+    if (keep_g_) q.push_back(e.g);
     ++size_;
   }
   // The first entry of the lowest key; false when empty.
   bool Pop(Entry& e) {
     if (buckets_.empty()) return false;
     auto it = buckets_.begin();
-    e = it->second.front();
-    it->second.pop_front();
+    std::deque<uint32_t>& q = it->second;
+    e.id = q.front();
+    q.pop_front();
+    e.g = 0;
+    if (keep_g_) {
+      e.g = q.front();
+      q.pop_front();
+    }
     --size_;
-    if (it->second.empty()) buckets_.erase(it);
+    if (q.empty()) buckets_.erase(it);
     return true;
   }
   bool empty() const { return size_ == 0; }
   size_t size() const { return size_; }
   size_t MemoryBytes() const {
     // A deque holds its entries in 512-byte blocks, plus a block map.
-    return size_ * sizeof(Entry) + buckets_.size() * (512 + 128);
+    return size_ * (keep_g_ ? 8 : 4) + buckets_.size() * (512 + 128);
   }
 
  private:
   // Deques grow in blocks without moving entries, and free them as they are popped.
-  std::map<uint64_t, std::deque<Entry>> buckets_;
+  std::map<uint64_t, std::deque<uint32_t>> buckets_;
   size_t size_ = 0;
+  bool keep_g_;
 };
 
 }  // namespace symbolizer::search

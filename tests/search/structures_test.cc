@@ -451,6 +451,20 @@ TEST(OpenList, LowestKeyFirstFifoWithinKey) {
     if (i % 3 == 0) open.Push(PackKey(1), {100000 + i, 0});
   }
   EXPECT_EQ(open.size(), 3334u);
+  // Entries keep g unless told not to, at half the bytes.
+  BucketOpenList ids(/*keep_g=*/false);
+  EXPECT_FALSE(ids.keeps_g());
+  for (StateId i = 0; i < 3334; ++i) ids.Push(PackKey(i % 2), {i, 7});
+  EXPECT_LT(ids.MemoryBytes(), open.MemoryBytes());
+  open.Push(PackKey(0), {9, 7});
+  ASSERT_TRUE(open.Pop(e));
+  EXPECT_EQ(e.id, 9u);
+  EXPECT_EQ(e.g, 7u);
+  ASSERT_TRUE(ids.Pop(e));
+  EXPECT_EQ(e.id, 0u);
+  EXPECT_EQ(e.g, 0u);
+  ASSERT_TRUE(ids.Pop(e));
+  EXPECT_EQ(e.id, 2u);  // key 0 first, FIFO
 }
 
 }  // namespace
