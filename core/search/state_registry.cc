@@ -558,6 +558,9 @@ size_t StateRegistry::MemoryBytes() const {
     bytes += apart_->ids.capacity() * sizeof(StateId) + apart_->bits.capacity() * sizeof(uint64_t) +
              apart_->table.MemoryBytes();
   }
+  // The packing's codes: 12 bytes a state bit, a search's fixed cost.
+  bytes += codes_.capacity() * sizeof(AtomCode) + fields_.capacity() * sizeof(Field) +
+           field_atoms_.capacity() * sizeof(AtomId);
   return bytes;
 }
 

@@ -228,7 +228,8 @@ class StateRegistry {
   // Writes the words_per_state words of state `id` to `out`.
   void Unpack(StateId id, uint64_t* out) const;
 
-  // Bytes held by the arena, the block tables and the state table (allocated, not just used).
+  // Bytes held by the arena, the block tables, the state table, the states stored apart and the
+  // packing's codes (allocated, not just used).
   size_t MemoryBytes() const;
 
  private:
