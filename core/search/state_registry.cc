@@ -307,9 +307,7 @@ bool StateRegistry::PackWhole(const uint64_t* bits, uint64_t* out) const {
   for (size_t w = 0; w < state_words_; ++w) {
     if ((bits[w] & ~varying_[w]) != fixed_[w]) return false;
     for (uint64_t m = bits[w] & varying_[w]; m != 0; m &= m - 1) {
-      const AtomCode& c = codes_[w * 64 + std::countr_zero(m)];
-      if (((out[c.word] >> c.shift) & FieldMask(c.width)) != 0) return false;  // a second atom
-      out[c.word] |= uint64_t{c.value} << c.shift;
+      if (!SetField(codes_[w * 64 + std::countr_zero(m)], out)) return false;  // a second atom
     }
   }
   return true;
@@ -337,16 +335,14 @@ bool StateRegistry::PackFromReference(const uint64_t* bits, uint64_t* out) const
     }
   }
   for (size_t i = 0; i < num_started; ++i) {
-    const AtomCode& c = codes_[started[i]];
-    if (((out[c.word] >> c.shift) & FieldMask(c.width)) != 0) return false;  // a second atom
-    out[c.word] |= uint64_t{c.value} << c.shift;
+    if (!SetField(codes_[started[i]], out)) return false;  // a second atom
   }
   return true;
 }
 
 bool StateRegistry::LoadReference(StateId id) const {
   if (id == ref_id_) return true;
-  if (IsApart(id)) return false;
+  if (ApartBits(id) != nullptr) return false;
   const uint64_t* stored = Stored(id);
   std::memcpy(ref_stored_.data(), stored, words_ * sizeof(uint64_t));
   Expand(stored, ref_bits_.data());
@@ -450,8 +446,8 @@ StateId StateRegistry::InsertMissed() {
   if (blocks_ == 0) {
     const size_t slot = size_ & (kRawChunkStates - 1);
     if (slot == 0) {
-      raw_chunks_.push_back(MakeArenaBlock<uint64_t>((kRawChunkStates * raw_bytes_ + 7) / 8,
-                                                     /*huge_pages=*/!raw_chunks_.empty()));
+      raw_chunks_.push_back(
+          MakeArenaBlock<uint64_t>(RawChunkWords(), /*huge_pages=*/!raw_chunks_.empty()));
     }
     std::memcpy(raw(id), query_.data(), raw_bytes_);
   } else {
@@ -529,14 +525,17 @@ const uint64_t* StateRegistry::Stored(StateId id) const {
   return recent;
 }
 
+const uint64_t* StateRegistry::ApartBits(StateId id) const {
+  if (apart_ == nullptr) return nullptr;
+  auto it = std::lower_bound(apart_->ids.begin(), apart_->ids.end(), id);
+  if (it == apart_->ids.end() || *it != id) return nullptr;
+  return apart_->bits.data() + size_t(it - apart_->ids.begin()) * state_words_;
+}
+
 void StateRegistry::Unpack(StateId id, uint64_t* out) const {
-  if (apart_ != nullptr) {
-    auto it = std::lower_bound(apart_->ids.begin(), apart_->ids.end(), id);
-    if (it != apart_->ids.end() && *it == id) {
-      const uint64_t* bits = apart_->bits.data() + size_t(it - apart_->ids.begin()) * state_words_;
-      std::memcpy(out, bits, state_words_ * sizeof(uint64_t));
-      return;
-    }
+  if (const uint64_t* bits = ApartBits(id)) {
+    std::memcpy(out, bits, state_words_ * sizeof(uint64_t));
+    return;
   }
   if (packed()) {
     // Its successors are packed from it next.
@@ -550,8 +549,7 @@ void StateRegistry::Unpack(StateId id, uint64_t* out) const {
 size_t StateRegistry::MemoryBytes() const {
   const size_t key_states =
       key_chunks_.empty() ? 0 : kFirstKeyStates + (key_chunks_.size() - 1) * kKeyChunkStates;
-  size_t bytes = table_.MemoryBytes() +
-                 raw_chunks_.size() * ((kRawChunkStates * raw_bytes_ + 7) / 8) * sizeof(uint64_t) +
+  size_t bytes = table_.MemoryBytes() + raw_chunks_.size() * RawChunkWords() * sizeof(uint64_t) +
                  key_states * blocks_ * sizeof(uint32_t);
   for (const BlockTable& t : block_tables_) bytes += t.MemoryBytes();
   if (apart_ != nullptr) {

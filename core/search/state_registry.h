@@ -21,7 +21,6 @@
 #ifndef SYMBOLIZER_CORE_SEARCH_STATE_REGISTRY_H_
 #define SYMBOLIZER_CORE_SEARCH_STATE_REGISTRY_H_
 
-#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -274,6 +273,7 @@ class StateRegistry {
     return reinterpret_cast<uint8_t*>(raw_chunks_[id >> kRawChunkBits].get()) +
            size_t{id & (kRawChunkStates - 1)} * raw_bytes_;
   }
+  size_t RawChunkWords() const { return (kRawChunkStates * raw_bytes_ + 7) / 8; }
   // Where a packed atom's field is, and the value in it that says the atom holds.
   struct AtomCode {
     uint32_t word = 0;
@@ -289,7 +289,13 @@ class StateRegistry {
     uint32_t first = 0;
   };
   static uint64_t FieldMask(uint8_t width) { return (uint64_t{1} << width) - 1; }
-  // Lays out the packing when it stores fewer than `selected` words.
+  // Sets atom `c`'s field in the packed words `out`; false when it holds another atom already.
+  static bool SetField(const AtomCode& c, uint64_t* out) {
+    if (((out[c.word] >> c.shift) & FieldMask(c.width)) != 0) return false;
+    out[c.word] |= uint64_t{c.value} << c.shift;
+    return true;
+  }
+  // Lays out the packing when it stores fewer bytes than `selected` whole words.
   void Pack(absl::Span<const std::vector<AtomId>> groups, size_t selected);
   // States stored apart: their ids (ascending), whole bits and a table of them by hash.
   struct Apart {
@@ -299,9 +305,8 @@ class StateRegistry {
     std::vector<uint64_t> query;  // the last Find's state
     uint64_t query_hash = 0;
   };
-  bool IsApart(StateId id) const {
-    return apart_ != nullptr && std::binary_search(apart_->ids.begin(), apart_->ids.end(), id);
-  }
+  // The whole bits of state `id` if it is stored apart, else null.
+  const uint64_t* ApartBits(StateId id) const;
   StateId FindApart(const uint64_t* bits);
   // Block p of the stored words `bits`, zero-padded past the last word.
   const uint64_t* Block(const uint64_t* bits, size_t p, uint64_t* pad) const;
