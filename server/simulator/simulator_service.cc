@@ -1,7 +1,9 @@
 #include "server/simulator/simulator_service.h"
 
 #include <algorithm>
+#include <chrono>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -25,21 +27,20 @@ absl::Status OverLimit(absl::string_view what, size_t limit, absl::string_view f
 
 // Bits beyond the last atom (the last word's padding) must be zero: a state with them set is not
 // a state of this task, and it would hash and compare unlike the same state without them.
-absl::Status CheckPadding(absl::Span<const uint64_t> bits, size_t num_atoms,
-                          absl::string_view what) {
-  if (num_atoms % 64 == 0 || bits.empty()) return absl::OkStatus();
-  const uint64_t padding = ~uint64_t{0} << (num_atoms % 64);
-  if ((bits.back() & padding) != 0) {
-    return absl::InvalidArgumentError(absl::StrCat(what, " sets bits beyond the task's ", num_atoms,
-                                                   " atoms (the last word's padding)"));
-  }
-  return absl::OkStatus();
+bool PaddingClear(absl::Span<const uint64_t> bits, size_t num_atoms) {
+  if (num_atoms % 64 == 0 || bits.empty()) return true;
+  return (bits.back() & (~uint64_t{0} << (num_atoms % 64))) == 0;
+}
+
+absl::Status PaddingError(absl::string_view what, size_t num_atoms) {
+  return absl::InvalidArgumentError(absl::StrCat(what, " sets bits beyond the task's ", num_atoms,
+                                                 " atoms (the last word's padding)"));
 }
 
 // A state of `info`'s task from the wire: size and padding checked.
 absl::StatusOr<State> StateOf(const v1::State& wire, const TaskInfo& info) {
   SYM_ASSIGN_OR_RETURN(State state, convert::FromProto(wire, info.words_per_state(), &info));
-  SYM_RETURN_IF_ERROR(CheckPadding(state.bits, info.atoms.size(), "state"));
+  if (!PaddingClear(state.bits, info.atoms.size())) return PaddingError("state", info.atoms.size());
   return state;
 }
 
@@ -102,7 +103,9 @@ absl::Status DoExpand(SimulatorMetrics& metrics, const sim::WorldTask& task,
   views.reserve(n);
   for (uint32_t i = 0; i < n; ++i) {
     const absl::Span<const uint64_t> state(bits.data() + size_t{i} * words, words);
-    SYM_RETURN_IF_ERROR(CheckPadding(state, info.atoms.size(), absl::StrCat("expand state ", i)));
+    if (!PaddingClear(state, info.atoms.size())) {
+      return PaddingError(absl::StrCat("expand state ", i), info.atoms.size());
+    }
     views.push_back(StateView{state, request.snapshots_size() == 0
                                          ? absl::string_view()
                                          : absl::string_view(request.snapshots(i))});
@@ -120,14 +123,14 @@ absl::Status DoExpand(SimulatorMetrics& metrics, const sim::WorldTask& task,
     convert::AppendToProto(chunk, &response);
     for (const std::string& snapshot : chunk.snapshots) snapshot_bytes += snapshot.size();
     const size_t successors = static_cast<size_t>(response.action_size());
-    const std::string so_far = absl::StrCat(" (after ", first + count, " of ", n, " states)");
+    auto so_far = [&] { return absl::StrCat(" (after ", first + count, " of ", n, " states)"); };
     if (successors > limits.max_expand_successors) {
-      return OverLimit(absl::StrCat("the reply's ", successors, " successors", so_far),
+      return OverLimit(absl::StrCat("the reply's ", successors, " successors", so_far()),
                        limits.max_expand_successors, "max_expand_successors");
     }
     if (const size_t bytes = ReplyBytes(response, snapshot_bytes);
         bytes > limits.max_expand_reply_bytes) {
-      return OverLimit(absl::StrCat("the reply's ", bytes, " bytes", so_far),
+      return OverLimit(absl::StrCat("the reply's ", bytes, " bytes", so_far()),
                        limits.max_expand_reply_bytes, "max_expand_reply_bytes");
     }
   }
@@ -198,17 +201,68 @@ grpc::Status SimulatorServiceImpl::Step(grpc::ServerContext* context,
   return ToGrpcStatus(DoStep(**task, *request, *response));
 }
 
-grpc::Status SimulatorServiceImpl::Expand(grpc::ServerContext* context,
-                                          const v1::ExpandRequest* request,
-                                          v1::ExpandResponse* response) {
-  // A sub-batch whose caller has gone (cancelled, or failed over elsewhere) is not worth computing.
-  if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "expand cancelled");
-  const StopToken stop = StopTokenFromContext(*context);
-  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
-      TaskFor(request->spec(), request->task_key(), stop);
-  if (!task.ok()) return ToGrpcStatus(task.status());
-  return ToGrpcStatus(DoExpand(metrics_, **task, *request, limits_, stop, *response));
+grpc::ServerUnaryReactor* SimulatorServiceImpl::Expand(grpc::CallbackServerContext* context,
+                                                       const v1::ExpandRequest* request,
+                                                       v1::ExpandResponse* response) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  std::shared_ptr<KnownTask> known;
+  if (!request->has_spec() && !request->task_key().empty()) known = FindKey(request->task_key());
+  const double per_state = known != nullptr ? known->seconds_per_state.load() : -1;
+  if (per_state >= 0 && per_state * request->num_states() <= kInlineExpandBudgetSeconds) {
+    reactor->Finish(RunExpand(*context, *request, std::move(known), *response));
+    return reactor;
+  }
+  const bool queued = expand_workers_.TrySubmit([this, context, request, response, reactor] {
+    reactor->Finish(RunExpand(*context, *request, nullptr, *response));
+  });
+  if (!queued) {
+    reactor->Finish(
+        grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                     absl::StrCat("the simulator is busy: ", limits_.max_queued_expands,
+                                  " Expand calls wait for a worker (--max_queued_expands)")));
+  }
+  return reactor;
 }
+
+grpc::Status SimulatorServiceImpl::RunExpand(grpc::CallbackServerContext& context,
+                                             const v1::ExpandRequest& request,
+                                             std::shared_ptr<KnownTask> known,
+                                             v1::ExpandResponse& response) {
+  // A sub-batch whose caller has gone (cancelled, or failed over elsewhere) is not worth computing.
+  if (context.IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "expand cancelled");
+  const StopToken stop = StopTokenFromContext(context);
+  std::shared_ptr<const sim::WorldTask> task;
+  if (known != nullptr) {
+    task = known->task;
+  } else {
+    absl::StatusOr<std::shared_ptr<const sim::WorldTask>> found =
+        TaskFor(request.spec(), request.task_key(), stop, &known);
+    if (!found.ok()) return ToGrpcStatus(found.status());
+    task = *std::move(found);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const absl::Status status = DoExpand(metrics_, *task, request, limits_, stop, response);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!status.ok()) return ToGrpcStatus(status);
+  response.set_expand_seconds(seconds);
+  if (known != nullptr && request.num_states() > 0) {
+    // Recent batches weigh most: a task's states can grow costlier as a search goes deeper.
+    const double sample = seconds / request.num_states();
+    const double old = known->seconds_per_state.load();
+    known->seconds_per_state.store(old < 0 ? sample : 0.75 * old + 0.25 * sample);
+  }
+  return grpc::Status::OK;
+}
+
+SimulatorServiceImpl::SimulatorServiceImpl(sim::Simulator& simulator, Metrics& metrics,
+                                           size_t key_capacity, SimulatorLimits limits)
+    : simulator_(simulator),
+      metrics_(metrics),
+      limits_(limits),
+      keys_(key_capacity < 1 ? 1 : key_capacity),
+      expand_workers_(static_cast<int>(std::max(2u, std::thread::hardware_concurrency())),
+                      limits.max_queued_expands) {}
 
 absl::Status SimulatorServiceImpl::CheckSpec(const v1::TaskSpec& spec) const {
   if (spec.world().empty()) return absl::InvalidArgumentError("task spec has no world");
@@ -228,10 +282,15 @@ absl::StatusOr<std::shared_ptr<const sim::WorldTask>> SimulatorServiceImpl::Task
 }
 
 absl::StatusOr<std::shared_ptr<const sim::WorldTask>> SimulatorServiceImpl::TaskFor(
-    const v1::TaskSpec& spec, const std::string& task_key, const StopToken& stop) {
+    const v1::TaskSpec& spec, const std::string& task_key, const StopToken& stop,
+    std::shared_ptr<KnownTask>* known) {
   if (spec.world().empty()) {
     if (task_key.empty()) return absl::InvalidArgumentError("task spec has no world");
-    if (std::shared_ptr<const sim::WorldTask> task = FindKey(task_key)) return task;
+    if (std::shared_ptr<KnownTask> entry = FindKey(task_key)) {
+      std::shared_ptr<const sim::WorldTask> task = entry->task;
+      if (known != nullptr) *known = std::move(entry);
+      return task;
+    }
     return absl::FailedPreconditionError(
         "this simulator replica does not know the task key; resend the call with its spec");
   }
@@ -240,24 +299,27 @@ absl::StatusOr<std::shared_ptr<const sim::WorldTask>> SimulatorServiceImpl::Task
     return absl::InvalidArgumentError("task_key does not match the task spec");
   }
   SYM_ASSIGN_OR_RETURN(std::shared_ptr<const sim::WorldTask> task, TaskOf(spec, stop));
-  RememberKey(task_key, task);
+  std::shared_ptr<KnownTask> entry = RememberKey(task_key, task);
+  if (known != nullptr) *known = std::move(entry);
   return task;
 }
 
-std::shared_ptr<const sim::WorldTask> SimulatorServiceImpl::FindKey(const std::string& key) {
+std::shared_ptr<SimulatorServiceImpl::KnownTask> SimulatorServiceImpl::FindKey(
+    const std::string& key) {
   absl::MutexLock lock(&mu_);
-  const std::shared_ptr<const sim::WorldTask>* task = keys_.Find(key);
-  return task != nullptr ? *task : nullptr;
+  const std::shared_ptr<KnownTask>* entry = keys_.Find(key);
+  return entry != nullptr ? *entry : nullptr;
 }
 
-void SimulatorServiceImpl::RememberKey(const std::string& key,
-                                       std::shared_ptr<const sim::WorldTask> task) {
+std::shared_ptr<SimulatorServiceImpl::KnownTask> SimulatorServiceImpl::RememberKey(
+    const std::string& key, std::shared_ptr<const sim::WorldTask> task) {
   absl::MutexLock lock(&mu_);
-  // A key seen again takes the task just compiled (the simulator's cache may have dropped the
-  // old one).
-  if (std::shared_ptr<const sim::WorldTask>* entry = keys_.FindOrInsert(key, task)) {
-    *entry = std::move(task);
-  }
+  std::shared_ptr<KnownTask>* entry = keys_.FindOrInsert(key, nullptr);
+  // A key seen again keeps its costs unless the task was compiled anew (the simulator's cache
+  // may have dropped the old one).
+  if (entry == nullptr) return std::make_shared<KnownTask>(std::move(task));
+  if (*entry == nullptr || (*entry)->task != task) *entry = std::make_shared<KnownTask>(task);
+  return *entry;
 }
 
 grpc::Status SimulatorServiceImpl::Render(grpc::ServerContext* context,

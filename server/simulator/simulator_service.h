@@ -3,15 +3,24 @@
 // are interchangeable. Expand is the planner's hot path and avoids per-state messages; Expand and
 // Step may name their task by its content key (ExpandRequest.task_key), which this service maps
 // to the compiled task (LRU) so the spec need not travel with every call.
+//
+// Expand is a callback method. A batch of a task this replica knows by its key, whose measured
+// cost per state puts the whole batch under kInlineExpandBudget, runs on the gRPC thread that
+// received it: on loopback, handing it to another thread costs as much as a Hanoi batch's whole
+// work (and the synchronous server's thread-per-call churn cost more). Every other batch (a first
+// call, one that compiles its task, a physics world's) goes to a pool of workers, one per core,
+// so a slow batch never holds a gRPC thread.
 #ifndef SYMBOLIZER_SERVER_SIMULATOR_SIMULATOR_SERVICE_H_
 #define SYMBOLIZER_SERVER_SIMULATOR_SIMULATOR_SERVICE_H_
 
+#include <atomic>
 #include <memory>
 #include <string>
 
 #include "absl/synchronization/mutex.h"
 #include "core/util/lru_cache.h"
 #include "server/common/metrics.h"
+#include "server/common/worker_pool.h"
 #include "sim/simulator.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 
@@ -31,18 +40,20 @@ struct SimulatorLimits {
   size_t max_expand_reply_bytes = size_t{64} << 20;
   // Bytes of a task spec's domain, problem and options together (--max_spec_bytes).
   size_t max_spec_bytes = kMaxSpecBytes;
+  // Expand calls waiting for a worker (--max_queued_expands); more are RESOURCE_EXHAUSTED.
+  int max_queued_expands = 1024;
 };
 
-class SimulatorServiceImpl final : public v1::SimulatorService::Service {
+// Longest an Expand batch may be expected to take and still run on the gRPC thread.
+inline constexpr double kInlineExpandBudgetSeconds = 1e-3;
+
+class SimulatorServiceImpl final
+    : public v1::SimulatorService::WithCallbackMethod_Expand<v1::SimulatorService::Service> {
  public:
   // Borrows `simulator`, which must outlive the service. Remembers the compiled tasks of up to
   // `key_capacity` task keys (least recently used out). Counts Expand batches in `metrics`.
   SimulatorServiceImpl(sim::Simulator& simulator, Metrics& metrics, size_t key_capacity = 64,
-                       SimulatorLimits limits = {})
-      : simulator_(simulator),
-        metrics_(metrics),
-        limits_(limits),
-        keys_(key_capacity < 1 ? 1 : key_capacity) {}
+                       SimulatorLimits limits = {});
 
   grpc::Status ListWorlds(grpc::ServerContext* context, const v1::ListWorldsRequest* request,
                           v1::ListWorldsResponse* response) override;
@@ -50,35 +61,52 @@ class SimulatorServiceImpl final : public v1::SimulatorService::Service {
                      v1::ResetResponse* response) override;
   grpc::Status Step(grpc::ServerContext* context, const v1::StepRequest* request,
                     v1::StepResponse* response) override;
-  grpc::Status Expand(grpc::ServerContext* context, const v1::ExpandRequest* request,
-                      v1::ExpandResponse* response) override;
+  grpc::ServerUnaryReactor* Expand(grpc::CallbackServerContext* context,
+                                   const v1::ExpandRequest* request,
+                                   v1::ExpandResponse* response) override;
   grpc::Status Render(grpc::ServerContext* context, const v1::RenderRequest* request,
                       v1::RenderResponse* response) override;
   grpc::Status GroundTruth(grpc::ServerContext* context, const v1::GroundTruthRequest* request,
                            v1::GroundTruthResponse* response) override;
 
+  // A compiled task named by its key, and what its Expand batches have cost here.
+  struct KnownTask {
+    explicit KnownTask(std::shared_ptr<const sim::WorldTask> t) : task(std::move(t)) {}
+    const std::shared_ptr<const sim::WorldTask> task;
+    // Moving average of seconds per parent state; negative until the first batch.
+    std::atomic<double> seconds_per_state{-1};
+  };
+
   // The task a request names by `spec` and/or `task_key` (see ExpandRequest.task_key):
   // FAILED_PRECONDITION for a key this replica does not know and no spec, INVALID_ARGUMENT for a
-  // key that does not match the spec or a request that names no task.
-  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> TaskFor(const v1::TaskSpec& spec,
-                                                                const std::string& task_key,
-                                                                const StopToken& stop = {});
+  // key that does not match the spec or a request that names no task. `known` gets the key's
+  // entry when there is a key.
+  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> TaskFor(
+      const v1::TaskSpec& spec, const std::string& task_key, const StopToken& stop = {},
+      std::shared_ptr<KnownTask>* known = nullptr);
 
  private:
+  // The whole of one Expand call (task lookup, expansion, cost bookkeeping).
+  grpc::Status RunExpand(grpc::CallbackServerContext& context, const v1::ExpandRequest& request,
+                         std::shared_ptr<KnownTask> known, v1::ExpandResponse& response);
+
   // INVALID_ARGUMENT without a world, RESOURCE_EXHAUSTED beyond max_spec_bytes.
   absl::Status CheckSpec(const v1::TaskSpec& spec) const;
   // The compiled task of `spec` (checked, compiled under `stop`).
   absl::StatusOr<std::shared_ptr<const sim::WorldTask>> TaskOf(const v1::TaskSpec& spec,
                                                                const StopToken& stop);
 
-  std::shared_ptr<const sim::WorldTask> FindKey(const std::string& key);
-  void RememberKey(const std::string& key, std::shared_ptr<const sim::WorldTask> task);
+  std::shared_ptr<KnownTask> FindKey(const std::string& key);
+  std::shared_ptr<KnownTask> RememberKey(const std::string& key,
+                                         std::shared_ptr<const sim::WorldTask> task);
 
   sim::Simulator& simulator_;
   SimulatorMetrics metrics_;
   const SimulatorLimits limits_;
   absl::Mutex mu_;
-  LruCache<std::string, std::shared_ptr<const sim::WorldTask>> keys_ ABSL_GUARDED_BY(mu_);
+  LruCache<std::string, std::shared_ptr<KnownTask>> keys_ ABSL_GUARDED_BY(mu_);
+  // Last member: destroyed first, so the batches it still holds finish before the rest goes.
+  WorkerPool expand_workers_;
 };
 
 }  // namespace symbolizer::server

@@ -227,6 +227,11 @@ TEST_F(FailoverTest, ExpandByTaskKey) {
 
   v1::ExpandResponse by_key;
   ASSERT_TRUE(expand(request, &by_key).ok());
+  // The replica says how long each batch took; the successors are the same.
+  EXPECT_GT(full.expand_seconds(), 0);
+  EXPECT_GT(by_key.expand_seconds(), 0);
+  full.clear_expand_seconds();
+  by_key.clear_expand_seconds();
   EXPECT_EQ(by_key.SerializeAsString(), full.SerializeAsString());
 
   v1::ExpandRequest wrong = with_spec;
