@@ -65,7 +65,7 @@ class RemoteSuccessorGenerator : public SuccessorGenerator {
   }
 
   absl::Status Expand(absl::Span<const StateView> states, ExpandResult& out) override {
-    return simulator_.ExpandBatch(task_, states, call_, cancel_, cq_, out);
+    return simulator_.ExpandBatch(task_, states, call_, cancel_, cq_, costs_, out);
   }
   size_t preferred_batch() const override { return simulator_.options().batch_size; }
 
@@ -75,9 +75,30 @@ class RemoteSuccessorGenerator : public SuccessorGenerator {
   const CallContext call_;
   const CancellationFlag* const cancel_;
   grpc::CompletionQueue cq_;
+  ExpandCosts costs_;
 };
 
+double Average(double old, double sample) { return old < 0 ? sample : 0.75 * old + 0.25 * sample; }
+
 }  // namespace
+
+void ExpandCosts::Record(size_t states, double wall, double expand) {
+  if (expand <= 0 || states == 0) return;
+  seconds_per_state = Average(seconds_per_state, expand / static_cast<double>(states));
+  call_overhead = Average(call_overhead, std::max(0.0, wall - expand));
+}
+
+size_t RemoteSimulator::SubBatches(size_t n, const ExpandCosts& costs) const {
+  const size_t most = std::clamp<size_t>(n / options_.min_sub_batch, 1, options_.max_in_flight);
+  if (!options_.split_by_cost || costs.seconds_per_state < 0) return most;
+  // Going from k - 1 to k parts shortens each call by W / (k - 1) - W / k = W / (k (k - 1)).
+  const double work = static_cast<double>(n) * costs.seconds_per_state;
+  size_t parts = 1;
+  while (parts < most && work / static_cast<double>(parts * (parts + 1)) > costs.call_overhead) {
+    ++parts;
+  }
+  return parts;
+}
 
 absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Create(
     std::vector<std::shared_ptr<grpc::Channel>> channels, RemoteSimulatorOptions options,
@@ -264,6 +285,7 @@ struct SubBatch {
   std::unique_ptr<grpc::ClientAsyncResponseReaderInterface<v1::ExpandResponse>> reader;
   grpc::Status status;
   Deadline attempt_deadline = Deadline::Infinite();
+  std::chrono::steady_clock::time_point started;
   bool in_flight = false;
 };
 
@@ -271,7 +293,8 @@ struct SubBatch {
 
 absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<const StateView> states,
                                           const CallContext& call, const CancellationFlag* cancel,
-                                          grpc::CompletionQueue& cq, ExpandResult& out) {
+                                          grpc::CompletionQueue& cq, ExpandCosts& costs,
+                                          ExpandResult& out) {
   const Deadline& deadline = call.deadline;
   auto cancelled = [cancel] { return cancel != nullptr && cancel->cancelled(); };
   if (cancelled()) return absl::CancelledError("expand: the search was cancelled");
@@ -279,9 +302,9 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
   out.Clear(task.words_per_state);
   if (states.empty()) return absl::OkStatus();
 
-  // Split into at most max_in_flight contiguous sub-batches of at least min_sub_batch states.
+  // Contiguous sub-batches, as many as pay.
   const size_t n = states.size();
-  const size_t parts = std::clamp<size_t>(n / options_.min_sub_batch, 1, options_.max_in_flight);
+  const size_t parts = SubBatches(n, costs);
   std::vector<SubBatch> subs(parts);
   const size_t first_replica = next_.fetch_add(parts, std::memory_order_relaxed);
   for (size_t i = 0; i < parts; ++i) {
@@ -300,6 +323,7 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
     sub.attempt_deadline = AttemptDeadline(deadline, options_.attempt_timeout);
     SetCallContext(*sub.context, call.Within(sub.attempt_deadline));
     sub.response.Clear();
+    sub.started = std::chrono::steady_clock::now();
     sub.in_flight = true;
     ++in_flight;
     sub.reader = clients_[sub.replica]->StartExpand(sub.context.get(), sub.request, &cq);
@@ -339,6 +363,10 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
     const absl::Status status = FromGrpcStatus(sub->status, "Expand");
     if (status.ok()) {
       MarkHealthy(sub->replica);
+      costs.Record(
+          sub->count,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - sub->started).count(),
+          sub->response.expand_seconds());
       ++succeeded;
     } else if (deadline.Expired()) {
       return abandon(absl::DeadlineExceededError("expand: deadline passed"));

@@ -56,6 +56,10 @@ struct RemoteSimulatorOptions {
   size_t max_in_flight = 4;
   // Fewest states worth a sub-batch of their own: smaller batches are not split further.
   size_t min_sub_batch = 16;
+  // Split a batch only as far as pays, judged by what the search's calls have cost so far: one
+  // more sub-batch must save more of the replicas' work than a call's overhead (ExpandCosts).
+  // False: every batch is split as far as max_in_flight and min_sub_batch allow.
+  bool split_by_cost = true;
   // Longest one Expand, Step or Render attempt may take before it is retried elsewhere, so a
   // stalled replica costs seconds, not the plan; infinite: only the caller's deadline bounds it.
   absl::Duration attempt_timeout = absl::Seconds(5);
@@ -69,6 +73,18 @@ struct RemoteSimulatorOptions {
   ChannelSecurity security;
   // Told about every attempt and fail-over; may be null. Must outlive the simulator.
   ReplicaObserver* observer = nullptr;
+};
+
+// What one search's Expand calls have cost, from the replicas' own expand_seconds and the calls'
+// wall times; negative until a call has said.
+struct ExpandCosts {
+  // The replicas' time per parent state.
+  double seconds_per_state = -1;
+  // A call's wall time beyond the replica's work: transport, serialisation, queueing.
+  double call_overhead = -1;
+  // Takes one call's figures: `states` parents, `wall` seconds, `expand` the replica's seconds
+  // (0 from a replica that does not report it: ignored).
+  void Record(size_t states, double wall, double expand);
 };
 
 class RemoteSimulator : public SimulatorPort {
@@ -110,10 +126,15 @@ class RemoteSimulator : public SimulatorPort {
     size_t num_actions = 0;
   };
   // The fan-out described above: fills `out` with the successors of `states`, in order. The
-  // calling thread drives the RPCs on `cq` (one queue per search, used by one thread at a time).
+  // calling thread drives the RPCs on `cq` (one queue per search, used by one thread at a time)
+  // and keeps `costs` up to date.
   absl::Status ExpandBatch(const TaskShape& task, absl::Span<const StateView> states,
                            const CallContext& call, const CancellationFlag* cancel,
-                           grpc::CompletionQueue& cq, ExpandResult& out);
+                           grpc::CompletionQueue& cq, ExpandCosts& costs, ExpandResult& out);
+  // Sub-batches for a batch of `n` states: at most max_in_flight, each of at least
+  // min_sub_batch states, and (split_by_cost) only as many as pay: the k-th part is added when
+  // the work it takes off each call, n * seconds_per_state / (k (k - 1)), exceeds call_overhead.
+  size_t SubBatches(size_t n, const ExpandCosts& costs) const;
 
  private:
   // The task's shape, from the cache or by a Reset.

@@ -143,6 +143,8 @@ TEST(BatchedRemoteSearch, SameRunInProcessAndOverOneOrTwoReplicas) {
   client::RemoteSimulatorOptions options;
   options.batch_size = 8;  // the generator's preference; the engines' batch option overrides it
   auto one = client::RemoteSimulator::Connect({replicas[0]->simulator_address()}, options);
+  // Every call split, whatever it costs: these small tasks' batches would not be.
+  options.split_by_cost = false;
   auto two = client::RemoteSimulator::Connect(
       {replicas[0]->simulator_address(), replicas[1]->simulator_address()}, options);
   ASSERT_TRUE(one.ok() && two.ok());
@@ -180,6 +182,50 @@ TEST(BatchedRemoteSearch, SameRunInProcessAndOverOneOrTwoReplicas) {
       }
     }
   }
+}
+
+// A batch is split only as far as the replicas' work outweighs the calls' overhead.
+TEST(RemoteSimulatorSplit, SplitsOnlyAsFarAsItPays) {
+  client::RemoteSimulatorOptions options;
+  options.max_in_flight = 4;
+  options.min_sub_batch = 16;
+  auto remote = client::RemoteSimulator::Connect({"127.0.0.1:1"}, options);
+  ASSERT_TRUE(remote.ok()) << remote.status();
+  const client::RemoteSimulator& r = **remote;
+  client::ExpandCosts unknown;
+  EXPECT_EQ(r.SubBatches(1024, unknown), 4u);  // nothing measured yet: as far as allowed
+  EXPECT_EQ(r.SubBatches(40, unknown), 2u);
+  EXPECT_EQ(r.SubBatches(8, unknown), 1u);
+
+  client::ExpandCosts cheap;  // a Hanoi-like batch of 128: 32 us of work, 70 us a call
+  cheap.Record(128, 102e-6, 32e-6);
+  EXPECT_DOUBLE_EQ(cheap.seconds_per_state, 0.25e-6);
+  EXPECT_DOUBLE_EQ(cheap.call_overhead, 70e-6);
+  EXPECT_EQ(r.SubBatches(128, cheap), 1u);
+
+  client::ExpandCosts mid;  // 1 ms of work, 100 us a call: 2 parts save 500 us, 3 167, 4 83
+  mid.seconds_per_state = 1e-3 / 1024;
+  mid.call_overhead = 100e-6;
+  EXPECT_EQ(r.SubBatches(1024, mid), 3u);
+
+  client::ExpandCosts physics;  // a millisecond a state
+  physics.seconds_per_state = 1e-3;
+  physics.call_overhead = 100e-6;
+  EXPECT_EQ(r.SubBatches(64, physics), 4u);
+  EXPECT_EQ(r.SubBatches(20, physics), 1u);  // min_sub_batch still holds
+
+  // A replica that does not report its time leaves the estimate as it was.
+  client::ExpandCosts silent;
+  silent.Record(64, 1e-3, 0);
+  EXPECT_LT(silent.seconds_per_state, 0);
+  // Later calls weigh in a quarter each.
+  cheap.Record(128, 232e-6, 64e-6);
+  EXPECT_DOUBLE_EQ(cheap.seconds_per_state, 0.75 * 0.25e-6 + 0.25 * 0.5e-6);
+
+  options.split_by_cost = false;
+  auto always = client::RemoteSimulator::Connect({"127.0.0.1:1"}, options);
+  ASSERT_TRUE(always.ok());
+  EXPECT_EQ((*always)->SubBatches(128, cheap), 4u);
 }
 
 }  // namespace
