@@ -263,7 +263,9 @@ struct Flags {
   int64_t max_expansions = 0;  // > 0: a fixed amount of work, so two builds' runs compare exactly
   size_t batch = 1;
   bool remote = false;
+  std::string remote_address;  // --remote=ADDRESS: a simulator elsewhere, not in this process
   size_t remote_batch = 64;
+  size_t remote_in_flight = 0;  // 0: RemoteSimulatorOptions' default
   std::string json_path;
   std::string fd;             // Fast Downward's fast-downward.py (--fd or $FAST_DOWNWARD)
   std::string cli;            // the symbolizer CLI (--cli): its `plan` as a row of its own
@@ -292,8 +294,13 @@ bool ParseFlags(int argc, char** argv, Flags& f) {
       if (!absl::SimpleAtoi(v, &f.batch) || f.batch == 0) return false;
     } else if (const char* v = value("remote-batch")) {
       if (!absl::SimpleAtoi(v, &f.remote_batch) || f.remote_batch == 0) return false;
+    } else if (const char* v = value("remote-in-flight")) {
+      if (!absl::SimpleAtoi(v, &f.remote_in_flight) || f.remote_in_flight == 0) return false;
     } else if (arg == "--remote") {
       f.remote = true;
+    } else if (const char* v = value("remote")) {
+      f.remote = true;
+      f.remote_address = v;
     } else if (const char* v = value("json")) {
       f.json_path = v;
     } else if (const char* v = value("fd")) {
@@ -624,17 +631,21 @@ int Main(int argc, char** argv) {
   std::unique_ptr<server::EmbeddedServices> services;
   std::unique_ptr<client::RemoteSimulator> remote;
   if (flags.remote) {
-    auto started = server::EmbeddedServices::Start(server::EmbeddedOptions());
-    if (!started.ok()) {
-      std::fprintf(stderr, "cannot start the simulator service: %s\n",
-                   std::string(started.status().message()).c_str());
-      return 1;
+    std::string address = flags.remote_address;
+    if (address.empty()) {
+      auto started = server::EmbeddedServices::Start(server::EmbeddedOptions());
+      if (!started.ok()) {
+        std::fprintf(stderr, "cannot start the simulator service: %s\n",
+                     std::string(started.status().message()).c_str());
+        return 1;
+      }
+      services = std::move(*started);
+      address = services->simulator_address();
     }
-    services = std::move(*started);
     client::RemoteSimulatorOptions remote_options;
     remote_options.batch_size = flags.remote_batch;
-    auto connected =
-        client::RemoteSimulator::Connect({services->simulator_address()}, remote_options);
+    if (flags.remote_in_flight > 0) remote_options.max_in_flight = flags.remote_in_flight;
+    auto connected = client::RemoteSimulator::Connect({address}, remote_options);
     if (!connected.ok()) {
       std::fprintf(stderr, "%s\n", std::string(connected.status().message()).c_str());
       return 1;
