@@ -167,8 +167,30 @@ absl::Status DoGroundTruth(const sim::WorldTask& task, const v1::GroundTruthRequ
 
 }  // namespace
 
-grpc::Status SimulatorServiceImpl::ListWorlds(grpc::ServerContext*, const v1::ListWorldsRequest*,
-                                              v1::ListWorldsResponse* response) {
+SimulatorServiceImpl::SimulatorServiceImpl(sim::Simulator& simulator, Metrics& metrics,
+                                           size_t key_capacity, SimulatorLimits limits)
+    : simulator_(simulator),
+      metrics_(metrics),
+      limits_(limits),
+      keys_(key_capacity < 1 ? 1 : key_capacity),
+      workers_(static_cast<int>(std::max(2u, std::thread::hardware_concurrency())),
+               limits.max_queued_calls) {}
+
+template <typename Work>
+grpc::ServerUnaryReactor* SimulatorServiceImpl::OnWorker(Context* context, Work work) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (!workers_.TrySubmit(
+          [reactor, work = std::move(work)]() mutable { reactor->Finish(work()); })) {
+    reactor->Finish(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                                 absl::StrCat("the simulator is busy: ", limits_.max_queued_calls,
+                                              " calls wait for a worker (--max_queued_calls)")));
+  }
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* SimulatorServiceImpl::ListWorlds(Context* context,
+                                                           const v1::ListWorldsRequest*,
+                                                           v1::ListWorldsResponse* response) {
   for (const sim::WorldEntry* entry : simulator_.registry().List()) {
     v1::WorldInfo* world = response->add_worlds();
     world->set_name(entry->name);
@@ -176,56 +198,70 @@ grpc::Status SimulatorServiceImpl::ListWorlds(grpc::ServerContext*, const v1::Li
     convert::ToProtoList(entry->options, world->mutable_options());
     world->set_domain_pddl(entry->domain_pddl);
   }
-  return grpc::Status::OK;
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  reactor->Finish(grpc::Status::OK);
+  return reactor;
 }
 
-grpc::Status SimulatorServiceImpl::Reset(grpc::ServerContext* context,
-                                         const v1::ResetRequest* request,
-                                         v1::ResetResponse* response) {
-  if (absl::Status ok = CheckSpec(request->spec()); !ok.ok()) return ToGrpcStatus(ok);
-  absl::StatusOr<ResetResult> result = simulator_.Reset(
-      convert::FromProto(request->spec()), request->render(), StopTokenFromContext(*context));
-  if (!result.ok()) return ToGrpcStatus(result.status());
-  convert::ToProto(result->info, response->mutable_info());
-  if (result->observation) convert::ToProto(*result->observation, response->mutable_observation());
-  response->set_completed_problem_pddl(std::move(result->completed_problem_pddl));
-  return grpc::Status::OK;
+grpc::ServerUnaryReactor* SimulatorServiceImpl::Reset(Context* context,
+                                                      const v1::ResetRequest* request,
+                                                      v1::ResetResponse* response) {
+  return OnWorker(context, [=, this] { return RunReset(*context, *request, *response); });
 }
 
-grpc::Status SimulatorServiceImpl::Step(grpc::ServerContext* context,
-                                        const v1::StepRequest* request,
-                                        v1::StepResponse* response) {
-  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
-      TaskFor(request->spec(), request->task_key(), StopTokenFromContext(*context));
-  if (!task.ok()) return ToGrpcStatus(task.status());
-  return ToGrpcStatus(DoStep(**task, *request, *response));
+grpc::ServerUnaryReactor* SimulatorServiceImpl::Step(Context* context,
+                                                     const v1::StepRequest* request,
+                                                     v1::StepResponse* response) {
+  return OnWorker(context, [=, this] { return RunStep(*context, *request, *response); });
 }
 
-grpc::ServerUnaryReactor* SimulatorServiceImpl::Expand(grpc::CallbackServerContext* context,
+grpc::ServerUnaryReactor* SimulatorServiceImpl::Expand(Context* context,
                                                        const v1::ExpandRequest* request,
                                                        v1::ExpandResponse* response) {
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   std::shared_ptr<KnownTask> known;
   if (!request->has_spec() && !request->task_key().empty()) known = FindKey(request->task_key());
   const double per_state = known != nullptr ? known->seconds_per_state.load() : -1;
   if (per_state >= 0 && per_state * request->num_states() <= kInlineExpandBudgetSeconds) {
+    grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
     reactor->Finish(RunExpand(*context, *request, std::move(known), *response));
     return reactor;
   }
-  const bool queued = expand_workers_.TrySubmit([this, context, request, response, reactor] {
-    reactor->Finish(RunExpand(*context, *request, nullptr, *response));
-  });
-  if (!queued) {
-    reactor->Finish(
-        grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                     absl::StrCat("the simulator is busy: ", limits_.max_queued_expands,
-                                  " Expand calls wait for a worker (--max_queued_expands)")));
-  }
-  return reactor;
+  return OnWorker(context, [=, this] { return RunExpand(*context, *request, nullptr, *response); });
 }
 
-grpc::Status SimulatorServiceImpl::RunExpand(grpc::CallbackServerContext& context,
-                                             const v1::ExpandRequest& request,
+grpc::ServerUnaryReactor* SimulatorServiceImpl::Render(Context* context,
+                                                       const v1::RenderRequest* request,
+                                                       v1::RenderResponse* response) {
+  return OnWorker(context, [=, this] { return RunRender(*context, *request, *response); });
+}
+
+grpc::ServerUnaryReactor* SimulatorServiceImpl::GroundTruth(Context* context,
+                                                            const v1::GroundTruthRequest* request,
+                                                            v1::GroundTruthResponse* response) {
+  return OnWorker(context, [=, this] { return RunGroundTruth(*context, *request, *response); });
+}
+
+grpc::Status SimulatorServiceImpl::RunReset(Context& context, const v1::ResetRequest& request,
+                                            v1::ResetResponse& response) {
+  if (absl::Status ok = CheckSpec(request.spec()); !ok.ok()) return ToGrpcStatus(ok);
+  absl::StatusOr<ResetResult> result = simulator_.Reset(
+      convert::FromProto(request.spec()), request.render(), StopTokenFromContext(context));
+  if (!result.ok()) return ToGrpcStatus(result.status());
+  convert::ToProto(result->info, response.mutable_info());
+  if (result->observation) convert::ToProto(*result->observation, response.mutable_observation());
+  response.set_completed_problem_pddl(std::move(result->completed_problem_pddl));
+  return grpc::Status::OK;
+}
+
+grpc::Status SimulatorServiceImpl::RunStep(Context& context, const v1::StepRequest& request,
+                                           v1::StepResponse& response) {
+  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
+      TaskFor(request.spec(), request.task_key(), StopTokenFromContext(context));
+  if (!task.ok()) return ToGrpcStatus(task.status());
+  return ToGrpcStatus(DoStep(**task, request, response));
+}
+
+grpc::Status SimulatorServiceImpl::RunExpand(Context& context, const v1::ExpandRequest& request,
                                              std::shared_ptr<KnownTask> known,
                                              v1::ExpandResponse& response) {
   // A sub-batch whose caller has gone (cancelled, or failed over elsewhere) is not worth computing.
@@ -255,14 +291,22 @@ grpc::Status SimulatorServiceImpl::RunExpand(grpc::CallbackServerContext& contex
   return grpc::Status::OK;
 }
 
-SimulatorServiceImpl::SimulatorServiceImpl(sim::Simulator& simulator, Metrics& metrics,
-                                           size_t key_capacity, SimulatorLimits limits)
-    : simulator_(simulator),
-      metrics_(metrics),
-      limits_(limits),
-      keys_(key_capacity < 1 ? 1 : key_capacity),
-      expand_workers_(static_cast<int>(std::max(2u, std::thread::hardware_concurrency())),
-                      limits.max_queued_expands) {}
+grpc::Status SimulatorServiceImpl::RunRender(Context& context, const v1::RenderRequest& request,
+                                             v1::RenderResponse& response) {
+  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
+      TaskOf(request.spec(), StopTokenFromContext(context));
+  if (!task.ok()) return ToGrpcStatus(task.status());
+  return ToGrpcStatus(DoRender(**task, request, response));
+}
+
+grpc::Status SimulatorServiceImpl::RunGroundTruth(Context& context,
+                                                  const v1::GroundTruthRequest& request,
+                                                  v1::GroundTruthResponse& response) {
+  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
+      TaskOf(request.spec(), StopTokenFromContext(context));
+  if (!task.ok()) return ToGrpcStatus(task.status());
+  return ToGrpcStatus(DoGroundTruth(**task, request, response));
+}
 
 absl::Status SimulatorServiceImpl::CheckSpec(const v1::TaskSpec& spec) const {
   if (spec.world().empty()) return absl::InvalidArgumentError("task spec has no world");
@@ -320,24 +364,6 @@ std::shared_ptr<SimulatorServiceImpl::KnownTask> SimulatorServiceImpl::RememberK
   if (entry == nullptr) return std::make_shared<KnownTask>(std::move(task));
   if (*entry == nullptr || (*entry)->task != task) *entry = std::make_shared<KnownTask>(task);
   return *entry;
-}
-
-grpc::Status SimulatorServiceImpl::Render(grpc::ServerContext* context,
-                                          const v1::RenderRequest* request,
-                                          v1::RenderResponse* response) {
-  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
-      TaskOf(request->spec(), StopTokenFromContext(*context));
-  if (!task.ok()) return ToGrpcStatus(task.status());
-  return ToGrpcStatus(DoRender(**task, *request, *response));
-}
-
-grpc::Status SimulatorServiceImpl::GroundTruth(grpc::ServerContext* context,
-                                               const v1::GroundTruthRequest* request,
-                                               v1::GroundTruthResponse* response) {
-  absl::StatusOr<std::shared_ptr<const sim::WorldTask>> task =
-      TaskOf(request->spec(), StopTokenFromContext(*context));
-  if (!task.ok()) return ToGrpcStatus(task.status());
-  return ToGrpcStatus(DoGroundTruth(**task, *request, *response));
 }
 
 }  // namespace symbolizer::server

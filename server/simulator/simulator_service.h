@@ -4,12 +4,12 @@
 // Step may name their task by its content key (ExpandRequest.task_key), which this service maps
 // to the compiled task (LRU) so the spec need not travel with every call.
 //
-// Expand is a callback method. A batch of a task this replica knows by its key, whose measured
-// cost per state puts the whole batch under kInlineExpandBudget, runs on the gRPC thread that
-// received it: on loopback, handing it to another thread costs as much as a Hanoi batch's whole
-// work (and the synchronous server's thread-per-call churn cost more). Every other batch (a first
-// call, one that compiles its task, a physics world's) goes to a pool of workers, one per core,
-// so a slow batch never holds a gRPC thread.
+// The methods are on gRPC's callback API. An Expand batch of a task this replica knows by its
+// key, whose measured cost per state puts the whole batch under kInlineExpandBudgetSeconds, runs
+// on the gRPC thread that received it: on loopback, handing it to another thread costs as much as
+// a Hanoi batch's whole work (and the synchronous server started ~4 threads a call). Every other
+// call (a first batch, one that compiles its task, a physics world's, Reset, Step, Render,
+// GroundTruth) goes to a pool of workers, one per core, so slow work never holds a gRPC thread.
 #ifndef SYMBOLIZER_SERVER_SIMULATOR_SIMULATOR_SERVICE_H_
 #define SYMBOLIZER_SERVER_SIMULATOR_SIMULATOR_SERVICE_H_
 
@@ -40,34 +40,33 @@ struct SimulatorLimits {
   size_t max_expand_reply_bytes = size_t{64} << 20;
   // Bytes of a task spec's domain, problem and options together (--max_spec_bytes).
   size_t max_spec_bytes = kMaxSpecBytes;
-  // Expand calls waiting for a worker (--max_queued_expands); more are RESOURCE_EXHAUSTED.
-  int max_queued_expands = 1024;
+  // Calls waiting for a worker (--max_queued_calls); more are RESOURCE_EXHAUSTED.
+  int max_queued_calls = 1024;
 };
 
 // Longest an Expand batch may be expected to take and still run on the gRPC thread.
 inline constexpr double kInlineExpandBudgetSeconds = 1e-3;
 
-class SimulatorServiceImpl final
-    : public v1::SimulatorService::WithCallbackMethod_Expand<v1::SimulatorService::Service> {
+class SimulatorServiceImpl final : public v1::SimulatorService::CallbackService {
  public:
   // Borrows `simulator`, which must outlive the service. Remembers the compiled tasks of up to
   // `key_capacity` task keys (least recently used out). Counts Expand batches in `metrics`.
   SimulatorServiceImpl(sim::Simulator& simulator, Metrics& metrics, size_t key_capacity = 64,
                        SimulatorLimits limits = {});
 
-  grpc::Status ListWorlds(grpc::ServerContext* context, const v1::ListWorldsRequest* request,
-                          v1::ListWorldsResponse* response) override;
-  grpc::Status Reset(grpc::ServerContext* context, const v1::ResetRequest* request,
-                     v1::ResetResponse* response) override;
-  grpc::Status Step(grpc::ServerContext* context, const v1::StepRequest* request,
-                    v1::StepResponse* response) override;
-  grpc::ServerUnaryReactor* Expand(grpc::CallbackServerContext* context,
-                                   const v1::ExpandRequest* request,
+  using Context = grpc::CallbackServerContext;
+  grpc::ServerUnaryReactor* ListWorlds(Context* context, const v1::ListWorldsRequest* request,
+                                       v1::ListWorldsResponse* response) override;
+  grpc::ServerUnaryReactor* Reset(Context* context, const v1::ResetRequest* request,
+                                  v1::ResetResponse* response) override;
+  grpc::ServerUnaryReactor* Step(Context* context, const v1::StepRequest* request,
+                                 v1::StepResponse* response) override;
+  grpc::ServerUnaryReactor* Expand(Context* context, const v1::ExpandRequest* request,
                                    v1::ExpandResponse* response) override;
-  grpc::Status Render(grpc::ServerContext* context, const v1::RenderRequest* request,
-                      v1::RenderResponse* response) override;
-  grpc::Status GroundTruth(grpc::ServerContext* context, const v1::GroundTruthRequest* request,
-                           v1::GroundTruthResponse* response) override;
+  grpc::ServerUnaryReactor* Render(Context* context, const v1::RenderRequest* request,
+                                   v1::RenderResponse* response) override;
+  grpc::ServerUnaryReactor* GroundTruth(Context* context, const v1::GroundTruthRequest* request,
+                                        v1::GroundTruthResponse* response) override;
 
   // A compiled task named by its key, and what its Expand batches have cost here.
   struct KnownTask {
@@ -86,9 +85,23 @@ class SimulatorServiceImpl final
       std::shared_ptr<KnownTask>* known = nullptr);
 
  private:
-  // The whole of one Expand call (task lookup, expansion, cost bookkeeping).
-  grpc::Status RunExpand(grpc::CallbackServerContext& context, const v1::ExpandRequest& request,
+  // Finishes the call with what `work` returns, run on a worker; RESOURCE_EXHAUSTED when
+  // max_queued_calls wait already.
+  template <typename Work>
+  grpc::ServerUnaryReactor* OnWorker(Context* context, Work work);
+
+  // The calls' work.
+  grpc::Status RunReset(Context& context, const v1::ResetRequest& request,
+                        v1::ResetResponse& response);
+  grpc::Status RunStep(Context& context, const v1::StepRequest& request,
+                       v1::StepResponse& response);
+  // Task lookup, expansion, cost bookkeeping; `known` when the caller has looked the key up.
+  grpc::Status RunExpand(Context& context, const v1::ExpandRequest& request,
                          std::shared_ptr<KnownTask> known, v1::ExpandResponse& response);
+  grpc::Status RunRender(Context& context, const v1::RenderRequest& request,
+                         v1::RenderResponse& response);
+  grpc::Status RunGroundTruth(Context& context, const v1::GroundTruthRequest& request,
+                              v1::GroundTruthResponse& response);
 
   // INVALID_ARGUMENT without a world, RESOURCE_EXHAUSTED beyond max_spec_bytes.
   absl::Status CheckSpec(const v1::TaskSpec& spec) const;
@@ -105,8 +118,8 @@ class SimulatorServiceImpl final
   const SimulatorLimits limits_;
   absl::Mutex mu_;
   LruCache<std::string, std::shared_ptr<KnownTask>> keys_ ABSL_GUARDED_BY(mu_);
-  // Last member: destroyed first, so the batches it still holds finish before the rest goes.
-  WorkerPool expand_workers_;
+  // Last member: destroyed first, so the calls it still holds finish before the rest goes.
+  WorkerPool workers_;
 };
 
 }  // namespace symbolizer::server
