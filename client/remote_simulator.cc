@@ -314,6 +314,7 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
     SYM_RETURN_IF_ERROR(SimulatorClient::FillExpandStates(states.subspan(sub.first, sub.count),
                                                           task.words_per_state, sub.request));
     sub.request.set_task_key(task.key);
+    sub.request.set_successors_as_flips(options_.successors_as_flips);
     sub.replica = Pick(first_replica + i);
   }
 
@@ -391,7 +392,8 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
   // Merge in batch order: the result does not depend on which replica answered when.
   for (const SubBatch& sub : subs) {
     SYM_RETURN_IF_ERROR(convert::AppendFromProto(sub.response, sub.count, task.words_per_state,
-                                                 task.num_actions, out));
+                                                 task.num_actions, out,
+                                                 states.subspan(sub.first, sub.count)));
   }
   return absl::OkStatus();
 }

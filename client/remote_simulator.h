@@ -60,6 +60,9 @@ struct RemoteSimulatorOptions {
   // more sub-batch must save more of the replicas' work than a call's overhead (ExpandCosts).
   // False: every batch is split as far as max_in_flight and min_sub_batch allow.
   bool split_by_cost = true;
+  // Ask for successors as the atoms they flip against their parents (ExpandResponse.flips): a
+  // 40-block successor is ~10 bytes instead of 424.
+  bool successors_as_flips = true;
   // Longest one Expand, Step or Render attempt may take before it is retried elsewhere, so a
   // stalled replica costs seconds, not the plan; infinite: only the caller's deadline bounds it.
   absl::Duration attempt_timeout = absl::Seconds(5);

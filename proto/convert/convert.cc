@@ -331,13 +331,89 @@ void ToProto(const ExpandResult& in, v1::ExpandResponse* out) {
   AppendToProto(in, out);
 }
 
-void AppendToProto(const ExpandResult& in, v1::ExpandResponse* out) {
+namespace {
+
+void AppendVarint(uint64_t v, std::string& out) {
+  while (v >= 0x80) {
+    out.push_back(static_cast<char>(v | 0x80));
+    v >>= 7;
+  }
+  out.push_back(static_cast<char>(v));
+}
+
+// A varint from `in` at `pos` below `limit`; false when it is cut off, too long or too large.
+bool ReadVarint(absl::string_view in, size_t& pos, uint64_t limit, uint64_t& v) {
+  v = 0;
+  for (int shift = 0; shift < 64 && pos < in.size(); shift += 7) {
+    const uint8_t byte = static_cast<uint8_t>(in[pos++]);
+    v |= static_cast<uint64_t>(byte & 0x7f) << shift;
+    if ((byte & 0x80) == 0) return v < limit;
+  }
+  return false;
+}
+
+// Each successor of `in` as the atoms it flips against its parent (ExpandResponse.flips).
+void AppendFlips(const ExpandResult& in, absl::Span<const StateView> parents, std::string& out) {
+  const size_t w = in.words_per_state;
+  for (size_t i = 0; i + 1 < in.begin.size(); ++i) {
+    const uint64_t* parent = parents[i].bits.data();
+    for (uint32_t j = in.begin[i]; j < in.begin[i + 1]; ++j) {
+      const uint64_t* child = in.bits.data() + size_t{j} * w;
+      size_t count = 0;
+      for (size_t k = 0; k < w; ++k)
+        count += static_cast<size_t>(std::popcount(child[k] ^ parent[k]));
+      AppendVarint(count, out);
+      int64_t previous = -1;
+      for (size_t k = 0; k < w; ++k) {
+        for (uint64_t d = child[k] ^ parent[k]; d != 0; d &= d - 1) {
+          const int64_t id = static_cast<int64_t>(k * 64) + std::countr_zero(d);
+          AppendVarint(static_cast<uint64_t>(id - previous - 1), out);
+          previous = id;
+        }
+      }
+    }
+  }
+}
+
+// Successors [first, first + count) of parent `parent` rebuilt from `flips` at `pos`.
+absl::Status ReadFlips(absl::string_view flips, size_t& pos, absl::Span<const uint64_t> parent,
+                       size_t count, std::vector<uint64_t>& bits) {
+  const size_t w = parent.size();
+  const uint64_t atoms = uint64_t{w} * 64;
+  for (size_t j = 0; j < count; ++j) {
+    const size_t at = bits.size();
+    bits.insert(bits.end(), parent.begin(), parent.end());
+    uint64_t n = 0;
+    if (!ReadVarint(flips, pos, atoms + 1, n)) {
+      return absl::InvalidArgumentError("expand reply's flips are cut off or count too many atoms");
+    }
+    uint64_t id = ~uint64_t{0};  // one before the first
+    for (uint64_t k = 0; k < n; ++k) {
+      uint64_t gap = 0;
+      if (!ReadVarint(flips, pos, atoms, gap) || (id = id + 1 + gap) >= atoms) {
+        return absl::InvalidArgumentError(
+            "expand reply's flips are cut off or name an atom beyond the state");
+      }
+      bits[at + id / 64] ^= uint64_t{1} << (id % 64);
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+void AppendToProto(const ExpandResult& in, v1::ExpandResponse* out,
+                   absl::Span<const StateView> parents) {
   out->set_words_per_state(static_cast<uint32_t>(in.words_per_state));
   const uint32_t shift = static_cast<uint32_t>(out->action_size());
   if (out->begin_size() == 0) out->add_begin(0);
   for (size_t i = 1; i < in.begin.size(); ++i) out->add_begin(shift + in.begin[i]);
   out->mutable_action()->Add(in.action.begin(), in.action.end());
-  AppendBits(in.bits, out->mutable_bits());
+  if (parents.empty()) {
+    AppendBits(in.bits, out->mutable_bits());
+  } else {
+    AppendFlips(in, parents, *out->mutable_flips());
+  }
   // All successors have a snapshot or none does.
   if (!in.snapshots.empty()) {
     while (out->snapshots_size() < static_cast<int>(shift)) out->add_snapshots();
@@ -354,7 +430,8 @@ absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, size_t 
 }
 
 absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
-                             size_t words_per_state, size_t num_actions, ExpandResult& out) {
+                             size_t words_per_state, size_t num_actions, ExpandResult& out,
+                             absl::Span<const StateView> parents) {
   if (in.words_per_state() != words_per_state || out.words_per_state != words_per_state) {
     return absl::InvalidArgumentError(absl::StrCat("expand reply has ", in.words_per_state(),
                                                    " words per state, expected ", words_per_state));
@@ -383,7 +460,27 @@ absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
                                                    " snapshots for ", n, " successors"));
   }
   const size_t before = out.action.size();
-  SYM_RETURN_IF_ERROR(ReadBits(in.bits(), n * words_per_state, "expand reply", &out.bits));
+  if (!in.flips().empty() || (n > 0 && in.bits().empty() && !parents.empty())) {
+    if (parents.size() != num_parents) {
+      return absl::InvalidArgumentError("expand reply sends flips, but its parents are not known");
+    }
+    if (!in.bits().empty()) {
+      return absl::InvalidArgumentError("expand reply sends both bits and flips");
+    }
+    size_t pos = 0;
+    for (size_t i = 0; i < num_parents; ++i) {
+      if (parents[i].bits.size() != words_per_state) {
+        return absl::InvalidArgumentError("expand: a parent has the wrong number of words");
+      }
+      SYM_RETURN_IF_ERROR(
+          ReadFlips(in.flips(), pos, parents[i].bits, in.begin(i + 1) - in.begin(i), out.bits));
+    }
+    if (pos != in.flips().size()) {
+      return absl::InvalidArgumentError("expand reply has flips beyond its successors");
+    }
+  } else {
+    SYM_RETURN_IF_ERROR(ReadBits(in.bits(), n * words_per_state, "expand reply", &out.bits));
+  }
   const uint32_t shift = static_cast<uint32_t>(before);
   for (int i = 1; i < in.begin_size(); ++i) out.begin.push_back(shift + in.begin(i));
   out.action.insert(out.action.end(), in.action().begin(), in.action().end());

@@ -96,17 +96,21 @@ absl::StatusOr<TaskInfo> FromProto(const v1::TaskInfo& in);
 // --- Successors. ---
 void ToProto(const ExpandResult& in, v1::ExpandResponse* out);
 // Appends `in`'s parents after those already in `out` (whose words_per_state must match): how
-// the simulator builds a reply chunk by chunk, checking its size as it grows.
-void AppendToProto(const ExpandResult& in, v1::ExpandResponse* out);
+// the simulator builds a reply chunk by chunk, checking its size as it grows. Given `parents`
+// (`in`'s parent states, in order), successors go into `flips` against them instead of `bits`.
+void AppendToProto(const ExpandResult& in, v1::ExpandResponse* out,
+                   absl::Span<const StateView> parents = {});
 // Checks that offsets, action ids (< num_actions), bits and snapshots are consistent with
 // `num_parents` parents of `words_per_state` words. Clears `out` first.
 absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, size_t words_per_state,
                        size_t num_actions, ExpandResult& out);
 // The same checks, but appends the reply's parents after those already in `out` (whose
 // words_per_state must be set): how sub-batches answered by several replicas are merged back in
-// order. On error `out` may hold part of the reply.
+// order. A reply in `flips` needs its `parents` (the request's states, in order) and may flip
+// only atoms within their words. On error `out` may hold part of the reply.
 absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
-                             size_t words_per_state, size_t num_actions, ExpandResult& out);
+                             size_t words_per_state, size_t num_actions, ExpandResult& out,
+                             absl::Span<const StateView> parents = {});
 
 // --- Search. ---
 void ToProto(const Budget& in, v1::Budget* out);

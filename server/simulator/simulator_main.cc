@@ -23,6 +23,9 @@ ABSL_FLAG(uint64_t, max_expand_reply_bytes,
           "bytes one Expand reply may have");
 ABSL_FLAG(int, max_queued_calls, symbolizer::server::SimulatorLimits{}.max_queued_calls,
           "calls that may wait for a worker (beyond them: RESOURCE_EXHAUSTED)");
+ABSL_FLAG(int, workers, 0,
+          "threads for the calls that do not run on gRPC's own (0: one per core; set it to the "
+          "container's CPU limit)");
 ABSL_FLAG(uint64_t, max_spec_bytes, symbolizer::server::SimulatorLimits{}.max_spec_bytes,
           "bytes of a task spec's domain, problem and options together");
 ABSL_FLAG(uint64_t, max_task_objects, symbolizer::TaskLimits{}.max_objects,
@@ -55,6 +58,7 @@ int main(int argc, char** argv) {
   limits.max_expand_reply_bytes = absl::GetFlag(FLAGS_max_expand_reply_bytes);
   limits.max_spec_bytes = absl::GetFlag(FLAGS_max_spec_bytes);
   limits.max_queued_calls = absl::GetFlag(FLAGS_max_queued_calls);
+  limits.workers = absl::GetFlag(FLAGS_workers);
   server::ServerRunner runner(server::ServerOptionsFromFlags("0.0.0.0:50052"));
   server::SimulatorServiceImpl service(simulator, runner.metrics(), cache, limits);
   runner.AddService(&service, server::kSimulatorServiceName);

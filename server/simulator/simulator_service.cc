@@ -78,7 +78,7 @@ absl::Status DoStep(const sim::WorldTask& task, const v1::StepRequest& request,
 
 // Bytes the reply has so far: bits and snapshots, plus at most 5 bytes per varint.
 size_t ReplyBytes(const v1::ExpandResponse& response, size_t snapshot_bytes) {
-  return response.bits().size() + snapshot_bytes +
+  return response.bits().size() + response.flips().size() + snapshot_bytes +
          5 * static_cast<size_t>(response.action_size() + response.begin_size());
 }
 
@@ -119,8 +119,10 @@ absl::Status DoExpand(SimulatorMetrics& metrics, const sim::WorldTask& task,
     SYM_RETURN_IF_ERROR(stop.Check("expanding"));
     const size_t count = std::min<size_t>(kExpandChunk, n - first);
     chunk.Clear(words);
-    SYM_RETURN_IF_ERROR(task.Expand(absl::MakeConstSpan(views).subspan(first, count), chunk));
-    convert::AppendToProto(chunk, &response);
+    const absl::Span<const StateView> parents = absl::MakeConstSpan(views).subspan(first, count);
+    SYM_RETURN_IF_ERROR(task.Expand(parents, chunk));
+    convert::AppendToProto(chunk, &response,
+                           request.successors_as_flips() ? parents : absl::Span<const StateView>());
     for (const std::string& snapshot : chunk.snapshots) snapshot_bytes += snapshot.size();
     const size_t successors = static_cast<size_t>(response.action_size());
     auto so_far = [&] { return absl::StrCat(" (after ", first + count, " of ", n, " states)"); };
@@ -173,7 +175,9 @@ SimulatorServiceImpl::SimulatorServiceImpl(sim::Simulator& simulator, Metrics& m
       metrics_(metrics),
       limits_(limits),
       keys_(key_capacity < 1 ? 1 : key_capacity),
-      workers_(static_cast<int>(std::max(2u, std::thread::hardware_concurrency())),
+      workers_(limits.workers > 0
+                   ? limits.workers
+                   : static_cast<int>(std::max(2u, std::thread::hardware_concurrency())),
                limits.max_queued_calls) {}
 
 template <typename Work>

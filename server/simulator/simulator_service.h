@@ -42,6 +42,8 @@ struct SimulatorLimits {
   size_t max_spec_bytes = kMaxSpecBytes;
   // Calls waiting for a worker (--max_queued_calls); more are RESOURCE_EXHAUSTED.
   int max_queued_calls = 1024;
+  // Worker threads for the calls that do not run on gRPC's threads (--workers); 0: one per core.
+  int workers = 0;
 };
 
 // Longest an Expand batch may be expected to take and still run on the gRPC thread.

@@ -224,6 +224,49 @@ TEST(ConvertTest, AppendedSubBatchesEqualTheWholeBatch) {
   EXPECT_FALSE(AppendFromProto(a, 2, 2, 2, merged).ok());  // parent count
 }
 
+// Successors sent as the atoms they flip against their parents come back bit for bit, in a few
+// bytes; malformed flips are INVALID_ARGUMENT.
+TEST(ConvertTest, ExpandAsFlipsRoundTrip) {
+  const std::vector<uint64_t> p0 = {0b1011, uint64_t{1} << 63}, p1 = {0, 0};
+  const std::vector<StateView> parents = {StateView{p0, ""}, StateView{p1, ""}};
+  ExpandResult r;
+  r.Clear(2);
+  r.Add(0, std::vector<uint64_t>{0b0111, uint64_t{1} << 63}, "");  // atoms 2 and 3 flip
+  r.Add(1, p0, "");                                                // nothing flips
+  r.EndParent();
+  r.Add(1, std::vector<uint64_t>{1, (uint64_t{1} << 63) | 2}, "");  // atoms 0, 65, 127
+  r.EndParent();
+  v1::ExpandResponse wire;
+  AppendToProto(r, &wire, parents);
+  EXPECT_TRUE(wire.bits().empty());
+  EXPECT_EQ(wire.flips(), std::string("\x02\x02\x00\x00\x03\x00\x40\x3d", 8));
+  ExpandResult back;
+  back.Clear(2);
+  ASSERT_TRUE(AppendFromProto(wire, 2, 2, 2, back, parents).ok());
+  EXPECT_EQ(back.begin, r.begin);
+  EXPECT_EQ(back.action, r.action);
+  EXPECT_EQ(back.bits, r.bits);
+
+  back.Clear(2);
+  EXPECT_FALSE(AppendFromProto(wire, 2, 2, 2, back).ok());  // flips without the parents
+  v1::ExpandResponse bad = wire;
+  bad.mutable_flips()->pop_back();
+  back.Clear(2);
+  EXPECT_FALSE(AppendFromProto(bad, 2, 2, 2, back, parents).ok());  // cut off
+  bad = wire;
+  (*bad.mutable_flips())[7] = 0x3e;  // atom 128 of a 128-atom state
+  back.Clear(2);
+  EXPECT_FALSE(AppendFromProto(bad, 2, 2, 2, back, parents).ok());
+  bad = wire;
+  bad.mutable_flips()->push_back(0);
+  back.Clear(2);
+  EXPECT_FALSE(AppendFromProto(bad, 2, 2, 2, back, parents).ok());  // bytes left over
+  bad = wire;
+  bad.set_bits(std::string(16, '\0'));
+  back.Clear(2);
+  EXPECT_FALSE(AppendFromProto(bad, 2, 2, 2, back, parents).ok());  // both forms
+}
+
 // The task key is a content hash: the same for equal specs (core or wire form), different when
 // any field changes, including text moving between fields.
 TEST(ConvertTest, TaskKeyIsAStableContentHash) {

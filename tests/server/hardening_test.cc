@@ -278,5 +278,61 @@ TEST_F(HardeningTest, CompilationStopsAtTheDeadlineAndAtTheCompileTimeLimit) {
   EXPECT_THAT(std::string(task.status().message()), HasSubstr("--max_compile_seconds"));
 }
 
+TEST(SimulatorQueueTest, CallsBeyondTheWorkersAndTheQueueAreResourceExhausted) {
+  sim::WorldRegistry registry;
+  sim::RegisterBuiltinWorlds(registry);
+  sim::Simulator simulator(registry);
+  server::Metrics metrics;
+  server::SimulatorLimits limits;
+  limits.workers = 1;
+  limits.max_queued_calls = 1;
+  server::SimulatorServiceImpl service(simulator, metrics, 8, limits);
+  server::ServerRunner runner(server::ServerOptions{});
+  runner.AddService(&service, server::kSimulatorServiceName);
+  ASSERT_TRUE(runner.Start().ok());
+  auto sim = v1::SimulatorService::NewStub(
+      grpc::CreateChannel(runner.address(), grpc::InsecureChannelCredentials()));
+
+  // Two compilations that take far longer than the test: one runs, one waits.
+  v1::ResetRequest slow;
+  convert::ToProto(ChainTask(20'000), slow.mutable_spec());
+  grpc::ClientContext contexts[2];
+  grpc::Status statuses[2];
+  std::vector<std::thread> calls;
+  for (int i = 0; i < 2; ++i) {
+    calls.emplace_back([&, i] {
+      v1::ResetResponse response;
+      statuses[i] = sim->Reset(&contexts[i], slow, &response);
+    });
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  v1::ResetRequest quick;
+  convert::ToProto(StackTask(2), quick.mutable_spec());
+  v1::ResetResponse response;
+  grpc::ClientContext context;
+  const grpc::Status busy = sim->Reset(&context, quick, &response);
+  EXPECT_EQ(busy.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << busy.error_message();
+  EXPECT_THAT(busy.error_message(), HasSubstr("--max_queued_calls"));
+
+  // Cancelled, the compilation stops and the waiting call ends at once: the worker is soon free.
+  for (grpc::ClientContext& c : contexts) c.TryCancel();
+  for (std::thread& t : calls) t.join();
+  for (const grpc::Status& s : statuses) EXPECT_EQ(s.error_code(), grpc::StatusCode::CANCELLED);
+  grpc::Status again;
+  const auto start = std::chrono::steady_clock::now();
+  for (;; std::this_thread::sleep_for(std::chrono::milliseconds(10))) {
+    grpc::ClientContext c;
+    again = sim->Reset(&c, quick, &response);
+    if (again.error_code() != grpc::StatusCode::RESOURCE_EXHAUSTED ||
+        std::chrono::steady_clock::now() - start > std::chrono::seconds(5)) {
+      break;
+    }
+  }
+  EXPECT_TRUE(again.ok()) << again.error_message();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+  runner.Shutdown();
+  runner.Wait();
+}
+
 }  // namespace
 }  // namespace symbolizer
