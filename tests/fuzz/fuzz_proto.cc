@@ -4,6 +4,7 @@
 // and clients rely on.
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "proto/convert/convert.h"
 #include "tests/fuzz/fuzz_common.h"
@@ -37,10 +38,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       v1::ExpandResponse wire;
       if (!Parse(bytes, wire)) return 0;
       ExpandResult out;
-      if (convert::FromProto(wire, small, small % 3 + 1, small + 1, out).ok()) {
+      const size_t words = small % 3 + 1;
+      if (convert::FromProto(wire, small, words, small + 1, out).ok()) {
         v1::ExpandResponse back;
         convert::ToProto(out, &back);
       }
+      // As flips against parents with every other bit set.
+      const std::vector<uint64_t> bits(words, 0xaaaaaaaaaaaaaaaa);
+      const std::vector<StateView> parents(small, StateView{bits, ""});
+      out.Clear(words);
+      (void)convert::AppendFromProto(wire, small, words, small + 1, out, parents);
       break;
     }
     case 2: {
