@@ -13,9 +13,9 @@
 // ("ratio w/c").
 //
 //   bench_search [--engines=gbfs,astar,...] [--instances=SUBSTR,...] [--time-limit=SECONDS]
-//                [--cpu-time-limit=SECONDS] [--max-expansions=N] [--batch=N] [--remote]
-//                [--remote-batch=N] [--fd=PATH] [--cli=PATH] [--coverage-table=FILE]
-//                [--json=FILE] [--list]
+//                [--cpu-time-limit=SECONDS] [--max-expansions=N] [--batch=N]
+//                [--remote[=ADDRESS]] [--remote-batch=N] [--remote-in-flight=N] [--fd=PATH]
+//                [--cli=PATH] [--coverage-table=FILE] [--json=FILE] [--list]
 // --fd (or $FAST_DOWNWARD): Fast Downward's fast-downward.py, built outside the repository as a
 // measuring instrument; gbfs and astar rows then come with its same search beside them and the
 // ratio of rates, and fd-gbfs / fd-astar / fd-lama-first can be named as engines. Skipped when
@@ -30,7 +30,9 @@
 // --batch is the in-process batch (states per Expand call, default 1); --remote-batch the states
 // per Expand RPC (default 64, the planner's). Best-first engines expand the k best open nodes
 // before seeing their children, so their expansion counts depend on the batch; pass the same
-// value to both to compare like with like.
+// value to both to compare like with like. --remote=ADDRESS uses a simulator service elsewhere
+// (another process: its CPU is not in the process figures) instead of one in this process;
+// --remote-in-flight caps the sub-batches of one call in flight (RemoteSimulatorOptions).
 // An engine may carry options: "symbolizer:weight=5:g_ties=high"; "astar-blind" is astar with
 // heuristic=blind.
 // --instances keeps instances whose name contains any of the substrings ("gen-blocks-40",
@@ -587,11 +589,11 @@ void WriteCoverageTable(const nlohmann::json& rows, const Flags& flags) {
 int Main(int argc, char** argv) {
   Flags flags;
   if (!ParseFlags(argc, argv, flags)) {
-    std::fprintf(
-        stderr,
-        "usage: bench_search [--engines=a,b] [--instances=substr,...] "
-        "[--time-limit=S] [--cpu-time-limit=S] [--max-expansions=N] [--batch=N] [--remote] "
-        "[--remote-batch=N] [--fd=PATH] [--coverage-table=FILE] [--json=FILE] [--list]\n");
+    std::fprintf(stderr,
+                 "usage: bench_search [--engines=a,b] [--instances=substr,...] "
+                 "[--time-limit=S] [--cpu-time-limit=S] [--max-expansions=N] [--batch=N] "
+                 "[--remote[=ADDRESS]] [--remote-batch=N] [--remote-in-flight=N] [--fd=PATH] "
+                 "[--coverage-table=FILE] [--json=FILE] [--list]\n");
     return 2;
   }
   if (flags.engines.empty()) {
