@@ -42,7 +42,8 @@ spec:
           image: symbolizer:latest
           imagePullPolicy: IfNotPresent
           command: ["symbolizer-sim"]
-          args: ["--listen", "0.0.0.0:50052", "--cache_capacity", "64",
+          # --workers matches the CPU limit below (a container sees the host's cores).
+          args: ["--listen", "0.0.0.0:50052", "--cache_capacity", "64", "--workers", "2",
                  "--metrics_listen", "0.0.0.0:9092",
                  "--shutdown_grace_seconds", "20"]
           ports:
