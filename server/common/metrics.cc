@@ -109,17 +109,34 @@ void GrounderMetrics::RecordGrounding(int64_t vlm_calls, int64_t cache_hits, int
   AddIfPositive(completion_tokens_, completion_tokens);
 }
 
+namespace {
+
+prometheus::Family<prometheus::Counter>& ExpandCalls(Metrics& metrics) {
+  // Registering a family again returns the one registered first.
+  return CounterFamily(*metrics.registry(), "symbolizer_sim_expand_calls_total",
+                       "Expand calls, by where they ran: on the gRPC thread that received them "
+                       "(cheap batches of known tasks) or on a worker");
+}
+
+}  // namespace
+
 SimulatorMetrics::SimulatorMetrics(Metrics& metrics)
     : expanded_states_(CounterFamily(*metrics.registry(), "symbolizer_sim_expanded_states_total",
                                      "states the simulator expanded in Expand batches")
                            .Add({})),
       successors_(CounterFamily(*metrics.registry(), "symbolizer_sim_successors_total",
                                 "successor states the simulator returned from Expand")
-                      .Add({})) {}
+                      .Add({})),
+      on_grpc_thread_(ExpandCalls(metrics).Add({{"thread", "grpc"}})),
+      on_worker_(ExpandCalls(metrics).Add({{"thread", "worker"}})) {}
 
 void SimulatorMetrics::RecordExpand(int64_t states, int64_t successors) {
   AddIfPositive(expanded_states_, states);
   AddIfPositive(successors_, successors);
+}
+
+void SimulatorMetrics::RecordExpandThread(bool on_grpc_thread) {
+  (on_grpc_thread ? on_grpc_thread_ : on_worker_).Increment();
 }
 
 ExecutionMetrics::ExecutionMetrics(Metrics& metrics)

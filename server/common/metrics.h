@@ -75,10 +75,14 @@ class SimulatorMetrics {
   explicit SimulatorMetrics(Metrics& metrics);
   // One Expand batch.
   void RecordExpand(int64_t states, int64_t successors);
+  // Where an Expand call ran: on the gRPC thread that received it, or on a worker.
+  void RecordExpandThread(bool on_grpc_thread);
 
  private:
   prometheus::Counter& expanded_states_;
   prometheus::Counter& successors_;
+  prometheus::Counter& on_grpc_thread_;
+  prometheus::Counter& on_worker_;
 };
 
 // The execution service's sessions (symbolizer_execution_*).

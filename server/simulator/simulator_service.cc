@@ -225,7 +225,10 @@ grpc::ServerUnaryReactor* SimulatorServiceImpl::Expand(Context* context,
   std::shared_ptr<KnownTask> known;
   if (!request->has_spec() && !request->task_key().empty()) known = FindKey(request->task_key());
   const double per_state = known != nullptr ? known->seconds_per_state.load() : -1;
-  if (per_state >= 0 && per_state * request->num_states() <= kInlineExpandBudgetSeconds) {
+  const bool inline_batch =
+      per_state >= 0 && per_state * request->num_states() <= kInlineExpandBudgetSeconds;
+  metrics_.RecordExpandThread(inline_batch);
+  if (inline_batch) {
     grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
     reactor->Finish(RunExpand(*context, *request, std::move(known), *response));
     return reactor;

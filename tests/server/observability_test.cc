@@ -176,6 +176,11 @@ TEST_F(ObservabilityTest, MetricsEndpointServesTheNamedSeries) {
       << sim;
   EXPECT_GT(SeriesValue(sim, "symbolizer_sim_expanded_states_total"), 0);
   EXPECT_GT(SeriesValue(sim, "symbolizer_sim_successors_total"), 0);
+  // The first batch of a task runs on a worker (its cost is not known yet); the plan's later,
+  // cheap batches on the gRPC thread.
+  EXPECT_GE(SeriesValue(sim, "symbolizer_sim_expand_calls_total", {R"(thread="worker")"}), 1)
+      << sim;
+  EXPECT_GE(SeriesValue(sim, "symbolizer_sim_expand_calls_total", {R"(thread="grpc")"}), 1) << sim;
   EXPECT_EQ(SeriesValue(sim, "symbolizer_planner_plans_total"), -1);
 
   const std::string grounding = HttpGet(grounder_runner_->metrics_port(), "/metrics");
