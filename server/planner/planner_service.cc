@@ -75,15 +75,20 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanStreamRe
 
   // From the search thread.
   void Progress(const SearchProgress& progress) {
+    Action action;
     {
       absl::MutexLock lock(&mu_);
       if (result_ready_) return;
       pending_progress_ = progress;
+      action = Next();
     }
-    Pump();
+    Run(action);
   }
-  // From the worker, once.
+  // From the worker, once. The result and the decision what to do next are taken under one
+  // lock: once result_ready_ is visible, a gRPC thread may finish the stream and OnDone delete
+  // this object, so nothing here may touch it after the lock unless it is the one finishing.
   void Complete(absl::StatusOr<PlanResult> result) {
+    Action action;
     {
       absl::MutexLock lock(&mu_);
       result_ready_ = true;
@@ -94,62 +99,71 @@ class PlanStreamReactor final : public grpc::ServerWriteReactor<v1::PlanStreamRe
       } else {
         final_status_ = ToGrpcStatus(result.status());
       }
+      action = Next();
     }
-    Pump();
+    Run(action);
   }
 
   void OnWriteDone(bool ok) override {
+    Action action;
     {
       absl::MutexLock lock(&mu_);
       writing_ = false;
       if (!ok) broken_ = true;
+      action = Next();
     }
-    Pump();
+    Run(action);
   }
   void OnCancel() override { cancel_.Cancel(); }
   void OnDone() override { service_.Release(this); }
 
  private:
-  // Starts the next write or finishes; never calls into gRPC with mu_ held.
-  void Pump() {
-    enum { kNothing, kWrite, kWriteAndFinish, kFinish } action = kNothing;
+  struct Action {
+    enum { kNothing, kWrite, kWriteAndFinish, kFinish } what = kNothing;
     grpc::Status status;
-    {
-      absl::MutexLock lock(&mu_);
-      if (writing_ || finished_) return;
-      if (broken_) {
-        if (!result_ready_) return;  // the worker still uses the flag; finish when it is done
-        finished_ = true;
-        action = kFinish;
-        status = grpc::Status(grpc::StatusCode::CANCELLED, "stream broken");
-      } else if (pending_progress_) {
-        buffer_.Clear();
-        convert::ToProto(*pending_progress_, buffer_.mutable_progress());
-        pending_progress_.reset();
-        writing_ = true;
-        action = kWrite;
-      } else if (result_ready_) {
-        finished_ = true;
-        if (final_status_.ok()) {
-          buffer_ = std::move(final_);
-          action = kWriteAndFinish;
-        } else {
-          action = kFinish;
-          status = final_status_;
-        }
+  };
+
+  // The next write, or the finish, once the state allows it.
+  Action Next() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    Action action;
+    if (writing_ || finished_) return action;
+    if (broken_) {
+      if (!result_ready_) return action;  // the worker still uses the flag; finish when it is done
+      finished_ = true;
+      action.what = Action::kFinish;
+      action.status = grpc::Status(grpc::StatusCode::CANCELLED, "stream broken");
+    } else if (pending_progress_) {
+      buffer_.Clear();
+      convert::ToProto(*pending_progress_, buffer_.mutable_progress());
+      pending_progress_.reset();
+      writing_ = true;
+      action.what = Action::kWrite;
+    } else if (result_ready_) {
+      finished_ = true;
+      if (final_status_.ok()) {
+        buffer_ = std::move(final_);
+        action.what = Action::kWriteAndFinish;
+      } else {
+        action.what = Action::kFinish;
+        action.status = final_status_;
       }
     }
-    switch (action) {
-      case kWrite:
+    return action;
+  }
+
+  // Calls into gRPC without mu_ held; the last thing a caller does with this object.
+  void Run(const Action& action) {
+    switch (action.what) {
+      case Action::kWrite:
         StartWrite(&buffer_);
         break;
-      case kWriteAndFinish:
+      case Action::kWriteAndFinish:
         StartWriteAndFinish(&buffer_, grpc::WriteOptions(), grpc::Status::OK);
         break;
-      case kFinish:
-        Finish(status);
+      case Action::kFinish:
+        Finish(action.status);
         break;
-      case kNothing:
+      case Action::kNothing:
         break;
     }
   }
