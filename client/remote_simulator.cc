@@ -137,8 +137,12 @@ RemoteSimulator::RemoteSimulator(std::vector<std::unique_ptr<SimulatorClient>> c
     : options_(options),
       clients_(std::move(clients)),
       names_(std::move(names)),
-      failed_until_(std::make_unique<std::atomic<int64_t>[]>(clients_.size())) {
-  for (size_t i = 0; i < clients_.size(); ++i) failed_until_[i].store(0);
+      failed_until_(std::make_unique<std::atomic<int64_t>[]>(clients_.size())),
+      spec_calls_left_(std::make_unique<std::atomic<int>[]>(clients_.size())) {
+  for (size_t i = 0; i < clients_.size(); ++i) {
+    failed_until_[i].store(0);
+    spec_calls_left_[i].store(0);
+  }
 }
 
 size_t RemoteSimulator::Pick(size_t preferred) const {
@@ -320,6 +324,11 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
 
   size_t in_flight = 0;
   auto launch = [&](SubBatch& sub) {
+    if (!sub.request.has_spec() &&
+        spec_calls_left_[sub.replica].load(std::memory_order_relaxed) > 0 &&
+        spec_calls_left_[sub.replica].fetch_sub(1, std::memory_order_relaxed) > 0) {
+      convert::ToProto(task.spec, sub.request.mutable_spec());
+    }
     sub.context = std::make_unique<grpc::ClientContext>();
     sub.attempt_deadline = AttemptDeadline(deadline, options_.attempt_timeout);
     SetCallContext(*sub.context, call.Within(sub.attempt_deadline));
@@ -372,7 +381,9 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
     } else if (deadline.Expired()) {
       return abandon(absl::DeadlineExceededError("expand: deadline passed"));
     } else if (status.code() == absl::StatusCode::kFailedPrecondition && !sub->request.has_spec()) {
-      // This replica has not compiled the task yet: send it the spec, once.
+      // A server behind this replica's channel has not compiled the task yet: send the spec,
+      // with this call and the channel's next few (which the channel may give to that server).
+      spec_calls_left_[sub->replica].store(kSpecCallsAfterMiss, std::memory_order_relaxed);
       convert::ToProto(task.spec, sub->request.mutable_spec());
       launch(*sub);
     } else if (WorthRetrying(status, deadline, sub->attempt_deadline)) {

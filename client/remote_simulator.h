@@ -5,7 +5,10 @@
 //    the replies back in the batch's order, so the result is byte-identical to one in-process
 //    Expand whatever the replicas' timing.
 //  - Task keys: calls name the task by its content key (convert::TaskKey); the spec is resent
-//    only to a replica that answers FAILED_PRECONDITION (it has not compiled the task yet).
+//    only to a replica that answers FAILED_PRECONDITION (it has not compiled the task yet). A
+//    channel balances its calls over every server behind its name, so the resend may reach
+//    another one: after such an answer the next kSpecCallsAfterMiss Expand calls on that
+//    channel carry the spec too, and a server new behind the name learns the task at once.
 //  - Fail-over: a call (or sub-batch) that fails with UNAVAILABLE, ABORTED, CANCELLED by the
 //    server, or DEADLINE_EXCEEDED of its own attempt (capped by `attempt_timeout`) is retried on
 //    the next replica, and the failed replica is passed over for `replica_backoff`; only when
@@ -92,6 +95,10 @@ struct ExpandCosts {
 
 class RemoteSimulator : public SimulatorPort {
  public:
+  // Expand calls on a channel that carry the spec after one of its servers asked for it: enough
+  // for a round robin over that many servers to reach the one that asked.
+  static constexpr int kSpecCallsAfterMiss = 8;
+
   // INVALID_ARGUMENT without channels. `names` name the replicas for the observer (default:
   // "replica-0", "replica-1", ...).
   static absl::StatusOr<std::unique_ptr<RemoteSimulator>> Create(
@@ -165,6 +172,8 @@ class RemoteSimulator : public SimulatorPort {
   const std::vector<std::string> names_;  // one per client
   // Per replica: steady-clock nanoseconds until which it is passed over (0: healthy).
   std::unique_ptr<std::atomic<int64_t>[]> failed_until_;
+  // Per replica: Expand calls still to carry the spec after a FAILED_PRECONDITION.
+  std::unique_ptr<std::atomic<int>[]> spec_calls_left_;
   std::atomic<size_t> next_{0};
   absl::Mutex mu_;
   absl::flat_hash_map<uint64_t, TaskShape> shapes_ ABSL_GUARDED_BY(mu_);

@@ -3,7 +3,8 @@
 by one name (`simfleet:PORT`) that a private hosts file resolves, in a mount namespace of this
 test. Plans run while the set of addresses behind the name changes: a replica added to the name
 receives Expand calls once the servers' maximum connection age makes the planner reconnect and
-re-resolve; a replica removed from the name and killed costs no plan.
+re-resolve, and half of them, also for a task it has not seen; a replica removed from the name
+and killed costs no plan.
 
 Needs root (unshare --mount, mount --bind); exits 77 (skipped) without it."""
 
@@ -108,11 +109,11 @@ def main():
 
         failures = []
 
-        def plan():
+        def plan(problem="problem5"):
             run = subprocess.run(
                 [args.cli, "plan", "--planner", planner_address, "--quiet", "--format", "json",
                  "--domain", args.data + "/blocks.pddl",
-                 "--problem", args.data + "/blocks/problem5.pddl", "--deadline", "60"],
+                 "--problem", args.data + "/blocks/%s.pddl" % problem, "--deadline", "60"],
                 capture_output=True, text=True)
             if run.returncode != 0:
                 failures.append(run.stderr.strip())
@@ -137,6 +138,17 @@ def main():
               "(A=%d B=%d)" % (took, expand_calls(a_metrics), expand_calls(b_metrics)))
         if expand_calls(b_metrics) == 0:
             print("FAIL: the new replica received no Expand call within 60 s")
+            return 1
+        # From then on the two share the calls, also of a task neither has seen: the planner's
+        # channel balances them round robin, and a server that asks for a task's spec gets it
+        # with the channel's next calls (a resend alone goes round robin to the other server).
+        a0, b0 = expand_calls(a_metrics), expand_calls(b_metrics)
+        for _ in range(3):
+            plan("problem7")
+        a1, b1 = expand_calls(a_metrics) - a0, expand_calls(b_metrics) - b0
+        print("then 3 plans of a new task: Expand calls A=%d B=%d" % (a1, b1))
+        if b1 < 0.25 * (a1 + b1):
+            print("FAIL: the new replica serves under a quarter of the calls")
             return 1
 
         # It shrinks: A leaves the name and dies; plans go on through B.
