@@ -233,7 +233,10 @@ grpc::ServerUnaryReactor* SimulatorServiceImpl::Expand(Context* context,
     reactor->Finish(RunExpand(*context, *request, std::move(known), *response));
     return reactor;
   }
-  return OnWorker(context, [=, this] { return RunExpand(*context, *request, nullptr, *response); });
+  // The entry found above goes along, so the worker does not look the key up again.
+  return OnWorker(context, [this, context, request, response, known = std::move(known)] {
+    return RunExpand(*context, *request, known, *response);
+  });
 }
 
 grpc::ServerUnaryReactor* SimulatorServiceImpl::Render(Context* context,
