@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "client/channel.h"
+#include "core/util/moving_average.h"
 #include "core/util/status_macros.h"
 #include "proto/convert/convert.h"
 
@@ -78,14 +79,12 @@ class RemoteSuccessorGenerator : public SuccessorGenerator {
   ExpandCosts costs_;
 };
 
-double Average(double old, double sample) { return old < 0 ? sample : 0.75 * old + 0.25 * sample; }
-
 }  // namespace
 
 void ExpandCosts::Record(size_t states, double wall, double expand) {
   if (expand <= 0 || states == 0) return;
-  seconds_per_state = Average(seconds_per_state, expand / static_cast<double>(states));
-  call_overhead = Average(call_overhead, std::max(0.0, wall - expand));
+  seconds_per_state = MovingAverage(seconds_per_state, expand / static_cast<double>(states));
+  call_overhead = MovingAverage(call_overhead, std::max(0.0, wall - expand));
 }
 
 size_t RemoteSimulator::SubBatches(size_t n, const ExpandCosts& costs) const {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/util/moving_average.h"
 #include "core/util/status_macros.h"
 #include "proto/convert/convert.h"
 #include "server/common/deadline.h"
@@ -293,10 +294,8 @@ grpc::Status SimulatorServiceImpl::RunExpand(Context& context, const v1::ExpandR
   if (!status.ok()) return ToGrpcStatus(status);
   response.set_expand_seconds(seconds);
   if (known != nullptr && request.num_states() > 0) {
-    // Recent batches weigh most: a task's states can grow costlier as a search goes deeper.
-    const double sample = seconds / request.num_states();
-    const double old = known->seconds_per_state.load();
-    known->seconds_per_state.store(old < 0 ? sample : 0.75 * old + 0.25 * sample);
+    known->seconds_per_state.store(
+        MovingAverage(known->seconds_per_state.load(), seconds / request.num_states()));
   }
   return grpc::Status::OK;
 }
