@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "core/util/status_macros.h"
+#include "google/protobuf/io/coded_stream.h"
 #include "openssl/evp.h"
 
 namespace symbolizer::convert {
@@ -333,23 +334,16 @@ void ToProto(const ExpandResult& in, v1::ExpandResponse* out) {
 
 namespace {
 
+// Protobuf's varint coding, which `flips` uses inside its bytes.
 void AppendVarint(uint64_t v, std::string& out) {
-  while (v >= 0x80) {
-    out.push_back(static_cast<char>(v | 0x80));
-    v >>= 7;
-  }
-  out.push_back(static_cast<char>(v));
+  uint8_t buffer[10];
+  const uint8_t* end = google::protobuf::io::CodedOutputStream::WriteVarint64ToArray(v, buffer);
+  out.append(reinterpret_cast<const char*>(buffer), static_cast<size_t>(end - buffer));
 }
 
-// A varint from `in` at `pos` below `limit`; false when it is cut off, too long or too large.
-bool ReadVarint(absl::string_view in, size_t& pos, uint64_t limit, uint64_t& v) {
-  v = 0;
-  for (int shift = 0; shift < 64 && pos < in.size(); shift += 7) {
-    const uint8_t byte = static_cast<uint8_t>(in[pos++]);
-    v |= static_cast<uint64_t>(byte & 0x7f) << shift;
-    if ((byte & 0x80) == 0) return v < limit;
-  }
-  return false;
+// A varint below `limit`; false when it is cut off, malformed or too large.
+bool ReadVarint(google::protobuf::io::CodedInputStream& in, uint64_t limit, uint64_t& v) {
+  return in.ReadVarint64(&v) && v < limit;
 }
 
 // Each successor of `in` as the atoms it flips against its parent (ExpandResponse.flips).
@@ -375,22 +369,23 @@ void AppendFlips(const ExpandResult& in, absl::Span<const StateView> parents, st
   }
 }
 
-// Successors [first, first + count) of parent `parent` rebuilt from `flips` at `pos`.
-absl::Status ReadFlips(absl::string_view flips, size_t& pos, absl::Span<const uint64_t> parent,
-                       size_t count, std::vector<uint64_t>& bits) {
+// `count` successors of `parent` rebuilt from `flips`.
+absl::Status ReadFlips(google::protobuf::io::CodedInputStream& flips,
+                       absl::Span<const uint64_t> parent, size_t count,
+                       std::vector<uint64_t>& bits) {
   const size_t w = parent.size();
   const uint64_t atoms = uint64_t{w} * 64;
   for (size_t j = 0; j < count; ++j) {
     const size_t at = bits.size();
     bits.insert(bits.end(), parent.begin(), parent.end());
     uint64_t n = 0;
-    if (!ReadVarint(flips, pos, atoms + 1, n)) {
+    if (!ReadVarint(flips, atoms + 1, n)) {
       return absl::InvalidArgumentError("expand reply's flips are cut off or count too many atoms");
     }
     uint64_t id = ~uint64_t{0};  // one before the first
     for (uint64_t k = 0; k < n; ++k) {
       uint64_t gap = 0;
-      if (!ReadVarint(flips, pos, atoms, gap) || (id = id + 1 + gap) >= atoms) {
+      if (!ReadVarint(flips, atoms, gap) || (id = id + 1 + gap) >= atoms) {
         return absl::InvalidArgumentError(
             "expand reply's flips are cut off or name an atom beyond the state");
       }
@@ -467,15 +462,16 @@ absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
     if (!in.bits().empty()) {
       return absl::InvalidArgumentError("expand reply sends both bits and flips");
     }
-    size_t pos = 0;
+    google::protobuf::io::CodedInputStream flips(
+        reinterpret_cast<const uint8_t*>(in.flips().data()), static_cast<int>(in.flips().size()));
     for (size_t i = 0; i < num_parents; ++i) {
       if (parents[i].bits.size() != words_per_state) {
         return absl::InvalidArgumentError("expand: a parent has the wrong number of words");
       }
       SYM_RETURN_IF_ERROR(
-          ReadFlips(in.flips(), pos, parents[i].bits, in.begin(i + 1) - in.begin(i), out.bits));
+          ReadFlips(flips, parents[i].bits, in.begin(i + 1) - in.begin(i), out.bits));
     }
-    if (pos != in.flips().size()) {
+    if (!flips.ExpectAtEnd()) {
       return absl::InvalidArgumentError("expand reply has flips beyond its successors");
     }
   } else {
