@@ -197,15 +197,14 @@ PlannerServiceImpl::PlannerServiceImpl(SimulatorPort& simulator, Grounder& groun
 PlannerServiceImpl::~PlannerServiceImpl() = default;
 
 template <typename T>
-T* PlannerServiceImpl::Track(std::unique_ptr<T> call) {
-  T* raw = call.get();
+std::shared_ptr<T> PlannerServiceImpl::Track(std::shared_ptr<T> call) {
   absl::MutexLock lock(&mu_);
-  calls_.emplace(raw, std::move(call));
-  return raw;
+  calls_.emplace(call.get(), call);
+  return call;
 }
 
 void PlannerServiceImpl::Release(Call* call) {
-  std::unique_ptr<Call> owned;
+  std::shared_ptr<Call> owned;
   {
     absl::MutexLock lock(&mu_);
     auto it = calls_.find(call);
@@ -213,13 +212,13 @@ void PlannerServiceImpl::Release(Call* call) {
     owned = std::move(it->second);
     calls_.erase(it);
   }
-  // `owned` is destroyed here, outside the lock.
+  // `owned` is dropped here, outside the lock (the reactor goes now unless a worker holds it).
 }
 
 grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* context,
                                                    const v1::PlanRequest* request,
                                                    v1::PlanResponse* response) {
-  PlanReactor* reactor = Track(std::make_unique<PlanReactor>(*this));
+  std::shared_ptr<PlanReactor> reactor = Track(std::make_shared<PlanReactor>(*this));
   const bool queued =
       pool_.TrySubmit([this, reactor, request, response, call = CallContextOf(*context)] {
         absl::StatusOr<PlanResult> result =
@@ -229,19 +228,20 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* 
         reactor->Finish(ToGrpcStatus(result.status()));
       });
   if (!queued) reactor->Finish(ToGrpcStatus(Overloaded()));
-  return reactor;
+  return reactor.get();
 }
 
 grpc::ServerWriteReactor<v1::PlanStreamResponse>* PlannerServiceImpl::PlanStream(
     grpc::CallbackServerContext* context, const v1::PlanRequest* request) {
-  PlanStreamReactor* reactor = Track(std::make_unique<PlanStreamReactor>(*this));
+  std::shared_ptr<PlanStreamReactor> reactor = Track(std::make_shared<PlanStreamReactor>(*this));
   const bool queued = pool_.TrySubmit([this, reactor, request, call = CallContextOf(*context)] {
-    reactor->Complete(RunPlan(simulator_, grounder_, metrics_, await_upstreams_,
-                              max_plan_memory_bytes_, *request, call, &reactor->cancel(),
-                              [reactor](const SearchProgress& p) { reactor->Progress(p); }));
+    PlanStreamReactor* r = reactor.get();  // alive while this job runs
+    r->Complete(RunPlan(simulator_, grounder_, metrics_, await_upstreams_, max_plan_memory_bytes_,
+                        *request, call, &r->cancel(),
+                        [r](const SearchProgress& p) { r->Progress(p); }));
   });
   if (!queued) reactor->Complete(Overloaded());
-  return reactor;
+  return reactor.get();
 }
 
 grpc::ServerUnaryReactor* PlannerServiceImpl::ListEngines(grpc::CallbackServerContext* context,
@@ -261,7 +261,7 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::ListEngines(grpc::CallbackServerCo
 grpc::ServerUnaryReactor* PlannerServiceImpl::Validate(grpc::CallbackServerContext* context,
                                                        const v1::ValidateRequest* request,
                                                        v1::ValidateResponse* response) {
-  PlanReactor* reactor = Track(std::make_unique<PlanReactor>(*this));
+  std::shared_ptr<PlanReactor> reactor = Track(std::make_shared<PlanReactor>(*this));
   const bool queued =
       pool_.TrySubmit([this, reactor, request, response, call = CallContextOf(*context)] {
         absl::Status status = [&]() -> absl::Status {
@@ -274,7 +274,7 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Validate(grpc::CallbackServerConte
         reactor->Finish(ToGrpcStatus(AsArgumentError(status)));
       });
   if (!queued) reactor->Finish(ToGrpcStatus(Overloaded()));
-  return reactor;
+  return reactor.get();
 }
 
 }  // namespace symbolizer::server

@@ -56,17 +56,19 @@ class PlannerServiceImpl final : public v1::PlannerService::CallbackService {
                                      const v1::ValidateRequest* request,
                                      v1::ValidateResponse* response) override;
 
-  // A reactor the service owns until gRPC reports it done.
+  // A reactor the service owns until gRPC reports it done. A worker running its plan holds a
+  // second reference: gRPC may run OnDone on its own thread while the worker's Finish (or final
+  // write) is still returning, so the reactor goes only once both are done with it.
   class Call {
    public:
     virtual ~Call() = default;
   };
-  // Called by a reactor's OnDone: destroys it.
+  // Called by a reactor's OnDone: drops the service's reference.
   void Release(Call* call);
 
  private:
   template <typename T>
-  T* Track(std::unique_ptr<T> call);
+  std::shared_ptr<T> Track(std::shared_ptr<T> call);
 
   SimulatorPort& simulator_;
   Grounder& grounder_;
@@ -74,7 +76,7 @@ class PlannerServiceImpl final : public v1::PlannerService::CallbackService {
   const std::function<absl::Status(const Deadline&, const CancellationFlag*)> await_upstreams_;
   const int64_t max_plan_memory_bytes_;  // resolved: 0 is none
   absl::Mutex mu_;
-  absl::flat_hash_map<Call*, std::unique_ptr<Call>> calls_ ABSL_GUARDED_BY(mu_);
+  absl::flat_hash_map<Call*, std::shared_ptr<Call>> calls_ ABSL_GUARDED_BY(mu_);
   // Declared last: destroyed (joined) first, while everything it uses is alive.
   WorkerPool pool_;
 };
