@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
       start = absl::Now();
       cpu = ProcessCpuSeconds();
       for (int i = 0; i < calls; ++i) {
-        absl::Status s = c.client->Expand(spec, states, info.words_per_state(), info.actions.size(),
+        absl::Status s = c.client->Expand(spec, states, convert::BoundsOf(info),
                                           Deadline::In(absl::Seconds(10)), out, key);
         if (!s.ok()) {
           std::fprintf(stderr, "bench_observer: %s\n", std::string(s.message()).c_str());

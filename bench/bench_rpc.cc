@@ -206,8 +206,7 @@ int Main(int argc, char** argv) {
       return (*in_process)->Expand(s, out);
     });
     ways.emplace_back("spec/call", [&](absl::Span<const StateView> s, ExpandResult& out) {
-      return plain.Expand(instance.spec, s, info.words_per_state(), info.actions.size(),
-                          Deadline::Infinite(), out);
+      return plain.Expand(instance.spec, s, convert::BoundsOf(info), Deadline::Infinite(), out);
     });
     std::vector<std::unique_ptr<SuccessorGenerator>> generators;
     for (auto& [name, remote] :

@@ -7,7 +7,7 @@ endif()
 add_library(sym_client
   channel.cc simulator_client.cc grounding_client.cc planner_client.cc remote_simulator.cc
   execution_client.cc)
-target_link_libraries(sym_client PUBLIC sym_proto sym_proto_convert sym_grounding sym_task
+target_link_libraries(sym_client PUBLIC sym_proto sym_proto_convert sym_health_proto sym_grounding sym_task
   absl::synchronization absl::flat_hash_map)
 
 # The simulated robot of `symbolizer execute` and `eval execution` (true world + disturbances).

@@ -1,5 +1,10 @@
 #include "client/channel.h"
 
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
+
+#include <algorithm>
 #include <chrono>
 #include <utility>
 #include <vector>
@@ -7,6 +12,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
 
 namespace symbolizer::client {
 namespace {
@@ -60,10 +66,63 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
   // Re-resolution is rate limited (gRPC's default: 30 s); 5 s lets a new replica get calls soon
   // after the first connection is recycled, at a bounded cost to DNS.
   args.SetInt(GRPC_ARG_DNS_MIN_TIME_BETWEEN_RESOLUTIONS_MS, 5000);
+  // While calls are open, ping the server: a stalled one (alive, its TCP up, nothing answering)
+  // fails them UNAVAILABLE within kClientKeepaliveTime + kClientKeepaliveTimeout, so a long call
+  // such as a Reset's compile fails over in seconds instead of waiting for its deadline.
+  args.SetInt(GRPC_ARG_KEEPALIVE_TIME_MS,
+              static_cast<int>(absl::ToInt64Milliseconds(kClientKeepaliveTime)));
+  args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS,
+              static_cast<int>(absl::ToInt64Milliseconds(kClientKeepaliveTimeout)));
+  args.SetInt(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);  // a compile sends no data for long
+  // A connection attempt to a server that accepts TCP but never answers (stalled) gives up
+  // after as long, not gRPC's default of 20 s, so calls queued on it fail over.
+  args.SetInt(
+      GRPC_ARG_MIN_RECONNECT_BACKOFF_MS,
+      static_cast<int>(absl::ToInt64Milliseconds(kClientKeepaliveTime + kClientKeepaliveTimeout)));
   if (security.tls && !security.server_name.empty()) {
     args.SetSslTargetNameOverride(security.server_name);
   }
   return grpc::CreateCustomChannel(target, CredentialsOf(security), args);
+}
+
+std::vector<std::string> ResolveNow(const std::string& target) {
+  absl::string_view rest = target;
+  if (absl::ConsumePrefix(&rest, "dns:")) {
+    // dns:[//authority]/host:port
+    if (absl::ConsumePrefix(&rest, "//")) {
+      const size_t slash = rest.find('/');
+      if (slash == absl::string_view::npos) return {};
+      rest.remove_prefix(slash + 1);
+    }
+  } else if (absl::StrContains(rest, ":/") || absl::StartsWith(rest, "unix:") ||
+             absl::StartsWith(rest, "ipv4:") || absl::StartsWith(rest, "ipv6:")) {
+    return {};
+  }
+  if (absl::StartsWith(rest, "[")) return {};  // an IPv6 literal
+  const size_t colon = rest.rfind(':');
+  const std::string host(rest.substr(0, colon));
+  const std::string port(colon == absl::string_view::npos ? "443" : rest.substr(colon + 1));
+  in_addr ipv4;
+  if (host.empty() || inet_pton(AF_INET, host.c_str(), &ipv4) == 1) return {};
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  addrinfo* found = nullptr;
+  if (getaddrinfo(host.c_str(), port.c_str(), &hints, &found) != 0) return {};
+  std::vector<std::string> addresses;
+  for (const addrinfo* a = found; a != nullptr; a = a->ai_next) {
+    char text[INET6_ADDRSTRLEN] = {};
+    const void* address =
+        a->ai_family == AF_INET
+            ? static_cast<const void*>(&reinterpret_cast<const sockaddr_in*>(a->ai_addr)->sin_addr)
+            : static_cast<const void*>(
+                  &reinterpret_cast<const sockaddr_in6*>(a->ai_addr)->sin6_addr);
+    if (inet_ntop(a->ai_family, address, text, sizeof(text)) != nullptr) addresses.push_back(text);
+  }
+  freeaddrinfo(found);
+  std::sort(addresses.begin(), addresses.end());
+  addresses.erase(std::unique(addresses.begin(), addresses.end()), addresses.end());
+  return addresses;
 }
 
 void SetCallContext(grpc::ClientContext& context, const CallContext& call) {

@@ -6,10 +6,12 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "absl/time/time.h"
 #include "core/util/call_context.h"
 #include "core/util/tls_files.h"
 #include "grpcpp/grpcpp.h"
@@ -17,6 +19,12 @@
 namespace symbolizer::client {
 
 inline constexpr int kDefaultMaxMessageBytes = 256 << 20;
+
+// How often a channel pings its server while it has calls open, and how long it waits for the
+// answer before it fails them: what a stalled server costs a long call at most. Our servers
+// accept pings this often (server/common/server_runner.cc).
+inline constexpr absl::Duration kClientKeepaliveTime = absl::Seconds(2);
+inline constexpr absl::Duration kClientKeepaliveTimeout = absl::Seconds(2);
 
 // How a channel authenticates the server and itself (PEM contents, not paths).
 struct ChannelSecurity {
@@ -44,6 +52,11 @@ absl::StatusOr<ChannelSecurity> LoadChannelSecurity(const ChannelSecurityFiles& 
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
                                            const ChannelSecurity& security = {},
                                            int max_message_bytes = kDefaultMaxMessageBytes);
+
+// The addresses a target's host name resolves to now (getaddrinfo, which reads /etc/hosts too),
+// sorted: "HOST:PORT" and "dns:///HOST:PORT" are looked up; an IP literal, a unix socket or
+// another scheme gives nothing, as does a name that does not resolve.
+std::vector<std::string> ResolveNow(const std::string& target);
 
 // Gives `context` the call's deadline (nothing for an infinite one) and its request id as
 // `x-request-id` metadata (none when empty), so the server logs the id of the call it serves.

@@ -9,6 +9,7 @@
 #include "client/channel.h"
 #include "core/util/moving_average.h"
 #include "core/util/status_macros.h"
+#include "grpc_health/v1/health.grpc.pb.h"
 #include "proto/convert/convert.h"
 
 namespace symbolizer::client {
@@ -17,10 +18,31 @@ namespace {
 // How often a thread waiting for sub-batches looks at the search's cancellation flag.
 constexpr absl::Duration kCancelPoll = absl::Milliseconds(5);
 
-int64_t SteadyNanos() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+// Whether the server behind `channel` answers a health check within `timeout`. Any answer
+// counts, UNIMPLEMENTED included (a server without the health service is still there); only
+// silence, a refused connection or NOT_SERVING (a server shutting down) do not.
+bool Answers(grpc::Channel& channel, absl::Duration timeout) {
+  // A replica that was down has pushed its channel into exponential reconnect backoff (up to
+  // minutes): start afresh, so a replica that returns is seen within one check.
+  grpc::experimental::ChannelResetConnectionBackoff(&channel);
+  auto stub = grpc::health::v1::Health::NewStub(
+      std::shared_ptr<grpc::Channel>(&channel, [](grpc::Channel*) {}));
+  grpc::ClientContext context;
+  context.set_wait_for_ready(true);
+  context.set_deadline(std::chrono::system_clock::now() + absl::ToChronoMilliseconds(timeout));
+  grpc::health::v1::HealthCheckResponse response;
+  const grpc::Status status =
+      stub->Check(&context, grpc::health::v1::HealthCheckRequest(), &response);
+  switch (status.error_code()) {
+    case grpc::StatusCode::OK:
+      return response.status() == grpc::health::v1::HealthCheckResponse::SERVING;
+    case grpc::StatusCode::UNAVAILABLE:
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+    case grpc::StatusCode::CANCELLED:
+      return false;
+    default:
+      return true;
+  }
 }
 
 // Failures another replica may not share: the replica is gone or going (UNAVAILABLE, CANCELLED
@@ -102,6 +124,12 @@ size_t RemoteSimulator::SubBatches(size_t n, const ExpandCosts& costs) const {
 absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Create(
     std::vector<std::shared_ptr<grpc::Channel>> channels, RemoteSimulatorOptions options,
     std::vector<std::string> names) {
+  return Make(std::move(channels), std::move(options), std::move(names), false);
+}
+
+absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Make(
+    std::vector<std::shared_ptr<grpc::Channel>> channels, RemoteSimulatorOptions options,
+    std::vector<std::string> names, bool by_name) {
   if (channels.empty()) return absl::InvalidArgumentError("no simulator address given");
   if (names.empty()) {
     for (size_t i = 0; i < channels.size(); ++i) names.push_back(absl::StrCat("replica-", i));
@@ -110,15 +138,17 @@ absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Create(
     return absl::InvalidArgumentError(
         absl::StrCat(names.size(), " replica names for ", channels.size(), " channels"));
   }
-  std::vector<std::unique_ptr<SimulatorClient>> clients;
   for (auto& channel : channels) {
     if (channel == nullptr) return absl::InvalidArgumentError("null simulator channel");
-    clients.push_back(std::make_unique<SimulatorClient>(std::move(channel)));
   }
   options.batch_size = std::max<size_t>(1, options.batch_size);
   options.max_in_flight = std::max<size_t>(1, options.max_in_flight);
   options.min_sub_batch = std::max<size_t>(1, options.min_sub_batch);
-  return std::make_unique<RemoteSimulator>(std::move(clients), options, std::move(names));
+  auto simulator =
+      std::make_unique<RemoteSimulator>(std::move(channels), options, std::move(names));
+  simulator->by_name_ = by_name;
+  simulator->prober_ = std::thread([s = simulator.get()] { s->Probe(); });
+  return simulator;
 }
 
 absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Connect(
@@ -128,39 +158,125 @@ absl::StatusOr<std::unique_ptr<RemoteSimulator>> RemoteSimulator::Connect(
     if (a.empty()) return absl::InvalidArgumentError("empty simulator address");
     channels.push_back(MakeChannel(a, options.security));
   }
-  return Create(std::move(channels), options, addresses);
+  return Make(std::move(channels), options, addresses, true);
 }
 
-RemoteSimulator::RemoteSimulator(std::vector<std::unique_ptr<SimulatorClient>> clients,
+RemoteSimulator::RemoteSimulator(std::vector<std::shared_ptr<grpc::Channel>> channels,
                                  RemoteSimulatorOptions options, std::vector<std::string> names)
     : options_(options),
-      clients_(std::move(clients)),
       names_(std::move(names)),
-      failed_until_(std::make_unique<std::atomic<int64_t>[]>(clients_.size())),
-      spec_calls_left_(std::make_unique<std::atomic<int>[]>(clients_.size())) {
-  for (size_t i = 0; i < clients_.size(); ++i) {
-    failed_until_[i].store(0);
+      resolved_(names_.size()),
+      down_(std::make_unique<std::atomic<bool>[]>(names_.size())),
+      suspect_(std::make_unique<std::atomic<bool>[]>(names_.size())),
+      spec_calls_left_(std::make_unique<std::atomic<int>[]>(names_.size())) {
+  for (size_t i = 0; i < names_.size(); ++i) {
+    auto client = std::make_unique<SimulatorClient>(channels[i]);
+    replicas_.push_back(std::make_shared<Replica>(Replica{channels[i], std::move(client)}));
+    down_[i].store(false);
+    suspect_[i].store(false);
     spec_calls_left_[i].store(0);
   }
 }
 
+std::shared_ptr<RemoteSimulator::Replica> RemoteSimulator::ReplicaAt(size_t r) const {
+  absl::MutexLock lock(&replicas_mu_);
+  return replicas_[r];
+}
+
+RemoteSimulator::~RemoteSimulator() {
+  {
+    absl::MutexLock lock(&probe_mu_);
+    stop_ = true;
+  }
+  prober_.join();
+}
+
 size_t RemoteSimulator::Pick(size_t preferred) const {
-  const size_t n = clients_.size();
-  const int64_t now = SteadyNanos();
+  const size_t n = names_.size();
   for (size_t i = 0; i < n; ++i) {
     const size_t r = (preferred + i) % n;
-    if (failed_until_[r].load(std::memory_order_relaxed) <= now) return r;
+    if (!down(r)) return r;
   }
   return preferred % n;
 }
 
 void RemoteSimulator::MarkFailed(size_t replica) {
-  failed_until_[replica].store(SteadyNanos() + absl::ToInt64Nanoseconds(options_.replica_backoff),
-                               std::memory_order_relaxed);
+  down_[replica].store(true, std::memory_order_relaxed);
+  absl::MutexLock lock(&probe_mu_);
+  probe_wanted_ = true;
 }
 
 void RemoteSimulator::MarkHealthy(size_t replica) {
-  failed_until_[replica].store(0, std::memory_order_relaxed);
+  down_[replica].store(false, std::memory_order_relaxed);
+}
+
+void RemoteSimulator::Suspect(size_t replica) {
+  suspect_[replica].store(true, std::memory_order_relaxed);
+  absl::MutexLock lock(&probe_mu_);
+  probe_wanted_ = true;
+}
+
+void RemoteSimulator::Judge(size_t replica, const absl::Status& status, const Deadline& deadline,
+                            const Deadline& attempt) {
+  if (status.ok()) {
+    MarkHealthy(replica);
+  } else if (WorthRetrying(status, deadline, attempt)) {
+    MarkFailed(replica);
+  } else if (absl::IsDeadlineExceeded(status)) {
+    // The caller's own deadline ended the attempt: a slow call, or a stalled replica.
+    Suspect(replica);
+  }
+}
+
+void RemoteSimulator::Reresolve() {
+  for (size_t r = 0; r < names_.size(); ++r) {
+    std::vector<std::string> addresses = ResolveNow(names_[r]);
+    if (addresses.empty() || addresses == resolved_[r]) continue;
+    const bool first = resolved_[r].empty();
+    resolved_[r] = std::move(addresses);
+    if (first) continue;  // what the channel made at the start resolved too
+    std::shared_ptr<grpc::Channel> channel = MakeChannel(names_[r], options_.security);
+    auto replica =
+        std::make_shared<Replica>(Replica{channel, std::make_unique<SimulatorClient>(channel)});
+    absl::MutexLock lock(&replicas_mu_);
+    replicas_[r] = std::move(replica);
+  }
+}
+
+void RemoteSimulator::Probe() {
+  if (by_name_) Reresolve();
+  for (;;) {
+    {
+      absl::MutexLock lock(&probe_mu_);
+      auto wake = [this]()
+                      ABSL_EXCLUSIVE_LOCKS_REQUIRED(probe_mu_) { return stop_ || probe_wanted_; };
+      if (by_name_) {
+        probe_mu_.AwaitWithTimeout(absl::Condition(&wake), options_.resolve_interval);
+      } else {
+        probe_mu_.Await(absl::Condition(&wake));
+      }
+      if (stop_) return;
+      probe_wanted_ = false;
+    }
+    if (by_name_) Reresolve();
+    bool again = false;
+    for (size_t r = 0; r < names_.size(); ++r) {
+      const bool suspected = suspect_[r].exchange(false, std::memory_order_relaxed);
+      if (!suspected && !down(r)) continue;
+      if (Answers(*ReplicaAt(r)->channel, options_.probe_timeout)) {
+        MarkHealthy(r);
+      } else {
+        down_[r].store(true, std::memory_order_relaxed);
+        again = true;
+      }
+    }
+    absl::MutexLock lock(&probe_mu_);
+    if (again) {
+      probe_wanted_ = true;
+      auto stopped = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(probe_mu_) { return stop_; };
+      if (probe_mu_.AwaitWithTimeout(absl::Condition(&stopped), options_.probe_interval)) return;
+    }
+  }
 }
 
 void RemoteSimulator::ObserveAttempt(size_t replica, absl::StatusCode code) const {
@@ -179,19 +295,15 @@ Deadline RemoteSimulator::AttemptDeadline(const Deadline& deadline, absl::Durati
 template <typename Call>
 auto RemoteSimulator::WithFailover(const CallContext& caller, absl::Duration timeout, Call call) {
   const Deadline& deadline = caller.deadline;
-  const size_t attempts = clients_.size() + 1;
+  const size_t attempts = names_.size() + 1;
   size_t replica = Pick(next_.fetch_add(1, std::memory_order_relaxed));
   for (size_t attempt = 1;; ++attempt) {
     const Deadline attempt_deadline = AttemptDeadline(deadline, timeout);
-    auto result = call(*clients_[replica], caller.Within(attempt_deadline));
+    auto result = call(*ReplicaAt(replica)->client, caller.Within(attempt_deadline));
     const absl::Status& status = StatusOf(result);
     ObserveAttempt(replica, status.code());
-    if (status.ok()) {
-      MarkHealthy(replica);
-      return result;
-    }
-    if (!WorthRetrying(status, deadline, attempt_deadline)) return result;
-    MarkFailed(replica);
+    Judge(replica, status, deadline, attempt_deadline);
+    if (status.ok() || !WorthRetrying(status, deadline, attempt_deadline)) return result;
     if (attempt >= attempts) {
       decltype(result) failed = AllFailed(attempt, status);
       return failed;
@@ -202,11 +314,25 @@ auto RemoteSimulator::WithFailover(const CallContext& caller, absl::Duration tim
   }
 }
 
-void RemoteSimulator::Remember(const TaskSpec& spec, const TaskInfo& info) {
+absl::Status RemoteSimulator::Remember(const TaskSpec& spec, const TaskInfo& info) {
+  const convert::TaskBounds bounds = convert::BoundsOf(info);
   absl::MutexLock lock(&mu_);
+  auto it = shapes_.find(spec.Fingerprint());
+  if (it != shapes_.end() && it->second.spec == spec) {
+    // Every reply is checked against the first shape seen, so a replica that compiles the task
+    // otherwise (another version, or a faulty one) must not replace it.
+    const convert::TaskBounds& known = it->second.bounds;
+    if (known.num_atoms != bounds.num_atoms || known.num_actions != bounds.num_actions) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "simulator replicas disagree about the task: one compiles it to ", known.num_atoms,
+          " atoms and ", known.num_actions, " actions, another to ", bounds.num_atoms, " and ",
+          bounds.num_actions, " (are they different versions?)"));
+    }
+    return absl::OkStatus();
+  }
   if (shapes_.size() >= options_.info_cache_capacity) shapes_.clear();
-  shapes_[spec.Fingerprint()] =
-      TaskShape{spec, convert::TaskKey(spec), info.words_per_state(), info.actions.size()};
+  shapes_[spec.Fingerprint()] = TaskShape{spec, convert::TaskKey(spec), bounds};
+  return absl::OkStatus();
 }
 
 absl::StatusOr<RemoteSimulator::TaskShape> RemoteSimulator::ShapeOf(const TaskSpec& spec,
@@ -217,8 +343,7 @@ absl::StatusOr<RemoteSimulator::TaskShape> RemoteSimulator::ShapeOf(const TaskSp
     if (it != shapes_.end() && it->second.spec == spec) return it->second;
   }
   SYM_ASSIGN_OR_RETURN(ResetResult reset, Reset(spec, false, call));
-  return TaskShape{spec, convert::TaskKey(spec), reset.info.words_per_state(),
-                   reset.info.actions.size()};
+  return TaskShape{spec, convert::TaskKey(spec), convert::BoundsOf(reset.info)};
 }
 
 absl::StatusOr<ResetResult> RemoteSimulator::Reset(const TaskSpec& spec, bool render,
@@ -228,7 +353,7 @@ absl::StatusOr<ResetResult> RemoteSimulator::Reset(const TaskSpec& spec, bool re
                                     [&](SimulatorClient& client, const CallContext& d) {
                                       return client.Reset(spec, render, d);
                                     }));
-  Remember(spec, result.info);
+  SYM_RETURN_IF_ERROR(Remember(spec, result.info));
   return result;
 }
 
@@ -242,11 +367,18 @@ absl::StatusOr<std::unique_ptr<SuccessorGenerator>> RemoteSimulator::Successors(
 absl::StatusOr<std::optional<State>> RemoteSimulator::Step(const TaskSpec& spec, const State& state,
                                                            ActionId action,
                                                            const CallContext& call) {
-  const std::string key = convert::TaskKey(spec);
-  return WithFailover(call, options_.attempt_timeout,
-                      [&](SimulatorClient& client, const CallContext& d) {
-                        return client.Step(spec, state, action, d, key);
-                      });
+  SYM_ASSIGN_OR_RETURN(TaskShape shape, ShapeOf(spec, call));
+  if (action >= shape.bounds.num_actions) {
+    return absl::InvalidArgumentError(absl::StrCat("action id ", action, " is outside the ",
+                                                   shape.bounds.num_actions, "-action space"));
+  }
+  SYM_ASSIGN_OR_RETURN(std::optional<State> next,
+                       WithFailover(call, options_.attempt_timeout,
+                                    [&](SimulatorClient& client, const CallContext& d) {
+                                      return client.Step(spec, state, action, d, shape.key);
+                                    }));
+  if (next) SYM_RETURN_IF_ERROR(convert::CheckState(next->view(), shape.bounds, "step reply"));
+  return next;
 }
 
 absl::StatusOr<Observation> RemoteSimulator::Render(const TaskSpec& spec, const State& state,
@@ -281,7 +413,8 @@ struct SubBatch {
   size_t first = 0;
   size_t count = 0;
   size_t replica = 0;
-  size_t failures = 0;  // attempts that failed in a way worth retrying elsewhere
+  std::shared_ptr<void> replica_held;  // its channel and client, kept while the call runs
+  size_t failures = 0;                 // attempts that failed in a way worth retrying elsewhere
   v1::ExpandRequest request;
   v1::ExpandResponse response;
   std::unique_ptr<grpc::ClientContext> context;
@@ -302,7 +435,7 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
   auto cancelled = [cancel] { return cancel != nullptr && cancel->cancelled(); };
   if (cancelled()) return absl::CancelledError("expand: the search was cancelled");
   if (deadline.Expired()) return absl::DeadlineExceededError("expand: deadline passed");
-  out.Clear(task.words_per_state);
+  out.Clear(task.bounds.words_per_state());
   if (states.empty()) return absl::OkStatus();
 
   // Contiguous sub-batches, as many as pay.
@@ -314,8 +447,8 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
     SubBatch& sub = subs[i];
     sub.first = n * i / parts;
     sub.count = n * (i + 1) / parts - sub.first;
-    SYM_RETURN_IF_ERROR(SimulatorClient::FillExpandStates(states.subspan(sub.first, sub.count),
-                                                          task.words_per_state, sub.request));
+    SYM_RETURN_IF_ERROR(SimulatorClient::FillExpandStates(
+        states.subspan(sub.first, sub.count), task.bounds.words_per_state(), sub.request));
     sub.request.set_task_key(task.key);
     sub.request.set_successors_as_flips(options_.successors_as_flips);
     sub.replica = Pick(first_replica + i);
@@ -335,7 +468,9 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
     sub.started = std::chrono::steady_clock::now();
     sub.in_flight = true;
     ++in_flight;
-    sub.reader = clients_[sub.replica]->StartExpand(sub.context.get(), sub.request, &cq);
+    std::shared_ptr<Replica> replica = ReplicaAt(sub.replica);
+    sub.reader = replica->client->StartExpand(sub.context.get(), sub.request, &cq);
+    sub.replica_held = std::move(replica);
     sub.reader->Finish(&sub.response, &sub.status, &sub);
   };
   // The next finished sub-batch, or nullptr when `poll` passed first.
@@ -365,13 +500,17 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
     SubBatch* sub = next_finished(kCancelPoll);
     if (cancelled()) return abandon(absl::CancelledError("expand: the search was cancelled"));
     if (sub == nullptr) {
-      if (deadline.Expired())
+      if (deadline.Expired()) {
+        for (const SubBatch& open : subs) {
+          if (open.in_flight) Suspect(open.replica);
+        }
         return abandon(absl::DeadlineExceededError("expand: deadline passed"));
+      }
       continue;
     }
     const absl::Status status = FromGrpcStatus(sub->status, "Expand");
+    Judge(sub->replica, status, deadline, sub->attempt_deadline);
     if (status.ok()) {
-      MarkHealthy(sub->replica);
       costs.Record(
           sub->count,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - sub->started).count(),
@@ -388,8 +527,7 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
     } else if (WorthRetrying(status, deadline, sub->attempt_deadline)) {
       // Like WithFailover: every replica once, plus one more try (a dns:/// channel balances
       // over several servers by itself).
-      MarkFailed(sub->replica);
-      if (++sub->failures > clients_.size()) return abandon(AllFailed(sub->failures, status));
+      if (++sub->failures > names_.size()) return abandon(AllFailed(sub->failures, status));
       const size_t failed = sub->replica;
       sub->replica = Pick(sub->replica + 1);
       ObserveFailover(failed, sub->replica);
@@ -401,8 +539,7 @@ absl::Status RemoteSimulator::ExpandBatch(const TaskShape& task, absl::Span<cons
 
   // Merge in batch order: the result does not depend on which replica answered when.
   for (const SubBatch& sub : subs) {
-    SYM_RETURN_IF_ERROR(convert::AppendFromProto(sub.response, sub.count, task.words_per_state,
-                                                 task.num_actions, out,
+    SYM_RETURN_IF_ERROR(convert::AppendFromProto(sub.response, sub.count, task.bounds, out,
                                                  states.subspan(sub.first, sub.count)));
   }
   return absl::OkStatus();

@@ -11,9 +11,19 @@
 //    channel carry the spec too, and a server new behind the name learns the task at once.
 //  - Fail-over: a call (or sub-batch) that fails with UNAVAILABLE, ABORTED, CANCELLED by the
 //    server, or DEADLINE_EXCEEDED of its own attempt (capped by `attempt_timeout`) is retried on
-//    the next replica, and the failed replica is passed over for `replica_backoff`; only when
-//    every replica has failed does the call fail. Nothing is re-sent once the caller's deadline
-//    has passed.
+//    the next replica; only when every replica has failed does the call fail. Nothing is re-sent
+//    once the caller's deadline has passed, and nothing that failed for its own sake
+//    (RESOURCE_EXHAUSTED, INVALID_ARGUMENT, ...) is re-sent at all.
+//  - A replica that failed is down: no call goes to it (unless every replica is down) until a
+//    health check answers, which a prober thread sends every `probe_interval`. So a stalled
+//    replica costs one attempt, once, for every plan, not one per call. A replica whose attempt
+//    the caller's own deadline ended is checked too, and is down if the check gets no answer.
+//    Channels ping their servers (keepalive) while calls are open, so a stalled server fails a
+//    long call (a Reset's compile) within seconds instead of holding it to its deadline.
+//  - A replica named by DNS (Connect with a host name) is resolved again every
+//    `resolve_interval`; when its addresses change, the replica gets a new channel, which
+//    balances over all of them at once. gRPC itself re-resolves only when a connection closes,
+//    so a server new behind the name waited for the servers' connection age to get calls.
 //  - Deadlines and cancellation: every attempt gets the caller's remaining deadline (capped by
 //    `attempt_timeout`); a search's CancellationFlag is polled while sub-batches are in flight,
 //    which are then cancelled, so a cancelled search stops within ~10 ms.
@@ -26,6 +36,7 @@
 #include <atomic>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
@@ -71,8 +82,12 @@ struct RemoteSimulatorOptions {
   absl::Duration attempt_timeout = absl::Seconds(5);
   // The same for Reset, which compiles the task (the simulator's --max_compile_seconds is 60).
   absl::Duration reset_attempt_timeout = absl::Seconds(65);
-  // How long a replica that failed is passed over (unless every replica is).
-  absl::Duration replica_backoff = absl::Seconds(1);
+  // How often a down replica (and one suspected of stalling) is asked for its health, and how
+  // long one such check may take.
+  absl::Duration probe_interval = absl::Milliseconds(250);
+  absl::Duration probe_timeout = absl::Seconds(1);
+  // How often the addresses behind a replica's DNS name are looked up (Connect only).
+  absl::Duration resolve_interval = absl::Seconds(2);
   // Compiled-task descriptions kept (atom/action counts for checking replies).
   size_t info_cache_capacity = 256;
   // How Connect's channels are secured (plaintext by default).
@@ -120,20 +135,25 @@ class RemoteSimulator : public SimulatorPort {
   absl::StatusOr<std::string> BuiltinDomain(const std::string& world,
                                             const CallContext& call) override;
 
-  // Prefer Create/Connect, which check the arguments. `clients` must not be empty, and `names`
-  // has one name per client.
-  RemoteSimulator(std::vector<std::unique_ptr<SimulatorClient>> clients,
+  // Prefer Create/Connect, which check the arguments. `channels` must not be empty, and `names`
+  // has one name per channel.
+  RemoteSimulator(std::vector<std::shared_ptr<grpc::Channel>> channels,
                   RemoteSimulatorOptions options, std::vector<std::string> names);
+  // Stops the prober.
+  ~RemoteSimulator() override;
+  RemoteSimulator(const RemoteSimulator&) = delete;
+  RemoteSimulator& operator=(const RemoteSimulator&) = delete;
 
-  size_t num_replicas() const { return clients_.size(); }
+  size_t num_replicas() const { return names_.size(); }
+  // Whether `replica` is down: it failed, and no health check has answered since.
+  bool down(size_t replica) const { return down_[replica].load(std::memory_order_relaxed); }
   const RemoteSimulatorOptions& options() const { return options_; }
 
   // What a generator needs to know about its task.
   struct TaskShape {
     TaskSpec spec;
-    std::string key;  // convert::TaskKey(spec)
-    size_t words_per_state = 0;
-    size_t num_actions = 0;
+    std::string key;             // convert::TaskKey(spec)
+    convert::TaskBounds bounds;  // what every reply about the task must fit
   };
   // The fan-out described above: fills `out` with the successors of `states`, in order. The
   // calling thread drives the RPCs on `cq` (one queue per search, used by one thread at a time)
@@ -149,13 +169,32 @@ class RemoteSimulator : public SimulatorPort {
  private:
   // The task's shape, from the cache or by a Reset.
   absl::StatusOr<TaskShape> ShapeOf(const TaskSpec& spec, const CallContext& call);
-  void Remember(const TaskSpec& spec, const TaskInfo& info);
+  // FAILED_PRECONDITION when a shape of the same spec is known and differs.
+  absl::Status Remember(const TaskSpec& spec, const TaskInfo& info);
 
-  // The first replica from `preferred` on (cyclically) that is not being passed over, or
-  // `preferred` itself when all are.
+  // The first replica from `preferred` on (cyclically) that is not down, or `preferred` itself
+  // when all are.
   size_t Pick(size_t preferred) const;
   void MarkFailed(size_t replica);
   void MarkHealthy(size_t replica);
+  // Has the prober check `replica`, which is down if the check gets no answer.
+  void Suspect(size_t replica);
+  // What an attempt that ended with `status` says about its replica.
+  void Judge(size_t replica, const absl::Status& status, const Deadline& deadline,
+             const Deadline& attempt);
+  // The prober thread: checks down and suspected replicas, and re-resolves DNS names, until the
+  // simulator is destroyed.
+  void Probe();
+  // Gives each replica named by DNS whose addresses changed a new channel.
+  void Reresolve();
+
+  // One replica's channel and its client. Swapped whole when its name resolves anew; a call
+  // holds the one it started on.
+  struct Replica {
+    std::shared_ptr<grpc::Channel> channel;
+    std::unique_ptr<SimulatorClient> client;
+  };
+  std::shared_ptr<Replica> ReplicaAt(size_t r) const;
   // Tell the observer, if there is one.
   void ObserveAttempt(size_t replica, absl::StatusCode code) const;
   void ObserveFailover(size_t from, size_t to) const;
@@ -167,16 +206,31 @@ class RemoteSimulator : public SimulatorPort {
   template <typename Call>
   auto WithFailover(const CallContext& caller, absl::Duration timeout, Call call);
 
+  // Create's and Connect's work; `by_name`: the names are the targets, to be re-resolved.
+  static absl::StatusOr<std::unique_ptr<RemoteSimulator>> Make(
+      std::vector<std::shared_ptr<grpc::Channel>> channels, RemoteSimulatorOptions options,
+      std::vector<std::string> names, bool by_name);
+
   RemoteSimulatorOptions options_;
-  std::vector<std::unique_ptr<SimulatorClient>> clients_;
-  const std::vector<std::string> names_;  // one per client
-  // Per replica: steady-clock nanoseconds until which it is passed over (0: healthy).
-  std::unique_ptr<std::atomic<int64_t>[]> failed_until_;
+  const std::vector<std::string> names_;  // one per replica
+  mutable absl::Mutex replicas_mu_;
+  std::vector<std::shared_ptr<Replica>> replicas_ ABSL_GUARDED_BY(replicas_mu_);
+  // Whether the names are targets that may be re-resolved (Connect), and per replica the
+  // addresses its name resolved to last (prober thread only).
+  bool by_name_ = false;
+  std::vector<std::vector<std::string>> resolved_;
+  // Per replica: whether it is down, and whether the prober should check it.
+  std::unique_ptr<std::atomic<bool>[]> down_;
+  std::unique_ptr<std::atomic<bool>[]> suspect_;
   // Per replica: Expand calls still to carry the spec after a FAILED_PRECONDITION.
   std::unique_ptr<std::atomic<int>[]> spec_calls_left_;
   std::atomic<size_t> next_{0};
   absl::Mutex mu_;
   absl::flat_hash_map<uint64_t, TaskShape> shapes_ ABSL_GUARDED_BY(mu_);
+  absl::Mutex probe_mu_;
+  bool probe_wanted_ ABSL_GUARDED_BY(probe_mu_) = false;  // a replica is down or suspected
+  bool stop_ ABSL_GUARDED_BY(probe_mu_) = false;
+  std::thread prober_;
 };
 
 }  // namespace symbolizer::client

@@ -105,16 +105,15 @@ absl::Status SimulatorClient::FillExpandStates(absl::Span<const StateView> state
 }
 
 absl::Status SimulatorClient::Expand(const TaskSpec& spec, absl::Span<const StateView> states,
-                                     size_t words_per_state, size_t num_actions,
-                                     const CallContext& call, ExpandResult& out,
-                                     absl::string_view task_key) {
+                                     const convert::TaskBounds& task, const CallContext& call,
+                                     ExpandResult& out, absl::string_view task_key) {
   v1::ExpandRequest request;
-  SYM_RETURN_IF_ERROR(FillExpandStates(states, words_per_state, request));
+  SYM_RETURN_IF_ERROR(FillExpandStates(states, task.words_per_state(), request));
   v1::ExpandResponse response;
   SYM_RETURN_IF_ERROR(SendByKey(spec, task_key, call, request, response, "Expand",
                                 [this](grpc::ClientContext* c, const v1::ExpandRequest& q,
                                        v1::ExpandResponse* r) { return stub_->Expand(c, q, r); }));
-  return convert::FromProto(response, states.size(), words_per_state, num_actions, out);
+  return convert::FromProto(response, states.size(), task, out);
 }
 
 std::unique_ptr<grpc::ClientAsyncResponseReaderInterface<v1::ExpandResponse>>

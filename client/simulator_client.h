@@ -14,6 +14,7 @@
 #include "absl/types/span.h"
 #include "core/registry/options.h"
 #include "core/successor/simulator_port.h"
+#include "proto/convert/convert.h"
 #include "symbolizer/v1/simulator.grpc.pb.h"
 
 namespace symbolizer::client {
@@ -44,11 +45,11 @@ class SimulatorClient {
   absl::StatusOr<std::optional<State>> Step(const TaskSpec& spec, const State& state,
                                             ActionId action, const CallContext& call,
                                             absl::string_view task_key = {});
-  // One Expand RPC for all `states` (of `words_per_state` words each); `num_actions` bounds the
-  // action ids the reply may name. Fills `out`. With a `task_key`, as for Step.
+  // One Expand RPC for all `states` (states of `task`), whose reply is checked against `task`
+  // (convert::AppendFromProto). Fills `out`. With a `task_key`, as for Step.
   absl::Status Expand(const TaskSpec& spec, absl::Span<const StateView> states,
-                      size_t words_per_state, size_t num_actions, const CallContext& call,
-                      ExpandResult& out, absl::string_view task_key = {});
+                      const convert::TaskBounds& task, const CallContext& call, ExpandResult& out,
+                      absl::string_view task_key = {});
   // The parents part of an Expand request: num_states, packed bits, snapshots (if any state has
   // one). INVALID_ARGUMENT for a state that is not `words_per_state` words.
   static absl::Status FillExpandStates(absl::Span<const StateView> states, size_t words_per_state,

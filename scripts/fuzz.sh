@@ -4,13 +4,13 @@
 # shared data; the growing corpus stays in $FUZZ_DIR/corpus/<target>/ between runs. A crash is
 # saved to tests/fuzz/regressions/<target>/, where ctest replays it from then on: fix the bug, keep
 # the file.   Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets: pddl state_json vlm_reply
-# image proto)
+# image proto simulator)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(pddl state_json vlm_reply image proto)
+[ ${#targets[@]} -eq 0 ] && targets=(pddl state_json vlm_reply image proto simulator)
 dir="${FUZZ_DIR:-$root/build-fuzz}"
 data="$(cd "$root/.." && pwd)/shared/data"
 command -v clang++ >/dev/null || { echo "fuzz.sh: needs clang (apt-get install clang libclang-rt-14-dev)" >&2; exit 2; }
@@ -27,6 +27,7 @@ declare -A seeds=(
   [vlm_reply]="$root/tests/fuzz/seeds/vlm_reply"
   [image]="$data/prodg/blocksworld $data/viplan/blocksworld/rendering"
   [proto]="$root/tests/fuzz/seeds/proto"
+  [simulator]="$root/tests/fuzz/seeds/simulator"
 )
 status=0
 printf '%-11s %10s %8s %8s\n' target execs edges crashes

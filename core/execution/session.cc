@@ -289,7 +289,8 @@ absl::Status Session::Replan(const CallContext& call, const CancellationFlag* ca
     from_observed.initial = believed_;
     SYM_ASSIGN_OR_RETURN(std::unique_ptr<SuccessorGenerator> successors,
                          simulator_.Successors(spec_, call, cancel));
-    return RunSearch(request_.engine, request_.engine_options, from_observed, *successors, control);
+    return RunSearch(request_.engine, request_.engine_options, from_observed, *successors,
+                     LeavingTimeToAnswer(control));
   };
   SYM_ASSIGN_OR_RETURN(SearchResult search, search_from_believed());
   ReplanInfo& info = update.replan.emplace();

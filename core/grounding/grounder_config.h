@@ -31,6 +31,9 @@ struct VlmConfig {
   double temperature = 0;
   int64_t seed = 0;
   double timeout_seconds = 60;
+  // Observation images declaring more pixels are refused before they are decoded. 16 MP (4096 x
+  // 4096) holds any camera frame; a decode of that size allocates 48 MB.
+  int64_t max_image_pixels = int64_t{4096} * 4096;
   int max_tokens = 4096;
   int max_retries = 4;
   std::string examples_dir;  // ProDG-layout folder of in-context examples

@@ -19,19 +19,16 @@
 namespace symbolizer::image {
 namespace {
 
-// Larger pictures are refused before their pixels are allocated: a few bytes of header can
-// declare gigapixels (a decompression bomb). 8192 x 8192 is far beyond any camera frame a VLM
-// takes.
-constexpr int64_t kMaxPixels = int64_t{8192} * 8192;
-
-absl::Status CheckSize(const char* format, int64_t width, int64_t height) {
+// Larger pictures than `max_pixels` are refused before their pixels are allocated: a few bytes
+// of header can declare gigapixels (a decompression bomb).
+absl::Status CheckSize(const char* format, int64_t width, int64_t height, int64_t max_pixels) {
   if (width <= 0 || height <= 0) {
     return absl::InvalidArgumentError(absl::StrCat(format, " image has no pixels"));
   }
-  if (width * height > kMaxPixels) {
+  if (width * height > max_pixels) {
     return absl::InvalidArgumentError(absl::StrCat(format, " image of ", width, "x", height,
                                                    " pixels is larger than the limit of ",
-                                                   kMaxPixels, " pixels"));
+                                                   max_pixels, " pixels"));
   }
   return absl::OkStatus();
 }
@@ -163,13 +160,13 @@ absl::StatusOr<std::string> EncodeJpeg(const cv::Mat& image, int quality) {
   return out;
 }
 
-absl::StatusOr<cv::Mat> DecodePng(absl::string_view bytes) {
+absl::StatusOr<cv::Mat> DecodePng(absl::string_view bytes, int64_t max_pixels) {
   png_image png{};
   png.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) {
     return absl::InvalidArgumentError(absl::StrCat("cannot decode PNG image: ", png.message));
   }
-  if (absl::Status size = CheckSize("PNG", png.width, png.height); !size.ok()) {
+  if (absl::Status size = CheckSize("PNG", png.width, png.height, max_pixels); !size.ok()) {
     png_image_free(&png);
     return size;
   }
@@ -197,7 +194,7 @@ void CmykToBgr(const uchar* cmyk, uchar* bgr, int width) {
   }
 }
 
-absl::StatusOr<cv::Mat> DecodeJpeg(absl::string_view bytes) {
+absl::StatusOr<cv::Mat> DecodeJpeg(absl::string_view bytes, int64_t max_pixels) {
   jpeg_decompress_struct info{};
   JpegErrors errors{};
   info.err = jpeg_std_error(&errors.manager);
@@ -212,7 +209,8 @@ absl::StatusOr<cv::Mat> DecodeJpeg(absl::string_view bytes) {
   jpeg_create_decompress(&info);
   jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size());
   jpeg_read_header(&info, TRUE);
-  if (absl::Status size = CheckSize("JPEG", info.image_width, info.image_height); !size.ok()) {
+  if (absl::Status size = CheckSize("JPEG", info.image_width, info.image_height, max_pixels);
+      !size.ok()) {
     jpeg_destroy_decompress(&info);
     return size;
   }
@@ -232,13 +230,13 @@ absl::StatusOr<cv::Mat> DecodeJpeg(absl::string_view bytes) {
   return image;
 }
 
-absl::StatusOr<cv::Mat> DecodeWebp(absl::string_view bytes) {
+absl::StatusOr<cv::Mat> DecodeWebp(absl::string_view bytes, int64_t max_pixels) {
   const auto* data = reinterpret_cast<const uint8_t*>(bytes.data());
   int width = 0, height = 0;
   if (!WebPGetInfo(data, bytes.size(), &width, &height)) {
     return absl::InvalidArgumentError("cannot decode WebP image: bad header");
   }
-  if (absl::Status size = CheckSize("WebP", width, height); !size.ok()) return size;
+  if (absl::Status size = CheckSize("WebP", width, height, max_pixels); !size.ok()) return size;
   cv::Mat image(height, width, CV_8UC3);
   if (WebPDecodeBGRInto(data, bytes.size(), image.data, image.step * image.rows,
                         static_cast<int>(image.step)) == nullptr) {
@@ -269,7 +267,7 @@ absl::Status GifError(int code) {
 // The first frame, drawn where the frame says on the logical screen; what it leaves
 // uncovered, and its transparent pixels, are white. Read record by record, not slurped, so a
 // frame's size is checked before its pixels are allocated and later frames are never read.
-absl::StatusOr<cv::Mat> DecodeGif(absl::string_view bytes) {
+absl::StatusOr<cv::Mat> DecodeGif(absl::string_view bytes, int64_t max_pixels) {
   GifSource source{bytes};
   int error = 0;
   GifFileType* gif = DGifOpen(&source, ReadGif, &error);
@@ -278,7 +276,8 @@ absl::StatusOr<cv::Mat> DecodeGif(absl::string_view bytes) {
     GifFileType* gif;
     ~Closer() { DGifCloseFile(gif, nullptr); }
   } closer{gif};
-  if (absl::Status size = CheckSize("GIF", gif->SWidth, gif->SHeight); !size.ok()) return size;
+  if (absl::Status size = CheckSize("GIF", gif->SWidth, gif->SHeight, max_pixels); !size.ok())
+    return size;
   int transparent = NO_TRANSPARENT_COLOR;
   GifRecordType type = UNDEFINED_RECORD_TYPE;
   do {
@@ -298,7 +297,8 @@ absl::StatusOr<cv::Mat> DecodeGif(absl::string_view bytes) {
     } else if (type == IMAGE_DESC_RECORD_TYPE) {
       if (DGifGetImageDesc(gif) == GIF_ERROR) return GifError(gif->Error);
       const GifImageDesc& frame = gif->Image;
-      if (absl::Status size = CheckSize("GIF frame", frame.Width, frame.Height); !size.ok()) {
+      if (absl::Status size = CheckSize("GIF frame", frame.Width, frame.Height, max_pixels);
+          !size.ok()) {
         return size;
       }
       const ColorMapObject* colors = frame.ColorMap != nullptr ? frame.ColorMap : gif->SColorMap;
@@ -378,13 +378,13 @@ absl::StatusOr<std::string> EncodeImage(const cv::Mat& image, ImageFormat format
   return EncodeJpeg(image, options.jpeg_quality);
 }
 
-absl::StatusOr<cv::Mat> DecodeImage(absl::string_view bytes) {
+absl::StatusOr<cv::Mat> DecodeImage(absl::string_view bytes, int64_t max_pixels) {
   if (bytes.empty()) return absl::InvalidArgumentError("no image bytes to decode");
   const std::string mime = SniffMimeType(bytes);
-  if (mime == "image/png") return DecodePng(bytes);
-  if (mime == "image/jpeg") return DecodeJpeg(bytes);
-  if (mime == "image/webp") return DecodeWebp(bytes);
-  if (mime == "image/gif") return DecodeGif(bytes);
+  if (mime == "image/png") return DecodePng(bytes, max_pixels);
+  if (mime == "image/jpeg") return DecodeJpeg(bytes, max_pixels);
+  if (mime == "image/webp") return DecodeWebp(bytes, max_pixels);
+  if (mime == "image/gif") return DecodeGif(bytes, max_pixels);
   return absl::InvalidArgumentError(
       absl::StrCat("cannot decode image (", mime.empty() ? "unknown format" : mime, ", ",
                    bytes.size(), " bytes): send PNG, JPEG, WebP or GIF"));

@@ -6,11 +6,13 @@
 #ifndef SYMBOLIZER_CORE_IMAGE_IMAGE_CODEC_H_
 #define SYMBOLIZER_CORE_IMAGE_IMAGE_CODEC_H_
 
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "core/image/image_limits.h"
 
 namespace symbolizer::image {
 
@@ -40,8 +42,9 @@ absl::StatusOr<std::string> EncodeImage(const cv::Mat& image, ImageFormat format
                                         const EncodeOptions& options = {});
 
 // Decodes PNG, JPEG, WebP or GIF (its first frame) bytes to 8-bit BGR; transparent pixels are
-// composed on white. INVALID_ARGUMENT, saying why, for anything else or for corrupt bytes.
-absl::StatusOr<cv::Mat> DecodeImage(absl::string_view bytes);
+// composed on white. INVALID_ARGUMENT, saying why, for anything else, for corrupt bytes, and for
+// a header that declares more than `max_pixels` (refused before anything is allocated).
+absl::StatusOr<cv::Mat> DecodeImage(absl::string_view bytes, int64_t max_pixels = kMaxImagePixels);
 
 }  // namespace symbolizer::image
 

@@ -112,6 +112,17 @@ class Grounder {
   }
   static constexpr uint64_t kStopPoll = 4096;
 
+  // Counts one partial binding tried (Enumerate), pruned or not, against its own budget.
+  absl::Status Visit() {
+    if (++visits_ > options_.max_binding_visits) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "task too large to ground: more than ", options_.max_binding_visits,
+          " partial bindings of action parameters tried (static preconditions reject most)"));
+    }
+    if (visits_ % kStopPoll == 0) return options_.stop.Check("grounding the task");
+    return absl::OkStatus();
+  }
+
   uint32_t Intern(uint32_t pred, const std::vector<uint32_t>& args) {
     std::vector<uint32_t> key;
     key.reserve(args.size() + 1);
@@ -186,6 +197,7 @@ class Grounder {
       SYM_RETURN_IF_ERROR(Spend());
       return fn();
     }
+    // A copy: fn() may look up other types, and the map moves its values as it grows.
     const std::vector<uint32_t> objs = ObjectsOfType(vars[k].type);
     for (uint32_t o : objs) {
       b.emplace_back(&vars[k].name, o);
@@ -342,11 +354,69 @@ class Grounder {
     at_depth[depth].push_back(&f);
   }
 
-  absl::Status Enumerate(uint32_t schema, const std::vector<std::vector<const Formula*>>& filters,
-                         size_t k, Binding& b, std::vector<uint32_t>& args) {
+  // Whether object `o` is argument `position` of some initial atom of static predicate `pred`.
+  bool InStaticProjection(uint32_t pred, size_t position, uint32_t o) {
+    std::vector<char>& members = projections_[{pred, position}];
+    if (members.empty()) {
+      members.assign(problem_.objects.size() + 1, 0);
+      members.back() = 1;  // computed
+      for (size_t id = 0; id < temp_atoms_.size(); ++id) {
+        const std::vector<uint32_t>& atom = temp_atoms_[id];
+        if (init_true_[id] && atom[0] == pred && position + 1 < atom.size() &&
+            atom[position + 1] < problem_.objects.size()) {
+          members[atom[position + 1]] = 1;
+        }
+      }
+    }
+    return members[o] != 0;
+  }
+
+  // The objects each parameter of `a` can take: those of its type that appear in the right
+  // place of some initial atom of every static predicate the precondition's conjunction needs
+  // of it. A necessary condition, so nothing applicable is lost, and a parameter that no
+  // static atom admits (a blocks domain whose (stack ?x ?y) atoms are all absent) is not
+  // enumerated object by object: grounding stays about linear in the objects.
+  std::vector<std::vector<uint32_t>> ParameterDomains(const ActionSchema& a) {
+    // Per parameter: the (static predicate, argument position) pairs it must fill.
+    std::vector<std::vector<std::pair<uint32_t, size_t>>> of_param(a.params.size());
+    std::vector<const Formula*> conjunction{&a.precondition};
+    while (!conjunction.empty()) {
+      const Formula* f = conjunction.back();
+      conjunction.pop_back();
+      if (f->kind == FormulaKind::kAnd) {
+        for (const Formula& c : f->children) conjunction.push_back(&c);
+        continue;
+      }
+      if (f->kind != FormulaKind::kAtom) continue;
+      auto pred = pred_index_.find(f->predicate);
+      if (pred == pred_index_.end() || !is_static_[pred->second]) continue;
+      for (size_t j = 0; j < f->args.size(); ++j) {
+        for (size_t k = 0; k < a.params.size(); ++k) {
+          if (a.params[k].name == f->args[j]) of_param[k].emplace_back(pred->second, j);
+        }
+      }
+    }
+    std::vector<std::vector<uint32_t>> domains;
+    for (size_t k = 0; k < a.params.size(); ++k) {
+      std::vector<uint32_t>& objs = domains.emplace_back();
+      for (uint32_t o : ObjectsOfType(a.params[k].type)) {
+        bool admitted = true;
+        for (const auto& [pred, position] : of_param[k]) {
+          admitted = admitted && InStaticProjection(pred, position, o);
+        }
+        if (admitted) objs.push_back(o);
+      }
+    }
+    return domains;
+  }
+
+  // Every partial binding tried counts (Visit), pruned ones included: a domain whose static
+  // preconditions reject almost everything is bounded by its work, not only by time.
+  absl::Status Enumerate(uint32_t schema, const std::vector<std::vector<uint32_t>>& domains,
+                         const std::vector<std::vector<const Formula*>>& filters, size_t k,
+                         Binding& b, std::vector<uint32_t>& args) {
     const ActionSchema& a = domain_.actions[schema];
-    // Bindings pruned by static preconditions spend nothing, but still take time.
-    if (++visited_ % kStopPoll == 0) SYM_RETURN_IF_ERROR(options_.stop.Check("grounding the task"));
+    SYM_RETURN_IF_ERROR(Visit());
     for (const Formula* f : filters[k]) {
       SYM_ASSIGN_OR_RETURN(GroundCondition g, GroundFormula(*f, b, false, true));
       if (g.kind == Kind::kFalse) return absl::OkStatus();
@@ -363,11 +433,10 @@ class Grounder {
       candidates_.push_back(std::move(c));
       return absl::OkStatus();
     }
-    const std::vector<uint32_t> objs = ObjectsOfType(a.params[k].type);
-    for (uint32_t o : objs) {
+    for (uint32_t o : domains[k]) {
       b.emplace_back(&a.params[k].name, o);
       args.push_back(o);
-      absl::Status s = Enumerate(schema, filters, k + 1, b, args);
+      absl::Status s = Enumerate(schema, domains, filters, k + 1, b, args);
       args.pop_back();
       b.pop_back();
       SYM_RETURN_IF_ERROR(s);
@@ -474,7 +543,10 @@ class Grounder {
   std::vector<Candidate> candidates_;
   std::vector<uint32_t>* collect_atoms_ = nullptr;
   uint64_t work_ = 0;
-  uint64_t visited_ = 0;  // partial bindings Enumerate looked at
+  uint64_t visits_ = 0;
+  // Per (static predicate, argument position): which objects appear there in the initial
+  // state (one flag per object, and a last one that says it is computed).
+  absl::flat_hash_map<std::pair<uint32_t, size_t>, std::vector<char>> projections_;
 };
 
 namespace {
@@ -538,7 +610,7 @@ absl::StatusOr<GroundedTask> Grounder::Run() {
     CollectPrefilters(a, a.precondition, filters);
     Binding b;
     std::vector<uint32_t> args;
-    SYM_RETURN_IF_ERROR(Enumerate(s, filters, 0, b, args));
+    SYM_RETURN_IF_ERROR(Enumerate(s, ParameterDomains(a), filters, 0, b, args));
   }
 
   // Relaxed reachability: negative literals are assumed satisfiable, so this over-approximates

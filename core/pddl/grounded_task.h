@@ -41,6 +41,9 @@ struct GroundOptions {
   // Grounding fails (INVALID_ARGUMENT) after this many bindings of action parameters and
   // quantified variables, instead of exhausting time and memory.
   uint64_t max_bindings = 2'000'000;
+  // The same for the partial bindings of action parameters tried, those that static
+  // preconditions reject included: they take no memory, but time (50 M: seconds).
+  uint64_t max_binding_visits = 50'000'000;
   // Objects, atoms and actions of the task.
   TaskLimits limits;
   // Grounding stops with DEADLINE_EXCEEDED or CANCELLED when this says so.

@@ -105,18 +105,6 @@ absl::StatusOr<std::vector<Atom>> CleanGoal(const Vocabulary& vocabulary,
   return out;
 }
 
-// The search stops a little before the call's deadline (a tenth of what is left, at most a
-// second), so the caller still receives the outcome (TIME_LIMIT) and the search's figures
-// instead of a bare DEADLINE_EXCEEDED; the deadline itself still bounds every RPC.
-SearchControl LeavingTimeToAnswer(const SearchControl& control) {
-  SearchControl search = control;
-  if (!control.deadline.infinite()) {
-    const absl::Duration left = control.deadline.Remaining();
-    search.deadline = Deadline::In(left - std::min(left / 10, absl::Seconds(1)));
-  }
-  return search;
-}
-
 }  // namespace
 
 Planner::Planner(SimulatorPort& simulator, Grounder& grounder)

@@ -1,6 +1,7 @@
 // The engine registry's one list, and RunSearch.
 #include "core/search/search.h"
 
+#include <algorithm>
 #include <memory>
 
 #include "absl/strings/str_cat.h"
@@ -54,6 +55,16 @@ absl::Status CheckTask(const TaskInfo& task) {
 }
 
 }  // namespace
+
+SearchControl LeavingTimeToAnswer(const SearchControl& control) {
+  SearchControl search = control;
+  if (!control.deadline.infinite()) {
+    // The deadline itself still bounds every RPC the search makes.
+    const absl::Duration left = control.deadline.Remaining();
+    search.deadline = Deadline::In(left - std::min(left / 10, absl::Seconds(1)));
+  }
+  return search;
+}
 
 const char* SearchOutcomeName(SearchOutcome outcome) {
   switch (outcome) {

@@ -124,6 +124,11 @@ struct SearchControl {
   CallContext call() const { return CallContext(deadline, request_id); }
 };
 
+// `control` with its search stopping a little before the deadline (a tenth of what is left, at
+// most a second), so the caller still receives the outcome (TIME_LIMIT) and the search's
+// figures instead of a bare DEADLINE_EXCEEDED: what Plan and every replan search with.
+SearchControl LeavingTimeToAnswer(const SearchControl& control);
+
 // Engine options as name -> value text, e.g. {"width", "2"}.
 using EngineOptions = std::map<std::string, std::string>;
 

@@ -11,10 +11,21 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
 #include "absl/types/span.h"
 #include "core/task/state.h"
 
 namespace symbolizer {
+
+// What one Expand call may hold. Worlds check it before they allocate a parent's successors, so
+// a batch that would take gigabytes (a wide action's quadratic successors) stops with
+// RESOURCE_EXHAUSTED at the first parent over it, not after it has been built.
+struct ExpandBudget {
+  static constexpr size_t kDefaultMaxSuccessors = 1'000'000;
+  static constexpr size_t kDefaultMaxBytes = size_t{64} << 20;
+  size_t max_successors = kDefaultMaxSuccessors;
+  size_t max_bytes = kDefaultMaxBytes;  // the successors' bits and snapshots
+};
 
 // Successors of a batch of parents, stored flat so that a million successors cost a handful of
 // allocations. Successors of parent i are [begin[i], begin[i+1]), in ascending action id, and
@@ -25,6 +36,9 @@ struct ExpandResult {
   std::vector<ActionId> action;        // per successor
   std::vector<uint64_t> bits;          // per successor, words_per_state words
   std::vector<std::string> snapshots;  // per successor; empty vector when the world has none
+  ExpandBudget budget;                 // kept by Clear
+  // Which bound a failed Reserve hit.
+  enum class Exhausted { kNone, kSuccessors, kBytes } exhausted = Exhausted::kNone;
 
   void Clear(size_t words) {
     words_per_state = words;
@@ -32,6 +46,28 @@ struct ExpandResult {
     action.clear();
     bits.clear();
     snapshots.clear();
+    snapshot_bytes_ = 0;
+    exhausted = Exhausted::kNone;
+  }
+  // Bytes the successors hold: their bits and snapshots.
+  size_t bytes() const { return bits.size() * sizeof(uint64_t) + snapshot_bytes_; }
+  // OK when `count` more successors, with `snapshot_bytes` of snapshots in all, fit the budget;
+  // otherwise RESOURCE_EXHAUSTED (and `exhausted` says which bound). Call it before allocating.
+  absl::Status Reserve(size_t count, size_t snapshot_bytes = 0) {
+    const size_t successors = action.size() + count;
+    if (successors > budget.max_successors) {
+      exhausted = Exhausted::kSuccessors;
+      return absl::ResourceExhaustedError(absl::StrCat("expanding needs ", successors,
+                                                       " successors, over the budget of ",
+                                                       budget.max_successors));
+    }
+    const size_t need = bytes() + count * words_per_state * sizeof(uint64_t) + snapshot_bytes;
+    if (need > budget.max_bytes) {
+      exhausted = Exhausted::kBytes;
+      return absl::ResourceExhaustedError(
+          absl::StrCat("expanding needs ", need, " bytes, over the budget of ", budget.max_bytes));
+    }
+    return absl::OkStatus();
   }
   size_t num_parents() const { return begin.size() - 1; }
   size_t num_successors() const { return action.size(); }
@@ -43,6 +79,7 @@ struct ExpandResult {
   void Add(ActionId a, absl::Span<const uint64_t> state_bits, std::string snapshot = {}) {
     action.push_back(a);
     bits.insert(bits.end(), state_bits.begin(), state_bits.end());
+    snapshot_bytes_ += snapshot.size();
     if (!snapshot.empty() || !snapshots.empty()) {
       snapshots.resize(action.size() - 1);
       snapshots.push_back(std::move(snapshot));
@@ -52,6 +89,11 @@ struct ExpandResult {
     if (!snapshots.empty()) snapshots.resize(action.size());
     begin.push_back(static_cast<uint32_t>(action.size()));
   }
+  // Adds snapshots placed in `snapshots` directly (merging replies) to bytes().
+  void CountSnapshotBytes(size_t n) { snapshot_bytes_ += n; }
+
+ private:
+  size_t snapshot_bytes_ = 0;
 };
 
 class SuccessorGenerator {

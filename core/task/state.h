@@ -18,6 +18,16 @@ using ActionId = uint32_t;
 
 inline size_t WordsForAtoms(size_t num_atoms) { return (num_atoms + 63) / 64; }
 
+// Whether `bits` holds exactly the words of `num_atoms` atoms with the last word's padding (the
+// bits beyond the last atom) clear: a state with padding set is not a state of that task, and it
+// would hash, compare and index (novelty tables are sized by the atoms) unlike the same state
+// without it.
+inline bool PaddingClear(absl::Span<const uint64_t> bits, size_t num_atoms) {
+  if (bits.size() != WordsForAtoms(num_atoms)) return false;
+  if (num_atoms % 64 == 0 || bits.empty()) return true;
+  return (bits.back() & (~uint64_t{0} << (num_atoms % 64))) == 0;
+}
+
 inline bool TestBit(absl::Span<const uint64_t> bits, AtomId a) {
   return (bits[a >> 6] >> (a & 63)) & 1u;
 }

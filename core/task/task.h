@@ -35,6 +35,15 @@ struct TaskSpec {
 // (200,000 objects take about 5 MB), far below what ties a worker up for a minute.
 inline constexpr size_t kMaxSpecBytes = size_t{16} << 20;
 
+// Bound on the bytes of one observation (image and text together) a request may carry: a 4K
+// camera frame as PNG is about 25 MB. Bigger ones are RESOURCE_EXHAUSTED before anything holds
+// a second copy.
+inline constexpr size_t kMaxObservationBytes = size_t{32} << 20;
+
+// Bound on the steps of a plan a request may carry (Validate): far above any plan a search here
+// finds, far below one that takes minutes to replay and a reply of tens of megabytes.
+inline constexpr size_t kMaxPlanSteps = 10'000;
+
 // Upper bounds on one compiled task, checked while it compiles, so an oversized problem fails
 // with RESOURCE_EXHAUSTED naming the limit instead of exhausting memory. 0: no bound.
 struct TaskLimits {

@@ -238,6 +238,14 @@ void ToProto(const TaskSpec& in, v1::TaskSpec* out) {
   out->set_problem_pddl(in.problem_pddl);
   out->set_options_json(in.options_json);
 }
+absl::Status CheckObservationSize(const v1::Observation& in) {
+  const size_t bytes = in.image().size() + in.text().size();
+  if (bytes <= kMaxObservationBytes) return absl::OkStatus();
+  return absl::ResourceExhaustedError(absl::StrCat("an observation of ", bytes,
+                                                   " bytes is larger than the limit of ",
+                                                   kMaxObservationBytes, " bytes"));
+}
+
 TaskSpec FromProto(const v1::TaskSpec& in) {
   return TaskSpec{in.world(), in.domain_pddl(), in.problem_pddl(), in.options_json()};
 }
@@ -302,6 +310,7 @@ absl::StatusOr<TaskInfo> FromProto(const v1::TaskInfo& in) {
     out.goal.push_back(GoalLiteral{g.atom(), g.positive()});
   }
   SYM_ASSIGN_OR_RETURN(out.initial, FromProto(in.initial(), out.words_per_state()));
+  SYM_RETURN_IF_ERROR(CheckState(out.initial.view(), BoundsOf(out), "the initial state"));
   for (uint32_t a : in.static_atoms()) {
     if (a >= out.atoms.size() || (!out.static_atoms.empty() && a <= out.static_atoms.back())) {
       return absl::InvalidArgumentError(
@@ -369,12 +378,12 @@ void AppendFlips(const ExpandResult& in, absl::Span<const StateView> parents, st
   }
 }
 
-// `count` successors of `parent` rebuilt from `flips`.
+// `count` successors of `parent` rebuilt from `flips`, which may flip only the first
+// `num_atoms` atoms.
 absl::Status ReadFlips(google::protobuf::io::CodedInputStream& flips,
-                       absl::Span<const uint64_t> parent, size_t count,
+                       absl::Span<const uint64_t> parent, size_t count, size_t num_atoms,
                        std::vector<uint64_t>& bits) {
-  const size_t w = parent.size();
-  const uint64_t atoms = uint64_t{w} * 64;
+  const uint64_t atoms = num_atoms;
   for (size_t j = 0; j < count; ++j) {
     const size_t at = bits.size();
     bits.insert(bits.end(), parent.begin(), parent.end());
@@ -387,7 +396,8 @@ absl::Status ReadFlips(google::protobuf::io::CodedInputStream& flips,
       uint64_t gap = 0;
       if (!ReadVarint(flips, atoms, gap) || (id = id + 1 + gap) >= atoms) {
         return absl::InvalidArgumentError(
-            "expand reply's flips are cut off or name an atom beyond the state");
+            absl::StrCat("expand reply's flips are cut off or name an atom beyond the task's ",
+                         num_atoms, " atoms"));
       }
       bits[at + id / 64] ^= uint64_t{1} << (id % 64);
     }
@@ -418,15 +428,30 @@ void AppendToProto(const ExpandResult& in, v1::ExpandResponse* out,
   }
 }
 
-absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, size_t words_per_state,
-                       size_t num_actions, ExpandResult& out) {
-  out.Clear(words_per_state);
-  return AppendFromProto(in, num_parents, words_per_state, num_actions, out);
+absl::Status CheckState(StateView state, const TaskBounds& task, absl::string_view what) {
+  if (state.bits.size() != task.words_per_state()) {
+    return absl::InvalidArgumentError(absl::StrCat(what, " has ", state.bits.size(),
+                                                   " words; the task's states have ",
+                                                   task.words_per_state()));
+  }
+  if (!PaddingClear(state.bits, task.num_atoms)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        what, " sets bits beyond the task's ", task.num_atoms, " atoms (the last word's padding)"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, const TaskBounds& task,
+                       ExpandResult& out) {
+  out.Clear(task.words_per_state());
+  return AppendFromProto(in, num_parents, task, out);
 }
 
 absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
-                             size_t words_per_state, size_t num_actions, ExpandResult& out,
+                             const TaskBounds& task, ExpandResult& out,
                              absl::Span<const StateView> parents) {
+  const size_t words_per_state = task.words_per_state();
+  const size_t num_actions = task.num_actions;
   if (in.words_per_state() != words_per_state || out.words_per_state != words_per_state) {
     return absl::InvalidArgumentError(absl::StrCat("expand reply has ", in.words_per_state(),
                                                    " words per state, expected ", words_per_state));
@@ -454,6 +479,9 @@ absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
     return absl::InvalidArgumentError(absl::StrCat("expand reply has ", in.snapshots_size(),
                                                    " snapshots for ", n, " successors"));
   }
+  size_t snapshot_bytes = 0;
+  for (const std::string& snapshot : in.snapshots()) snapshot_bytes += snapshot.size();
+  SYM_RETURN_IF_ERROR(out.Reserve(n, snapshot_bytes));
   const size_t before = out.action.size();
   if (!in.flips().empty() || (n > 0 && in.bits().empty() && !parents.empty())) {
     if (parents.size() != num_parents) {
@@ -468,14 +496,23 @@ absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
       if (parents[i].bits.size() != words_per_state) {
         return absl::InvalidArgumentError("expand: a parent has the wrong number of words");
       }
-      SYM_RETURN_IF_ERROR(
-          ReadFlips(flips, parents[i].bits, in.begin(i + 1) - in.begin(i), out.bits));
+      SYM_RETURN_IF_ERROR(ReadFlips(flips, parents[i].bits, in.begin(i + 1) - in.begin(i),
+                                    task.num_atoms, out.bits));
     }
     if (!flips.ExpectAtEnd()) {
       return absl::InvalidArgumentError("expand reply has flips beyond its successors");
     }
   } else {
     SYM_RETURN_IF_ERROR(ReadBits(in.bits(), n * words_per_state, "expand reply", &out.bits));
+    for (size_t j = before; j < before + n; ++j) {
+      const absl::Span<const uint64_t> successor(out.bits.data() + j * words_per_state,
+                                                 words_per_state);
+      if (!PaddingClear(successor, task.num_atoms)) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("expand reply's successor ", j - before, " sets bits beyond the task's ",
+                         task.num_atoms, " atoms (the last word's padding)"));
+      }
+    }
   }
   const uint32_t shift = static_cast<uint32_t>(before);
   for (int i = 1; i < in.begin_size(); ++i) out.begin.push_back(shift + in.begin(i));
@@ -484,6 +521,7 @@ absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
   if (in.snapshots_size() != 0) {
     out.snapshots.resize(before);
     out.snapshots.insert(out.snapshots.end(), in.snapshots().begin(), in.snapshots().end());
+    out.CountSnapshotBytes(snapshot_bytes);
   } else if (!out.snapshots.empty()) {
     out.snapshots.resize(out.action.size());
   }
@@ -666,6 +704,7 @@ absl::StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in) {
       out.problem_pddl = in.problem_pddl();
       break;
     case v1::PlanRequest::kObservation:
+      SYM_RETURN_IF_ERROR(CheckObservationSize(in.observation()));
       out.observation = FromProto(in.observation());
       break;
     case v1::PlanRequest::kSymbolic:

@@ -81,6 +81,8 @@ absl::StatusOr<State> FromProto(const v1::State& in, size_t words_per_state,
 // --- Observations. ---
 void ToProto(const Observation& in, v1::Observation* out);
 Observation FromProto(const v1::Observation& in);
+// RESOURCE_EXHAUSTED when the observation's image and text are over kMaxObservationBytes.
+absl::Status CheckObservationSize(const v1::Observation& in);
 
 // --- Tasks. ---
 void ToProto(const TaskSpec& in, v1::TaskSpec* out);
@@ -100,16 +102,31 @@ void ToProto(const ExpandResult& in, v1::ExpandResponse* out);
 // (`in`'s parent states, in order), successors go into `flips` against them instead of `bits`.
 void AppendToProto(const ExpandResult& in, v1::ExpandResponse* out,
                    absl::Span<const StateView> parents = {});
-// Checks that offsets, action ids (< num_actions), bits and snapshots are consistent with
-// `num_parents` parents of `words_per_state` words. Clears `out` first.
-absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, size_t words_per_state,
-                       size_t num_actions, ExpandResult& out);
+
+// What a replica's replies about one task must fit. The planner trusts no replica: every field
+// of a reply is checked against the task before it reaches the search, whose tables are sized
+// by these counts.
+struct TaskBounds {
+  size_t num_atoms = 0;
+  size_t num_actions = 0;
+  size_t words_per_state() const { return WordsForAtoms(num_atoms); }
+};
+inline TaskBounds BoundsOf(const TaskInfo& info) {
+  return TaskBounds{info.atoms.size(), info.actions.size()};
+}
+// INVALID_ARGUMENT naming `what` unless `state` has the task's words with the padding clear.
+absl::Status CheckState(StateView state, const TaskBounds& task, absl::string_view what);
+
+// Checks that offsets, action ids, bits (padding included) and snapshots are consistent with
+// `num_parents` parents of `task`, and that the successors fit `out.budget`. Clears `out` first.
+absl::Status FromProto(const v1::ExpandResponse& in, size_t num_parents, const TaskBounds& task,
+                       ExpandResult& out);
 // The same checks, but appends the reply's parents after those already in `out` (whose
 // words_per_state must be set): how sub-batches answered by several replicas are merged back in
 // order. A reply in `flips` needs its `parents` (the request's states, in order) and may flip
-// only atoms within their words. On error `out` may hold part of the reply.
+// only the task's atoms. On error `out` may hold part of the reply.
 absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
-                             size_t words_per_state, size_t num_actions, ExpandResult& out,
+                             const TaskBounds& task, ExpandResult& out,
                              absl::Span<const StateView> parents = {});
 
 // --- Search. ---

@@ -1,5 +1,7 @@
 #include "proto/convert/execution_convert.h"
 
+#include "absl/strings/str_cat.h"
+#include "core/util/status_macros.h"
 #include "proto/convert/convert.h"
 
 namespace symbolizer::convert {
@@ -75,6 +77,7 @@ absl::StatusOr<execution::StepReport> FromProto(const v1::StepReport& in) {
   out.step = in.step();
   out.action_failed = in.action_failed();
   if (in.has_observation()) {
+    SYM_RETURN_IF_ERROR(CheckObservationSize(in.observation()));
     out.observation = FromProto(in.observation());
   } else if (in.has_symbolic()) {
     out.atoms = AtomsFromProto(in.symbolic().atoms());
@@ -182,6 +185,11 @@ absl::StatusOr<execution::ValidateQuery> FromProto(const v1::ValidateRequest& in
       return absl::InvalidArgumentError("ValidateRequest has no start");
   }
   out.goal = AtomsFromProto(in.goal_atoms().literals());
+  if (static_cast<size_t>(in.plan().actions_size()) > kMaxPlanSteps) {
+    return absl::InvalidArgumentError(absl::StrCat("a plan of ", in.plan().actions_size(),
+                                                   " steps is longer than the limit of ",
+                                                   kMaxPlanSteps, " steps"));
+  }
   out.plan = ActionsFromProto(in.plan().actions());
   return out;
 }

@@ -6,7 +6,9 @@
 #include "absl/time/time.h"
 
 ABSL_FLAG(std::string, listen, "", "HOST:PORT to listen on (port 0: any free port)");
-ABSL_FLAG(int, max_message_bytes, 256 << 20, "largest message received or sent, in bytes");
+ABSL_FLAG(int, max_message_bytes, 0,
+          "largest message received or sent, in bytes; 0: the service's own (planner and "
+          "grounder 64 MiB, simulator 256 MiB)");
 ABSL_FLAG(double, shutdown_grace_seconds, 5,
           "on SIGTERM/SIGINT, how long in-flight calls may finish before they are cancelled");
 ABSL_FLAG(double, max_connection_age_seconds, 300,
@@ -27,11 +29,13 @@ ABSL_FLAG(bool, log_rpcs, true, "one JSON line per RPC on stderr (request id, co
 
 namespace symbolizer::server {
 
-ServerOptions ServerOptionsFromFlags(const std::string& default_listen) {
+ServerOptions ServerOptionsFromFlags(const std::string& default_listen,
+                                     int default_max_message_bytes) {
   ServerOptions options;
   const std::string listen = absl::GetFlag(FLAGS_listen);
   options.listen = listen.empty() ? default_listen : listen;
-  options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
+  const int max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
+  options.max_message_bytes = max_message_bytes > 0 ? max_message_bytes : default_max_message_bytes;
   options.shutdown_grace = absl::Seconds(absl::GetFlag(FLAGS_shutdown_grace_seconds));
   auto seconds_or_never = [](double s) {
     return s > 0 ? absl::Seconds(s) : absl::InfiniteDuration();

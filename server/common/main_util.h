@@ -10,11 +10,17 @@
 
 namespace symbolizer::server {
 
-// ServerOptions from --listen (default `default_listen`), --max_message_bytes,
-// --shutdown_grace_seconds, --max_connection_age_seconds, --keepalive_seconds,
-// --tls_cert/--tls_key/--tls_client_ca, --auth_token_file,
-// --metrics_listen and --log_rpcs.
-ServerOptions ServerOptionsFromFlags(const std::string& default_listen);
+// ServerOptions from --listen (default `default_listen`), --max_message_bytes (default
+// `default_max_message_bytes`: what the service's requests need), --shutdown_grace_seconds,
+// --max_connection_age_seconds, --keepalive_seconds, --tls_cert/--tls_key/--tls_client_ca,
+// --auth_token_file, --metrics_listen and --log_rpcs.
+ServerOptions ServerOptionsFromFlags(const std::string& default_listen,
+                                     int default_max_message_bytes = 256 << 20);
+
+// The planner's and the grounder's messages: a task spec (kMaxSpecBytes) and an observation
+// (kMaxObservationBytes) with room to spare, so that a larger request is refused by gRPC as it
+// arrives, before it is held.
+inline constexpr int kRequestMessageBytes = 64 << 20;
 
 // Starts `runner`, runs `on_started` (if any), prints "<name> listening on HOST:PORT" to stderr,
 // waits for SIGTERM/SIGINT, shuts down gracefully. Returns the process exit code (0 after a

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include "absl/strings/str_cat.h"
+
 namespace symbolizer::server {
 namespace {
 
@@ -37,6 +39,26 @@ int64_t UsableMemoryBytes() {
 int64_t SearchMemoryBound(int64_t bound, int concurrent) {
   if (bound >= 0) return bound;
   return UsableMemoryBytes() / 2 / std::max(concurrent, 1);
+}
+
+int64_t ResidentBytes() {
+  std::ifstream in("/proc/self/statm");
+  int64_t size = 0, resident = 0;
+  if (!(in >> size >> resident)) return 0;
+  return resident * sysconf(_SC_PAGESIZE);
+}
+
+MemoryAdmission::MemoryAdmission(int64_t limit_bytes, double share)
+    : limit_(limit_bytes < 0 ? UsableMemoryBytes() : limit_bytes),
+      refuse_above_(static_cast<int64_t>(static_cast<double>(limit_) * share)) {}
+
+absl::Status MemoryAdmission::Admit(absl::string_view what) const {
+  if (limit_ <= 0) return absl::OkStatus();
+  const int64_t resident = ResidentBytes();
+  if (resident <= refuse_above_) return absl::OkStatus();
+  return absl::ResourceExhaustedError(
+      absl::StrCat(what, " refused: the process holds ", resident >> 20, " MB, near its limit of ",
+                   limit_ >> 20, " MB (--max_memory_mb); retry later"));
 }
 
 }  // namespace symbolizer::server

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <utility>
 
 #include "absl/random/random.h"
@@ -64,9 +65,7 @@ class RpcObserver final : public grpc::experimental::Interceptor {
   }
 
   // A call that ends without sending a status of its own was cancelled (client gone, deadline).
-  ~RpcObserver() override {
-    if (!finished_) Finish(CancelledCode(), "");
-  }
+  ~RpcObserver() override { Closed(); }
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_INITIAL_METADATA)) {
@@ -96,6 +95,11 @@ class RpcObserver final : public grpc::experimental::Interceptor {
                                            " message (malformed protobuf, or a string field that "
                                            "is not UTF-8)"));
         methods->ModifySendStatus(status);
+        // gRPC gives the same status when the client went away before its request arrived:
+        // which of the two it was is known only once the call has closed.
+        unparsed_ = status;
+        methods->Proceed();
+        return;
       }
       if (info_->server_context()->IsCancelled()) {
         // Cancelled first (by the client, its deadline or a shutdown): the client got
@@ -107,13 +111,27 @@ class RpcObserver final : public grpc::experimental::Interceptor {
       }
       Finish(status.error_code(), status.error_message());
     }
+    if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_CLOSE)) Closed();
     methods->Proceed();
   }
 
  private:
-  // What the client of a cancelled call saw.
+  // The call has closed: record it, if its status is not recorded yet.
+  void Closed() {
+    if (finished_) return;
+    if (unparsed_ && !info_->server_context()->IsCancelled()) {
+      Finish(unparsed_->error_code(), unparsed_->error_message());
+    } else {
+      Finish(CancelledCode(), "");
+    }
+  }
+
+  // What the client of a cancelled call saw. A client whose deadline passes cancels the call,
+  // and that reaches us before our copy of its deadline, which it set on arrival, one
+  // transfer later: a cancel that close to the deadline is the deadline.
   grpc::StatusCode CancelledCode() const {
-    return info_->server_context()->deadline() <= std::chrono::system_clock::now()
+    constexpr auto kTransferSlack = std::chrono::milliseconds(250);
+    return info_->server_context()->deadline() <= std::chrono::system_clock::now() + kTransferSlack
                ? grpc::StatusCode::DEADLINE_EXCEEDED
                : grpc::StatusCode::CANCELLED;
   }
@@ -152,6 +170,7 @@ class RpcObserver final : public grpc::experimental::Interceptor {
   std::string request_id_;
   std::string peer_;
   bool finished_ = false;
+  std::optional<grpc::Status> unparsed_;  // sent for a request gRPC could not parse
 };
 
 class RpcObserverFactory final : public grpc::experimental::ServerInterceptorFactoryInterface {

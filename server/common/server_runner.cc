@@ -10,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/synchronization/mutex.h"
+#include "client/channel.h"
 #include "grpc_health/v1/health.pb.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/health_check_service_interface.h"
@@ -73,10 +74,11 @@ absl::Status ServerRunner::Start() {
   if (options_.keepalive_time != absl::InfiniteDuration()) {
     builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, milliseconds(options_.keepalive_time));
     builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 20000);
-    // Clients may ping as often as we do.
-    builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS,
-                               milliseconds(options_.keepalive_time) / 2);
   }
+  // Our clients ping every kClientKeepaliveTime while they have calls open, to find a stalled
+  // server within seconds (client/channel.cc): accept that.
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS,
+                             milliseconds(client::kClientKeepaliveTime / 2));
   for (auto& [service, name] : services_) builder.RegisterService(service);
   if (options_.observe_rpcs) {
     std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> observers;

@@ -31,8 +31,7 @@ using Clock = std::chrono::steady_clock;
 // One stream. A read, the handling of the message on a worker, and the write of
 // its answer follow each other strictly, so at most one of them is in flight;
 // `mu_` guards the hand-offs with the reaper.
-class ExecuteReactor final
-    : public grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse> {
+class ExecuteReactor final : public grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer> {
  public:
   ExecuteReactor(ExecutionServiceImpl& service, CallContext call)
       : service_(service), call_(std::move(call)) {}
@@ -55,8 +54,20 @@ class ExecuteReactor final
       Closed();
       return;
     }
+    ++messages_;
+    v1::ExecuteRequest request;
+    if (!grpc::SerializationTraits<v1::ExecuteRequest>::Deserialize(&read_, &request).ok()) {
+      End(ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
+          "message ", messages_, " of the stream is not a valid symbolizer.v1.ExecuteRequest ",
+          "(malformed protobuf, or a string field that is not UTF-8)"))));
+      return;
+    }
+    if (absl::Status full = service_.admission_.Admit("a session message"); !full.ok()) {
+      End(ToGrpcStatus(full));
+      return;
+    }
     const bool queued =
-        service_.pool_.TrySubmit([this, request = std::move(request_)] { Handle(request); });
+        service_.pool_.TrySubmit([this, request = std::move(request)] { Handle(request); });
     if (!queued) {
       End(
           ToGrpcStatus(absl::ResourceExhaustedError("execution service is at its limit of "
@@ -95,8 +106,8 @@ class ExecuteReactor final
       waiting_ = true;
       idle_since_ = Clock::now();
     }
-    request_.Clear();
-    StartRead(&request_);
+    read_.Clear();
+    StartRead(&read_);
   }
 
   // Finishes once.
@@ -110,11 +121,17 @@ class ExecuteReactor final
   }
 
   // Sends `response`; the last one also finishes the stream with OK.
-  void Send(const execution::SessionUpdate& update, v1::ExecuteResponse response) {
+  void Send(const execution::SessionUpdate& update, const v1::ExecuteResponse& response) {
     Count(update);
-    response_ = std::move(response);
+    bool own = false;
+    written_.Clear();
+    if (!grpc::SerializationTraits<v1::ExecuteResponse>::Serialize(response, &written_, &own)
+             .ok()) {
+      End(grpc::Status(grpc::StatusCode::INTERNAL, "cannot serialize an ExecuteResponse"));
+      return;
+    }
     if (update.status == execution::SessionStatus::kRunning) {
-      StartWrite(&response_);
+      StartWrite(&written_);
       return;
     }
     {
@@ -124,7 +141,7 @@ class ExecuteReactor final
     }
     service_.metrics_.ended.Add({{"status", execution::SessionStatusName(update.status)}})
         .Increment();
-    StartWriteAndFinish(&response_, grpc::WriteOptions(), grpc::Status::OK);
+    StartWriteAndFinish(&written_, grpc::WriteOptions(), grpc::Status::OK);
   }
 
   void Count(const execution::SessionUpdate& update) {
@@ -218,8 +235,9 @@ class ExecuteReactor final
   bool counted_ = false;
   // Touched by one step at a time (read -> worker -> write).
   std::unique_ptr<execution::Session> session_;
-  v1::ExecuteRequest request_;
-  v1::ExecuteResponse response_;
+  grpc::ByteBuffer read_;     // the request being read
+  grpc::ByteBuffer written_;  // the response being written
+  int messages_ = 0;          // requests read so far
 
   absl::Mutex mu_;
   bool finished_ ABSL_GUARDED_BY(mu_) = false;
@@ -236,6 +254,7 @@ ExecutionServiceImpl::ExecutionServiceImpl(SimulatorPort& simulator, Grounder& g
       options_(options),
       max_plan_memory_bytes_(
           SearchMemoryBound(options.max_plan_memory_bytes, options.max_concurrent_steps)),
+      admission_(options.max_memory_bytes),
       pool_(std::max(1, options.max_concurrent_steps), std::max(0, options.max_queued_steps)) {
   reaper_ = std::thread([this] { ReapIdle(); });
 }
@@ -248,7 +267,7 @@ ExecutionServiceImpl::~ExecutionServiceImpl() {
   reaper_.join();
 }
 
-grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse>* ExecutionServiceImpl::Execute(
+grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* ExecutionServiceImpl::Execute(
     grpc::CallbackServerContext* context) {
   auto reactor = std::make_shared<ExecuteReactor>(*this, CallContextOf(*context));
   bool admitted = false;

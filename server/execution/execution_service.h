@@ -17,6 +17,7 @@
 #include "absl/time/time.h"
 #include "core/grounding/grounder.h"
 #include "core/successor/simulator_port.h"
+#include "server/common/memory.h"
 #include "server/common/metrics.h"
 #include "server/common/worker_pool.h"
 #include "symbolizer/v1/execution.grpc.pb.h"
@@ -36,11 +37,18 @@ struct ExecutionServiceOptions {
   // Every search's memory bound (the first plan and each replan): the request's own, at most
   // this. -1: half of the memory this process may use over max_concurrent_steps; 0: none.
   int64_t max_plan_memory_bytes = -1;
+  // The process's memory limit for admission control of new sessions and their messages
+  // (MemoryAdmission): -1, the machine's or the container's; 0: none.
+  int64_t max_memory_bytes = -1;
 };
 
 class ExecuteReactor;
 
-class ExecutionServiceImpl final : public v1::ExecutionService::CallbackService {
+// The stream is served raw (bytes in, bytes out) so that the service parses each request
+// itself: a malformed message mid-stream is INVALID_ARGUMENT naming it, where gRPC's typed
+// reactor reports it like the client's half-close.
+class ExecutionServiceImpl final
+    : public v1::ExecutionService::WithRawCallbackMethod_Execute<v1::ExecutionService::Service> {
  public:
   // Borrows the simulator and grounder, which must outlive the service and be thread-safe, and
   // counts sessions and their plans in `metrics`.
@@ -49,7 +57,7 @@ class ExecutionServiceImpl final : public v1::ExecutionService::CallbackService 
   // Destroy only after the server has shut down (every call finished).
   ~ExecutionServiceImpl() override;
 
-  grpc::ServerBidiReactor<v1::ExecuteRequest, v1::ExecuteResponse>* Execute(
+  grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* Execute(
       grpc::CallbackServerContext* context) override;
 
   // Sessions open now.
@@ -66,6 +74,7 @@ class ExecutionServiceImpl final : public v1::ExecutionService::CallbackService 
   PlannerMetrics plan_metrics_;
   const ExecutionServiceOptions options_;
   const int64_t max_plan_memory_bytes_;  // resolved: 0 is none
+  const MemoryAdmission admission_;
   absl::Mutex mu_;
   absl::flat_hash_map<ExecuteReactor*, std::shared_ptr<ExecuteReactor>> calls_ ABSL_GUARDED_BY(mu_);
   int active_ ABSL_GUARDED_BY(mu_) = 0;

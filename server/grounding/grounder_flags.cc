@@ -23,6 +23,8 @@ ABSL_FLAG(std::string, vlm_examples_dir, "", "vlm backend: ProDG-layout in-conte
 ABSL_FLAG(int, vlm_num_examples, 0, "vlm backend: in-context examples per prompt");
 ABSL_FLAG(std::string, vlm_cache_dir, "", "vlm backend: reply cache folder");
 ABSL_FLAG(std::string, vlm_cache_mode, "off", "vlm backend: reply cache off, record or replay");
+ABSL_FLAG(int64_t, vlm_max_image_pixels, symbolizer::VlmConfig{}.max_image_pixels,
+          "vlm backend: observation images declaring more pixels are refused undecoded");
 
 namespace symbolizer::server {
 
@@ -46,6 +48,7 @@ GrounderConfig GrounderConfigFromFlags() {
   config.vlm.num_examples = absl::GetFlag(FLAGS_vlm_num_examples);
   config.vlm.cache_dir = absl::GetFlag(FLAGS_vlm_cache_dir);
   config.vlm.cache_mode = absl::GetFlag(FLAGS_vlm_cache_mode);
+  config.vlm.max_image_pixels = absl::GetFlag(FLAGS_vlm_max_image_pixels);
   return config;
 }
 

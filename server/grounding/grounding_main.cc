@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
                  std::string(description.status().message()).c_str());
     return 2;
   }
-  server::ServerRunner runner(server::ServerOptionsFromFlags("0.0.0.0:50053"));
+  server::ServerRunner runner(
+      server::ServerOptionsFromFlags("0.0.0.0:50053", server::kRequestMessageBytes));
   server::GroundingServiceImpl service(**grounder, runner.metrics(),
                                        server::DescribedAs(*std::move(description)));
   runner.AddService(&service, server::kGroundingServiceName);

@@ -16,7 +16,7 @@ absl::Status CheckObservation(const v1::Observation& observation) {
   if (!observation.image().empty() && observation.mime_type().empty()) {
     return absl::InvalidArgumentError("observation image has no MIME type");
   }
-  return absl::OkStatus();
+  return convert::CheckObservationSize(observation);
 }
 
 // One validation for every input path: what the PDDL parser rejects in a domain or a problem's

@@ -41,6 +41,9 @@ ABSL_FLAG(int64_t, max_plan_memory_mb, -1,
           "bound on each plan's search memory (a request's own bound applies when lower): -1, "
           "half of the memory this process may use (its cgroup's limit in a container) over "
           "--max_concurrent_plans; 0, none");
+ABSL_FLAG(int64_t, max_memory_mb, -1,
+          "refuse new plans and session messages (RESOURCE_EXHAUSTED) while this process holds "
+          "over 90% of this many MB; -1: the machine's memory or the container's limit; 0: never");
 ABSL_FLAG(int, max_sessions, 64, "execution sessions open at once; more get RESOURCE_EXHAUSTED");
 ABSL_FLAG(double, session_idle_timeout, 300,
           "seconds an execution session may wait for the controller before it is reaped");
@@ -95,7 +98,8 @@ int main(int argc, char** argv) {
   remote.security = *security;  // every channel this process opens (simulators, grounder)
 
   // Health tells the truth: NOT_SERVING until the grounder and a simulator are.
-  server::ServerOptions server_options = server::ServerOptionsFromFlags("0.0.0.0:50051");
+  server::ServerOptions server_options =
+      server::ServerOptionsFromFlags("0.0.0.0:50051", server::kRequestMessageBytes);
   server_options.serving_at_start = false;
   server::ServerRunner runner(server_options);
   // Attempts and fail-overs per --sim replica, on this planner's /metrics.
@@ -141,6 +145,8 @@ int main(int argc, char** argv) {
   options.max_queued_plans = absl::GetFlag(FLAGS_max_queued_plans);
   const int64_t memory_mb = absl::GetFlag(FLAGS_max_plan_memory_mb);
   options.max_plan_memory_bytes = memory_mb > 0 ? memory_mb << 20 : memory_mb;
+  const int64_t process_mb = absl::GetFlag(FLAGS_max_memory_mb);
+  options.max_memory_bytes = process_mb > 0 ? process_mb << 20 : process_mb;
   options.await_upstreams = [&upstreams](const Deadline& deadline, const CancellationFlag* cancel) {
     return upstreams.AwaitReady(deadline, cancel);
   };
@@ -150,6 +156,7 @@ int main(int argc, char** argv) {
   execution.idle_timeout = absl::Seconds(absl::GetFlag(FLAGS_session_idle_timeout));
   execution.max_concurrent_steps = options.max_concurrent_plans;
   execution.max_plan_memory_bytes = options.max_plan_memory_bytes;
+  execution.max_memory_bytes = options.max_memory_bytes;
   server::ExecutionServiceImpl execution_service(*simulator, grounder, runner.metrics(), execution);
   // The grounding service proxied, so a controller needs only this address.
   server::GroundingServiceImpl grounding_proxy(

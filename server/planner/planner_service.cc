@@ -192,6 +192,7 @@ PlannerServiceImpl::PlannerServiceImpl(SimulatorPort& simulator, Grounder& groun
       await_upstreams_(std::move(options.await_upstreams)),
       max_plan_memory_bytes_(
           SearchMemoryBound(options.max_plan_memory_bytes, options.max_concurrent_plans)),
+      admission_(options.max_memory_bytes),
       pool_(options.max_concurrent_plans, options.max_queued_plans) {}
 
 PlannerServiceImpl::~PlannerServiceImpl() = default;
@@ -219,6 +220,10 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* 
                                                    const v1::PlanRequest* request,
                                                    v1::PlanResponse* response) {
   std::shared_ptr<PlanReactor> reactor = Track(std::make_shared<PlanReactor>(*this));
+  if (absl::Status full = admission_.Admit("a plan"); !full.ok()) {
+    reactor->Finish(ToGrpcStatus(full));
+    return reactor.get();
+  }
   const bool queued =
       pool_.TrySubmit([this, reactor, request, response, call = CallContextOf(*context)] {
         absl::StatusOr<PlanResult> result =
@@ -234,6 +239,10 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* 
 grpc::ServerWriteReactor<v1::PlanStreamResponse>* PlannerServiceImpl::PlanStream(
     grpc::CallbackServerContext* context, const v1::PlanRequest* request) {
   std::shared_ptr<PlanStreamReactor> reactor = Track(std::make_shared<PlanStreamReactor>(*this));
+  if (absl::Status full = admission_.Admit("a plan"); !full.ok()) {
+    reactor->Complete(full);
+    return reactor.get();
+  }
   const bool queued = pool_.TrySubmit([this, reactor, request, call = CallContextOf(*context)] {
     PlanStreamReactor* r = reactor.get();  // alive while this job runs
     r->Complete(RunPlan(simulator_, grounder_, metrics_, await_upstreams_, max_plan_memory_bytes_,
@@ -262,6 +271,10 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Validate(grpc::CallbackServerConte
                                                        const v1::ValidateRequest* request,
                                                        v1::ValidateResponse* response) {
   std::shared_ptr<PlanReactor> reactor = Track(std::make_shared<PlanReactor>(*this));
+  if (absl::Status full = admission_.Admit("a validation"); !full.ok()) {
+    reactor->Finish(ToGrpcStatus(full));
+    return reactor.get();
+  }
   const bool queued =
       pool_.TrySubmit([this, reactor, request, response, call = CallContextOf(*context)] {
         absl::Status status = [&]() -> absl::Status {

@@ -14,6 +14,7 @@
 #include "absl/synchronization/mutex.h"
 #include "core/grounding/grounder.h"
 #include "core/successor/simulator_port.h"
+#include "server/common/memory.h"
 #include "server/common/metrics.h"
 #include "server/common/worker_pool.h"
 #include "symbolizer/v1/planner.grpc.pb.h"
@@ -33,6 +34,9 @@ struct PlannerServiceOptions {
   // Before each plan, on its worker: returns once the upstreams can serve it (waiting within
   // the plan's deadline) or the error the plan fails with. Empty: no wait.
   std::function<absl::Status(const Deadline&, const CancellationFlag*)> await_upstreams;
+  // The process's memory limit for admission control (MemoryAdmission): -1, the machine's or
+  // the container's; 0: none.
+  int64_t max_memory_bytes = -1;
 };
 
 class PlannerServiceImpl final : public v1::PlannerService::CallbackService {
@@ -75,6 +79,7 @@ class PlannerServiceImpl final : public v1::PlannerService::CallbackService {
   PlannerMetrics metrics_;
   const std::function<absl::Status(const Deadline&, const CancellationFlag*)> await_upstreams_;
   const int64_t max_plan_memory_bytes_;  // resolved: 0 is none
+  const MemoryAdmission admission_;
   absl::Mutex mu_;
   absl::flat_hash_map<Call*, std::shared_ptr<Call>> calls_ ABSL_GUARDED_BY(mu_);
   // Declared last: destroyed (joined) first, while everything it uses is alive.

@@ -17,20 +17,14 @@
 namespace symbolizer::server {
 namespace {
 
-// States are expanded this many at a time: between chunks the reply's size and the call's
-// deadline are checked, so an oversized or abandoned batch stops early.
+// States are expanded this many at a time: between chunks the call's deadline is checked, so an
+// abandoned batch stops early; within a chunk the world checks the reply's budget before each
+// parent's successors are allocated.
 constexpr size_t kExpandChunk = 64;
 
 absl::Status OverLimit(absl::string_view what, size_t limit, absl::string_view flag) {
   return absl::ResourceExhaustedError(
       absl::StrCat(what, " exceeds the limit of ", limit, " (--", flag, ")"));
-}
-
-// Bits beyond the last atom (the last word's padding) must be zero: a state with them set is not
-// a state of this task, and it would hash and compare unlike the same state without them.
-bool PaddingClear(absl::Span<const uint64_t> bits, size_t num_atoms) {
-  if (num_atoms % 64 == 0 || bits.empty()) return true;
-  return (bits.back() & (~uint64_t{0} << (num_atoms % 64))) == 0;
 }
 
 absl::Status PaddingError(absl::string_view what, size_t num_atoms) {
@@ -120,20 +114,36 @@ absl::Status DoExpand(SimulatorMetrics& metrics, const sim::WorldTask& task,
     SYM_RETURN_IF_ERROR(stop.Check("expanding"));
     const size_t count = std::min<size_t>(kExpandChunk, n - first);
     chunk.Clear(words);
+    // The chunk may hold what the reply has left, in memory as well as on the wire (a successor
+    // in flips is smaller in the reply than in the chunk, so this is the stricter bound).
+    const size_t successors = static_cast<size_t>(response.action_size());
+    const size_t bytes = ReplyBytes(response, snapshot_bytes);
+    auto left = [](size_t limit, size_t used) { return used >= limit ? 0 : limit - used; };
+    chunk.budget.max_successors = left(limits.max_expand_successors, successors);
+    chunk.budget.max_bytes = left(limits.max_expand_reply_bytes, bytes);
     const absl::Span<const StateView> parents = absl::MakeConstSpan(views).subspan(first, count);
-    SYM_RETURN_IF_ERROR(task.Expand(parents, chunk));
+    if (absl::Status status = task.Expand(parents, chunk); !status.ok()) {
+      const std::string so_far =
+          absl::StrCat(" (after ", first + chunk.num_parents(), " of ", n, " states)");
+      switch (chunk.exhausted) {
+        case ExpandResult::Exhausted::kSuccessors:
+          return OverLimit(absl::StrCat("the reply's successors", so_far),
+                           limits.max_expand_successors, "max_expand_successors");
+        case ExpandResult::Exhausted::kBytes:
+          return OverLimit(absl::StrCat("the reply's bytes", so_far), limits.max_expand_reply_bytes,
+                           "max_expand_reply_bytes");
+        case ExpandResult::Exhausted::kNone:
+          return status;
+      }
+    }
     convert::AppendToProto(chunk, &response,
                            request.successors_as_flips() ? parents : absl::Span<const StateView>());
     for (const std::string& snapshot : chunk.snapshots) snapshot_bytes += snapshot.size();
-    const size_t successors = static_cast<size_t>(response.action_size());
-    auto so_far = [&] { return absl::StrCat(" (after ", first + count, " of ", n, " states)"); };
-    if (successors > limits.max_expand_successors) {
-      return OverLimit(absl::StrCat("the reply's ", successors, " successors", so_far()),
-                       limits.max_expand_successors, "max_expand_successors");
-    }
-    if (const size_t bytes = ReplyBytes(response, snapshot_bytes);
-        bytes > limits.max_expand_reply_bytes) {
-      return OverLimit(absl::StrCat("the reply's ", bytes, " bytes", so_far()),
+    // Flips of a successor that differs in many atoms can outgrow its bits.
+    if (const size_t reply = ReplyBytes(response, snapshot_bytes);
+        reply > limits.max_expand_reply_bytes) {
+      return OverLimit(absl::StrCat("the reply's ", reply, " bytes (after ", first + count, " of ",
+                                    n, " states)"),
                        limits.max_expand_reply_bytes, "max_expand_reply_bytes");
     }
   }

@@ -299,7 +299,9 @@ absl::Status PhysicsTask::Expand(absl::Span<const StateView> states, ExpandResul
       if (!next) continue;
       absl::StatusOr<std::vector<uint64_t>> back = ReadBack(*next, predicted);
       if (!back.ok() || *back != predicted) continue;  // physically failed: not applicable
-      out.Add(a, predicted, EncodeLayout(*next));
+      std::string snapshot = EncodeLayout(*next);
+      SYM_RETURN_IF_ERROR(out.Reserve(1, snapshot.size()));
+      out.Add(a, predicted, std::move(snapshot));
     }
     out.EndParent();
   }

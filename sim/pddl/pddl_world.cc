@@ -94,6 +94,7 @@ absl::Status PddlTask::Expand(absl::Span<const StateView> states, ExpandResult& 
   for (const StateView& s : states) {
     applicable.clear();
     grounded_.ApplicableActions(s.bits, applicable);
+    SYM_RETURN_IF_ERROR(out.Reserve(applicable.size()));
     size_t offset = out.bits.size();
     out.bits.resize(offset + applicable.size() * words);
     for (ActionId a : applicable) {

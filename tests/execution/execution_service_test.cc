@@ -13,11 +13,14 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "client/channel.h"
 #include "client/remote_grounder.h"
 #include "client/remote_simulator.h"
 #include "core/execution/replay.h"
 #include "core/pddl/pddl.h"
+#include "gmock/gmock.h"
+#include "grpcpp/generic/generic_stub.h"
 #include "gtest/gtest.h"
 #include "proto/convert/convert.h"
 #include "server/common/metrics.h"
@@ -33,6 +36,8 @@
 
 namespace symbolizer {
 namespace {
+
+using ::testing::HasSubstr;
 
 using Stream = grpc::ClientReaderWriter<v1::ExecuteRequest, v1::ExecuteResponse>;
 
@@ -614,6 +619,105 @@ TEST_F(ExecutionServiceTest, MalformedOrOutOfOrderMessagesAreInvalidArgument) {
     EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT)
         << name << ": " << status.error_message();
   }
+}
+
+TEST_F(ExecutionServiceTest, AReplanLeavesTimeToAnswerBeforeTheStreamDeadline) {
+  // Before: the replan's search (anytime, no replan budget) ran up to the stream's deadline,
+  // and the controller got a bare DEADLINE_EXCEEDED instead of an answer.
+  const TaskSpec spec{"pddl", ReadTestFile(SharedDataPath("pddlgym/blocks_medium.pddl")),
+                      ReadTestFile(SharedDataPath("pddlgym/blocks_medium/problem39.pddl")), ""};
+  v1::ExecuteRequest start = Start(spec);
+  start.mutable_start()->mutable_plan()->mutable_budget()->set_max_seconds(1.5);
+  auto stub = PlannerStub();
+  grpc::ClientContext context;
+  const auto begun = std::chrono::steady_clock::now();
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(8));
+  std::unique_ptr<Stream> stream = stub->Execute(&context);
+  ASSERT_TRUE(stream->Write(start));
+  v1::ExecuteResponse first, second;
+  ASSERT_TRUE(stream->Read(&first));
+  ASSERT_EQ(first.status(), v1::SESSION_STATUS_RUNNING) << first.reason();
+  v1::ExecuteRequest failed;
+  failed.mutable_report()->set_step(first.step());
+  failed.mutable_report()->set_action_failed(true);
+  ASSERT_TRUE(stream->Write(failed));
+  ASSERT_TRUE(stream->Read(&second)) << stream->Finish().error_message();
+  EXPECT_TRUE(second.replanned());
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - begun).count(), 8.0);
+  context.TryCancel();
+}
+
+TEST_F(ExecutionServiceTest, AMalformedMessageMidStreamIsInvalidArgumentNamingIt) {
+  // Before: bytes that are no ExecuteRequest, after a good start, ended the session like the
+  // client's half-close: stream status OK, session CANCELLED "the client closed the stream".
+  const TaskSpec spec{"pddl", kBlocksDomain, kSmallProblem, ""};
+  grpc::GenericStub generic(client::MakeChannel(services_->planner_address()));
+  for (const std::string& garbage :
+       {std::string("\x0a\xff\xff\xff\xff\x0f", 6), std::string("\x12\x02\xc3\x28", 4)}) {
+    for (const bool after_start : {false, true}) {
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+      grpc::CompletionQueue cq;
+      auto call = generic.PrepareCall(&context, "/symbolizer.v1.ExecutionService/Execute", &cq);
+      void* tag;
+      bool ok;
+      call->StartCall(reinterpret_cast<void*>(1));
+      cq.Next(&tag, &ok);
+      auto send = [&](const std::string& bytes) {
+        grpc::Slice slice(bytes);
+        grpc::ByteBuffer buffer(&slice, 1);
+        call->Write(buffer, reinterpret_cast<void*>(2));
+        cq.Next(&tag, &ok);
+      };
+      grpc::ByteBuffer reply;
+      if (after_start) {
+        send(Start(spec).SerializeAsString());
+        call->Read(&reply, reinterpret_cast<void*>(3));
+        cq.Next(&tag, &ok);
+        EXPECT_TRUE(ok);
+      }
+      send(garbage);
+      grpc::Status status;
+      call->Finish(&status, reinterpret_cast<void*>(4));
+      while (cq.Next(&tag, &ok) && tag != reinterpret_cast<void*>(4)) {
+      }
+      EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+      EXPECT_THAT(status.error_message(), HasSubstr(absl::StrCat("message ", after_start ? 2 : 1,
+                                                                 " of the stream is not a valid "
+                                                                 "symbolizer.v1.ExecuteRequest")));
+      cq.Shutdown();
+      while (cq.Next(&tag, &ok)) {
+      }
+    }
+  }
+}
+
+TEST_F(ExecutionServiceTest, OversizedObservationsAndPlansAreRefusedAtOnce) {
+  // Before: a 100 MB text report was accepted and held, and a 60,000-step plan was replayed
+  // for 17 s into a reply of tens of megabytes.
+  const TaskSpec spec{"pddl", kBlocksDomain, kSmallProblem, ""};
+  auto stub = PlannerStub();
+  v1::ExecuteRequest huge;
+  huge.mutable_report()->set_step(0);
+  huge.mutable_report()->mutable_observation()->set_text(
+      std::string(kMaxObservationBytes + 1, 'x'));
+  const grpc::Status report = Converse(*stub, {Start(spec), huge});
+  EXPECT_EQ(report.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << report.error_message();
+  EXPECT_THAT(report.error_message(), HasSubstr("larger than the limit of"));
+
+  auto planner = v1::PlannerService::NewStub(client::MakeChannel(services_->planner_address()));
+  v1::ValidateRequest validate;
+  validate.set_domain_pddl(spec.domain_pddl);
+  validate.set_problem_pddl(spec.problem_pddl);
+  const GroundAction pick_up{"pick-up", {"a"}};
+  for (size_t i = 0; i <= kMaxPlanSteps; ++i) {
+    convert::ToProto(pick_up, validate.mutable_plan()->add_actions());
+  }
+  v1::ValidateResponse response;
+  grpc::ClientContext context;
+  const grpc::Status status = planner->Validate(&context, validate, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+  EXPECT_THAT(status.error_message(), HasSubstr("steps is longer than the limit of 10000"));
 }
 
 TEST_F(ExecutionServiceTest, ValidateFindsTheFirstFailingStep) {

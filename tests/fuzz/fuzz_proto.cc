@@ -39,7 +39,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!Parse(bytes, wire)) return 0;
       ExpandResult out;
       const size_t words = small % 3 + 1;
-      if (convert::FromProto(wire, small, words, small + 1, out).ok()) {
+      // Atoms that leave some padding in the last word.
+      const convert::TaskBounds bounds{words * 64 - small % 7, small + 1};
+      if (convert::FromProto(wire, small, bounds, out).ok()) {
         v1::ExpandResponse back;
         convert::ToProto(out, &back);
       }
@@ -47,7 +49,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const std::vector<uint64_t> bits(words, 0xaaaaaaaaaaaaaaaa);
       const std::vector<StateView> parents(small, StateView{bits, ""});
       out.Clear(words);
-      (void)convert::AppendFromProto(wire, small, words, small + 1, out, parents);
+      (void)convert::AppendFromProto(wire, small, bounds, out, parents);
       break;
     }
     case 2: {

@@ -2,6 +2,7 @@
 if(NOT TARGET sym_vlm)
   return()
 endif()
+find_package(ZLIB REQUIRED)  # the wire tests write PNG chunks
 
 symbolizer_test(NAME vlm_schema_test
   SRCS schema_test.cc reply_parser_test.cc image_test.cc
@@ -10,7 +11,7 @@ symbolizer_test(NAME vlm_schema_test
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/wire_test.cc AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/grounder_e2e_test.cc)
   symbolizer_test(NAME vlm_wire_test
     SRCS wire_test.cc grounder_e2e_test.cc
-    DEPS sym_vlm sym_pddl sym_fake_vlm_server opencv_core
+    DEPS sym_vlm sym_pddl sym_fake_vlm_server opencv_core ZLIB::ZLIB
     LABELS unit grounding)
 endif()
 symbolizer_test(NAME vlm_planning_test

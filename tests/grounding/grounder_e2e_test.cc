@@ -4,6 +4,7 @@
 // the query's objects, JPEG data) and answers the problem's ground truth in the provider's
 // format. Also: record + replay through the grounder, and bad replies surfacing as errors.
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -345,6 +346,60 @@ TEST(VlmGrounderTest, BadRepliesAndSettingsAreClearErrors) {
   bad.examples_dir = "/nonexistent/examples";
   bad.num_examples = 3;
   EXPECT_EQ(MakeVlmGrounder(bad).status().code(), absl::StatusCode::kNotFound);
+}
+
+// A PNG of a signature, an IHDR declaring `width` x `height` and an IEND: a few bytes that
+// claim as many pixels as one likes, with nothing to decode.
+std::string PngDeclaring(uint32_t width, uint32_t height) {
+  auto u32 = [](std::string& out, uint32_t v) {
+    for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<char>(v >> shift));
+  };
+  auto chunk = [&](std::string& out, const std::string& type_and_data) {
+    u32(out, static_cast<uint32_t>(type_and_data.size() - 4));
+    out += type_and_data;
+    u32(out, static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(type_and_data.data()),
+                                         static_cast<uInt>(type_and_data.size()))));
+  };
+  std::string header = "IHDR";
+  u32(header, width);
+  u32(header, height);
+  header += std::string("\x08\x02\x00\x00\x00", 5);  // 8-bit RGB
+  std::string png("\x89PNG\r\n\x1a\n", 8);
+  chunk(png, header);
+  chunk(png, "IDAT");  // empty
+  chunk(png, "IEND");
+  return png;
+}
+
+TEST(VlmGrounderTest, ImagesDeclaringTooManyPixelsAreRefusedUndecoded) {
+  // Before: a 74-byte PNG declaring 8192 x 8192 passed the 67 MP limit, cost 0.45 s and 196 MB
+  // on every try, under one mutex all images shared.
+  pddl::Domain domain = LoadDomain(ProdgDir("blocksworld") + "/domain.pddl");
+  FakeVlmServer server([](const ReceivedRequest&) { return FakeResponse{500, {}, "unused"}; });
+  VlmConfig config = ConfigFor("openai", server.url(), "blocksworld");
+  config.num_examples = 0;
+  auto grounder = MakeVlmGrounder(config);
+  ASSERT_TRUE(grounder.ok()) << grounder.status();
+  Observation bomb;
+  bomb.image = PngDeclaring(8192, 8192);
+  bomb.mime_type = "image/png";
+  for (int i = 0; i < 2; ++i) {  // the second time from the memo of failed images
+    auto objects = (*grounder)->GroundObjects(domain.vocabulary(), bomb, Deadline::Infinite());
+    EXPECT_EQ(objects.status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_THAT(std::string(objects.status().message()),
+                HasSubstr("8192x8192 pixels is larger than the limit of 16777216 pixels"));
+  }
+  EXPECT_EQ(server.requests().size(), 0u);
+  // The bound is the grounder's setting (--vlm_max_image_pixels).
+  config.max_image_pixels = int64_t{1} << 30;
+  auto generous = MakeVlmGrounder(config);
+  ASSERT_TRUE(generous.ok()) << generous.status();
+  Observation small;
+  small.image = PngDeclaring(64, 64);
+  small.mime_type = "image/png";
+  auto objects = (*generous)->GroundObjects(domain.vocabulary(), small, Deadline::Infinite());
+  EXPECT_EQ(objects.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(objects.status().message()), ::testing::Not(HasSubstr("limit")));
 }
 
 TEST(VlmGrounderTest, SuccessorPredictionIsTextOnly) {

@@ -2,8 +2,9 @@
 """Balancing that follows the fleet, through the real binaries: a planner reaches its simulators
 by one name (`simfleet:PORT`) that a private hosts file resolves, in a mount namespace of this
 test. Plans run while the set of addresses behind the name changes: a replica added to the name
-receives Expand calls once the servers' maximum connection age makes the planner reconnect and
-re-resolve, and half of them, also for a task it has not seen; a replica removed from the name
+serves at least a quarter of the Expand calls of the 10 s after it appears, without any
+connection being recycled (the planner looks the name up again every 2 s; the servers' connection
+age is 5 minutes), and half of them for a task it has not seen; a replica removed from the name
 and killed costs no plan.
 
 Needs root (unshare --mount, mount --bind); exits 77 (skipped) without it."""
@@ -78,7 +79,7 @@ def main():
             metrics = "%s:%d" % (ip, free_port(ip))
             proc = subprocess.Popen(
                 [args.bin_dir + "/symbolizer-sim", "--listen", "%s:%d" % (ip, port),
-                 "--metrics_listen", metrics, "--max_connection_age_seconds", "2",
+                 "--metrics_listen", metrics, "--max_connection_age_seconds", "300",
                  "--log_rpcs=false"], stderr=subprocess.DEVNULL)
             procs.append(proc)
             sims[ip] = (proc, metrics)
@@ -128,16 +129,17 @@ def main():
             print("FAIL: before the name grows, only replica A should serve")
             return 1
 
-        # The fleet grows behind the name while plans run.
+        # The fleet grows behind the name while plans run: the new replica's share of the next
+        # 10 s.
+        a0, b0 = expand_calls(a_metrics), expand_calls(b_metrics)
         write_hosts(hosts, ["127.0.0.2", "127.0.0.3"])
         grown = time.time()
-        while expand_calls(b_metrics) == 0 and time.time() - grown < 60:
+        while time.time() - grown < 10:
             plan()
-        took = time.time() - grown
-        print("name grows to two addresses: replica B got Expand calls after %.1f s "
-              "(A=%d B=%d)" % (took, expand_calls(a_metrics), expand_calls(b_metrics)))
-        if expand_calls(b_metrics) == 0:
-            print("FAIL: the new replica received no Expand call within 60 s")
+        a1, b1 = expand_calls(a_metrics) - a0, expand_calls(b_metrics) - b0
+        print("name grows to two addresses: in the next 10 s Expand calls A=%d B=%d" % (a1, b1))
+        if b1 < 0.25 * (a1 + b1):
+            print("FAIL: the new replica served under a quarter of the calls of its first 10 s")
             return 1
         # From then on the two share the calls, also of a task neither has seen: the planner's
         # channel balances them round robin, and a server that asks for a task's spec gets it

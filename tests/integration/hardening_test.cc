@@ -10,10 +10,12 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
 #include "client/channel.h"
 #include "client/remote_simulator.h"
 #include "gmock/gmock.h"
@@ -163,6 +165,127 @@ TEST_F(HardeningSimTest, AStalledReplicaCostsOneAttemptTimeoutNotThePlan) {
   }
   EXPECT_LT(SecondsSince(start), 12.0);
   stalled.Resume();
+}
+
+TEST_F(HardeningSimTest, AStalledReplicaCostsOneAttemptOnceForEveryCallUntilItAnswers) {
+  // Before: each Plan's Resets went round robin, so every plan reached the stalled replica and
+  // waited there for its own deadline (the Reset attempt timeout is 65 s), and a replica whose
+  // attempt the caller's deadline ended was never passed over: 3 of 3 plans with a 10 s
+  // deadline ended DEADLINE_EXCEEDED.
+  testing::ServerProcess stalled, healthy;
+  ASSERT_TRUE(stalled.Start(kBin + "/server/symbolizer-sim", {})) << stalled.log();
+  ASSERT_TRUE(healthy.Start(kBin + "/server/symbolizer-sim", {})) << healthy.log();
+  auto remote = client::RemoteSimulator::Connect({stalled.address(), healthy.address()}, {});
+  ASSERT_TRUE(remote.ok()) << remote.status();
+  for (int i = 0; i < 2; ++i) {  // both connected, as in a fleet that has served
+    ASSERT_TRUE(
+        (*remote)->Reset(testing::StackTask(2), false, Deadline::In(absl::Seconds(30))).ok());
+  }
+  ASSERT_TRUE(stalled.Pause());
+  // A long call (a Reset's compile) on the stalled replica: the channel's keepalive fails it
+  // within seconds, and the call moves on to the healthy replica.
+  auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 6; ++i) {  // round robin would send every other one to the stalled replica
+    const TaskSpec spec = testing::StackTask(3 + i);
+    absl::StatusOr<ResetResult> reset =
+        (*remote)->Reset(spec, false, Deadline::In(absl::Seconds(10)));
+    EXPECT_TRUE(reset.ok()) << reset.status();
+  }
+  const double six_resets = SecondsSince(start);
+  EXPECT_LT(six_resets, 5.0 + 2.0);  // one keepalive detection (at most 4 s), once
+  EXPECT_TRUE((*remote)->down(0));
+  EXPECT_FALSE((*remote)->down(1));
+  // Back: the prober's next health check sees it, and calls reach it again.
+  stalled.Resume();
+  start = std::chrono::steady_clock::now();
+  while ((*remote)->down(0) && SecondsSince(start) < 10) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_FALSE((*remote)->down(0));
+  EXPECT_LT(SecondsSince(start), 3.0);
+
+  // A call whose own deadline ends it on a stalled replica makes the replica suspect: one
+  // health check without an answer, and it is down for the calls after it.
+  ASSERT_TRUE(stalled.Pause());
+  bool expired = false;
+  for (int i = 0; i < 2 && !expired; ++i) {
+    expired = !(*remote)
+                   ->Reset(testing::StackTask(20 + i), false, Deadline::In(absl::Milliseconds(300)))
+                   .ok();
+  }
+  EXPECT_TRUE(expired);
+  start = std::chrono::steady_clock::now();
+  while (!(*remote)->down(0) && SecondsSince(start) < 5) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE((*remote)->down(0));
+  start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_TRUE(
+        (*remote)->Reset(testing::StackTask(30 + i), false, Deadline::In(absl::Seconds(10))).ok());
+  }
+  EXPECT_LT(SecondsSince(start), 2.0);
+  stalled.Resume();
+}
+
+// Counts the attempts and fail-overs of a RemoteSimulator.
+class CountingObserver : public client::ReplicaObserver {
+ public:
+  void OnAttempt(const std::string&, absl::StatusCode code) override {
+    absl::MutexLock lock(&mu_);
+    ++attempts_[code];
+  }
+  void OnFailover(const std::string&, const std::string&) override {
+    absl::MutexLock lock(&mu_);
+    ++failovers_;
+  }
+  int attempts(absl::StatusCode code) {
+    absl::MutexLock lock(&mu_);
+    return attempts_[code];
+  }
+  int failovers() {
+    absl::MutexLock lock(&mu_);
+    return failovers_;
+  }
+
+ private:
+  absl::Mutex mu_;
+  std::map<absl::StatusCode, int> attempts_ ABSL_GUARDED_BY(mu_);
+  int failovers_ ABSL_GUARDED_BY(mu_) = 0;
+};
+
+TEST_F(HardeningSimTest, AWideBatchIsRefusedBeforeItIsBuiltAndNeverResent) {
+  // Before: one 64-state batch of a 200-object wide task (12.8 GB of successors, built before
+  // the limits were checked) aborted the replica with std::bad_alloc, and fail-over sent the
+  // same batch to the next replica, which aborted too.
+  testing::ServerProcess a, b;
+  ASSERT_TRUE(a.Start(kBin + "/server/symbolizer-sim", {})) << a.log();
+  ASSERT_TRUE(b.Start(kBin + "/server/symbolizer-sim", {})) << b.log();
+  CountingObserver observer;
+  client::RemoteSimulatorOptions options;
+  options.observer = &observer;
+  options.max_in_flight = 1;  // the batch as one call
+  auto remote = client::RemoteSimulator::Connect({a.address(), b.address()}, options);
+  ASSERT_TRUE(remote.ok()) << remote.status();
+  const TaskSpec spec = testing::WideTask(200);
+  const Deadline deadline = Deadline::In(absl::Seconds(60));
+  absl::StatusOr<ResetResult> reset = (*remote)->Reset(spec, false, deadline);
+  ASSERT_TRUE(reset.ok()) << reset.status();
+  auto successors = (*remote)->Successors(spec, deadline, nullptr);
+  ASSERT_TRUE(successors.ok()) << successors.status();
+  const std::vector<StateView> batch(64, reset->info.initial.view());
+  ExpandResult out;
+  const auto start = std::chrono::steady_clock::now();
+  const absl::Status status = (*successors)->Expand(batch, out);
+  EXPECT_LT(SecondsSince(start), 10.0);
+  EXPECT_EQ(status.code(), absl::StatusCode::kResourceExhausted) << status;
+  EXPECT_THAT(std::string(status.message()),
+              HasSubstr("exceeds the limit of 67108864 (--max_expand_reply_bytes)"));
+  EXPECT_THAT(std::string(status.message()), HasSubstr("(after 0 of 64 states)"));
+  EXPECT_EQ(observer.attempts(absl::StatusCode::kResourceExhausted), 1);
+  EXPECT_EQ(observer.failovers(), 0);
+  EXPECT_TRUE(a.Running()) << a.log();
+  EXPECT_TRUE(b.Running()) << b.log();
 }
 
 // The calls of `method` (e.g. "Step") `simulator` has received.

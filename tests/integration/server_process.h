@@ -88,6 +88,8 @@ class ServerProcess {
   void Resume() {
     if (pid_ > 0) kill(pid_, SIGCONT);
   }
+  // Whether the process has not exited (a crash included).
+  bool Running() { return pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == 0; }
 
   // SIGTERM, then the exit code (or -1 if it did not exit within 20 s, after which it is killed).
   int Terminate() {

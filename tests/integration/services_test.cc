@@ -184,7 +184,7 @@ TEST_F(ServicesTest, SimulatorRejectsBadInput) {
             absl::StatusCode::kInvalidArgument);
   std::vector<StateView> views{wrong.view()};
   ExpandResult out;
-  EXPECT_EQ(sim.Expand(spec, views, wrong.bits.size(), reset->info.actions.size(),
+  EXPECT_EQ(sim.Expand(spec, views, {wrong.bits.size() * 64, reset->info.actions.size()},
                        Deadline::In(absl::Seconds(30)), out)
                 .code(),
             absl::StatusCode::kInvalidArgument);

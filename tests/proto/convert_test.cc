@@ -154,6 +154,9 @@ TEST(ConvertTest, TaskInfoRejectsBadGoalAndState) {
   EXPECT_EQ(FromProto(bad_group).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
+// Replies about a task of 128 atoms (two full words) and 2 actions.
+constexpr TaskBounds kTwoWords{128, 2};
+
 ExpandResult TwoParents() {
   ExpandResult r;
   r.Clear(2);
@@ -170,7 +173,7 @@ TEST(ConvertTest, ExpandRoundTrip) {
   ToProto(r, &wire);
   EXPECT_EQ(wire.bits().size(), 2u * 2 * 8);
   ExpandResult back;
-  ASSERT_TRUE(FromProto(wire, 2, 2, 2, back).ok());
+  ASSERT_TRUE(FromProto(wire, 2, kTwoWords, back).ok());
   EXPECT_EQ(back.begin, r.begin);
   EXPECT_EQ(back.action, r.action);
   EXPECT_EQ(back.bits, r.bits);
@@ -182,18 +185,18 @@ TEST(ConvertTest, ExpandRejectsInconsistentReplies) {
   v1::ExpandResponse wire;
   ToProto(TwoParents(), &wire);
   ExpandResult out;
-  EXPECT_FALSE(FromProto(wire, 3, 2, 2, out).ok());  // parent count
-  EXPECT_FALSE(FromProto(wire, 2, 3, 2, out).ok());  // words per state
-  EXPECT_FALSE(FromProto(wire, 2, 2, 1, out).ok());  // action id 1 out of range
+  EXPECT_FALSE(FromProto(wire, 3, kTwoWords, out).ok());              // parent count
+  EXPECT_FALSE(FromProto(wire, 2, TaskBounds{3 * 64, 2}, out).ok());  // words per state
+  EXPECT_FALSE(FromProto(wire, 2, TaskBounds{128, 1}, out).ok());     // action id 1 out of range
   v1::ExpandResponse bad = wire;
   bad.set_begin(1, 5);
-  EXPECT_FALSE(FromProto(bad, 2, 2, 2, out).ok());
+  EXPECT_FALSE(FromProto(bad, 2, kTwoWords, out).ok());
   bad = wire;
   bad.mutable_bits()->pop_back();
-  EXPECT_FALSE(FromProto(bad, 2, 2, 2, out).ok());
+  EXPECT_FALSE(FromProto(bad, 2, kTwoWords, out).ok());
   bad = wire;
   bad.add_snapshots("extra");
-  EXPECT_FALSE(FromProto(bad, 2, 2, 2, out).ok());
+  EXPECT_FALSE(FromProto(bad, 2, kTwoWords, out).ok());
 }
 
 // Sub-batches answered separately and appended in order equal the whole batch answered at once.
@@ -215,13 +218,13 @@ TEST(ConvertTest, AppendedSubBatchesEqualTheWholeBatch) {
   ToProto(second, &b);
   ExpandResult merged;
   merged.Clear(2);
-  ASSERT_TRUE(AppendFromProto(a, 1, 2, 2, merged).ok());
-  ASSERT_TRUE(AppendFromProto(b, 1, 2, 2, merged).ok());
+  ASSERT_TRUE(AppendFromProto(a, 1, kTwoWords, merged).ok());
+  ASSERT_TRUE(AppendFromProto(b, 1, kTwoWords, merged).ok());
   EXPECT_EQ(merged.begin, whole.begin);
   EXPECT_EQ(merged.action, whole.action);
   EXPECT_EQ(merged.bits, whole.bits);
   EXPECT_EQ(merged.snapshots, whole.snapshots);
-  EXPECT_FALSE(AppendFromProto(a, 2, 2, 2, merged).ok());  // parent count
+  EXPECT_FALSE(AppendFromProto(a, 2, kTwoWords, merged).ok());  // parent count
 }
 
 // Successors sent as the atoms they flip against their parents come back bit for bit, in a few
@@ -242,29 +245,85 @@ TEST(ConvertTest, ExpandAsFlipsRoundTrip) {
   EXPECT_EQ(wire.flips(), std::string("\x02\x02\x00\x00\x03\x00\x40\x3d", 8));
   ExpandResult back;
   back.Clear(2);
-  ASSERT_TRUE(AppendFromProto(wire, 2, 2, 2, back, parents).ok());
+  ASSERT_TRUE(AppendFromProto(wire, 2, kTwoWords, back, parents).ok());
   EXPECT_EQ(back.begin, r.begin);
   EXPECT_EQ(back.action, r.action);
   EXPECT_EQ(back.bits, r.bits);
 
   back.Clear(2);
-  EXPECT_FALSE(AppendFromProto(wire, 2, 2, 2, back).ok());  // flips without the parents
+  EXPECT_FALSE(AppendFromProto(wire, 2, kTwoWords, back).ok());  // flips without the parents
   v1::ExpandResponse bad = wire;
   bad.mutable_flips()->pop_back();
   back.Clear(2);
-  EXPECT_FALSE(AppendFromProto(bad, 2, 2, 2, back, parents).ok());  // cut off
+  EXPECT_FALSE(AppendFromProto(bad, 2, kTwoWords, back, parents).ok());  // cut off
   bad = wire;
   (*bad.mutable_flips())[7] = 0x3e;  // atom 128 of a 128-atom state
   back.Clear(2);
-  EXPECT_FALSE(AppendFromProto(bad, 2, 2, 2, back, parents).ok());
+  EXPECT_FALSE(AppendFromProto(bad, 2, kTwoWords, back, parents).ok());
   bad = wire;
   bad.mutable_flips()->push_back(0);
   back.Clear(2);
-  EXPECT_FALSE(AppendFromProto(bad, 2, 2, 2, back, parents).ok());  // bytes left over
+  EXPECT_FALSE(AppendFromProto(bad, 2, kTwoWords, back, parents).ok());  // bytes left over
   bad = wire;
   bad.set_bits(std::string(16, '\0'));
   back.Clear(2);
-  EXPECT_FALSE(AppendFromProto(bad, 2, 2, 2, back, parents).ok());  // both forms
+  EXPECT_FALSE(AppendFromProto(bad, 2, kTwoWords, back, parents).ok());  // both forms
+}
+
+// A replica is trusted with nothing: a successor with a bit beyond the task's atoms (the last
+// word's padding), in either form, is refused before it reaches the search, whose tables are
+// sized by the atoms. Before, flips were bounded by the words and bits not at all.
+TEST(ConvertTest, ExpandRefusesPaddingBitsInBothForms) {
+  const TaskBounds task{100, 2};  // atoms 100..127 of the second word are padding
+  const std::vector<uint64_t> parent = {0, 0};
+  const std::vector<StateView> parents = {StateView{parent, ""}};
+  ExpandResult r;
+  r.Clear(2);
+  r.Add(0, std::vector<uint64_t>{0, uint64_t{1} << (100 - 64)}, "");  // atom 100
+  r.EndParent();
+  v1::ExpandResponse bits, flips;
+  AppendToProto(r, &bits);
+  AppendToProto(r, &flips, parents);
+  ExpandResult out;
+  EXPECT_THAT(std::string(FromProto(bits, 1, task, out).message()),
+              HasSubstr("beyond the task's 100 atoms"));
+  out.Clear(2);
+  EXPECT_THAT(std::string(AppendFromProto(flips, 1, task, out, parents).message()),
+              HasSubstr("beyond the task's 100 atoms"));
+  // Atom 99 is the task's last: accepted in both forms.
+  r.Clear(2);
+  r.Add(0, std::vector<uint64_t>{0, uint64_t{1} << (99 - 64)}, "");
+  r.EndParent();
+  bits.Clear();
+  flips.Clear();
+  AppendToProto(r, &bits);
+  AppendToProto(r, &flips, parents);
+  EXPECT_TRUE(FromProto(bits, 1, task, out).ok());
+  out.Clear(2);
+  EXPECT_TRUE(AppendFromProto(flips, 1, task, out, parents).ok());
+  EXPECT_EQ(out.bits, r.bits);
+}
+
+// Successors beyond the receiving result's budget are refused before they are unpacked: a
+// 10-byte flips reply would otherwise become megabytes of states.
+TEST(ConvertTest, ExpandRefusesRepliesBeyondTheBudget) {
+  ExpandResult r;
+  r.Clear(2);
+  for (int j = 0; j < 10; ++j) r.Add(0, std::vector<uint64_t>{0, 0}, "");
+  r.EndParent();
+  v1::ExpandResponse wire;
+  ToProto(r, &wire);
+  ExpandResult out;
+  out.budget.max_successors = 9;
+  absl::Status status = FromProto(wire, 1, kTwoWords, out);
+  EXPECT_EQ(status.code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ(out.exhausted, ExpandResult::Exhausted::kSuccessors);
+  out.budget.max_successors = 10;
+  out.budget.max_bytes = 10 * 16 - 1;
+  EXPECT_EQ(FromProto(wire, 1, kTwoWords, out).code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ(out.exhausted, ExpandResult::Exhausted::kBytes);
+  out.budget.max_bytes = 10 * 16;
+  EXPECT_TRUE(FromProto(wire, 1, kTwoWords, out).ok());
 }
 
 // The task key is a content hash: the same for equal specs (core or wire form), different when

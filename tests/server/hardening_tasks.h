@@ -29,6 +29,25 @@ inline TaskSpec StackTask(int n) {
                   ""};
 }
 
+// One action a(?x ?y) with precondition (q ?x) and effect (p ?x ?y) over `n` objects, all q:
+// the initial state has n * n successors of n + n * n atoms each, so one state's successors
+// take n^4 / 8 bytes (200 MB at n = 200) from a task spec of a few kilobytes.
+inline TaskSpec WideTask(int n) {
+  std::string objects, init;
+  for (int i = 0; i < n; ++i) {
+    absl::StrAppend(&objects, " o", i);
+    absl::StrAppend(&init, " (q o", i, ")");
+  }
+  return TaskSpec{"pddl",
+                  "(define (domain wide) (:types obj)\n"
+                  " (:predicates (q ?x - obj) (p ?x - obj ?y - obj))\n"
+                  " (:action a :parameters (?x - obj ?y - obj) :precondition (q ?x)\n"
+                  "  :effect (p ?x ?y)))",
+                  absl::StrCat("(define (problem w) (:domain wide) (:objects", objects,
+                               " - obj) (:init", init, ") (:goal (p o0 o1)))"),
+                  ""};
+}
+
 // A chain o0 <- o1 <- ... <- o(n-1): grounding enumerates n * n (?x, ?y) pairs
 // against the static `next`, which takes far longer than any test waits (and is
 // interruptible).

@@ -69,6 +69,17 @@ class HardeningTest : public ::testing::Test {
     return "";
   }
 
+  // Whether a log line of `method` holding `text` appears within 5 s (a request gRPC could not
+  // parse is logged once its call has closed, just after the client has the status).
+  bool LogsWithin5s(absl::string_view method, absl::string_view text) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (std::chrono::steady_clock::now() < give_up) {
+      if (absl::StrContains(LastLogLine(method), text)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+
   v1::ExpandRequest ExpandAllBitsSet(const TaskSpec& spec, int states, bool padding) {
     v1::ResetRequest reset;
     convert::ToProto(spec, reset.mutable_spec());
@@ -129,7 +140,8 @@ TEST_F(HardeningTest, ExpandBeyondTheSuccessorLimitFailsEarlyAndTheLogSaysSo) {
   EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_THAT(status.error_message(),
               HasSubstr("exceeds the limit of 1000 (--max_expand_successors)"));
-  EXPECT_THAT(status.error_message(), HasSubstr("after 64 of 2000 states"));
+  // Checked before each state's successors are built: the 7th state's would pass 1000.
+  EXPECT_THAT(status.error_message(), HasSubstr("after 6 of 2000 states"));
   EXPECT_THAT(LastLogLine("Expand"), HasSubstr("\"code\":\"RESOURCE_EXHAUSTED\""));
 
   v1::ExpandRequest small = ExpandAllBitsSet(StackTask(12), 5, false);
@@ -155,7 +167,7 @@ TEST_F(HardeningTest, UnparseableRequestGetsInvalidArgumentWithAMessage) {
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(),
               HasSubstr("not a valid /symbolizer.v1.SimulatorService/Reset message"));
-  EXPECT_THAT(LastLogLine("Reset"), HasSubstr("\"code\":\"INVALID_ARGUMENT\""));
+  EXPECT_TRUE(LogsWithin5s("Reset", "\"code\":\"INVALID_ARGUMENT\"")) << LastLogLine("Reset");
 
   // A spec whose PDDL is not UTF-8, as a careless client would serialise it.
   v1::ResetRequest reset;
@@ -226,6 +238,32 @@ TEST_F(HardeningTest, GroundingRpcsRejectWhatTheParserRejects) {
   status = grounding->GroundGoal(&duplicate, request, &response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("duplicate object 'x'"));
+}
+
+TEST_F(HardeningTest, ClientsThatGiveUpMidRequestAreLoggedAsTheyEnded) {
+  // Before: a client whose deadline passed while its request was still arriving was logged
+  // INVALID_ARGUMENT ("not a valid ... message"): gRPC ends such a call with the status it gives
+  // an unparsable request. Large requests with deadlines of a few milliseconds end mid-transfer.
+  v1::ResetRequest reset;
+  convert::ToProto(StackTask(3), reset.mutable_spec());
+  reset.mutable_spec()->set_options_json(std::string(32 << 20, ' '));
+  int gave_up = 0;
+  for (int ms = 1; ms <= 12; ++ms) {
+    v1::ResetResponse response;
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(ms));
+    const grpc::Status status = sim_->Reset(&context, reset, &response);
+    gave_up += status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED;
+  }
+  EXPECT_GT(gave_up, 0);
+  // Every call that reached the server has closed within a second.
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  absl::MutexLock lock(&mu_);
+  for (const std::string& line : log_) {
+    if (absl::StrContains(line, "\"method\":\"Reset\"")) {
+      EXPECT_THAT(line, ::testing::Not(HasSubstr("INVALID_ARGUMENT")));
+    }
+  }
 }
 
 TEST_F(HardeningTest, ShutdownMidCompilationEndsWithinTheGraceAndClientsSeeCancelled) {

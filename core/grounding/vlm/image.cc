@@ -10,9 +10,10 @@
 
 namespace symbolizer::vlm {
 
-absl::StatusOr<PreparedImage> PrepareImage(absl::string_view bytes, int max_side) {
+absl::StatusOr<PreparedImage> PrepareImage(absl::string_view bytes, int max_side,
+                                           int64_t max_pixels) {
   const std::string mime = image::SniffMimeType(bytes);
-  absl::StatusOr<cv::Mat> decoded = image::DecodeImage(bytes);
+  absl::StatusOr<cv::Mat> decoded = image::DecodeImage(bytes, max_pixels);
   if (!decoded.ok()) {
     return absl::InvalidArgumentError(
         absl::StrCat("observation image (", bytes.size(), " bytes): ", decoded.status().message()));

@@ -8,6 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "core/image/image_limits.h"
 
 namespace symbolizer::vlm {
 
@@ -22,8 +23,9 @@ struct PreparedImage {
 // so that neither side exceeds `max_side` (0: keep the size), and re-encodes: JPEG stays JPEG
 // (quality 90), everything else becomes PNG. A JPEG or PNG that needs no resizing is passed through
 // unchanged (no second lossy generation). INVALID_ARGUMENT when the bytes are not a decodable
-// image.
-absl::StatusOr<PreparedImage> PrepareImage(absl::string_view bytes, int max_side);
+// image or declare more than `max_pixels`.
+absl::StatusOr<PreparedImage> PrepareImage(absl::string_view bytes, int max_side,
+                                           int64_t max_pixels = image::kMaxImagePixels);
 
 }  // namespace symbolizer::vlm
 

@@ -1,5 +1,7 @@
 #include "core/grounding/vlm/vlm_grounder.h"
 
+#include <deque>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <utility>
@@ -213,8 +215,10 @@ class VlmGrounder : public Grounder {
     return {TextPart(absl::StrCat("Observation:\n", ex.text))};
   }
 
-  // The query's observation as prompt parts; the prepared image is memoised so the two stages
-  // of one observation decode and encode it once.
+  // The query's observation as prompt parts. The prepared image is memoised, so the two stages
+  // of one observation decode and encode it once, and so are images that failed to decode, so a
+  // bad image sent again is refused at the cost of a hash. The lock guards only the memos:
+  // images are decoded outside it, each call its own.
   absl::StatusOr<std::vector<Part>> ObservationParts(const Observation& observation) {
     if (!observation.has_image()) {
       if (observation.text.empty()) {
@@ -223,27 +227,43 @@ class VlmGrounder : public Grounder {
       return std::vector<Part>{TextPart(absl::StrCat("Observation:\n", observation.text))};
     }
     std::string sha = vlm::Sha256Hex(observation.image);
-    std::lock_guard<std::mutex> lock(image_mu_);
-    if (sha != last_image_sha_) {
-      absl::StatusOr<vlm::PreparedImage> prepared =
-          vlm::PrepareImage(observation.image, options_.max_image_side);
-      if (!prepared.ok()) return prepared.status();
-      last_image_ = *std::move(prepared);
-      last_image_base64_ = absl::Base64Escape(last_image_.bytes);
-      last_image_sha_ = sha;
+    {
+      std::lock_guard<std::mutex> lock(image_mu_);
+      if (last_image_ != nullptr && sha == last_image_->sha) return last_image_->parts;
+      for (const auto& [failed_sha, status] : failed_images_) {
+        if (failed_sha == sha) return status;
+      }
     }
-    return std::vector<Part>{
-        ImagePart(last_image_.bytes, last_image_.mime_type, last_image_base64_)};
+    absl::StatusOr<vlm::PreparedImage> prepared =
+        vlm::PrepareImage(observation.image, options_.max_image_side, config_.max_image_pixels);
+    std::lock_guard<std::mutex> lock(image_mu_);
+    if (!prepared.ok()) {
+      if (failed_images_.size() >= kFailedImagesKept) failed_images_.pop_front();
+      failed_images_.emplace_back(std::move(sha), prepared.status());
+      return prepared.status();
+    }
+    auto memo = std::make_shared<PreparedParts>();
+    memo->sha = std::move(sha);
+    std::string base64 = absl::Base64Escape(prepared->bytes);
+    memo->parts = {ImagePart(std::move(prepared->bytes), prepared->mime_type, std::move(base64))};
+    last_image_ = memo;
+    return memo->parts;
   }
 
   VlmConfig config_;
   std::unique_ptr<vlm::VlmClient> client_;
   std::optional<vlm::ExampleSet> examples_;
   VlmGrounderOptions options_;
+  // The last image prepared, as prompt parts.
+  struct PreparedParts {
+    std::string sha;
+    std::vector<Part> parts;
+  };
+  static constexpr size_t kFailedImagesKept = 64;
   std::mutex image_mu_;
-  std::string last_image_sha_;
-  vlm::PreparedImage last_image_;
-  std::string last_image_base64_;
+  std::shared_ptr<const PreparedParts> last_image_;  // guarded by image_mu_
+  // The hashes of the last images that failed to decode, with why (guarded by image_mu_).
+  std::deque<std::pair<std::string, absl::Status>> failed_images_;
 };
 
 }  // namespace
