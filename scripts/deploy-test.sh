@@ -6,7 +6,8 @@
 #      passes and every /metrics endpoint answers;
 #   4. plans through the planner's published port with the CLI (from the image, on the host
 #      network) and with the Python client (client/python/plan_client.py, /usr/bin/python3);
-#   5. `--scale sim=3`: all three simulators receive Expand calls (their /metrics);
+#   5. `--scale sim=3`: in the 10 s after it is healthy, the new simulator serves at least a
+#      quarter of the Expand calls (their /metrics);
 #   6. kills one simulator and plans again;
 #   7. tears everything down (and stops the engine if it started it).
 #
@@ -14,8 +15,7 @@
 #
 # Environment: COMPOSE ("docker-compose" or "docker compose"; default: whichever is installed),
 # SYMBOLIZER_SHARED_DIR (data and tools, default ../shared), PLANNER_PORT (published on
-# 127.0.0.1, default a free one), SCALE_OUT_WAIT (seconds the planner gets to find a new
-# simulator by itself, default 30), MAX_IMAGE_MB (the image size target, default 300). Exit
+# 127.0.0.1, default a free one), MAX_IMAGE_MB (the image size target, default 300). Exit
 # status 0 when every step passed; a failed check is reported and the later steps still run.
 set -euo pipefail
 
@@ -24,7 +24,6 @@ shared="${SYMBOLIZER_SHARED_DIR:-$root/../shared}"
 data="$shared/data/pddlgym"
 compose_file="$root/deploy/compose/docker-compose.yml"
 project="symbolizer-e2e"
-scale_out_wait="${SCALE_OUT_WAIT:-90}"
 max_image_mb="${MAX_IMAGE_MB:-300}"
 work="$(mktemp -d /tmp/symbolizer-deploy-test.XXXXXX)"
 t0=$(date +%s)
@@ -211,26 +210,31 @@ plan_round() {
 }
 
 # --no-deps ... sim: only the simulators change; the running planner is left as it is.
+old_sims="$(containers sim)"
 log "scale: compose up -d --no-deps --no-recreate --scale sim=3 sim"
 compose up -d --no-deps --no-recreate --scale sim=3 sim > "$work/scale.log" 2>&1 ||
   { cat "$work/scale.log"; die "scaling failed"; }
 wait_healthy 5 || die "the third simulator did not become healthy"
 log "scale: three simulators healthy: $(for c in $(containers sim); do name_of "$c"; done | xargs)"
 mark
-deadline=$(($(date +%s) + scale_out_wait))
-spread=1
-while :; do
-  plan_round
-  if counts="$(report)"; then spread=0; break; fi
-  [ "$(date +%s)" -lt "$deadline" ] || break
+# The planner looks `sim` up every 2 s: in the 10 s after the new replica is healthy it must
+# serve at least a quarter of the Expand calls (a fair share is a third).
+deadline=$(($(date +%s) + 10))
+while [ "$(date +%s)" -lt "$deadline" ]; do plan_round; done
+counts="$(report || true)"
+total=0
+fresh=0
+for c in $(containers sim); do
+  d=$(($(expand_calls "$c") - ${before[$c]:-0}))
+  total=$((total + d))
+  grep -qx "$c" <<< "$old_sims" || fresh=$((fresh + d))
 done
-if [ "$spread" = 0 ]; then
-  log "scale: without a restart, Expand calls per simulator:$counts"
+if [ "$total" -gt 0 ] && [ $((4 * fresh)) -ge "$total" ]; then
+  log "scale: in the 10 s after it was healthy the new simulator served $fresh of $total" \
+    "Expand calls:$counts"
 else
-  # The simulators recycle connections after 30 s (compose file), and the planner re-resolves
-  # `sim` then: a new replica that still gets nothing is a failure, not something to restart.
-  fail "scale: after ${scale_out_wait} s of plans the running planner has not used every" \
-    "replica:$counts"
+  fail "scale: in the 10 s after it was healthy the new simulator served $fresh of $total" \
+    "Expand calls (under a quarter):$counts"
 fi
 
 # --- 6. lose a simulator ------------------------------------------------------------------

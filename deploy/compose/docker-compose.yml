@@ -11,8 +11,8 @@
 # (v2: `docker compose` for `docker-compose`.) The planner reaches the simulators by one DNS
 # name (--sim dns:///sim:50052): the network's DNS returns every replica and the planner
 # spreads Expand batches over them with round_robin; a running planner picks up replicas added
-# later when the simulators recycle its connections (--max_connection_age_seconds) and it
-# re-resolves the name (docs/deploy.md, "Scaling the simulators"). Only the
+# later within seconds, as it looks the name up every 2 s (docs/deploy.md, "Scaling the
+# simulators"). Only the
 # planner's port is published, on 127.0.0.1 (plaintext: never on every interface;
 # docs/deploy.md says how with TLS). Every service serves Prometheus metrics at /metrics on its
 # 909x port (on the compose network), is health-checked through the standard gRPC health
@@ -38,8 +38,9 @@ services:
       # apt inside the build reaches the mirror also where Docker has no default bridge.
       network: host
     scale: 2
-    # Connections older than 30 s are recycled, so the planner re-resolves `sim` and a replica
-    # added with --scale gets Expand calls within about that long.
+    # The planner looks `sim` up every 2 s, so a replica added with --scale gets its share within
+    # seconds; connections older than 30 s are recycled too, for clients that do not (gRPC
+    # re-resolves a name when a connection closes).
     command: ["symbolizer-sim", "--listen", "0.0.0.0:50052", "--cache_capacity", "64",
               "--metrics_listen", "0.0.0.0:9092", "--max_connection_age_seconds", "30"]
     expose: ["50052", "9092"]
