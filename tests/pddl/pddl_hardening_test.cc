@@ -102,6 +102,56 @@ TEST(PddlHardeningTest, ParsingAndGroundingHonourDeadlineAndCancellation) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
 }
 
+// Stacking allowed only where the static (canstack ?x ?y) says so, as PDDLGym's domains gate
+// every action by a static atom.
+constexpr char kGatedDomain[] =
+    "(define (domain g) (:types block)\n"
+    "  (:predicates (clear ?x - block) (on ?x - block ?y - block)\n"
+    "               (canstack ?x - block ?y - block))\n"
+    "  (:action stack :parameters (?x - block ?y - block)\n"
+    "    :precondition (and (canstack ?x ?y) (clear ?x) (clear ?y))\n"
+    "    :effect (and (on ?x ?y) (not (clear ?y)))))\n";
+
+// `n` clear blocks; `chain`: b(i) may be stacked on b(i+1) only, else on nothing.
+std::string GatedProblem(int n, bool chain) {
+  std::string objects, init;
+  for (int i = 0; i < n; ++i) {
+    absl::StrAppend(&objects, " b", i);
+    absl::StrAppend(&init, " (clear b", i, ")");
+    if (chain && i + 1 < n) absl::StrAppend(&init, " (canstack b", i, " b", i + 1, ")");
+  }
+  return absl::StrCat("(define (problem p) (:domain g) (:objects", objects, " - block)\n (:init",
+                      init, ")\n (:goal (clear b0)))\n");
+}
+
+TEST(PddlHardeningTest, ActionsThatNoStaticAtomAdmitsGroundWithoutTryingTheirBindings) {
+  // Before: the pairs were enumerated and rejected one by one when both were bound, spending
+  // nothing from the budget: 12,500 objects took 11.6 s, 25,000 took 45.7 s and 2.26 GB.
+  absl::StatusOr<Domain> d = ParseDomain(kGatedDomain);
+  ASSERT_TRUE(d.ok()) << d.status();
+  absl::StatusOr<Problem> p = ParseProblem(GatedProblem(25'000, false), *d);
+  ASSERT_TRUE(p.ok()) << p.status();
+  GroundOptions options;
+  options.max_binding_visits = 10;  // a parameter no static atom admits takes no object
+  absl::StatusOr<GroundedTask> grounded = Ground(*d, *p, options);
+  ASSERT_TRUE(grounded.ok()) << grounded.status();
+  EXPECT_EQ(grounded->actions().size(), 0u);
+
+  // Where the static atoms admit objects, the pairs they rule out still count: 3,000 x 3,000
+  // partial bindings for 2,999 actions are refused at a budget of a million.
+  p = ParseProblem(GatedProblem(3'000, true), *d);
+  ASSERT_TRUE(p.ok()) << p.status();
+  options.max_binding_visits = 1'000'000;
+  grounded = Ground(*d, *p, options);
+  EXPECT_EQ(CodeOf(grounded.status()), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(grounded.status().message()),
+              HasSubstr("more than 1000000 partial bindings of action parameters tried"));
+  options.max_binding_visits = 20'000'000;
+  grounded = Ground(*d, *p, options);
+  ASSERT_TRUE(grounded.ok()) << grounded.status();
+  EXPECT_EQ(grounded->actions().size(), 2'999u);
+}
+
 TEST(PddlHardeningTest, TaskLimitsFailWithResourceExhaustedNamingTheLimit) {
   sim::CompileBudget budget;
   budget.limits.max_objects = 100;

@@ -6,12 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
+#include "client/channel.h"
 #include "client/remote_simulator.h"
 #include "core/search/search.h"
+#include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
 #include "server/embedded/embedded_services.h"
 #include "sim/generators/instance_generators.h"
 #include "sim/simulator.h"
+#include "symbolizer/v1/simulator.grpc.pb.h"
 #include "tests/testing/embedded.h"
 #include "tests/testing/test_files.h"
 
@@ -226,6 +230,67 @@ TEST(RemoteSimulatorSplit, SplitsOnlyAsFarAsItPays) {
   auto always = client::RemoteSimulator::Connect({"127.0.0.1:1"}, options);
   ASSERT_TRUE(always.ok());
   EXPECT_EQ((*always)->SubBatches(128, cheap), 4u);
+}
+
+// A replica that lies: it proxies a real simulator and sets the first successor's padding bit
+// (the bit of atom id = the atom count) in every Expand reply, as bits.
+class PaddingBitSimulator final : public v1::SimulatorService::Service {
+ public:
+  explicit PaddingBitSimulator(const std::string& upstream)
+      : upstream_(v1::SimulatorService::NewStub(client::MakeChannel(upstream))) {}
+  grpc::Status Reset(grpc::ServerContext*, const v1::ResetRequest* request,
+                     v1::ResetResponse* response) override {
+    grpc::ClientContext context;
+    grpc::Status status = upstream_->Reset(&context, *request, response);
+    atoms_ = response->info().atoms_size();
+    return status;
+  }
+  grpc::Status Expand(grpc::ServerContext*, const v1::ExpandRequest* request,
+                      v1::ExpandResponse* response) override {
+    v1::ExpandRequest as_bits = *request;
+    as_bits.set_successors_as_flips(false);
+    grpc::ClientContext context;
+    grpc::Status status = upstream_->Expand(&context, as_bits, response);
+    if (status.ok() && response->action_size() > 0 && atoms_ % 64 != 0) {
+      const int word = atoms_ / 64, bit = atoms_ % 64;
+      (*response->mutable_bits())[8 * word + bit / 8] |= static_cast<char>(1 << (bit % 8));
+    }
+    return status;
+  }
+
+ private:
+  std::unique_ptr<v1::SimulatorService::Stub> upstream_;
+  int atoms_ = 0;
+};
+
+TEST(HostileReplica, APaddingBitFailsThePlanNotThePlanner) {
+  // Before: the bit passed every check (flips were bounded by the words, bits not at all) and
+  // the search's novelty tables, sized by the atoms, were written past their end: SIGSEGV or
+  // "free(): invalid next size" within 2-5 plans.
+  std::unique_ptr<server::EmbeddedServices> services = testing::StartEmbedded();
+  ASSERT_NE(services, nullptr);
+  PaddingBitSimulator liar(services->simulator_address());
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
+  builder.RegisterService(&liar);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  ASSERT_NE(port, 0);
+  auto remote = client::RemoteSimulator::Connect({"127.0.0.1:" + std::to_string(port)});
+  ASSERT_TRUE(remote.ok()) << remote.status();
+  const TaskSpec spec = Instances()[0].spec;  // 72 atoms: 56 bits of padding
+  const Deadline deadline = Deadline::In(absl::Seconds(60));
+  for (const char* engine : {"bfws", "gbfs-novelty", "astar"}) {
+    absl::StatusOr<ResetResult> reset = (*remote)->Reset(spec, false, deadline);
+    ASSERT_TRUE(reset.ok()) << reset.status();
+    auto successors = (*remote)->Successors(spec, deadline, nullptr);
+    ASSERT_TRUE(successors.ok()) << successors.status();
+    absl::StatusOr<SearchResult> result = RunSearch(engine, {}, reset->info, **successors, {});
+    EXPECT_EQ(result.status().code(), absl::StatusCode::kInvalidArgument) << engine;
+    EXPECT_TRUE(absl::StrContains(result.status().message(), "beyond the task's 72 atoms"))
+        << result.status();
+  }
+  server->Shutdown();
 }
 
 }  // namespace

@@ -247,5 +247,26 @@ TEST_F(ObservabilityTest, RequestIdIsEchoedOrMadeUp) {
   EXPECT_TRUE(logged);
 }
 
+TEST_F(ObservabilityTest, APlannerNearItsMemoryLimitRefusesNewPlans) {
+  // Before: nothing but the search's own bound held a process's memory; six 100 MB reports took
+  // the planner to 2.19 GB. Above 90 % of --max_memory_mb new work is refused at once.
+  server::PlannerServiceOptions options;
+  options.max_memory_bytes = 1 << 20;  // this test process holds far more than 1 MB
+  server::PlannerServiceImpl full(*remote_simulator_, *remote_grounder_, *planner_metrics_,
+                                  options);
+  std::unique_ptr<server::ServerRunner> runner =
+      Runner(&full, server::kPlannerServiceName, planner_metrics_);
+  client::PlannerClient refused(client::MakeChannel(runner->address()));
+  const absl::Status status =
+      refused.Plan(BlocksRequest(), Budget(), Deadline::In(absl::Seconds(60))).status();
+  EXPECT_EQ(status.code(), absl::StatusCode::kResourceExhausted) << status;
+  EXPECT_TRUE(absl::StrContains(status.message(), "near its limit of 1 MB (--max_memory_mb)"))
+      << status;
+  // The default limit is the machine's (or the container's): far from it, plans run.
+  client::PlannerClient planner(client::MakeChannel(planner_runner_->address()));
+  EXPECT_TRUE(planner.Plan(BlocksRequest(), Budget(), Deadline::In(absl::Seconds(60))).ok());
+  runner->Shutdown();
+}
+
 }  // namespace
 }  // namespace symbolizer
