@@ -5,7 +5,12 @@
 #include "absl/flags/flag.h"
 #include "absl/time/time.h"
 
-ABSL_FLAG(std::string, listen, "", "HOST:PORT to listen on (port 0: any free port)");
+ABSL_FLAG(std::string, listen, "",
+          "HOST:PORT to listen on (port 0: any free port); default: the service's port on "
+          "127.0.0.1 (give 0.0.0.0:PORT, with TLS and a token, to serve other machines)");
+ABSL_FLAG(bool, share_port, false,
+          "let another process listen on the same port (SO_REUSEPORT: the kernel splits the "
+          "connections); off, a taken port is an error at startup");
 ABSL_FLAG(int, max_message_bytes, 0,
           "largest message received or sent, in bytes; 0: the service's own (planner and "
           "grounder 64 MiB, simulator 256 MiB)");
@@ -34,6 +39,7 @@ ServerOptions ServerOptionsFromFlags(const std::string& default_listen,
   ServerOptions options;
   const std::string listen = absl::GetFlag(FLAGS_listen);
   options.listen = listen.empty() ? default_listen : listen;
+  options.share_port = absl::GetFlag(FLAGS_share_port);
   const int max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
   options.max_message_bytes = max_message_bytes > 0 ? max_message_bytes : default_max_message_bytes;
   options.shutdown_grace = absl::Seconds(absl::GetFlag(FLAGS_shutdown_grace_seconds));

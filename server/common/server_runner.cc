@@ -1,14 +1,24 @@
 #include "server/common/server_runner.h"
 
+#include <netdb.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <climits>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <utility>
 
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/strip.h"
 #include "absl/synchronization/mutex.h"
 #include "client/channel.h"
 #include "grpc_health/v1/health.pb.h"
@@ -19,6 +29,45 @@
 #include "server/common/shutdown.h"
 
 namespace symbolizer::server {
+namespace {
+
+// HOST and PORT of a HOST:PORT (IPv6 hosts in brackets).
+std::pair<std::string, std::string> SplitHostPort(absl::string_view listen) {
+  const size_t colon = listen.rfind(':');
+  if (colon == absl::string_view::npos) return {std::string(listen), ""};
+  absl::string_view host = listen.substr(0, colon);
+  if (absl::ConsumePrefix(&host, "[")) absl::ConsumeSuffix(&host, "]");
+  return {std::string(host), std::string(listen.substr(colon + 1))};
+}
+
+bool IsLoopback(absl::string_view listen) {
+  const std::string host = SplitHostPort(listen).first;
+  return host == "localhost" || host == "::1" || absl::StartsWith(host, "127.");
+}
+
+// Why binding `listen` fails, as the system says it (e.g. "address already in use"); empty
+// when a bind of our own succeeds or cannot be tried.
+std::string WhyCannotBind(absl::string_view listen) {
+  auto [host, port] = SplitHostPort(listen);
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE;
+  addrinfo* found = nullptr;
+  if (getaddrinfo(host.empty() ? nullptr : host.c_str(), port.c_str(), &hints, &found) != 0) {
+    return "the host does not resolve";
+  }
+  std::string why;
+  const int fd = socket(found->ai_family, found->ai_socktype, found->ai_protocol);
+  if (fd >= 0) {
+    if (bind(fd, found->ai_addr, found->ai_addrlen) != 0) why = std::strerror(errno);
+    close(fd);
+  }
+  freeaddrinfo(found);
+  return absl::AsciiStrToLower(why);
+}
+
+}  // namespace
 
 ServerRunner::ServerRunner(ServerOptions options) : options_(std::move(options)) {
   if (options_.metrics == nullptr) options_.metrics = std::make_shared<Metrics>();
@@ -61,6 +110,9 @@ absl::Status ServerRunner::Start() {
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options_.listen, *credentials, &port_);
+  // gRPC sets SO_REUSEPORT by default: a second server on a taken port would start, and the
+  // kernel would split the old one's traffic with it.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, options_.share_port ? 1 : 0);
   builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
   builder.SetMaxSendMessageSize(options_.max_message_bytes);
   auto milliseconds = [](absl::Duration d) {
@@ -88,7 +140,16 @@ absl::Status ServerRunner::Start() {
   server_ = builder.BuildAndStart();
   if (server_ == nullptr || port_ == 0) {
     server_.reset();
-    return absl::UnavailableError(absl::StrCat("cannot listen on ", options_.listen));
+    const std::string why = WhyCannotBind(options_.listen);
+    return absl::UnavailableError(
+        absl::StrCat("cannot listen on ", options_.listen, why.empty() ? "" : ": ", why));
+  }
+  if (!IsLoopback(options_.listen) && options_.security.tls_cert_file.empty()) {
+    std::fprintf(stderr,
+                 "warning: serving %s in plaintext without a token: anyone who can reach it can "
+                 "use it (give --tls_cert/--tls_key and --auth_token_file, or listen on "
+                 "127.0.0.1)\n",
+                 options_.listen.c_str());
   }
   health_ = server_->GetHealthCheckService();
   SetServing(options_.serving_at_start);

@@ -27,6 +27,9 @@ namespace symbolizer::server {
 struct ServerOptions {
   // HOST:PORT to listen on; port 0 picks a free port (see ServerRunner::port()).
   std::string listen = "127.0.0.1:0";
+  // Whether another process may listen on the same port (SO_REUSEPORT: the kernel then splits
+  // the connections between them). Off: a taken port is an error at Start.
+  bool share_port = false;
   // Limit on received and sent messages.
   int max_message_bytes = 256 << 20;
   // How long in-flight calls get to finish on shutdown before they are cancelled.

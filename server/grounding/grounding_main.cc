@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   server::ServerRunner runner(
-      server::ServerOptionsFromFlags("0.0.0.0:50053", server::kRequestMessageBytes));
+      server::ServerOptionsFromFlags("127.0.0.1:50053", server::kRequestMessageBytes));
   server::GroundingServiceImpl service(**grounder, runner.metrics(),
                                        server::DescribedAs(*std::move(description)));
   runner.AddService(&service, server::kGroundingServiceName);

@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
 
   // Health tells the truth: NOT_SERVING until the grounder and a simulator are.
   server::ServerOptions server_options =
-      server::ServerOptionsFromFlags("0.0.0.0:50051", server::kRequestMessageBytes);
+      server::ServerOptionsFromFlags("127.0.0.1:50051", server::kRequestMessageBytes);
   server_options.serving_at_start = false;
   server::ServerRunner runner(server_options);
   // Attempts and fail-overs per --sim replica, on this planner's /metrics.

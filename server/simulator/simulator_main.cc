@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   limits.max_spec_bytes = absl::GetFlag(FLAGS_max_spec_bytes);
   limits.max_queued_calls = absl::GetFlag(FLAGS_max_queued_calls);
   limits.workers = absl::GetFlag(FLAGS_workers);
-  server::ServerRunner runner(server::ServerOptionsFromFlags("0.0.0.0:50052"));
+  server::ServerRunner runner(server::ServerOptionsFromFlags("127.0.0.1:50052"));
   server::SimulatorServiceImpl service(simulator, runner.metrics(), cache, limits);
   runner.AddService(&service, server::kSimulatorServiceName);
   return server::ServeUntilSignal(runner, "symbolizer-sim");

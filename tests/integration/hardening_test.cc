@@ -119,6 +119,33 @@ TEST_F(HardeningSimTest, LimitFlagsBoundExpand) {
               HasSubstr("batch of 11 states exceeds the limit of 10 (--max_expand_states)"));
 }
 
+TEST_F(HardeningSimTest, ATakenPortIsAnErrorAtStartup) {
+  // Before: a second symbolizer-sim on a port the first held printed "listening" and kept
+  // running (gRPC's SO_REUSEPORT), and the kernel split the first one's connections with it.
+  testing::ServerProcess first, second;
+  ASSERT_TRUE(first.Start(kBin + "/server/symbolizer-sim", {})) << first.log();
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_FALSE(second.Start(kBin + "/server/symbolizer-sim", {"--listen", first.address()}));
+  EXPECT_LT(SecondsSince(start), 5.0);
+  EXPECT_THAT(second.log(),
+              HasSubstr("cannot listen on " + first.address() + ": address already in use"));
+  EXPECT_EQ(second.Terminate(), 2);
+  // Asked for, the port is shared.
+  testing::ServerProcess shared, sharing;
+  ASSERT_TRUE(shared.Start(kBin + "/server/symbolizer-sim", {"--share_port"})) << shared.log();
+  EXPECT_TRUE(sharing.Start(kBin + "/server/symbolizer-sim",
+                            {"--share_port", "--listen", shared.address()}))
+      << sharing.log();
+}
+
+TEST_F(HardeningSimTest, PlaintextBeyondLoopbackIsAWarning) {
+  testing::ServerProcess open, local;
+  ASSERT_TRUE(open.Start(kBin + "/server/symbolizer-sim", {"--listen", "0.0.0.0:0"})) << open.log();
+  EXPECT_THAT(open.log(), HasSubstr("warning: serving 0.0.0.0:0 in plaintext without a token"));
+  ASSERT_TRUE(local.Start(kBin + "/server/symbolizer-sim", {})) << local.log();
+  EXPECT_THAT(local.log(), ::testing::Not(HasSubstr("warning")));
+}
+
 TEST_F(HardeningSimTest, SigtermMidCompilationEndsWithinTheGraceAndClientsSeeCancelled) {
   // Before: with a 5 s grace the process stayed alive for over 48 s; clients
   // saw UNAVAILABLE.
