@@ -11,6 +11,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "google/protobuf/descriptor.h"
@@ -52,13 +53,14 @@ bool IsUnparsedRequest(const grpc::Status& status) {
 class RpcObserver final : public grpc::experimental::Interceptor {
  public:
   RpcObserver(grpc::experimental::ServerRpcInfo* info, const RpcLogSink* log, LiveCalls* live,
-              Metrics& metrics)
+              Metrics& metrics, const std::vector<std::string>* served)
       : info_(info),
         full_method_(info->method()),
         log_(log),
         live_(live),
         metrics_(metrics),
         metric_method_(MetricMethod(full_method_)),
+        served_(served),
         start_(absl::Now()) {
     if (live_ != nullptr) live_->Add(info_->server_context());
     metrics_.RpcStarted(metric_method_);
@@ -89,7 +91,10 @@ class RpcObserver final : public grpc::experimental::Interceptor {
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)) {
       // Recorded before the status leaves, so a client that has its reply sees it counted.
       grpc::Status status = methods->GetSendStatus();
-      if (IsUnparsedRequest(status) && metric_method_ != "other") {
+      if (const std::string elsewhere = NotServedHere(status); !elsewhere.empty()) {
+        status = grpc::Status(grpc::StatusCode::UNIMPLEMENTED, elsewhere);
+        methods->ModifySendStatus(status);
+      } else if (IsUnparsedRequest(status) && metric_method_ != "other") {
         status = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                               absl::StrCat("the request is not a valid ", full_method_,
                                            " message (malformed protobuf, or a string field that "
@@ -116,6 +121,22 @@ class RpcObserver final : public grpc::experimental::Interceptor {
   }
 
  private:
+  // For an UNIMPLEMENTED that gRPC gives a method of a service this server does not serve: what
+  // it serves instead. Empty otherwise.
+  std::string NotServedHere(const grpc::Status& status) const {
+    if (served_ == nullptr || served_->empty() || !status.error_message().empty() ||
+        status.error_code() != grpc::StatusCode::UNIMPLEMENTED) {
+      return "";
+    }
+    const std::string service(SplitMethod(full_method_).first);
+    for (const std::string& s : *served_) {
+      if (s == service) return "";
+    }
+    return absl::StrCat("this server serves ", absl::StrJoin(*served_, ", "), "; not ",
+                        service.empty() ? full_method_ : service,
+                        " (is the address that of another service?)");
+  }
+
   // The call has closed: record it, if its status is not recorded yet.
   void Closed() {
     if (finished_) return;
@@ -165,6 +186,7 @@ class RpcObserver final : public grpc::experimental::Interceptor {
   LiveCalls* const live_;
   Metrics& metrics_;
   const std::string metric_method_;
+  const std::vector<std::string>* const served_;
   const absl::Time start_;
   std::string id_key_;
   std::string request_id_;
@@ -175,17 +197,22 @@ class RpcObserver final : public grpc::experimental::Interceptor {
 
 class RpcObserverFactory final : public grpc::experimental::ServerInterceptorFactoryInterface {
  public:
-  RpcObserverFactory(RpcLogSink log, std::shared_ptr<LiveCalls> live, Metrics& metrics)
-      : log_(std::move(log)), live_(std::move(live)), metrics_(metrics) {}
+  RpcObserverFactory(RpcLogSink log, std::shared_ptr<LiveCalls> live, Metrics& metrics,
+                     std::vector<std::string> served)
+      : log_(std::move(log)),
+        live_(std::move(live)),
+        metrics_(metrics),
+        served_(std::move(served)) {}
   grpc::experimental::Interceptor* CreateServerInterceptor(
       grpc::experimental::ServerRpcInfo* info) override {
-    return new RpcObserver(info, &log_, live_.get(), metrics_);
+    return new RpcObserver(info, &log_, live_.get(), metrics_, &served_);
   }
 
  private:
   const RpcLogSink log_;
   const std::shared_ptr<LiveCalls> live_;
   Metrics& metrics_;
+  const std::vector<std::string> served_;
 };
 
 }  // namespace
@@ -199,8 +226,10 @@ RpcLogSink StderrRpcLog() {
 }
 
 std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeRpcObserverFactory(
-    RpcLogSink log, std::shared_ptr<LiveCalls> live, Metrics& metrics) {
-  return std::make_unique<RpcObserverFactory>(std::move(log), std::move(live), metrics);
+    RpcLogSink log, std::shared_ptr<LiveCalls> live, Metrics& metrics,
+    std::vector<std::string> served) {
+  return std::make_unique<RpcObserverFactory>(std::move(log), std::move(live), metrics,
+                                              std::move(served));
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "absl/container/flat_hash_set.h"
 #include "absl/strings/string_view.h"
@@ -49,9 +50,13 @@ class LiveCalls {
 };
 
 // `log` may be empty: metrics and request ids only. `live` (optional) tracks the calls in flight.
-// The calls are counted in `metrics`, which must outlive the server.
+// The calls are counted in `metrics`, which must outlive the server. `served` names the services
+// this server serves: a call to another one is answered UNIMPLEMENTED saying which it serves
+// ("this server serves symbolizer.v1.PlannerService, ...; not symbolizer.v1.SimulatorService"),
+// so a client that dialled the wrong address is told so.
 std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface> MakeRpcObserverFactory(
-    RpcLogSink log, std::shared_ptr<LiveCalls> live, Metrics& metrics);
+    RpcLogSink log, std::shared_ptr<LiveCalls> live, Metrics& metrics,
+    std::vector<std::string> served = {});
 
 // The metric labels of a method: itself when this binary knows it (its descriptor is linked in, or
 // it is the health service), else {"unknown", "unknown"}, so that callers cannot grow /metrics

@@ -134,7 +134,10 @@ absl::Status ServerRunner::Start() {
   for (auto& [service, name] : services_) builder.RegisterService(service);
   if (options_.observe_rpcs) {
     std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> observers;
-    observers.push_back(MakeRpcObserverFactory(options_.rpc_log, live_calls_, *options_.metrics));
+    std::vector<std::string> served;
+    for (const auto& [service, name] : services_) served.push_back(name);
+    observers.push_back(
+        MakeRpcObserverFactory(options_.rpc_log, live_calls_, *options_.metrics, served));
     builder.experimental().SetInterceptorCreators(std::move(observers));
   }
   server_ = builder.BuildAndStart();

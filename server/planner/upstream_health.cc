@@ -3,29 +3,42 @@
 #include <algorithm>
 #include <utility>
 
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "grpc_health/v1/health.grpc.pb.h"
 
 namespace symbolizer::server {
 namespace {
 
+// What a failed health check says, in a reader's words where gRPC's are a chain of layers
+// ("failed to connect to all addresses; last error: UNKNOWN: ipv4:...: Connection refused").
+std::string WhyUnhealthy(const grpc::Status& status) {
+  const std::string& message = status.error_message();
+  for (const char* cause : {"Connection refused", "No route to host", "Name or service not known",
+                            "DNS resolution failed", "Connection reset"}) {
+    if (absl::StrContains(message, cause)) return absl::AsciiStrToLower(cause);
+  }
+  if (status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
+    return "no answer to a health check within the check's timeout (stalled or overloaded?)";
+  }
+  return absl::StrCat("health check failed (", status.error_code(), "): ", message);
+}
+
 // Empty when `channel`'s server answers SERVING within `timeout`, else what it said instead.
 std::string CheckHealth(const std::shared_ptr<grpc::Channel>& channel, absl::Duration timeout) {
   auto stub = grpc::health::v1::Health::NewStub(channel);
   // An upstream that was down has pushed the channel into exponential reconnect backoff (up to
-  // minutes): start afresh, and give the connection the whole timeout to come up, so readiness
-  // follows an upstream's return within one check.
+  // minutes): start afresh, so readiness follows an upstream's return within one check. Not
+  // wait-for-ready: a refused connection fails the check at once, saying so, where waiting
+  // would only say the timeout passed.
   grpc::experimental::ChannelResetConnectionBackoff(channel.get());
   grpc::ClientContext context;
-  context.set_wait_for_ready(true);
   context.set_deadline(std::chrono::system_clock::now() + absl::ToChronoMilliseconds(timeout));
   grpc::health::v1::HealthCheckRequest request;  // "": the server as a whole
   grpc::health::v1::HealthCheckResponse response;
   const grpc::Status status = stub->Check(&context, request, &response);
-  if (!status.ok()) {
-    return absl::StrCat("health check failed (", status.error_code(),
-                        "): ", status.error_message());
-  }
+  if (!status.ok()) return WhyUnhealthy(status);
   if (response.status() != grpc::health::v1::HealthCheckResponse::SERVING) {
     return absl::StrCat(
         "reports ", grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status()));
@@ -89,8 +102,11 @@ bool UpstreamHealth::ready() const {
 
 absl::Status UpstreamHealth::AwaitReady(const Deadline& deadline,
                                         const CancellationFlag* cancel) const {
-  const Deadline until = deadline.Min(Deadline::In(options_.max_wait));
   absl::MutexLock lock(&mu_);
+  // Upstreams that have served and are down now are not starting: say so at once. Waiting is
+  // for a planner started before (or beside) its upstreams.
+  const Deadline until =
+      served_ ? Deadline::In(absl::ZeroDuration()) : deadline.Min(Deadline::In(options_.max_wait));
   while (!ready_) {
     if (cancel != nullptr && cancel->cancelled()) {
       return absl::CancelledError("cancelled while waiting for the planner's upstreams");
@@ -118,6 +134,7 @@ void UpstreamHealth::Run() {
       absl::MutexLock lock(&mu_);
       problems_ = std::move(problems);
       ready = ready_ = ReadyLocked();
+      served_ = served_ || ready;
       text = ProblemsLocked();
     }
     if (on_check_) on_check_(ready, text);

@@ -1,8 +1,9 @@
 // The planner's readiness follows its upstreams. A thread asks each upstream's grpc.health.v1
 // service in turn; the planner is ready when the grounder and at least one simulator replica
 // answer SERVING (an upstream in the planner's own process is not watched: it is always there).
-// The planner reports NOT_SERVING while it is not ready, and a plan that arrives then waits for
-// its upstreams (bounded) instead of failing on its first call to them.
+// The planner reports NOT_SERVING while it is not ready. A plan that arrives then waits for
+// upstreams that have not served yet (bounded) instead of failing on its first call to them, and
+// fails at once, saying which upstream is down and why, once they had served.
 #ifndef SYMBOLIZER_SERVER_PLANNER_UPSTREAM_HEALTH_H_
 #define SYMBOLIZER_SERVER_PLANNER_UPSTREAM_HEALTH_H_
 
@@ -47,7 +48,8 @@ class UpstreamHealth {
 
   bool ready() const;
   // OK once ready; UNAVAILABLE naming each upstream that is not serving, and why, when still
-  // not ready at `deadline` or after max_wait; CANCELLED when `cancel` (may be null) is set.
+  // not ready at `deadline` or after max_wait, and at once when the upstreams were ready before
+  // (they are down, not starting); CANCELLED when `cancel` (may be null) is set.
   absl::Status AwaitReady(const Deadline& deadline, const CancellationFlag* cancel) const;
 
  private:
@@ -67,6 +69,7 @@ class UpstreamHealth {
   // Per upstream: why its last check failed; empty when it answered SERVING.
   std::vector<std::string> problems_ ABSL_GUARDED_BY(mu_);
   bool ready_ ABSL_GUARDED_BY(mu_) = false;
+  bool served_ ABSL_GUARDED_BY(mu_) = false;  // ready at least once
   bool stop_ ABSL_GUARDED_BY(mu_) = false;
   std::thread watcher_;
 };

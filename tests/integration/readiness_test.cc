@@ -1,7 +1,7 @@
 // The planner binary's health follows its upstreams: NOT_SERVING while the grounder and the
 // simulator are down, a plan sent then waits for them and succeeds once they come up, SERVING
-// when both are, NOT_SERVING again when the only simulator dies, and a plan then fails
-// UNAVAILABLE naming the simulator, after the bounded wait.
+// when both are, NOT_SERVING again when the only simulator dies, and a plan then fails at once
+// UNAVAILABLE naming the simulator and why.
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -103,8 +103,9 @@ TEST(ReadinessTest, PlannerHealthFollowsItsUpstreamsAndPlansWaitForThem) {
   EXPECT_EQ(result->outcome, SearchOutcome::kSolved);
   EXPECT_TRUE(BecomesHealth(planner.address(), kServing, 10));
 
-  // The only simulator dies: not ready again, and a plan fails after the bounded wait, saying
-  // which upstream is missing.
+  // The only simulator dies: not ready again, and a plan fails at once, saying which upstream
+  // is down and why. Before, it waited --upstream_wait_seconds and then said "health check
+  // failed (4): Deadline Exceeded" of a port that refused connections.
   sim.Kill();
   EXPECT_TRUE(BecomesHealth(planner.address(), kNotServing, 10));
   const auto start = std::chrono::steady_clock::now();
@@ -113,9 +114,9 @@ TEST(ReadinessTest, PlannerHealthFollowsItsUpstreamsAndPlansWaitForThem) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_FALSE(late.ok());
   EXPECT_EQ(late.status().code(), absl::StatusCode::kUnavailable) << late.status();
-  EXPECT_THAT(std::string(late.status().message()), HasSubstr("simulator " + sim_address));
-  EXPECT_GE(waited, 19.0);
-  EXPECT_LT(waited, 45.0);
+  EXPECT_THAT(std::string(late.status().message()),
+              HasSubstr("simulator " + sim_address + ": connection refused"));
+  EXPECT_LT(waited, 1.0);
 }
 
 }  // namespace

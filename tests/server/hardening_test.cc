@@ -240,6 +240,21 @@ TEST_F(HardeningTest, GroundingRpcsRejectWhatTheParserRejects) {
   EXPECT_THAT(status.error_message(), HasSubstr("duplicate object 'x'"));
 }
 
+TEST_F(HardeningTest, ACallToAServiceServedElsewhereSaysWhatIsServedHere) {
+  // Before: a planner's call to this address got INVALID_ARGUMENT "malformed protobuf" (or an
+  // empty message), not a word about having dialled a simulator.
+  grpc::ByteBuffer reply;
+  const grpc::Status status =
+      Raw("/symbolizer.v1.PlannerService/ListEngines", std::string(), &reply);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::UNIMPLEMENTED);
+  EXPECT_THAT(status.error_message(),
+              HasSubstr("this server serves symbolizer.v1.SimulatorService, "
+                        "symbolizer.v1.GroundingService; not symbolizer.v1.PlannerService"));
+  // A method a served service lacks stays gRPC's plain UNIMPLEMENTED.
+  EXPECT_EQ(Raw("/symbolizer.v1.SimulatorService/NoSuchMethod", std::string(), &reply).error_code(),
+            grpc::StatusCode::UNIMPLEMENTED);
+}
+
 TEST_F(HardeningTest, ClientsThatGiveUpMidRequestAreLoggedAsTheyEnded) {
   // Before: a client whose deadline passed while its request was still arriving was logged
   // INVALID_ARGUMENT ("not a valid ... message"): gRPC ends such a call with the status it gives
