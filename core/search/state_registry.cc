@@ -10,10 +10,22 @@
 namespace symbolizer::search {
 namespace {
 
+// memcpy and memcmp for sizes that may be 0, where a pointer may be null (the states of a task
+// without atoms have no words, and an empty vector's data() is null): the C functions require
+// valid pointers even then.
+void CopyBytes(void* out, const void* in, size_t n) {
+  if (n != 0) std::memcpy(out, in, n);
+}
+bool SameBytes(const void* a, const void* b, size_t n) {
+  return n == 0 || std::memcmp(a, b, n) == 0;
+}
+
 // Copies and compares of a few words, inlined: the library calls cost more than the work for
 // the 2-5 words of a packed state.
 void CopyWords(uint64_t* out, const uint64_t* in, size_t n) {
   switch (n) {
+    case 0:
+      return;
     case 1:
       std::memcpy(out, in, 8);
       return;
@@ -295,7 +307,7 @@ bool StateRegistry::StoredWords(const uint64_t* bits, StateId similar, uint64_t*
                                                          : PackWhole(bits, out);
   }
   if (stored_.empty()) {
-    std::memcpy(out, bits, words_ * sizeof(uint64_t));
+    CopyBytes(out, bits, words_ * sizeof(uint64_t));
     return true;
   }
   for (size_t i = 0; i < words_; ++i) out[i] = bits[stored_[i]];
@@ -344,7 +356,7 @@ bool StateRegistry::LoadReference(StateId id) const {
   if (id == ref_id_) return true;
   if (ApartBits(id) != nullptr) return false;
   const uint64_t* stored = Stored(id);
-  std::memcpy(ref_stored_.data(), stored, words_ * sizeof(uint64_t));
+  CopyBytes(ref_stored_.data(), stored, words_ * sizeof(uint64_t));
   Expand(stored, ref_bits_.data());
   ref_id_ = id;
   return true;
@@ -394,7 +406,7 @@ StateId StateRegistry::FindApart(const uint64_t* bits) {
   a.query.assign(bits, bits + state_words_);
   a.query_hash = HashBits(bits, state_words_);
   const StateId i = a.table.Find(a.query_hash, [&](StateId i) {
-    return std::memcmp(a.bits.data() + size_t{i} * state_words_, bits, bytes) == 0;
+    return SameBytes(a.bits.data() + size_t{i} * state_words_, bits, bytes);
   });
   query_apart_ = true;
   query_missed_ = i == kNoState;
@@ -449,7 +461,7 @@ StateId StateRegistry::InsertMissed() {
       raw_chunks_.push_back(
           MakeArenaBlock<uint64_t>(RawChunkWords(), /*huge_pages=*/!raw_chunks_.empty()));
     }
-    std::memcpy(raw(id), query_.data(), raw_bytes_);
+    CopyBytes(raw(id), query_.data(), raw_bytes_);
   } else {
     Encode(query_similar_, true);
     if (size_ == 0) key_chunks_.push_back(MakeArenaBlock<uint32_t>(kFirstKeyStates * blocks_));
