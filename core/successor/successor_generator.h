@@ -19,12 +19,13 @@ namespace symbolizer {
 
 // What one Expand call may hold. Worlds check it before they allocate a parent's successors, so
 // a batch that would take gigabytes (a wide action's quadratic successors) stops with
-// RESOURCE_EXHAUSTED at the first parent over it, not after it has been built.
+// RESOURCE_EXHAUSTED at the first parent over it, not after it has been built. The defaults
+// bound a search's batch in the planner (in-process, or a replica's reply as it is unpacked)
+// far above what a search's batch of real tasks holds (1,024 states of 100 blocks: 128 MB); the
+// simulator service gives each reply its own, smaller budget (--max_expand_reply_bytes).
 struct ExpandBudget {
-  static constexpr size_t kDefaultMaxSuccessors = 1'000'000;
-  static constexpr size_t kDefaultMaxBytes = size_t{64} << 20;
-  size_t max_successors = kDefaultMaxSuccessors;
-  size_t max_bytes = kDefaultMaxBytes;  // the successors' bits and snapshots
+  size_t max_successors = 4'000'000;
+  size_t max_bytes = size_t{512} << 20;  // the successors' bits and snapshots
 };
 
 // Successors of a batch of parents, stored flat so that a million successors cost a handful of

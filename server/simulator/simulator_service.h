@@ -35,9 +35,9 @@ struct SimulatorLimits {
   // Parent states of one Expand call (--max_expand_states).
   uint32_t max_expand_states = 65'536;
   // Successors one Expand reply may carry (--max_expand_successors).
-  size_t max_expand_successors = ExpandBudget::kDefaultMaxSuccessors;
+  size_t max_expand_successors = 1'000'000;
   // Bytes one Expand reply may have (--max_expand_reply_bytes).
-  size_t max_expand_reply_bytes = ExpandBudget::kDefaultMaxBytes;
+  size_t max_expand_reply_bytes = size_t{64} << 20;
   // Bytes of a task spec's domain, problem and options together (--max_spec_bytes).
   size_t max_spec_bytes = kMaxSpecBytes;
   // Calls waiting for a worker (--max_queued_calls); more are RESOURCE_EXHAUSTED.
