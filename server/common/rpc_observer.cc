@@ -54,7 +54,7 @@ class RpcObserver final : public grpc::experimental::Interceptor {
  public:
   RpcObserver(grpc::experimental::ServerRpcInfo* info, const RpcLogSink* log, LiveCalls* live,
               Metrics& metrics, const std::vector<std::string>* served)
-      : info_(info),
+      : context_(info->server_context()),
         full_method_(info->method()),
         log_(log),
         live_(live),
@@ -62,12 +62,13 @@ class RpcObserver final : public grpc::experimental::Interceptor {
         metric_method_(MetricMethod(full_method_)),
         served_(served),
         start_(absl::Now()) {
-    if (live_ != nullptr) live_->Add(info_->server_context());
+    if (live_ != nullptr) live_->Add(context_);
     metrics_.RpcStarted(metric_method_);
   }
 
   // A call that ends without sending a status of its own was cancelled (client gone, deadline).
-  ~RpcObserver() override { Closed(); }
+  // Runs while gRPC destroys the call's context: the context must not be asked anything here.
+  ~RpcObserver() override { Closed(/*context_alive=*/false); }
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_INITIAL_METADATA)) {
@@ -83,7 +84,8 @@ class RpcObserver final : public grpc::experimental::Interceptor {
       // The strings live in this interceptor, which lives as long as the call.
       id_key_ = kRequestIdKey;
       metadata->emplace(grpc::string_ref(id_key_), grpc::string_ref(request_id_));
-      peer_ = info_->server_context()->peer();
+      peer_ = context_->peer();
+      deadline_ = context_->deadline();
     }
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_INITIAL_METADATA)) {
       methods->GetSendInitialMetadata()->emplace(kRequestIdKey, request_id_);
@@ -106,7 +108,7 @@ class RpcObserver final : public grpc::experimental::Interceptor {
         methods->Proceed();
         return;
       }
-      if (info_->server_context()->IsCancelled()) {
+      if (context_->IsCancelled()) {
         // Cancelled first (by the client, its deadline or a shutdown): the client got
         // DEADLINE_EXCEEDED or CANCELLED, never the handler's status.
         status = grpc::Status(
@@ -116,7 +118,9 @@ class RpcObserver final : public grpc::experimental::Interceptor {
       }
       Finish(status.error_code(), status.error_message());
     }
-    if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_CLOSE)) Closed();
+    if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::POST_RECV_CLOSE)) {
+      Closed(/*context_alive=*/true);
+    }
     methods->Proceed();
   }
 
@@ -137,29 +141,34 @@ class RpcObserver final : public grpc::experimental::Interceptor {
                         " (is the address that of another service?)");
   }
 
-  // The call has closed: record it, if its status is not recorded yet.
-  void Closed() {
+  // The call has closed: record it, if its status is not recorded yet. A request gRPC could not
+  // parse was malformed if its client was still there; where the context can no longer be
+  // asked, a deadline that has passed says the client gave up.
+  void Closed(bool context_alive) {
     if (finished_) return;
-    if (unparsed_ && !info_->server_context()->IsCancelled()) {
+    const bool gave_up = context_alive ? context_->IsCancelled() : PastDeadline();
+    if (unparsed_ && !gave_up) {
       Finish(unparsed_->error_code(), unparsed_->error_message());
     } else {
       Finish(CancelledCode(), "");
     }
   }
 
-  // What the client of a cancelled call saw. A client whose deadline passes cancels the call,
-  // and that reaches us before our copy of its deadline, which it set on arrival, one
-  // transfer later: a cancel that close to the deadline is the deadline.
-  grpc::StatusCode CancelledCode() const {
+  // Whether the call's deadline has passed, give or take a transfer: a client whose deadline
+  // passes cancels the call, and that reaches us before our copy of its deadline, which it set
+  // on arrival, one transfer later.
+  bool PastDeadline() const {
     constexpr auto kTransferSlack = std::chrono::milliseconds(250);
-    return info_->server_context()->deadline() <= std::chrono::system_clock::now() + kTransferSlack
-               ? grpc::StatusCode::DEADLINE_EXCEEDED
-               : grpc::StatusCode::CANCELLED;
+    return deadline_ <= std::chrono::system_clock::now() + kTransferSlack;
+  }
+  // What the client of a cancelled call saw.
+  grpc::StatusCode CancelledCode() const {
+    return PastDeadline() ? grpc::StatusCode::DEADLINE_EXCEEDED : grpc::StatusCode::CANCELLED;
   }
 
   void Finish(grpc::StatusCode status_code, const std::string& message) {
     finished_ = true;
-    if (live_ != nullptr) live_->Remove(info_->server_context());
+    if (live_ != nullptr) live_->Remove(context_);
     const double seconds = absl::ToDoubleSeconds(absl::Now() - start_);
     const std::string code = absl::StatusCodeToString(static_cast<absl::StatusCode>(status_code));
     metrics_.RpcFinished(metric_method_, code, seconds);
@@ -180,7 +189,8 @@ class RpcObserver final : public grpc::experimental::Interceptor {
     (*log_)(line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
 
-  grpc::experimental::ServerRpcInfo* info_;
+  grpc::ServerContextBase* const context_;  // a key only, once the call is being destroyed
+  std::chrono::system_clock::time_point deadline_ = std::chrono::system_clock::time_point::max();
   const std::string full_method_;  // "/package.Service/Method"
   const RpcLogSink* log_;
   LiveCalls* const live_;

@@ -45,7 +45,8 @@ struct ServerOptions {
   ServerSecurity security;
   // HOST:PORT for the Prometheus endpoint (GET /metrics); empty: none.
   std::string metrics_listen;
-  // One JSON line per RPC; empty: no RPC log (metrics and request ids stay on).
+  // One JSON line per RPC; empty: no RPC log (metrics and request ids stay on). Called until the
+  // server has shut down: a call may close, and be logged, during the shutdown.
   RpcLogSink rpc_log;
   // Health after Start(): SERVING, or NOT_SERVING until SetServing(true) (for a server that must
   // first find its own upstreams).

@@ -60,6 +60,10 @@ class HardeningTest : public ::testing::Test {
     sim_ = v1::SimulatorService::NewStub(channel_);
   }
 
+  // The server first: a call may close (and be logged) during its shutdown, and the log sink
+  // writes into this fixture.
+  void TearDown() override { runner_.reset(); }
+
   // The log line of the last RPC to `method`.
   std::string LastLogLine(absl::string_view method) {
     absl::MutexLock lock(&mu_);
