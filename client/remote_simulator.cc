@@ -188,7 +188,7 @@ RemoteSimulator::~RemoteSimulator() {
     absl::MutexLock lock(&probe_mu_);
     stop_ = true;
   }
-  prober_.join();
+  if (prober_.joinable()) prober_.join();  // started by Create and Connect
 }
 
 size_t RemoteSimulator::Pick(size_t preferred) const {

@@ -135,8 +135,8 @@ class RemoteSimulator : public SimulatorPort {
   absl::StatusOr<std::string> BuiltinDomain(const std::string& world,
                                             const CallContext& call) override;
 
-  // Prefer Create/Connect, which check the arguments. `channels` must not be empty, and `names`
-  // has one name per channel.
+  // Prefer Create/Connect, which check the arguments and start the prober (without it, a down
+  // replica stays down). `channels` must not be empty, and `names` has one name per channel.
   RemoteSimulator(std::vector<std::shared_ptr<grpc::Channel>> channels,
                   RemoteSimulatorOptions options, std::vector<std::string> names);
   // Stops the prober.
