@@ -99,9 +99,8 @@ std::vector<std::string> ResolveNow(const std::string& target) {
     return {};
   }
   if (absl::StartsWith(rest, "[")) return {};  // an IPv6 literal
-  const size_t colon = rest.rfind(':');
-  const std::string host(rest.substr(0, colon));
-  const std::string port(colon == absl::string_view::npos ? "443" : rest.substr(colon + 1));
+  auto [host, port] = SplitHostPort(rest);
+  if (port.empty()) port = "443";  // gRPC's default
   in_addr ipv4;
   if (host.empty() || inet_pton(AF_INET, host.c_str(), &ipv4) == 1) return {};
   addrinfo hints{};

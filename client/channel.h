@@ -6,11 +6,13 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "absl/strings/strip.h"
 #include "absl/time/time.h"
 #include "core/util/call_context.h"
 #include "core/util/tls_files.h"
@@ -52,6 +54,16 @@ absl::StatusOr<ChannelSecurity> LoadChannelSecurity(const ChannelSecurityFiles& 
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& target,
                                            const ChannelSecurity& security = {},
                                            int max_message_bytes = kDefaultMaxMessageBytes);
+
+// HOST and PORT of "HOST:PORT" (an IPv6 host loses its brackets); PORT is empty when there is
+// no colon. Inline: the servers' plumbing uses it without linking the clients.
+inline std::pair<std::string, std::string> SplitHostPort(absl::string_view address) {
+  const size_t colon = address.rfind(':');
+  if (colon == absl::string_view::npos) return {std::string(address), ""};
+  absl::string_view host = address.substr(0, colon);
+  if (absl::ConsumePrefix(&host, "[")) absl::ConsumeSuffix(&host, "]");
+  return {std::string(host), std::string(address.substr(colon + 1))};
+}
 
 // The addresses a target's host name resolves to now (getaddrinfo, which reads /etc/hosts too),
 // sorted: "HOST:PORT" and "dns:///HOST:PORT" are looked up; an IP literal, a unix socket or

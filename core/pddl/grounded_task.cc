@@ -98,29 +98,27 @@ class Grounder {
     bool reachable = false;
   };
 
-  // Counts one unit of grounding work (a binding); fails once the budget is spent, so that a
-  // combinatorial domain is an error instead of a hang.
-  // Every kStopPoll units it also asks the stop token, so grounding honours the call's deadline.
-  absl::Status Spend() {
-    if (++work_ > options_.max_bindings) {
+  // Counts one unit of grounding work in `spent`; fails once `budget` is spent, so that a
+  // combinatorial domain is an error instead of a hang. Every kStopPoll units it also asks the
+  // stop token, so grounding honours the call's deadline.
+  absl::Status Count(uint64_t& spent, uint64_t budget, absl::string_view units) {
+    if (++spent > budget) {
       return absl::InvalidArgumentError(
-          absl::StrCat("task too large to ground: more than ", options_.max_bindings,
-                       " bindings of action parameters and quantified variables"));
+          absl::StrCat("task too large to ground: more than ", budget, " ", units));
     }
-    if (work_ % kStopPoll == 0) return options_.stop.Check("grounding the task");
+    if (spent % kStopPoll == 0) return options_.stop.Check("grounding the task");
     return absl::OkStatus();
   }
   static constexpr uint64_t kStopPoll = 4096;
-
-  // Counts one partial binding tried (Enumerate), pruned or not, against its own budget.
+  // One binding completed (of action parameters or quantified variables).
+  absl::Status Spend() {
+    return Count(work_, options_.max_bindings,
+                 "bindings of action parameters and quantified variables");
+  }
+  // One partial binding of action parameters tried (Enumerate), pruned or not.
   absl::Status Visit() {
-    if (++visits_ > options_.max_binding_visits) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "task too large to ground: more than ", options_.max_binding_visits,
-          " partial bindings of action parameters tried (static preconditions reject most)"));
-    }
-    if (visits_ % kStopPoll == 0) return options_.stop.Check("grounding the task");
-    return absl::OkStatus();
+    return Count(visits_, options_.max_binding_visits,
+                 "partial bindings of action parameters tried (static preconditions reject most)");
   }
 
   uint32_t Intern(uint32_t pred, const std::vector<uint32_t>& args) {

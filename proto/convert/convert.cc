@@ -507,10 +507,9 @@ absl::Status AppendFromProto(const v1::ExpandResponse& in, size_t num_parents,
     for (size_t j = before; j < before + n; ++j) {
       const absl::Span<const uint64_t> successor(out.bits.data() + j * words_per_state,
                                                  words_per_state);
-      if (!PaddingClear(successor, task.num_atoms)) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("expand reply's successor ", j - before, " sets bits beyond the task's ",
-                         task.num_atoms, " atoms (the last word's padding)"));
+      if (!PaddingClear(successor, task.num_atoms)) {  // the message only when it fails
+        return CheckState(StateView{successor, ""}, task,
+                          absl::StrCat("expand reply's successor ", j - before));
       }
     }
   }

@@ -31,7 +31,6 @@ class MemoryAdmission {
   explicit MemoryAdmission(int64_t limit_bytes = -1, double share = 0.9);
   // OK, or RESOURCE_EXHAUSTED saying `what` was refused and why.
   absl::Status Admit(absl::string_view what) const;
-  int64_t limit_bytes() const { return limit_; }
 
  private:
   int64_t limit_;

@@ -18,7 +18,6 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "absl/strings/strip.h"
 #include "absl/synchronization/mutex.h"
 #include "client/channel.h"
 #include "grpc_health/v1/health.pb.h"
@@ -31,24 +30,15 @@
 namespace symbolizer::server {
 namespace {
 
-// HOST and PORT of a HOST:PORT (IPv6 hosts in brackets).
-std::pair<std::string, std::string> SplitHostPort(absl::string_view listen) {
-  const size_t colon = listen.rfind(':');
-  if (colon == absl::string_view::npos) return {std::string(listen), ""};
-  absl::string_view host = listen.substr(0, colon);
-  if (absl::ConsumePrefix(&host, "[")) absl::ConsumeSuffix(&host, "]");
-  return {std::string(host), std::string(listen.substr(colon + 1))};
-}
-
 bool IsLoopback(absl::string_view listen) {
-  const std::string host = SplitHostPort(listen).first;
+  const std::string host = client::SplitHostPort(listen).first;
   return host == "localhost" || host == "::1" || absl::StartsWith(host, "127.");
 }
 
 // Why binding `listen` fails, as the system says it (e.g. "address already in use"); empty
 // when a bind of our own succeeds or cannot be tried.
 std::string WhyCannotBind(absl::string_view listen) {
-  auto [host, port] = SplitHostPort(listen);
+  auto [host, port] = client::SplitHostPort(listen);
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_STREAM;

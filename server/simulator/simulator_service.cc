@@ -27,15 +27,10 @@ absl::Status OverLimit(absl::string_view what, size_t limit, absl::string_view f
       absl::StrCat(what, " exceeds the limit of ", limit, " (--", flag, ")"));
 }
 
-absl::Status PaddingError(absl::string_view what, size_t num_atoms) {
-  return absl::InvalidArgumentError(absl::StrCat(what, " sets bits beyond the task's ", num_atoms,
-                                                 " atoms (the last word's padding)"));
-}
-
 // A state of `info`'s task from the wire: size and padding checked.
 absl::StatusOr<State> StateOf(const v1::State& wire, const TaskInfo& info) {
   SYM_ASSIGN_OR_RETURN(State state, convert::FromProto(wire, info.words_per_state(), &info));
-  if (!PaddingClear(state.bits, info.atoms.size())) return PaddingError("state", info.atoms.size());
+  SYM_RETURN_IF_ERROR(convert::CheckState(state.view(), convert::BoundsOf(info), "state"));
   return state;
 }
 
@@ -98,8 +93,9 @@ absl::Status DoExpand(SimulatorMetrics& metrics, const sim::WorldTask& task,
   views.reserve(n);
   for (uint32_t i = 0; i < n; ++i) {
     const absl::Span<const uint64_t> state(bits.data() + size_t{i} * words, words);
-    if (!PaddingClear(state, info.atoms.size())) {
-      return PaddingError(absl::StrCat("expand state ", i), info.atoms.size());
+    if (!PaddingClear(state, info.atoms.size())) {  // the message only when it fails
+      return convert::CheckState(StateView{state, ""}, convert::BoundsOf(info),
+                                 absl::StrCat("expand state ", i));
     }
     views.push_back(StateView{state, request.snapshots_size() == 0
                                          ? absl::string_view()
